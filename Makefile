@@ -1,0 +1,44 @@
+# locoman: `make run` runs the ball scenario end to end, `make test` passes the tests.
+# Both create .venv on a fresh machine and install from pyproject.toml.
+PYTHON ?= python3
+VENV := .venv
+BIN := $(VENV)/bin
+STAMP := $(VENV)/.installed
+export MUJOCO_GL ?= egl
+export PYOPENGL_PLATFORM ?= egl
+
+.PHONY: venv run test lint bench clean system-deps
+
+$(STAMP): pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet -e '.[dev]'
+	touch $(STAMP)
+
+venv: $(STAMP)
+
+# Debian libraries for headless rendering (EGL through Mesa, OSMesa as fallback); needs root.
+system-deps:
+	@if command -v apt-get >/dev/null 2>&1 && [ "$$(id -u)" = "0" ]; then \
+	  (dpkg -s libegl1 libgl1-mesa-dri libosmesa6 >/dev/null 2>&1) || \
+	  (apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq \
+	     libegl1 libgles2 libgl1-mesa-dri libosmesa6 >/dev/null); \
+	else echo "system-deps: not root or no apt-get; skipping (install libegl1 libgl1-mesa-dri libosmesa6)"; fi
+
+run: venv system-deps
+	mkdir -p out
+	$(BIN)/locoman run ball --json out/ball.json --plot out/ball.png
+
+lint: venv
+	$(BIN)/ruff check src tests benchmarks examples
+	$(BIN)/ruff format --check src tests benchmarks examples
+	$(BIN)/mypy
+
+test: venv system-deps lint
+	$(BIN)/python -m pytest -q -n 2
+
+bench: venv
+	$(BIN)/locoman bench hqp --json out/bench_hqp.json
+
+clean:
+	rm -rf $(VENV) out .pytest_cache .mypy_cache .ruff_cache
