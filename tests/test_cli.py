@@ -1,0 +1,57 @@
+"""The command line: help for every command, exit code 2 and one line for bad input."""
+
+import subprocess
+import sys
+
+import pytest
+
+from locoman.cli import build_parser, main
+
+COMMANDS = [c for c in build_parser()._subparsers._group_actions[0].choices]  # type: ignore[union-attr]
+
+
+def test_every_command_is_listed():
+    assert {"plan", "bench"} <= set(COMMANDS)
+
+
+@pytest.mark.parametrize("command", COMMANDS)
+def test_help_of_every_command(command, capsys):
+    with pytest.raises(SystemExit) as info:
+        main([command, "--help"])
+    assert info.value.code == 0
+    out = capsys.readouterr().out
+    assert out.startswith(f"usage: locoman {command}")
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (
+            ["plan", "--target", "1", "nan", "0.5"],
+            "argument --target: 'nan' is not a finite number",
+        ),
+        (["plan", "--target", "1", "abc", "0.5"], "argument --target: 'abc' is not a number"),
+        (["plan", "--target", "1", "0"], "argument --target: expected 3 arguments"),
+        (["plan"], "the following arguments are required: --target"),
+        (
+            ["plan", "--target", "1", "0", "1", "--hand", "middle"],
+            "argument --hand: invalid choice: 'middle'",
+        ),
+        (["fly"], "argument command: invalid choice: 'fly'"),
+        (["bench", "warp"], "argument what: invalid choice: 'warp'"),
+    ],
+)
+def test_bad_input_exits_2_with_one_line(argv, message, capsys):
+    with pytest.raises(SystemExit) as info:
+        main(argv)
+    assert info.value.code == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1, err
+    assert message in err
+
+
+def test_console_script_runs():
+    out = subprocess.run(
+        [sys.executable, "-m", "locoman.cli", "--help"], capture_output=True, text=True, check=True
+    )
+    assert "plan" in out.stdout and "bench" in out.stdout
