@@ -1,0 +1,355 @@
+"""Target estimators: what the replanner knows of the target, by name.
+
+- ``ideal``: the ground truth.
+- ``noisy``: the ground truth plus stereo noise (`StereoNoiseModel`) when the target is in the
+  view of both cameras, then the `TargetFilter`.
+- ``camera``: CAMShift in the left and right images, sphere-centre correction, triangulation,
+  then the `TargetFilter`.
+
+Perception runs at `Estimator.rate` [Hz] of simulated time (10 Hz by default); the caller asks
+`Estimator.due` before rendering images::
+
+    if estimator.due(t):
+        images = sim.render_stereo() if estimator.needs_images else None
+        estimate = estimator.update(t, p_world_ball, images, (T_world_left, T_world_right))
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any, ClassVar
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from locoman.errors import InvalidInput, UnknownChoice
+from locoman.perception.camera import CameraModel, Pose, pose_rt
+from locoman.perception.color import BALL_HUE, ColorModel
+from locoman.perception.filter import FilterParams, TargetFilter
+from locoman.perception.noise import NoiseParams, StereoNoiseModel
+from locoman.perception.stereo import Triangulation, rig_pose, triangulate
+from locoman.perception.tracker import CamShiftTracker, TrackerParams, TrackResult
+
+ESTIMATORS = ("ideal", "noisy", "camera")
+"""Names accepted by `make_estimator` (and ``locoman run --perception``)."""
+
+Measurement = tuple[np.ndarray, np.ndarray] | None
+"""A measured target position (3,) [m] (world) with its covariance (3, 3) [m^2], or None."""
+
+
+@dataclass(frozen=True, eq=False)
+class Estimate:
+    """What perception knows of the target after one update.
+
+    Attributes:
+        t: simulated time of the update [s].
+        position: best estimate of the target, world [m]; the prediction of the filter when this
+            update saw nothing; None before the first detection.
+        truth: true target position, world [m], when the caller knows it.
+        error: distance between ``position`` and ``truth`` [m], when both exist.
+        found: whether this update measured the target.
+        measurement: the raw (unfiltered) measurement of this update, world [m], if any.
+        covariance: covariance (3, 3) of ``position`` [m^2] (zero for ``ideal``), if any; give
+            it to `ReplanTrigger.update`.
+    """
+
+    t: float
+    position: np.ndarray | None
+    truth: np.ndarray | None
+    error: float | None
+    found: bool
+    measurement: np.ndarray | None = None
+    covariance: np.ndarray | None = None
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON form: vectors as lists, missing values as None."""
+
+        def listed(a: np.ndarray | None) -> list[float] | None:
+            return None if a is None else [float(x) for x in a]
+
+        return {
+            "t": self.t,
+            "position": listed(self.position),
+            "truth": listed(self.truth),
+            "error": self.error,
+            "found": self.found,
+            "measurement": listed(self.measurement),
+            "covariance": None
+            if self.covariance is None
+            else [listed(row) for row in self.covariance],
+        }
+
+
+class Estimator(ABC):
+    """Estimates the target's world position from what the robot perceives.
+
+    Args:
+        rate: perception updates per second of simulated time [Hz].
+        camera: intrinsics of both cameras (JVRC-1's at 320x240 when None).
+    """
+
+    name: ClassVar[str]
+    needs_images: ClassVar[bool] = False
+    """Whether `update` needs the stereo images (render them only then)."""
+
+    def __init__(self, *, rate: float = 10.0, camera: CameraModel | None = None):
+        if not rate > 0:
+            raise InvalidInput(f"perception rate must be > 0 Hz, got {rate}")
+        self.rate = float(rate)
+        self.camera = camera if camera is not None else CameraModel()
+        self.filter: TargetFilter | None = None
+        self._t_last: float | None = None
+
+    @property
+    def period(self) -> float:
+        """Time between two perception updates [s]."""
+        return 1.0 / self.rate
+
+    def due(self, t: float) -> bool:
+        """Whether a perception update is due at simulated time ``t`` [s]."""
+        return self._t_last is None or t >= self._t_last + self.period - 1e-9
+
+    def reset(self) -> None:
+        """Forget the target and the update times."""
+        self._t_last = None
+        if self.filter is not None:
+            self.filter.reset()
+
+    def update(
+        self,
+        t: float,
+        truth_world: ArrayLike | None,
+        images: Sequence[np.ndarray] | None = None,
+        camera_poses: Sequence[Pose] | None = None,
+    ) -> Estimate:
+        """One perception update at ``t`` [s].
+
+        Args:
+            t: simulated time [s].
+            truth_world: true target position, world [m] (None when unknown, ``camera`` only).
+            images: (left, right) RGB images (height, width, 3) uint8, for ``camera``.
+            camera_poses: (T_world_left, T_world_right) camera poses from the robot's estimated
+                state (`pin.SE3` or 4x4), for ``noisy`` and ``camera``.
+        """
+        truth = None if truth_world is None else _point(truth_world, "true target position")
+        poses = None if camera_poses is None else _pair(camera_poses, "camera_poses")
+        measurement = self._measure(truth, images, poses)
+        if self.filter is None:
+            position, covariance = measurement if measurement is not None else (None, None)
+        else:
+            if measurement is not None:
+                self.filter.update(t, *measurement)
+            position = self.filter.predict(t)
+            covariance = self.filter.position_covariance
+        self._t_last = t
+        error = None
+        if position is not None and truth is not None:
+            error = float(np.linalg.norm(position - truth))
+        return Estimate(
+            t=float(t),
+            position=position,
+            truth=truth,
+            error=error,
+            found=measurement is not None,
+            measurement=None if measurement is None else measurement[0],
+            covariance=covariance,
+        )
+
+    @abstractmethod
+    def _measure(
+        self,
+        truth: np.ndarray | None,
+        images: Sequence[np.ndarray] | None,
+        poses: tuple[Pose, Pose] | None,
+    ) -> Measurement:
+        """This update's measurement of the target, or None when it is not seen."""
+
+    def __repr__(self) -> str:
+        return f"{type(self).__name__}(rate={self.rate} Hz, camera={self.camera})"
+
+
+class IdealEstimator(Estimator):
+    """Perfect perception: the estimate is the ground truth, always found."""
+
+    name = "ideal"
+
+    def _measure(
+        self,
+        truth: np.ndarray | None,
+        images: Sequence[np.ndarray] | None,
+        poses: tuple[Pose, Pose] | None,
+    ) -> Measurement:
+        return _require(truth, "ideal", "truth_world"), np.zeros((3, 3))
+
+
+class NoisyEstimator(Estimator):
+    """Ground truth plus stereo noise, when both cameras see the target, then filtered.
+
+    Args:
+        noise: calibration of the noise model (defaults when None).
+        seed: seed of the noise generator (numpy ``default_rng``).
+        filter_params: tuning of the target filter.
+        rate, camera: as for `Estimator`.
+    """
+
+    name = "noisy"
+
+    def __init__(
+        self,
+        *,
+        noise: NoiseParams | None = None,
+        seed: int | None = None,
+        filter_params: FilterParams | None = None,
+        rate: float = 10.0,
+        camera: CameraModel | None = None,
+    ):
+        super().__init__(rate=rate, camera=camera)
+        self.noise = noise if noise is not None else NoiseParams()
+        self.rng = np.random.default_rng(seed)
+        self.filter = TargetFilter(params=filter_params)
+
+    def _measure(
+        self,
+        truth: np.ndarray | None,
+        images: Sequence[np.ndarray] | None,
+        poses: tuple[Pose, Pose] | None,
+    ) -> Measurement:
+        p = _require(truth, "noisy", "truth_world")
+        left, right = _require(poses, "noisy", "camera_poses")
+        if not all(self.camera.in_image(self.camera.project(p, T)) for T in (left, right)):
+            return None
+        model = _noise_model(self.camera, self.noise, left, right)
+        rig = rig_pose(left, right)
+        return model.sample(p, rig, self.rng), model.covariance(p, rig)
+
+
+class CameraEstimator(Estimator):
+    """The vision pipeline: CAMShift in both images, triangulation, filter.
+
+    Args:
+        color: colour model of the target (an orange/red ball when None).
+        tracker_params: thresholds of both trackers.
+        noise: noise model giving each measurement's covariance (defaults when None).
+        filter_params: tuning of the target filter.
+        sphere: the target is a sphere: correct each image centroid to the projection of its
+            centre (`CameraModel.sphere_centre`) before triangulating.
+        max_reprojection: largest reprojection error of a valid triangulation [px].
+        rate, camera: as for `Estimator`.
+    """
+
+    name = "camera"
+    needs_images = True
+
+    def __init__(
+        self,
+        *,
+        color: ColorModel | None = None,
+        tracker_params: TrackerParams | None = None,
+        noise: NoiseParams | None = None,
+        filter_params: FilterParams | None = None,
+        sphere: bool = True,
+        max_reprojection: float = 2.0,
+        rate: float = 10.0,
+        camera: CameraModel | None = None,
+    ):
+        super().__init__(rate=rate, camera=camera)
+        color = color if color is not None else ColorModel.from_hsv_range(BALL_HUE)
+        self.trackers = (
+            CamShiftTracker(color, params=tracker_params),
+            CamShiftTracker(color, params=tracker_params),
+        )
+        self.noise = noise if noise is not None else NoiseParams()
+        self.filter = TargetFilter(params=filter_params)
+        self.sphere = sphere
+        self.max_reprojection = max_reprojection
+        self.last_tracks: tuple[TrackResult, TrackResult] | None = None
+        self.last_triangulation: Triangulation | None = None
+
+    def reset(self) -> None:
+        """Forget the target, in the trackers too."""
+        super().reset()
+        for tracker in self.trackers:
+            tracker.reset()
+
+    def _measure(
+        self,
+        truth: np.ndarray | None,
+        images: Sequence[np.ndarray] | None,
+        poses: tuple[Pose, Pose] | None,
+    ) -> Measurement:
+        left_image, right_image = _pair(_require(images, "camera", "images"), "images")
+        left, right = _require(poses, "camera", "camera_poses")
+        tracks = (
+            self.trackers[0].update(self.camera.check_image(left_image, name="left image")),
+            self.trackers[1].update(self.camera.check_image(right_image, name="right image")),
+        )
+        self.last_tracks, self.last_triangulation = tracks, None
+        if not all(track.found for track in tracks):
+            return None
+        uv_left, uv_right = (self._centre(track) for track in tracks)
+        result = triangulate(
+            self.camera, uv_left, uv_right, left, right, max_reprojection=self.max_reprojection
+        )
+        self.last_triangulation = result
+        if not result.valid:
+            return None
+        model = _noise_model(self.camera, self.noise, left, right)
+        return result.p_world, model.covariance(result.p_world, rig_pose(left, right))
+
+    def _centre(self, track: TrackResult) -> np.ndarray:
+        uv = np.asarray(track.uv, dtype=float)
+        return self.camera.sphere_centre(uv, track.radius) if self.sphere else uv
+
+
+def make_estimator(
+    name: str,
+    *,
+    rate: float = 10.0,
+    camera: CameraModel | None = None,
+    seed: int | None = None,
+    noise: NoiseParams | None = None,
+    filter_params: FilterParams | None = None,
+    color: ColorModel | None = None,
+) -> Estimator:
+    """The estimator called ``name`` (one of `ESTIMATORS`); options that do not apply to it
+    (``seed`` and ``noise`` for ``ideal``, ``color`` for all but ``camera``) are ignored."""
+    if name == "ideal":
+        return IdealEstimator(rate=rate, camera=camera)
+    if name == "noisy":
+        return NoisyEstimator(
+            noise=noise, seed=seed, filter_params=filter_params, rate=rate, camera=camera
+        )
+    if name == "camera":
+        return CameraEstimator(
+            color=color, noise=noise, filter_params=filter_params, rate=rate, camera=camera
+        )
+    raise UnknownChoice("perception", name, ESTIMATORS)
+
+
+def _noise_model(
+    camera: CameraModel, noise: NoiseParams, T_world_left: Pose, T_world_right: Pose
+) -> StereoNoiseModel:
+    """The noise model of the rig at its current baseline (distance between the centres)."""
+    baseline = float(np.linalg.norm(pose_rt(T_world_left)[1] - pose_rt(T_world_right)[1]))
+    return StereoNoiseModel.for_camera(camera, baseline=baseline, params=noise)
+
+
+def _require(value: Any, estimator: str, what: str) -> Any:
+    if value is None:
+        raise InvalidInput(f"{estimator} perception needs {what}")
+    return value
+
+
+def _pair(values: Sequence[Any], what: str) -> tuple[Any, Any]:
+    if len(values) != 2:
+        raise InvalidInput(f"{what} must be a (left, right) pair, got {len(values)} items")
+    return values[0], values[1]
+
+
+def _point(value: ArrayLike, what: str) -> np.ndarray:
+    p = np.asarray(value, dtype=float)
+    if p.shape != (3,) or not np.all(np.isfinite(p)):
+        raise InvalidInput(f"{what} must be 3 finite numbers [m], got {np.shape(value)}")
+    return p.copy()

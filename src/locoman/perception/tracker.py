@@ -1,0 +1,222 @@
+"""CAMShift tracking of a coloured target in one camera, with loss detection and re-acquisition.
+
+Per frame: back-project the target's hue histogram (`ColorModel`), run ``cv2.CamShift`` from the
+previous window, then refine the centre to sub-pixel accuracy from the blob of likely pixels
+under the CAMShift ellipse (CAMShift's own centre is the centre of an integer window, biased by
+half a pixel). The target is lost when that blob is too small, too thin or not round (drift to
+clutter, window collapse); while lost, every frame searches the whole image for the largest round
+blob and re-acquires it.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from enum import StrEnum
+
+import cv2
+import numpy as np
+
+from locoman.errors import InvalidInput
+from locoman.perception.color import ColorModel
+
+Window = tuple[int, int, int, int]
+"""An image rectangle (x, y, w, h) [px]: top-left corner, width and height."""
+
+
+class TrackStatus(StrEnum):
+    """What the tracker saw in a frame."""
+
+    TRACKING = "tracking"
+    """The whole target is in view; its centre is trustworthy."""
+    TRUNCATED = "truncated"
+    """The target touches the image border: still followed, but its visible centre is biased."""
+    LOST = "lost"
+    """No plausible target in the image."""
+
+
+@dataclass(frozen=True)
+class TrackerParams:
+    """Thresholds of the tracker.
+
+    Attributes:
+        threshold: back-projection level (0-255) above which a pixel belongs to a blob.
+        min_area: smallest blob area [px^2] accepted as the target.
+        min_fill: smallest blob area over the area of its enclosing circle; a disc gives ~1,
+            clutter strands or a collapsed window much less.
+        max_iterations: CAMShift iterations per frame.
+        epsilon: CAMShift convergence, window shift [px].
+    """
+
+    threshold: int = 64
+    min_area: float = 12.0
+    min_fill: float = 0.6
+    max_iterations: int = 10
+    epsilon: float = 0.5
+
+    def __post_init__(self) -> None:
+        if not 0 < self.threshold < 255:
+            raise InvalidInput(f"tracker threshold must be in (0, 255), got {self.threshold}")
+        if self.min_area <= 0:
+            raise InvalidInput(f"tracker min_area must be > 0 px^2, got {self.min_area}")
+        if not 0 < self.min_fill <= 1:
+            raise InvalidInput(f"tracker min_fill must be in (0, 1], got {self.min_fill}")
+
+
+@dataclass(frozen=True)
+class TrackResult:
+    """The tracker's output for one frame.
+
+    Attributes:
+        status: tracking, truncated or lost.
+        uv: centroid of the target in the image (u right, v down) [px]; None when lost.
+        radius: apparent radius, ``sqrt(area / pi)`` [px]; 0 when lost.
+        confidence: in [0, 1]: blob roundness (area over enclosing-circle area) times its mean
+            back-projection / 255; 0 when lost.
+        window: the CAMShift search window carried to the next frame; None when lost.
+    """
+
+    status: TrackStatus
+    uv: tuple[float, float] | None = None
+    radius: float = 0.0
+    confidence: float = 0.0
+    window: Window | None = None
+
+    @property
+    def found(self) -> bool:
+        """Whether the whole target is in view and its centre may be used."""
+        return self.status is TrackStatus.TRACKING
+
+
+LOST = TrackResult(TrackStatus.LOST)
+
+
+@dataclass(frozen=True, eq=False)
+class _Blob:
+    xs: np.ndarray  # columns of its pixels in the image [px]
+    ys: np.ndarray  # rows of its pixels in the image [px]
+    fill: float  # area over enclosing-circle area
+
+    @property
+    def area(self) -> float:
+        """Number of pixels [px^2]."""
+        return float(self.xs.size)
+
+
+class CamShiftTracker:
+    """Follows one target of a known colour through a sequence of RGB images of one camera.
+
+    Args:
+        color: colour model of the target.
+        params: thresholds (defaults when None).
+    """
+
+    def __init__(self, color: ColorModel, *, params: TrackerParams | None = None):
+        self.color = color
+        self.params = params if params is not None else TrackerParams()
+        self._criteria = (
+            cv2.TERM_CRITERIA_EPS | cv2.TERM_CRITERIA_COUNT,
+            self.params.max_iterations,
+            self.params.epsilon,
+        )
+        self._window: Window | None = None
+
+    @property
+    def window(self) -> Window | None:
+        """Current search window, None while the target is lost."""
+        return self._window
+
+    def reset(self) -> None:
+        """Forget the target: the next frame searches the whole image."""
+        self._window = None
+
+    def update(self, image_rgb: np.ndarray) -> TrackResult:
+        """Track the target in the next RGB image (H, W, 3) uint8."""
+        image = np.asarray(image_rgb)
+        if image.ndim != 3 or image.shape[2] != 3:
+            raise InvalidInput(f"tracker image must be RGB (H, W, 3), got shape {image.shape}")
+        prob = self.color.back_project(image)
+        result = self._track(prob, self._window) if self._window is not None else LOST
+        if result.status is TrackStatus.LOST:
+            window = self._acquire(prob)
+            if window is not None:
+                result = self._track(prob, window)
+        self._window = result.window
+        return result
+
+    def _track(self, prob: np.ndarray, window: Window) -> TrackResult:
+        """CAMShift from ``window``, then the sub-pixel centroid of the blob it converged on."""
+        x, y, w, h = window
+        if w < 1 or h < 1 or not prob[y : y + h, x : x + w].any():
+            return LOST
+        (cu, cv), (ew, eh), _ = cv2.CamShift(prob, window, self._criteria)[0]
+        half = max(ew, eh, 2.0) + 4.0  # twice the ellipse's box, with a margin
+        blob = self._blob_near(prob, (cu, cv), half)
+        return LOST if blob is None else self._result(prob, blob)
+
+    def _blob_near(
+        self, prob: np.ndarray, centre: tuple[float, float], half: float
+    ) -> _Blob | None:
+        """The largest plausible blob in the square of half side ``half`` [px] around ``centre``."""
+        height, width = prob.shape
+        x0, y0 = max(math.floor(centre[0] - half), 0), max(math.floor(centre[1] - half), 0)
+        x1 = min(math.ceil(centre[0] + half) + 1, width)
+        y1 = min(math.ceil(centre[1] + half) + 1, height)
+        if x1 <= x0 or y1 <= y0:
+            return None
+        blobs = self._blobs(prob[y0:y1, x0:x1], (x0, y0))
+        return max(blobs, key=lambda b: b.area) if blobs else None
+
+    def _acquire(self, prob: np.ndarray) -> Window | None:
+        """Global search: window around the largest plausible blob in the whole image."""
+        blobs = self._blobs(prob, (0, 0))
+        if not blobs:
+            return None
+        best = max(blobs, key=lambda b: b.area)
+        return _bounding_window(best.xs, best.ys)
+
+    def _blobs(self, prob: np.ndarray, origin: tuple[int, int]) -> list[_Blob]:
+        """Blobs of ``prob >= threshold`` that are large and round enough.
+
+        Blobs are found after a morphological opening (speckle removed), then take back every
+        likely pixel within 2 px of them, so that their centroid and area use the whole target.
+        """
+        above = (prob >= self.params.threshold).astype(np.uint8)
+        core = cv2.morphologyEx(above, cv2.MORPH_OPEN, np.ones((3, 3), np.uint8))
+        count, labels, stats, _ = cv2.connectedComponentsWithStats(core, connectivity=8)
+        grow = np.ones((5, 5), np.uint8)
+        blobs = []
+        for label in range(1, count):
+            if stats[label, cv2.CC_STAT_AREA] < self.params.min_area:
+                continue
+            x, y, w, h = (int(value) for value in stats[label, :4])
+            box = (slice(max(y - 2, 0), y + h + 2), slice(max(x - 2, 0), x + w + 2))
+            near = cv2.dilate((labels[box] == label).astype(np.uint8), grow) > 0
+            ys, xs = np.nonzero(near & (above[box] > 0))
+            x0, y0 = box[1].start, box[0].start
+            xs, ys = xs + x0 + origin[0], ys + y0 + origin[1]
+            _, enclosing = cv2.minEnclosingCircle(np.column_stack([xs, ys]).astype(np.float32))
+            fill = xs.size / (math.pi * max(enclosing + 0.5, 1.0) ** 2)
+            if fill >= self.params.min_fill:
+                blobs.append(_Blob(xs, ys, fill))
+        return blobs
+
+    def _result(self, prob: np.ndarray, blob: _Blob) -> TrackResult:
+        """Track result of a blob: weighted centroid, radius, confidence, next window."""
+        xs, ys = blob.xs, blob.ys
+        weights = prob[ys, xs].astype(float)
+        u, v = float(weights @ xs / weights.sum()), float(weights @ ys / weights.sum())
+        height, width = prob.shape
+        touches = xs.min() == 0 or ys.min() == 0 or xs.max() == width - 1 or ys.max() == height - 1
+        return TrackResult(
+            status=TrackStatus.TRUNCATED if touches else TrackStatus.TRACKING,
+            uv=(u, v),
+            radius=math.sqrt(blob.area / math.pi),
+            confidence=float(min(blob.fill, 1.0) * weights.mean() / 255.0),
+            window=_bounding_window(xs, ys),
+        )
+
+
+def _bounding_window(xs: np.ndarray, ys: np.ndarray) -> Window:
+    """Smallest window holding the pixels (xs, ys)."""
+    return (int(xs.min()), int(ys.min()), int(np.ptp(xs)) + 1, int(np.ptp(ys)) + 1)

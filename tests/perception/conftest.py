@@ -1,0 +1,27 @@
+"""Shared fixtures: JVRC-1's head cameras at half-sitting, the camera model, the ball colour."""
+
+from __future__ import annotations
+
+import pinocchio as pin
+import pytest
+
+from locoman.perception import BALL_HUE, CameraModel, ColorModel
+from locoman.robots import Robot
+
+
+@pytest.fixture(scope="session")
+def head_poses() -> tuple[pin.SE3, pin.SE3]:
+    """(T_world_left, T_world_right) of JVRC-1's cameras at half-sitting."""
+    robot = Robot()
+    q = robot.half_sitting()
+    return robot.frame_placement("left_camera", q), robot.frame_placement("right_camera", q)
+
+
+@pytest.fixture(scope="session")
+def camera() -> CameraModel:
+    return CameraModel()
+
+
+@pytest.fixture(scope="session")
+def orange() -> ColorModel:
+    return ColorModel.from_hsv_range(BALL_HUE)

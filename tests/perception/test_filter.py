@@ -1,0 +1,117 @@
+"""Target filter and replan trigger."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from locoman.errors import InvalidInput
+from locoman.perception import (
+    FilterParams,
+    NoiseParams,
+    ReplanTrigger,
+    StereoNoiseModel,
+    TargetFilter,
+    rig_pose,
+)
+
+DT = 0.1  # 10 Hz perception
+
+
+@pytest.fixture(scope="module")
+def rig(head_poses):
+    return rig_pose(*head_poses)
+
+
+@pytest.fixture(scope="module")
+def model(camera):
+    return StereoNoiseModel.for_camera(camera, baseline=0.06, params=NoiseParams(0.1, 0.2))
+
+
+def test_filter_converges_on_a_static_target(rig, model):
+    p = rig.act(np.array([0.1, 0.05, 2.5]))
+    R = model.covariance(p, rig)
+    rng = np.random.default_rng(0)
+    kf = TargetFilter()
+    raw, filtered, nees = [], [], []
+    for k in range(100):
+        z = model.sample(p, rig, rng)
+        assert kf.update(k * DT, z, R)
+        e = kf.position - p
+        raw.append(np.linalg.norm(z - p))
+        filtered.append(np.linalg.norm(e))
+        nees.append(e @ np.linalg.solve(kf.position_covariance, e))
+    assert np.mean(filtered[-50:]) < 0.6 * np.mean(raw[-50:])
+    assert np.trace(kf.position_covariance) < 0.5 * np.trace(R)
+    assert 1.0 < np.mean(nees[-50:]) < 6.0  # consistent: errors match the claimed covariance
+    assert np.linalg.norm(kf.velocity) < 0.1  # [m/s], at rest within its uncertainty
+
+
+def test_filter_tracks_a_rolling_target(rig, model):
+    rng = np.random.default_rng(1)
+    kf = TargetFilter()
+    start, velocity = np.array([2.0, 0.5, 0.1]), np.array([0.0, -0.4, 0.0])
+    for k in range(40):
+        p = start + velocity * k * DT
+        kf.update(k * DT, model.sample(p, rig, rng), model.covariance(p, rig))
+    np.testing.assert_allclose(kf.velocity, velocity, atol=0.1)
+    assert np.linalg.norm(kf.position - p) < 0.03
+    predicted = kf.predict(40 * DT)
+    np.testing.assert_allclose(predicted, p + velocity * DT, atol=0.04)
+
+
+def test_gate_rejects_an_outlier_and_restarts_on_a_real_jump():
+    kf = TargetFilter(params=FilterParams(max_rejections=3))
+    R = 1e-4 * np.eye(3)
+    p = np.array([2.0, 0.0, 0.1])
+    for k in range(10):
+        kf.update(k * DT, p, R)
+    jump = p + np.array([0.5, 0.0, 0.0])
+    assert not kf.update(1.0, jump, R)  # a single far measurement: outlier
+    np.testing.assert_allclose(kf.position, p, atol=1e-3)
+    assert not kf.update(1.1, jump, R)
+    assert kf.update(1.2, jump, R)  # third in a row: the target really moved
+    np.testing.assert_allclose(kf.position, jump)
+
+
+def test_trigger_fires_only_when_the_goal_moved_beyond_the_threshold(rig, model):
+    trigger = ReplanTrigger(threshold=0.02, min_interval=0.3, confirmations=2)
+    kf = TargetFilter()
+    rng = np.random.default_rng(2)
+    blind_trigger = ReplanTrigger(threshold=0.02, min_interval=0.3, confirmations=2)
+    goal = np.array([1.0, 0.1, 0.1])
+    fired, blind = [], []
+    for k in range(120):
+        if k == 40:
+            goal = goal + np.array([0.01, 0.0, 0.0])  # below the threshold
+        if k == 80:
+            goal = goal + np.array([0.05, 0.03, 0.0])  # beyond it
+        kf.update(k * DT, model.sample(goal, rig, rng), model.covariance(goal, rig))
+        if trigger.update(k * DT, kf.position, kf.position_covariance):
+            fired.append(k)
+        blind.append(blind_trigger.update(k * DT, kf.position))
+    assert fired[0] == 0  # first estimate: plan
+    later = fired[1:]
+    assert len(later) == 1 and 81 <= later[0] <= 90, fired
+    assert trigger.displacement(goal) < 0.02
+    # without the covariance, the 2 cm threshold alone fires on the noise at 1.7 m
+    assert sum(blind[1:80]) >= 2
+
+
+def test_trigger_debounce_and_minimum_interval():
+    trigger = ReplanTrigger(threshold=0.02, min_interval=0.5, confirmations=2)
+    trigger.reset(0.0, [0.0, 0.0, 0.0])
+    assert not trigger.update(0.1, [0.05, 0, 0])  # one update beyond: not yet
+    assert not trigger.update(0.2, [0.0, 0, 0])  # back: the count restarts
+    assert not trigger.update(0.3, [0.05, 0, 0])
+    assert not trigger.update(0.4, [0.05, 0, 0])  # confirmed, but 0.4 s < min_interval
+    assert trigger.update(0.5, [0.05, 0, 0])
+    np.testing.assert_allclose(trigger.reference, [0.05, 0, 0])
+    assert not trigger.update(0.6, [0.05, 0, 0])
+
+
+def test_bad_filter_input():
+    with pytest.raises(InvalidInput, match=r"^replan trigger needs threshold > 0 m"):
+        ReplanTrigger(threshold=0.0)
+    with pytest.raises(InvalidInput, match=r"^filter max_rejections must be >= 1, got 0$"):
+        FilterParams(max_rejections=0)
