@@ -79,3 +79,39 @@ class UnknownChoice(NotFound):
 
 class RobotDescriptionError(LocomanError):
     """A robot description cannot be loaded or is inconsistent with its URDF."""
+
+
+class SimulationError(LocomanError):
+    """The physics simulator cannot be built or cannot go on (e.g. a model input is wrong)."""
+
+
+class SimulationDiverged(SimulationError):
+    """The physics diverged (non-finite state, runaway speeds, MuJoCo warnings).
+
+    Attributes:
+        time: simulated time at which it was detected [s].
+        reason: what was detected.
+    """
+
+    def __init__(self, reason: str, *, time: float):
+        super().__init__(f"simulation diverged at t = {time:.3f} s: {reason}")
+        self.time = time
+        self.reason = reason
+
+
+class RendererUnavailable(SimulationError):
+    """No headless OpenGL backend (EGL or OSMesa) can start; the message names the fix."""
+
+
+class ImageShapeError(InvalidInput):
+    """An image does not have the shape its camera model expects, (height, width, 3)."""
+
+    def __init__(self, name: str, got: tuple[int, ...], expected: tuple[int, ...]):
+        self.name = name
+        self.got = got
+        self.expected = expected
+        super().__init__(f"{name} has shape {got}; the camera model expects {expected}")
+
+
+class VideoError(LocomanError):
+    """A video file cannot be written (codec or path)."""
