@@ -1,0 +1,64 @@
+"""The robot's stereo cameras rendered from the simulation, as RGB images for perception."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from locoman.sim.mujoco_sim import MujocoSim
+from locoman.sim.render import Renderer
+from locoman.sim.robot_model import CAMERA_FRAMES
+
+
+@dataclass(frozen=True)
+class StereoImages:
+    """One stereo capture.
+
+    Attributes:
+        time: simulated time of the capture [s].
+        left, right: (height, width, 3) uint8 RGB images.
+    """
+
+    time: float
+    left: np.ndarray
+    right: np.ndarray
+
+
+class StereoCameras:
+    """Renders the robot's ``left_camera`` and ``right_camera`` at their model resolution
+    (`SimParams.camera_size`, 320 x 240 by default) through one offscreen context.
+
+    Args:
+        sim: the simulation to look into.
+    """
+
+    def __init__(self, sim: MujocoSim):
+        self.sim = sim
+        m = sim.model
+        self._left = m.camera(CAMERA_FRAMES[0]).id
+        width, height = (int(v) for v in m.cam_resolution[self._left])
+        self.width, self.height = width, height
+        self._renderer = Renderer(m, width=width, height=height)
+
+    def intrinsics(self) -> np.ndarray:
+        """(3, 3) pinhole matrix K of both cameras (OpenCV convention, pixels)."""
+        fovy = math.radians(float(self.sim.model.cam_fovy[self._left]))
+        f = self.height / 2.0 / math.tan(fovy / 2.0)
+        return np.array([[f, 0.0, self.width / 2.0], [0.0, f, self.height / 2.0], [0, 0, 1.0]])
+
+    def capture(self) -> StereoImages:
+        """Both images of the current state."""
+        left, right = (self._renderer.render(self.sim.data, name) for name in CAMERA_FRAMES)
+        return StereoImages(time=self.sim.time, left=left, right=right)
+
+    def close(self) -> None:
+        """Free the rendering context."""
+        self._renderer.close()
+
+    def __enter__(self) -> StereoCameras:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
