@@ -1,0 +1,276 @@
+"""The whole-body controller: the stack of tasks at the control rate (DESIGN section 8).
+
+Levels, highest priority first (self-collision is not in the stack: the planner's final
+posture is collision-free and the walking stack keeps the arms near it):
+
+1. ``feet_com``: both soles (6D each) tracking the pattern generator's foot trajectories, and
+   the CoM (x, y and height) tracking the preview CoM, with their velocities as feedforward;
+2. ``waist``: the orientation of the waist (the free flyer's body), 3 rows: upright and
+   heading along the mean of the feet's headings while walking (verticality, and no twist of
+   the hips), turned smoothly to the final posture's for the reach;
+3. ``momentum``: the centroidal angular momentum at zero while walking (the arms and the torso
+   balance the swing leg, so the multibody ZMP stays near the cart-table ZMP);
+4. ``hand_gaze``: the palm point on its target (only once activated, see `HandActivation`),
+   and the target near the image centre;
+5. ``posture``: the upper body (torso, arms, head) toward a reference, the planner's final
+   posture; the legs are left free.
+
+Each tick: one kinematics pass (`robot_state`), the tasks' rows, one resolution law
+(`ProjectedLaw`, the paper's eq. 11-13, or `HqpLaw` with joint limits), then
+``q_des = integrate(q, v dt)``.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from locoman.control.activation import Activation, HandActivation, Ramp
+from locoman.control.gains import Gains
+from locoman.control.projected import ProjectedLaw
+from locoman.control.stack import ResolutionLaw, StackLevel, StackTask
+from locoman.control.state import robot_state
+from locoman.errors import InvalidInput, UnknownChoice
+from locoman.robots import SIDES, Robot
+from locoman.tasks.angular_momentum import AngularMomentumTask
+from locoman.tasks.com import ComTask
+from locoman.tasks.frame_pose import FramePoseTask
+from locoman.tasks.gaze import GazeTask
+from locoman.tasks.hand import HandTask, Orientation
+from locoman.tasks.posture import PostureTask
+from locoman.tasks.sole import yaw_rotation
+from locoman.walking import WalkSample
+
+LAWS = ("projected", "hqp")
+UPPER_BODY = ("torso", "arms", "head")
+_ORIGIN = np.zeros(3)
+
+
+@dataclass(frozen=True)
+class ControlStep:
+    """What one controller tick computed.
+
+    Attributes:
+        t: controller time of the tick [s].
+        v: (nv,) velocity: base twist in the base frame [m/s, rad/s], then joint rates [rad/s].
+        q_des: (nq,) ``integrate(q, v dt)``, the next configuration.
+        hand_active: True once the hand task has entered the stack.
+        errors: norm of each task's error at ``q`` by task name [m or rad]; ``hand`` is the
+            palm point's distance to its target (inf without a target) even while inactive.
+        time_ms: wall time of the tick [ms].
+    """
+
+    t: float
+    v: np.ndarray
+    q_des: np.ndarray
+    hand_active: bool
+    errors: dict[str, float]
+    time_ms: float
+
+
+class WholeBodyController:
+    """Stack-of-tasks controller of a humanoid walking and reaching.
+
+    Args:
+        robot: the robot.
+        hand: the reaching hand, ``left`` or ``right``.
+        law: ``"projected"`` (eq. 11-13, damped) or ``"hqp"`` (joint limits as bounds).
+        gains: task gains (`Gains()` when None).
+        dt: control period [s] (200 Hz by default).
+        damping: damping of the projected law's pseudo-inverses.
+        posture_threshold: posture error below which the hand task enters [rad].
+        ramp: duration of the smooth insertion of a task [s] (the posture and the gaze when
+            they get a target, the hand at its activation, the momentum when switched on).
+        backend: HQP backend of the ``hqp`` law (see `HqpLaw`).
+    """
+
+    def __init__(
+        self,
+        robot: Robot,
+        *,
+        hand: str = "right",
+        law: str = "projected",
+        gains: Gains | None = None,
+        dt: float = 0.005,
+        damping: float = 1e-3,
+        posture_threshold: float = 0.05,
+        ramp: float = 1.0,
+        backend: str = "daqp",
+    ):
+        if hand not in SIDES:
+            raise UnknownChoice("hand", hand, SIDES)
+        if not (np.isfinite(dt) and dt > 0):
+            raise InvalidInput(f"dt must be a positive number of seconds, got {dt}")
+        self.robot = robot
+        self.dt = float(dt)
+        self.gains = Gains() if gains is None else gains
+        self.gains.check(self.dt)
+        self.law = self._make_law(law, damping=damping, backend=backend)
+        self.activation = HandActivation(threshold=posture_threshold, ramp=ramp)
+        g = self.gains
+        self.feet = {side: FramePoseTask(robot, robot.sole_frame(side)) for side in SIDES}
+        self.com = ComTask()
+        self.hand = HandTask(robot, hand)
+        self.gaze = GazeTask(robot)
+        self.posture = PostureTask(robot)
+        self._hand = StackTask(self.hand, gain=g.hand)
+        self._gaze = StackTask(self.gaze, gain=g.gaze)
+        self._posture = StackTask(self.posture, gain=g.posture, rows=upper_body_rows(robot))
+        self.waist = FramePoseTask(robot, robot.joint_names[0], name="waist")  # the free flyer
+        self._waist = StackTask(self.waist, gain=g.waist, rows=np.arange(3, 6))
+        self._momentum = StackTask(AngularMomentumTask(robot), gain=1.0)  # no error to converge
+        feet = [StackTask(task, gain=g.feet) for task in self.feet.values()]
+        self.levels = [
+            StackLevel("feet_com", [*feet, StackTask(self.com, gain=g.com)]),
+            StackLevel("waist", [self._waist]),
+            StackLevel("momentum", [self._momentum]),
+            StackLevel("hand_gaze", [self._hand, self._gaze]),
+            StackLevel("posture", [self._posture]),
+        ]
+        self._ramps = {
+            self._momentum: Ramp(1.0, duration=ramp),
+            self._gaze: Ramp(0.0, duration=ramp),
+            self._posture: Ramp(0.0, duration=ramp),
+        }
+        self._hand_armed = False
+        self._k = 0
+        self._v = np.zeros(robot.nv)
+
+    def _make_law(self, law: str, *, damping: float, backend: str) -> ResolutionLaw:
+        if law == "projected":
+            return ProjectedLaw(damping=damping)
+        if law == "hqp":
+            from locoman.control.hqp_law import HqpLaw
+
+            return HqpLaw(self.robot, dt=self.dt, backend=backend)
+        raise UnknownChoice("control law", law, LAWS)
+
+    # -- targets ---------------------------------------------------------------------------------
+    def track(
+        self, sample: WalkSample, *, waist: tuple[np.ndarray, np.ndarray] | None = None
+    ) -> None:
+        """Aim the feet and the CoM at a pattern-generator sample (poses and velocities), and
+        the waist at ``waist``: its world orientation (3, 3) and angular velocity (3,)
+        [rad/s], or when None upright with the mean heading of the feet."""
+        for side, foot in (("left", sample.left), ("right", sample.right)):
+            twist = np.array([*foot.velocity, 0.0, 0.0, foot.yaw_rate])
+            self.feet[side].set_reference(foot.position, yaw_rotation(foot.yaw), twist)
+        self.com.set_reference(sample.com, sample.com_velocity)
+        rotation, angular_velocity = walking_waist(sample) if waist is None else waist
+        self.waist.set_reference(_ORIGIN, rotation, np.concatenate([_ORIGIN, angular_velocity]))
+
+    def set_hand_target(self, point: np.ndarray, *, orientation: Orientation = None) -> None:
+        """Palm point target in the world [m], optionally with an orientation (`HandTask`);
+        arms the hand task, which enters once the posture error is below its threshold."""
+        self.hand.set_target(point, orientation=orientation)
+        self._hand_armed = True
+
+    def set_gaze_target(self, point: np.ndarray | None) -> None:
+        """Point to keep near the image centre, in the world [m]: ramps the gaze task in; None
+        takes it out at once (do it while the tasks below it move slowly: the freedom it leaves
+        them makes their velocities jump)."""
+        ramp = self._ramps[self._gaze]
+        if point is None:
+            ramp.set(0.0, self.time)
+            ramp.finish()
+            return
+        self.gaze.set_target(point)
+        ramp.set(1.0, self.time)
+
+    def regulate_momentum(self, on: bool) -> None:
+        """Keep the centroidal angular momentum at zero (walking: the arms and the torso
+        balance the swing leg, and the ZMP stays that of the CoM; on by default, blends in), or
+        stop at once (do it while the tasks below move slowly)."""
+        ramp = self._ramps[self._momentum]
+        ramp.set(1.0 if on else 0.0, self.time)
+        if not on:
+            ramp.finish()
+
+    def set_posture(self, q_ref: np.ndarray) -> None:
+        """Reference configuration (nq,) of the upper body (the planner's final posture).
+
+        The posture task then blends in afresh from its current motion (its activation
+        restarts from 0), so that the jump of its error does not make the velocities jump."""
+        self.posture.set_target(q_ref)
+        ramp = self._ramps[self._posture]
+        ramp.set(0.0, self.time)
+        ramp.finish()
+        ramp.set(1.0, self.time)
+
+    # -- running ---------------------------------------------------------------------------------
+    @property
+    def time(self) -> float:
+        """Controller time: ticks done times dt [s]."""
+        return self._k * self.dt
+
+    @property
+    def hand_activation(self) -> Activation | None:
+        """When the hand task entered the stack, or None."""
+        return self.activation.event
+
+    def reset(self) -> None:
+        """Time back to 0 and the hand task out of the stack; targets are kept and the other
+        tasks' ramps end at once."""
+        for ramp in self._ramps.values():
+            ramp.finish()
+        self._k = 0
+        self._v = np.zeros(self.robot.nv)
+        self.activation.reset()
+
+    def step(self, q: np.ndarray) -> ControlStep:
+        """One tick at the configuration ``q`` (nq,): the measured one, or the last ``q_des``
+        when the controller integrates its own state."""
+        start = time.perf_counter()
+        t = self.time
+        state = robot_state(self.robot, q)
+        for entry, ramp in self._ramps.items():
+            entry.activation = ramp.value(t)
+            entry.enabled = ramp.target > 0.0 or entry.activation > 0.0
+        v_prev = self._v
+        posture = self.levels[-1].rows(state, v_prev)  # first: its error decides the hand's
+        self._hand.activation = self.activation.update(
+            t, posture_error=_norm(self._posture.error), armed=self._hand_armed
+        )
+        self._hand.enabled = self.activation.event is not None
+        rows = [level.rows(state, v_prev) for level in self.levels[:-1]]
+        v = self.law.solve([*rows, posture], q)
+        self._v = v
+        q_des = self.robot.integrate(q, v * self.dt)
+        errors = {e.name: _norm(e.error) for level in self.levels for e in level.tasks}
+        errors["hand"] = _norm(self._hand.error[:3]) if self._hand_armed else math.inf
+        self._k += 1
+        return ControlStep(
+            t=t,
+            v=v,
+            q_des=q_des,
+            hand_active=self.activation.event is not None,
+            errors=errors,
+            time_ms=(time.perf_counter() - start) * 1e3,
+        )
+
+    def __repr__(self) -> str:
+        return (
+            f"WholeBodyController({self.robot.description.name!r}, {self.hand.side} hand, "
+            f"law={self.law.name}, dt={self.dt:g} s, t={self.time:.3f} s, {self.activation!r})"
+        )
+
+
+def _norm(e: np.ndarray) -> float:
+    """Euclidean norm of a small vector (cheaper than `np.linalg.norm`)."""
+    return math.sqrt(float(e @ e))
+
+
+def walking_waist(sample: WalkSample) -> tuple[np.ndarray, np.ndarray]:
+    """The waist while walking: upright, heading along the mean of the feet's headings; its
+    world orientation (3, 3) and angular velocity (3,) [rad/s]."""
+    heading = 0.5 * (sample.left.yaw + sample.right.yaw)
+    rate = 0.5 * (sample.left.yaw_rate + sample.right.yaw_rate)
+    return yaw_rotation(heading), np.array([0.0, 0.0, rate])
+
+
+def upper_body_rows(robot: Robot) -> np.ndarray:
+    """Rows of a `PostureTask` (one per actuated joint) of the torso, arms and head."""
+    return np.sort(np.concatenate([robot.group_v_indices(group) for group in UPPER_BODY])) - 6

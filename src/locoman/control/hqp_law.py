@@ -1,0 +1,91 @@
+"""The HQP resolution law: the levels as strict-priority equality levels, with joint position
+and velocity limits as hard bounds on ``v`` (`locoman.hqp.solve`).
+
+A joint approaches a position limit no faster than ``limit_rate`` times its distance to it (a
+velocity damper: an exponential approach that never crosses the limit while
+``limit_rate * dt <= 1``), and no faster than its velocity limit (the URDF's, times
+``velocity_scale``):
+
+    max(-vmax, k (q_min - q)) <= v_j <= min(vmax, k (q_max - q)),   k = limit_rate.
+
+The free flyer is unbounded.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from locoman.control.stack import LevelRows
+from locoman.errors import InvalidInput
+from locoman.hqp import Level, solve
+from locoman.robots import Robot
+from locoman.tasks.limits import JointLimitsTask
+
+
+class HqpLaw:
+    """Strict priorities by the hierarchical QP, joint limits as bounds.
+
+    Args:
+        robot: the robot (joint limits, velocity limits).
+        dt: control period [s].
+        limit_rate: ``k`` of the velocity damper [1/s], at most ``1 / dt``; low values brake
+            a joint early and gently (a joint stopped at once by its limit makes the momentum,
+            so the ZMP, jump).
+        velocity_scale: multiple of the URDF velocity limits allowed (> 0).
+        backend: HQP backend (`locoman.hqp.solve`); DAQP's hierarchical mode by default: on the
+            controller's problems (strict equality levels under bounds, 38 variables) it is
+            faster than the cascade, which also failed on some of them (iteration limit,
+            "infeasible").
+    """
+
+    name = "hqp"
+
+    def __init__(
+        self,
+        robot: Robot,
+        *,
+        dt: float,
+        limit_rate: float = 5.0,
+        velocity_scale: float = 1.0,
+        backend: str = "daqp",
+    ):
+        if not (np.isfinite(dt) and dt > 0):
+            raise InvalidInput(f"dt must be a positive number of seconds, got {dt}")
+        if not 0 < limit_rate * dt <= 1:
+            raise InvalidInput(
+                f"limit_rate must be in (0, 1/dt = {1 / dt:g}] 1/s, got {limit_rate}"
+            )
+        if not (np.isfinite(velocity_scale) and velocity_scale > 0):
+            raise InvalidInput(f"velocity_scale must be a positive number, got {velocity_scale}")
+        self.robot = robot
+        self.dt = float(dt)
+        self.limit_rate = float(limit_rate)
+        self.backend = backend
+        self.limits = JointLimitsTask(robot)
+        self.velocity_limit = velocity_scale * np.asarray(robot.model.velocityLimit[6:], float)
+
+    def bounds(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(nv,) bounds on ``v`` at ``q`` [m/s, rad/s]; the free flyer's are infinite."""
+        nv = self.robot.nv
+        lb, ub = np.full(nv, -np.inf), np.full(nv, np.inf)
+        lower, upper = self.limits.lower - q[7:], self.limits.upper - q[7:]
+        scale = self.limit_rate
+        vmax = self.velocity_limit
+        ub[6:] = np.clip(scale * upper, -vmax, vmax)
+        lb[6:] = np.minimum(np.clip(scale * lower, -vmax, vmax), ub[6:])
+        return lb, ub
+
+    def solve(self, levels: Sequence[LevelRows], q: np.ndarray) -> np.ndarray:
+        """``v`` (nv,): the lexicographic optimum of the levels inside the bounds at ``q``."""
+        hierarchy = [Level.equality(lv.J, lv.rate, name=lv.name) for lv in levels if lv.size]
+        if not hierarchy:
+            raise InvalidInput("the stack has no level")
+        lb, ub = self.bounds(q)
+        return np.asarray(solve(hierarchy, lb=lb, ub=ub, backend=self.backend).x)
+
+    def __repr__(self) -> str:
+        return (
+            f"HqpLaw(dt={self.dt:g} s, limit_rate={self.limit_rate:g}/s, backend={self.backend!r})"
+        )

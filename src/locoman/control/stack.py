@@ -1,0 +1,135 @@
+"""The stack of tasks: prioritized levels of tasks, each with a gain and an activation.
+
+Each task in the stack asks for its error to decay exponentially, ``de/dt = -gain * e``
+(eq. 8-9 of the paper), plus the feedforward of a moving target (`TrackingTask`): its rows of
+the step ``v`` (nv,) are ``J v = r = -gain * e - de/dt|_target``. A task being inserted (or
+restarted) has an activation ``a`` in (0, 1) and asks for ``J v = a r + (1 - a) J v_prev``, a
+blend from what it was doing under the previous step ``v_prev`` (which then still satisfies
+the new rows: the joint velocities do not jump) to its own law. A level stacks the rows of its
+active tasks; a resolution law (`ResolutionLaw`) turns the levels into ``v``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Protocol
+
+import numpy as np
+
+from locoman.errors import InvalidInput
+from locoman.tasks.base import Task
+from locoman.tasks.state import AugmentedState
+from locoman.tasks.tracking import TrackingTask
+
+
+@dataclass(frozen=True)
+class LevelRows:
+    """Rows ``J v = rate`` of one priority level.
+
+    Attributes:
+        name: the level's name.
+        J: (m, nv) stacked task Jacobians.
+        rate: (m,) desired rates of the stacked errors.
+    """
+
+    name: str
+    J: np.ndarray
+    rate: np.ndarray
+
+    @property
+    def size(self) -> int:
+        """Number of rows m."""
+        return int(self.J.shape[0])
+
+
+class ResolutionLaw(Protocol):
+    """Turns prioritized levels into the joint velocity ``v`` (nv,) at ``q``."""
+
+    name: str
+
+    def solve(self, levels: Sequence[LevelRows], q: np.ndarray) -> np.ndarray:
+        """``v`` satisfying the levels in priority order (highest first)."""
+        ...
+
+
+class StackTask:
+    """A task in the stack.
+
+    Args:
+        task: an equality task.
+        gain: convergence rate of its error [1/s].
+        rows: indices of the task's rows to use (all when None), e.g. the upper body of a
+            posture task.
+
+    Attributes:
+        enabled: whether the task is in the stack.
+        activation: in [0, 1], the blend of an enabled task: 1 fully in, below while being
+            inserted (0: it only keeps doing what it did).
+        error: (m,) the (selected) error at the last `rows_at` call.
+    """
+
+    def __init__(self, task: Task, *, gain: float, rows: np.ndarray | None = None):
+        if not task.equality:
+            raise InvalidInput(f"the stack of tasks takes equality tasks; {task!r} is not one")
+        if not (np.isfinite(gain) and gain > 0):
+            raise InvalidInput(f"gain of {task.name} must be a positive number [1/s], got {gain}")
+        self.task = task
+        self.gain = float(gain)
+        self.rows = None if rows is None else np.asarray(rows, dtype=int)
+        self.enabled = True
+        self.activation = 1.0
+        self.error = np.zeros(0)
+
+    @property
+    def name(self) -> str:
+        """The task's name."""
+        return self.task.name
+
+    def evaluate(self, state: AugmentedState) -> tuple[np.ndarray, np.ndarray]:
+        """``(error, jacobian)`` of the selected rows at the state; keeps the error."""
+        e, J = self.task.evaluate(state)
+        if self.rows is not None:
+            e, J = e[self.rows], J[self.rows]
+        self.error = e
+        return e, J
+
+    def rate(
+        self, state: AugmentedState, e: np.ndarray, J: np.ndarray, v_prev: np.ndarray
+    ) -> np.ndarray:
+        """(m,) desired ``J v``: ``r = -gain * e`` minus the target's feedforward, blended with
+        ``J v_prev`` while the activation is below 1."""
+        rate = -self.gain * e
+        if isinstance(self.task, TrackingTask):
+            feedforward = self.task.target_rate(state)
+            rate -= feedforward if self.rows is None else feedforward[self.rows]
+        a = self.activation
+        return rate if a >= 1.0 else a * rate + (1.0 - a) * (J @ v_prev)
+
+    def __repr__(self) -> str:
+        rows = "all rows" if self.rows is None else f"{self.rows.size} rows"
+        return (
+            f"StackTask({self.task!r}, gain={self.gain:g}/s, {rows}, "
+            f"{'enabled' if self.enabled else 'disabled'}, activation={self.activation:.2f})"
+        )
+
+
+@dataclass
+class StackLevel:
+    """One priority level: tasks whose rows are solved together (least squares)."""
+
+    name: str
+    tasks: list[StackTask]
+
+    def rows(self, state: AugmentedState, v_prev: np.ndarray) -> LevelRows:
+        """The rows of the enabled tasks at the state, ``v_prev`` the previous step (errors of
+        the others are kept too)."""
+        Js, rates = [], []
+        for entry in self.tasks:
+            e, J = entry.evaluate(state)
+            if entry.enabled:
+                Js.append(J)
+                rates.append(entry.rate(state, e, J, v_prev))
+        if not Js:
+            return LevelRows(self.name, np.zeros((0, state.n)), np.zeros(0))
+        return LevelRows(self.name, np.vstack(Js), np.concatenate(rates))

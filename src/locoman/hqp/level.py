@@ -1,0 +1,168 @@
+"""One priority level of a hierarchical QP: rows ``lower <= A x <= upper``.
+
+A row is an equality where ``lower == upper``; ``-inf`` in ``lower`` or ``+inf`` in ``upper``
+leaves that side free. The level's violation at ``x`` is the squared norm of the distance of
+``A x`` to the box ``[lower, upper]``, in the (squared) unit of the rows.
+
+A level is checked once, when it is built, but a defect is raised only when the level enters
+:func:`locoman.hqp.solve`, where its index in the hierarchy is known (the message then names the
+level and the row). Arrays that already are contiguous float64 are used as given, not copied:
+do not modify them after building the level.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from locoman.errors import InvalidProblem
+
+FloatArray = NDArray[np.float64]
+
+
+def _bound_vector(value: ArrayLike, m: int, which: str) -> tuple[FloatArray, str | None]:
+    """``value`` as an (m,) float vector (a scalar is repeated), or a defect message."""
+    v = np.asarray(value, dtype=float)
+    if v.ndim == 0:
+        return np.full(m, float(v)), None
+    if v.shape != (m,):
+        return np.zeros(m), f"{which} has shape {v.shape}, expected ({m},) for {m} rows of A"
+    return np.ascontiguousarray(v), None
+
+
+class Level:
+    """Rows ``lower <= A x <= upper`` of one priority level.
+
+    Args:
+        A: (m, n) row matrix; m may be 0 (an empty level).
+        lower: (m,) lower sides, ``-inf`` allowed (a scalar is repeated m times).
+        upper: (m,) upper sides, ``+inf`` allowed (a scalar is repeated m times).
+        name: label used in messages and in the solution's per-level info.
+
+    Attributes:
+        A, lower, upper: the rows, as float64 arrays.
+        name: the label.
+        kind: ``"equality"`` (every row has ``lower == upper``), ``"inequality"`` or
+            ``"empty"`` (no row).
+    """
+
+    __slots__ = ("A", "_defect", "kind", "lower", "name", "upper")
+
+    def __init__(self, A: ArrayLike, lower: ArrayLike, upper: ArrayLike, *, name: str = ""):
+        self.name = str(name)
+        self._defect: tuple[int | None, str] | None = None
+        try:
+            a = np.ascontiguousarray(A, dtype=float)
+        except (TypeError, ValueError):
+            a = np.zeros((0, 0))
+            self._defect = (None, "A is not a numeric array")
+        if a.ndim != 2:
+            self._defect = self._defect or (None, f"A must be 2-D (rows, n), got shape {a.shape}")
+            a = np.zeros((0, 0))
+        m = a.shape[0]
+        self.A: FloatArray = a
+        self.lower, lower_defect = _bound_vector(lower, m, "lower")
+        self.upper, upper_defect = _bound_vector(upper, m, "upper")
+        shape_defect = lower_defect or upper_defect
+        if self._defect is None and shape_defect is not None:
+            self._defect = (None, shape_defect)
+        if self._defect is None:
+            self._defect = _row_defect(self.A, self.lower, self.upper)
+        if m == 0:
+            self.kind = "empty"
+        elif np.array_equal(self.lower, self.upper):
+            self.kind = "equality"
+        else:
+            self.kind = "inequality"
+
+    @classmethod
+    def equality(cls, A: ArrayLike, b: ArrayLike, *, name: str = "") -> Level:
+        """Rows ``A x = b``: A (m, n), b (m,) or a scalar."""
+        return cls(A, b, b, name=name)
+
+    @classmethod
+    def inequality(
+        cls,
+        A: ArrayLike,
+        lower: ArrayLike | None = None,
+        upper: ArrayLike | None = None,
+        *,
+        name: str = "",
+    ) -> Level:
+        """Rows ``lower <= A x <= upper``; a side left as None is free (``-inf`` / ``+inf``)."""
+        return cls(
+            A,
+            -np.inf if lower is None else lower,
+            np.inf if upper is None else upper,
+            name=name,
+        )
+
+    @property
+    def n_rows(self) -> int:
+        """Number of rows m."""
+        return int(self.A.shape[0])
+
+    @property
+    def n_cols(self) -> int:
+        """Number of variables n the rows act on."""
+        return int(self.A.shape[1])
+
+    def label(self, index: int) -> str:
+        """``level 2 ('com')``: how messages name this level at position ``index``."""
+        return f"level {index} ({self.name!r})" if self.name else f"level {index}"
+
+    def check(self, index: int, n: int) -> None:
+        """Raise :class:`InvalidProblem` if this level, at position ``index``, is malformed or
+        does not act on ``n`` variables."""
+        if self._defect is not None:
+            row, what = self._defect
+            where = self.label(index) if row is None else f"{self.label(index)}, row {row}"
+            raise InvalidProblem(f"{where}: {what}", level=index, row=row)
+        if self.n_cols != n:
+            raise InvalidProblem(
+                f"{self.label(index)}: A has {self.n_cols} columns, expected n = {n}", level=index
+            )
+
+    def violation(self, x: FloatArray) -> float:
+        """Squared norm of the distance of ``A x`` (x: (n,)) to ``[lower, upper]``."""
+        if self.kind == "empty":
+            return 0.0
+        r = self.A @ x
+        d = np.maximum(self.lower - r, 0.0) + np.maximum(r - self.upper, 0.0)
+        return float(d @ d)
+
+    def __repr__(self) -> str:
+        m, n = self.A.shape
+        name = f"{self.name!r}, " if self.name else ""
+        if self.kind != "inequality":
+            return f"Level({name}{self.kind}, {m}x{n})"
+        n_eq = int(np.count_nonzero(self.lower == self.upper))
+        n_two = int(np.count_nonzero(np.isfinite(self.lower) & np.isfinite(self.upper))) - n_eq
+        n_one = m - n_eq - n_two
+        return (
+            f"Level({name}inequality, {m}x{n}: {n_eq} equality, {n_two} two-sided, "
+            f"{n_one} one-sided rows)"
+        )
+
+
+def _row_defect(A: FloatArray, lower: FloatArray, upper: FloatArray) -> tuple[int, str] | None:
+    """First defect of the rows (row index, message), or None. Checks, in order: non-finite
+    entries of A, NaN sides, ``lower = +inf`` / ``upper = -inf``, ``lower > upper``."""
+    bad = ~np.isfinite(A)
+    if bad.any():
+        row, col = (int(i) for i in np.argwhere(bad)[0])
+        return row, f"A[{row}, {col}] is {A[row, col]} (A must be finite)"
+    checks = (
+        (np.isnan(lower), "lower is nan"),
+        (np.isnan(upper), "upper is nan"),
+        (lower == np.inf, "lower is +inf (only -inf is allowed)"),
+        (upper == -np.inf, "upper is -inf (only +inf is allowed)"),
+    )
+    for mask, what in checks:
+        if mask.any():
+            return int(np.argmax(mask)), what
+    crossed = lower > upper
+    if crossed.any():
+        row = int(np.argmax(crossed))
+        return row, f"lower > upper ({lower[row]:g} > {upper[row]:g})"
+    return None

@@ -1,0 +1,23 @@
+"""Footstep and posture planning on the robot augmented by its virtual footstep chain.
+
+`FootstepPlanner.plan` returns a `Plan` (footsteps, final posture, JSON form); obstacles on the
+ground are `DiscObstacle` and `PolygonObstacle`.
+"""
+
+from locoman.planning.augmented import AugmentedRobot
+from locoman.planning.chain import FootstepChain
+from locoman.planning.plan import Footstep, Plan, RobotFrames
+from locoman.planning.planner import FootstepPlanner, TrustRegion
+from locoman.tasks.obstacles import DiscObstacle, PolygonObstacle
+
+__all__ = [
+    "AugmentedRobot",
+    "DiscObstacle",
+    "Footstep",
+    "FootstepChain",
+    "FootstepPlanner",
+    "Plan",
+    "PolygonObstacle",
+    "RobotFrames",
+    "TrustRegion",
+]

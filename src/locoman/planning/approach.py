@@ -1,0 +1,86 @@
+"""Where to stand to reach a target and how to walk there: the chain's initial guess.
+
+The goal stance puts a nominal reach point (palm target in the stance frame) on the target:
+0.30 m ahead at table height, up to 0.60 m near the ground where the robot bends over (the
+arm then clears the legs), 0.22 m to the hand's side. When obstacles block the straight walk,
+candidate stances around the target are tried (reach shortened, approach direction turned by
+up to 60 degrees), each reached along its shortest grid path, and the walk with the fewest
+steps wins.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from locoman.planning.chain import FootstepChain
+from locoman.planning.grid_path import Grid
+from locoman.planning.initial_guess import WalkGuess, goal_candidates
+from locoman.tasks import Obstacle
+
+GRID_RESOLUTION = 0.1  # [m], cells of the detour search
+
+
+def reach_point(height: float, hand: str) -> np.ndarray:
+    """(2,) nominal palm target in the goal stance frame for a target at ``height`` [m]."""
+    ahead = 0.30 + 0.30 * float(np.clip((0.9 - height) / 0.8, 0.0, 1.0))
+    return np.array([ahead, -0.22 if hand == "right" else 0.22])
+
+
+def segment_clearance(o: Obstacle, a: np.ndarray, b: np.ndarray) -> float:
+    """Smallest signed distance of the obstacle to points along the segment [a, b] [m]."""
+    t = np.linspace(0.0, 1.0, max(2, int(np.linalg.norm(b - a) / 0.05) + 1))
+    return float(np.min(o.signed_distance(a + t[:, None] * (b - a))))
+
+
+class Approach:
+    """Goal stance and footsteps toward a palm target, around ground obstacles.
+
+    Args:
+        walk: the footstep generator.
+        clearance: smallest distance of a stance centre to an obstacle [m].
+    """
+
+    def __init__(self, walk: WalkGuess, *, clearance: float):
+        self.walk = walk
+        self.clearance = clearance
+
+    def goals(
+        self, start: np.ndarray, target: np.ndarray, hand: str, obstacles: Sequence[Obstacle]
+    ) -> np.ndarray:
+        """(m, 3) free goal stances for a palm ``target`` (3,), the preferred one first."""
+        reach = reach_point(float(target[2]), hand)
+        return np.array(
+            [
+                g
+                for g in goal_candidates(start[:2], target[:2], reach)
+                if all(o.signed_distance(g[None, :2])[0] >= self.clearance for o in obstacles)
+            ]
+        ).reshape(-1, 3)
+
+    def blocked(self, start: np.ndarray, goal: np.ndarray, obstacles: Sequence[Obstacle]) -> bool:
+        """True when an obstacle lies within the clearance of the straight walk to ``goal``."""
+        return any(segment_clearance(o, start[:2], goal[:2]) < self.clearance for o in obstacles)
+
+    def footsteps(
+        self,
+        chain: FootstepChain,
+        start: np.ndarray,
+        goals: np.ndarray,
+        obstacles: Sequence[Obstacle],
+    ) -> np.ndarray | None:
+        """(k, 3) footprints 1..k to the first of ``goals`` when its straight walk is clear,
+        else to the goal whose grid-path walk takes the fewest steps; None if none is reachable.
+        ``start`` is the current stance (x, y, yaw)."""
+        if not self.blocked(start, goals[0], obstacles):
+            return self.walk.footsteps(chain, goals[0])
+        grid = Grid(
+            start[:2], goals[:, :2], obstacles, clearance=self.clearance, resolution=GRID_RESOLUTION
+        )
+        walks = [
+            self.walk.footsteps(chain, g, path)
+            for g in goals
+            if (path := grid.path(g[:2])) is not None
+        ]
+        return min(walks, key=len) if walks else None

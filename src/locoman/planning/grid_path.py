@@ -1,0 +1,133 @@
+"""Collision-free paths of the stance centre on a grid, for the chain's initial guess.
+
+The ground is a grid of ``resolution`` cells [m]; a cell is blocked when its centre is closer
+than ``clearance`` to an obstacle (the stance's footprint radius plus a margin). Dijkstra over
+the 8-connected free cells (scipy's csgraph) gives the shortest grid path from the start to
+every cell; line-of-sight shortcuts then make each path a short polyline.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import dijkstra
+
+from locoman.tasks import Obstacle
+
+NEIGHBOURS = np.array([(-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1, 1)])
+
+
+class Grid:
+    """Blocked cells around a set of points, and shortest paths from a start among them.
+
+    Args:
+        start: (2,) start of every path; its cell is free even when blocked (the robot stands
+            there) [m].
+        points: (m, 2) points the grid must cover, e.g. candidate goals [m].
+        obstacles: ground obstacles.
+        clearance: minimal distance of a free cell centre to every obstacle [m].
+        resolution: cell size [m].
+        border: extra room around the points [m].
+    """
+
+    def __init__(
+        self,
+        start: np.ndarray,
+        points: np.ndarray,
+        obstacles: Sequence[Obstacle],
+        *,
+        clearance: float,
+        resolution: float = 0.05,
+        border: float = 1.0,
+    ):
+        self.resolution = resolution
+        every = np.vstack([start, points])
+        self.origin = every.min(axis=0) - border
+        top = every.max(axis=0) + border
+        self.shape = tuple(int(v) for v in np.ceil((top - self.origin) / resolution) + 1)
+        ii, jj = np.meshgrid(np.arange(self.shape[0]), np.arange(self.shape[1]), indexing="ij")
+        centres = np.column_stack([ii.ravel(), jj.ravel()]) * resolution + self.origin
+        distance = np.full(centres.shape[0], np.inf)
+        for o in obstacles:
+            distance = np.minimum(distance, o.signed_distance(centres))
+        self.blocked = (distance < clearance).reshape(self.shape)
+        self.start = np.asarray(start, dtype=float)
+        self.blocked[self.cell(self.start)] = False
+        self._predecessors = self._shortest_tree()
+
+    def cell(self, p: np.ndarray) -> tuple[int, int]:
+        """Index of the cell that holds ``p`` (clamped into the grid)."""
+        i, j = np.round((p - self.origin) / self.resolution).astype(int)
+        return int(np.clip(i, 0, self.shape[0] - 1)), int(np.clip(j, 0, self.shape[1] - 1))
+
+    def point(self, cell: tuple[int, int]) -> np.ndarray:
+        """Centre of a cell [m]."""
+        return np.array(cell, dtype=float) * self.resolution + self.origin
+
+    def visible(self, a: np.ndarray, b: np.ndarray) -> bool:
+        """True when the segment ``[a, b]`` crosses free cells only."""
+        n = int(np.ceil(np.linalg.norm(b - a) / (0.5 * self.resolution))) + 1
+        return not any(self.blocked[self.cell(a + t * (b - a))] for t in np.linspace(0.0, 1.0, n))
+
+    def _shortest_tree(self) -> np.ndarray:
+        """Predecessor of every cell on its shortest 8-connected path from the start."""
+        n0, n1 = self.shape
+        free = ~self.blocked
+        index = np.arange(n0 * n1).reshape(self.shape)
+        rows, cols, weights = [], [], []
+        for di, dj in NEIGHBOURS:
+            a = (slice(max(0, -di), n0 - max(0, di)), slice(max(0, -dj), n1 - max(0, dj)))
+            b = (slice(max(0, di), n0 - max(0, -di)), slice(max(0, dj), n1 - max(0, -dj)))
+            ok = free[a] & free[b]
+            rows.append(index[a][ok])
+            cols.append(index[b][ok])
+            weights.append(np.full(int(ok.sum()), np.hypot(di, dj)))
+        graph = coo_matrix(
+            (np.concatenate(weights), (np.concatenate(rows), np.concatenate(cols))),
+            shape=(n0 * n1, n0 * n1),
+        ).tocsr()
+        start = int(np.ravel_multi_index(self.cell(self.start), self.shape))
+        _, predecessors = dijkstra(graph, indices=start, return_predecessors=True)
+        return np.asarray(predecessors)
+
+    def path(self, goal: np.ndarray) -> np.ndarray | None:
+        """Waypoints (m, 2) from the start to ``goal`` [m] over free cells, shortcut by line of
+        sight; None when the goal's cell is blocked or cut off from the start."""
+        c = self.cell(goal)
+        if self.blocked[c]:
+            return None
+        start = int(np.ravel_multi_index(self.cell(self.start), self.shape))
+        node = int(np.ravel_multi_index(c, self.shape))
+        cells = []
+        while node != start:
+            if node < 0:
+                return None
+            cells.append(np.unravel_index(node, self.shape))
+            node = int(self._predecessors[node])
+        inner = [self.point((int(i), int(j))) for i, j in cells[::-1][:-1]]
+        points = [self.start, *inner, np.asarray(goal, dtype=float)]
+        waypoints = [points[0]]
+        i = 0
+        while i < len(points) - 1:
+            j = len(points) - 1
+            while j > i + 1 and not self.visible(points[i], points[j]):
+                j -= 1
+            waypoints.append(points[j])
+            i = j
+        return np.array(waypoints)
+
+
+def grid_path(
+    start: np.ndarray,
+    goal: np.ndarray,
+    obstacles: Sequence[Obstacle],
+    *,
+    clearance: float,
+    resolution: float = 0.05,
+) -> np.ndarray | None:
+    """Waypoints (m, 2) from ``start`` to ``goal`` [m] that keep ``clearance`` from every
+    obstacle, or None when the goal is blocked or unreachable."""
+    grid = Grid(start, goal[None], obstacles, clearance=clearance, resolution=resolution)
+    return grid.path(goal)

@@ -1,0 +1,115 @@
+"""Scenarios: a scene, an object to reach, and the run that walks to it and reaches it.
+
+```python
+from locoman.scenarios import run_scenario
+
+result = run_scenario("ball", sim="kinematic")       # ball at (2.0, 0.0, 0.10), r = 0.10 m
+result.success, result.task_error, result.to_dict()  # JSON of DESIGN section 11
+```
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+
+import numpy as np
+
+from locoman.errors import InvalidInput, UnknownChoice
+from locoman.robots import Robot
+from locoman.scenarios.ball import BallScenario
+from locoman.scenarios.result import Replan, RunResult, Trace
+from locoman.scenarios.runner import RunSettings, run
+from locoman.scenarios.scenario import Scenario
+from locoman.sim.protocol import Simulator
+
+SIMS = ("mujoco", "kinematic")
+PERCEPTIONS = ("ideal", "noisy", "camera")
+REPLANS = ("full", "frozen", "timeout", "stop-and-go")
+AVAILABLE_PERCEPTIONS = ("ideal",)
+AVAILABLE_REPLANS = ("full",)
+
+SCENARIOS: dict[str, Callable[..., Scenario]] = {"ball": BallScenario}
+
+
+def make_scenario(name: str, *, target: Sequence[float] | np.ndarray | None = None) -> Scenario:
+    """The scenario ``name``; ``target`` is its object's position (the ball's centre) [m]."""
+    if name not in SCENARIOS:
+        raise UnknownChoice("scenario", name, sorted(SCENARIOS))
+    return SCENARIOS[name]() if target is None else SCENARIOS[name](center=target)
+
+
+def make_simulator(name: str, robot: Robot, scenario: Scenario) -> Simulator:
+    """A simulator ``name`` (``kinematic`` or ``mujoco``) of the scenario's scene."""
+    if name == "kinematic":
+        from locoman.sim.kinematic import KinematicSim
+
+        return KinematicSim(robot, scenario.objects())
+    if name == "mujoco":
+        from locoman.sim import MujocoSim
+
+        return MujocoSim(robot, scenario.objects())
+    raise UnknownChoice("simulator", name, SIMS)
+
+
+def run_scenario(
+    name: str,
+    *,
+    sim: str = "kinematic",
+    perception: str = "ideal",
+    replan: str = "full",
+    seed: int = 0,
+    target: Sequence[float] | np.ndarray | None = None,
+    settings: RunSettings | None = None,
+    robot: Robot | None = None,
+) -> RunResult:
+    """Run scenario ``name`` end to end and return its `RunResult`.
+
+    Args:
+        name: ``ball``.
+        sim: ``kinematic`` or ``mujoco``.
+        perception: ``ideal`` (ground truth; ``noisy`` and ``camera`` are not wired yet).
+        replan: ``full`` (the other strategies are not wired yet).
+        seed: seed of the perception noise (unused by ``ideal``).
+        target: the object's position, e.g. the ball's centre [m] (the scenario's default when
+            None).
+        settings: how to run (`RunSettings()` when None).
+        robot: the robot (JVRC-1 when None).
+
+    Raises:
+        InvalidInput: an unknown or not yet available option, a bad target.
+    """
+    if perception not in PERCEPTIONS:
+        raise UnknownChoice("perception", perception, PERCEPTIONS)
+    if perception not in AVAILABLE_PERCEPTIONS:
+        raise InvalidInput(f"perception {perception!r} is not available yet (available: ideal)")
+    if replan not in REPLANS:
+        raise UnknownChoice("replan strategy", replan, REPLANS)
+    if replan not in AVAILABLE_REPLANS:
+        raise InvalidInput(f"replan strategy {replan!r} is not available yet (available: full)")
+    del seed  # no randomness with ideal perception
+    scenario = make_scenario(name, target=target)
+    robot = Robot() if robot is None else robot
+    simulator = make_simulator(sim, robot, scenario)
+    return run(
+        scenario, simulator, sim_name=sim, perception=perception, replan=replan, settings=settings
+    )
+
+
+__all__ = [
+    "AVAILABLE_PERCEPTIONS",
+    "AVAILABLE_REPLANS",
+    "PERCEPTIONS",
+    "REPLANS",
+    "SCENARIOS",
+    "SIMS",
+    "BallScenario",
+    "Replan",
+    "RunResult",
+    "RunSettings",
+    "Scenario",
+    "Trace",
+    "make_scenario",
+    "make_simulator",
+    "run",
+    "run_scenario",
+]

@@ -1,0 +1,80 @@
+"""The ball scenario: walk to a ball on the ground and put the palm on it (the paper's IV-C).
+
+The grasp point is the top of the ball: the highest point of a ball on the ground, so the one
+the robot reaches with the least crouching, and a hand coming from above does not push the ball
+away. The palm's orientation is left free: asking for the palm down as well makes the planner
+fold JVRC-1 over straight knees at their limit, a posture the walk cannot blend into. With
+``grasp="side"`` the grasp point is instead the point of the ball's equator that faces the
+robot's start (the origin).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from locoman.errors import InvalidInput, UnknownChoice
+from locoman.robots import SIDES
+from locoman.scenarios.scenario import Scenario
+from locoman.sim.objects import Ball, ObjectState, SceneObject
+from locoman.tasks.hand import validate_point
+
+GRASPS = ("top", "side")
+DEFAULT_CENTER = (2.0, 0.0, 0.10)  # [m]
+DEFAULT_RADIUS = 0.10  # [m]
+
+
+class BallScenario(Scenario):
+    """A ball of ``radius`` [m] centred at ``center`` (3,) [m] (on the ground: z = radius).
+
+    Args:
+        center: the ball's centre in the world [m].
+        radius: [m].
+        hand: the hand that goes to the ball.
+        grasp: ``"top"`` (the top of the ball) or ``"side"`` (the side facing the robot's
+            start).
+    """
+
+    name = "ball"
+    target_object = "ball"
+
+    def __init__(
+        self,
+        *,
+        center: Sequence[float] | np.ndarray = DEFAULT_CENTER,
+        radius: float = DEFAULT_RADIUS,
+        hand: str = "right",
+        grasp: str = "top",
+    ):
+        self.center = validate_point(center, "ball centre")
+        if not (np.isfinite(radius) and radius > 0):
+            raise InvalidInput(f"ball radius must be a positive number of metres, got {radius}")
+        if self.center[2] < radius - 1e-9:
+            raise InvalidInput(
+                f"ball centre z = {self.center[2]:g} m is below its radius {radius:g} m: the ball "
+                "would be in the ground"
+            )
+        if hand not in SIDES:
+            raise UnknownChoice("hand", hand, SIDES)
+        if grasp not in GRASPS:
+            raise UnknownChoice("grasp", grasp, GRASPS)
+        self.radius = float(radius)
+        self.hand = hand
+        self.grasp = grasp
+
+    def objects(self) -> list[SceneObject]:
+        return [Ball(name=self.target_object, position=tuple(self.center), radius=self.radius)]
+
+    def grasp_point(self, state: ObjectState) -> np.ndarray:
+        c = np.asarray(state.position, dtype=float)
+        if self.grasp == "top":
+            return c + np.array([0.0, 0.0, self.radius])
+        toward = -c[:2] / max(float(np.linalg.norm(c[:2])), 1e-9)  # to the robot's start
+        return c + self.radius * np.array([toward[0], toward[1], 0.0])
+
+    def __repr__(self) -> str:
+        return (
+            f"BallScenario(center={np.round(self.center, 3).tolist()}, radius={self.radius:g}, "
+            f"{self.hand} hand, grasp={self.grasp!r})"
+        )

@@ -1,0 +1,160 @@
+"""The outcome of a scenario run and its JSON form (DESIGN section 11, ``run``)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from locoman.control.activation import Activation
+from locoman.planning import Footstep
+
+
+@dataclass(frozen=True)
+class Replan:
+    """One (re)planning: when it was asked for [s], its compute time [ms], why."""
+
+    t: float
+    ms: float
+    reason: str
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON form ``{t, ms, reason}``."""
+        return {"t": self.t, "ms": self.ms, "reason": self.reason}
+
+
+@dataclass
+class Trace:
+    """Samples of a run, one per control period, all of the same length n.
+
+    Attributes:
+        t: (n,) time of each sample [s].
+        com: (n, 3) whole-body CoM of the simulated robot (Pinocchio) [m].
+        com_ref: (n, 3) CoM reference (the pattern generator's, then the final transfer) [m].
+        zmp_ref: (n, 2) ZMP reference [m].
+        zmp: (n, 2) ZMP measured by the simulator after the period that starts at the sample
+            (the kinematic simulator's is that of the sample itself) (NaN where it measures
+            none) [m].
+        zmp_margin: (n,) signed distance of ``zmp`` inside the simulator's support polygon,
+            positive inside (NaN without ZMP or polygon) [m].
+        base_z: (n,) base height [m].
+        support: (n,) ``left``, ``right`` or ``double``: the reference's support phase.
+        left_sole, right_sole: (n, 3) sole centres of the simulated robot [m].
+        hand_error: (n,) distance from the palm point to its target [m] (inf before the hand
+            has a target).
+        posture_error: (n,) norm of the posture task's error [rad].
+        hand_active: (n,) whether the hand task was in the stack.
+        joint_margin: (n,) smallest distance of a joint to its limits, negative outside [rad].
+    """
+
+    t: np.ndarray
+    com: np.ndarray
+    com_ref: np.ndarray
+    zmp_ref: np.ndarray
+    zmp: np.ndarray
+    zmp_margin: np.ndarray
+    base_z: np.ndarray
+    support: list[str]
+    left_sole: np.ndarray
+    right_sole: np.ndarray
+    hand_error: np.ndarray
+    posture_error: np.ndarray
+    hand_active: np.ndarray
+    joint_margin: np.ndarray
+
+    def __len__(self) -> int:
+        return int(self.t.size)
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain lists; NaN and inf become None (JSON has neither)."""
+        out: dict[str, Any] = {}
+        for name, value in vars(self).items():
+            if isinstance(value, np.ndarray):
+                out[name] = _plain(value.tolist())
+            else:
+                out[name] = list(value)
+        return out
+
+
+def _plain(value: Any) -> Any:
+    if isinstance(value, list):
+        return [_plain(v) for v in value]
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
+
+
+@dataclass
+class RunResult:
+    """What happened in one run of a scenario.
+
+    Attributes:
+        scenario, sim, perception, replan: what ran (names as on the command line).
+        law: the controller's resolution law.
+        success: the hand reached the grasp point within the scenario's tolerance and the
+            robot did not fall.
+        fell: the simulator detected a fall; ``fall_reason`` says why.
+        reason: one line on why the run failed ("" on success).
+        task_error: distance from the palm point to the grasp point at the end, measured in
+            the simulated world [m].
+        sim_time: simulated time [s]. wall_time: wall time of the whole run, planning
+            included [s].
+        real_time_factor: simulated time over the wall time of the control loop (pattern
+            generator, controller and simulator).
+        footsteps_executed: the two feet at start (the other foot, then the support foot),
+            then each step where the simulated sole landed.
+        replans: every (re)planning, the initial plan first.
+        grasp_point: (3,) where the palm point had to go, measured at the end [m].
+        hand_activation: when the hand task entered the stack (None if it never did).
+        grasped: whether the simulator's grasp engaged at the end.
+        trace: the samples.
+    """
+
+    scenario: str
+    sim: str
+    perception: str
+    replan: str
+    law: str
+    success: bool
+    fell: bool
+    fall_reason: str | None
+    reason: str
+    task_error: float
+    sim_time: float
+    wall_time: float
+    real_time_factor: float
+    footsteps_executed: list[Footstep]
+    replans: list[Replan]
+    grasp_point: np.ndarray
+    hand_activation: Activation | None
+    grasped: bool
+    trace: Trace = field(repr=False)
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON form of DESIGN section 11 (``run``), plus the extra fields above."""
+        activation = self.hand_activation
+        return {
+            "scenario": self.scenario,
+            "sim": self.sim,
+            "perception": self.perception,
+            "replan": self.replan,
+            "law": self.law,
+            "success": self.success,
+            "fell": self.fell,
+            "fall_reason": self.fall_reason,
+            "reason": self.reason,
+            "task_error": _plain(self.task_error),
+            "sim_time": self.sim_time,
+            "wall_time": self.wall_time,
+            "real_time_factor": self.real_time_factor,
+            "footsteps_executed": [f.to_dict() for f in self.footsteps_executed],
+            "replans": [r.to_dict() for r in self.replans],
+            "grasp_point": [float(v) for v in self.grasp_point],
+            "hand_activation": None
+            if activation is None
+            else {"t": activation.time, "posture_error": activation.posture_error},
+            "grasped": self.grasped,
+            "trace": self.trace.to_dict(),
+        }

@@ -1,0 +1,39 @@
+"""What a scenario defines: the scene, the object the hand goes to, the grasp point on it."""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+
+import numpy as np
+
+from locoman.sim.objects import ObjectState, SceneObject
+from locoman.tasks.hand import Orientation
+
+
+class Scenario(ABC):
+    """A task for the robot: reach a point of an object of the scene with one hand.
+
+    Attributes:
+        name: the scenario's name (``locoman run NAME``).
+        hand: ``left`` or ``right``.
+        target_object: name of the scene object the hand goes to.
+        orientation: palm orientation at the grasp (see `HandTask`).
+        tolerance: largest final distance of the palm point to the grasp point of a success [m].
+    """
+
+    name: str
+    hand: str
+    target_object: str
+    orientation: Orientation = None
+    tolerance: float = 0.01
+
+    @abstractmethod
+    def objects(self) -> list[SceneObject]:
+        """The scene objects (the ground is added by the simulators)."""
+
+    @abstractmethod
+    def grasp_point(self, state: ObjectState) -> np.ndarray:
+        """(3,) where the palm point must go, for the target object in ``state`` [m]."""
+
+    def __repr__(self) -> str:
+        return f"{type(self).__name__}({self.name!r}, {self.hand} hand -> {self.target_object!r})"

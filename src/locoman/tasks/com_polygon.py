@@ -1,0 +1,78 @@
+"""The CoM projection inside the final support polygon, with a margin.
+
+The support polygon is the convex hull of the two final sole rectangles. Each hull edge gives a
+row: the signed distance of the CoM's ground projection to the edge's line, positive inside
+[m]. Its smallest value is the CoM margin. Both the CoM (robot) and the hull's corners (chain)
+move, so the rows depend on both.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.spatial import ConvexHull
+
+from locoman.robots import SoleGeometry
+from locoman.tasks.base import MinimumTask
+from locoman.tasks.footprint import corner_pose_jacobians, sole_corners, world_corners
+from locoman.tasks.state import AugmentedState
+
+
+def support_corners(state: AugmentedState, sole: SoleGeometry) -> tuple[np.ndarray, np.ndarray]:
+    """(8, 2) corners of the two final soles in the world [m] and their (8, 2, 3k) Jacobians."""
+    local = sole_corners(sole)
+    points, jacobians = [], []
+    for row in (len(state.sides) - 2, len(state.sides) - 1):
+        pose = state.footsteps[row]
+        points.append(world_corners(pose, local))
+        J_pose = corner_pose_jacobians(pose, local)
+        jacobians.append(np.einsum("mij,jk->mik", J_pose, state.footstep_jacobians[row]))
+    return np.vstack(points), np.concatenate(jacobians)
+
+
+def edge_distances(points: np.ndarray, p: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Signed distances of ``p`` (2,) to the hull edges of ``points`` (positive inside) [m].
+
+    Returns ``(f, ia, ib)``: (m,) distances and the indices of each edge's start and end points
+    (counter-clockwise).
+    """
+    ia = ConvexHull(points).vertices
+    ib = np.roll(ia, -1)
+    e = points[ib] - points[ia]
+    w = p - points[ia]
+    return (e[:, 0] * w[:, 1] - e[:, 1] * w[:, 0]) / np.linalg.norm(e, axis=1), ia, ib
+
+
+class ComPolygonTask(MinimumTask):
+    """Inequality task: every hull edge's signed distance to the CoM projection >= ``margin``.
+
+    Args:
+        sole: the sole rectangle.
+        margin: minimal distance of the CoM projection from the polygon's boundary [m].
+    """
+
+    name = "com_polygon"
+    what = "CoM margin"
+
+    def __init__(self, sole: SoleGeometry, *, margin: float = 0.02):
+        self.sole = sole
+        self.set_target(margin)
+
+    def com_margin(self, state: AugmentedState) -> float:
+        """Signed distance of the CoM projection inside the final support polygon [m]."""
+        points, _ = support_corners(state, self.sole)
+        return float(np.min(edge_distances(points, state.p_world_com[:2])[0]))
+
+    def evaluate(self, state: AugmentedState) -> tuple[np.ndarray, np.ndarray]:
+        points, J_points = support_corners(state, self.sole)
+        c = state.p_world_com[:2]
+        f, ia, ib = edge_distances(points, c)
+        e = points[ib] - points[ia]
+        w = c - points[ia]
+        length = np.linalg.norm(e, axis=1)[:, None]
+        df_dw = np.column_stack([-e[:, 1], e[:, 0]]) / length
+        df_de = np.column_stack([w[:, 1], -w[:, 0]]) / length - f[:, None] * e / length**2
+        J_robot = df_dw @ state.J_com[:2]
+        J_chain = np.einsum("mi,mik->mk", df_de, J_points[ib]) - np.einsum(
+            "mi,mik->mk", df_de + df_dw, J_points[ia]
+        )
+        return f, state.augment(J_robot, J_chain)

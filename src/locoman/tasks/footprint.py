@@ -1,0 +1,52 @@
+"""Footprint rectangles on the ground: corners of a sole placed at a pose, and their derivatives.
+
+A footprint pose is ``(x, y, yaw)``: the sole centre on the ground [m] and its heading [rad].
+The sole rectangle is centred on it, ``length`` along its x axis and ``width`` along y.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from locoman.robots import SoleGeometry
+
+S2 = np.array([[0.0, -1.0], [1.0, 0.0]])
+"""Rotation by +90 degrees: d R(yaw) / d yaw = S2 R(yaw)."""
+
+
+def rot2(yaw: float) -> np.ndarray:
+    """(2, 2) rotation of the plane by ``yaw`` [rad]."""
+    c, s = np.cos(yaw), np.sin(yaw)
+    return np.array([[c, -s], [s, c]])
+
+
+def sole_corners(sole: SoleGeometry) -> np.ndarray:
+    """(4, 2) corners of the sole rectangle in its frame, counter-clockwise from front-left."""
+    a, b = sole.length / 2, sole.width / 2
+    return np.array([[a, b], [-a, b], [-a, -b], [a, -b]])
+
+
+def world_corners(pose: np.ndarray, corners: np.ndarray) -> np.ndarray:
+    """(m, 2) world positions of ``corners`` (m, 2) of a footprint at ``pose`` (x, y, yaw)."""
+    return pose[:2] + corners @ rot2(float(pose[2])).T
+
+
+def corner_pose_jacobians(pose: np.ndarray, corners: np.ndarray) -> np.ndarray:
+    """(m, 2, 3) derivative of each world corner w.r.t. the footprint pose (x, y, yaw)."""
+    m = corners.shape[0]
+    J = np.zeros((m, 2, 3))
+    J[:, 0, 0] = 1.0
+    J[:, 1, 1] = 1.0
+    J[:, :, 2] = corners @ (S2 @ rot2(float(pose[2]))).T
+    return J
+
+
+def local_point_jacobian(pose: np.ndarray, point: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """A fixed world ``point`` (2,) in the frame of the footprint at ``pose``, and its (2, 3)
+    derivative w.r.t. the pose: ``p_local = R(yaw)^T (point - t)``."""
+    R = rot2(float(pose[2]))
+    p_local = R.T @ (point - pose[:2])
+    J = np.empty((2, 3))
+    J[:, :2] = -R.T
+    J[:, 2] = -S2 @ p_local
+    return p_local, J

@@ -1,0 +1,61 @@
+"""Self-collision of the virtual chain: consecutive footprints do not overlap.
+
+A sound separating-line condition on the sole rectangles: the inner corners of footprint j lie
+beyond the inner edge line of footprint j-1 by a gap, and the inner corners of footprint j-1
+beyond the inner edge line of footprint j. Either half alone proves the rectangles disjoint;
+both keep the test symmetric. A link's rows depend on that link only: (dx, dy, dyaw) of j in
+the frame of j-1. Inner corners are the two on the side facing the other foot (valid for
+|dyaw| < pi/2, far beyond any step limit).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from locoman.robots import SoleGeometry
+from locoman.tasks.base import MinimumTask
+from locoman.tasks.state import AugmentedState
+
+
+class FootprintSeparationTask(MinimumTask):
+    """Inequality task: 4 rows per virtual link, each a corner's distance beyond an edge line [m].
+
+    Args:
+        sole: the sole rectangle.
+        gap: minimal distance of each inner corner beyond the other footprint's inner edge [m].
+    """
+
+    name = "footprint_separation"
+    what = "footprint gap"
+
+    def __init__(self, sole: SoleGeometry, *, gap: float = 0.01):
+        self.sole = sole
+        self.set_target(gap)
+
+    def evaluate(self, state: AugmentedState) -> tuple[np.ndarray, np.ndarray]:
+        u = state.chain.reshape(-1, 3)
+        sign = np.array([1.0 if s == "left" else -1.0 for s in state.sides[2:]])[:, None]
+        half_l, half_w = self.sole.length / 2, self.sole.width / 2
+        cx = np.array([half_l, -half_l])[None, :]  # the front and back inner corners
+        dx, dy, th = u[:, :1], u[:, 1:2], u[:, 2:3]
+        c, s = np.cos(th), np.sin(th)
+        # inner corners of j (y = -sign half_w) in the frame of j-1, lateral coordinate
+        y_a = dy + s * cx - c * sign * half_w
+        # inner corners of j-1 (y = +sign half_w) in the frame of j
+        y_b = -s * (cx - dx) + c * (sign * half_w - dy)
+        values = np.hstack([sign * y_a - half_w, -sign * y_b - half_w]).ravel()
+        k = state.n_links
+        ones = np.ones((k, 2))
+        cy_a = -sign * half_w
+        cy_b = sign * half_w
+        # d(sign y_a) / d(dx, dy, dyaw)
+        da = sign[..., None] * np.stack([0.0 * ones, ones, c * cx - s * cy_a * ones], axis=-1)
+        # d(-sign y_b) / d(dx, dy, dyaw)
+        db = -sign[..., None] * np.stack(
+            [s * ones, -c * ones, -c * (cx - dx) - s * (cy_b - dy)], axis=-1
+        )
+        blocks = np.concatenate([da, db], axis=1)  # (k, 4, 3)
+        J_chain = np.zeros((4 * k, 3 * k))
+        links = np.arange(k)[:, None, None]
+        J_chain[4 * links + np.arange(4)[:, None], 3 * links + np.arange(3)] = blocks
+        return values, state.augment(np.zeros((4 * k, state.nv)), J_chain)

@@ -1,0 +1,69 @@
+"""A sole of the final posture on its final footprint: on the ground, flat, with its yaw."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from locoman.errors import InvalidInput
+from locoman.robots import Robot
+from locoman.tasks.base import Task
+from locoman.tasks.rotation import rotation_error
+from locoman.tasks.state import AugmentedState
+
+
+def yaw_rotation(yaw: float) -> np.ndarray:
+    """(3, 3) rotation about the world z axis by ``yaw`` [rad]."""
+    c, s = np.cos(yaw), np.sin(yaw)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+class SoleTask(Task):
+    """Equality task: ``T_world_sole(q)`` equals the pose of the side's final footprint.
+
+    Six rows: ``p_world_sole - (x, y, 0)`` [m], then ``log3(R_world_sole Rz(yaw)^T)`` [rad].
+    The footprint moves with the chain, so the rows depend on both the robot and the chain.
+
+    Args:
+        robot: the robot.
+        side: ``left`` or ``right``.
+        ground_height: height of the ground [m].
+    """
+
+    def __init__(self, robot: Robot, side: str, *, ground_height: float = 0.0):
+        self.robot = robot
+        self.side = side
+        self.name = f"{side}_sole"
+        self.frame_id = robot.frame_id(robot.sole_frame(side))
+        self.ground_height = 0.0
+        self.set_target(ground_height)
+
+    def set_target(self, target: float) -> None:
+        """Height of the ground on which the footprints lie [m]."""
+        if not np.isfinite(target):
+            raise InvalidInput(f"ground height must be a finite number of metres, got {target}")
+        self.ground_height = float(target)
+
+    def _target(self, state: AugmentedState) -> tuple[int, np.ndarray, np.ndarray]:
+        row = state.final_row(self.side)
+        x, y, yaw = state.footsteps[row]
+        return row, np.array([x, y, self.ground_height]), yaw_rotation(float(yaw))
+
+    def error(self, state: AugmentedState) -> np.ndarray:
+        _, p_target, R_target = self._target(state)
+        M = state.placement(self.frame_id)
+        e_rot, _, _ = rotation_error(M.rotation, R_target)
+        return np.concatenate([M.translation - p_target, e_rot])
+
+    def jacobian(self, state: AugmentedState) -> np.ndarray:
+        row, _, R_target = self._target(state)
+        M = state.placement(self.frame_id)
+        _, J_frame, J_target = rotation_error(M.rotation, R_target)
+        J6 = state.frame_jacobian(self.frame_id)
+        J_foot = state.footstep_jacobians[row]  # (3, 3k): x, y, yaw
+        J_chain = np.zeros((6, state.chain.size))
+        J_chain[:2] = -J_foot[:2]
+        J_chain[3:] = np.outer(J_target[:, 2], J_foot[2])
+        return state.augment(np.vstack([J6[:3], J_frame @ J6[3:]]), J_chain)
+
+    def _describe(self) -> str:
+        return f"on the final {self.side} footprint at z={self.ground_height:g} m"

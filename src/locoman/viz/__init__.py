@@ -1,0 +1,3 @@
+"""locoman.viz."""
+
+from locoman.viz.plan_plot import plot_plan as plot_plan

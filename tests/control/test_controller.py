@@ -1,0 +1,101 @@
+"""The controller's pieces: gains, ramps, the hand heuristic, standing, the reach transfer."""
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from locoman.control import (
+    Gains,
+    HandActivation,
+    Ramp,
+    ReachTransfer,
+    WholeBodyController,
+    smooth_step,
+    standing_configuration,
+    upper_body_rows,
+    walking_waist,
+)
+from locoman.errors import InvalidInput, UnknownChoice
+from locoman.walking import Footstep, PatternGenerator
+
+
+def test_options_are_checked(robot):
+    with pytest.raises(UnknownChoice, match="unknown control law 'pinv'; valid: projected, hqp"):
+        WholeBodyController(robot, law="pinv")
+    with pytest.raises(UnknownChoice, match="unknown hand 'middle'"):
+        WholeBodyController(robot, hand="middle")
+    with pytest.raises(InvalidInput, match="gain feet = 300/s is above 1/dt = 200/s"):
+        WholeBodyController(robot, gains=Gains(feet=300.0))
+    with pytest.raises(InvalidInput, match="gain hand must be a positive number"):
+        Gains(hand=-1.0)
+
+
+def test_smooth_step_and_ramp():
+    assert smooth_step(-1.0) == (0.0, 0.0, 0.0) and smooth_step(2.0) == (1.0, 0.0, 0.0)
+    s, ds, dds = smooth_step(0.5)
+    assert s == pytest.approx(0.5) and ds == pytest.approx(1.875) and dds == pytest.approx(0.0)
+    ramp = Ramp(0.0, duration=2.0)
+    ramp.set(1.0, 1.0)
+    assert ramp.value(1.0) == 0.0 and ramp.value(2.0) == pytest.approx(0.5)
+    assert ramp.value(3.0) == 1.0
+    ramp.set(0.0, 2.0)  # back down from where it is
+    assert ramp.value(2.0) == pytest.approx(0.5) and ramp.value(4.0) == 0.0
+
+
+def test_the_hand_enters_only_below_the_posture_threshold_and_stays():
+    heuristic = HandActivation(threshold=0.05, ramp=0.5)
+    assert heuristic.update(0.0, posture_error=0.01, armed=False) == 0.0  # no target yet
+    assert heuristic.update(0.1, posture_error=0.2, armed=True) == 0.0
+    assert heuristic.event is None
+    assert heuristic.update(0.2, posture_error=0.04, armed=True) == 0.0  # enters, ramps from 0
+    assert heuristic.event.time == 0.2 and heuristic.event.posture_error == 0.04
+    assert heuristic.update(0.45, posture_error=0.3, armed=True) == pytest.approx(0.5)
+    assert heuristic.update(1.0, posture_error=0.3, armed=True) == 1.0  # latched
+
+
+def test_standing_configuration(robot):
+    q0 = robot.half_sitting()
+    com = np.array([0.0, 0.0, 0.78])
+    q = standing_configuration(robot, q0, com=com)
+    np.testing.assert_allclose(robot.com(q), com, atol=1e-9)
+    for frame in ("left_sole", "right_sole"):
+        a, b = robot.frame_placement(frame, q0), robot.frame_placement(frame, q)
+        np.testing.assert_allclose(b.homogeneous, a.homogeneous, atol=1e-9)
+    np.testing.assert_allclose(pin.Quaternion(q[3:7]).toRotationMatrix(), np.eye(3), atol=1e-9)
+    rows = upper_body_rows(robot)
+    np.testing.assert_allclose(q[7:][rows], q0[7:][rows], atol=1e-9)
+    with pytest.raises(InvalidInput, match="leaves the joint limits"):
+        standing_configuration(robot, q0, com=np.array([0.0, 0.0, 0.4]))
+    with pytest.raises(
+        InvalidInput, match=r"no standing posture with the CoM at \[0.0, 0.0, 1.0\]"
+    ):
+        standing_configuration(robot, q0, com=np.array([0.0, 0.0, 1.0]))
+
+
+def test_the_reach_transfer_starts_where_the_walk_ends_and_stops_at_rest():
+    left, right = Footstep("left", 0.0, 0.1), Footstep("right", 0.0, -0.1)
+    generator = PatternGenerator(left, right, zc=0.8, steps=[Footstep("left", 0.2, 0.1)])
+    for _ in range(300):  # mid-walk: the CoM moves
+        generator.tick()
+    start = generator.sample()
+    R1 = pin.rpy.rpyToMatrix(0.0, 1.0, 0.2)
+    goal = np.array([0.3, 0.05, 0.5])
+    transfer = ReachTransfer(
+        start, waist_start=walking_waist(start)[0], com=goal, waist=R1, duration=2.0
+    )
+    first, last = transfer.sample(start.t), transfer.sample(start.t + 2.0)
+    np.testing.assert_allclose(first.com, start.com, atol=1e-12)
+    np.testing.assert_allclose(first.com_velocity, start.com_velocity, atol=1e-12)
+    np.testing.assert_allclose(first.com_acceleration, start.com_acceleration, atol=1e-12)
+    np.testing.assert_allclose(last.com, goal, atol=1e-12)
+    np.testing.assert_allclose(last.com_velocity, 0.0, atol=1e-12)
+    np.testing.assert_allclose(last.com_acceleration, 0.0, atol=1e-12)
+    R, w = transfer.waist(start.t + 2.0)
+    np.testing.assert_allclose(R, R1, atol=1e-12)
+    np.testing.assert_allclose(w, 0.0, atol=1e-12)
+    mid = transfer.sample(start.t + 1.0)
+    dt = 1e-6
+    numeric = transfer.sample(start.t + 1.0 + dt).com - transfer.sample(start.t + 1.0 - dt).com
+    np.testing.assert_allclose(mid.com_velocity, numeric / (2 * dt), atol=1e-6)
+    assert first.left.position is not start.left.position  # its own still feet
+    np.testing.assert_allclose(first.left.velocity, 0.0)

@@ -1,0 +1,69 @@
+"""The virtual footstep chain: poses, analytic Jacobians, step in place, sides."""
+
+import numpy as np
+import pytest
+
+from locoman.planning.chain import FootstepChain, compose, relative, wrap_angle
+
+
+@pytest.fixture
+def chain():
+    return FootstepChain(
+        support=np.array([0.2, 0.1, 0.3]), other=np.array([0.1, -0.1, 0.2]), support_side="left"
+    )
+
+
+def test_sides_alternate_from_the_support_foot(chain):
+    assert chain.sides(0) == ("right", "left")
+    assert chain.sides(3) == ("right", "left", "right", "left", "right")
+
+
+def test_compose_and_relative_are_inverse():
+    rng = np.random.default_rng(0)
+    for _ in range(20):
+        a = rng.normal(size=3)
+        b = rng.normal(size=3)
+        step = relative(a, b)
+        c = compose(a, step)
+        np.testing.assert_allclose(c[:2], b[:2], atol=1e-12)
+        assert abs(wrap_angle(c[2] - b[2])) < 1e-12
+
+
+def test_footsteps_follow_the_links(chain):
+    links = np.array([0.3, -0.2, 0.1, 0.25, 0.2, -0.05])
+    poses = chain.footsteps(links)
+    assert poses.shape == (4, 3)
+    np.testing.assert_allclose(poses[:2], [chain.other, chain.support])
+    np.testing.assert_allclose(relative(poses[1], poses[2]), links[:3], atol=1e-12)
+    np.testing.assert_allclose(relative(poses[2], poses[3]), links[3:], atol=1e-12)
+
+
+@pytest.mark.parametrize("k", [0, 1, 2, 5])
+def test_jacobians_match_finite_differences(chain, k):
+    rng = np.random.default_rng(k)
+    links = rng.normal(scale=0.3, size=3 * k)
+    J = chain.jacobians(chain.footsteps(links))
+    assert J.shape == (k + 2, 3, 3 * k)
+    eps = 1e-6
+    for i in range(3 * k):
+        d = np.zeros(3 * k)
+        d[i] = eps
+        fd = (chain.footsteps(links + d) - chain.footsteps(links - d)) / (2 * eps)
+        np.testing.assert_allclose(J[:, :, i], fd, atol=1e-8)
+
+
+def test_step_in_place_moves_nothing(chain):
+    links = np.array([0.3, -0.2, 0.1])
+    longer = chain.step_in_place(links)
+    poses = chain.footsteps(longer)
+    np.testing.assert_allclose(poses[-1], poses[-3], atol=1e-12)
+    np.testing.assert_allclose(
+        chain.footsteps(chain.step_in_place(np.zeros(0)))[-1], chain.other, atol=1e-12
+    )
+
+
+def test_links_from_footsteps_roundtrip(chain):
+    links = np.array([0.3, -0.2, 0.1, 0.25, 0.2, -0.05])
+    np.testing.assert_allclose(
+        chain.links_from_footsteps(chain.footsteps(links)[2:]), links, atol=1e-12
+    )

@@ -1,0 +1,33 @@
+"""The plan plot (a headless smoke run) and the benchmark's result and table."""
+
+import pytest
+
+from locoman.planning import DiscObstacle, FootstepPlanner
+from locoman.planning import benchmark as bench
+from locoman.robots import Robot
+from locoman.viz import plot_plan
+
+
+@pytest.fixture(scope="module")
+def planner():
+    return FootstepPlanner(Robot())
+
+
+def test_plot_plan_writes_a_png(planner, tmp_path):
+    plan = planner.plan((2.0, 0.0, 0.10), obstacles=[DiscObstacle(1.0, 0.0, 0.3)])
+    out = plot_plan(plan, tmp_path / "plan.png")
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    unreachable = planner.plan((1.0, 0.0, 3.0))
+    assert plot_plan(unreachable, tmp_path / "unreachable.png").stat().st_size > 0
+
+
+def test_benchmark_result_and_table(monkeypatch):
+    monkeypatch.setattr(bench, "SWEEP_DISTANCES", (1.0,))
+    monkeypatch.setattr(bench, "SWEEP_DIRECTIONS", 2)
+    result = bench.run_benchmark(repeats=1, seed=0)
+    assert result["ball"]["status"] == "reached"
+    assert result["ball"]["min_ms"] <= result["ball"]["median_ms"] <= result["ball"]["max_ms"]
+    assert len(result["sweep"]) == 2
+    table = bench.format_table(result)
+    assert table.startswith("planning from scratch, right palm -> ball at (2.00, 0.00, 0.10) m")
+    assert table.splitlines()[-1].endswith("2/2 reached")

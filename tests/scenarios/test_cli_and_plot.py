@@ -1,0 +1,78 @@
+"""``locoman run`` and its plot (the run itself is the shared fixture)."""
+
+import json
+
+import pytest
+
+from locoman import cli
+from locoman.viz.run_plot import plot_run
+
+
+def test_run_writes_the_json_and_the_plot(ball_run, tmp_path, monkeypatch, capsys):
+    calls = {}
+
+    def fake_run(name, **options):
+        calls.update(options, name=name)
+        return ball_run
+
+    monkeypatch.setattr("locoman.scenarios.run_scenario", fake_run)
+    out = tmp_path / "ball.json"
+    png = tmp_path / "ball.png"
+    code = cli.main(
+        ["run", "ball", "--sim", "kinematic", "--target", "2", "0", "0.1", "--json", str(out),
+         "--plot", str(png)]
+    )  # fmt: skip
+    assert code == cli.EXIT_OK
+    assert calls["name"] == "ball" and calls["sim"] == "kinematic"
+    assert list(calls["target"]) == [2.0, 0.0, 0.1]
+    assert json.loads(out.read_text())["success"] is True
+    assert png.stat().st_size > 20_000
+    assert "run ball (kinematic): success" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["--replan", "stop-and-go"], "--replan stop-and-go is not available yet"),
+        (["--perception", "camera"], "--perception camera is not available yet"),
+        (["--video", "x.mp4"], "--video is not available yet"),
+        (["--target", "2", "0", "0.05"], "ball centre z = 0.05 m is below its radius"),
+    ],
+)
+def test_run_refuses_what_it_cannot_do(argv, message, capsys):
+    assert cli.main(["run", "ball", "--sim", "kinematic", *argv]) == cli.EXIT_BAD_INPUT
+    err = capsys.readouterr().err
+    assert message in err and err.count("\n") == 1
+
+
+def test_run_refuses_an_unknown_simulator(capsys):
+    with pytest.raises(SystemExit) as exit_:
+        cli.main(["run", "ball", "--sim", "gazebo"])
+    assert exit_.value.code == cli.EXIT_BAD_INPUT
+    assert "invalid choice: 'gazebo'" in capsys.readouterr().err
+
+
+def test_plot_of_a_run(ball_run, tmp_path):
+    path = tmp_path / "run.png"
+    plot_run(ball_run, path)
+    assert path.read_bytes()[:4] == b"\x89PNG"
+
+
+def test_bench_control_prints_the_table(monkeypatch, capsys, tmp_path):
+    canned = {
+        "nv": 38,
+        "control": {
+            law: {"median_ms": 0.5, "p99_ms": 1.0, "max_ms": 2.0, "cpu_median_ms": 0.5,
+                  "ticks": 10, "rows": 46}
+            for law in ("projected", "hqp")
+        },
+        "walking": {"median_ms": 0.05, "p99_ms": 0.1, "max_ms": 0.2, "ticks": 10},
+        "budget": {"control_ms": 1.0, "walking_ms": 0.1,
+                   "control_ok": {"projected": True, "hqp": True}, "walking_ok": True},
+    }  # fmt: skip
+    monkeypatch.setattr("locoman.control.benchmark.run_benchmark", lambda: canned)
+    out = tmp_path / "bench.json"
+    assert cli.main(["bench", "control", "--json", str(out)]) == cli.EXIT_OK
+    table = capsys.readouterr().out
+    assert "controller projected (46 rows, nv 38)" in table and "pattern generator" in table
+    assert json.loads(out.read_text())["budget"]["walking_ok"] is True

@@ -1,0 +1,39 @@
+"""Each script in examples/ runs headless and produces what it promises."""
+
+import importlib.util
+import json
+from pathlib import Path
+
+import numpy as np
+
+EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
+
+
+def _load(name: str):
+    spec = importlib.util.spec_from_file_location(name, EXAMPLES / f"{name}.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_every_example_has_a_smoke_test():
+    tested = {"hqp_priorities", "walk_forward", "plan_ball"}
+    assert {p.stem for p in EXAMPLES.glob("*.py")} == tested
+
+
+def test_hqp_priorities():
+    x = _load("hqp_priorities").main()
+    np.testing.assert_allclose(x, [1.0, 0.0, 5.0], atol=1e-8)
+
+
+def test_walk_forward(tmp_path):
+    png = _load("walk_forward").main(str(tmp_path))
+    assert png.stat().st_size > 10_000
+
+
+def test_plan_ball(tmp_path):
+    path = _load("plan_ball").main(str(tmp_path))
+    plan = json.loads(path.read_text())
+    assert plan["status"] == "reached"
+    assert plan["hand_error"] <= 0.005
+    assert (tmp_path / "plan_ball.png").stat().st_size > 10_000
