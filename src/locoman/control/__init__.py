@@ -24,6 +24,7 @@ from locoman.control.hqp_law import HqpLaw
 from locoman.control.profile import smooth_step
 from locoman.control.projected import ProjectedLaw
 from locoman.control.reach_transfer import ReachTransfer
+from locoman.control.stabilizer import FootForceDifference
 from locoman.control.stack import LevelRows, ResolutionLaw, StackLevel, StackTask
 from locoman.control.standing import standing_configuration
 from locoman.control.state import robot_state
@@ -33,6 +34,7 @@ __all__ = [
     "Activation",
     "ControlStep",
     "ControlTimes",
+    "FootForceDifference",
     "Gains",
     "HandActivation",
     "HqpLaw",

@@ -17,7 +17,9 @@
 
 The controller integrates its own configuration (``q_des`` feeds its next tick, as the stack of
 tasks runs on HRP-2) and the simulator's joint servos track it; the kinematic simulator makes it
-its state. The trace and the task error are measured on the simulated robot. The static target
+its state. On a simulator that measures foot forces (MuJoCo) the pattern's soles first go through
+the foot force difference control (`FootForceDifference`), the stabilizer HRP-2 had in
+firmware. The trace and the task error are measured on the simulated robot. The static target
 is perceived once: with ``perception="ideal"`` it never moves, so no replanning is triggered.
 """
 
@@ -34,6 +36,7 @@ import pinocchio as pin
 from locoman.control.controller import WholeBodyController, walking_waist
 from locoman.control.gains import Gains
 from locoman.control.reach_transfer import ReachTransfer
+from locoman.control.stabilizer import FootForceDifference
 from locoman.control.standing import standing_configuration
 from locoman.errors import InvalidInput
 from locoman.planning import Footstep, FootstepPlanner, Plan
@@ -66,6 +69,8 @@ class RunSettings:
         stop_error: the run stops once the hand task's error is below this [m] ...
         stop_speed: ... and every joint and base speed below this [rad/s, m/s].
         max_time: the run stops at this simulated time at the latest [s].
+        stabilize: foot force difference control (`FootForceDifference`) on the walk's soles
+            whenever the simulator measures foot forces (MuJoCo); False turns it off.
     """
 
     law: str = "hqp"
@@ -79,6 +84,7 @@ class RunSettings:
     stop_error: float = 0.001
     stop_speed: float = 0.01
     max_time: float = 60.0
+    stabilize: bool = True
 
 
 class _Recorder:
@@ -269,6 +275,8 @@ def _walk_and_reach(
         dt=dt,
         posture_threshold=settings.posture_threshold,
     )
+    foot_forces = getattr(simulator, "foot_forces", None) if settings.stabilize else None
+    stabilizer = FootForceDifference(dt=dt) if foot_forces is not None else None
     q_ref = q0  # the controller integrates its own configuration; the servos track it
     controller.set_posture(q0)  # walk with the upper body as it stands
     controller.set_gaze_target(gaze)
@@ -294,6 +302,8 @@ def _walk_and_reach(
         if transfer is not None and not armed and sample.t >= transfer.end_time:
             controller.set_hand_target(target, orientation=scenario.orientation)
             armed = True
+        if stabilizer is not None and foot_forces is not None:
+            sample = stabilizer.correct(sample, foot_forces())
         q = simulator.q_measured()
         controller.track(sample, waist=None if transfer is None else transfer.waist(sample.t))
         out = controller.step(q_ref)

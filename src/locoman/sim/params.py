@@ -43,7 +43,7 @@ def _default_servos() -> Mapping[str, ServoGains]:
     # stiff, HRP-class position control; armature of a harmonic drive (ratio ~ 100-160)
     return MappingProxyType(
         {
-            "legs": ServoGains(kp=8000.0, kv=80.0, armature=0.2, damping=1.0),
+            "legs": ServoGains(kp=30000.0, kv=300.0, armature=0.2, damping=1.0),
             "torso": ServoGains(kp=6000.0, kv=60.0, armature=0.2, damping=1.0),
             "arms": ServoGains(kp=1200.0, kv=12.0, armature=0.05, damping=0.5),
             "head": ServoGains(kp=300.0, kv=3.0, armature=0.02, damping=0.2),

@@ -328,10 +328,22 @@ def _add_cameras(robot: Robot, bodies: list[mujoco.MjsBody], params: SimParams) 
 
 
 def _add_excludes(spec: mujoco.MjSpec, model: pin.Model, body_names: list[str]) -> None:
-    """No contact between bodies at most `EXCLUDE_DEPTH` joints apart along the tree (a link and
-    the link beyond a spherical joint made of three revolute ones are neighbours)."""
-    for j in range(2, model.njoints):
-        ancestor, depth = model.parents[j], 1
-        while ancestor > 0 and depth <= EXCLUDE_DEPTH:
-            add(spec.add_exclude, bodyname1=body_names[ancestor], bodyname2=body_names[j])
-            ancestor, depth = model.parents[ancestor], depth + 1
+    """No contact between two bodies at most `EXCLUDE_DEPTH` joints below their common ancestor
+    (a descendant's ancestor is itself the common one), one of them less than that: a link and
+    the link beyond a spherical joint made of three revolute ones are neighbours, and so are
+    the links around one parent (the chest's box and a hip roll link around the pelvis)."""
+    chains = {j: _ancestors(model, j) for j in range(1, model.njoints)}
+    for a in range(1, model.njoints):
+        for b in range(a + 1, model.njoints):
+            common = next(x for x in chains[b] if x in chains[a])
+            da, db = chains[a].index(common), chains[b].index(common)
+            if max(da, db) <= EXCLUDE_DEPTH and min(da, db) < EXCLUDE_DEPTH:
+                add(spec.add_exclude, bodyname1=body_names[a], bodyname2=body_names[b])
+
+
+def _ancestors(model: pin.Model, joint: int) -> list[int]:
+    """``joint`` and its ancestors up to the universe (0), nearest first."""
+    out = [joint]
+    while out[-1] > 0:
+        out.append(model.parents[out[-1]])
+    return out
