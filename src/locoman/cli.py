@@ -206,10 +206,19 @@ def _bench_control(args: argparse.Namespace) -> dict[str, Any]:
     return result
 
 
+def _bench_replan(args: argparse.Namespace) -> dict[str, Any]:
+    from locoman.planning.replan_benchmark import format_table, run_benchmark
+
+    result = run_benchmark(trials=args.trials)
+    print(format_table(result))
+    return result
+
+
 BENCHMARKS: dict[str, Callable[[argparse.Namespace], dict[str, Any]]] = {
     "control": _bench_control,
     "hqp": _bench_hqp,
     "plan": _bench_plan,
+    "replan": _bench_replan,
 }
 
 
@@ -221,6 +230,7 @@ def _add_bench(sub: Any) -> None:
         "(medians, min, max) and optionally write JSON.",
     )
     p.add_argument("what", choices=sorted(BENCHMARKS), help="which benchmark")
+    p.add_argument("--trials", type=int, default=20, help="trials per row of `replan` (20)")
     p.add_argument("--json", metavar="FILE", help="write the measurements as JSON")
     p.set_defaults(handler=_cmd_bench)
 

@@ -56,9 +56,15 @@ def _qp(H, rows, lb, ub, start):
         qp.settings.max_iter = 20_000
         qp.settings.initial_guess = proxsuite.proxqp.InitialGuess.WARM_START
         qp.init(
-            H, np.zeros(nv), C[eq], lo[eq], C[~eq],
-            np.clip(lo[~eq], -BIG, BIG), np.clip(up[~eq], -BIG, BIG),
-            np.clip(lb, -BIG, BIG), np.clip(ub, -BIG, BIG),
+            H,
+            np.zeros(nv),
+            C[eq],
+            lo[eq],
+            C[~eq],
+            np.clip(lo[~eq], -BIG, BIG),
+            np.clip(up[~eq], -BIG, BIG),
+            np.clip(lb, -BIG, BIG),
+            np.clip(ub, -BIG, BIG),
         )
         qp.solve(start, None, None)
         if qp.results.info.status == proxsuite.proxqp.QPSolverOutput.PROXQP_SOLVED:
@@ -94,10 +100,12 @@ def reference_solve(levels, n: int, lb=None, ub=None) -> Reference:
         held = (lower == upper) | (w > VIOLATED)
         value = A @ x
         margin = WIDEN * (1 + np.abs(value))
-        fixed.append((
-            A,
-            np.where(held, value, np.minimum(lower, value) - margin),
-            np.where(held, value, np.maximum(upper, value) + margin),
-        ))
+        fixed.append(
+            (
+                A,
+                np.where(held, value, np.minimum(lower, value) - margin),
+                np.where(held, value, np.maximum(upper, value) + margin),
+            )
+        )
     x = _qp(2.0 * np.eye(n), fixed, lb, ub, x)
     return Reference(x=x, optima=optima)

@@ -9,6 +9,7 @@ call these.
 
 from __future__ import annotations
 
+import functools
 import importlib.util
 import platform
 import statistics
@@ -168,7 +169,7 @@ def whole_body_hierarchy(rng: np.random.Generator, n: int = 60) -> Hierarchy:
 
 
 def naive_qpsolvers(levels: list[Level], lb: FloatArray | None, ub: FloatArray | None) -> Any:
-    """Baseline: each level one full-space slack QP through ``qpsolvers`` (solver ``daqp``),
+    """Baseline: each level one full-space slack QP through ``qpsolvers`` (solver ``proxqp``),
     the levels above held at their optimal violations. Returns x (n,), or None if qpsolvers is
     missing."""
     import qpsolvers  # dev extra, imported lazily
@@ -195,14 +196,16 @@ def naive_qpsolvers(levels: list[Level], lb: FloatArray | None, ub: FloatArray |
         lbs = None if lb is None else np.concatenate([lb, np.full(m, -np.inf)])
         ubs = None if ub is None else np.concatenate([ub, np.full(m, np.inf)])
         y = qpsolvers.solve_qp(
-            P, np.zeros(nv), np.vstack(Gs), np.concatenate(hs), lb=lbs, ub=ubs, solver="daqp"
+            P, np.zeros(nv), np.vstack(Gs), np.concatenate(hs), lb=lbs, ub=ubs, solver="proxqp"
         )
         if y is None:
             raise RuntimeError(f"qpsolvers baseline failed on {level.name!r}")
         x = y[:n]
         r = level.A @ x
         w = np.maximum(lo - r, 0.0) + np.maximum(r - up, 0.0)
-        lo_w, up_w = lo - w - 1e-9, up + w + 1e-9
+        # held at the achieved violation, widened by 1e-7 (1 + |side|) against round-off
+        lo_w = lo - w - 1e-7 * (1.0 + np.abs(lo))
+        up_w = up + w + 1e-7 * (1.0 + np.abs(up))
         fu, fl = np.isfinite(up_w), np.isfinite(lo_w)
         G_rows += [level.A[fu], -level.A[fl]]
         h += [up_w[fu], -lo_w[fl]]
@@ -228,19 +231,24 @@ def _case(levels: list[Level], lb: FloatArray | None, ub: FloatArray | None, rep
             sol = solve(levels, lb, ub, backend=name)
             err = max(
                 abs(v - r) / max(1.0, r)
-                for v, r in zip(sol.level_violations, ref.level_violations)
+                for v, r in zip(sol.level_violations, ref.level_violations, strict=False)
             )
             entry = {"status": str(sol.status), "max_rel_diff": err}
-            entry |= _time(lambda name=name: solve(levels, lb, ub, backend=name), repeats)
+            entry |= _time(functools.partial(solve, levels, lb, ub, backend=name), repeats)
         except Exception as e:  # a backend failing is a result of the benchmark
             entry = {"status": f"error: {type(e).__name__}"}
         row["backends"][name] = entry
     if importlib.util.find_spec("qpsolvers") is None:
         row["backends"]["qpsolvers"] = {"status": "unavailable"}
     else:
-        x = naive_qpsolvers(levels, lb, ub)
+        try:
+            x = naive_qpsolvers(levels, lb, ub)
+        except RuntimeError as e:  # the naive cascade failing is a result too
+            row["backends"]["qpsolvers"] = {"status": f"error: {e}"}
+            return row
         err = max(
-            abs(lv.violation(x) - r) / max(1.0, r) for lv, r in zip(levels, ref.level_violations)
+            abs(lv.violation(x) - r) / max(1.0, r)
+            for lv, r in zip(levels, ref.level_violations, strict=False)
         )
         entry = {"status": "baseline", "max_rel_diff": err}
         entry |= _time(lambda: naive_qpsolvers(levels, lb, ub), max(3, repeats // 10))

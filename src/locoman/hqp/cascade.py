@@ -26,11 +26,14 @@ QPs go to DAQP's dense solver. Tolerances (all in the unit of the rows or of x):
   marks a row dependent on the rows before it (redundant or already fixed).
 * ``FEAS_TOL`` 1e-9: a hard constraint counts as kept when broken by less than
   ``1e-9 * (1 + |bound|)``.
-* ``VIOLATED_TOL`` 1e-7: an inequality row whose achieved violation exceeds it is fixed as an
+* ``VIOLATED_TOL`` 1e-6: an inequality row whose achieved violation exceeds it is fixed as an
   equality; below it the row stays an inequality widened to its achieved value (exact too,
   only larger), so the threshold affects speed, never the answer.
-* ``REG`` 1e-10: Tikhonov weight on ``dz`` in a level QP (unit weight on the violation), which
-  makes the QP strictly convex; a level's optimum is met to within ``REG * ||dz||^2``.
+* ``REG`` 0: no Tikhonov weight on ``dz``; DAQP's proximal iterations (``eta_prox``) handle the
+  semi-definite level QPs.
+* DAQP's ``primal_tol`` 1e-8. When a level QP comes back infeasible, the hard constraints that
+  the levels above fixed are numerically inconsistent by round-off: the QP is solved once more
+  with them loosened by ``FEAS_TOL * (1 + |bound|)``, the same tolerance ``_feasible`` accepts.
 """
 
 from __future__ import annotations
@@ -48,10 +51,10 @@ from locoman.hqp.validate import Problem
 
 RANK_TOL = 1e-10
 FEAS_TOL = 1e-9
-VIOLATED_TOL = float(__import__("os").environ.get("VT", "1e-5"))
+VIOLATED_TOL = 1e-6
 REG = 0.0
 DAQP_INF = 1e30
-DAQP_OPTIONS = {"primal_tol": float(__import__("os").environ.get("PT", "1e-9")), "eta_prox": float(__import__("os").environ.get("ETA", "1e-10")), "eps_prox": float(__import__("os").environ.get("EPSP", "1e-2")), "iter_limit": 20_000}
+DAQP_OPTIONS = {"primal_tol": 1e-8, "eta_prox": 1e-10, "eps_prox": 1e-2, "iter_limit": 20_000}
 DAQP_EXIT = {
     -1: "infeasible",
     -2: "cycling",
@@ -170,7 +173,27 @@ class _Cascade:
         where: str,
     ) -> tuple[FloatArray, int]:
         """``min 1/2 dz'Hz dz + fz'dz + 1/2 ||s||^2`` s.t. ``lo <= Ms dz + s <= up`` (slack rows)
-        and the hard constraints at ``x + Z dz``. Returns (dz (k,), iterations)."""
+        and the hard constraints at ``x + Z dz``. Returns (dz (k,), iterations).
+
+        Retried once with the hard constraints loosened by the feasibility tolerance when DAQP
+        finds them infeasible (round-off in what the levels above fixed)."""
+        try:
+            return self._qp_once(Hz, fz, slack, where, loosen=False)
+        except HqpError as e:
+            if "exit flag -1 " not in str(e):
+                raise
+            return self._qp_once(Hz, fz, slack, where, loosen=True)
+
+    def _qp_once(
+        self,
+        Hz: FloatArray,
+        fz: FloatArray,
+        slack: tuple[FloatArray, FloatArray, FloatArray] | None,
+        where: str,
+        *,
+        loosen: bool,
+    ) -> tuple[FloatArray, int]:
+        """One attempt of `_qp`; ``loosen`` widens the hard constraints by ``FEAS_TOL``."""
         k, x, Z = self.k, self.x, self.Z
         ms = 0 if slack is None else slack[0].shape[0]
         nv = k + ms
@@ -184,21 +207,24 @@ class _Cascade:
         los: list[FloatArray] = []
         n_simple = 0
         if self.bidx.shape[0]:
+            blo, bup = (self.blo_tol, self.bup_tol) if loosen else (self.blo, self.bup)
             if Z is None:  # bounds on x are simple bounds on dz, DAQP's first entries
                 n_simple = k
-                los.append(self._spread(self.blo, -DAQP_INF) - x)
-                ups.append(self._spread(self.bup, DAQP_INF) - x)
+                los.append(self._spread(blo, -DAQP_INF) - x)
+                ups.append(self._spread(bup, DAQP_INF) - x)
             else:
                 rows.append(np.hstack([Z[self.bidx], np.zeros((self.bidx.shape[0], ms))]))
-                los.append(self.blo - x[self.bidx])
-                ups.append(self.bup - x[self.bidx])
+                los.append(blo - x[self.bidx])
+                ups.append(bup - x[self.bidx])
         if slack is not None:
             Ms, lo_s, up_s = slack
             rows.append(np.hstack([Ms, np.eye(ms)]))
             los.append(lo_s)
             ups.append(up_s)
         if self.g_rows:
-            G, g_lo, g_up, _, _ = self._hard_rows()
+            G, g_lo, g_up, g_lo_tol, g_up_tol = self._hard_rows()
+            if loosen:
+                g_lo, g_up = g_lo_tol, g_up_tol
             GZ = G if Z is None else G @ Z
             rows.append(np.hstack([GZ, np.zeros((GZ.shape[0], ms))]))
             gx = G @ x
@@ -216,9 +242,7 @@ class _Cascade:
             if slack is not None:
                 v = slack[0] @ dz0
                 start[k:] = np.clip(v, slack[1], slack[2]) - v
-        y, _, flag, info = daqp.solve(
-            H, f, C, bu, bl, sense, primal_start=start, **DAQP_OPTIONS
-        )
+        y, _, flag, info = daqp.solve(H, f, C, bu, bl, sense, primal_start=start, **DAQP_OPTIONS)
         if flag < 1:
             raise HqpError(
                 f"cascade: DAQP failed on {where}: exit flag {flag} "
@@ -335,7 +359,9 @@ def solve_cascade(problem: Problem, x0: FloatArray | None = None) -> HqpSolution
     violations = [level.violation(x) for level in problem.levels]
     infos = [
         LevelInfo(level.name, level.kind, level.n_rows, v, rank, used_qp, it, ms)
-        for level, v, (rank, used_qp, it, ms) in zip(problem.levels, violations, steps)
+        for level, v, (rank, used_qp, it, ms) in zip(
+            problem.levels, violations, steps, strict=False
+        )
     ]
     return HqpSolution(
         x=x,
@@ -347,4 +373,3 @@ def solve_cascade(problem: Problem, x0: FloatArray | None = None) -> HqpSolution
         iterations=state.iterations,
         freedom=state.k,
     )
-

@@ -69,7 +69,13 @@ def solve_daqp_native(problem: Problem, x0: FloatArray | None = None) -> HqpSolu
         raise HqpError(
             f"daqp: hierarchical solve failed: exit flag {flag} ({DAQP_EXIT.get(flag, 'unknown')})",
             backend="daqp",
-            problem={"A": A, "bupper": upper, "blower": lower, "sense": sense, "break_points": ends},
+            problem={
+                "A": A,
+                "bupper": upper,
+                "blower": lower,
+                "sense": sense,
+                "break_points": ends,
+            },
         )
     x = np.asarray(x, dtype=float)
     violations = [lv.violation(x) for lv in problem.levels]
@@ -83,7 +89,8 @@ def solve_daqp_native(problem: Problem, x0: FloatArray | None = None) -> HqpSolu
         status=Status.OPTIMAL if certified else Status.UNCERTIFIED,
         backend="daqp",
         levels=[
-            LevelInfo(lv.name, lv.kind, lv.n_rows, v) for lv, v in zip(problem.levels, violations)
+            LevelInfo(lv.name, lv.kind, lv.n_rows, v)
+            for lv, v in zip(problem.levels, violations, strict=False)
         ],
         time_ms=ms,
         iterations=int(info["iterations"]),

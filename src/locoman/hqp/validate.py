@@ -59,13 +59,17 @@ def validate_problem(
     levels = tuple(levels)
     for i, level in enumerate(levels):
         if not isinstance(level, Level):
-            raise InvalidProblem(f"level {i}: expected a Level, got {type(level).__name__}", level=i)
+            raise InvalidProblem(
+                f"level {i}: expected a Level, got {type(level).__name__}", level=i
+            )
     if levels:
         n = levels[0].n_cols
     else:
         sizes = [np.size(b) for b in (lb, ub) if b is not None and np.ndim(b) == 1]
         if not sizes:
-            raise InvalidProblem("no levels and no bound vectors: the number of variables is unknown")
+            raise InvalidProblem(
+                "no levels and no bound vectors: the number of variables is unknown"
+            )
         n = sizes[0]
     for i, level in enumerate(levels):
         level.check(i, n)

@@ -1,13 +1,15 @@
 """Footstep and posture planning on the robot augmented by its virtual footstep chain.
 
 `FootstepPlanner.plan` returns a `Plan` (footsteps, final posture, JSON form); obstacles on the
-ground are `DiscObstacle` and `PolygonObstacle`.
+ground are `DiscObstacle` and `PolygonObstacle`. `Replanner` keeps a plan up to date while the
+robot walks and the target moves (`ReplanResult`).
 """
 
 from locoman.planning.augmented import AugmentedRobot
 from locoman.planning.chain import FootstepChain
 from locoman.planning.plan import Footstep, Plan, RobotFrames
 from locoman.planning.planner import FootstepPlanner, TrustRegion
+from locoman.planning.replanner import Replanner, ReplanResult
 from locoman.tasks.obstacles import DiscObstacle, PolygonObstacle
 
 __all__ = [
@@ -18,6 +20,8 @@ __all__ = [
     "FootstepPlanner",
     "Plan",
     "PolygonObstacle",
+    "ReplanResult",
+    "Replanner",
     "RobotFrames",
     "TrustRegion",
 ]

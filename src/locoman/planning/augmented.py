@@ -45,6 +45,21 @@ class AugmentedRobot:
             J_com=J_com,
         )
 
+    def chain_state(self, links: np.ndarray) -> AugmentedState:
+        """The chain part of a linearization point at ``links``, without kinematics: for the
+        tasks of the footprints alone (its q, CoM and Jacobians are zero placeholders)."""
+        footsteps = self.chain.footsteps(links)
+        return AugmentedState(
+            robot=self.robot,
+            q=np.zeros(self.robot.nq),
+            chain=links,
+            footsteps=footsteps,
+            footstep_jacobians=self.chain.jacobians(footsteps),
+            sides=self.chain.sides(links.size // 3),
+            p_world_com=np.zeros(3),
+            J_com=np.zeros((3, self.robot.nv)),
+        )
+
     def integrate(
         self, q: np.ndarray, links: np.ndarray, dx: np.ndarray
     ) -> tuple[np.ndarray, np.ndarray]:

@@ -8,6 +8,8 @@ row 1 + j footprint j. With k links the final stance is rows k and k + 1.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from locoman.robots import SIDES
@@ -58,9 +60,12 @@ class FootstepChain:
 
     def footsteps(self, chain: np.ndarray) -> np.ndarray:
         """(k+2, 3) poses of every footstep row for the links ``chain`` (3k,)."""
-        poses = [self.other, self.support]
-        for step in chain.reshape(-1, 3):
-            poses.append(compose(poses[-1], step))
+        x, y, yaw = (float(v) for v in self.support)
+        poses = [self.other.tolist(), [x, y, yaw]]
+        for dx, dy, dyaw in np.asarray(chain, dtype=float).reshape(-1, 3).tolist():
+            c, s = math.cos(yaw), math.sin(yaw)  # a plain loop: k is small
+            x, y, yaw = x + c * dx - s * dy, y + s * dx + c * dy, yaw + dyaw
+            poses.append([x, y, yaw])
         return np.array(poses)
 
     @staticmethod
@@ -93,12 +98,27 @@ class FootstepChain:
 
     def links_from_footsteps(self, poses: np.ndarray) -> np.ndarray:
         """(3k,) links that place footprints 1..k at ``poses`` (k, 3), in order."""
-        previous = self.support
-        links = []
-        for pose in np.asarray(poses, dtype=float).reshape(-1, 3):
-            links.append(relative(previous, pose))
-            previous = pose
-        return np.concatenate(links) if links else np.zeros(0)
+        poses = np.asarray(poses, dtype=float).reshape(-1, 3)
+        previous = np.vstack([self.support, poses[:-1]])
+        c, s = np.cos(previous[:, 2]), np.sin(previous[:, 2])
+        d = poses[:, :2] - previous[:, :2]
+        turn = (poses[:, 2] - previous[:, 2] + np.pi) % (2 * np.pi) - np.pi
+        return np.column_stack(
+            [c * d[:, 0] + s * d[:, 1], -s * d[:, 0] + c * d[:, 1], turn]
+        ).ravel()
+
+    @staticmethod
+    def end_jacobian(footsteps: np.ndarray) -> np.ndarray:
+        """(3, 3k) derivative of the last footprint's pose w.r.t. the links: the last row of
+        `jacobians`, alone."""
+        k = footsteps.shape[0] - 2
+        yaw = footsteps[1:-1, 2]  # R(yaw_{i-1}) for links i = 1..k
+        c, s = np.cos(yaw), np.sin(yaw)
+        arm = footsteps[-1, :2] - footsteps[2:, :2]  # p_k - p_i
+        J = np.zeros((3, k, 3))
+        J[0, :, 0], J[0, :, 1], J[1, :, 0], J[1, :, 1] = c, -s, s, c
+        J[0, :, 2], J[1, :, 2], J[2, :, 2] = -arm[:, 1], arm[:, 0], 1.0
+        return J.reshape(3, 3 * k)
 
     def __repr__(self) -> str:
         return (

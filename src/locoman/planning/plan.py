@@ -72,7 +72,8 @@ class Plan:
     """Footsteps and final posture that bring a palm point to a target.
 
     Attributes:
-        status: ``"reached"`` or ``"unreachable"``.
+        status: ``"reached"``, ``"unreachable"``, or ``"timeout"`` (a replan stopped at its
+            deadline in a state where every constraint holds, the palm not yet on the target).
         reason: one line saying why when unreachable, else ``""``.
         target: (3,) palm point target in the world [m].
         hand: ``left`` or ``right``.

@@ -27,6 +27,7 @@ from locoman.planning.approach import Approach
 from locoman.planning.augmented import AugmentedRobot
 from locoman.planning.chain import FootstepChain, other_side, relative, wrap_angle
 from locoman.planning.initial_guess import WalkGuess, stance_of
+from locoman.planning.lock import LockedLinksTask
 from locoman.planning.plan import Footstep, Plan, RobotFrames
 from locoman.planning.reach import reach_height
 from locoman.planning.step_bound import fewest_steps
@@ -67,6 +68,7 @@ USELESS_INSERTIONS = 2  # that many useless steps in a row: unreachable
 WALK_BEYOND = 0.3  # [m], goal stances farther away start from the walking guess
 MAX_REMOVALS = 4  # attempts at one step less per plan
 REMOVAL_ITERATIONS = 15  # iterations an attempt may take to reach again
+SAFE_SOLE_SLACK = 10.0  # an intermediate state handed over at a deadline: soles within 1 mm
 
 
 @dataclass(frozen=True)
@@ -116,6 +118,7 @@ class _Run:
     obstacles: ObstacleClearanceTask
     levels: list[list[Task]]
     history: list[np.ndarray] = field(default_factory=list)
+    locked: int = 0  # the first links, held fixed (footprints the feet are moving to)
 
     @property
     def row_tasks(self) -> list[Task]:
@@ -252,11 +255,6 @@ class FootstepPlanner:
         p_target = validate_point(target, "target")
         if hand not in SIDES:
             raise UnknownChoice("hand", hand, SIDES)
-        R_target = validate_orientation(orientation)
-        clearance = ObstacleClearanceTask(
-            self.sole, obstacles=obstacles, margin=self.obstacle_margin
-        )
-        ground = clearance.obstacles
         q0 = self._validate_start(q_start)
         feet = self._feet(q0)
         stance = stance_of(feet["left"], feet["right"])
@@ -267,18 +265,8 @@ class FootstepPlanner:
         chain = FootstepChain(
             support=feet[support], other=feet[other_side(support)], support_side=support
         )
-        hand_task = HandTask(self.robot, hand, target=p_target, orientation=R_target)
-        levels: list[list[Task]] = [
-            [self.joint_limits, self.step_limits],
-            [self.com],
-            [self.self_collision],
-            [self.separation, clearance],
-            list(self.soles),
-            [hand_task],
-            [GazeTask(self.robot, target=p_target)],
-            [self.posture, self.nominal_step],
-        ]
-        run = _Run(AugmentedRobot(self.robot, chain), hand_task, clearance, levels)
+        run = self._run(chain, p_target, hand, obstacles, orientation)
+        ground = run.obstacles.obstacles
         reason = self._out_of_range(p_target, hand, stance, ground, feet)
         if reason:
             return self._unreachable(run, reason, q0, 0, t0)
@@ -292,6 +280,74 @@ class FootstepPlanner:
             failed.append(plan)
             done = plan.iterations
         return replace(failed[0], iterations=done, timing_ms=failed[-1].timing_ms)
+
+    def resume(
+        self,
+        q: np.ndarray,
+        links: np.ndarray,
+        chain: FootstepChain,
+        target: Sequence[float] | np.ndarray,
+        *,
+        hand: str = "right",
+        obstacles: Sequence[Obstacle] = (),
+        orientation: Orientation = None,
+        locked: int = 0,
+        deadline: float = np.inf,
+    ) -> Plan:
+        """Algorithm 1 warm-started from ``(q, links)`` on ``chain`` (a replan).
+
+        Args:
+            q, links: the previous solution (final configuration, (3k,) links).
+            chain: the root of the chain (current feet, support side).
+            target, hand, obstacles, orientation: as in `plan`.
+            locked: the first ``locked`` links do not move, and are never removed.
+            deadline: `time.perf_counter` time [s] after which iterating stops: the last
+                reached point if any, else the last iterate (past the start) where every
+                constraint held, with ``status == "timeout"`` (the palm not yet on the
+                target), else unreachable.
+        """
+        t0 = time.perf_counter()
+        p_target = validate_point(target, "target")
+        if hand not in SIDES:
+            raise UnknownChoice("hand", hand, SIDES)
+        run = self._run(chain, p_target, hand, obstacles, orientation, locked=locked)
+        feet = {chain.support_side: chain.support, other_side(chain.support_side): chain.other}
+        stance = stance_of(feet["left"], feet["right"])
+        reason = self._out_of_range(p_target, hand, stance, run.obstacles.obstacles, feet)
+        if reason:
+            return self._unreachable(run, reason, q, 0, t0)
+        return self._iterate(run, q, np.asarray(links, dtype=float), q, t0, 0, deadline)
+
+    def _run(
+        self,
+        chain: FootstepChain,
+        target: np.ndarray,
+        hand: str,
+        obstacles: Sequence[Obstacle],
+        orientation: Orientation,
+        *,
+        locked: int = 0,
+    ) -> _Run:
+        """The task levels for a palm ``target`` on the augmented robot of ``chain``."""
+        R_target = validate_orientation(orientation)
+        clearance = ObstacleClearanceTask(
+            self.sole, obstacles=obstacles, margin=self.obstacle_margin
+        )
+        hand_task = HandTask(self.robot, hand, target=target, orientation=R_target)
+        bounds: list[Task] = [self.joint_limits, self.step_limits]
+        if locked:
+            bounds.append(LockedLinksTask(locked))
+        levels: list[list[Task]] = [
+            bounds,
+            [self.com],
+            [self.self_collision],
+            [self.separation, clearance],
+            list(self.soles),
+            [hand_task],
+            [GazeTask(self.robot, target=target)],
+            [self.posture, self.nominal_step],
+        ]
+        return _Run(AugmentedRobot(self.robot, chain), hand_task, clearance, levels, locked=locked)
 
     # -- input -------------------------------------------------------------------------------
     def _validate_start(self, q_start: np.ndarray | None) -> np.ndarray:
@@ -408,23 +464,37 @@ class FootstepPlanner:
 
     # -- iterations ------------------------------------------------------------------------------
     def _iterate(
-        self, run: _Run, q: np.ndarray, links: np.ndarray, q0: np.ndarray, t0: float, done: int
+        self,
+        run: _Run,
+        q: np.ndarray,
+        links: np.ndarray,
+        q0: np.ndarray,
+        t0: float,
+        done: int,
+        deadline: float = np.inf,
     ) -> Plan:
-        """Algorithm 1 from ``(q, links)``; ``done`` iterations were spent before this run."""
+        """Algorithm 1 from ``(q, links)``; ``done`` iterations were spent before this run;
+        stops at ``deadline`` (`resume`)."""
         aug = run.aug
         e_previous = np.inf
         insertions: list[float] = []  # hand error when each link was added
         useless = 0
         best: tuple[np.ndarray, np.ndarray] | None = None  # the last reached point
+        safe: tuple[np.ndarray, np.ndarray] | None = None  # the last iterate within constraints
         removals, removed_at = 0, done
         for iteration in range(done + 1, done + self.max_iterations + 1):
             state = aug.state(q, links)
             run.history.append(state.footsteps.copy())
             values = {task: task.evaluate(state) for task in run.row_tasks}
             e = run.hand.position_error(state)
+            if time.perf_counter() > deadline:
+                return self._late(run, best, safe, q0, iteration - 1, t0)
+            late = deadline < np.inf and iteration > done + 1
+            if late and not self._violations(run, values, sole_slack=SAFE_SOLE_SLACK):
+                safe = (q, links)
             if not self._unmet(run, state, values):
                 best = (q, links)
-                if removals < MAX_REMOVALS and self._removable(state):
+                if removals < MAX_REMOVALS and self._removable(state, run.locked):
                     removals, removed_at = removals + 1, iteration
                     links, e_previous = links[:-3], np.inf
                     continue
@@ -468,10 +538,11 @@ class FootstepPlanner:
             t0,
         )
 
-    def _removable(self, state: AugmentedState) -> bool:
+    def _removable(self, state: AugmentedState, locked: int) -> bool:
         """True when a reached plan should try one step less: its last step is a step in
-        place, or it has more than one step above the fewest its final stance allows."""
-        if state.n_links == 0:
+        place, or it has more than one step above the fewest its final stance allows (never
+        one of the first ``locked`` links)."""
+        if state.n_links <= locked:
             return False
         step = relative(state.footsteps[-3], state.footsteps[-1])
         if np.linalg.norm(step[:2]) < 0.01 and abs(step[2]) < 0.02:
@@ -530,10 +601,20 @@ class FootstepPlanner:
             e_rot = float(np.linalg.norm(values[run.hand][0][3:]))
             if e_rot > ORIENTATION_TOLERANCE:
                 unmet.append(f"hand orientation error {e_rot:.3f} rad")
+        return unmet + self._violations(run, values)
+
+    def _violations(self, run: _Run, values: Values, *, sole_slack: float = 1.0) -> list[str]:
+        """The constraints (soles on their footprints within ``sole_slack`` times their
+        tolerances, inequalities) that the state violates."""
+        unmet = []
         for sole in self.soles:
             err = values[sole][0]
             off = float(np.linalg.norm(err[:3]))
-            if off > SOLE_POSITION_TOLERANCE or np.linalg.norm(err[3:]) > SOLE_ROTATION_TOLERANCE:
+            turn = float(np.linalg.norm(err[3:]))
+            if (
+                off > sole_slack * SOLE_POSITION_TOLERANCE
+                or turn > sole_slack * SOLE_ROTATION_TOLERANCE
+            ):
                 unmet.append(f"{sole.side} sole off its footprint by {off * 1000:.2f} mm")
         for task in run.row_tasks:
             if isinstance(task, MinimumTask):
@@ -564,6 +645,27 @@ class FootstepPlanner:
             history=run.history,
             obstacles=run.obstacles.obstacles,
         )
+
+    def _late(
+        self,
+        run: _Run,
+        best: tuple[np.ndarray, np.ndarray] | None,
+        safe: tuple[np.ndarray, np.ndarray] | None,
+        q0: np.ndarray,
+        iterations: int,
+        t0: float,
+    ) -> Plan:
+        """The plan at the deadline: the last reached point, else the last iterate past the
+        start that violated no constraint (``status == "timeout"``), else unreachable."""
+        if best is not None:
+            return self._reached(run, run.aug.state(*best), iterations, t0)
+        if safe is None:
+            why = f"out of time after {iterations} iterations, with no iterate within constraints"
+            return self._unreachable(run, why, q0, iterations, t0)
+        state = run.aug.state(*safe)
+        e = run.hand.position_error(state)
+        why = f"out of time after {iterations} iterations, the palm {e * 1000:.1f} mm away"
+        return replace(self._reached(run, state, iterations, t0), status="timeout", reason=why)
 
     def _unreachable(
         self, run: _Run, reason: str, q0: np.ndarray, iterations: int, t0: float

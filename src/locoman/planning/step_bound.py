@@ -10,6 +10,7 @@ over the limits. The fewest steps are at least the turn and the distance so divi
 from __future__ import annotations
 
 import math
+from functools import lru_cache
 
 import numpy as np
 
@@ -17,6 +18,7 @@ from locoman.planning.chain import wrap_angle
 from locoman.robots import StepLimits
 
 
+@lru_cache(maxsize=8)
 def stance_rates(limits: StepLimits) -> tuple[float, float]:
     """``(stride, turn)``: the most a stance can move in one step [m] and turn [rad]."""
     theta = np.linspace(limits.dyaw[0], limits.dyaw[1], 181)

@@ -33,8 +33,20 @@ class FootprintSeparationTask(MinimumTask):
         self.set_target(gap)
 
     def evaluate(self, state: AugmentedState) -> tuple[np.ndarray, np.ndarray]:
-        u = state.chain.reshape(-1, 3)
-        sign = np.array([1.0 if s == "left" else -1.0 for s in state.sides[2:]])[:, None]
+        k = state.n_links
+        values, blocks = self.link_rows(state.chain, state.sides[2:])
+        J_chain = np.zeros((4 * k, 3 * k))
+        links = np.arange(k)[:, None, None]
+        J_chain[4 * links + np.arange(4)[:, None], 3 * links + np.arange(3)] = blocks
+        return values, state.augment(np.zeros((4 * k, state.nv)), J_chain)
+
+    def link_rows(self, chain: np.ndarray, sides: tuple[str, ...]) -> tuple[np.ndarray, np.ndarray]:
+        """``(values, blocks)``: the (4k,) values of the links ``chain`` (3k,) placing
+        footprints of ``sides``, and (k, 4, 3) the derivative of each link's 4 values w.r.t.
+        its own (dx, dy, dyaw)."""
+        u = chain.reshape(-1, 3)
+        k = u.shape[0]
+        sign = np.array([1.0 if s == "left" else -1.0 for s in sides])[:, None]
         half_l, half_w = self.sole.length / 2, self.sole.width / 2
         cx = np.array([half_l, -half_l])[None, :]  # the front and back inner corners
         dx, dy, th = u[:, :1], u[:, 1:2], u[:, 2:3]
@@ -44,18 +56,12 @@ class FootprintSeparationTask(MinimumTask):
         # inner corners of j-1 (y = +sign half_w) in the frame of j
         y_b = -s * (cx - dx) + c * (sign * half_w - dy)
         values = np.hstack([sign * y_a - half_w, -sign * y_b - half_w]).ravel()
-        k = state.n_links
-        ones = np.ones((k, 2))
         cy_a = -sign * half_w
         cy_b = sign * half_w
-        # d(sign y_a) / d(dx, dy, dyaw)
-        da = sign[..., None] * np.stack([0.0 * ones, ones, c * cx - s * cy_a * ones], axis=-1)
-        # d(-sign y_b) / d(dx, dy, dyaw)
-        db = -sign[..., None] * np.stack(
-            [s * ones, -c * ones, -c * (cx - dx) - s * (cy_b - dy)], axis=-1
-        )
-        blocks = np.concatenate([da, db], axis=1)  # (k, 4, 3)
-        J_chain = np.zeros((4 * k, 3 * k))
-        links = np.arange(k)[:, None, None]
-        J_chain[4 * links + np.arange(4)[:, None], 3 * links + np.arange(3)] = blocks
-        return values, state.augment(np.zeros((4 * k, state.nv)), J_chain)
+        blocks = np.zeros((k, 4, 3))
+        blocks[:, :2, 1] = sign  # d(sign y_a) / d(dx, dy, dyaw)
+        blocks[:, :2, 2] = sign * (c * cx - s * cy_a)
+        blocks[:, 2:, 0] = -sign * s  # d(-sign y_b) / d(dx, dy, dyaw)
+        blocks[:, 2:, 1] = sign * c
+        blocks[:, 2:, 2] = sign * (c * (cx - dx) + s * (cy_b - dy))
+        return values, blocks

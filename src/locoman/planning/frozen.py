@@ -1,0 +1,258 @@
+"""Frozen-posture replanning (the paper's Table II): only the footstep chain moves.
+
+The final posture of a converged plan is attached rigidly to the last footprint of its final
+stance (the *anchor*; steps are added two at a time, so the anchor stays last). The final
+configuration is then that posture moved by the anchor's SE(2) pose, so the palm point and the
+CoM are fixed points of the anchor frame and the variables are the links alone. Both soles keep
+their relative pose, so the last link is fixed (it is never a variable, and two steps in place
+repeat it) and the CoM margin, the joint limits and self-collision are those of the converged
+plan. Each iteration solves one tiny dense QP (DAQP) over the free links: the horizontal hand
+error as the cost, step limits and a trust region as bounds, footprint separation, obstacle
+clearance and the anchor's motion as rows. No Pinocchio call is made.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import daqp
+import numpy as np
+import pinocchio as pin
+
+from locoman.planning.augmented import AugmentedRobot
+from locoman.planning.chain import FootstepChain
+from locoman.robots import Robot
+from locoman.tasks import (
+    FootprintSeparationTask,
+    ObstacleClearanceTask,
+)
+from locoman.tasks.footprint import S2
+from locoman.tasks.limits import StepLimitsTask
+
+DAMPING = 1e-6  # regularization of the QP's Hessian [1/m^2]
+HAND_STEP = 0.5  # [m], the largest hand correction asked for in one iteration
+ANCHOR_STEP = 0.5  # [m, rad], the largest motion of the anchor footprint in one iteration
+LINK_STEP = 0.2  # [m, rad], the largest change of a link in one iteration
+STALL_RATIO = 0.25  # an iteration that cuts the hand error by less than this stalls (the
+# problem is nearly linear: unconstrained Gauss-Newton steps cut it far more)
+INSERTION_GAIN = 0.005  # [m], the least a new step must cut the hand error to be useful
+USELESS_INSERTIONS = 2  # that many useless steps in a row: unreachable
+REPAIRS = 5  # iterations allowed to repair footprint constraints with the palm on the target
+DAQP_INF = 1e30
+
+
+def _se2(pose: np.ndarray) -> pin.SE3:
+    """The SE(3) of a ground pose (x, y, yaw)."""
+    return pin.SE3(pin.utils.rpyToMatrix(0.0, 0.0, float(pose[2])), np.array([*pose[:2], 0.0]))
+
+
+@dataclass(frozen=True)
+class FrozenPosture:
+    """A final posture attached to the last footprint of its final stance (the anchor).
+
+    Attributes:
+        base: free-flyer pose in the anchor frame.
+        joints: (nq - 7,) joint angles [rad].
+        hand: (3,) palm point in the anchor frame [m]. com: (3,) CoM in the anchor frame [m].
+    """
+
+    base: pin.SE3
+    joints: np.ndarray
+    hand: np.ndarray
+    com: np.ndarray
+
+    @staticmethod
+    def of(
+        q: np.ndarray, footsteps: np.ndarray, hand: np.ndarray, com: np.ndarray
+    ) -> FrozenPosture:
+        """The posture ``q`` standing on the last two ``footsteps`` (world poses); ``hand``
+        and ``com`` its palm point and CoM in the world [m]."""
+        anchor = footsteps[-1]
+        inverse = _se2(anchor).inverse()
+        return FrozenPosture(
+            base=inverse * pin.XYZQUATToSE3(q[:7]),
+            joints=q[7:].copy(),
+            hand=inverse.act(np.asarray(hand, dtype=float)),
+            com=inverse.act(np.asarray(com, dtype=float)),
+        )
+
+    def configuration(self, anchor: np.ndarray) -> np.ndarray:
+        """(nq,) the posture with its anchor footprint at ``anchor`` (x, y, yaw)."""
+        return np.concatenate([pin.SE3ToXYZQUAT(_se2(anchor) * self.base), self.joints])
+
+    def point(self, local: np.ndarray, anchor: np.ndarray) -> np.ndarray:
+        """(3,) world position of a point fixed in the anchor frame [m]."""
+        c, s = np.cos(anchor[2]), np.sin(anchor[2])
+        x, y = local[0], local[1]
+        return np.array([anchor[0] + c * x - s * y, anchor[1] + s * x + c * y, local[2]])
+
+
+@dataclass(frozen=True)
+class FrozenResult:
+    """The outcome of a frozen-posture replan.
+
+    Attributes:
+        links: (3k,) the links reached (the last iterate when not converged).
+        footsteps: (k+2, 3) their footstep poses [m, m, rad].
+        converged: True when the palm is within tolerance and every constraint holds.
+        reason: one line saying why not, else ``""``.
+        iterations: QP iterations done.
+    """
+
+    links: np.ndarray
+    footsteps: np.ndarray
+    converged: bool
+    reason: str
+    iterations: int
+
+
+class FrozenSolver:
+    """Moves the chain under a frozen posture until its palm point reaches a target.
+
+    Args:
+        robot: the robot (only its ``nv`` and step limits are read).
+        step_limits, separation: the planner's tasks (their values and Jacobians only).
+        hand_tolerance: [m].
+        max_iterations: QP iterations per replan.
+        max_steps: the most links.
+    """
+
+    def __init__(
+        self,
+        robot: Robot,
+        step_limits: StepLimitsTask,
+        separation: FootprintSeparationTask,
+        *,
+        hand_tolerance: float = 0.001,
+        max_iterations: int = 100,
+        max_steps: int = 60,
+    ):
+        self.robot = robot
+        self.step_limits = step_limits
+        self.separation = separation
+        self.hand_tolerance = hand_tolerance
+        self.max_iterations = max_iterations
+        self.max_steps = max_steps
+
+    def solve(
+        self,
+        posture: FrozenPosture,
+        chain: FootstepChain,
+        links: np.ndarray,
+        target: np.ndarray,
+        clearance: ObstacleClearanceTask,
+        *,
+        locked: int = 0,
+        deadline: float = np.inf,
+    ) -> FrozenResult:
+        """Links that bring the palm point to ``target`` [m], from ``links``; the first
+        ``locked`` links do not move; iterating stops at ``deadline`` (`time.perf_counter`)."""
+        target = np.asarray(target, dtype=float)
+        dz = abs(posture.hand[2] - target[2])
+        if dz > self.hand_tolerance:
+            why = f"a frozen posture keeps the palm height: {dz:.3f} m off"
+            return FrozenResult(links, chain.footsteps(links), False, why, 0)
+        aug = AugmentedRobot(self.robot, chain)
+        links = np.asarray(links, dtype=float).copy()
+        e_previous, useless, repairs = np.inf, 0, 0
+        insertions: list[float] = []  # hand error when each pair of steps was added
+        sides = chain.sides(links.size // 3)
+        lo, hi = self.step_limits.boxes(sides[2:])
+        for iteration in range(self.max_iterations + 1):
+            footsteps = chain.footsteps(links)
+            anchor = footsteps[-1]
+            e_vec = posture.point(posture.hand, anchor)[:2] - target[:2]
+            e = float(np.linalg.norm(e_vec))
+            rows = self._constraints(aug, links, sides, clearance)
+            violated = any(v.size and v.min() < minimum - 1e-4 for v, _, minimum in rows)
+            if e <= self.hand_tolerance:
+                if not violated:
+                    return FrozenResult(links, footsteps, True, "", iteration)
+                repairs += 1
+                if repairs > REPAIRS:
+                    why = "the palm is on the target but a footprint constraint stays violated"
+                    return FrozenResult(links, footsteps, False, why, iteration)
+            if time.perf_counter() > deadline:
+                why = f"out of time, the palm {e * 1000:.1f} mm away"
+                return FrozenResult(links, footsteps, False, why, iteration)
+            free = np.arange(3 * locked, links.size - 3)
+            stalled = e > max(self.hand_tolerance, (1.0 - STALL_RATIO) * e_previous)
+            if stalled or free.size == 0:
+                if stalled:
+                    no_gain = bool(insertions) and e > insertions[-1] - INSERTION_GAIN
+                    useless = useless + 1 if no_gain else 0
+                    if useless >= USELESS_INSERTIONS or links.size // 3 + 2 > self.max_steps:
+                        why = f"adding steps stopped helping: the palm stays {e:.3f} m away"
+                        return FrozenResult(links, footsteps, False, why, iteration)
+                    insertions.append(e)
+                links, e_previous = self._insert(chain, links), np.inf
+                sides = chain.sides(links.size // 3)
+                lo, hi = self.step_limits.boxes(sides[2:])
+                continue
+            J_anchor = chain.end_jacobian(footsteps)[:, free]
+            box = (
+                np.maximum(lo - links, -LINK_STEP)[free],
+                np.minimum(hi - links, LINK_STEP)[free],
+            )
+            links[free] += self._step(J_anchor, anchor, posture, e_vec, box, rows, free)
+            links = np.clip(links, lo, hi)
+            e_previous = e
+        why = f"no convergence within {self.max_iterations} iterations"
+        return FrozenResult(links, chain.footsteps(links), False, why, self.max_iterations)
+
+    def _constraints(
+        self,
+        aug: AugmentedRobot,
+        links: np.ndarray,
+        sides: tuple[str, ...],
+        clearance: ObstacleClearanceTask,
+    ) -> list[tuple[np.ndarray, np.ndarray, float]]:
+        """``(values, jacobian on the links, minimum)`` of footprint separation and, with
+        obstacles, clearance."""
+        k = links.size // 3
+        values, blocks = self.separation.link_rows(links, sides[2:])
+        J = np.zeros((k, 4, k, 3))
+        J[np.arange(k), :, np.arange(k), :] = blocks
+        rows = [(values, J.reshape(4 * k, 3 * k), self.separation.minimum)]
+        if clearance.obstacles:
+            f, J_aug = clearance.evaluate(aug.chain_state(links))
+            rows.append((f, J_aug[:, self.robot.nv :], clearance.minimum))
+        return rows
+
+    def _insert(self, chain: FootstepChain, links: np.ndarray) -> np.ndarray:
+        """``links`` with two steps in place (each foot back where it was, so the anchor keeps
+        its side), clipped into the step limits (the first new footprint moves forward when the
+        stance is staggered beyond the backward limit; the anchor follows it)."""
+        links = chain.step_in_place(chain.step_in_place(links))
+        return self.step_limits.clip(links, chain.sides(links.size // 3)[2:])
+
+    def _step(
+        self,
+        J_anchor: np.ndarray,
+        anchor: np.ndarray,
+        posture: FrozenPosture,
+        e_vec: np.ndarray,
+        box: tuple[np.ndarray, np.ndarray],
+        rows: Sequence[tuple[np.ndarray, np.ndarray, float]],
+        free: np.ndarray,
+    ) -> np.ndarray:
+        """The change of the ``free`` links: one dense QP. ``J_anchor`` (3, n) is the anchor's
+        Jacobian on them, ``box`` their bounds, ``rows`` the chain constraints."""
+        arm = posture.point(posture.hand, anchor)[:2] - anchor[:2]
+        J_hand = J_anchor[:2] + np.outer(S2 @ arm, J_anchor[2])
+        goal = -e_vec * min(1.0, HAND_STEP / float(np.linalg.norm(e_vec)))
+        n = free.size
+        H = J_hand.T @ J_hand + DAMPING * np.eye(n)
+        f = -J_hand.T @ goal
+        A = np.vstack([J[:, free] for _, J, _ in rows] + [J_anchor])
+        lower = [box[0]] + [minimum - v for v, _, minimum in rows] + [np.full(3, -ANCHOR_STEP)]
+        upper = [box[1]] + [np.full(v.size, DAQP_INF) for v, _, _ in rows]
+        upper.append(np.full(3, ANCHOR_STEP))
+        bl, bu = np.concatenate(lower), np.concatenate(upper)
+        bu = np.maximum(bu, bl)
+        x, _, flag, _ = daqp.solve(H, f, A, bu, bl, np.zeros(bu.size, dtype=np.intc))
+        if flag < 1:  # infeasible linearization: a plain least-squares step inside the box
+            x = np.clip(np.linalg.lstsq(J_hand, goal, rcond=None)[0], *box)
+        return np.asarray(x)

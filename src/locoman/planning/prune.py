@@ -1,0 +1,34 @@
+"""Fewer steps: a chain without a pair of planned footprints.
+
+Dropping footprints j and j+1 (one of each side) and merging their links into the next one keeps
+the sides of every later footprint; the merged step is clipped into the step limits, so the
+later footprints may move and the plan must be re-converged (the replanner does it).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from locoman.planning.chain import FootstepChain
+from locoman.planning.initial_guess import stance_of
+from locoman.planning.step_bound import fewest_steps
+from locoman.tasks import StepLimitsTask
+
+
+def without_pair(
+    chain: FootstepChain, links: np.ndarray, step_limits: StepLimitsTask, *, locked: int = 0
+) -> list[np.ndarray]:
+    """When the chain has more than two steps above the fewest its final stance needs: the
+    links (3k - 6,) without the last free pair of footprints before the final stance, then
+    without the first one (after the ``locked`` footprints); else no candidate. The merged
+    link is never the last one (the final stance keeps its two footprints)."""
+    poses = chain.footsteps(links)
+    k = links.size // 3
+    start, final = stance_of(poses[0], poses[1]), stance_of(poses[-1], poses[-2])
+    if k <= fewest_steps(start, final, step_limits.limits_left) + 2 or k - locked < 4:
+        return []
+    candidates = []
+    for j in sorted({k - 4, locked}, reverse=True):  # drop footprints j + 1 and j + 2
+        merged = chain.links_from_footsteps(np.delete(poses[2:], [j, j + 1], axis=0))
+        candidates.append(step_limits.clip(merged, chain.sides(merged.size // 3)[2:]))
+    return candidates

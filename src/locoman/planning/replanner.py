@@ -1,0 +1,278 @@
+"""Replanning while walking (the paper's Algorithm 2) from a warm plan state.
+
+The state is a converged `Plan`: its chain (the two current feet, the links) and its final
+posture. `Replanner.on_step_landed` re-roots the chain at the foot that just landed, at its
+measured pose: the landed footprint becomes footprint 0, the links before it drop, and the rest
+of the plan (footprints and final posture) moves rigidly with the drift. `Replanner.set_target`
+moves the hand and gaze targets; `Replanner.replan` re-converges from the previous solution with
+one of `STRATEGIES`. A replan that fails or runs out of time leaves the current plan in place.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from locoman.errors import InvalidInput, UnknownChoice
+from locoman.planning.chain import FootstepChain
+from locoman.planning.frozen import FrozenPosture, FrozenSolver
+from locoman.planning.plan import Footstep, Plan
+from locoman.planning.planner import FootstepPlanner
+from locoman.planning.prune import without_pair
+from locoman.tasks import Obstacle, ObstacleClearanceTask
+from locoman.tasks.hand import validate_point
+
+STRATEGIES = ("full", "frozen", "timeout", "stop-and-go")
+STEP_PERIOD = 0.8  # [s], one stepping period: the `timeout` budget and the `stop-and-go` limit
+
+
+@dataclass(frozen=True)
+class ReplanResult:
+    """The outcome of one replan.
+
+    Attributes:
+        status: ``"reached"`` (the new plan reaches the target), ``"intermediate"`` (`timeout`:
+            the budget ran out in a state where every constraint holds; it was handed over),
+            or ``"failed"`` (the current plan was kept; ``reason`` says why).
+        plan: the current plan after the replan (the previous one when ``status == "failed"``).
+        reason: one line when failed or intermediate, else ``""``.
+        late: `stop-and-go` only: the replan took longer than a stepping period, so the
+            pattern generator should step in place until the plan is ready.
+        ms: wall time of the replan [ms].
+        iterations: iterations done.
+        strategy: the strategy used.
+    """
+
+    status: str
+    plan: Plan
+    reason: str
+    late: bool
+    ms: float
+    iterations: int
+    strategy: str
+
+    @property
+    def accepted(self) -> bool:
+        """True when the replan replaced the current plan."""
+        return self.status != "failed"
+
+
+class Replanner:
+    """Keeps a plan up to date while the robot walks and the target moves.
+
+    Args:
+        planner: the planner that made ``plan`` (its tasks and tolerances are reused).
+        plan: a reached plan: the warm state.
+        strategy: one of `STRATEGIES`.
+        obstacles: the ground obstacles (default: the plan's).
+        locked: the first ``locked`` planned footprints do not move (the swing foot is on its
+            way there); `on_step_landed` locks the next one.
+    """
+
+    def __init__(
+        self,
+        planner: FootstepPlanner,
+        plan: Plan,
+        *,
+        strategy: str = "full",
+        obstacles: Sequence[Obstacle] | None = None,
+        locked: int = 0,
+    ):
+        if strategy not in STRATEGIES:
+            raise UnknownChoice("replanning strategy", strategy, STRATEGIES)
+        if not plan.reached:
+            raise InvalidInput(f"a replanner starts from a reached plan, got {plan.status!r}")
+        if not (isinstance(locked, int) and 0 <= locked <= plan.steps):
+            raise InvalidInput(f"locked must be an integer in [0, {plan.steps}], got {locked!r}")
+        self.planner = planner
+        self.strategy = strategy
+        self.clearance = ObstacleClearanceTask(
+            planner.sole,
+            obstacles=plan.obstacles if obstacles is None else obstacles,
+            margin=planner.obstacle_margin,
+        )
+        self.frozen = FrozenSolver(
+            planner.robot,
+            planner.step_limits,
+            planner.separation,
+            hand_tolerance=planner.hand_tolerance,
+            max_steps=planner.max_steps,
+        )
+        self.target = plan.target.copy()
+        self.locked = locked
+        self.plan: Plan = plan
+        self.chain: FootstepChain
+        self.links: np.ndarray
+        self.q: np.ndarray
+        self.posture: FrozenPosture
+        self._adopt(plan)
+
+    # -- events ------------------------------------------------------------------------------
+    def set_target(self, target: Sequence[float] | np.ndarray) -> None:
+        """Move the hand and gaze targets to ``target`` (3,) [m]; takes effect at `replan`."""
+        self.target = validate_point(target, "target")
+
+    def on_step_landed(self, side: str, measured_pose: Sequence[float] | np.ndarray) -> None:
+        """Re-root the chain at planned footprint 1, which the ``side`` foot just landed on,
+        at its ``measured_pose`` (x, y, yaw) [m, m, rad]: the rest of the plan moves rigidly
+        with the drift, and the next planned footprint is locked."""
+        fs = self.plan.footsteps
+        if len(fs) < 3:
+            raise InvalidInput("no planned step left to land")
+        if side != fs[2].side:
+            raise InvalidInput(f"the next planned step is a {fs[2].side} step, not {side}")
+        measured = np.asarray(measured_pose, dtype=float)
+        if measured.shape != (3,) or not np.all(np.isfinite(measured)):
+            raise InvalidInput(f"measured_pose must be 3 finite numbers, got {measured_pose!r}")
+        poses = _poses(fs)
+        self.chain = FootstepChain(support=measured, other=poses[1], support_side=side)
+        self.links = self.links[3:]
+        moved = self.chain.footsteps(self.links)
+        anchor = moved[-1]
+        q = self.posture.configuration(anchor)
+        hand = self.posture.point(self.posture.hand, anchor)
+        self.plan = replace(
+            self.plan,
+            footsteps=_footsteps(self.chain, moved),
+            final_q=q,
+            hand_error=float(np.linalg.norm(hand - self.plan.target)),
+            com=self.posture.point(self.posture.com, anchor),
+            history=[],
+        )
+        self.q = q
+        self.locked = min(1, self.links.size // 3)
+
+    # -- replanning --------------------------------------------------------------------------
+    def replan(self, *, budget_ms: float | None = None) -> ReplanResult:
+        """Re-converge from the current plan toward the current target.
+
+        Args:
+            budget_ms: wall-time budget [ms]; default a stepping period for `timeout`, none
+                for the others. A replan out of time is a failure, except for `timeout`, which
+                hands over an intermediate state when every constraint holds there.
+        """
+        t0 = time.perf_counter()
+        if budget_ms is None:
+            budget_ms = STEP_PERIOD * 1000 if self.strategy == "timeout" else np.inf
+        deadline = t0 + budget_ms / 1000
+        candidate = self._solve(self.links, deadline)
+        handed = self.strategy == "timeout" and candidate.status == "timeout"
+        accepted = candidate.reached or (handed and candidate.iterations > 0)
+        if accepted:
+            self._adopt(candidate, full=self.strategy != "frozen")
+            if candidate.reached:
+                self._fewer_steps(deadline)
+        ms = (time.perf_counter() - t0) * 1000
+        late = self.strategy == "stop-and-go" and ms > STEP_PERIOD * 1000
+        if not accepted:
+            reason = candidate.reason or "out of time"
+            return ReplanResult(
+                "failed", self.plan, reason, late, ms, candidate.iterations, self.strategy
+            )
+        self.plan = replace(self.plan, timing_ms=ms)
+        status = "reached" if candidate.reached else "intermediate"
+        return ReplanResult(
+            status, self.plan, candidate.reason, late, ms, candidate.iterations, self.strategy
+        )
+
+    def _solve(self, links: np.ndarray, deadline: float) -> Plan:
+        """The strategy's re-convergence from the current posture and ``links``."""
+        return (
+            self._frozen(links, deadline)
+            if self.strategy == "frozen"
+            else self._full(links, deadline)
+        )
+
+    def _full(self, links: np.ndarray, deadline: float) -> Plan:
+        """Algorithm 1 on every DoF, warm-started from the current posture and ``links``."""
+        return self.planner.resume(
+            self.q,
+            links,
+            self.chain,
+            self.target,
+            hand=self.plan.hand,
+            obstacles=self.clearance.obstacles,
+            orientation=self.plan.orientation,
+            locked=self.locked,
+            deadline=deadline,
+        )
+
+    def _frozen(self, links: np.ndarray, deadline: float) -> Plan:
+        """The chain alone under the frozen posture (no Pinocchio call), from ``links``."""
+        result = self.frozen.solve(
+            self.posture,
+            self.chain,
+            links,
+            self.target,
+            self.clearance,
+            locked=self.locked,
+            deadline=deadline,
+        )
+        footsteps = result.footsteps
+        anchor = footsteps[-1]
+        hand = self.posture.point(self.posture.hand, anchor)
+        return replace(
+            self.plan,
+            status="reached" if result.converged else "unreachable",
+            reason=result.reason,
+            target=self.target.copy(),
+            footsteps=_footsteps(self.chain, footsteps),
+            final_q=self.posture.configuration(anchor),
+            hand_error=float(np.linalg.norm(hand - self.target)),
+            com=self.posture.point(self.posture.com, anchor),
+            iterations=result.iterations,
+            history=[],
+        )
+
+    def _fewer_steps(self, deadline: float) -> None:
+        """While the plan has more than two steps above the fewest its final stance needs,
+        try it without a pair of footprints (`without_pair`), re-converged; keep the first
+        that reaches."""
+        limits = self.planner.step_limits
+        while True:
+            for links in without_pair(self.chain, self.links, limits, locked=self.locked):
+                candidate = self._solve(links, deadline)
+                if candidate.reached and candidate.steps < self.plan.steps:
+                    self._adopt(candidate, full=self.strategy != "frozen")
+                    break
+            else:
+                return
+
+    def _adopt(self, plan: Plan, *, full: bool = True) -> None:
+        """Make ``plan`` the current plan: its chain, links and (unless the posture stayed
+        frozen, ``full`` False) its posture."""
+        self.plan = plan
+        poses = _poses(plan.footsteps)
+        fs = plan.footsteps
+        if full:
+            self.chain = FootstepChain(support=poses[1], other=poses[0], support_side=fs[1].side)
+        self.links = self.chain.links_from_footsteps(poses[2:])
+        self.q = plan.final_q
+        if full:
+            robot = self.planner.robot
+            robot.forward(plan.final_q)
+            palm = robot.data.oMf[robot.frame_id(robot.palm_frame(plan.hand))].translation
+            self.posture = FrozenPosture.of(plan.final_q, poses, palm, plan.com)
+
+    def __repr__(self) -> str:
+        return (
+            f"Replanner(strategy={self.strategy!r}, {self.plan.steps} steps, "
+            f"target={np.round(self.target, 3).tolist()}, locked={self.locked})"
+        )
+
+
+def _poses(footsteps: Sequence[Footstep]) -> np.ndarray:
+    """(n, 3) poses (x, y, yaw) of footsteps."""
+    return np.array([[f.x, f.y, f.yaw] for f in footsteps])
+
+
+def _footsteps(chain: FootstepChain, poses: np.ndarray) -> list[Footstep]:
+    """Footsteps of a plan from the chain's poses (rows in plan order)."""
+    sides = chain.sides(len(poses) - 2)
+    return [
+        Footstep(s, float(x), float(y), float(yaw))
+        for s, (x, y, yaw) in zip(sides, poses, strict=True)
+    ]
