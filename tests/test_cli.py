@@ -55,3 +55,25 @@ def test_console_script_runs():
         [sys.executable, "-m", "locoman.cli", "--help"], capture_output=True, text=True, check=True
     )
     assert "plan" in out.stdout and "bench" in out.stdout
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["plan", "--target", "1.0", "0.0", "3.0"],
+        ["plan", "--target", "50.0", "0.0", "0.8"],
+        ["plan", "--target", "1.0", "0.0", "0.1", "--obstacle", "1.0", "0.0", "0.3"],
+    ],
+)
+def test_unreachable_plan_exits_1_with_one_line(argv, capsys, tmp_path):
+    path = tmp_path / "plan.json"
+    assert main([*argv, "--json", str(path)]) == 1
+    err = capsys.readouterr().err
+    assert err.startswith("locoman plan: ") and err.count("\n") == 1, err
+    assert '"status": "unreachable"' in path.read_text()
+
+
+def test_negative_obstacle_radius_exits_2(capsys):
+    assert main(["plan", "--target", "1", "0", "0.8", "--obstacle", "1", "1", "-0.2"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("locoman plan: ") and err.count("\n") == 1, err
