@@ -86,22 +86,40 @@ def _walk(*, n_steps: int, dx: float = 0.0, dy: float = 0.0, dyaw: float = 0.0) 
     )
 
 
-# (steps, dx [m], dy [m], dyaw [rad] per step, whether the ZMP stays inside >= 95 % of the time)
+# (steps, dx [m], dy [m], dyaw [rad] per step)
 WALKS = {
-    "forward": (10, 0.2, 0.0, 0.0, True),
-    "sideways": (6, 0.0, 0.1, 0.0, False),  # ZMP inside 91 % of the samples
-    "turn": (8, 0.0, 0.0, math.pi / 16, True),  # 90 degrees in place
-    "backward": (4, -0.2, 0.0, 0.0, True),
+    "forward": (10, 0.2, 0.0, 0.0),
+    "sideways": (6, 0.0, 0.1, 0.0),
+    "turn": (8, 0.0, 0.0, math.pi / 16),  # 90 degrees in place
+    "backward": (4, -0.2, 0.0, 0.0),
 }
+_RUNS: dict[str, Walk] = {}
+
+
+def _walk_named(name: str) -> Walk:
+    """Each walk simulated once per test session."""
+    if name not in _RUNS:
+        n_steps, dx, dy, dyaw = WALKS[name]
+        _RUNS[name] = _walk(n_steps=n_steps, dx=dx, dy=dy, dyaw=dyaw)
+    return _RUNS[name]
 
 
 @pytest.mark.parametrize("name", list(WALKS))
 def test_walk_without_falling_and_lands_on_the_footprints(name: str) -> None:
-    n_steps, dx, dy, dyaw, zmp_inside = WALKS[name]
-    walk = _walk(n_steps=n_steps, dx=dx, dy=dy, dyaw=dyaw)
+    walk = _walk_named(name)
     assert not walk.fell
-    assert len(walk.landing_position) >= n_steps
+    assert len(walk.landing_position) >= WALKS[name][0]
     assert walk.landing_position.max() < 0.01
     assert walk.landing_yaw.max() < 0.03
-    if zmp_inside:
-        assert walk.zmp_inside >= 0.95
+
+
+SIDEWAYS_ZMP = pytest.mark.xfail(
+    strict=True, reason="known gap: the sideways walk keeps the ZMP inside 91 % of the time"
+)
+
+
+@pytest.mark.parametrize(
+    "name", [pytest.param(n, marks=SIDEWAYS_ZMP) if n == "sideways" else n for n in WALKS]
+)
+def test_measured_zmp_stays_in_the_support_polygon(name: str) -> None:
+    assert _walk_named(name).zmp_inside >= 0.95
