@@ -10,7 +10,7 @@ import argparse
 import json
 import math
 import sys
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, NoReturn
 
@@ -182,44 +182,13 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
 
 # -- bench -----------------------------------------------------------------------------------
-def _bench_hqp(args: argparse.Namespace) -> dict[str, Any]:
-    from locoman.hqp.benchmark import format_table, run_benchmark
-
-    result = run_benchmark()
-    print(format_table(result))
-    return result
-
-
-def _bench_plan(args: argparse.Namespace) -> dict[str, Any]:
-    from locoman.planning.benchmark import format_table, run_benchmark
-
-    result = run_benchmark()
-    print(format_table(result))
-    return result
-
-
-def _bench_control(args: argparse.Namespace) -> dict[str, Any]:
-    from locoman.control.benchmark import format_table, run_benchmark
-
-    result = run_benchmark()
-    print(format_table(result))
-    return result
-
-
-def _bench_replan(args: argparse.Namespace) -> dict[str, Any]:
-    from locoman.planning.replan_benchmark import format_table, run_benchmark
-
-    result = run_benchmark(trials=args.trials)
-    print(format_table(result))
-    return result
-
-
-BENCHMARKS: dict[str, Callable[[argparse.Namespace], dict[str, Any]]] = {
-    "control": _bench_control,
-    "hqp": _bench_hqp,
-    "plan": _bench_plan,
-    "replan": _bench_replan,
+BENCHMARKS = {
+    "control": "locoman.control.benchmark",
+    "hqp": "locoman.hqp.benchmark",
+    "plan": "locoman.planning.benchmark",
+    "replan": "locoman.planning.replan_benchmark",
 }
+"""Benchmark name -> module with ``run_benchmark(**options) -> dict`` and ``format_table``."""
 
 
 def _add_bench(sub: Any) -> None:
@@ -236,7 +205,12 @@ def _add_bench(sub: Any) -> None:
 
 
 def _cmd_bench(args: argparse.Namespace) -> int:
-    result = BENCHMARKS[args.what](args)
+    import importlib
+
+    module = importlib.import_module(BENCHMARKS[args.what])
+    options = {"trials": args.trials} if args.what == "replan" else {}
+    result = module.run_benchmark(**options)
+    print(module.format_table(result))
     _write_json(args.json, result)
     return EXIT_OK
 
