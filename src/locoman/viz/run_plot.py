@@ -3,17 +3,14 @@ over time, the ZMP's margin in the support polygon and the hand's error."""
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 from matplotlib.axes import Axes
-from matplotlib.figure import Figure
-from matplotlib.patches import Polygon
 
 from locoman.scenarios.result import RunResult
-from locoman.viz.walk_plot import SIDE_COLORS
+from locoman.viz.footprints import SIDE_COLORS, draw_footprints, plane_figure, sole_corners
 
 # label, Trace field, columns, line style
 CURVES: tuple[tuple[str, str, dict[str, Any]], ...] = (
@@ -37,33 +34,10 @@ def plot_run(
     shaded in the stance foot's colour), and the ZMP margin inside the support polygon with the
     hand's error."""
     trace = result.trace
-    half = np.array([[1, 1], [-1, 1], [-1, -1], [1, -1]]) * [sole_length / 2, sole_width / 2]
-    soles = [
-        half @ np.array([[math.cos(f.yaw), math.sin(f.yaw)], [-math.sin(f.yaw), math.cos(f.yaw)]])
-        + [f.x, f.y]
-        for f in result.footsteps_executed
-    ]
+    soles = sole_corners(result.footsteps_executed, length=sole_length, width=sole_width)
     points = np.vstack([*soles, result.grasp_point[None, :2]])
-    extent = np.ptp(points, axis=0)
-    plane_height = float(np.clip(10.0 * extent[1] / max(extent[0], 1e-9), 1.8, 5.0))  # [in]
-    figure = Figure(figsize=(12, plane_height + 4.6), layout="constrained")
-    grid = figure.add_gridspec(2, 3, height_ratios=(plane_height + 0.8, 3.8))
-
-    plane = figure.add_subplot(grid[0, :])
-    for i, (step, corners) in enumerate(zip(result.footsteps_executed, soles, strict=True)):
-        start = i < 2
-        plane.add_patch(
-            Polygon(
-                corners,
-                closed=True,
-                facecolor=(*SIDE_COLORS[step.side], 0.08 if start else 0.18),
-                edgecolor=SIDE_COLORS[step.side],
-                linestyle="--" if start else "-",
-                linewidth=1.0,
-            )
-        )
-        if not start:
-            plane.annotate(str(i - 1), (step.x, step.y), ha="center", va="center", fontsize=7)
+    figure, grid, plane = plane_figure(points, min_height=1.8)
+    draw_footprints(plane, result.footsteps_executed, soles)
     for label, field, style in CURVES:
         plane.plot(*getattr(trace, field)[:, :2].T, label=label, **style)
     plane.plot(*result.grasp_point[:2], "x", color="tab:red", markersize=9, label="grasp point")
