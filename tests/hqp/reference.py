@@ -21,6 +21,7 @@ import numpy as np
 import proxsuite
 
 EPS_ABS = (1e-10, 1e-9, 1e-8)  # tried in turn: ProxQP may stall at the tightest
+MAX_ITER = 2_000  # per try: beyond it ProxQP ran for minutes on some problems (no answer)
 WIDEN = 1e-9
 VIOLATED = 1e-6
 BIG = 1e20  # proxsuite's stand-in for an infinite side
@@ -53,7 +54,7 @@ def _qp(H, rows, lb, ub, start):
         qp.settings.eps_rel = 0.0
         qp.settings.eps_primal_inf = 1e-15
         qp.settings.eps_dual_inf = 1e-15
-        qp.settings.max_iter = 20_000
+        qp.settings.max_iter = MAX_ITER
         qp.settings.initial_guess = proxsuite.proxqp.InitialGuess.WARM_START
         qp.init(
             H,

@@ -10,7 +10,8 @@ or returns lower levels worse than their optimum. So the violations are recomput
 answer is:
 
 * ``"optimal"`` only when it is certified without further solving: every level and every bound
-  is met (violation below ``FEAS_TOL * (1 + |side|)`` per row), hence no level can do better;
+  is met (each row within ``CERT_TOL * (1 + |side|)``, ``CERT_TOL`` 1e-6 being DAQP's own
+  primal tolerance), hence no level can do better;
 * ``"uncertified"`` when DAQP finished (flag 1 or 2) but some level is left violated: its
   point is returned as is;
 * a :class:`~locoman.errors.HqpError` when DAQP failed (negative flag).
@@ -24,19 +25,20 @@ import daqp
 import numpy as np
 
 from locoman.errors import HqpError
-from locoman.hqp.cascade import DAQP_EXIT, DAQP_INF, FEAS_TOL
+from locoman.hqp.cascade import DAQP_EXIT, DAQP_INF
 from locoman.hqp.level import FloatArray
 from locoman.hqp.solution import HqpSolution, LevelInfo, Status
 from locoman.hqp.validate import Problem
 
 EQUALITY = 5  # DAQP sense of an equality row
+CERT_TOL = 1e-6
 
 
 def _met(r: FloatArray, lo: FloatArray, up: FloatArray) -> bool:
-    """True when every ``r`` (m,) lies in ``[lo, up]`` within ``FEAS_TOL * (1 + |side|)``."""
-    lo_ok = r >= lo - FEAS_TOL * (1.0 + np.abs(lo))
-    up_ok = r <= up + FEAS_TOL * (1.0 + np.abs(up))
-    return bool(np.all(lo_ok) and np.all(up_ok))
+    """True when every ``r`` (m,) lies in ``[lo, up]`` within ``CERT_TOL * (1 + |side|)``."""
+    lo_ok = r >= lo - CERT_TOL * (1.0 + np.abs(lo))
+    up_ok = r <= up + CERT_TOL * (1.0 + np.abs(up))
+    return bool(lo_ok.all() and up_ok.all())
 
 
 def solve_daqp_native(problem: Problem, x0: FloatArray | None = None) -> HqpSolution:

@@ -44,9 +44,10 @@ class Level:
         name: the label.
         kind: ``"equality"`` (every row has ``lower == upper``), ``"inequality"`` or
             ``"empty"`` (no row).
+        pinned: (m,) mask of the equality rows (``lower == upper``).
     """
 
-    __slots__ = ("A", "_defect", "kind", "lower", "name", "upper")
+    __slots__ = ("A", "_defect", "kind", "lower", "name", "pinned", "upper")
 
     def __init__(self, A: ArrayLike, lower: ArrayLike, upper: ArrayLike, *, name: str = ""):
         self.name = str(name)
@@ -68,9 +69,10 @@ class Level:
             self._defect = (None, shape_defect)
         if self._defect is None:
             self._defect = _row_defect(self.A, self.lower, self.upper)
+        self.pinned = self.lower == self.upper
         if m == 0:
             self.kind = "empty"
-        elif np.array_equal(self.lower, self.upper):
+        elif self.pinned.all():
             self.kind = "equality"
         else:
             self.kind = "inequality"
@@ -128,7 +130,10 @@ class Level:
         if self.kind == "empty":
             return 0.0
         r = self.A @ x
-        d = np.maximum(self.lower - r, 0.0) + np.maximum(r - self.upper, 0.0)
+        if self.kind == "equality":
+            d = r - self.lower
+        else:
+            d = r - np.minimum(np.maximum(r, self.lower), self.upper)
         return float(d @ d)
 
     def __repr__(self) -> str:
@@ -136,7 +141,7 @@ class Level:
         name = f"{self.name!r}, " if self.name else ""
         if self.kind != "inequality":
             return f"Level({name}{self.kind}, {m}x{n})"
-        n_eq = int(np.count_nonzero(self.lower == self.upper))
+        n_eq = int(np.count_nonzero(self.pinned))
         n_two = int(np.count_nonzero(np.isfinite(self.lower) & np.isfinite(self.upper))) - n_eq
         n_one = m - n_eq - n_two
         return (

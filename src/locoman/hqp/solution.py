@@ -21,7 +21,7 @@ class Status(StrEnum):
         return self.value
 
 
-@dataclass(frozen=True)
+@dataclass(slots=True)
 class LevelInfo:
     """What happened to one level.
 

@@ -12,7 +12,7 @@ from locoman.errors import InvalidProblem
 from locoman.hqp.level import FloatArray, Level
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Problem:
     """A checked hierarchy.
 
@@ -31,22 +31,35 @@ class Problem:
 
 
 def _bound(value: ArrayLike | None, n: int, which: str, free: float) -> FloatArray:
+    """``value`` as an (n,) vector (a scalar is repeated, None is ``free`` everywhere)."""
     if value is None:
         return np.full(n, free)
     v = np.asarray(value, dtype=float)
     if v.ndim == 0:
-        v = np.full(n, float(v))
+        return np.full(n, float(v))
     if v.shape != (n,):
         raise InvalidProblem(f"{which} has shape {v.shape}, expected ({n},)")
-    wrong = np.isnan(v) | (v == -free)
-    if wrong.any():
-        i = int(np.argmax(wrong))
-        allowed = "-inf" if free < 0 else "+inf"
-        what = "nan" if np.isnan(v[i]) else f"{v[i]:+}"
-        raise InvalidProblem(
-            f"{which}[{i}] is {what} (only finite values and {allowed} are allowed)", row=i
-        )
-    return np.ascontiguousarray(v)
+    return v
+
+
+def _bound_defect(lower: FloatArray, upper: FloatArray) -> InvalidProblem:
+    """The first defect of the bounds: a NaN or a wrong infinity in lb, then in ub, then
+    ``lb > ub``."""
+    for which, v, wrong_inf, allowed in (
+        ("lb", lower, np.inf, "-inf"),
+        ("ub", upper, -np.inf, "+inf"),
+    ):
+        wrong = np.isnan(v) | (v == wrong_inf)
+        if wrong.any():
+            i = int(np.argmax(wrong))
+            what = "nan" if np.isnan(v[i]) else f"{v[i]:+}"
+            return InvalidProblem(
+                f"{which}[{i}] is {what} (only finite values and {allowed} are allowed)", row=i
+            )
+    i = int(np.argmax(lower > upper))
+    return InvalidProblem(
+        f"bounds contradict at index {i}: lb > ub ({lower[i]:g} > {upper[i]:g})", row=i
+    )
 
 
 def validate_problem(
@@ -57,13 +70,8 @@ def validate_problem(
     ``n`` is the column count of the first level (of ``lb`` or ``ub`` without levels).
     """
     levels = tuple(levels)
-    for i, level in enumerate(levels):
-        if not isinstance(level, Level):
-            raise InvalidProblem(
-                f"level {i}: expected a Level, got {type(level).__name__}", level=i
-            )
     if levels:
-        n = levels[0].n_cols
+        n = levels[0].n_cols if isinstance(levels[0], Level) else 0
     else:
         sizes = [np.size(b) for b in (lb, ub) if b is not None and np.ndim(b) == 1]
         if not sizes:
@@ -72,15 +80,17 @@ def validate_problem(
             )
         n = sizes[0]
     for i, level in enumerate(levels):
+        if not isinstance(level, Level):
+            raise InvalidProblem(
+                f"level {i}: expected a Level, got {type(level).__name__}", level=i
+            )
         level.check(i, n)
     lower = _bound(lb, n, "lb", -np.inf)
     upper = _bound(ub, n, "ub", np.inf)
-    crossed = lower > upper
-    if crossed.any():
-        i = int(np.argmax(crossed))
-        raise InvalidProblem(
-            f"bounds contradict at index {i}: lb > ub ({lower[i]:g} > {upper[i]:g})", row=i
-        )
+    if lb is None and ub is None:
+        return Problem(levels=levels, n=n, lb=lower, ub=upper, bounded=np.zeros(0, dtype=int))
+    if not ((lower <= upper) & (lower < np.inf) & (upper > -np.inf)).all():  # NaN fails too
+        raise _bound_defect(lower, upper)
     bounded = np.flatnonzero(np.isfinite(lower) | np.isfinite(upper))
     return Problem(levels=levels, n=n, lb=lower, ub=upper, bounded=bounded)
 
