@@ -5,4 +5,8 @@ footprints) -> walking pattern generator (ZMP preview control) -> stack-of-tasks
 simulator (MuJoCo or kinematic).
 """
 
+from locoman.threads import limit_blas_threads
+
 __version__ = "0.1.0"
+
+limit_blas_threads()

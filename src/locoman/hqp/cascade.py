@@ -64,6 +64,7 @@ from locoman.hqp.solution import HqpSolution, LevelInfo, Status
 from locoman.hqp.validate import Problem
 
 BoolArray = NDArray[np.bool_]
+IntArray = NDArray[np.intp]
 
 RANK_TOL = 1e-10
 FEAS_TOL = 1e-9
@@ -226,6 +227,7 @@ class _Cascade:
             self.blocks.append((np.eye(n)[b], problem.lb[b], problem.ub[b]))
         self._hard: _Hard | None = None
         self.iterations = 0
+        self.qp_active: IntArray = np.zeros(0, dtype=int)  # hard constraints active in the last QP
 
     @property
     def k(self) -> int:
@@ -282,7 +284,9 @@ class _Cascade:
             return dz
         reg = POLISH_REG * max(1.0, float(H.diagonal().max()))
         start = self._qp(H + reg * np.eye(self.k), g, None, where, convex=True)
-        dz = self._active_set(E, f, hard, start, max_iter=2 * hard.C.shape[0] + 10)
+        dz = self._active_set(
+            E, f, hard, start, max_iter=2 * hard.C.shape[0] + 10, active=self.qp_active
+        )
         if dz is not None:
             return dz
         return self._qp(H, g, None, where, convex=False)
@@ -295,11 +299,14 @@ class _Cascade:
         start: FloatArray | None,
         *,
         max_iter: int,
+        active: IntArray | None = None,
     ) -> FloatArray | None:
         """Primal active-set method for ``min ||E dz - f||^2`` under ``lo <= C (x + Z dz) <= up``.
 
         Starts at ``start`` (dz = 0 if None; feasible within the tolerances) with the
-        constraints active there as working set. Each iteration takes the min-norm step to the
+        constraints active there as working set, or with ``active`` (indices of hard
+        constraints, e.g. those with a multiplier in the QP that gave ``start``), each at the
+        side it is nearer. Each iteration takes the min-norm step to the
         least-squares optimum on the working set, stops at the first constraint that blocks it
         (which joins the set), or releases the constraint whose multiplier has the wrong sign.
         Returns None when the working set degenerates (dependent constraints) or after
@@ -310,8 +317,13 @@ class _Cascade:
         k = Z.shape[1]
         dz = np.zeros(k) if start is None else start
         cx = C @ self._move(dz)  # C (x + Z dz), kept up to date
-        at_lo, at_up = hard.activity(cx)
-        work = np.flatnonzero(at_lo | at_up).tolist()
+        if active is None:
+            at_lo, at_up = hard.activity(cx)
+            work = np.flatnonzero(at_lo | at_up).tolist()
+        else:
+            with np.errstate(invalid="ignore"):  # inf - inf on free sides
+                at_up = np.abs(up - cx) < np.abs(cx - lo)
+            work = active.tolist()
         upper = {i: bool(at_up[i]) for i in work}  # side of each working constraint
         pinned = {i: bool(lo[i] == up[i]) for i in work}
         first = True
@@ -456,6 +468,8 @@ class _Cascade:
                 problem={"H": H, "f": f, "A": A, "bupper": bu, "blower": bl},
             )
         self.iterations += int(info["iterations"])
+        p = 0 if hard is None else hard.C.shape[0]
+        self.qp_active = np.flatnonzero(np.asarray(info["lam"])[:p] != 0.0)
         return np.asarray(y[:k])
 
     # -- levels -----------------------------------------------------------------------------
