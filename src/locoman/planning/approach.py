@@ -5,12 +5,12 @@ The goal stance puts a nominal reach point (palm target in the stance frame) on 
 arm then clears the legs), 0.22 m to the hand's side. When obstacles block the straight walk,
 candidate stances around the target are tried (reach shortened, approach direction turned by
 up to 60 degrees), each reached along its shortest grid path, and the walk with the fewest
-steps wins.
+steps wins; a second walk, whose steps keep the soles off the obstacles, is the fallback.
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 
 import numpy as np
 
@@ -63,24 +63,29 @@ class Approach:
         """True when an obstacle lies within the clearance of the straight walk to ``goal``."""
         return any(segment_clearance(o, start[:2], goal[:2]) < self.clearance for o in obstacles)
 
-    def footsteps(
+    def walks(
         self,
         chain: FootstepChain,
         start: np.ndarray,
         goals: np.ndarray,
         obstacles: Sequence[Obstacle],
-    ) -> np.ndarray | None:
-        """(k, 3) footprints 1..k to the first of ``goals`` when its straight walk is clear,
-        else to the goal whose grid-path walk takes the fewest steps; None if none is reachable.
-        ``start`` is the current stance (x, y, yaw)."""
+    ) -> Iterator[np.ndarray]:
+        """Footprints 1..k (k, 3) of walks to a goal, best first: to the first of ``goals``
+        when its straight walk is clear, else to the goal whose grid-path walk takes the fewest
+        steps; then, near obstacles, the same with every step's sole kept free of them (a walk
+        that cuts a corner of the path can put a footprint in an obstacle, out of which the
+        optimizer may find no way). Nothing when no goal is reachable. ``start`` is the
+        current stance (x, y, yaw)."""
         if not self.blocked(start, goals[0], obstacles):
-            return self.walk.footsteps(chain, goals[0])
+            yield self.walk.footsteps(chain, goals[0])
+            if obstacles:
+                yield self.walk.footsteps(chain, goals[0], obstacles=obstacles)
+            return
         grid = Grid(
             start[:2], goals[:, :2], obstacles, clearance=self.clearance, resolution=GRID_RESOLUTION
         )
-        walks = [
-            self.walk.footsteps(chain, g, path)
-            for g in goals
-            if (path := grid.path(g[:2])) is not None
-        ]
-        return min(walks, key=len) if walks else None
+        routes = [(g, path) for g in goals if (path := grid.path(g[:2])) is not None]
+        for avoid in ((), obstacles):
+            walks = [self.walk.footsteps(chain, g, path, avoid) for g, path in routes]
+            if walks:
+                yield min(walks, key=len)

@@ -14,9 +14,16 @@ import numpy as np
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import dijkstra
 
-from locoman.tasks import Obstacle
+from locoman.tasks import DiscObstacle, Obstacle
 
 NEIGHBOURS = np.array([(-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1, 1)])
+
+
+def extent(o: Obstacle) -> tuple[np.ndarray, np.ndarray]:
+    """Lower and upper corners (2,) of the obstacle's bounding box [m]."""
+    if isinstance(o, DiscObstacle):
+        return o.center - o.radius, o.center + o.radius
+    return o.vertices.min(axis=0), o.vertices.max(axis=0)
 
 
 class Grid:
@@ -29,7 +36,9 @@ class Grid:
         obstacles: ground obstacles.
         clearance: minimal distance of a free cell centre to every obstacle [m].
         resolution: cell size [m].
-        border: extra room around the points [m].
+        border: extra room around the points [m]; the grid also covers every obstacle that
+            reaches into that room, with ``clearance`` and two cells around it (so that a path
+            can go around it).
     """
 
     def __init__(
@@ -46,6 +55,12 @@ class Grid:
         every = np.vstack([start, points])
         self.origin = every.min(axis=0) - border
         top = every.max(axis=0) + border
+        room = clearance + 2 * resolution
+        for o in obstacles:
+            low, high = extent(o)
+            if np.all(low <= top) and np.all(high >= self.origin):
+                self.origin = np.minimum(self.origin, low - room)
+                top = np.maximum(top, high + room)
         self.shape = tuple(int(v) for v in np.ceil((top - self.origin) / resolution) + 1)
         ii, jj = np.meshgrid(np.arange(self.shape[0]), np.arange(self.shape[1]), indexing="ij")
         centres = np.column_stack([ii.ravel(), jj.ravel()]) * resolution + self.origin
@@ -59,17 +74,28 @@ class Grid:
 
     def cell(self, p: np.ndarray) -> tuple[int, int]:
         """Index of the cell that holds ``p`` (clamped into the grid)."""
-        i, j = np.round((p - self.origin) / self.resolution).astype(int)
-        return int(np.clip(i, 0, self.shape[0] - 1)), int(np.clip(j, 0, self.shape[1] - 1))
+        i, j = self.cells(np.asarray(p, dtype=float)[None])[0]
+        return int(i), int(j)
+
+    def cells(self, points: np.ndarray) -> np.ndarray:
+        """(m, 2) indices of the cells that hold ``points`` (m, 2) (clamped into the grid)."""
+        index = np.round((points - self.origin) / self.resolution).astype(int)
+        return np.clip(index, 0, np.array(self.shape) - 1)
 
     def point(self, cell: tuple[int, int]) -> np.ndarray:
         """Centre of a cell [m]."""
         return np.array(cell, dtype=float) * self.resolution + self.origin
 
-    def visible(self, a: np.ndarray, b: np.ndarray) -> bool:
-        """True when the segment ``[a, b]`` crosses free cells only."""
-        n = int(np.ceil(np.linalg.norm(b - a) / (0.5 * self.resolution))) + 1
-        return not any(self.blocked[self.cell(a + t * (b - a))] for t in np.linspace(0.0, 1.0, n))
+    def farthest_visible(self, points: np.ndarray, i: int) -> int:
+        """The largest ``j > i`` such that the segment from ``points[i]`` to ``points[j]``
+        ((m, 2) [m]) crosses free cells only; ``i + 1`` when there is none."""
+        ends = points[i + 1 :] - points[i]
+        longest = float(np.max(np.linalg.norm(ends, axis=1)))
+        n = int(np.ceil(longest / (0.5 * self.resolution))) + 1
+        samples = points[i] + np.linspace(0.0, 1.0, n)[None, :, None] * ends[:, None, :]
+        row, col = self.cells(samples.reshape(-1, 2)).T
+        clear = np.flatnonzero(~self.blocked[row, col].reshape(len(ends), n).any(axis=1))
+        return i + 1 + int(clear[-1]) if clear.size else i + 1
 
     def _shortest_tree(self) -> np.ndarray:
         """Predecessor of every cell on its shortest 8-connected path from the start."""
@@ -107,15 +133,12 @@ class Grid:
             cells.append(np.unravel_index(node, self.shape))
             node = int(self._predecessors[node])
         inner = [self.point((int(i), int(j))) for i, j in cells[::-1][:-1]]
-        points = [self.start, *inner, np.asarray(goal, dtype=float)]
+        points = np.array([self.start, *inner, np.asarray(goal, dtype=float)])
         waypoints = [points[0]]
         i = 0
         while i < len(points) - 1:
-            j = len(points) - 1
-            while j > i + 1 and not self.visible(points[i], points[j]):
-                j -= 1
-            waypoints.append(points[j])
-            i = j
+            i = self.farthest_visible(points, i)
+            waypoints.append(points[i])
         return np.array(waypoints)
 
 

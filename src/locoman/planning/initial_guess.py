@@ -6,17 +6,20 @@ past an obstacle). A *stance* is the midpoint of two footprints and their mean h
 spanning the step limits (shrunk by a stride factor), that brings the stance nearest to its aim
 (distance over the stride plus turn over the turn rate): a point of the path ``lookahead``
 ahead, facing along it, then the goal stance itself. It turns and walks at once, so a target
-behind is approached walking backward while turning. The walk ends with the two feet on the
-goal stance.
+behind is approached walking backward while turning. Near obstacles, the steps that put the
+sole's centre within ``free`` of one are avoided (the aim cuts the corners of the path). The
+walk ends with the two feet on the goal stance.
 """
 
 from __future__ import annotations
+
+from collections.abc import Sequence
 
 import numpy as np
 
 from locoman.planning.chain import FootstepChain, compose, other_side, wrap_angle
 from locoman.robots import StepLimits
-from locoman.tasks import side_step_limits
+from locoman.tasks import Obstacle, side_step_limits
 from locoman.tasks.footprint import rot2
 
 
@@ -85,6 +88,8 @@ class WalkGuess:
         stride: fraction of the step limits used per step (keeps room for the optimizer).
         lookahead: the stance aims at the point of the path this far ahead [m].
         max_steps: give up after this many steps.
+        free: smallest distance of a sole's centre to an obstacle [m] (steps closer are taken
+            only when no other step is free).
     """
 
     def __init__(
@@ -95,12 +100,14 @@ class WalkGuess:
         stride: float = 0.95,
         lookahead: float = 0.5,
         max_steps: int = 150,
+        free: float = 0.0,
     ):
         self.limits = limits
         self.width = width
         self.stride = stride
         self.lookahead = lookahead
         self.max_steps = max_steps
+        self.free = free
         self._steps = {side: self._step_grid(side) for side in ("left", "right")}
         self._stride = float(self._steps["left"][:, 0].max())
         self._turn = float(np.ptp(self._steps["left"][:, 2])) / 2
@@ -119,11 +126,16 @@ class WalkGuess:
         return nominal[:, None] + self.stride * (box - nominal[:, None])
 
     def footsteps(
-        self, chain: FootstepChain, goal: np.ndarray, waypoints: np.ndarray | None = None
+        self,
+        chain: FootstepChain,
+        goal: np.ndarray,
+        waypoints: np.ndarray | None = None,
+        obstacles: Sequence[Obstacle] = (),
     ) -> np.ndarray:
         """(k, 3) poses of footprints 1..k that walk from the chain's root to ``goal``.
 
-        ``waypoints`` (m, 2), when given, is a path of the stance centre ending at the goal.
+        ``waypoints`` (m, 2), when given, is a path of the stance centre ending at the goal;
+        the steps keep the soles' centres ``free`` from the ``obstacles`` where they can.
         """
         previous, side = chain.support, chain.support_side
         stance = stance_of(chain.support, chain.other)
@@ -139,7 +151,7 @@ class WalkGuess:
                 point = lookahead(path, stance[:2], self.lookahead)
                 d = point - stance[:2]
                 aim = np.array([point[0], point[1], np.arctan2(d[1], d[0])])
-            foot = self._best_step(previous, side, aim)
+            foot = self._best_step(previous, side, aim, obstacles)
             poses.append(foot)
             stance = foot_of(foot, other_side(side), self.width)
             previous = foot
@@ -151,10 +163,12 @@ class WalkGuess:
                 break
         return np.array(poses).reshape(-1, 3)
 
-    def _best_step(self, previous: np.ndarray, side: str, aim: np.ndarray) -> np.ndarray:
+    def _best_step(
+        self, previous: np.ndarray, side: str, aim: np.ndarray, obstacles: Sequence[Obstacle]
+    ) -> np.ndarray:
         """The footprint of ``side``, one step within the limits from ``previous``, whose stance
         is nearest to ``aim`` (x, y, yaw): distance over the stride plus turn over the turn
-        rate, i.e. the steps still to go."""
+        rate, i.e. the steps still to go; among the steps free of ``obstacles`` if any."""
         steps = self._steps[side]
         c, s = np.cos(previous[2]), np.sin(previous[2])
         x = previous[0] + c * steps[:, 0] - s * steps[:, 1]
@@ -165,6 +179,10 @@ class WalkGuess:
         cy = y - np.cos(yaw) * sign * self.width / 2
         turn = np.abs((yaw - aim[2] + np.pi) % (2 * np.pi) - np.pi)
         cost = np.hypot(cx - aim[0], cy - aim[1]) / self._stride + turn / self._turn
+        if obstacles:
+            centres = np.column_stack([x, y])
+            gap = np.min([o.signed_distance(centres) for o in obstacles], axis=0)
+            cost = np.where(gap < self.free, cost + 1e3 + 1e3 * (self.free - gap), cost)
         i = int(np.argmin(cost))
         return np.array([x[i], y[i], yaw[i]])
 

@@ -7,15 +7,16 @@ minimum (the hand error stops decreasing) with the hand error above tolerance, a
 is added as a step in place, so that nothing jumps. A reached plan (every constraint holds, the
 palm on the target) then tries one step less while it has a step in place last or more steps
 than its final stance needs. The goal is unreachable when adding steps stops helping, when the
-iteration cap is hit, or at once when it is out of range (too high, below the ground, too far,
-inside an obstacle). Iterations start from zero links (the plain Algorithm 1) or from a walking
-guess of the chain (`locoman.planning.approach`); the other start is tried when one fails.
+iteration cap is hit, at a fixed point short of a plan (a step that moves nothing), or at once
+when it is out of range (too high, below the ground, too far, inside an obstacle). Iterations
+start from zero links (the plain Algorithm 1) or from walking guesses of the chain
+(`locoman.planning.approach`); the next start is tried when one fails.
 """
 
 from __future__ import annotations
 
 import time
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -54,7 +55,7 @@ from locoman.tasks import (
 )
 from locoman.tasks.hand import Orientation, validate_orientation, validate_point
 
-GUESSES = ("auto", "walk", "none")
+GUESSES = ("auto", "walk", "straight", "none")
 GAINS = {"hand": (1.0, 0.15), "gaze": (1.0, 0.3), "posture": (0.3, 0.5), "nominal_step": (0.3, 0.2)}
 """Gain and largest norm of an equality task's target change per iteration, by task name
 (others: gain 1, no limit)."""
@@ -68,6 +69,7 @@ USELESS_INSERTIONS = 2  # that many useless steps in a row: unreachable
 WALK_BEYOND = 0.3  # [m], goal stances farther away start from the walking guess
 MAX_REMOVALS = 4  # attempts at one step less per plan
 REMOVAL_ITERATIONS = 15  # iterations an attempt may take to reach again
+FIXED_POINT_STEP = 1e-7  # a step this small (every variable) short of a plan: stuck
 SAFE_SOLE_SLACK = 10.0  # an intermediate state handed over at a deadline: soles within 1 mm
 
 
@@ -145,8 +147,10 @@ class FootstepPlanner:
             are unreachable at once [m].
         max_steps: most steps of a plan.
         initial_guess: ``"auto"`` (a walking guess of the chain when the goal stance lies more
-            than 0.3 m away, else zero links; the other start when the first fails), ``"walk"``
-            (the guess only) or ``"none"`` (zero links only: the plain Algorithm 1).
+            than 0.3 m away, else zero links; the next start when one fails), ``"walk"``
+            (the guesses only), ``"straight"`` (the guess walking straight to the goal stance,
+            obstacles ignored: a comparison for obstacles in the way) or ``"none"`` (zero links
+            only: the plain Algorithm 1).
         stall_ratio: a local minimum is an iteration that cuts the hand error by less than
             this fraction.
         trust_region: per-iteration step bounds (default `TrustRegion()`).
@@ -213,7 +217,11 @@ class FootstepPlanner:
         # a stance's footprints reach this far from its centre, plus margins
         clearance = float(np.hypot(self.sole.length / 2, (self.width + self.sole.width) / 2))
         self.approach = Approach(
-            WalkGuess(desc.step_limits, width=self.width),
+            WalkGuess(
+                desc.step_limits,
+                width=self.width,
+                free=float(np.hypot(self.sole.length, self.sole.width)) / 2 + self.obstacle_margin,
+            ),
             clearance=clearance + self.obstacle_margin + 0.03,
         )
         self.reach_height = {side: reach_height(robot, side) for side in SIDES}
@@ -423,37 +431,39 @@ class FootstepPlanner:
         target: np.ndarray,
         hand: str,
         obstacles: tuple[Obstacle, ...],
-    ) -> list[tuple[np.ndarray, np.ndarray]]:
-        """Initial points to iterate from, in order (the next one is tried when a run ends
-        unreachable): zero links at ``q0`` (Algorithm 1 from scratch) and the walking guess
-        with half-sitting moved onto its final stance. With ``initial_guess="auto"`` the guess
-        comes first when its goal stance lies more than `WALK_BEYOND` away; ``"none"`` and
-        ``"walk"`` use one start only (``"walk"`` falls back to zero links when no walk
-        reaches a goal stance)."""
+    ) -> Iterator[tuple[np.ndarray, np.ndarray]]:
+        """Initial points to iterate from, in order, each made when the previous run ended
+        unreachable: zero links at ``q0`` (Algorithm 1 from scratch) and the walking guesses
+        (`Approach.walks`: the best walk, then near obstacles one that keeps the soles off
+        them) with half-sitting moved onto their final stance. With ``initial_guess="auto"``
+        the guesses come first when the goal stance lies more than `WALK_BEYOND` away;
+        ``"none"`` uses zero links only, ``"walk"`` and ``"straight"`` the guesses only (zero
+        links when no walk reaches a goal stance); ``"straight"`` plans its guess as if there
+        were no obstacles."""
         scratch = (q0, np.zeros(0))
         if self.initial_guess == "none":
-            return [scratch]
-        goals = self.approach.goals(stance, target, hand, obstacles)
-        walk = self._walk(run.aug.chain, stance, goals, obstacles) if goals.size else None
-        if walk is None:  # every stance near the target is blocked or cut off
-            return [scratch]
-        if self.initial_guess == "walk":
-            return [walk]
-        far = np.linalg.norm(goals[0][:2] - stance[:2]) > WALK_BEYOND
-        return [walk, scratch] if far else [scratch, walk]
+            yield scratch
+            return
+        seen = () if self.initial_guess == "straight" else obstacles
+        goals = self.approach.goals(stance, target, hand, seen)
+        chain = run.aug.chain
+        routes = self.approach.walks(chain, stance, goals, seen) if goals.size else iter(())
+        walks = (self._guess(chain, poses) for poses in routes)
+        first = next(walks, None)
+        if first is None:  # every stance near the target is blocked or cut off
+            yield scratch
+            return
+        near = np.linalg.norm(goals[0][:2] - stance[:2]) <= WALK_BEYOND
+        if self.initial_guess == "auto" and near:
+            yield scratch
+        yield first
+        yield from walks
+        if self.initial_guess == "auto" and not near:
+            yield scratch
 
-    def _walk(
-        self,
-        chain: FootstepChain,
-        stance: np.ndarray,
-        goals: np.ndarray,
-        obstacles: tuple[Obstacle, ...],
-    ) -> tuple[np.ndarray, np.ndarray] | None:
-        """The walking guess: links of the approach's footsteps, half-sitting on its final
-        stance; None when no goal stance can be walked to."""
-        poses = self.approach.footsteps(chain, stance, goals, obstacles)
-        if poses is None:
-            return None
+    def _guess(self, chain: FootstepChain, poses: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The initial point of a walk: the links of footprints ``poses`` (k, 3), clipped into
+        the step limits, and half-sitting on their final stance."""
         links = self._clip(chain, chain.links_from_footsteps(poses))
         final = chain.footsteps(links)
         return _moved_half_sitting(self.robot, stance_of(final[-1], final[-2])), links
@@ -482,6 +492,7 @@ class FootstepPlanner:
         best: tuple[np.ndarray, np.ndarray] | None = None  # the last reached point
         safe: tuple[np.ndarray, np.ndarray] | None = None  # the last iterate within constraints
         removals, removed_at = 0, done
+        stuck = False
         for iteration in range(done + 1, done + self.max_iterations + 1):
             state = aug.state(q, links)
             run.history.append(state.footsteps.copy())
@@ -523,20 +534,24 @@ class FootstepPlanner:
                 dx = self._step(run, state, values)
             except HqpError as err:
                 return self._unreachable(run, f"the QP solver failed: {err}", q0, iteration, t0)
+            stuck = float(np.max(np.abs(dx), initial=0.0)) < FIXED_POINT_STEP
+            if stuck:  # every later iteration would repeat this one
+                break
             q, links = aug.integrate(q, links, dx)
             q, links = self.robot.clip_to_limits(q), self._clip(aug.chain, links)
             e_previous = e
+        if stuck and deadline < np.inf:
+            return self._late(run, best, safe, q0, iteration, t0)
         if best is not None:
-            return self._reached(run, aug.state(*best), done + self.max_iterations, t0)
+            return self._reached(run, aug.state(*best), iteration, t0)
         state = aug.state(q, links)
         unmet = self._unmet(run, state, {t: t.evaluate(state) for t in run.row_tasks})
-        return self._unreachable(
-            run,
-            f"no convergence within {self.max_iterations} iterations ({'; '.join(unmet)})",
-            q0,
-            done + self.max_iterations,
-            t0,
+        why = (
+            f"stuck at a fixed point after {iteration - done} iterations"
+            if stuck
+            else f"no convergence within {self.max_iterations} iterations"
         )
+        return self._unreachable(run, f"{why} ({'; '.join(unmet)})", q0, iteration, t0)
 
     def _removable(self, state: AugmentedState, locked: int) -> bool:
         """True when a reached plan should try one step less: its last step is a step in

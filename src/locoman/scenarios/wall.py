@@ -1,0 +1,150 @@
+"""The wall scenario: a ball behind a long wall, reached by walking around it.
+
+The robot starts at the origin facing +x. A wall (a box standing on the ground) runs along y
+across its path, its centre line ``wall_distance`` ahead; the ball lies on the ground behind it,
+hidden from the start (`WallScenario.hides`). The plain optimizer (zero links,
+`FootstepPlanner(initial_guess="none")`) stalls with the chain pressed against the wall; the
+planner's default initial guess walks a grid path around it (``docs/scenarios/wall.md``). The
+ball's grasp point is its top, as in `BallScenario`.
+
+For the planner the wall is a `PolygonObstacle` (`WallScenario.obstacles`): its base grown by
+``BODY_CLEARANCE`` on every side. The footprint-obstacle clearance alone would let a step
+straddle a 0.1 to 0.2 m thick wall (a swing over it), and would let the body brush it.
+
+Ranges (checked, `InvalidInput` outside; `WallScenario.randomized` draws within ``RANDOM``):
+
+| parameter | range | default |
+|---|---|---|
+| ``center``: the ball's centre; x beyond the wall's far face by | 0.6 .. 1.5 m | (2.0, 0.0, 0.10) |
+| ``center`` y | -0.6 .. 0.6 m | |
+| ``wall_distance``: x of the wall's centre line | 0.8 .. 1.5 m | 1.0 |
+| ``wall_offset``: y of the wall's centre | -0.5 .. 0.5 m | 0.0 |
+| ``wall_length`` | 1.0 .. 3.0 m | 2.0 |
+| ``wall_thickness`` | 0.1 .. 0.2 m | 0.15 |
+| ``wall_height`` | 1.0 .. 2.0 m | 1.2 |
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from locoman.errors import InvalidInput
+from locoman.scenarios.ball import DEFAULT_RADIUS, BallScenario
+from locoman.sim.objects import SceneObject, Wall
+from locoman.tasks import PolygonObstacle
+
+RANGES = {
+    "behind": (0.6, 1.5),
+    "ball_y": (-0.6, 0.6),
+    "wall_distance": (0.8, 1.5),
+    "wall_offset": (-0.5, 0.5),
+    "wall_length": (1.0, 3.0),
+    "wall_thickness": (0.1, 0.2),
+    "wall_height": (1.0, 2.0),
+}
+"""Accepted range [m] of each parameter (``behind``: the ball's centre beyond the wall's far
+face; ``ball_y``: its y)."""
+RANDOM = {"behind": (0.8, 1.2), "ball_y": (-0.3, 0.3), "wall_offset": (-0.2, 0.2)}
+"""Ranges [m] that `WallScenario.randomized` draws uniformly from (the rest at defaults)."""
+BODY_CLEARANCE = 0.15
+"""[m] the planner's obstacle is the wall's base grown by this much on every side."""
+
+
+class WallScenario(BallScenario):
+    """A ball on the ground behind a wall across the robot's path.
+
+    Args (all [m], ranges in ``RANGES``):
+        center: the ball's centre (on the ground: z = radius).
+        wall_distance: x of the wall's centre line; the wall runs along y.
+        wall_offset: y of the wall's centre.
+        wall_length, wall_thickness, wall_height: the wall's box.
+        radius: the ball's radius.
+        hand: the hand that goes to the ball.
+    """
+
+    name = "wall"
+
+    def __init__(
+        self,
+        *,
+        center: Sequence[float] | np.ndarray = (2.0, 0.0, DEFAULT_RADIUS),
+        wall_distance: float = 1.0,
+        wall_offset: float = 0.0,
+        wall_length: float = 2.0,
+        wall_thickness: float = 0.15,
+        wall_height: float = 1.2,
+        radius: float = DEFAULT_RADIUS,
+        hand: str = "right",
+    ):
+        super().__init__(center=center, radius=radius, hand=hand, grasp="top")
+        values = {
+            "wall_distance": wall_distance,
+            "wall_offset": wall_offset,
+            "wall_length": wall_length,
+            "wall_thickness": wall_thickness,
+            "wall_height": wall_height,
+            "behind": self.center[0] - wall_distance - wall_thickness / 2,
+            "ball_y": self.center[1],
+        }
+        for key, value in values.items():
+            lo, hi = RANGES[key]
+            if not (np.isfinite(value) and lo <= value <= hi):
+                raise InvalidInput(f"wall scenario: {key} must be in [{lo}, {hi}] m, got {value:g}")
+        self.wall = Wall(
+            name="wall",
+            position=(float(wall_distance), float(wall_offset)),
+            length=float(wall_length),
+            yaw=np.pi / 2,
+            thickness=float(wall_thickness),
+            height=float(wall_height),
+        )
+
+    @classmethod
+    def randomized(cls, seed: int, *, hand: str = "right") -> WallScenario:
+        """The default scene with the ball's ``behind`` and ``ball_y`` and the wall's
+        ``wall_offset`` drawn uniformly from ``RANDOM`` by ``seed``."""
+        rng = np.random.default_rng(seed)
+        draw = {key: float(rng.uniform(lo, hi)) for key, (lo, hi) in RANDOM.items()}
+        wall = cls()
+        far_face = wall.wall.position[0] + wall.wall.thickness / 2
+        center = (far_face + draw["behind"], draw["ball_y"], wall.radius)
+        return cls(center=center, wall_offset=draw["wall_offset"], radius=wall.radius, hand=hand)
+
+    def objects(self) -> list[SceneObject]:
+        return [*super().objects(), self.wall]
+
+    def obstacles(self, grow: float = BODY_CLEARANCE) -> list[PolygonObstacle]:
+        """The planner's obstacles: the wall's base rectangle grown by ``grow`` [m]."""
+        w = self.wall
+        half = np.array([w.length / 2 + grow, w.thickness / 2 + grow])
+        corners = np.array([[1, 1], [-1, 1], [-1, -1], [1, -1]]) * half
+        c, s = np.cos(w.yaw), np.sin(w.yaw)
+        return [PolygonObstacle(corners @ np.array([[c, s], [-s, c]]) + w.position)]
+
+    def first_guess(self) -> np.ndarray:
+        """(3,) the grasp point the robot heads for while the ball is hidden: that of a ball
+        in the middle of the ``RANDOM`` ranges behind this wall [m]."""
+        far_face = self.wall.position[0] + self.wall.thickness / 2
+        behind, ball_y = (float(np.mean(RANDOM[key])) for key in ("behind", "ball_y"))
+        return np.array([far_face + behind, ball_y, 2 * self.radius])
+
+    def hides(self, eye: Sequence[float] | np.ndarray, point: Sequence[float] | np.ndarray) -> bool:
+        """True when the wall blocks the sight line from ``eye`` (3,) to ``point`` (3,) [m]
+        (sampled every centimetre)."""
+        (base,) = self.obstacles(grow=0.0)
+        a, b = np.asarray(eye, dtype=float), np.asarray(point, dtype=float)
+        t = np.linspace(0.0, 1.0, max(2, int(np.linalg.norm(b[:2] - a[:2]) / 0.01) + 1))
+        line = a + t[:, None] * (b - a)
+        return bool(
+            np.any((base.signed_distance(line[:, :2]) < 0) & (line[:, 2] < self.wall.height))
+        )
+
+    def __repr__(self) -> str:
+        w = self.wall
+        return (
+            f"WallScenario(wall at ({w.position[0]:g}, {w.position[1]:g}), {w.length:g} x "
+            f"{w.thickness:g} x {w.height:g} m, ball at {np.round(self.center, 3).tolist()}, "
+            f"{self.hand} hand)"
+        )
