@@ -1,6 +1,7 @@
-"""Walking in MuJoCo: pattern generator + whole-body controller + foot force difference control
-on the position servos, no planner. Each walk is measured once: no fall, every landed sole on
-its footprint, the measured ZMP (from the contacts) inside the support polygon."""
+"""Walking in MuJoCo: pattern generator + whole-body controller + walking stabilizer (foot force
+difference control, DCM feedback) on the position servos, no planner. Each walk is measured
+once: no fall, every landed sole on its footprint, the measured ZMP (from the contacts) inside
+the support polygon and close to the pattern's reference."""
 
 from __future__ import annotations
 
@@ -10,7 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 import pytest
 
-from locoman.control import FootForceDifference, WholeBodyController, standing_configuration
+from locoman.control import WalkingStabilizer, WholeBodyController, standing_configuration
 from locoman.robots import Robot
 from locoman.sim import MujocoSim
 from locoman.tasks.com_polygon import edge_distances
@@ -54,14 +55,15 @@ def _walk(*, n_steps: int, dx: float = 0.0, dy: float = 0.0, dyaw: float = 0.0) 
     generator = PatternGenerator(feet["left"], feet["right"], zc=ZC, steps=steps, dt=DT)
     controller = WholeBodyController(robot, dt=DT)
     controller.set_posture(q0)
-    stabilizer = FootForceDifference(dt=DT)
+    stabilizer = WalkingStabilizer(robot, zc=ZC, dt=DT)
     q_ref = q0
     inside: list[bool] = []
     errors: list[float] = []
     position: list[float] = []
     yaws: list[float] = []
     while not generator.finished and not sim.status.fallen:
-        sample = stabilizer.correct(generator.sample(), sim.foot_forces())
+        reference = generator.sample()
+        sample = stabilizer.correct(reference, sim)
         controller.track(sample)
         out = controller.step(q_ref)
         q_ref = out.q_des
@@ -69,7 +71,7 @@ def _walk(*, n_steps: int, dx: float = 0.0, dy: float = 0.0, dyaw: float = 0.0) 
         zmp, polygon = sim.zmp(), sim.support_polygon()
         if zmp is not None and len(polygon) >= 3:
             inside.append(float(np.min(edge_distances(polygon, zmp[:2])[0])) >= 0.0)
-            errors.append(float(np.linalg.norm(zmp[:2] - sample.zmp_ref)))
+            errors.append(float(np.linalg.norm(zmp[:2] - reference.zmp_ref)))
         in_flight = generator.step_in_flight
         generator.tick()
         if in_flight is not None and generator.step_in_flight != in_flight:
@@ -113,13 +115,11 @@ def test_walk_without_falling_and_lands_on_the_footprints(name: str) -> None:
     assert walk.landing_yaw.max() < 0.03
 
 
-SIDEWAYS_ZMP = pytest.mark.xfail(
-    strict=True, reason="known gap: the sideways walk keeps the ZMP inside 91 % of the time"
-)
-
-
-@pytest.mark.parametrize(
-    "name", [pytest.param(n, marks=SIDEWAYS_ZMP) if n == "sideways" else n for n in WALKS]
-)
+@pytest.mark.parametrize("name", list(WALKS))
 def test_measured_zmp_stays_in_the_support_polygon(name: str) -> None:
     assert _walk_named(name).zmp_inside >= 0.95
+
+
+@pytest.mark.parametrize("name", list(WALKS))
+def test_measured_zmp_follows_the_reference(name: str) -> None:
+    assert _walk_named(name).zmp_error <= 0.02

@@ -28,6 +28,7 @@ from locoman.control.stabilizer import FootForceDifference
 from locoman.control.stack import LevelRows, ResolutionLaw, StackLevel, StackTask
 from locoman.control.standing import standing_configuration
 from locoman.control.state import robot_state
+from locoman.control.walking_stabilizer import MeasuredRobot, WalkingStabilizer
 
 __all__ = [
     "LAWS",
@@ -39,12 +40,14 @@ __all__ = [
     "HandActivation",
     "HqpLaw",
     "LevelRows",
+    "MeasuredRobot",
     "ProjectedLaw",
     "Ramp",
     "ReachTransfer",
     "ResolutionLaw",
     "StackLevel",
     "StackTask",
+    "WalkingStabilizer",
     "WholeBodyController",
     "control_tick_benchmark",
     "robot_state",

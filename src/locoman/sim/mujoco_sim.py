@@ -5,8 +5,9 @@ flyer is x y z qx qy qz qw and its velocity is the base twist (linear, angular) 
 frame; MuJoCo's free joint is x y z qw qx qy qz with the linear velocity in the world frame.
 
 The configuration, velocity and base pose are those at the end of the last step; quantities
-that MuJoCo computes inside a physics step (contact forces, so the ZMP; site and object poses)
-are those of its last physics step, one ``timestep`` earlier.
+that MuJoCo computes inside a physics step (contact points, site and object poses) are those of
+its last physics step, one ``timestep`` earlier; the foot forces and the ZMP are their means over
+the physics steps of the last control period (`ContactReader`).
 """
 
 from __future__ import annotations
@@ -70,6 +71,7 @@ class MujocoSim:
         self.contacts = ContactReader(
             m,
             sole_geoms=self.names.sole_geoms,
+            sole_sites={side: robot.sole_frame(side) for side in self.names.sole_geoms},
             robot_root=self.names.root,
             ground_geoms=tuple(o.name for o in built.objects if isinstance(o, Ground)),
         )
@@ -86,6 +88,7 @@ class MujocoSim:
         self._snapshot: ContactSnapshot | None = None
         self._wall = 0.0
         self._sim_time = 0.0
+        self._target = np.zeros(len(self._act))  # servo targets of the last command [rad]
         self.reset()
 
     # -- state in Pinocchio conventions --------------------------------------------------------
@@ -106,10 +109,12 @@ class MujocoSim:
         d.qvel[self._free_v : self._free_v + 3] = R @ v[:3]
         d.qvel[self._free_v + 3 : self._free_v + 6] = v[3:6]
         d.qvel[self._vadr] = v[self._pin_v]
-        d.ctrl[self._act] = q[self._pin_q]
+        self._target = q[self._pin_q]
+        d.ctrl[self._act] = self._target
         mujoco.mj_forward(m, d)
         self._divergence.reset(d)
         self._diverged = None
+        self.contacts.begin_period()
         self._snapshot = None
         self._status = SimStatus(time=float(d.time))
         self._wall = self._sim_time = 0.0
@@ -164,7 +169,10 @@ class MujocoSim:
     def step(self, q_des: np.ndarray, *, qd_des: np.ndarray | None = None) -> SimStatus:
         """Advance one control period with the servos tracking ``q_des`` (a full Pinocchio
         configuration; its free flyer is ignored) and the joint rates ``qd_des`` (a Pinocchio
-        velocity, default 0). Returns the status; a fall is a flag, a divergence raises
+        velocity, default 0), their targets interpolated linearly over the period's physics
+        steps from the last command (first-order hold, as a servo amplifier interpolates its
+        set-points; a step change of the targets every period makes the contact forces ripple
+        at the control rate). Returns the status; a fall is a flag, a divergence raises
         `SimulationDiverged` (again on every call until `reset`)."""
         if self._diverged is not None:
             raise self._diverged
@@ -179,11 +187,16 @@ class MujocoSim:
             self._diverge(f"non-finite command for {', '.join(joints)}")
         start = time.perf_counter()
         m, d = self.model, self.data
-        d.ctrl[self._act] = target
         for obj in self._scene:
             obj.air_forces(m, d, wind=self._wind)
-        for _ in range(self.params.substeps):
+        self.contacts.begin_period()
+        previous, n = self._target, self.params.substeps
+        for k in range(1, n + 1):
+            # first-order hold: the servo targets ramp from the last command to this one
+            d.ctrl[self._act] = previous + (k / n) * (target - previous)
             mujoco.mj_step(m, d)
+            self.contacts.accumulate(d)
+        self._target = target
         reason = self._divergence.check(d)
         if reason is not None:
             self._diverge(reason)
@@ -255,11 +268,17 @@ class MujocoSim:
         return self._snapshot
 
     def foot_forces(self) -> dict[str, np.ndarray]:
-        """Total force the world applies to each foot, world frame [N]."""
+        """Total force the world applies to each foot, world frame [N] (mean over the last
+        control period)."""
         return self.contact_snapshot().foot_forces
 
+    def foot_moments(self) -> dict[str, np.ndarray]:
+        """Moment of these forces about each sole's centre, world axes [N m] (same mean)."""
+        return self.contact_snapshot().foot_moments
+
     def zmp(self) -> np.ndarray | None:
-        """Zero-moment point from the sole contact forces on the ground [m], or None."""
+        """Zero-moment point from the sole contact forces on the ground [m], or None (mean
+        forces over the last control period)."""
         return self.contact_snapshot().zmp
 
     def support_polygon(self) -> np.ndarray:

@@ -1,0 +1,81 @@
+"""The walking stabilizer's DCM feedback: its shift of the commanded CoM against the measured
+DCM error, and its bad inputs."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from locoman.control import WalkingStabilizer
+from locoman.errors import InvalidInput
+from locoman.walking import Footstep, PatternGenerator
+
+ZC = 0.78
+
+
+class _Measured:
+    """A robot standing at ``q`` and moving at ``v``, both feet loaded equally."""
+
+    def __init__(self, q: np.ndarray, v: np.ndarray):
+        self.q, self.v = q, v
+
+    def q_measured(self) -> np.ndarray:
+        return self.q
+
+    def v_measured(self) -> np.ndarray:
+        return self.v
+
+    def foot_forces(self) -> dict[str, np.ndarray]:
+        return {side: np.array([0.0, 0.0, 306.0]) for side in ("left", "right")}
+
+
+def test_the_commanded_com_moves_against_the_measured_dcm_error(robot) -> None:
+    q = robot.half_sitting()
+    v = np.zeros(robot.nv)
+    v[0] = 0.1  # the base (and so the CoM, the joints still) moves forward at 0.1 m/s
+    com = robot.com(q)
+    generator = PatternGenerator(
+        Footstep("left", com[0], 0.1, 0.0), Footstep("right", com[0], -0.1, 0.0), zc=ZC
+    )
+    stabilizer = WalkingStabilizer(robot, zc=ZC, dcm_gain=0.2, time_constant=0.02)
+    measured = _Measured(q, v)
+    for _ in range(200):  # 1 s: the error's low-pass filter has settled
+        reference = generator.sample()
+        sample = stabilizer.correct(reference, measured)
+        generator.tick()
+    xi_error = (reference.com[:2] - com[:2]) - np.array([0.1, 0.0]) / math.sqrt(9.81 / ZC)
+    np.testing.assert_allclose(sample.com[:2] - reference.com[:2], 0.2 * xi_error, atol=1e-9)
+    assert sample.com[0] < reference.com[0]  # too fast forward: the command pulls back
+    np.testing.assert_allclose(sample.com_velocity, reference.com_velocity)
+
+
+def test_the_shift_is_bounded(robot) -> None:
+    q = robot.half_sitting()
+    v = np.zeros(robot.nv)
+    v[1] = 2.0
+    com = robot.com(q)
+    generator = PatternGenerator(
+        Footstep("left", com[0], 0.1, 0.0), Footstep("right", com[0], -0.1, 0.0), zc=ZC
+    )
+    stabilizer = WalkingStabilizer(robot, zc=ZC, dcm_gain=1.0, max_shift=0.01)
+    for _ in range(100):
+        reference = generator.sample()
+        sample = stabilizer.correct(reference, _Measured(q, v))
+    assert np.linalg.norm(sample.com[:2] - reference.com[:2]) == pytest.approx(0.01)
+
+
+@pytest.mark.parametrize(
+    "kwargs",
+    [
+        {"zc": 0.0},
+        {"zc": 0.78, "dcm_gain": -1.0},
+        {"zc": 0.78, "time_constant": math.nan},
+        {"zc": 0.78, "max_shift": -0.1},
+        {"zc": 0.78, "dt": 0.0},
+    ],
+)
+def test_bad_parameters_are_invalid_input(robot, kwargs) -> None:
+    with pytest.raises(InvalidInput):
+        WalkingStabilizer(robot, **kwargs)
