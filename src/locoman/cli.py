@@ -135,6 +135,23 @@ def _add_run(sub: Any) -> None:
         metavar=("X", "Y", "Z"),
         help="the object's position, for ball its centre [m] (default 2.0 0.0 0.10)",
     )
+    p.add_argument(
+        "--move",
+        nargs=2,
+        type=_finite,
+        metavar=("DX", "DY"),
+        help="the object rolls by DX DY [m] during the walk (with --move-at)",
+    )
+    p.add_argument(
+        "--move-at", type=_finite, metavar="T", help="when the object starts rolling [s]"
+    )
+    p.add_argument(
+        "--drift",
+        type=_finite,
+        default=0.0,
+        metavar="S",
+        help="each step lands off its footprint by a seeded error up to S [m and rad] (0)",
+    )
     p.add_argument("--json", metavar="FILE", help="write the run as JSON")
     p.add_argument("--video", metavar="FILE", help="render an MP4 of the run")
     p.add_argument("--plot", metavar="FILE", help="draw footprints, CoM and ZMP (PNG)")
@@ -142,17 +159,8 @@ def _add_run(sub: Any) -> None:
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
-    from locoman.scenarios import (
-        AVAILABLE_PERCEPTIONS,
-        AVAILABLE_REPLANS,
-        RunSettings,
-        run_scenario,
-    )
+    from locoman.scenarios import RunSettings, run_scenario
 
-    if args.perception not in AVAILABLE_PERCEPTIONS:
-        raise InvalidInput(f"--perception {args.perception} is not available yet (use ideal)")
-    if args.replan not in AVAILABLE_REPLANS:
-        raise InvalidInput(f"--replan {args.replan} is not available yet (use full)")
     if args.video:
         raise InvalidInput("--video is not available yet for run")
     result = run_scenario(
@@ -162,6 +170,9 @@ def _cmd_run(args: argparse.Namespace) -> int:
         replan=args.replan,
         seed=args.seed,
         target=args.target,
+        move=args.move,
+        move_at=args.move_at,
+        drift=args.drift,
         settings=RunSettings(law=args.law),
     )
     _write_json(args.json, result.to_dict())
@@ -185,6 +196,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
 BENCHMARKS = {
     "control": "locoman.control.benchmark",
     "hqp": "locoman.hqp.benchmark",
+    "perception": "locoman.perception.benchmark",
     "plan": "locoman.planning.benchmark",
     "replan": "locoman.planning.replan_benchmark",
 }

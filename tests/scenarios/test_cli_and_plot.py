@@ -25,6 +25,7 @@ def test_run_writes_the_json_and_the_plot(ball_run, tmp_path, monkeypatch, capsy
     assert code == cli.EXIT_OK
     assert calls["name"] == "ball" and calls["sim"] == "kinematic"
     assert list(calls["target"]) == [2.0, 0.0, 0.1]
+    assert (calls["move"], calls["move_at"], calls["drift"]) == (None, None, 0.0)
     assert json.loads(out.read_text())["success"] is True
     assert png.stat().st_size > 20_000
     assert "run ball (kinematic): success" in capsys.readouterr().out
@@ -33,16 +34,34 @@ def test_run_writes_the_json_and_the_plot(ball_run, tmp_path, monkeypatch, capsy
 @pytest.mark.parametrize(
     ("argv", "message"),
     [
-        (["--replan", "stop-and-go"], "--replan stop-and-go is not available yet"),
-        (["--perception", "camera"], "--perception camera is not available yet"),
         (["--video", "x.mp4"], "--video is not available yet"),
         (["--target", "2", "0", "0.05"], "ball centre z = 0.05 m is below its radius"),
+        (["--move", "0", "0.3"], "a move needs both --move DX DY and --move-at T"),
+        (["--move-at", "3"], "a move needs both --move DX DY and --move-at T"),
+        (["--move", "0", "0.3", "--move-at", "-1"], "--move-at must be >= 0 s, got -1"),
+        (["--drift", "-0.01"], "--drift must be in [0, 0.05] m/rad, got -0.01"),
+        (["--drift", "0.2"], "--drift must be in [0, 0.05] m/rad, got 0.2"),
     ],
 )
 def test_run_refuses_what_it_cannot_do(argv, message, capsys):
     assert cli.main(["run", "ball", "--sim", "kinematic", *argv]) == cli.EXIT_BAD_INPUT
     err = capsys.readouterr().err
     assert message in err and err.count("\n") == 1
+
+
+def test_run_passes_the_replanning_options(ball_run, monkeypatch):
+    calls = {}
+
+    def fake_run(name, **options):
+        calls.update(options)
+        return ball_run
+
+    monkeypatch.setattr("locoman.scenarios.run_scenario", fake_run)
+    argv = ["run", "ball", "--sim", "kinematic", "--perception", "noisy", "--replan", "frozen",
+            "--move", "0", "0.3", "--move-at", "3", "--drift", "0.01", "--seed", "4"]  # fmt: skip
+    assert cli.main(argv) == cli.EXIT_OK
+    assert (calls["perception"], calls["replan"], calls["seed"]) == ("noisy", "frozen", 4)
+    assert (list(calls["move"]), calls["move_at"], calls["drift"]) == ([0.0, 0.3], 3.0, 0.01)
 
 
 def test_run_refuses_an_unknown_simulator(capsys):

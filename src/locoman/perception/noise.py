@@ -27,11 +27,13 @@ from locoman.perception.camera import CameraModel, Pose, pose_rt, world_to_camer
 class NoiseParams:
     """Calibration constants of the stereo noise model, in pixels of the camera model's images.
 
-    The defaults were fitted with `fit_noise_model` on the synthetic 320x240 images of
-    `locoman.perception.benchmark` (the camera pipeline on JVRC-1's head cameras, ball of radius
-    0.10 m at 0.5-4 m, 160 image pairs: sigma_disparity 0.073 px, sigma_pixel 0.120 px,
-    bias_disparity -0.011 px, not significant); re-fit them on simulator or real images, and
-    for other resolutions (they are in pixels).
+    The defaults are `fit_noise_model` on the camera pipeline's errors on MuJoCo renders
+    (``locoman bench perception``: JVRC-1's head cameras at 320x240, ball of radius 0.10 m at
+    0.5-4 m, 40 placements per distance, 320 image pairs): sigma_disparity 0.029 px, sigma_pixel
+    0.101 px, bias_disparity -0.028 px (the pipeline measures slightly too close: -0.06 px at
+    0.5 m, -0.015 to -0.038 px from 1 to 4 m; set it to 0 for unbiased noise). MuJoCo's images
+    have no sensor noise or blur: re-fit on real images, and for other resolutions (the
+    constants are in pixels).
 
     Attributes:
         sigma_disparity: standard deviation of the disparity error [px].
@@ -40,9 +42,9 @@ class NoiseParams:
             target too far (depth bias z^2 bias_disparity / (f b)).
     """
 
-    sigma_disparity: float = 0.075
-    sigma_pixel: float = 0.12
-    bias_disparity: float = 0.0
+    sigma_disparity: float = 0.029
+    sigma_pixel: float = 0.101
+    bias_disparity: float = -0.028
 
     def __post_init__(self) -> None:
         for name in ("sigma_disparity", "sigma_pixel"):

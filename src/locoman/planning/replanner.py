@@ -145,6 +145,13 @@ class Replanner:
         self.q = q
         self.locked = min(1, self.links.size // 3)
 
+    @property
+    def adjustable(self) -> bool:
+        """Whether a replan can change the plan without adding steps: the posture is free
+        (every strategy but ``frozen``), or a link is (``frozen``: neither the locked links nor
+        the last, which its frozen final stance fixes)."""
+        return self.strategy != "frozen" or self.links.size // 3 - self.locked > 1
+
     # -- replanning --------------------------------------------------------------------------
     def replan(self, *, budget_ms: float | None = None) -> ReplanResult:
         """Re-converge from the current plan toward the current target.

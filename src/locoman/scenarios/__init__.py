@@ -17,6 +17,7 @@ import numpy as np
 from locoman.errors import InvalidInput, UnknownChoice
 from locoman.robots import Robot
 from locoman.scenarios.ball import BallScenario
+from locoman.scenarios.disturbances import ObjectMove, StepDrift
 from locoman.scenarios.result import Replan, RunResult, Trace
 from locoman.scenarios.runner import RunSettings, run
 from locoman.scenarios.scenario import Scenario
@@ -25,8 +26,6 @@ from locoman.sim.protocol import Simulator
 SIMS = ("mujoco", "kinematic")
 PERCEPTIONS = ("ideal", "noisy", "camera")
 REPLANS = ("full", "frozen", "timeout", "stop-and-go")
-AVAILABLE_PERCEPTIONS = ("ideal",)
-AVAILABLE_REPLANS = ("full",)
 
 SCENARIOS: dict[str, Callable[..., Scenario]] = {"ball": BallScenario}
 
@@ -59,6 +58,9 @@ def run_scenario(
     replan: str = "full",
     seed: int = 0,
     target: Sequence[float] | np.ndarray | None = None,
+    move: Sequence[float] | None = None,
+    move_at: float | None = None,
+    drift: float = 0.0,
     settings: RunSettings | None = None,
     robot: Robot | None = None,
 ) -> RunResult:
@@ -67,46 +69,60 @@ def run_scenario(
     Args:
         name: ``ball``.
         sim: ``kinematic`` or ``mujoco``.
-        perception: ``ideal`` (ground truth; ``noisy`` and ``camera`` are not wired yet).
-        replan: ``full`` (the other strategies are not wired yet).
-        seed: seed of the perception noise (unused by ``ideal``).
+        perception: ``ideal`` (ground truth), ``noisy`` (ground truth plus stereo noise,
+            filtered) or ``camera`` (the stereo images, CAMShift, triangulation, filtered).
+        replan: ``full``, ``frozen``, ``timeout`` or ``stop-and-go`` (`OnlinePlan`).
+        seed: seed of the perception noise and of the landing drift.
         target: the object's position, e.g. the ball's centre [m] (the scenario's default when
             None).
+        move: (dx, dy) [m]: the object rolls that far during the walk, from ``move_at`` [s].
+        drift: each step lands off its footprint by a seeded error up to ``drift`` [m, rad].
         settings: how to run (`RunSettings()` when None).
         robot: the robot (JVRC-1 when None).
 
     Raises:
-        InvalidInput: an unknown or not yet available option, a bad target.
+        InvalidInput: an unknown or not yet available option, a bad target, move or drift.
     """
     if perception not in PERCEPTIONS:
         raise UnknownChoice("perception", perception, PERCEPTIONS)
-    if perception not in AVAILABLE_PERCEPTIONS:
-        raise InvalidInput(f"perception {perception!r} is not available yet (available: ideal)")
     if replan not in REPLANS:
         raise UnknownChoice("replan strategy", replan, REPLANS)
-    if replan not in AVAILABLE_REPLANS:
-        raise InvalidInput(f"replan strategy {replan!r} is not available yet (available: full)")
-    del seed  # no randomness with ideal perception
+    if (move is None) != (move_at is None):
+        raise InvalidInput("a move needs both --move DX DY and --move-at T")
+    object_move = None
+    if move is not None and move_at is not None:
+        if len(move) != 2:
+            raise InvalidInput(f"--move needs 2 numbers (DX DY) [m], got {len(move)}")
+        object_move = ObjectMove(float(move[0]), float(move[1]), float(move_at))
+    step_drift = StepDrift(drift, seed=seed)  # validates drift
     scenario = make_scenario(name, target=target)
     robot = Robot() if robot is None else robot
     simulator = make_simulator(sim, robot, scenario)
     return run(
-        scenario, simulator, sim_name=sim, perception=perception, replan=replan, settings=settings
+        scenario,
+        simulator,
+        sim_name=sim,
+        perception=perception,
+        replan=replan,
+        settings=settings,
+        seed=seed,
+        move=object_move,
+        drift=step_drift.scale,
     )
 
 
 __all__ = [
-    "AVAILABLE_PERCEPTIONS",
-    "AVAILABLE_REPLANS",
     "PERCEPTIONS",
     "REPLANS",
     "SCENARIOS",
     "SIMS",
     "BallScenario",
+    "ObjectMove",
     "Replan",
     "RunResult",
     "RunSettings",
     "Scenario",
+    "StepDrift",
     "Trace",
     "make_scenario",
     "make_simulator",

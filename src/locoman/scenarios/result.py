@@ -10,19 +10,43 @@ import numpy as np
 
 from locoman.control.activation import Activation
 from locoman.planning import Footstep
+from locoman.scenarios.perceive import PerceptionUpdate
 
 
 @dataclass(frozen=True)
 class Replan:
-    """One (re)planning: when it was asked for [s], its compute time [ms], why."""
+    """One (re)planning.
+
+    Attributes:
+        t: simulated time it was asked for (and computed at) [s].
+        ms: its measured compute time [ms].
+        reason: why: ``initial``, ``landed step``, ``target moved``, ``retry`` (after a
+            dropped plan), several joined by commas.
+        accepted: whether the pattern generator got the plan.
+        steps: the plan's number of steps (None when it failed).
+        applied_at: simulated time the generator got it [s] (``t`` plus ``ms``), else None.
+        detail: why it was not accepted (failure, late), or why it is intermediate; else "".
+    """
 
     t: float
     ms: float
     reason: str
+    accepted: bool = True
+    steps: int | None = None
+    applied_at: float | None = None
+    detail: str = ""
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON form ``{t, ms, reason}``."""
-        return {"t": self.t, "ms": self.ms, "reason": self.reason}
+        """JSON form ``{t, ms, reason, accepted, steps, applied_at, detail}``."""
+        return {
+            "t": self.t,
+            "ms": self.ms,
+            "reason": self.reason,
+            "accepted": self.accepted,
+            "steps": self.steps,
+            "applied_at": self.applied_at,
+            "detail": self.detail,
+        }
 
 
 @dataclass
@@ -106,6 +130,11 @@ class RunResult:
         footsteps_executed: the two feet at start (the other foot, then the support foot),
             then each step where the simulated sole landed.
         replans: every (re)planning, the initial plan first.
+        perception_updates: every perception update (estimate, truth, error, in view).
+        in_view: share of the perception updates with the target inside both camera images
+            (nan without updates).
+        drift: scale of the landing errors [m, rad] (0: none).
+        move: the scripted move of the target object, ``{dx, dy, at, speed}``, or None.
         grasp_point: (3,) where the palm point had to go, measured at the end [m].
         hand_activation: when the hand task entered the stack (None if it never did).
         grasped: whether the simulator's grasp engaged at the end.
@@ -127,6 +156,10 @@ class RunResult:
     real_time_factor: float
     footsteps_executed: list[Footstep]
     replans: list[Replan]
+    perception_updates: list[PerceptionUpdate]
+    in_view: float
+    drift: float
+    move: dict[str, float] | None
     grasp_point: np.ndarray
     hand_activation: Activation | None
     grasped: bool
@@ -151,6 +184,10 @@ class RunResult:
             "real_time_factor": self.real_time_factor,
             "footsteps_executed": [f.to_dict() for f in self.footsteps_executed],
             "replans": [r.to_dict() for r in self.replans],
+            "perception_updates": [u.to_dict() for u in self.perception_updates],
+            "in_view": _plain(self.in_view),
+            "drift": self.drift,
+            "move": self.move,
             "grasp_point": [float(v) for v in self.grasp_point],
             "hand_activation": None
             if activation is None

@@ -1,17 +1,24 @@
-"""The scenario runner: plan, walk, control and simulate until the hand is on its target.
+"""The scenario runner: perceive, plan, walk while replanning, control and simulate until the
+hand is on its target.
 
-1. Perceive the target object (``ideal``: the simulator's ground truth) and plan footsteps and
-   the final posture for its grasp point (Algorithm 1, `FootstepPlanner`); the initial plan is
-   the first entry of ``replans``.
-2. Stand ready: the CoM over the midpoint of the feet at the walking height, where the pattern
+1. Stand ready: the CoM over the midpoint of the feet at the walking height, where the pattern
    generator starts (`standing_configuration`).
+2. Perceive the target object (`Perception`: ``ideal``, ``noisy`` or ``camera``, at
+   ``perception_rate`` of simulated time) and plan footsteps and the final posture for its
+   grasp point (Algorithm 1, `FootstepPlanner`); the initial plan is the first entry of
+   ``replans``.
 3. Walk: the pattern generator's feet and CoM drive the controller, the waist upright, the upper
-   body held as it stands, the gaze on the object.
+   body held as it stands, the gaze on the latest estimate. Replanning in the loop
+   (`OnlinePlan`): each landing re-roots the replanner at the measured sole pose and asks for a
+   replan; the `ReplanTrigger` asks for one when the estimate has moved enough; a new plan
+   reaches the pattern generator once its compute time has passed in simulated time.
 4. Reach (the paper's upper-body tasks "at the final step"): the feet stay, the CoM and the
-   waist move to the final posture's (`ReachTransfer`), the posture task turns to the planner's
-   final posture (the gaze leaves: the final posture looks where the planner made it look).
-   Once they have arrived the hand is armed: it enters once the posture error is below its
-   threshold.
+   waist move to the latest plan's final posture (`ReachTransfer`), the posture task turns to
+   that posture (the gaze leaves: the final posture looks where the planner made it look).
+   Once they have arrived the hand is armed on the latest estimate's grasp point; it enters
+   once the posture error is below its threshold. At each perception update the hand target
+   is the latest estimate's grasp point, less the offset of the measured palm from the
+   controller's (what the servos leave off: none in the kinematic simulator).
 5. Stop when the CoM has arrived, the hand task is in and its error is below ``stop_error``, and
    the robot has stopped; or at a fall, or at ``max_time``. Then close the hand.
 
@@ -19,16 +26,24 @@ The controller integrates its own configuration (``q_des`` feeds its next tick, 
 tasks runs on HRP-2) and the simulator's joint servos track it; the kinematic simulator makes it
 its state. On a simulator that measures foot forces (MuJoCo) the pattern's soles first go through
 the foot force difference control (`FootForceDifference`), the stabilizer HRP-2 had in
-firmware. The trace and the task error are measured on the simulated robot. The static target
-is perceived once: with ``perception="ideal"`` it never moves, so no replanning is triggered.
+firmware. The trace and the task error are measured on the simulated robot.
+
+The replanner is re-rooted at the landed sole's pose in the controller's configuration, which
+the kinematic simulator makes its state: where the pattern put the foot, landing drift
+included. On MuJoCo the physical sole also slips from it by millimetres to centimetres; that
+offset is not fed back into the plan, as the controller runs on its own integrated
+configuration, whose feet stay on the pattern's footprints: a final posture re-rooted at the
+physical pose is one the controller's feet cannot take (seen with ``--drift 0.01``: the
+posture error stuck at 0.1 rad, so the hand never entered). The palm correction of the reach
+takes up the physical offset instead. ``footsteps_executed`` are the physical poses. Scripted
+disturbances (`ObjectMove`, `StepDrift`) move the object and displace the landings.
 """
 
 from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass
-from typing import cast
+from dataclasses import asdict, dataclass
 
 import numpy as np
 import pinocchio as pin
@@ -39,14 +54,19 @@ from locoman.control.reach_transfer import ReachTransfer
 from locoman.control.stabilizer import FootForceDifference
 from locoman.control.standing import standing_configuration
 from locoman.errors import InvalidInput
-from locoman.planning import Footstep, FootstepPlanner, Plan
+from locoman.perception.filter import ReplanTrigger
+from locoman.planning import Footstep, FootstepPlanner, Replanner
 from locoman.robots import SIDES, Robot
+from locoman.scenarios.disturbances import ObjectMove, StepDrift
+from locoman.scenarios.online import OnlinePlan, walk_step
+from locoman.scenarios.perceive import Perception
 from locoman.scenarios.result import Replan, RunResult, Trace
 from locoman.scenarios.scenario import Scenario
+from locoman.sim.object_motion import set_object_state
+from locoman.sim.objects import ObjectState
 from locoman.sim.protocol import Simulator
 from locoman.tasks.com_polygon import edge_distances
-from locoman.walking import Footstep as WalkFootstep
-from locoman.walking import PatternGenerator, Side, StepTiming, WalkSample
+from locoman.walking import PatternGenerator, StepTiming, WalkSample
 
 
 @dataclass(frozen=True)
@@ -71,6 +91,12 @@ class RunSettings:
         max_time: the run stops at this simulated time at the latest [s].
         stabilize: foot force difference control (`FootForceDifference`) on the walk's soles
             whenever the simulator measures foot forces (MuJoCo); False turns it off.
+        perception_rate: perception updates per second of simulated time [Hz].
+        occluded: once the palm is this close to the grasp point [m], the hand hides the
+            object from the cameras (seen in MuJoCo: the estimate sinks by 2 to 4 cm as the
+            palm covers the top of the ball): perception no longer moves the goal.
+        replan_budget_ms: wall-time budget of each replan [ms] (None: the strategy's
+            default, a stepping period for ``timeout``, none for the others).
     """
 
     law: str = "hqp"
@@ -85,6 +111,9 @@ class RunSettings:
     stop_speed: float = 0.01
     max_time: float = 60.0
     stabilize: bool = True
+    perception_rate: float = 10.0
+    occluded: float = 0.3
+    replan_budget_ms: float | None = None
 
 
 class _Recorder:
@@ -94,7 +123,13 @@ class _Recorder:
         self.robot = robot
         self.data = robot.model.createData()  # the controller owns robot.data
         self.soles = {side: robot.frame_id(robot.sole_frame(side)) for side in SIDES}
+        self.palms = {side: robot.frame_id(robot.palm_frame(side)) for side in SIDES}
         self.rows: dict[str, list] = {name: [] for name in Trace.__dataclass_fields__}
+
+    def palm(self, q: np.ndarray, side: str) -> np.ndarray:
+        """(3,) world position of the ``side`` palm point at ``q`` [m]."""
+        pin.framesForwardKinematics(self.robot.model, self.data, q)
+        return np.array(self.data.oMf[self.palms[side]].translation)
 
     def sole_pose(self, q: np.ndarray, side: str) -> Footstep:
         """Where the ``side`` sole is at ``q``: centre on the ground and heading."""
@@ -161,20 +196,42 @@ def run(
     perception: str = "ideal",
     replan: str = "full",
     settings: RunSettings | None = None,
+    seed: int = 0,
+    move: ObjectMove | None = None,
+    drift: float = 0.0,
 ) -> RunResult:
     """Run ``scenario`` on ``simulator`` (built with the scenario's objects), from half-sitting
-    at the origin; ``sim_name``, ``perception`` and ``replan`` are recorded in the result."""
+    at the origin.
+
+    Args:
+        scenario, simulator: what runs where; ``sim_name`` is recorded in the result.
+        perception: the target estimator (`make_estimator`), at ``settings.perception_rate``.
+        replan: the replanning strategy (`locoman.planning.replanner.STRATEGIES`).
+        settings: how to run (`RunSettings()` when None).
+        seed: seed of the perception noise and of the landing drift.
+        move: the target object's scripted roll during the walk, if any.
+        drift: scale of the landing errors [m, rad] (`StepDrift`).
+    """
     settings = RunSettings() if settings is None else settings
     wall_start = time.perf_counter()
     robot = simulator.robot
     recorder = _Recorder(robot)
-    truth = simulator.object_state(scenario.target_object)  # ideal perception
-    target = scenario.grasp_point(truth)
-    planner = FootstepPlanner(robot, com_margin=settings.com_margin)
-    plan = planner.plan(target, hand=scenario.hand, orientation=scenario.orientation)
-    replans = [Replan(0.0, plan.timing_ms, "initial")]
+    step_drift = StepDrift(drift, seed=seed)
+    q0 = _ready(robot, recorder, settings)
+    simulator.reset(q0)
+    target_object = next(o for o in scenario.objects() if o.name == scenario.target_object)
+    sensing = Perception(
+        perception,
+        simulator,
+        scenario.target_object,
+        radius=float(getattr(target_object, "radius", 0.1)),
+        rate=settings.perception_rate,
+        seed=seed,
+    )
+    replans: list[Replan] = []
 
     def result(**outcome: object) -> RunResult:
+        sensing.close()
         return RunResult(
             scenario=scenario.name,
             sim=sim_name,
@@ -182,26 +239,56 @@ def run(
             replan=replan,
             law=settings.law,
             replans=replans,
+            perception_updates=sensing.updates,
+            in_view=sensing.in_view_fraction(),
+            drift=drift,
+            move=None if move is None else asdict(move),
             wall_time=time.perf_counter() - wall_start,
             **outcome,  # type: ignore[arg-type]
         )
 
-    if not plan.reached:
+    def failed(reason: str, footsteps: list[Footstep], target: np.ndarray) -> RunResult:
         return result(
             success=False,
             fell=False,
             fall_reason=None,
-            reason=f"plan {plan.status}: {plan.reason}",
+            reason=reason,
             task_error=math.inf,
             sim_time=0.0,
             real_time_factor=0.0,
-            footsteps_executed=list(plan.footsteps[:2]),
+            footsteps_executed=footsteps,
             grasp_point=target,
             hand_activation=None,
             grasped=False,
             trace=recorder.trace(),
         )
-    loop = _walk_and_reach(scenario, simulator, plan, target, truth.position, settings, recorder)
+
+    estimate = sensing.update(0.0)
+    start_feet = [recorder.sole_pose(q0, side) for side in SIDES]
+    if estimate is None or estimate.position is None:
+        truth = scenario.grasp_point(simulator.object_state(scenario.target_object))
+        return failed(
+            f"{perception} perception did not find the target at start", start_feet, truth
+        )
+    trigger = ReplanTrigger()
+    trigger.update(0.0, estimate.position, estimate.covariance)
+    target = _grasp_point(scenario, estimate.position)
+    planner = FootstepPlanner(robot, com_margin=settings.com_margin)
+    plan = planner.plan(target, hand=scenario.hand, orientation=scenario.orientation)
+    replans.append(Replan(0.0, plan.timing_ms, "initial", steps=plan.steps, applied_at=0.0))
+    if not plan.reached:
+        return failed(f"plan {plan.status}: {plan.reason}", list(plan.footsteps[:2]), target)
+    replanner = Replanner(planner, plan, strategy=replan, locked=min(1, plan.steps))
+    loop = _walk_and_reach(
+        scenario,
+        simulator,
+        replanner,
+        _Sensing(sensing, trigger, estimate.position, move),
+        step_drift,
+        settings,
+        recorder,
+    )
+    replans.extend(loop.replans)
     q = simulator.q_measured()
     palm = robot.frame_placement(robot.palm_frame(scenario.hand), q).translation
     grasp_point = scenario.grasp_point(simulator.object_state(scenario.target_object))
@@ -231,42 +318,72 @@ def run(
 
 
 @dataclass
+class _Sensing:
+    """Perception, the replan trigger, the latest goal (the object's estimated position) [m]
+    and the object's scripted move."""
+
+    perception: Perception
+    trigger: ReplanTrigger
+    goal: np.ndarray
+    move: ObjectMove | None
+
+
+@dataclass
 class _Loop:
     controller: WholeBodyController
     footsteps: list[Footstep]
+    replans: list[Replan]
     reason: str
     wall_time: float
+
+
+def _ready(robot: Robot, recorder: _Recorder, settings: RunSettings) -> np.ndarray:
+    """The standing configuration the walk starts from: the CoM over the midpoint of the feet
+    at half-sitting, at the walking height."""
+    q_half = robot.half_sitting()
+    middle = np.mean([_xy(recorder.sole_pose(q_half, side)) for side in SIDES], axis=0)
+    try:
+        return standing_configuration(
+            robot, q_half, com=np.array([middle[0], middle[1], settings.walk_height])
+        )
+    except InvalidInput as e:
+        raise InvalidInput(f"walk_height {settings.walk_height} m: {e}") from e
+
+
+def _xy(footstep: Footstep) -> np.ndarray:
+    return np.array([footstep.x, footstep.y])
+
+
+def _grasp_point(scenario: Scenario, position: np.ndarray) -> np.ndarray:
+    """The grasp point of the target object estimated at ``position`` [m]."""
+    state = ObjectState(scenario.target_object, position, np.eye(3), np.zeros(3))
+    return scenario.grasp_point(state)
 
 
 def _walk_and_reach(
     scenario: Scenario,
     simulator: Simulator,
-    plan: Plan,
-    target: np.ndarray,
-    gaze: np.ndarray,
+    replanner: Replanner,
+    sensing: _Sensing,
+    drift: StepDrift,
     settings: RunSettings,
     recorder: _Recorder,
 ) -> _Loop:
-    """Stand ready, walk the plan, transfer the CoM and reach; the control loop."""
+    """Walk the plan, replanning as the feet land and the target moves, transfer the CoM and
+    reach; the control loop."""
     robot = simulator.robot
     dt = simulator.params.control_period
-    feet = {f.side: _walk_step(f) for f in plan.footsteps[:2]}
-    steps = [_walk_step(f) for f in plan.footsteps[2:]]
-    middle = (feet["left"].position + feet["right"].position) / 2.0
-    com_start = np.array([middle[0], middle[1], settings.walk_height])
-    try:
-        q0 = standing_configuration(robot, robot.half_sitting(), com=com_start)
-    except InvalidInput as e:
-        raise InvalidInput(f"walk_height {settings.walk_height} m: {e}") from e
-    simulator.reset(q0)
+    plan = replanner.plan
+    feet = {f.side: walk_step(f) for f in plan.footsteps[:2]}
     generator = PatternGenerator(
         feet["left"],
         feet["right"],
         zc=settings.walk_height,
-        steps=steps,
+        steps=[walk_step(f) for f in plan.footsteps[2:]],
         timing=settings.timing,
         dt=dt,
     )
+    online = OnlinePlan(replanner, generator, drift=drift, budget_ms=settings.replan_budget_ms)
     controller = WholeBodyController(
         robot,
         hand=scenario.hand,
@@ -277,29 +394,53 @@ def _walk_and_reach(
     )
     foot_forces = getattr(simulator, "foot_forces", None) if settings.stabilize else None
     stabilizer = FootForceDifference(dt=dt) if foot_forces is not None else None
-    q_ref = q0  # the controller integrates its own configuration; the servos track it
-    controller.set_posture(q0)  # walk with the upper body as it stands
-    controller.set_gaze_target(gaze)
+    q_ref = simulator.q_measured()  # the controller integrates its own configuration
+    controller.set_posture(q_ref)  # walk with the upper body as it stands
+    controller.set_gaze_target(sensing.goal)
     footsteps = list(plan.footsteps[:2])
-    R_final = np.asarray(pin.Quaternion(plan.final_q[3:7]).toRotationMatrix())
+    move_start = np.asarray(simulator.object_state(scenario.target_object).position, dtype=float)
     transfer: ReachTransfer | None = None
     armed = False
     reason = ""
     start = time.perf_counter()
     while True:
+        t = generator.time
+        if sensing.move is not None and sensing.move.active(t):
+            set_object_state(simulator, scenario.target_object, *sensing.move.state(move_start, t))
+        estimate = sensing.perception.update(t)
+        if estimate is not None:
+            palm = recorder.palm(q_ref, scenario.hand)
+            goal = _grasp_point(scenario, sensing.goal)
+            hidden = float(np.linalg.norm(palm - goal)) < settings.occluded
+            if estimate.position is not None and not hidden:
+                sensing.goal = estimate.position
+                moved = sensing.trigger.update(t, estimate.position, estimate.covariance)
+                if transfer is None:
+                    controller.set_gaze_target(sensing.goal)
+                    if moved:
+                        online.set_target(_grasp_point(scenario, sensing.goal))
+            if armed:  # the latest goal, less what the servos leave off the palm
+                off = recorder.palm(simulator.q_measured(), scenario.hand) - palm
+                target = _grasp_point(scenario, sensing.goal) - off
+                controller.set_hand_target(target, orientation=scenario.orientation)
+        if transfer is None:
+            online.tick(t)
         sample = generator.sample() if transfer is None else transfer.sample(generator.time)
         if transfer is None and generator.finished:
+            final = online.plan
+            R_final = np.asarray(pin.Quaternion(final.final_q[3:7]).toRotationMatrix())
             transfer = ReachTransfer(
                 sample,
                 waist_start=walking_waist(sample)[0],
-                com=plan.com,
+                com=final.com,
                 waist=R_final,
                 duration=settings.reach_duration,
             )
-            controller.set_posture(_inside_limits(robot, plan.final_q, settings.limit_margin))
+            controller.set_posture(_inside_limits(robot, final.final_q, settings.limit_margin))
             controller.set_gaze_target(None)  # the final posture holds the gaze the planner gave
             controller.regulate_momentum(False)  # the reach is slow
         if transfer is not None and not armed and sample.t >= transfer.end_time:
+            target = _grasp_point(scenario, sensing.goal)  # the latest estimate
             controller.set_hand_target(target, orientation=scenario.orientation)
             armed = True
         if stabilizer is not None and foot_forces is not None:
@@ -322,6 +463,8 @@ def _walk_and_reach(
         if in_flight is not None and generator.step_in_flight != in_flight:
             side = generator.plan[in_flight].side
             footsteps.append(recorder.sole_pose(simulator.q_measured(), side))
+            held = recorder.sole_pose(q_ref, side)  # where the controller holds it, see above
+            online.on_landed(generator.time, in_flight, side, (held.x, held.y, held.yaw))
         if status.fallen:
             reason = f"the robot fell at t = {status.fall_time:.2f} s: {status.fall_reason}"
             break
@@ -336,12 +479,7 @@ def _walk_and_reach(
         if simulator.time >= settings.max_time:
             reason = f"the hand did not settle on its target within {settings.max_time:g} s"
             break
-    return _Loop(controller, footsteps, reason, time.perf_counter() - start)
-
-
-def _walk_step(footstep: Footstep) -> WalkFootstep:
-    """A plan's footprint as the pattern generator's (which checks the side)."""
-    return WalkFootstep(cast(Side, footstep.side), footstep.x, footstep.y, footstep.yaw)
+    return _Loop(controller, footsteps, online.records, reason, time.perf_counter() - start)
 
 
 def _inside_limits(robot: Robot, q: np.ndarray, margin: float) -> np.ndarray:

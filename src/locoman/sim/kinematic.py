@@ -229,6 +229,20 @@ class KinematicSim:
             velocity=self._velocities[name].copy(),
         )
 
+    def set_object_state(
+        self, name: str, position: np.ndarray, velocity: np.ndarray | None = None
+    ) -> None:
+        """Put the object ``name`` at ``position`` (3,) [m] with ``velocity`` (3,) [m/s] (it
+        moves only when moved again: nothing integrates it); a held object is let go."""
+        if name not in self._positions:
+            raise UnknownChoice("movable object", name, list(self._positions))
+        self._positions[name] = self._vector(position, 3, "object position")
+        self._velocities[name] = (
+            np.zeros(3) if velocity is None else self._vector(velocity, 3, "object velocity")
+        )
+        for side in [s for s, (held, _) in self._held.items() if held == name]:
+            del self._held[side]
+
     # -- grasping ------------------------------------------------------------------------------
     def _sphere(self, obj: str) -> float:
         """Radius of a graspable (spherical) object [m]."""

@@ -1,0 +1,79 @@
+"""Scripted disturbances of a run: the target object moved during the walk, landing drift.
+
+`ObjectMove`: from time ``at`` the object rolls in a straight line by ``(dx, dy)`` at a constant
+``speed``, then stays (``locoman run ball --move DX DY --move-at T``).
+
+`StepDrift`: each step lands away from its planned footprint by a seeded random error, uniform
+in [-scale, scale] in x [m], y [m] and yaw [rad] (``--drift S``). The error is given to the
+pattern generator as the step's footprint just before its lift-off (the step is then locked),
+so the foot really lands there in either simulator, the CoM reference follows it, and nothing
+tells the planner: it learns the drift from the measured sole pose at touchdown, where the
+replanner re-roots its chain.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from locoman.errors import InvalidInput
+from locoman.walking import Footstep
+
+
+@dataclass(frozen=True)
+class ObjectMove:
+    """The object rolls by ``(dx, dy)`` [m] from time ``at`` [s] on, at ``speed`` [m/s]."""
+
+    dx: float
+    dy: float
+    at: float
+    speed: float = 0.5
+
+    def __post_init__(self) -> None:
+        values = (self.dx, self.dy, self.at, self.speed)
+        if not all(math.isfinite(v) for v in values):
+            raise InvalidInput(f"a move needs finite numbers, got {values}")
+        if self.at < 0:
+            raise InvalidInput(f"--move-at must be >= 0 s, got {self.at:g}")
+        if self.speed <= 0:
+            raise InvalidInput(f"the roll speed must be > 0 m/s, got {self.speed:g}")
+
+    @property
+    def duration(self) -> float:
+        """How long the roll lasts [s]."""
+        return math.hypot(self.dx, self.dy) / self.speed
+
+    def active(self, t: float) -> bool:
+        """Whether the object is rolling (or arrives) during the period that starts at ``t``."""
+        return self.at <= t <= self.at + self.duration + 1e-9
+
+    def state(self, start: np.ndarray, t: float) -> tuple[np.ndarray, np.ndarray]:
+        """Position [m] and velocity [m/s] at ``t`` of an object that was at ``start``."""
+        d = np.array([self.dx, self.dy, 0.0])
+        if self.duration == 0.0:
+            return start + d, np.zeros(3)
+        s = min(max((t - self.at) / self.duration, 0.0), 1.0)
+        velocity = d / self.duration if t >= self.at and s < 1.0 else np.zeros(3)
+        return start + s * d, velocity
+
+
+class StepDrift:
+    """Seeded landing errors of ``scale`` [m and rad] (0: none)."""
+
+    def __init__(self, scale: float, *, seed: int = 0):
+        if not (math.isfinite(scale) and 0.0 <= scale <= 0.05):
+            raise InvalidInput(f"--drift must be in [0, 0.05] m/rad, got {scale:g}")
+        self.scale = float(scale)
+        self.rng = np.random.default_rng(seed)
+
+    def displace(self, step: Footstep) -> Footstep:
+        """``step`` moved by a fresh random error."""
+        if self.scale == 0.0:
+            return step
+        ex, ey, eyaw = self.rng.uniform(-self.scale, self.scale, 3)
+        return Footstep(step.side, step.x + ex, step.y + ey, step.yaw + eyaw)
+
+    def __repr__(self) -> str:
+        return f"StepDrift(scale={self.scale:g})"

@@ -1,0 +1,116 @@
+"""Perception in the loop: the target estimate at its rate of simulated time.
+
+At each due update (`Estimator.due`), the camera poses come from the measured configuration
+through the robot model (its ``left_camera`` and ``right_camera`` frames), the images are
+rendered only when the estimator needs them (`StereoCameras` on MuJoCo; on the kinematic
+simulator, which renders nothing, a ray-traced scene of the ball on a tiled floor,
+`ball_on_ground`), and the estimate is recorded with the ground truth, its error, and whether
+the true target was inside both images.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import pinocchio as pin
+
+from locoman.perception import CameraModel
+from locoman.perception.pipeline import Estimate, make_estimator
+from locoman.perception.synthetic import ball_on_ground
+from locoman.robots import Robot
+from locoman.sim.cameras import StereoCameras
+from locoman.sim.mujoco_sim import MujocoSim
+from locoman.sim.protocol import Simulator
+
+CAMERAS = ("left_camera", "right_camera")
+
+
+@dataclass(frozen=True)
+class PerceptionUpdate:
+    """One perception update: the `Estimate` and whether the target was in both images."""
+
+    estimate: Estimate
+    in_view: bool
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON form: the estimate's (``t``, ``position``, ``truth``, ``error``, ``found``,
+        ``measurement``, ``covariance``) and ``in_view``."""
+        return {**self.estimate.to_dict(), "in_view": self.in_view}
+
+
+class Perception:
+    """Runs the estimator ``name`` on ``simulator``'s view of the object ``target_object``.
+
+    Args:
+        name: ``ideal``, ``noisy`` or ``camera`` (`make_estimator`).
+        simulator: where the robot and the object are.
+        target_object: the object's name in the simulator.
+        radius: the object's radius, for the kinematic simulator's synthetic images [m].
+        rate: perception updates per second of simulated time [Hz].
+        seed: seed of the perception noise (and of the synthetic images' pixel noise).
+    """
+
+    def __init__(
+        self,
+        name: str,
+        simulator: Simulator,
+        target_object: str,
+        *,
+        radius: float,
+        rate: float = 10.0,
+        seed: int = 0,
+    ):
+        self.simulator = simulator
+        self.target_object = target_object
+        self.radius = radius
+        self.robot: Robot = simulator.robot
+        width, height = simulator.params.camera_size
+        self.camera = CameraModel.from_description(
+            self.robot.description, width=width, height=height
+        )
+        self.estimator = make_estimator(name, rate=rate, camera=self.camera, seed=seed)
+        self._data = self.robot.model.createData()  # the controller owns robot.data
+        self._frames = [self.robot.frame_id(frame) for frame in CAMERAS]
+        self._stereo: StereoCameras | None = None
+        if self.estimator.needs_images and isinstance(simulator, MujocoSim):
+            self._stereo = StereoCameras(simulator)
+        self.rng = np.random.default_rng(seed)
+        self.updates: list[PerceptionUpdate] = []
+
+    def camera_poses(self) -> tuple[pin.SE3, pin.SE3]:
+        """World poses of the left and right cameras at the measured configuration."""
+        pin.framesForwardKinematics(self.robot.model, self._data, self.simulator.q_measured())
+        left, right = (self._data.oMf[f].copy() for f in self._frames)
+        return left, right
+
+    def update(self, t: float) -> Estimate | None:
+        """The update due at ``t`` [s] (None when none is due)."""
+        if not self.estimator.due(t):
+            return None
+        truth = np.asarray(self.simulator.object_state(self.target_object).position, dtype=float)
+        poses = self.camera_poses()
+        images = self._images(truth, poses) if self.estimator.needs_images else None
+        estimate = self.estimator.update(t, truth, images, poses)
+        seen = all(bool(self.camera.in_image(self.camera.project(truth, T))) for T in poses)
+        self.updates.append(PerceptionUpdate(estimate, seen))
+        return estimate
+
+    def in_view_fraction(self) -> float:
+        """Share of the updates with the true target inside both images (nan before any)."""
+        if not self.updates:
+            return float("nan")
+        return sum(u.in_view for u in self.updates) / len(self.updates)
+
+    def _images(self, truth: np.ndarray, poses: tuple[pin.SE3, pin.SE3]) -> list[np.ndarray]:
+        if self._stereo is not None:
+            capture = self._stereo.capture()
+            return [capture.left, capture.right]
+        scene = ball_on_ground(truth, radius=self.radius)
+        return [scene.render(self.camera, T, rng=self.rng) for T in poses]
+
+    def close(self) -> None:
+        """Free the rendering context, if any."""
+        if self._stereo is not None:
+            self._stereo.close()
