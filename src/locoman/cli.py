@@ -118,7 +118,9 @@ def _add_run(sub: Any) -> None:
         "pattern generator and the stack-of-tasks controller in the simulator, reach, and report "
         "whether the hand got to its grasp point.",
     )
-    p.add_argument("scenario", choices=sorted(SCENARIOS), metavar="SCENARIO", help="ball")
+    p.add_argument(
+        "scenario", choices=sorted(SCENARIOS), metavar="SCENARIO", help=", ".join(sorted(SCENARIOS))
+    )
     p.add_argument("--sim", choices=SIMS, default="mujoco", help="simulator (default mujoco)")
     p.add_argument(
         "--perception", choices=PERCEPTIONS, default="ideal", help="target estimate (ideal)"

@@ -20,7 +20,11 @@ MEASURED = 1e-4  # [m, rad], how far a measured sole pose may sit from its footp
 @pytest.fixture(scope="module")
 def initial_plan() -> np.ndarray:
     """(n, 3) footprints of the run's initial plan (the planner is deterministic)."""
-    plan = FootstepPlanner(Robot(), com_margin=RunSettings().com_margin).plan(BALL_TOP)
+    settings = RunSettings()
+    planner = FootstepPlanner(
+        Robot(), com_margin=settings.com_margin, step_margin=settings.step_margin
+    )
+    plan = planner.plan(BALL_TOP)
     return np.array([[f.x, f.y, f.yaw] for f in plan.footsteps])
 
 

@@ -143,6 +143,8 @@ class FootstepPlanner:
         self_collision_distance: smallest distance between two robot bodies [m].
         footprint_gap: smallest gap between consecutive footprints' inner edges [m].
         obstacle_margin: smallest clearance of a footprint from an obstacle [m].
+        step_margin: (distance [m], angle [rad]) the robot's step limits shrink by, so that
+            a step executed with a little slip still keeps within them.
         max_walk_distance: targets farther than this from the current stance (horizontally)
             are unreachable at once [m].
         max_steps: most steps of a plan.
@@ -170,6 +172,7 @@ class FootstepPlanner:
         self_collision_distance: float = 0.01,
         footprint_gap: float = 0.01,
         obstacle_margin: float = 0.02,
+        step_margin: tuple[float, float] = (0.0, 0.0),
         max_walk_distance: float = 10.0,
         max_steps: int = 60,
         initial_guess: str = "auto",
@@ -204,7 +207,7 @@ class FootstepPlanner:
         self.sole = desc.sole
         self.obstacle_margin = float(obstacle_margin)
         self.joint_limits = JointLimitsTask(robot)
-        self.step_limits = StepLimitsTask(desc.step_limits)
+        self.step_limits = StepLimitsTask(desc.step_limits.shrunk(*step_margin))
         self.com = ComPolygonTask(desc.sole, margin=com_margin)
         self.self_collision = SelfCollisionTask(robot, d_min=self_collision_distance)
         self.separation = FootprintSeparationTask(desc.sole, gap=footprint_gap)

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from locoman.errors import RobotDescriptionError
+from locoman.errors import InvalidInput, RobotDescriptionError
 
 SIDES = ("left", "right")
 
@@ -53,6 +53,24 @@ class StepLimits:
     dx: tuple[float, float] = (-0.20, 0.30)
     dy: tuple[float, float] = (0.17, 0.32)
     dyaw: tuple[float, float] = (-0.10, 0.45)
+
+    def shrunk(self, distance: float, angle: float) -> StepLimits:
+        """These limits moved inward by ``distance`` [m] (dx, dy) and ``angle`` [rad] (dyaw);
+        InvalidInput when a margin is negative or empties a range."""
+        if not (distance >= 0.0 and angle >= 0.0):
+            raise InvalidInput(f"step margins must be >= 0, got {distance} m and {angle} rad")
+        ranges = {}
+        for name, (lo, hi), d in (
+            ("dx", self.dx, distance),
+            ("dy", self.dy, distance),
+            ("dyaw", self.dyaw, angle),
+        ):
+            if lo + d >= hi - d:
+                raise InvalidInput(
+                    f"a step margin of {d:g} empties the {name} range [{lo:g}, {hi:g}]"
+                )
+            ranges[name] = (lo + d, hi - d)
+        return StepLimits(**ranges)
 
     def as_dict(self) -> dict[str, list[float]]:
         """JSON form: ``{"dx": [lo, hi], "dy": [...], "dyaw": [...]}``."""

@@ -21,13 +21,14 @@ from locoman.scenarios.disturbances import ObjectMove, StepDrift
 from locoman.scenarios.result import Replan, RunResult, Trace
 from locoman.scenarios.runner import RunSettings, run
 from locoman.scenarios.scenario import Scenario
+from locoman.scenarios.wall import WallScenario
 from locoman.sim.protocol import Simulator
 
 SIMS = ("mujoco", "kinematic")
 PERCEPTIONS = ("ideal", "noisy", "camera")
 REPLANS = ("full", "frozen", "timeout", "stop-and-go")
 
-SCENARIOS: dict[str, Callable[..., Scenario]] = {"ball": BallScenario}
+SCENARIOS: dict[str, Callable[..., Scenario]] = {"ball": BallScenario, "wall": WallScenario}
 
 
 def make_scenario(name: str, *, target: Sequence[float] | np.ndarray | None = None) -> Scenario:
@@ -124,6 +125,7 @@ __all__ = [
     "Scenario",
     "StepDrift",
     "Trace",
+    "WallScenario",
     "make_scenario",
     "make_simulator",
     "run",

@@ -24,9 +24,10 @@ hand is on its target.
 
 The controller integrates its own configuration (``q_des`` feeds its next tick, as the stack of
 tasks runs on HRP-2) and the simulator's joint servos track it; the kinematic simulator makes it
-its state. On a simulator that measures foot forces (MuJoCo) the pattern's soles first go through
-the foot force difference control (`FootForceDifference`), the stabilizer HRP-2 had in
-firmware. The trace and the task error are measured on the simulated robot.
+its state. On a simulator that measures foot forces and the robot's state (MuJoCo) the
+pattern's sample first goes through the `WalkingStabilizer` (foot force difference control, the
+stabilizer HRP-2 had in firmware, and DCM feedback on the commanded CoM). The trace and the
+task error are measured on the simulated robot.
 
 The replanner is re-rooted at the landed sole's pose in the controller's configuration, which
 the kinematic simulator makes its state: where the pattern put the foot, landing drift
@@ -51,8 +52,8 @@ import pinocchio as pin
 from locoman.control.controller import WholeBodyController, walking_waist
 from locoman.control.gains import Gains
 from locoman.control.reach_transfer import ReachTransfer
-from locoman.control.stabilizer import FootForceDifference
 from locoman.control.standing import standing_configuration
+from locoman.control.walking_stabilizer import MeasuredRobot, WalkingStabilizer
 from locoman.errors import InvalidInput
 from locoman.perception.filter import ReplanTrigger
 from locoman.planning import Footstep, FootstepPlanner, Replanner
@@ -89,8 +90,11 @@ class RunSettings:
         stop_error: the run stops once the hand task's error is below this [m] ...
         stop_speed: ... and every joint and base speed below this [rad/s, m/s].
         max_time: the run stops at this simulated time at the latest [s].
-        stabilize: foot force difference control (`FootForceDifference`) on the walk's soles
-            whenever the simulator measures foot forces (MuJoCo); False turns it off.
+        stabilize: the `WalkingStabilizer` on the pattern's samples whenever the simulator
+            measures foot forces and the robot's state (MuJoCo); False turns it off.
+        step_margin: the planner's step limits shrink by this much (m, rad): a sole slips by
+            a millimetre or so when it lands in MuJoCo, and the executed steps must stay
+            within the limits.
         perception_rate: perception updates per second of simulated time [Hz].
         occluded: once the palm is this close to the grasp point [m], the hand hides the
             object from the cameras (seen in MuJoCo: the estimate sinks by 2 to 4 cm as the
@@ -111,6 +115,7 @@ class RunSettings:
     stop_speed: float = 0.01
     max_time: float = 60.0
     stabilize: bool = True
+    step_margin: tuple[float, float] = (0.005, 0.01)
     perception_rate: float = 10.0
     occluded: float = 0.3
     replan_budget_ms: float | None = None
@@ -273,8 +278,15 @@ def run(
     trigger = ReplanTrigger()
     trigger.update(0.0, estimate.position, estimate.covariance)
     target = _grasp_point(scenario, estimate.position)
-    planner = FootstepPlanner(robot, com_margin=settings.com_margin)
-    plan = planner.plan(target, hand=scenario.hand, orientation=scenario.orientation)
+    planner = FootstepPlanner(
+        robot, com_margin=settings.com_margin, step_margin=settings.step_margin
+    )
+    plan = planner.plan(
+        target,
+        hand=scenario.hand,
+        orientation=scenario.orientation,
+        obstacles=scenario.obstacles(),
+    )
     replans.append(Replan(0.0, plan.timing_ms, "initial", steps=plan.steps, applied_at=0.0))
     if not plan.reached:
         return failed(f"plan {plan.status}: {plan.reason}", list(plan.footsteps[:2]), target)
@@ -392,8 +404,8 @@ def _walk_and_reach(
         dt=dt,
         posture_threshold=settings.posture_threshold,
     )
-    foot_forces = getattr(simulator, "foot_forces", None) if settings.stabilize else None
-    stabilizer = FootForceDifference(dt=dt) if foot_forces is not None else None
+    measured = simulator if settings.stabilize and isinstance(simulator, MeasuredRobot) else None
+    stabilizer = WalkingStabilizer(robot, zc=settings.walk_height, dt=dt)
     q_ref = simulator.q_measured()  # the controller integrates its own configuration
     controller.set_posture(q_ref)  # walk with the upper body as it stands
     controller.set_gaze_target(sensing.goal)
@@ -443,8 +455,8 @@ def _walk_and_reach(
             target = _grasp_point(scenario, sensing.goal)  # the latest estimate
             controller.set_hand_target(target, orientation=scenario.orientation)
             armed = True
-        if stabilizer is not None and foot_forces is not None:
-            sample = stabilizer.correct(sample, foot_forces())
+        if measured is not None:
+            sample = stabilizer.correct(sample, measured)
         q = simulator.q_measured()
         controller.track(sample, waist=None if transfer is None else transfer.waist(sample.t))
         out = controller.step(q_ref)

@@ -7,6 +7,7 @@ from abc import ABC, abstractmethod
 import numpy as np
 
 from locoman.sim.objects import ObjectState, SceneObject
+from locoman.tasks import Obstacle
 from locoman.tasks.hand import Orientation
 
 
@@ -34,6 +35,10 @@ class Scenario(ABC):
     @abstractmethod
     def grasp_point(self, state: ObjectState) -> np.ndarray:
         """(3,) where the palm point must go, for the target object in ``state`` [m]."""
+
+    def obstacles(self) -> list[Obstacle]:
+        """Ground obstacles the footprints keep off (none by default)."""
+        return []
 
     def __repr__(self) -> str:
         return f"{type(self).__name__}({self.name!r}, {self.hand} hand -> {self.target_object!r})"

@@ -33,7 +33,7 @@ import numpy as np
 from locoman.errors import InvalidInput
 from locoman.scenarios.ball import DEFAULT_RADIUS, BallScenario
 from locoman.sim.objects import SceneObject, Wall
-from locoman.tasks import PolygonObstacle
+from locoman.tasks import Obstacle, PolygonObstacle
 
 RANGES = {
     "behind": (0.6, 1.5),
@@ -115,7 +115,7 @@ class WallScenario(BallScenario):
     def objects(self) -> list[SceneObject]:
         return [*super().objects(), self.wall]
 
-    def obstacles(self, grow: float = BODY_CLEARANCE) -> list[PolygonObstacle]:
+    def obstacles(self, grow: float = BODY_CLEARANCE) -> list[Obstacle]:
         """The planner's obstacles: the wall's base rectangle grown by ``grow`` [m]."""
         w = self.wall
         half = np.array([w.length / 2 + grow, w.thickness / 2 + grow])
