@@ -1,6 +1,6 @@
 """Run one of locoman's benchmarks and print its table: the same as ``locoman bench``.
 
-Usage: ``python benchmarks/bench.py hqp|plan|replan|control [--trials N] [--json FILE]``.
+Usage: ``python benchmarks/bench.py hqp|plan|replan|control|perception [--trials N] [--json FILE]``.
 """
 
 import sys

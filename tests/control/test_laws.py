@@ -11,6 +11,8 @@ from locoman.control import (
     robot_state,
     upper_body_rows,
 )
+from locoman.errors import InvalidProblem
+from locoman.hqp import Level, solve
 from locoman.tasks import GazeTask, HandTask, PostureTask
 
 DT = 0.005
@@ -111,3 +113,28 @@ def test_hqp_bounds(robot):
     assert np.all(np.isinf(lb[:6])) and np.all(np.isinf(ub[:6]))
     assert lb[6] == pytest.approx(-0.1)
     assert np.all(ub[6:] <= robot.model.velocityLimit[6:])
+
+
+@pytest.mark.parametrize("backend", ["daqp", "cascade"])
+def test_the_hqp_law_solves_its_levels_as_the_hqp_does(robot, backend):
+    """Limits active (a posture far beyond them): the law's step is `solve` of its levels."""
+    q = robot.half_sitting()
+    levels = stack(robot, q)
+    levels[-1].tasks[0].task.set_target(q + np.r_[np.zeros(7), np.ones(robot.nq - 7)])
+    full = rows(levels, robot, q)
+    law = HqpLaw(robot, dt=DT, backend=backend)
+    lb, ub = law.bounds(q)
+    reference = solve(
+        [Level.equality(lv.J, lv.rate, name=lv.name) for lv in full], lb, ub, backend=backend
+    )
+    v = law.solve(full, q)
+    np.testing.assert_allclose(v, reference.x, atol=1e-12)
+    assert np.any(np.isclose(v[6:], ub[6:]) | np.isclose(v[6:], lb[6:]))  # a limit binds
+
+
+def test_a_non_finite_row_is_reported_with_its_level(robot):
+    q = robot.half_sitting()
+    full = rows(stack(robot, q), robot, q)
+    full[1].rate[0] = np.nan
+    with pytest.raises(InvalidProblem, match=r"^level 1 \('gaze'\), row 0: lower is nan$"):
+        HqpLaw(robot, dt=DT).solve(full, q)

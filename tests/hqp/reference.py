@@ -21,7 +21,9 @@ import numpy as np
 import proxsuite
 
 EPS_ABS = (1e-10, 1e-9, 1e-8)  # tried in turn: ProxQP may stall at the tightest
-MAX_ITER = 2_000  # per try: beyond it ProxQP ran for minutes on some problems (no answer)
+MAX_ITER = 2_000  # outer iterations per try ...
+MAX_ITER_IN = 200  # ... and inner ones per outer: without these bounds one try took 2.6 million
+# inner iterations (46 s, no answer) on a hierarchy that the next tolerance solves in 52
 WIDEN = 1e-9
 VIOLATED = 1e-6
 BIG = 1e20  # proxsuite's stand-in for an infinite side
@@ -55,6 +57,7 @@ def _qp(H, rows, lb, ub, start):
         qp.settings.eps_primal_inf = 1e-15
         qp.settings.eps_dual_inf = 1e-15
         qp.settings.max_iter = MAX_ITER
+        qp.settings.max_iter_in = MAX_ITER_IN
         qp.settings.initial_guess = proxsuite.proxqp.InitialGuess.WARM_START
         qp.init(
             H,

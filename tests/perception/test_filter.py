@@ -25,7 +25,9 @@ def rig(head_poses):
 
 @pytest.fixture(scope="module")
 def model(camera):
-    return StereoNoiseModel.for_camera(camera, baseline=0.06, params=NoiseParams(0.1, 0.2))
+    return StereoNoiseModel.for_camera(
+        camera, baseline=0.06, params=NoiseParams(0.1, 0.2, 0.0)
+    )  # unbiased
 
 
 def test_filter_converges_on_a_static_target(rig, model):

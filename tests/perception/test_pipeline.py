@@ -1,15 +1,13 @@
-"""Estimators by name: ideal, noisy, camera; rate, JSON form, input errors."""
+"""Estimators by name: ideal, noisy, camera; rate, input errors. The camera estimator on images
+is tested on MuJoCo renders (test_rendered.py)."""
 
 from __future__ import annotations
-
-import json
 
 import numpy as np
 import pytest
 
 from locoman.errors import ImageShapeError, InvalidInput, UnknownChoice
-from locoman.perception import ESTIMATORS, CameraEstimator, make_estimator
-from locoman.perception.synthetic import ball_on_ground
+from locoman.perception import ESTIMATORS, make_estimator
 
 BALL = np.array([2.0, -0.1, 0.10])
 
@@ -53,42 +51,6 @@ def test_noisy_is_seeded_filtered_and_blind_outside_the_view(head_poses):
     assert last.error < np.mean(raw)
     behind = make_estimator("noisy").update(0.0, [-2.0, 0.0, 0.1], None, head_poses)
     assert not behind.found and behind.position is None and behind.error is None
-
-
-def test_camera_pipeline_on_synthetic_images(camera, head_poses):
-    estimator = make_estimator("camera")
-    scene = ball_on_ground(BALL, seed=5)
-    rng = np.random.default_rng(0)
-    estimates = []
-    for k in range(10):
-        images = [scene.render(camera, T, rng=rng) for T in head_poses]
-        estimates.append(estimator.update(0.1 * k, BALL, images, head_poses))
-    assert all(e.found for e in estimates)
-    assert estimates[-1].error < 0.02
-    assert all(np.linalg.norm(e.measurement - BALL) < 0.05 for e in estimates)
-    assert isinstance(estimator, CameraEstimator)
-    assert estimator.last_triangulation is not None and estimator.last_triangulation.valid
-    payload = json.loads(json.dumps(estimates[-1].to_dict()))
-    assert set(payload) == {
-        "t",
-        "position",
-        "truth",
-        "error",
-        "found",
-        "measurement",
-        "covariance",
-    }
-    assert payload["truth"] == BALL.tolist() and payload["found"] is True
-
-
-def test_camera_pipeline_without_the_ball_in_view(camera, head_poses):
-    estimator = make_estimator("camera")
-    scene = ball_on_ground([2.0, 4.0, 0.1], seed=5)
-    images = [scene.render(camera, T, rng=np.random.default_rng(1)) for T in head_poses]
-    estimate = estimator.update(0.0, None, images, head_poses)
-    assert not estimate.found
-    assert estimate.position is None and estimate.error is None and estimate.covariance is None
-    assert json.dumps(estimate.to_dict())
 
 
 def test_bad_estimator_input(head_poses):

@@ -1,4 +1,5 @@
-"""Triangulation: exact on exact pixels, rejects impossible pairs, 3D error against distance."""
+"""Triangulation: exact on exact pixels, rejects impossible pairs (the error against distance on
+rendered images is in test_rendered.py)."""
 
 from __future__ import annotations
 
@@ -6,7 +7,6 @@ import numpy as np
 import pytest
 
 from locoman.perception import StereoStatus, rig_pose, triangulate
-from locoman.perception.benchmark import perception_benchmark
 
 
 def test_exact_pixels_give_the_exact_point(camera, head_poses):
@@ -45,21 +45,3 @@ def test_rig_pose_is_the_midpoint_with_the_left_orientation(head_poses):
     rig = rig_pose(left, right.homogeneous)
     np.testing.assert_allclose(rig.translation, (left.translation + right.translation) / 2)
     np.testing.assert_allclose(rig.rotation, left.rotation)
-
-
-def test_stereo_error_on_synthetic_images_grows_with_distance():
-    """Ball of radius 0.10 m before a cluttered wall, JVRC-1's head at half-sitting, 320x240."""
-    distances = (0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0)
-    report = perception_benchmark(distances=distances, trials=5, seed=0, tracker_frames=3)
-    print("\n" + report.table)
-    rows = {r["distance"]: r for r in report.data["rows"]}
-    assert all(r["found"] == r["trials"] for r in rows.values())
-    assert rows[1.0]["max_error"] <= 0.03
-    assert rows[3.0]["max_error"] <= 0.15
-    # grows with distance: log-log slope of the RMS error near the stereo law's 2
-    slope = np.polyfit(np.log(distances), np.log([rows[d]["rms_error"] for d in distances]), 1)[0]
-    assert 1.4 < slope < 2.6
-    assert rows[4.0]["rms_error"] > 4 * rows[1.0]["rms_error"]
-    assert report.data["tracked_fraction"] == 1.0
-    fitted = report.data["fitted_noise"]
-    assert 0.02 < fitted["sigma_disparity"] < 0.2

@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 from locoman.errors import RendererUnavailable
+from locoman.perception import CameraModel
 from locoman.sim import Ball, Renderer, StereoCameras, gl_backend
 from locoman.sim import render as render_module
 
@@ -59,6 +60,7 @@ def test_stereo_images_see_the_ball_where_the_camera_model_projects_it(backend, 
     assert images.left.shape == images.right.shape == (240, 320, 3)
     assert images.left.dtype == np.uint8
     assert K[0, 0] == pytest.approx(160 / math.tan(0.5))  # hfov = 1 rad over 320 px
+    np.testing.assert_allclose(K, CameraModel().K)
     q = robot.half_sitting()
     centre = np.array([1.5, 0.0, 0.10])
     for side, image in (("left", images.left), ("right", images.right)):
@@ -68,6 +70,35 @@ def test_stereo_images_see_the_ball_where_the_camera_model_projects_it(backend, 
         np.testing.assert_allclose(_red_centroid(image), expected, atol=2.0)
     disparity = _red_centroid(images.left)[0] - _red_centroid(images.right)[0]
     assert disparity > 5.0  # the left camera sees the ball further right
+
+
+def test_small_balls_image_where_the_camera_model_projects_them_to_a_fraction_of_a_pixel(
+    backend, robot, make_sim
+):
+    """Balls of radius 15 mm at 0.8 m on the optical axis and near the corners of the left view:
+    the principal point and the focal length of `CameraModel` are MuJoCo's (a half-pixel shift
+    or a 0.5 % focal error would show)."""
+    camera, q = CameraModel(), robot.half_sitting()
+    T = robot.frame_placement("left_camera", q)
+    pixels = [(159.5, 119.5), (30.0, 25.0), (290.0, 25.0), (30.0, 215.0), (290.0, 215.0)]
+    centres = [
+        T.act(0.8 * camera.ray_camera(np.array(uv)) / camera.ray_camera(np.array(uv))[2])
+        for uv in pixels
+    ]
+    sim = make_sim(
+        [Ball(name=f"dot{k}", position=tuple(p), radius=0.015) for k, p in enumerate(centres)]
+    )
+    with StereoCameras(sim) as cameras:
+        image = cameras.capture().left
+    hsv = cv2.cvtColor(image, cv2.COLOR_RGB2HSV)
+    weight = (hsv[..., 1] / 255.0) * ((hsv[..., 0] < 25) | (hsv[..., 0] > 165))
+    count, labels = cv2.connectedComponents((weight > 0.3).astype(np.uint8))
+    assert count == len(pixels) + 1
+    for uv in pixels:
+        label = labels[round(uv[1]), round(uv[0])]
+        ys, xs = np.nonzero(labels == label)
+        w = weight[ys, xs]
+        np.testing.assert_allclose([w @ xs / w.sum(), w @ ys / w.sum()], uv, atol=0.25)
 
 
 def test_the_tracking_camera_follows_the_robot_and_draws_markers(backend, robot, ball_sim):

@@ -156,7 +156,8 @@ class WholeBodyController:
         the waist at ``waist``: its world orientation (3, 3) and angular velocity (3,)
         [rad/s], or when None upright with the mean heading of the feet."""
         for side, foot in (("left", sample.left), ("right", sample.right)):
-            twist = np.array([*foot.velocity, 0.0, 0.0, foot.yaw_rate])
+            twist = np.zeros(6)
+            twist[:3], twist[5] = foot.velocity, foot.yaw_rate
             self.feet[side].set_reference(foot.position, yaw_rotation(foot.yaw), twist)
         self.com.set_reference(sample.com, sample.com_velocity)
         rotation, angular_velocity = walking_waist(sample) if waist is None else waist
@@ -260,7 +261,7 @@ class WholeBodyController:
 
 def _norm(e: np.ndarray) -> float:
     """Euclidean norm of a small vector (cheaper than `np.linalg.norm`)."""
-    return math.sqrt(float(e @ e))
+    return math.hypot(*e.tolist())
 
 
 def walking_waist(sample: WalkSample) -> tuple[np.ndarray, np.ndarray]:

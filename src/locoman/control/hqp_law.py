@@ -19,7 +19,7 @@ import numpy as np
 
 from locoman.control.stack import LevelRows
 from locoman.errors import InvalidInput
-from locoman.hqp import Level, solve
+from locoman.hqp import solve_equalities
 from locoman.robots import Robot
 from locoman.tasks.limits import JointLimitsTask
 
@@ -34,10 +34,13 @@ class HqpLaw:
             a joint early and gently (a joint stopped at once by its limit makes the momentum,
             so the ZMP, jump).
         velocity_scale: multiple of the URDF velocity limits allowed (> 0).
-        backend: HQP backend (`locoman.hqp.solve`); DAQP's hierarchical mode by default: on the
-            controller's problems (strict equality levels under bounds, 38 variables) it is
-            faster than the cascade, which also failed on some of them (iteration limit,
-            "infeasible").
+        backend: HQP backend (`locoman.hqp.solve`); DAQP's hierarchical mode by default. On
+            the controller's problems (strict equality levels under bounds, 38 variables) the
+            exact cascade costs about 2.5 ms median on the benchmark walk of `bench control`
+            (an unreachable hand, many bounds active; DAQP 0.12 ms) and 0.35 ms on the
+            kinematic ball run (DAQP 0.2 ms): over the 1 ms tick budget. DAQP's answers are
+            then not always the lexicographic optimum (on the benchmark walk the hand level is
+            left about 4 % above its optimum, median; on the ball run within 1e-5).
     """
 
     name = "hqp"
@@ -65,25 +68,27 @@ class HqpLaw:
         self.backend = backend
         self.limits = JointLimitsTask(robot)
         self.velocity_limit = velocity_scale * np.asarray(robot.model.velocityLimit[6:], float)
+        self._free = np.full(robot.nv, -np.inf)  # lower bounds before the joints' are set
 
     def bounds(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(nv,) bounds on ``v`` at ``q`` [m/s, rad/s]; the free flyer's are infinite."""
-        nv = self.robot.nv
-        lb, ub = np.full(nv, -np.inf), np.full(nv, np.inf)
-        lower, upper = self.limits.lower - q[7:], self.limits.upper - q[7:]
-        scale = self.limit_rate
-        vmax = self.velocity_limit
-        ub[6:] = np.clip(scale * upper, -vmax, vmax)
-        lb[6:] = np.minimum(np.clip(scale * lower, -vmax, vmax), ub[6:])
+        lb, ub = self._free.copy(), -self._free
+        k, vmax, joints = self.limit_rate, self.velocity_limit, q[7:]
+        up = np.maximum(np.minimum(k * (self.limits.upper - joints), vmax), -vmax, out=ub[6:])
+        low = np.maximum(np.minimum(k * (self.limits.lower - joints), vmax), -vmax)
+        np.minimum(low, up, out=lb[6:])
         return lb, ub
 
     def solve(self, levels: Sequence[LevelRows], q: np.ndarray) -> np.ndarray:
         """``v`` (nv,): the lexicographic optimum of the levels inside the bounds at ``q``."""
-        hierarchy = [Level.equality(lv.J, lv.rate, name=lv.name) for lv in levels if lv.size]
-        if not hierarchy:
+        active = [lv for lv in levels if lv.size]
+        if not active:
             raise InvalidInput("the stack has no level")
+        J = np.concatenate([lv.J for lv in active]) if len(active) > 1 else active[0].J
+        rate = np.concatenate([lv.rate for lv in active])
+        sizes, names = [lv.size for lv in active], [lv.name for lv in active]
         lb, ub = self.bounds(q)
-        return np.asarray(solve(hierarchy, lb=lb, ub=ub, backend=self.backend).x)
+        return solve_equalities(J, rate, sizes, names, lb, ub, backend=self.backend).x
 
     def __repr__(self) -> str:
         return (

@@ -77,6 +77,8 @@ class StackTask:
         self.task = task
         self.gain = float(gain)
         self.rows = None if rows is None else np.asarray(rows, dtype=int)
+        self._select = _selection(self.rows)
+        self._tracking = task if isinstance(task, TrackingTask) else None
         self.enabled = True
         self.activation = 1.0
         self.error = np.zeros(0)
@@ -89,8 +91,8 @@ class StackTask:
     def evaluate(self, state: AugmentedState) -> tuple[np.ndarray, np.ndarray]:
         """``(error, jacobian)`` of the selected rows at the state; keeps the error."""
         e, J = self.task.evaluate(state)
-        if self.rows is not None:
-            e, J = e[self.rows], J[self.rows]
+        if self._select is not None:
+            e, J = e[self._select], J[self._select]
         self.error = e
         return e, J
 
@@ -100,9 +102,9 @@ class StackTask:
         """(m,) desired ``J v``: ``r = -gain * e`` minus the target's feedforward, blended with
         ``J v_prev`` while the activation is below 1."""
         rate = -self.gain * e
-        if isinstance(self.task, TrackingTask):
-            feedforward = self.task.target_rate(state)
-            rate -= feedforward if self.rows is None else feedforward[self.rows]
+        if self._tracking is not None:
+            feedforward = self._tracking.target_rate(state)
+            rate -= feedforward if self._select is None else feedforward[self._select]
         a = self.activation
         return rate if a >= 1.0 else a * rate + (1.0 - a) * (J @ v_prev)
 
@@ -132,4 +134,16 @@ class StackLevel:
                 rates.append(entry.rate(state, e, J, v_prev))
         if not Js:
             return LevelRows(self.name, np.zeros((0, state.n)), np.zeros(0))
-        return LevelRows(self.name, np.vstack(Js), np.concatenate(rates))
+        if len(Js) == 1:  # no copy
+            return LevelRows(self.name, Js[0], rates[0])
+        return LevelRows(self.name, np.concatenate(Js), np.concatenate(rates))
+
+
+def _selection(rows: np.ndarray | None) -> slice | np.ndarray | None:
+    """``rows`` as a slice when they are consecutive (cheaper to apply), else as given."""
+    if rows is None or rows.size == 0:
+        return rows
+    first, last = int(rows[0]), int(rows[-1])
+    if np.array_equal(rows, np.arange(first, last + 1)):
+        return slice(first, last + 1)
+    return rows

@@ -9,8 +9,17 @@ Example::
     sol.x, sol.level_violations, sol.status
 """
 
-from locoman.hqp.backends import BACKENDS, DEFAULT_BACKEND, solve
+from locoman.hqp.backends import BACKENDS, DEFAULT_BACKEND, solve, solve_equalities
 from locoman.hqp.level import Level
 from locoman.hqp.solution import HqpSolution, LevelInfo, Status
 
-__all__ = ["BACKENDS", "DEFAULT_BACKEND", "HqpSolution", "Level", "LevelInfo", "Status", "solve"]
+__all__ = [
+    "BACKENDS",
+    "DEFAULT_BACKEND",
+    "HqpSolution",
+    "Level",
+    "LevelInfo",
+    "Status",
+    "solve",
+    "solve_equalities",
+]

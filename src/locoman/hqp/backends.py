@@ -5,12 +5,13 @@ from __future__ import annotations
 import time
 from collections.abc import Callable, Sequence
 
+import numpy as np
 from numpy.typing import ArrayLike
 
 from locoman.errors import UnknownChoice
 from locoman.hqp.cascade import solve_cascade
-from locoman.hqp.daqp_native import solve_daqp_native
-from locoman.hqp.level import FloatArray, Level
+from locoman.hqp.daqp_native import solve_daqp_equalities, solve_daqp_native
+from locoman.hqp.level import FloatArray, Level, equality_levels
 from locoman.hqp.solution import HqpSolution
 from locoman.hqp.validate import Problem, validate_problem, validate_start
 
@@ -64,3 +65,60 @@ def solve(
     solution = run(problem, start)
     solution.time_ms = (time.perf_counter() - t0) * 1e3
     return solution
+
+
+def solve_equalities(
+    A: ArrayLike,
+    b: ArrayLike,
+    sizes: Sequence[int],
+    names: Sequence[str],
+    lb: ArrayLike,
+    ub: ArrayLike,
+    *,
+    backend: str = "auto",
+) -> HqpSolution:
+    """`solve` of consecutive equality levels given as one stacked system ``A x = b`` (a
+    controller's stack, at its control rate): level i is the next ``sizes[i]`` rows of A (m, n)
+    and b (m,), named ``names[i]``; ``lb``, ``ub`` (n,) bounds.
+
+    Same answer and errors as ``solve(equality_levels(A, b, sizes, names), lb, ub)``, which it
+    is unless the backend is DAQP and the input is well formed (A and b finite, every level
+    non-empty, the bounds consistent: one vectorized test each); then DAQP gets the stacked
+    rows at once, without building the levels and the `Problem`.
+    """
+    t0 = time.perf_counter()
+    name = DEFAULT_BACKEND if backend == "auto" else backend
+    stacked = _well_formed(A, b, sizes, names, lb, ub) if name == "daqp" else None
+    if stacked is not None:
+        a, r, lower, upper = stacked
+        solution = solve_daqp_equalities(a, r, sizes, names, lower, upper)
+    else:
+        solution = solve(equality_levels(A, b, sizes, names), lb, ub, backend=backend)
+    solution.time_ms = (time.perf_counter() - t0) * 1e3
+    return solution
+
+
+def _well_formed(
+    A: ArrayLike,
+    b: ArrayLike,
+    sizes: Sequence[int],
+    names: Sequence[str],
+    lb: ArrayLike,
+    ub: ArrayLike,
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray] | None:
+    """``(A, b, lb, ub)`` as contiguous float arrays when they form a well-posed stacked
+    system (else None: the checks of `solve` then say what is wrong)."""
+    a, r = np.ascontiguousarray(A, dtype=float), np.asarray(b, dtype=float)
+    lower, upper = np.asarray(lb, dtype=float), np.asarray(ub, dtype=float)
+    if a.ndim != 2 or a.shape[1] == 0 or r.shape != (a.shape[0],):
+        return None
+    if lower.shape != (a.shape[1],) or upper.shape != lower.shape:
+        return None
+    if len(names) != len(sizes) or sum(sizes) != a.shape[0] or min(sizes, default=0) < 1:
+        return None
+    if not (np.isfinite(a).all() and np.isfinite(r).all()):
+        return None
+    # lb <= ub fails on NaN; then lb = +inf or ub = -inf show in the extremes
+    if not ((lower <= upper).all() and lower.max() < np.inf and upper.min() > -np.inf):
+        return None
+    return a, r, lower, upper

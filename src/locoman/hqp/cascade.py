@@ -608,6 +608,27 @@ class _Cascade:
         self.x = x_mn
 
 
+def _met_block(state: _Cascade, levels: tuple[Level, ...], i: int) -> tuple[int, bool]:
+    """Meet exactly the longest run of equality levels from ``i`` that `equality_block` can
+    (the run stops at an inequality level and at the freedom left; a failing run is retried
+    without its last level). Returns the index after the run (``i`` when even level i alone
+    fails: it goes through the level-by-level path) and whether constraints were clamped."""
+    members: list[int] = []
+    rows, j = 0, i
+    while j < len(levels) and levels[j].kind != "inequality":
+        if levels[j].kind == "equality":
+            if rows + levels[j].n_rows > state.k:
+                break
+            members.append(j)
+            rows += levels[j].n_rows
+        j += 1
+    for cut in range(len(members), 0, -1):
+        clamped = state.equality_block([levels[m] for m in members[:cut]])
+        if clamped is not None:
+            return members[cut - 1] + 1, clamped
+    return i, False
+
+
 def solve_cascade(problem: Problem, x0: FloatArray | None = None) -> HqpSolution:
     """Lexicographic minimum-norm optimum of ``problem`` by the cascade (see module doc).
 
@@ -619,25 +640,16 @@ def solve_cascade(problem: Problem, x0: FloatArray | None = None) -> HqpSolution
     state = _Cascade(problem, x0)
     levels = problem.levels
     steps: list[tuple[int, bool, int, float]] = []  # rank, constrained, iterations, ms
-    i, single_until = 0, 0  # levels before single_until go one by one (their block failed)
+    i = 0
     while i < len(levels):
         t0 = time.perf_counter()
-        if i >= single_until and levels[i].kind == "equality" and state.k > 0:
-            block, rows, j = [], 0, i
-            while j < len(levels) and levels[j].kind != "inequality":
-                if levels[j].kind == "equality":
-                    if rows + levels[j].n_rows > state.k:
-                        break
-                    block.append(levels[j])
-                    rows += levels[j].n_rows
-                j += 1
-            clamped = state.equality_block(block) if block else None
-            if clamped is not None:
+        if levels[i].kind == "equality" and state.k > 0:
+            j, clamped = _met_block(state, levels, i)
+            if j > i:
                 ms = (time.perf_counter() - t0) * 1e3 / (j - i)
                 steps += [(lv.n_rows, clamped, 0, ms) for lv in levels[i:j]]
                 i = j
                 continue
-            single_until = j
         level = levels[i]
         rank, constrained, it0 = 0, False, state.iterations
         if level.kind != "empty" and state.k > 0:

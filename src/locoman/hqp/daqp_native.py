@@ -10,8 +10,8 @@ or returns lower levels worse than their optimum. So the violations are recomput
 answer is:
 
 * ``"optimal"`` only when it is certified without further solving: every level and every bound
-  is met (each row within ``CERT_TOL * (1 + |side|)``, ``CERT_TOL`` 1e-6 being DAQP's own
-  primal tolerance), hence no level can do better;
+  is met (each row within ``CERT_TOL * (1 + |side|)`` of the side it breaks, ``CERT_TOL`` 1e-6
+  being DAQP's own primal tolerance), hence no level can do better;
 * ``"uncertified"`` when DAQP finished (flag 1 or 2) but some level is left violated: its
   point is returned as is;
 * a :class:`~locoman.errors.HqpError` when DAQP failed (negative flag).
@@ -20,9 +20,12 @@ answer is:
 from __future__ import annotations
 
 import time
+from collections.abc import Sequence
+from itertools import accumulate
 
 import daqp
 import numpy as np
+from numpy.typing import NDArray
 
 from locoman.errors import HqpError
 from locoman.hqp.cascade import DAQP_EXIT, DAQP_INF
@@ -32,13 +35,6 @@ from locoman.hqp.validate import Problem
 
 EQUALITY = 5  # DAQP sense of an equality row
 CERT_TOL = 1e-6
-
-
-def _met(r: FloatArray, lo: FloatArray, up: FloatArray) -> bool:
-    """True when every ``r`` (m,) lies in ``[lo, up]`` within ``CERT_TOL * (1 + |side|)``."""
-    lo_ok = r >= lo - CERT_TOL * (1.0 + np.abs(lo))
-    up_ok = r <= up + CERT_TOL * (1.0 + np.abs(up))
-    return bool(lo_ok.all() and up_ok.all())
 
 
 def solve_daqp_native(problem: Problem, x0: FloatArray | None = None) -> HqpSolution:
@@ -51,21 +47,72 @@ def solve_daqp_native(problem: Problem, x0: FloatArray | None = None) -> HqpSolu
     t_start = time.perf_counter()
     n = problem.n
     levels = [lv for lv in problem.levels if lv.kind != "empty"]
-    A = np.vstack([lv.A for lv in levels]) if levels else np.zeros((0, n))
-    lower = np.concatenate([problem.lb] + [lv.lower for lv in levels])
-    upper = np.concatenate([problem.ub] + [lv.upper for lv in levels])
-    sense = np.where(lower == upper, EQUALITY, 0).astype(np.intc)
+    A = np.concatenate([lv.A for lv in levels]) if levels else np.zeros((0, n))
+    lower = np.concatenate([problem.lb, *(lv.lower for lv in levels)])
+    upper = np.concatenate([problem.ub, *(lv.upper for lv in levels)])
+    sense = np.zeros(lower.shape[0], dtype=np.intc)
+    if all(lv.kind == "equality" for lv in levels):
+        sense[n:] = EQUALITY
+    else:
+        sense[n:] = np.where(lower[n:] == upper[n:], EQUALITY, 0)
+    x, certified, achieved, iterations = _hierarchical(
+        A, lower, upper, sense, [n] + [lv.n_rows for lv in levels], x0
+    )
+    met = iter(achieved)
+    violations = [0.0 if lv.kind == "empty" else next(met) for lv in problem.levels]
+    shapes = [(lv.name, lv.kind, lv.n_rows) for lv in problem.levels]
+    return _solution(x, certified, shapes, violations, iterations, t_start)
+
+
+def solve_daqp_equalities(
+    A: FloatArray,
+    b: FloatArray,
+    sizes: Sequence[int],
+    names: Sequence[str],
+    lb: FloatArray,
+    ub: FloatArray,
+) -> HqpSolution:
+    """`solve_daqp_native` of consecutive equality levels given as one stacked system
+    ``A x = b``, without building a `Problem`: level i is the next ``sizes[i]`` rows.
+
+    Args:
+        A: (m, n) the stacked rows, finite.
+        b: (m,) their right-hand sides, finite.
+        sizes: rows of each level (each > 0, m in all).
+        names: name of each level.
+        lb, ub: (n,) well-formed variable bounds (``-inf`` / ``+inf`` where free).
+    """
+    t_start = time.perf_counter()
+    n = A.shape[1]
+    sense = np.full(n + A.shape[0], EQUALITY, dtype=np.intc)
     sense[:n] = 0
-    ends = np.cumsum([n] + [lv.n_rows for lv in levels]).astype(np.intc)
+    x, certified, violations, iterations = _hierarchical(
+        A, np.concatenate([lb, b]), np.concatenate([ub, b]), sense, [n, *sizes], None
+    )
+    shapes = [(str(name), "equality", m) for name, m in zip(names, sizes, strict=True)]
+    return _solution(x, certified, shapes, violations, iterations, t_start)
+
+
+def _hierarchical(
+    A: FloatArray,
+    lower: FloatArray,
+    upper: FloatArray,
+    sense: NDArray[np.intc],
+    sizes: list[int],
+    x0: FloatArray | None,
+) -> tuple[FloatArray, bool, list[float], int]:
+    """DAQP's hierarchical solve of the bounds (``sizes[0] = n`` sides first, then the rows of
+    A) and the levels (the next ``sizes[1:]`` rows of A, none empty); returns ``(x, certified,
+    the levels' violations, iterations)``. ``lower`` and ``upper`` are modified (clipped to
+    DAQP's infinity, which changes neither the answer nor the checks)."""
+    n = sizes[0]
+    if not A.flags.writeable:  # DAQP's wrapper takes writable buffers only
+        A = A.copy()
+    np.maximum(lower, -DAQP_INF, out=lower)
+    np.minimum(upper, DAQP_INF, out=upper)
+    ends = np.array(list(accumulate(sizes)), dtype=np.intc)
     x, _, flag, info = daqp.solve(
-        None,
-        None,
-        A,
-        np.clip(upper, -DAQP_INF, DAQP_INF),
-        np.clip(lower, -DAQP_INF, DAQP_INF),
-        sense,
-        break_points=ends,
-        primal_start=x0,
+        None, None, A, upper, lower, sense, break_points=ends, primal_start=x0
     )
     if flag < 1:
         raise HqpError(
@@ -80,20 +127,34 @@ def solve_daqp_native(problem: Problem, x0: FloatArray | None = None) -> HqpSolu
             },
         )
     x = np.asarray(x, dtype=float)
-    violations = [lv.violation(x) for lv in problem.levels]
-    certified = _met(x, problem.lb, problem.ub) and all(
-        _met(lv.A @ x, lv.lower, lv.upper) for lv in levels
-    )
-    ms = (time.perf_counter() - t_start) * 1e3
+    # the bounds' and every level's rows at once: their distance to [lower, upper]
+    value = np.concatenate([x, A @ x])
+    side = np.minimum(np.maximum(value, lower), upper)
+    gap = value - side
+    certified = bool((np.abs(gap) <= CERT_TOL * (1.0 + np.abs(side))).all())
+    rows = gap[n:]
+    violations = np.add.reduceat(rows * rows, ends[:-1] - n).tolist() if len(sizes) > 1 else []
+    return x, certified, violations, int(info["iterations"])
+
+
+def _solution(
+    x: FloatArray,
+    certified: bool,
+    shapes: list[tuple[str, str, int]],
+    violations: list[float],
+    iterations: int,
+    t_start: float,
+) -> HqpSolution:
+    """The `HqpSolution` of DAQP's point ``x``; ``shapes`` are the levels' (name, kind, rows)."""
     return HqpSolution(
         x=x,
         level_violations=violations,
         status=Status.OPTIMAL if certified else Status.UNCERTIFIED,
         backend="daqp",
         levels=[
-            LevelInfo(lv.name, lv.kind, lv.n_rows, v)
-            for lv, v in zip(problem.levels, violations, strict=False)
+            LevelInfo(name, kind, m, v)
+            for (name, kind, m), v in zip(shapes, violations, strict=True)
         ],
-        time_ms=ms,
-        iterations=int(info["iterations"]),
+        time_ms=(time.perf_counter() - t_start) * 1e3,
+        iterations=iterations,
     )

@@ -7,10 +7,14 @@ leaves that side free. The level's violation at ``x`` is the squared norm of the
 A level is checked once, when it is built, but a defect is raised only when the level enters
 :func:`locoman.hqp.solve`, where its index in the hierarchy is known (the message then names the
 level and the row). Arrays that already are contiguous float64 are used as given, not copied:
-do not modify them after building the level.
+do not modify them after building the level. `equality_levels` builds consecutive equality
+levels from one stacked system with a single finiteness check (a controller's stack, each tick).
 """
 
 from __future__ import annotations
+
+from collections.abc import Sequence
+from itertools import accumulate
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -99,6 +103,18 @@ class Level:
             name=name,
         )
 
+    @classmethod
+    def _checked_equality(
+        cls, A: FloatArray, b: FloatArray, pinned: NDArray[np.bool_], name: str
+    ) -> Level:
+        """Rows ``A x = b`` known to be well formed: A (m, n) contiguous, b (m,) finite, and
+        ``pinned`` (m,) all True."""
+        level = cls.__new__(cls)
+        level.name, level.A, level.lower, level.upper, level.pinned = name, A, b, b, pinned
+        level._defect = None
+        level.kind = "equality" if A.shape[0] else "empty"
+        return level
+
     @property
     def n_rows(self) -> int:
         """Number of rows m."""
@@ -150,9 +166,43 @@ class Level:
         )
 
 
+def equality_levels(
+    A: ArrayLike, b: ArrayLike, sizes: Sequence[int], names: Sequence[str]
+) -> list[Level]:
+    """Consecutive equality levels of one stacked system ``A x = b`` (A (m, n), b (m,)): level
+    i is the next ``sizes[i]`` rows, named ``names[i]``; the levels are views of A and b.
+
+    One finiteness check of the whole system stands for the per-level row checks; when it
+    fails, the levels are built one by one, so that `solve` names the level and the row.
+    """
+    a = np.ascontiguousarray(A, dtype=float)
+    r = np.ascontiguousarray(b, dtype=float)
+    ends = list(accumulate(sizes))
+    if len(names) != len(ends):
+        raise InvalidProblem(f"{len(ends)} level sizes but {len(names)} names")
+    if a.ndim != 2 or r.shape != (a.shape[0],) or (ends[-1] if ends else 0) != a.shape[0]:
+        raise InvalidProblem(
+            f"a stacked system of {sum(sizes)} rows needs A (m, n) and b (m,) with m = "
+            f"{sum(sizes)}, got shapes {a.shape} and {r.shape}"
+        )
+    spans = list(zip(names, [0, *ends[:-1]], ends, strict=True))
+    if np.isfinite(a).all() and np.isfinite(r).all():
+        pinned = np.ones(r.shape[0], dtype=bool)
+        make = Level._checked_equality
+        return [make(a[i:j], r[i:j], pinned[i:j], str(name)) for name, i, j in spans]
+    return [Level.equality(a[i:j], r[i:j], name=name) for name, i, j in spans]
+
+
 def _row_defect(A: FloatArray, lower: FloatArray, upper: FloatArray) -> tuple[int, str] | None:
     """First defect of the rows (row index, message), or None. Checks, in order: non-finite
-    entries of A, NaN sides, ``lower = +inf`` / ``upper = -inf``, ``lower > upper``."""
+    entries of A, NaN sides, ``lower = +inf`` / ``upper = -inf``, ``lower > upper``. Well-formed
+    rows (the common case) pass one vectorized test; the ordered search runs only if it fails."""
+    if np.isfinite(A).all():
+        if lower is upper:  # equality rows: well formed when finite
+            if np.isfinite(lower).all():
+                return None
+        elif ((lower <= upper) & (lower < np.inf) & (upper > -np.inf)).all():  # NaN fails
+            return None
     bad = ~np.isfinite(A)
     if bad.any():
         row, col = (int(i) for i in np.argwhere(bad)[0])

@@ -148,26 +148,37 @@ class CameraModel:
 
     def sphere_centre(self, uv: ArrayLike, radius: float, *, iterations: int = 6) -> np.ndarray:
         """Pixel (2,) [px] of the centre of a sphere from the centroid ``uv`` [px] of its image
-        and its apparent radius ``sqrt(area / pi)`` [px].
+        and its apparent radius ``sqrt(area / pi)`` [px] (`sphere_fit`).
 
         A sphere seen off-axis images as an ellipse stretched away from the principal point, its
         centroid further out than the sphere centre's projection (by 2.2 px for a 0.10 m ball at
-        0.5 m, 10 degrees off-axis). Solves for the angle off-axis and the angular radius of the
-        tangent cone that give the measured centroid and area.
+        0.5 m, 10 degrees off-axis).
+        """
+        return self.sphere_fit(uv, radius, iterations=iterations)[0]
+
+    def sphere_fit(
+        self, uv: ArrayLike, radius: float, *, iterations: int = 6
+    ) -> tuple[np.ndarray, float]:
+        """(pixel (2,) [px] of the sphere's centre, angular radius [rad] of the sphere) from the
+        centroid ``uv`` [px] and the apparent radius ``sqrt(area / pi)`` [px] of its image.
+
+        Solves for the angle off-axis and the angular radius of the tangent cone that give the
+        measured centroid and area; a sphere of radius R at distance d has sin(alpha) = R / d.
         """
         u, v = np.asarray(uv, dtype=float)
         m = np.array([(u - self.cx) / self.fx, (v - self.cy) / self.fy])
         rho = float(np.hypot(*m))
+        alpha = math.atan(max(radius, 0.0) / self.fx)
         if rho < 1e-12 or radius <= 0:
-            return np.array([u, v])
+            return np.array([u, v]), alpha
         area = math.pi * (radius / self.fx) ** 2  # in normalized image units
-        theta, alpha = math.atan(rho), math.atan(radius / self.fx)
+        theta = math.atan(rho)
         for _ in range(iterations):
             centre, semi_major, semi_minor = _sphere_image(theta, alpha)
             theta = math.atan(math.tan(theta) + rho - centre)
             alpha *= math.sqrt(area / (math.pi * semi_major * semi_minor))
         centre_m = m * (math.tan(theta) / rho)
-        return np.array([self.fx * centre_m[0] + self.cx, self.fy * centre_m[1] + self.cy])
+        return np.array([self.fx * centre_m[0] + self.cx, self.fy * centre_m[1] + self.cy]), alpha
 
     def in_image(self, uv: ArrayLike, *, margin: float = 0.0) -> np.ndarray:
         """Whether pixel coordinates (..., 2) fall inside the image, ``margin`` [px] from its edges.

@@ -16,8 +16,18 @@ from locoman.errors import InvalidInput
 HUE_RANGE = 180
 """OpenCV's hue scale for 8-bit images: 0..179 for 0..358 degrees."""
 
-BALL_HUE = (170, 20)
-"""OpenCV hue interval of the orange/red ball of the scenarios (340 to 40 degrees)."""
+V_MIN = 25
+"""Default lowest value (0-255) of a target pixel. The limb of a ball turned away from the light
+is dark but still saturated: with 50, MuJoCo renders lose it on the side of the ball facing the
+image centre (MuJoCo's headlight shines along the optical axis), which pushes both centroids
+outwards and measured near balls too close (-0.18 px of disparity at 0.5 m; -0.04 px with 25)."""
+
+BALL_HUE = (4, 12)
+"""OpenCV hue interval of the orange ball of the scenarios (8 to 25 degrees). MuJoCo renders the
+ball (RGB 1.0, 0.3, 0.0) at hues 7-12 whatever its shading, the table top and JVRC-1's orange
+links at 14-17: a wider interval (up to 20) merges the ball with the robot's hand or the table it
+lies on, and the blob is then refused as not round (the ball is lost although in view). The
+synthetic test ball (`synthetic.BALL_RGB`) is at hue 11."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -34,7 +44,7 @@ class ColorModel:
 
     histogram: np.ndarray = field(repr=False)
     s_min: int = 100
-    v_min: int = 50
+    v_min: int = V_MIN
 
     def __post_init__(self) -> None:
         h = np.asarray(self.histogram)
@@ -57,10 +67,11 @@ class ColorModel:
         hue: tuple[int, int],
         *,
         s_min: int = 100,
-        v_min: int = 50,
-        bins: int = 36,
+        v_min: int = V_MIN,
+        bins: int = HUE_RANGE,
     ) -> ColorModel:
-        """A flat histogram over a hue interval ``(lo, hi)`` (OpenCV hue, 0-180).
+        """A flat histogram over the hues ``lo`` to ``hi`` included (OpenCV hue, 0-179): the bins
+        whose centre lies in [lo, hi + 1); with the default one bin per hue, exactly those hues.
 
         ``lo > hi`` wraps around red: (170, 20) holds hues 170-179 and 0-20.
         """
@@ -68,14 +79,13 @@ class ColorModel:
         if not (0 <= lo < HUE_RANGE and 0 <= hi < HUE_RANGE):
             raise InvalidInput(f"hue bounds must be in [0, 180), got {hue}")
         centres = (np.arange(bins) + 0.5) * HUE_RANGE / bins
-        inside = (
-            (centres >= lo) & (centres <= hi) if lo <= hi else (centres >= lo) | (centres <= hi)
-        )
+        above, below = centres >= lo, centres < hi + 1
+        inside = above & below if lo <= hi else above | below
         return cls(255.0 * inside.astype(np.float32), s_min=s_min, v_min=v_min)
 
     @classmethod
     def from_patch(
-        cls, patch_rgb: np.ndarray, *, s_min: int = 100, v_min: int = 50, bins: int = 36
+        cls, patch_rgb: np.ndarray, *, s_min: int = 100, v_min: int = V_MIN, bins: int = 36
     ) -> ColorModel:
         """The hue histogram of an RGB sample of the target (uint8, (h, w, 3)), masked pixels
         left out, scaled so that its highest bin is 255."""
@@ -89,13 +99,14 @@ class ColorModel:
             hist = hist * (255.0 / hist.max())
         return cls(hist.astype(np.float32), s_min=s_min, v_min=v_min)
 
-    def back_project(self, image_rgb: np.ndarray) -> np.ndarray:
+    def back_project(self, image_rgb: np.ndarray, *, masked: bool = True) -> np.ndarray:
         """Target likelihood (H, W) uint8 of an RGB image: histogram weight of each pixel's hue,
-        0 where the saturation or value mask rejects the pixel."""
+        0 where the saturation or value mask rejects the pixel (unless ``masked`` is False)."""
         hsv = cv2.cvtColor(np.asarray(image_rgb, dtype=np.uint8), cv2.COLOR_RGB2HSV)
         hist = np.asarray(self.histogram, dtype=np.float32).reshape(-1, 1)
         prob = cv2.calcBackProject([hsv], [0], hist, [0, HUE_RANGE], 1)
-        prob[_mask(hsv, self.s_min, self.v_min) == 0] = 0
+        if masked:
+            prob[_mask(hsv, self.s_min, self.v_min) == 0] = 0
         return prob
 
 

@@ -4,18 +4,22 @@
 - ``noisy``: the ground truth plus stereo noise (`StereoNoiseModel`) when the target is in the
   view of both cameras, then the `TargetFilter`.
 - ``camera``: CAMShift in the left and right images, sphere-centre correction, triangulation,
-  then the `TargetFilter`.
+  a stereo size check against occlusions, then the `TargetFilter`.
 
 Perception runs at `Estimator.rate` [Hz] of simulated time (10 Hz by default); the caller asks
-`Estimator.due` before rendering images::
+`Estimator.due` before rendering images (``cameras = locoman.sim.StereoCameras(sim)``)::
 
     if estimator.due(t):
-        images = sim.render_stereo() if estimator.needs_images else None
-        estimate = estimator.update(t, p_world_ball, images, (T_world_left, T_world_right))
+        images = cameras.capture() if estimator.needs_images else None
+        q = sim.q_measured()
+        poses = (robot.frame_placement("left_camera", q), robot.frame_placement("right_camera", q))
+        pair = None if images is None else (images.left, images.right)
+        estimate = estimator.update(t, p_world_ball, pair, poses)
 """
 
 from __future__ import annotations
 
+import math
 from abc import ABC, abstractmethod
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -226,16 +230,21 @@ class NoisyEstimator(Estimator):
 
 
 class CameraEstimator(Estimator):
-    """The vision pipeline: CAMShift in both images, triangulation, filter.
+    """The vision pipeline: CAMShift in both images, sphere-centre correction, triangulation,
+    stereo size check, filter.
 
     Args:
-        color: colour model of the target (an orange/red ball when None).
+        color: colour model of the target (the orange ball's hues `BALL_HUE` when None).
         tracker_params: thresholds of both trackers.
         noise: noise model giving each measurement's covariance (defaults when None).
         filter_params: tuning of the target filter.
         sphere: the target is a sphere: correct each image centroid to the projection of its
             centre (`CameraModel.sphere_centre`) before triangulating.
         max_reprojection: largest reprojection error of a valid triangulation [px].
+        max_size_mismatch: largest difference [px] between the apparent radii of the target
+            that the two images imply at the same distance (`_sizes_agree`); an occluder closer
+            than the target cuts it differently in each image (parallax), which biases the
+            disparity. Whole balls on MuJoCo renders differ by at most 0.07 px.
         rate, camera: as for `Estimator`.
     """
 
@@ -251,6 +260,7 @@ class CameraEstimator(Estimator):
         filter_params: FilterParams | None = None,
         sphere: bool = True,
         max_reprojection: float = 2.0,
+        max_size_mismatch: float = 0.1,
         rate: float = 10.0,
         camera: CameraModel | None = None,
     ):
@@ -264,6 +274,7 @@ class CameraEstimator(Estimator):
         self.filter = TargetFilter(params=filter_params)
         self.sphere = sphere
         self.max_reprojection = max_reprojection
+        self.max_size_mismatch = max_size_mismatch
         self.last_tracks: tuple[TrackResult, TrackResult] | None = None
         self.last_triangulation: Triangulation | None = None
 
@@ -293,10 +304,26 @@ class CameraEstimator(Estimator):
             self.camera, uv_left, uv_right, left, right, max_reprojection=self.max_reprojection
         )
         self.last_triangulation = result
-        if not result.valid:
+        if not (result.valid and self._sizes_agree(tracks, result.p_world, left, right)):
             return None
         model = _noise_model(self.camera, self.noise, left, right)
         return result.p_world, model.covariance(result.p_world, rig_pose(left, right))
+
+    def _sizes_agree(
+        self, tracks: tuple[TrackResult, TrackResult], p_world: np.ndarray, left: Pose, right: Pose
+    ) -> bool:
+        """Whether both images see a sphere of the same size at the triangulated point: each
+        camera's distance d and angular radius alpha (`CameraModel.sphere_fit`) give a radius
+        d sin(alpha) [m]; their difference, seen from the left camera's distance, must stay
+        within `max_size_mismatch` [px]."""
+        sizes, distances = [], []
+        for track, T in zip(tracks, (left, right), strict=True):
+            distance = float(np.linalg.norm(p_world - pose_rt(T)[1]))
+            alpha = self.camera.sphere_fit(np.asarray(track.uv, dtype=float), track.radius)[1]
+            sizes.append(distance * math.sin(alpha))
+            distances.append(distance)
+        mismatch = self.camera.fx * abs(sizes[0] - sizes[1]) / distances[0]
+        return mismatch <= self.max_size_mismatch
 
     def _centre(self, track: TrackResult) -> np.ndarray:
         uv = np.asarray(track.uv, dtype=float)

@@ -1,4 +1,4 @@
-"""Synthetic RGB images for testing and benchmarking perception without a simulator.
+"""Synthetic RGB images for testing perception in clutter that the MuJoCo scene does not have.
 
 A tiny ray caster: spheres (Lambert + Phong shading) and textured planes (tiles drawn from a
 cluttered palette of non-orange colours, including greyish browns that only the saturation mask
@@ -185,26 +185,6 @@ def _distractors(anchor: np.ndarray, e1: np.ndarray, e2: np.ndarray) -> tuple[Sp
         (0.5, -0.7, (0.6, 0.6, 0.6)),
     )
     return tuple(Sphere(_vec3(anchor + a * e1 + b * e2), 0.12, rgb) for a, b, rgb in placements)
-
-
-def ball_before_wall(
-    p_world_ball: ArrayLike,
-    T_world_camera: Pose,
-    *,
-    radius: float = 0.10,
-    behind: float = 1.5,
-    seed: int = 0,
-) -> SyntheticScene:
-    """A ball in front of a cluttered wall facing the camera, ``behind`` [m] further away than
-    the ball along the camera's optical axis, with distractor balls of other colours."""
-    R, t = pose_rt(T_world_camera)
-    axis, right, down = R[:, 2], R[:, 0], R[:, 1]
-    p = np.asarray(p_world_ball, dtype=float)
-    wall_point = t + ((p - t) @ axis + behind) * axis
-    return SyntheticScene(
-        spheres=(Sphere(_vec3(p), radius), *_distractors(wall_point - 0.3 * axis, right, down)),
-        planes=(TexturedPlane(_vec3(wall_point), _vec3(-axis), tile=0.25, seed=seed),),
-    )
 
 
 def ball_on_ground(

@@ -3,9 +3,10 @@
 Per frame: back-project the target's hue histogram (`ColorModel`), run ``cv2.CamShift`` from the
 previous window, then refine the centre to sub-pixel accuracy from the blob of likely pixels
 under the CAMShift ellipse (CAMShift's own centre is the centre of an integer window, biased by
-half a pixel). The target is lost when that blob is too small, too thin or not round (drift to
-clutter, window collapse); while lost, every frame searches the whole image for the largest round
-blob and re-acquires it.
+half a pixel): the centroid of the blob's silhouette, its interior pixels weighing 1 and its edge
+pixels the share of them that the target covers. The target is lost when that blob is too small,
+too thin or not round (drift to clutter, window collapse); while lost, every frame searches the
+whole image for the largest round blob and re-acquires it.
 """
 
 from __future__ import annotations
@@ -42,15 +43,16 @@ class TrackerParams:
     Attributes:
         threshold: back-projection level (0-255) above which a pixel belongs to a blob.
         min_area: smallest blob area [px^2] accepted as the target.
-        min_fill: smallest blob area over the area of its enclosing circle; a disc gives ~1,
-            clutter strands or a collapsed window much less.
+        min_fill: smallest blob area over the area of its enclosing circle; a whole ball gives
+            0.86 (7 px radius) to 0.97 (60 px) on MuJoCo renders; clutter strands, a collapsed
+            window or a ball partly hidden (by a hand, a table edge) less.
         max_iterations: CAMShift iterations per frame.
         epsilon: CAMShift convergence, window shift [px].
     """
 
     threshold: int = 64
     min_area: float = 12.0
-    min_fill: float = 0.6
+    min_fill: float = 0.8
     max_iterations: int = 10
     epsilon: float = 0.5
 
@@ -136,15 +138,15 @@ class CamShiftTracker:
         if image.ndim != 3 or image.shape[2] != 3:
             raise InvalidInput(f"tracker image must be RGB (H, W, 3), got shape {image.shape}")
         prob = self.color.back_project(image)
-        result = self._track(prob, self._window) if self._window is not None else LOST
+        result = self._track(image, prob, self._window) if self._window is not None else LOST
         if result.status is TrackStatus.LOST:
             window = self._acquire(prob)
             if window is not None:
-                result = self._track(prob, window)
+                result = self._track(image, prob, window)
         self._window = result.window
         return result
 
-    def _track(self, prob: np.ndarray, window: Window) -> TrackResult:
+    def _track(self, image: np.ndarray, prob: np.ndarray, window: Window) -> TrackResult:
         """CAMShift from ``window``, then the sub-pixel centroid of the blob it converged on."""
         x, y, w, h = window
         if w < 1 or h < 1 or not prob[y : y + h, x : x + w].any():
@@ -152,7 +154,7 @@ class CamShiftTracker:
         (cu, cv), (ew, eh), _ = cv2.CamShift(prob, window, self._criteria)[0]
         half = max(ew, eh, 2.0) + 4.0  # twice the ellipse's box, with a margin
         blob = self._blob_near(prob, (cu, cv), half)
-        return LOST if blob is None else self._result(prob, blob)
+        return LOST if blob is None else self._result(image, prob, blob)
 
     def _blob_near(
         self, prob: np.ndarray, centre: tuple[float, float], half: float
@@ -201,20 +203,55 @@ class CamShiftTracker:
                 blobs.append(_Blob(xs, ys, fill))
         return blobs
 
-    def _result(self, prob: np.ndarray, blob: _Blob) -> TrackResult:
-        """Track result of a blob: weighted centroid, radius, confidence, next window."""
+    def _result(self, image: np.ndarray, prob: np.ndarray, blob: _Blob) -> TrackResult:
+        """Track result of a blob: coverage-weighted centroid and radius, confidence, window."""
         xs, ys = blob.xs, blob.ys
-        weights = prob[ys, xs].astype(float)
-        u, v = float(weights @ xs / weights.sum()), float(weights @ ys / weights.sum())
+        px, py, coverage = self._coverage(image, blob)
+        total = float(coverage.sum())
         height, width = prob.shape
         touches = xs.min() == 0 or ys.min() == 0 or xs.max() == width - 1 or ys.max() == height - 1
         return TrackResult(
             status=TrackStatus.TRUNCATED if touches else TrackStatus.TRACKING,
-            uv=(u, v),
-            radius=math.sqrt(blob.area / math.pi),
-            confidence=float(min(blob.fill, 1.0) * weights.mean() / 255.0),
+            uv=(float(coverage @ px / total), float(coverage @ py / total)),
+            radius=math.sqrt(total / math.pi),
+            confidence=float(min(blob.fill, 1.0) * prob[ys, xs].mean() / 255.0),
             window=_bounding_window(xs, ys),
         )
+
+    def _coverage(
+        self, image: np.ndarray, blob: _Blob
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Pixels (columns, rows) [px] of the blob and of its one-pixel ring, with the share of
+        each that the target covers, in [0, 1].
+
+        Interior pixels (the blob eroded by one pixel) are covered. An edge pixel mixes the
+        target with the background; against a background of low chroma (max - min of RGB) its
+        chroma is that of the target times the coverage, so the coverage is its chroma over the
+        largest chroma of the interior within 2 px (the limb turned away from the light is
+        darker, so the reference is local). Ring pixels whose hue is not the target's, even
+        unmasked, are left out. A blob without interior is taken as it is.
+        """
+        height, width = image.shape[:2]
+        x0, y0 = max(int(blob.xs.min()) - 2, 0), max(int(blob.ys.min()) - 2, 0)
+        x1, y1 = min(int(blob.xs.max()) + 3, width), min(int(blob.ys.max()) + 3, height)
+        mask = np.zeros((y1 - y0, x1 - x0), np.uint8)
+        mask[blob.ys - y0, blob.xs - x0] = 1
+        inner = cv2.erode(mask, _CROSS, borderType=cv2.BORDER_REPLICATE) > 0
+        if not inner.any():
+            return blob.xs, blob.ys, np.ones(blob.xs.size)
+        patch = image[y0:y1, x0:x1].astype(np.int16)
+        chroma = (patch.max(axis=2) - patch.min(axis=2)).astype(np.float32)
+        reference = cv2.dilate(np.where(inner, chroma, 0.0).astype(np.float32), np.ones((5, 5)))
+        edge = (cv2.dilate(mask, _SQUARE) > 0) & ~inner
+        edge &= self.color.back_project(image[y0:y1, x0:x1], masked=False) > 0
+        share = np.divide(chroma, reference, out=np.zeros_like(chroma), where=reference > 0)
+        coverage = np.where(inner, 1.0, np.where(edge, np.clip(share, 0.0, 1.0), 0.0))
+        ys, xs = np.nonzero(coverage)
+        return xs + x0, ys + y0, coverage[ys, xs]
+
+
+_CROSS = cv2.getStructuringElement(cv2.MORPH_CROSS, (3, 3))
+_SQUARE = np.ones((3, 3), np.uint8)
 
 
 def _bounding_window(xs: np.ndarray, ys: np.ndarray) -> Window:

@@ -43,10 +43,14 @@ class StereoCameras:
         self._renderer = Renderer(m, width=width, height=height)
 
     def intrinsics(self) -> np.ndarray:
-        """(3, 3) pinhole matrix K of both cameras (OpenCV convention, pixels)."""
+        """(3, 3) pinhole matrix K of both cameras (OpenCV convention, pixels), pixel centres at
+        integer coordinates: the principal point is ((width - 1) / 2, (height - 1) / 2), as in
+        `locoman.perception.CameraModel` (MuJoCo's optical axis passes through the middle of
+        the image, between the two central pixels of an even width)."""
         fovy = math.radians(float(self.sim.model.cam_fovy[self._left]))
         f = self.height / 2.0 / math.tan(fovy / 2.0)
-        return np.array([[f, 0.0, self.width / 2.0], [0.0, f, self.height / 2.0], [0, 0, 1.0]])
+        cx, cy = (self.width - 1) / 2.0, (self.height - 1) / 2.0
+        return np.array([[f, 0.0, cx], [0.0, f, cy], [0.0, 0.0, 1.0]])
 
     def capture(self) -> StereoImages:
         """Both images of the current state."""

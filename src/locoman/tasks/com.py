@@ -39,7 +39,7 @@ class ComTask(TrackingTask):
         return state.p_world_com - self.target
 
     def jacobian(self, state: AugmentedState) -> np.ndarray:
-        return state.J_com if state.chain.size == 0 else state.augment(state.J_com)
+        return state.augment(state.J_com)
 
     def target_rate(self, state: AugmentedState) -> np.ndarray:
         return -self.velocity

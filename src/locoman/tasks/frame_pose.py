@@ -67,20 +67,15 @@ class FramePoseTask(TrackingTask):
         e_rot, J_frame, J_target = rotation_error(M.rotation, self.rotation)
         self._J_target = (state, J_target)
         J6 = state.frame_jacobian(self.frame_id)
-        J6[3:] = J_frame @ J6[3:]
-        return np.concatenate([M.translation - self.position, e_rot]), _augmented(state, J6)
+        J6[3:] = J_frame.dot(J6[3:])  # .dot: cheaper than @ on small arrays
+        return np.concatenate([M.translation - self.position, e_rot]), state.augment(J6)
 
     def target_rate(self, state: AugmentedState) -> np.ndarray:
         if self._J_target is not None and self._J_target[0] is state:
             J_target = self._J_target[1]
         else:
             _, _, J_target = rotation_error(state.placement(self.frame_id).rotation, self.rotation)
-        return np.concatenate([-self.velocity[:3], J_target @ self.velocity[3:]])
+        return np.concatenate([-self.velocity[:3], J_target.dot(self.velocity[3:])])
 
     def _describe(self) -> str:
         return f"{self.frame} -> {np.round(self.position, 3).tolist()}"
-
-
-def _augmented(state: AugmentedState, J: np.ndarray) -> np.ndarray:
-    """``J`` (m, nv) as a Jacobian of the state's step (itself without a chain)."""
-    return J if state.n == J.shape[1] else state.augment(J)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pinocchio as pin
 
@@ -9,6 +11,8 @@ from locoman.robots import Robot
 from locoman.tasks.base import Task
 from locoman.tasks.hand import validate_point
 from locoman.tasks.state import AugmentedState
+
+_I3 = np.eye(3)
 
 
 class GazeTask(Task):
@@ -38,24 +42,27 @@ class GazeTask(Task):
         self.target = validate_point(target, "gaze target")
 
     def _direction(self, state: AugmentedState) -> tuple[np.ndarray, np.ndarray, float]:
+        """``r = p_world_target - p_world_gaze`` (3,) [m], ``d = R_world_gaze^T r`` (3,) [m] and
+        ``max(|d|, 1e-9)`` [m]."""
         M = state.placement(self.frame_id)
         r = self.target - M.translation
-        d = M.rotation.T @ r
-        return r, d, float(np.linalg.norm(d))
+        d = M.rotation.T.dot(r)  # .dot: cheaper than @ on small arrays
+        return r, d, max(math.hypot(*d.tolist()), 1e-9)
 
     def error(self, state: AugmentedState) -> np.ndarray:
         _, d, dist = self._direction(state)
-        return d[:2] / max(dist, 1e-9)
+        return d[:2] / dist
 
     def jacobian(self, state: AugmentedState) -> np.ndarray:
+        return self.evaluate(state)[1]
+
+    def evaluate(self, state: AugmentedState) -> tuple[np.ndarray, np.ndarray]:
+        # d' = R^T (r x omega - v_gaze), u = d / |d|: u' = (I - u u^T) d' / |d|; rows x and y
         r, d, dist = self._direction(state)
-        dist = max(dist, 1e-9)
-        R = state.placement(self.frame_id).rotation
-        J6 = state.frame_jacobian(self.frame_id)
-        J_d = R.T @ (pin.skew(r) @ J6[3:] - J6[:3])
         u = d / dist
-        J_u = (np.eye(3) - np.outer(u, u)) @ J_d / dist
-        return state.augment(J_u[:2])
+        G = (_I3[:2] - np.outer(u[:2], u)).dot(state.placement(self.frame_id).rotation.T) / dist
+        J6 = state.frame_jacobian(self.frame_id)
+        return u[:2], state.augment(G.dot(pin.skew(r).dot(J6[3:]) - J6[:3]))
 
     def _describe(self) -> str:
         return f"look at {np.round(self.target, 3).tolist()}"

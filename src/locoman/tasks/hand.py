@@ -101,26 +101,23 @@ class HandTask(Task):
         return float(np.linalg.norm(state.placement(self.frame_id).translation - self.target))
 
     def error(self, state: AugmentedState) -> np.ndarray:
-        M = state.placement(self.frame_id)
-        e = M.translation - self.target
-        if self.orientation is None:
-            return e
-        if isinstance(self.orientation, str):
-            e_rot, _ = axis_error(M.rotation, self.axis_palm, DOWN)
-        else:
-            e_rot, _, _ = rotation_error(M.rotation, self.orientation)
-        return np.concatenate([e, e_rot])
+        return self.evaluate(state)[0]
 
     def jacobian(self, state: AugmentedState) -> np.ndarray:
+        return self.evaluate(state)[1]
+
+    def evaluate(self, state: AugmentedState) -> tuple[np.ndarray, np.ndarray]:
+        M = state.placement(self.frame_id)
+        e = M.translation - self.target
         J6 = state.frame_jacobian(self.frame_id)
         if self.orientation is None:
-            return state.augment(J6[:3])
-        R = state.placement(self.frame_id).rotation
+            return e, state.augment(J6[:3])
         if isinstance(self.orientation, str):
-            _, M = axis_error(R, self.axis_palm, DOWN)
+            e_rot, W = axis_error(M.rotation, self.axis_palm, DOWN)
         else:
-            _, M, _ = rotation_error(R, self.orientation)
-        return state.augment(np.vstack([J6[:3], M @ J6[3:]]))
+            e_rot, W, _ = rotation_error(M.rotation, self.orientation)
+        J6[3:] = W.dot(J6[3:])  # .dot: cheaper than @ on small arrays
+        return np.concatenate([e, e_rot]), state.augment(J6)
 
     def _describe(self) -> str:
         o = (

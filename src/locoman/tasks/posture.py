@@ -25,6 +25,7 @@ class PostureTask(Task):
     def __init__(self, robot: Robot, *, reference: np.ndarray | None = None, weight: float = 1.0):
         self.robot = robot
         self.weight = float(weight)
+        self._jacobian, self._jacobian_weight = np.zeros((0, 0)), self.weight
         self.reference = robot.half_sitting()
         if reference is not None:
             self.set_target(reference)
@@ -42,10 +43,15 @@ class PostureTask(Task):
         return self.weight * self.robot.difference(self.reference, state.q)[6:]
 
     def jacobian(self, state: AugmentedState) -> np.ndarray:
-        nj = self.robot.nv - 6
-        J = np.zeros((nj, state.n))
-        J[:, 6 : self.robot.nv] = self.weight * np.eye(nj)
-        return J
+        """The constant (nv - 6, n) selection of the joints times the weight (read-only: it is
+        shared between calls)."""
+        if self._jacobian.shape[1] != state.n or self._jacobian_weight != self.weight:
+            nj = self.robot.nv - 6
+            J = np.zeros((nj, state.n))
+            J[:, 6 : self.robot.nv] = self.weight * np.eye(nj)
+            J.setflags(write=False)
+            self._jacobian, self._jacobian_weight = J, self.weight
+        return self._jacobian
 
     def _describe(self) -> str:
         return f"{self.robot.nv - 6} joints toward the reference, weight={self.weight:g}"

@@ -11,10 +11,11 @@ def rotation_error(
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """``e = log3(R_world_frame R_world_target^T)`` (3,) [rad] and the (3, 3) matrices
     ``(J_frame, J_target)`` with ``de = J_frame omega_frame + J_target omega_target`` for
-    world-frame angular velocities of the frame and of the target."""
-    R_e = R_world_frame @ R_world_target.T
+    world-frame angular velocities of the frame and of the target. (``.dot``: on 3x3 arrays
+    it costs less than ``@``, and this runs several times per control tick.)"""
+    R_e = R_world_frame.dot(R_world_target.T)
     J_log = np.asarray(pin.Jlog3(R_e))
-    return np.asarray(pin.log3(R_e)), J_log @ R_e.T, -J_log
+    return np.asarray(pin.log3(R_e)), J_log.dot(R_e.T), -J_log
 
 
 def axis_error(

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from locoman.errors import InvalidInput
@@ -13,7 +15,7 @@ from locoman.tasks.state import AugmentedState
 
 def yaw_rotation(yaw: float) -> np.ndarray:
     """(3, 3) rotation about the world z axis by ``yaw`` [rad]."""
-    c, s = np.cos(yaw), np.sin(yaw)
+    c, s = math.cos(yaw), math.sin(yaw)
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 

@@ -80,7 +80,10 @@ class AugmentedState:
         return pin.getJointJacobian(self.robot.model, self.robot.data, joint_id, WORLD_ALIGNED)
 
     def augment(self, J_robot: np.ndarray, J_chain: np.ndarray | None = None) -> np.ndarray:
-        """(m, n) augmented Jacobian from its robot (m, nv) and chain (m, 3k) blocks."""
+        """(m, n) augmented Jacobian from its robot (m, nv) and chain (m, 3k) blocks; ``J_robot``
+        itself when there is no chain block and the state has no chain."""
+        if J_chain is None and self.chain.size == 0:
+            return J_robot
         J = np.zeros((J_robot.shape[0], self.n))
         J[:, : self.nv] = J_robot
         if J_chain is not None:

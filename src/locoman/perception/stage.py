@@ -1,0 +1,150 @@
+"""A MuJoCo stage for measuring perception: JVRC-1 standing before a ball, seen by its head cameras.
+
+The robot's posture is set with `MujocoSim.reset` (nothing is simulated unless the caller steps
+``stage.sim``); the ball is placed by writing its free joint in ``sim.data`` (`MujocoSim` has no
+setter for object states). The camera poses handed to
+perception come from the measured joint state (`MujocoSim.q_measured`) through the robot model,
+as on the real robot; the images are MuJoCo's renders of ``left_camera`` and ``right_camera``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+import mujoco
+import numpy as np
+from numpy.typing import ArrayLike
+
+from locoman.errors import InvalidInput
+from locoman.perception.camera import CameraModel, Pose, pose_rt
+from locoman.perception.stereo import rig_pose
+from locoman.robots import Robot
+from locoman.sim import Ball, MujocoSim, SceneObject, SimParams, StereoCameras
+
+GAZE_JOINTS = ("NECK_Y", "NECK_P")
+"""Neck joints that `gaze_posture` turns (yaw, pitch)."""
+
+
+def gaze_posture(
+    robot: Robot, target: ArrayLike, q: np.ndarray | None = None, *, iterations: int = 8
+) -> np.ndarray:
+    """``q`` (half-sitting when None) with the neck yaw and pitch that put ``target`` (world [m])
+    on the optical axis of the stereo rig (`rig_pose`), within the neck's joint limits.
+
+    Gauss-Newton on the target's normalized image coordinates (x/z, y/z) in the rig frame, with
+    a finite-difference Jacobian of the robot's forward kinematics.
+    """
+    p = np.asarray(target, dtype=float)
+    q = (robot.half_sitting() if q is None else np.asarray(q, dtype=float)).copy()
+    index = [robot.q_index(name) for name in GAZE_JOINTS]
+    lower = robot.model.lowerPositionLimit[index]
+    upper = robot.model.upperPositionLimit[index]
+
+    def image_offset(qk: np.ndarray) -> np.ndarray:
+        R, c = pose_rt(rig_pose(*camera_poses(robot, qk)))
+        p_rig = R.T @ (p - c)
+        if not p_rig[2] > 0:
+            raise InvalidInput(f"gaze target {p.tolist()} is behind the cameras")
+        return p_rig[:2] / p_rig[2]
+
+    step = 1e-6
+    for _ in range(iterations):
+        error = image_offset(q)
+        if np.linalg.norm(error) < 1e-9:
+            break
+        J = np.empty((2, 2))
+        for k, i in enumerate(index):
+            dq = q.copy()
+            dq[i] += step
+            J[:, k] = (image_offset(dq) - error) / step
+        q[index] = np.clip(q[index] - np.linalg.solve(J, error), lower, upper)
+    return q
+
+
+def camera_poses(robot: Robot, q: np.ndarray) -> tuple[Pose, Pose]:
+    """(T_world_left, T_world_right) of the robot's cameras at configuration ``q``."""
+    return robot.frame_placement("left_camera", q), robot.frame_placement("right_camera", q)
+
+
+class BallStage:
+    """JVRC-1 and one ball in MuJoCo, rendered by the robot's stereo cameras.
+
+    Args:
+        robot: the robot (JVRC-1 when None).
+        ball: the ball (radius 0.10 m, orange-red, when None).
+        objects: other scene objects (a table...), besides the ground.
+        camera_size: (width, height) of the camera images [px].
+        cache_dir: MuJoCo model cache folder (the simulator's default when None).
+
+    Raises `RendererUnavailable` (naming the fix) when no headless OpenGL backend starts.
+    """
+
+    def __init__(
+        self,
+        robot: Robot | None = None,
+        *,
+        ball: Ball | None = None,
+        objects: Sequence[SceneObject] = (),
+        camera_size: tuple[int, int] = (320, 240),
+        cache_dir: Path | None = None,
+    ):
+        self.robot = robot if robot is not None else Robot()
+        self.ball = ball if ball is not None else Ball()
+        params = SimParams(camera_size=camera_size)
+        self.sim = MujocoSim(self.robot, [self.ball, *objects], params=params, cache_dir=cache_dir)
+        self.cameras = StereoCameras(self.sim)
+        self.camera = CameraModel.from_description(
+            self.robot.description, width=camera_size[0], height=camera_size[1]
+        )
+        joint = self.sim.model.joint(self.ball.name)
+        self._ball_q = int(joint.qposadr[0])
+        self._ball_v = int(joint.dofadr[0])
+
+    def set_state(
+        self,
+        q: np.ndarray | None = None,
+        ball: ArrayLike | None = None,
+        ball_velocity: ArrayLike | None = None,
+    ) -> None:
+        """Robot at ``q`` (half-sitting when None), at rest; ball centre at ``ball`` (world [m],
+        its initial position when None), unrotated, moving at ``ball_velocity`` [m/s] (at rest
+        when None)."""
+        self.sim.reset(q)
+        m, d = self.sim.model, self.sim.data
+        if ball is not None:
+            d.qpos[self._ball_q : self._ball_q + 3] = _vector(ball, "ball position")
+            d.qpos[self._ball_q + 3 : self._ball_q + 7] = (1.0, 0.0, 0.0, 0.0)
+        if ball_velocity is not None:
+            d.qvel[self._ball_v : self._ball_v + 3] = _vector(ball_velocity, "ball velocity")
+        mujoco.mj_forward(m, d)
+
+    def ball_position(self) -> np.ndarray:
+        """Centre of the ball, world [m]."""
+        return self.sim.object_state(self.ball.name).position
+
+    def camera_poses(self) -> tuple[Pose, Pose]:
+        """(T_world_left, T_world_right) from the measured joint state."""
+        return camera_poses(self.robot, self.sim.q_measured())
+
+    def capture(self) -> tuple[tuple[np.ndarray, np.ndarray], tuple[Pose, Pose]]:
+        """((left, right) RGB images, (T_world_left, T_world_right)) of the current state."""
+        images = self.cameras.capture()
+        return (images.left, images.right), self.camera_poses()
+
+    def close(self) -> None:
+        """Free the rendering context."""
+        self.cameras.close()
+
+    def __enter__(self) -> BallStage:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+
+def _vector(value: ArrayLike, what: str) -> np.ndarray:
+    v = np.asarray(value, dtype=float)
+    if v.shape != (3,) or not np.all(np.isfinite(v)):
+        raise InvalidInput(f"{what} must be 3 finite numbers, got {np.shape(value)}")
+    return v
