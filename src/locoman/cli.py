@@ -209,8 +209,8 @@ def _add_bench(sub: Any) -> None:
     p = sub.add_parser(
         "bench",
         help="run a benchmark and print its table",
-        description="Measure solve, plan, replan and control times; print a table "
-        "(medians, min, max) and optionally write JSON.",
+        description="Measure HQP solve, plan, replan and control times, or perception error "
+        "against distance; print a table (medians, min, max) and optionally write JSON.",
     )
     p.add_argument("what", choices=sorted(BENCHMARKS), help="which benchmark")
     p.add_argument("--trials", type=int, default=20, help="trials per row of `replan` (20)")
