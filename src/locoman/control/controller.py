@@ -8,8 +8,11 @@ posture is collision-free and the walking stack keeps the arms near it):
 2. ``waist``: the orientation of the waist (the free flyer's body), 3 rows: upright and
    heading along the mean of the feet's headings while walking (verticality, and no twist of
    the hips), turned smoothly to the final posture's for the reach;
-3. ``momentum``: the centroidal angular momentum at zero while walking (the arms and the torso
-   balance the swing leg, so the multibody ZMP stays near the cart-table ZMP);
+3. ``momentum``: the horizontal components (about x and y) of the centroidal angular momentum
+   at zero while walking (the arms and the torso balance the swing leg, so the multibody ZMP
+   stays near the cart-table ZMP). The vertical component is left free: it does not move the
+   ZMP, and the waist task turns the body with the feet, so holding it at zero made the arms
+   counter-rotate on every turning step (seen in MuJoCo: wrists hitting the hips, and a wall);
 4. ``hand_gaze``: the palm point on its target (only once activated, see `HandActivation`),
    and the target near the image centre;
 5. ``posture``: the upper body (torso, arms, head) toward a reference, the planner's final
@@ -121,7 +124,9 @@ class WholeBodyController:
         self._posture = StackTask(self.posture, gain=g.posture, rows=upper_body_rows(robot))
         self.waist = FramePoseTask(robot, robot.joint_names[0], name="waist")  # the free flyer
         self._waist = StackTask(self.waist, gain=g.waist, rows=np.arange(3, 6))
-        self._momentum = StackTask(AngularMomentumTask(robot), gain=1.0)  # no error to converge
+        self._momentum = StackTask(  # no error to converge; about x and y only (see above)
+            AngularMomentumTask(robot), gain=1.0, rows=np.arange(2)
+        )
         feet = [StackTask(task, gain=g.feet) for task in self.feet.values()]
         self.levels = [
             StackLevel("feet_com", [*feet, StackTask(self.com, gain=g.com)]),
