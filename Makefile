@@ -25,11 +25,12 @@ system-deps:
 	     libegl1 libgles2 libgl1-mesa-dri libosmesa6 >/dev/null); \
 	else echo "system-deps: not root or no apt-get; skipping (install libegl1 libgl1-mesa-dri libosmesa6)"; fi
 
-# The ball scenario end to end on the embedded defaults: plan, then walk and grasp.
+# The ball scenario end to end on the embedded defaults (MuJoCo): plan, then walk and grasp;
+# the plan, the run's JSON summary, its plot and its video go into out/.
 run: venv system-deps
 	mkdir -p out
 	$(BIN)/locoman plan --target 2.0 0.0 0.10 --json out/plan.json --plot out/plan.png
-	$(BIN)/locoman run ball --sim kinematic --json out/ball.json --plot out/ball.png
+	$(BIN)/locoman run ball --json out/ball.json --plot out/ball.png --video out/ball.mp4
 
 lint: venv
 	$(BIN)/ruff check src tests benchmarks examples

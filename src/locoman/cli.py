@@ -163,8 +163,6 @@ def _add_run(sub: Any) -> None:
 def _cmd_run(args: argparse.Namespace) -> int:
     from locoman.scenarios import RunSettings, run_scenario
 
-    if args.video:
-        raise InvalidInput("--video is not available yet for run")
     result = run_scenario(
         args.scenario,
         sim=args.sim,
@@ -176,6 +174,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
         move_at=args.move_at,
         drift=args.drift,
         settings=RunSettings(law=args.law),
+        video=args.video,
     )
     _write_json(args.json, result.to_dict())
     if args.plot:

@@ -76,6 +76,58 @@ def test_gate_rejects_an_outlier_and_restarts_on_a_real_jump():
     np.testing.assert_allclose(kf.position, jump)
 
 
+def test_scattered_outliers_do_not_restart_the_filter():
+    """Outliers that disagree with each other (a blob cut differently at each frame) are all
+    rejected, however many: only a run that agrees with itself is a jump."""
+    kf = TargetFilter(params=FilterParams(max_rejections=3))
+    R = 1e-4 * np.eye(3)
+    p = np.array([2.0, 0.0, 0.1])
+    for k in range(10):
+        kf.update(k * DT, p, R)
+    offsets = [[0, 0, 0.29], [0, 0.1, -0.05], [0, 0, 0.18], [-0.1, 0, 0.02], [0, 0, 0.29]]
+    for k, offset in enumerate(offsets):
+        assert not kf.update(1.0 + k * DT, p + np.array(offset), R)
+    np.testing.assert_allclose(kf.position, p, atol=1e-3)
+
+
+def test_a_kicked_target_restarts_the_filter_at_its_speed():
+    """At rest, then rolling at 0.5 m/s (5 cm per update, far outside the gate): the filter
+    restarts after the third rejection, at the run's velocity, and then follows the roll."""
+    kf = TargetFilter(params=FilterParams(max_rejections=3))
+    R = 1e-5 * np.eye(3)
+    p = np.array([2.0, 0.0, 0.1])
+    v = np.array([0.0, 0.5, 0.0])
+    for k in range(10):
+        kf.update(k * DT, p, R)
+    accepted = [kf.update(1.0 + k * DT, p + v * (k + 1) * DT, R) for k in range(6)]
+    assert accepted == [False, False, True, True, True, True]
+    np.testing.assert_allclose(kf.velocity, v, atol=0.02)
+    np.testing.assert_allclose(kf.position, p + 6 * DT * v, atol=2e-3)
+
+
+def test_a_lost_target_coasts_briefly_then_is_held():
+    """Lost after rolling at 0.2 m/s: predicted along its velocity for `coast`, then held."""
+    params = FilterParams(coast=0.3)
+    kf = TargetFilter(params=params)
+    R = 1e-6 * np.eye(3)
+    v = np.array([0.2, 0.0, 0.0])
+    for k in range(30):
+        kf.update(k * DT, v * k * DT, R)
+    last = kf.position.copy()
+    t_last = 29 * DT
+    np.testing.assert_allclose(kf.velocity, v, atol=0.01)
+    coasted = kf.predict(t_last + 0.2)
+    np.testing.assert_allclose(coasted, last + 0.2 * v, atol=2e-3)
+    for k in range(1, 21):  # 2 s unseen
+        held = kf.predict(t_last + 0.2 + k * DT)
+    np.testing.assert_allclose(held, last + params.coast * v, atol=3e-3)
+    np.testing.assert_allclose(kf.velocity, 0.0)
+    sigma = np.sqrt(np.diag(kf.position_covariance))
+    assert np.all(sigma > np.sqrt(R[0, 0]))  # less sure of it than when it was seen
+    with pytest.raises(InvalidInput, match=r"^filter coast must be >= 0 s, got -1$"):
+        FilterParams(coast=-1)
+
+
 def test_trigger_fires_only_when_the_goal_moved_beyond_the_threshold(rig, model):
     trigger = ReplanTrigger(threshold=0.02, min_interval=0.3, confirmations=2)
     kf = TargetFilter()

@@ -1,5 +1,6 @@
-"""Estimators by name: ideal, noisy, camera; rate, input errors. The camera estimator on images
-is tested on MuJoCo renders (test_rendered.py)."""
+"""Estimators by name: ideal, noisy, camera; rate, input errors; the camera estimator's
+measurement covariance under a stereo size mismatch (synthetic images). The camera estimator on
+images is tested on MuJoCo renders (test_rendered.py)."""
 
 from __future__ import annotations
 
@@ -7,7 +8,8 @@ import numpy as np
 import pytest
 
 from locoman.errors import ImageShapeError, InvalidInput, UnknownChoice
-from locoman.perception import ESTIMATORS, make_estimator
+from locoman.perception import ESTIMATORS, NoiseParams, StereoNoiseModel, make_estimator, rig_pose
+from locoman.perception.synthetic import ball_on_ground
 
 BALL = np.array([2.0, -0.1, 0.10])
 
@@ -73,3 +75,32 @@ def test_bad_estimator_input(head_poses):
     with pytest.raises(InvalidInput) as bad_rate:
         make_estimator("ideal", rate=0.0)
     assert str(bad_rate.value) == "perception rate must be > 0 Hz, got 0.0"
+
+
+def test_a_stereo_size_mismatch_grows_the_measurement_covariance(camera, head_poses):
+    """The right image sees a slightly larger ball (as an occluder cutting the left one would
+    make it): the mismatch m [px] adds to the disparity noise, sigma_disparity^2 + m^2."""
+    ball = np.array([1.5, 0.05, 0.1])
+    left = ball_on_ground(ball, radius=0.1, seed=3).render(
+        camera, head_poses[0], rng=np.random.default_rng(0)
+    )
+    traces = []
+    for grown in (0.0, 0.0003):
+        right = ball_on_ground(ball, radius=0.1 + grown, seed=3).render(
+            camera, head_poses[1], rng=np.random.default_rng(1)
+        )
+        estimator = make_estimator("camera", camera=camera)
+        estimate = estimator.update(0.0, ball, (left, right), head_poses)
+        assert estimate.found and estimator.last_triangulation is not None
+        p = estimator.last_triangulation.p_world
+        m = estimator.size_mismatch(estimator.last_tracks, p, *head_poses)
+        noise = NoiseParams(sigma_disparity=float(np.hypot(NoiseParams().sigma_disparity, m)))
+        baseline = float(np.linalg.norm(head_poses[0].translation - head_poses[1].translation))
+        model = StereoNoiseModel.for_camera(camera, baseline=baseline, params=noise)
+        expected = model.covariance(p, rig_pose(*head_poses))
+        np.testing.assert_allclose(estimate.measurement_covariance, expected, rtol=1e-9)
+        e = estimate.measurement - ball
+        assert e @ np.linalg.solve(estimate.measurement_covariance, e) < 16.27  # within its gate
+        traces.append((m, np.trace(estimate.measurement_covariance)))
+    (m_whole, whole), (m_grown, grown_trace) = traces
+    assert m_grown > 2 * m_whole and grown_trace > 2 * whole

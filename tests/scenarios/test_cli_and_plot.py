@@ -34,7 +34,7 @@ def test_run_writes_the_json_and_the_plot(ball_run, tmp_path, monkeypatch, capsy
 @pytest.mark.parametrize(
     ("argv", "message"),
     [
-        (["--video", "x.mp4"], "--video is not available yet"),
+        (["--video", "x.mp4"], "a video needs the mujoco simulator, not kinematic"),
         (["--target", "2", "0", "0.05"], "ball centre z = 0.05 m is below its radius"),
         (["--move", "0", "0.3"], "a move needs both --move DX DY and --move-at T"),
         (["--move-at", "3"], "a move needs both --move DX DY and --move-at T"),

@@ -56,15 +56,14 @@ def test_bad_obstacles_are_invalid_input(make, message):
 
 def test_rectangle_sdf_gradient():
     half = np.array([0.2, 0.1])
-    for p in ([0.5, 0.3], [0.05, 0.02], [0.0, 0.5], [-0.4, -0.05]):
-        p = np.array(p)
-        _, g = rectangle_sdf(p, half)
-        eps = 1e-7
-        fd = [
-            (rectangle_sdf(p + eps * e, half)[0] - rectangle_sdf(p - eps * e, half)[0]) / (2 * eps)
-            for e in np.eye(2)
-        ]
-        np.testing.assert_allclose(g, fd, atol=1e-6)
+    p = np.array([[0.5, 0.3], [0.05, 0.02], [0.0, 0.5], [-0.4, -0.05]])
+    _, g = rectangle_sdf(p, half)
+    eps = 1e-7
+    fd = [
+        (rectangle_sdf(p + eps * e, half)[0] - rectangle_sdf(p - eps * e, half)[0]) / (2 * eps)
+        for e in np.eye(2)
+    ]
+    np.testing.assert_allclose(g, np.column_stack(fd), atol=1e-6)
 
 
 def test_capsule_bounds_its_points_and_segment_distance():
@@ -86,3 +85,58 @@ def test_capsule_bounds_its_points_and_segment_distance():
         brute = np.min(np.linalg.norm(A[:, None] - B[None], axis=2))
         assert d[i] <= brute + 1e-9
         assert d[i] >= brute - 5e-3
+
+
+def _separating_axis_gap(polygon: np.ndarray, pose: np.ndarray) -> float:
+    """Reference: the largest gap between the projections of the sole and a convex polygon on
+    the outward edge normals of either, by brute force over the axes."""
+    c, s = np.cos(pose[2]), np.sin(pose[2])
+    a, b = SOLE.length / 2, SOLE.width / 2
+    sole = pose[:2] + np.array([[a, b], [-a, b], [-a, -b], [a, -b]]) @ np.array([[c, s], [-s, c]])
+    gaps = []
+    for own, other in ((polygon, sole), (sole, polygon)):
+        centroid = own.mean(axis=0)
+        for i in range(len(own)):
+            edge = own[(i + 1) % len(own)] - own[i]
+            u = np.array([edge[1], -edge[0]]) / np.linalg.norm(edge)
+            u = u if u @ (own[i] - centroid) > 0 else -u
+            gaps.append(np.min(other @ u) - np.max(own @ u))
+    return float(max(gaps))
+
+
+@pytest.mark.parametrize(
+    "obstacle",
+    [
+        DiscObstacle(0.4, -0.1, 0.15),
+        PolygonObstacle(np.array([[0.6, -0.4], [1.0, -0.3], [0.9, 0.3], [0.5, 0.2]])),
+        PolygonObstacle(np.array([[-1.0, 0.4], [1.0, 0.4], [1.0, 0.6], [-1.0, 0.6]])),  # a wall
+    ],
+)
+def test_batched_clearances_match_single_poses_references_and_finite_differences(obstacle):
+    rng = np.random.default_rng(3)
+    poses = np.column_stack(
+        [rng.uniform(-0.5, 1.3, 200), rng.uniform(-0.8, 1.0, 200), rng.uniform(-np.pi, np.pi, 200)]
+    )
+    d, grad = obstacle.clearances(poses, SOLE)
+    assert d.shape == (200,) and grad.shape == (200, 3)
+    assert np.any(d < 0) and np.any(d > 0)  # both sides of contact are exercised
+    for pose, d_i, g_i in zip(poses, d, grad, strict=True):
+        single = obstacle.clearance(pose, SOLE)  # no row of the batch depends on another
+        np.testing.assert_allclose([single[0], *single[1]], [d_i, *g_i], rtol=0, atol=1e-12)
+    if isinstance(obstacle, PolygonObstacle):
+        reference = [_separating_axis_gap(obstacle.vertices, pose) for pose in poses]
+        np.testing.assert_allclose(d, reference, atol=1e-12)
+    eps = 1e-7
+    fd = np.column_stack(
+        [
+            (
+                obstacle.clearances(poses + eps * e, SOLE)[0]
+                - obstacle.clearances(poses - eps * e, SOLE)[0]
+            )
+            / (2 * eps)
+            for e in np.eye(3)
+        ]
+    )
+    smooth = np.all(np.abs(fd - grad) < 1e-5, axis=1)
+    assert smooth.mean() > 0.95  # the rest sit where the active axis or corner switches
+    np.testing.assert_allclose(grad[smooth], fd[smooth], atol=1e-5)

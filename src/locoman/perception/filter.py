@@ -3,7 +3,12 @@
 `TargetFilter` is a constant-velocity Kalman filter on the target's world position, fed with
 measurements whose covariance comes from the stereo noise model at their distance, so that far
 (noisy) measurements weigh less than near ones. An innovation gate rejects outliers; a run of
-rejections means the target really jumped (moved by hand), and the filter restarts there.
+rejections that agree with each other (a constant-velocity motion) means the target really
+jumped or was kicked, and the filter restarts there at the run's velocity; a run of scattered
+outliers (a target cut differently at each frame by the robot's own arm) does not restart it.
+While the target is not seen, its last velocity is extrapolated for a short horizon only
+(`FilterParams.coast`): after that the filter holds the target where it was last predicted, its
+covariance still growing.
 
 `ReplanTrigger` decides when the filtered goal has moved enough since the last replan.
 """
@@ -31,13 +36,17 @@ class FilterParams:
         gate: squared Mahalanobis distance of the innovation above which a measurement is an
             outlier (16.27: chi-square with 3 DoF at 99.9 %).
         max_rejections: consecutive rejected measurements after which the filter restarts at the
-            latest one.
+            latest one, if they agree with a constant velocity: from 3 on, each one but the
+            first and the last within ``gate`` of where its neighbours put it at its time.
+        coast: how long after the last accepted measurement the filter's velocity still moves
+            its prediction [s]; later the target is held where it was last predicted.
     """
 
     accel_sigma: float = 0.1
     initial_speed_sigma: float = 0.3
     gate: float = 16.27
     max_rejections: int = 3
+    coast: float = 0.3
 
     def __post_init__(self) -> None:
         if not (self.accel_sigma >= 0 and self.initial_speed_sigma >= 0 and self.gate > 0):
@@ -47,6 +56,8 @@ class FilterParams:
             )
         if self.max_rejections < 1:
             raise InvalidInput(f"filter max_rejections must be >= 1, got {self.max_rejections}")
+        if not self.coast >= 0:
+            raise InvalidInput(f"filter coast must be >= 0 s, got {self.coast}")
 
 
 class TargetFilter:
@@ -65,7 +76,8 @@ class TargetFilter:
         self._x = np.zeros(6)
         self._P = np.zeros((6, 6))
         self._t: float | None = None
-        self._rejections = 0
+        self._t_seen = 0.0  # time of the last accepted measurement [s]
+        self._rejected: list[tuple[float, np.ndarray, np.ndarray]] = []  # (t, z, R) rejected
 
     @property
     def initialized(self) -> bool:
@@ -88,13 +100,18 @@ class TargetFilter:
         return self._P[:3, :3].copy() if self.initialized else None
 
     def predict(self, t: float) -> np.ndarray | None:
-        """Advance the state to time ``t`` [s] without a measurement; the predicted position."""
+        """Advance the state to time ``t`` [s] without a measurement; the predicted position.
+
+        The velocity moves the position only until ``coast`` [s] after the last accepted
+        measurement; from then on it is zero (the target is held), and the covariance grows
+        with the process noise alone."""
         if self._t is None:
             return None
         dt = t - self._t
         if dt > 0:
+            moving = min(max(self._t_seen + self.params.coast - self._t, 0.0), dt)
             F = np.eye(6)
-            F[:3, 3:] = dt * np.eye(3)
+            F[:3, 3:] = moving * np.eye(3)
             q = self.params.accel_sigma**2
             Q = np.zeros((6, 6))
             Q[:3, :3] = q * dt**3 / 3 * np.eye(3)
@@ -102,6 +119,10 @@ class TargetFilter:
             Q[3:, 3:] = q * dt * np.eye(3)
             self._x = F @ self._x
             self._P = F @ self._P @ F.T + Q
+            if moving < dt:  # beyond the coasting horizon: held, velocity unknown again
+                self._x[3:] = 0.0
+                self._P[:3, 3:] = self._P[3:, :3] = 0.0
+                self._P[3:, 3:] = self.params.initial_speed_sigma**2 * np.eye(3)
             self._t = t
         return self.position
 
@@ -119,12 +140,14 @@ class TargetFilter:
         innovation = z - self._x[:3]
         S = self._P[:3, :3] + R
         if float(innovation @ np.linalg.solve(S, innovation)) > self.params.gate:
-            self._rejections += 1
-            if self._rejections >= self.params.max_rejections:
-                self._start(t, z, R)
+            self._rejected.append((t, z, R))
+            velocity = self._jump_velocity()
+            if velocity is not None:
+                self._start(t, z, R, velocity)
                 return True
             return False
-        self._rejections = 0
+        self._rejected = []
+        self._t_seen = t
         K = np.linalg.solve(S, self._P[:3, :]).T  # (6, 3) gain, S symmetric
         self._x = self._x + K @ innovation
         I_KH = np.eye(6)
@@ -132,13 +155,32 @@ class TargetFilter:
         self._P = I_KH @ self._P @ I_KH.T + K @ R @ K.T  # Joseph form
         return True
 
-    def _start(self, t: float, z: np.ndarray, R: np.ndarray) -> None:
-        self._x = np.concatenate([z, np.zeros(3)])
+    def _start(
+        self, t: float, z: np.ndarray, R: np.ndarray, velocity: np.ndarray | None = None
+    ) -> None:
+        self._x = np.concatenate([z, np.zeros(3) if velocity is None else velocity])
         self._P = np.zeros((6, 6))
         self._P[:3, :3] = R
         self._P[3:, 3:] = self.params.initial_speed_sigma**2 * np.eye(3)
         self._t = t
-        self._rejections = 0
+        self._t_seen = t
+        self._rejected = []
+
+    def _jump_velocity(self) -> np.ndarray | None:
+        """The velocity [m/s] of the run of the last ``max_rejections`` rejected measurements if
+        they agree with a constant velocity (each inner one within ``gate`` of the interpolation
+        of its neighbours, under the covariance of that difference), else None."""
+        run = self._rejected[-self.params.max_rejections :]
+        if len(run) < self.params.max_rejections:
+            return None
+        for (t0, z0, R0), (t1, z1, R1), (t2, z2, R2) in zip(run, run[1:], run[2:], strict=False):
+            a = (t1 - t0) / (t2 - t0) if t2 > t0 else 0.5
+            d = z1 - ((1 - a) * z0 + a * z2)
+            S = R1 + (1 - a) ** 2 * R0 + a**2 * R2
+            if float(d @ np.linalg.solve(S, d)) > self.params.gate:
+                return None
+        (t_first, z_first, _), (t_last, z_last, _) = run[0], run[-1]
+        return (z_last - z_first) / (t_last - t_first) if t_last > t_first else np.zeros(3)
 
     def __repr__(self) -> str:
         where = (

@@ -22,7 +22,7 @@ from __future__ import annotations
 import math
 from abc import ABC, abstractmethod
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any, ClassVar
 
 import numpy as np
@@ -57,6 +57,7 @@ class Estimate:
         measurement: the raw (unfiltered) measurement of this update, world [m], if any.
         covariance: covariance (3, 3) of ``position`` [m^2] (zero for ``ideal``), if any; give
             it to `ReplanTrigger.update`.
+        measurement_covariance: covariance (3, 3) of ``measurement`` [m^2], if any.
     """
 
     t: float
@@ -66,12 +67,16 @@ class Estimate:
     found: bool
     measurement: np.ndarray | None = None
     covariance: np.ndarray | None = None
+    measurement_covariance: np.ndarray | None = None
 
     def to_dict(self) -> dict[str, Any]:
         """JSON form: vectors as lists, missing values as None."""
 
         def listed(a: np.ndarray | None) -> list[float] | None:
             return None if a is None else [float(x) for x in a]
+
+        def matrix(a: np.ndarray | None) -> list[list[float] | None] | None:
+            return None if a is None else [listed(row) for row in a]
 
         return {
             "t": self.t,
@@ -80,9 +85,8 @@ class Estimate:
             "error": self.error,
             "found": self.found,
             "measurement": listed(self.measurement),
-            "covariance": None
-            if self.covariance is None
-            else [listed(row) for row in self.covariance],
+            "covariance": matrix(self.covariance),
+            "measurement_covariance": matrix(self.measurement_covariance),
         }
 
 
@@ -127,6 +131,7 @@ class Estimator(ABC):
         truth_world: ArrayLike | None,
         images: Sequence[np.ndarray] | None = None,
         camera_poses: Sequence[Pose] | None = None,
+        occluders: Sequence[np.ndarray] | None = None,
     ) -> Estimate:
         """One perception update at ``t`` [s].
 
@@ -136,10 +141,13 @@ class Estimator(ABC):
             images: (left, right) RGB images (height, width, 3) uint8, for ``camera``.
             camera_poses: (T_world_left, T_world_right) camera poses from the robot's estimated
                 state (`pin.SE3` or 4x4), for ``noisy`` and ``camera``.
+            occluders: (left, right) (height, width) bool masks of the pixels of known
+                occluders in the images, the robot's own body (``camera``; None: none).
         """
         truth = None if truth_world is None else _point(truth_world, "true target position")
         poses = None if camera_poses is None else _pair(camera_poses, "camera_poses")
-        measurement = self._measure(truth, images, poses)
+        masks = None if occluders is None else _pair(occluders, "occluders")
+        measurement = self._measure(truth, images, poses, masks)
         if self.filter is None:
             position, covariance = measurement if measurement is not None else (None, None)
         else:
@@ -159,6 +167,7 @@ class Estimator(ABC):
             found=measurement is not None,
             measurement=None if measurement is None else measurement[0],
             covariance=covariance,
+            measurement_covariance=None if measurement is None else measurement[1],
         )
 
     @abstractmethod
@@ -167,6 +176,7 @@ class Estimator(ABC):
         truth: np.ndarray | None,
         images: Sequence[np.ndarray] | None,
         poses: tuple[Pose, Pose] | None,
+        occluders: tuple[np.ndarray, np.ndarray] | None = None,
     ) -> Measurement:
         """This update's measurement of the target, or None when it is not seen."""
 
@@ -184,6 +194,7 @@ class IdealEstimator(Estimator):
         truth: np.ndarray | None,
         images: Sequence[np.ndarray] | None,
         poses: tuple[Pose, Pose] | None,
+        occluders: tuple[np.ndarray, np.ndarray] | None = None,
     ) -> Measurement:
         return _require(truth, "ideal", "truth_world"), np.zeros((3, 3))
 
@@ -219,6 +230,7 @@ class NoisyEstimator(Estimator):
         truth: np.ndarray | None,
         images: Sequence[np.ndarray] | None,
         poses: tuple[Pose, Pose] | None,
+        occluders: tuple[np.ndarray, np.ndarray] | None = None,
     ) -> Measurement:
         p = _require(truth, "noisy", "truth_world")
         left, right = _require(poses, "noisy", "camera_poses")
@@ -242,9 +254,11 @@ class CameraEstimator(Estimator):
             centre (`CameraModel.sphere_centre`) before triangulating.
         max_reprojection: largest reprojection error of a valid triangulation [px].
         max_size_mismatch: largest difference [px] between the apparent radii of the target
-            that the two images imply at the same distance (`_sizes_agree`); an occluder closer
+            that the two images imply at the same distance (`size_mismatch`); an occluder closer
             than the target cuts it differently in each image (parallax), which biases the
-            disparity. Whole balls on MuJoCo renders differ by at most 0.07 px.
+            disparity. Whole balls on MuJoCo renders differ by at most 0.07 px. Below it, the
+            mismatch m counts as a disparity error of the same size: the measurement's
+            covariance is the noise model's with sigma_disparity^2 + m^2.
         rate, camera: as for `Estimator`.
     """
 
@@ -289,12 +303,18 @@ class CameraEstimator(Estimator):
         truth: np.ndarray | None,
         images: Sequence[np.ndarray] | None,
         poses: tuple[Pose, Pose] | None,
+        occluders: tuple[np.ndarray, np.ndarray] | None = None,
     ) -> Measurement:
         left_image, right_image = _pair(_require(images, "camera", "images"), "images")
         left, right = _require(poses, "camera", "camera_poses")
+        masks = (None, None) if occluders is None else occluders
         tracks = (
-            self.trackers[0].update(self.camera.check_image(left_image, name="left image")),
-            self.trackers[1].update(self.camera.check_image(right_image, name="right image")),
+            self.trackers[0].update(
+                self.camera.check_image(left_image, name="left image"), masks[0]
+            ),
+            self.trackers[1].update(
+                self.camera.check_image(right_image, name="right image"), masks[1]
+            ),
         )
         self.last_tracks, self.last_triangulation = tracks, None
         if not all(track.found for track in tracks):
@@ -304,26 +324,29 @@ class CameraEstimator(Estimator):
             self.camera, uv_left, uv_right, left, right, max_reprojection=self.max_reprojection
         )
         self.last_triangulation = result
-        if not (result.valid and self._sizes_agree(tracks, result.p_world, left, right)):
+        if not result.valid:
             return None
-        model = _noise_model(self.camera, self.noise, left, right)
+        mismatch = self.size_mismatch(tracks, result.p_world, left, right)
+        if mismatch > self.max_size_mismatch:
+            return None
+        sigma = math.hypot(self.noise.sigma_disparity, mismatch)
+        noise = replace(self.noise, sigma_disparity=sigma)
+        model = _noise_model(self.camera, noise, left, right)
         return result.p_world, model.covariance(result.p_world, rig_pose(left, right))
 
-    def _sizes_agree(
+    def size_mismatch(
         self, tracks: tuple[TrackResult, TrackResult], p_world: np.ndarray, left: Pose, right: Pose
-    ) -> bool:
-        """Whether both images see a sphere of the same size at the triangulated point: each
-        camera's distance d and angular radius alpha (`CameraModel.sphere_fit`) give a radius
-        d sin(alpha) [m]; their difference, seen from the left camera's distance, must stay
-        within `max_size_mismatch` [px]."""
+    ) -> float:
+        """How differently large the two images see the sphere at the triangulated point [px]:
+        each camera's distance d and angular radius alpha (`CameraModel.sphere_fit`) give a
+        radius d sin(alpha) [m]; their difference, seen from the left camera's distance."""
         sizes, distances = [], []
         for track, T in zip(tracks, (left, right), strict=True):
             distance = float(np.linalg.norm(p_world - pose_rt(T)[1]))
             alpha = self.camera.sphere_fit(np.asarray(track.uv, dtype=float), track.radius)[1]
             sizes.append(distance * math.sin(alpha))
             distances.append(distance)
-        mismatch = self.camera.fx * abs(sizes[0] - sizes[1]) / distances[0]
-        return mismatch <= self.max_size_mismatch
+        return self.camera.fx * abs(sizes[0] - sizes[1]) / distances[0]
 
     def _centre(self, track: TrackResult) -> np.ndarray:
         uv = np.asarray(track.uv, dtype=float)

@@ -1,9 +1,8 @@
 """A MuJoCo stage for measuring perception: JVRC-1 standing before a ball, seen by its head cameras.
 
 The robot's posture is set with `MujocoSim.reset` (nothing is simulated unless the caller steps
-``stage.sim``); the ball is placed by writing its free joint in ``sim.data`` (`MujocoSim` has no
-setter for object states). The camera poses handed to
-perception come from the measured joint state (`MujocoSim.q_measured`) through the robot model,
+``stage.sim``); the ball is placed with `MujocoSim.set_object_state`. The camera poses handed
+to perception come from the measured joint state (`MujocoSim.q_measured`) through the robot model,
 as on the real robot; the images are MuJoCo's renders of ``left_camera`` and ``right_camera``.
 """
 
@@ -12,7 +11,6 @@ from __future__ import annotations
 from collections.abc import Sequence
 from pathlib import Path
 
-import mujoco
 import numpy as np
 from numpy.typing import ArrayLike
 
@@ -97,9 +95,6 @@ class BallStage:
         self.camera = CameraModel.from_description(
             self.robot.description, width=camera_size[0], height=camera_size[1]
         )
-        joint = self.sim.model.joint(self.ball.name)
-        self._ball_q = int(joint.qposadr[0])
-        self._ball_v = int(joint.dofadr[0])
 
     def set_state(
         self,
@@ -108,16 +103,12 @@ class BallStage:
         ball_velocity: ArrayLike | None = None,
     ) -> None:
         """Robot at ``q`` (half-sitting when None), at rest; ball centre at ``ball`` (world [m],
-        its initial position when None), unrotated, moving at ``ball_velocity`` [m/s] (at rest
+        its initial position when None), unrotated, rolling at ``ball_velocity`` [m/s] (at rest
         when None)."""
         self.sim.reset(q)
-        m, d = self.sim.model, self.sim.data
-        if ball is not None:
-            d.qpos[self._ball_q : self._ball_q + 3] = _vector(ball, "ball position")
-            d.qpos[self._ball_q + 3 : self._ball_q + 7] = (1.0, 0.0, 0.0, 0.0)
-        if ball_velocity is not None:
-            d.qvel[self._ball_v : self._ball_v + 3] = _vector(ball_velocity, "ball velocity")
-        mujoco.mj_forward(m, d)
+        position = self.ball_position() if ball is None else _vector(ball, "ball position")
+        velocity = None if ball_velocity is None else _vector(ball_velocity, "ball velocity")
+        self.sim.set_object_state(self.ball.name, position, velocity)
 
     def ball_position(self) -> np.ndarray:
         """Centre of the ball, world [m]."""

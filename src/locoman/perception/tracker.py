@@ -7,6 +7,11 @@ half a pixel): the centroid of the blob's silhouette, its interior pixels weighi
 pixels the share of them that the target covers. The target is lost when that blob is too small,
 too thin or not round (drift to clutter, window collapse); while lost, every frame searches the
 whole image for the largest round blob and re-acquires it.
+
+A frame may come with an occluder mask: the pixels of known occluders, the robot's own arms,
+hands and feet (`locoman.sim.StereoCameras.capture` renders them). Those pixels are never the
+target, and a blob that borders them is `TrackStatus.OCCLUDED`: an occluder in front of the
+target cuts its silhouette, which biases its centre and its size.
 """
 
 from __future__ import annotations
@@ -32,6 +37,9 @@ class TrackStatus(StrEnum):
     """The whole target is in view; its centre is trustworthy."""
     TRUNCATED = "truncated"
     """The target touches the image border: still followed, but its visible centre is biased."""
+    OCCLUDED = "occluded"
+    """The target borders a known occluder (the robot's own body): followed, but its visible
+    centre is biased."""
     LOST = "lost"
     """No plausible target in the image."""
 
@@ -132,21 +140,35 @@ class CamShiftTracker:
         """Forget the target: the next frame searches the whole image."""
         self._window = None
 
-    def update(self, image_rgb: np.ndarray) -> TrackResult:
-        """Track the target in the next RGB image (H, W, 3) uint8."""
+    def update(self, image_rgb: np.ndarray, occluder: np.ndarray | None = None) -> TrackResult:
+        """Track the target in the next RGB image (H, W, 3) uint8; ``occluder`` (H, W) bool
+        marks the pixels of known occluders (None: there are none)."""
         image = np.asarray(image_rgb)
         if image.ndim != 3 or image.shape[2] != 3:
             raise InvalidInput(f"tracker image must be RGB (H, W, 3), got shape {image.shape}")
         prob = self.color.back_project(image)
-        result = self._track(image, prob, self._window) if self._window is not None else LOST
+        near: np.ndarray | None = None
+        if occluder is not None:
+            mask = np.asarray(occluder, dtype=bool)
+            if mask.shape != image.shape[:2]:
+                raise InvalidInput(
+                    f"occluder mask must be {image.shape[:2]} like its image, got {mask.shape}"
+                )
+            prob[mask] = 0
+            near = cv2.dilate(mask.astype(np.uint8), _SQUARE, iterations=2) > 0
+        result = LOST
+        if self._window is not None:
+            result = self._track(image, prob, self._window, near)
         if result.status is TrackStatus.LOST:
             window = self._acquire(prob)
             if window is not None:
-                result = self._track(image, prob, window)
+                result = self._track(image, prob, window, near)
         self._window = result.window
         return result
 
-    def _track(self, image: np.ndarray, prob: np.ndarray, window: Window) -> TrackResult:
+    def _track(
+        self, image: np.ndarray, prob: np.ndarray, window: Window, near: np.ndarray | None
+    ) -> TrackResult:
         """CAMShift from ``window``, then the sub-pixel centroid of the blob it converged on."""
         x, y, w, h = window
         if w < 1 or h < 1 or not prob[y : y + h, x : x + w].any():
@@ -154,7 +176,7 @@ class CamShiftTracker:
         (cu, cv), (ew, eh), _ = cv2.CamShift(prob, window, self._criteria)[0]
         half = max(ew, eh, 2.0) + 4.0  # twice the ellipse's box, with a margin
         blob = self._blob_near(prob, (cu, cv), half)
-        return LOST if blob is None else self._result(image, prob, blob)
+        return LOST if blob is None else self._result(image, prob, blob, near)
 
     def _blob_near(
         self, prob: np.ndarray, centre: tuple[float, float], half: float
@@ -203,15 +225,21 @@ class CamShiftTracker:
                 blobs.append(_Blob(xs, ys, fill))
         return blobs
 
-    def _result(self, image: np.ndarray, prob: np.ndarray, blob: _Blob) -> TrackResult:
-        """Track result of a blob: coverage-weighted centroid and radius, confidence, window."""
+    def _result(
+        self, image: np.ndarray, prob: np.ndarray, blob: _Blob, near: np.ndarray | None
+    ) -> TrackResult:
+        """Track result of a blob: coverage-weighted centroid and radius, confidence, window;
+        occluded when a pixel of it is within 2 px of an occluder (``near``)."""
         xs, ys = blob.xs, blob.ys
         px, py, coverage = self._coverage(image, blob)
         total = float(coverage.sum())
         height, width = prob.shape
         touches = xs.min() == 0 or ys.min() == 0 or xs.max() == width - 1 or ys.max() == height - 1
+        status = TrackStatus.TRUNCATED if touches else TrackStatus.TRACKING
+        if near is not None and near[ys, xs].any():
+            status = TrackStatus.OCCLUDED
         return TrackResult(
-            status=TrackStatus.TRUNCATED if touches else TrackStatus.TRACKING,
+            status=status,
             uv=(float(coverage @ px / total), float(coverage @ py / total)),
             radius=math.sqrt(total / math.pi),
             confidence=float(min(blob.fill, 1.0) * prob[ys, xs].mean() / 255.0),

@@ -11,6 +11,9 @@ result.success, result.task_error, result.to_dict()  # JSON of DESIGN section 11
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
+from contextlib import ExitStack
+from pathlib import Path
+from typing import TYPE_CHECKING, cast
 
 import numpy as np
 
@@ -18,17 +21,25 @@ from locoman.errors import InvalidInput, UnknownChoice
 from locoman.robots import Robot
 from locoman.scenarios.ball import BallScenario
 from locoman.scenarios.disturbances import ObjectMove, StepDrift
+from locoman.scenarios.door import DoorScenario
 from locoman.scenarios.result import Replan, RunResult, Trace
 from locoman.scenarios.runner import RunSettings, run
 from locoman.scenarios.scenario import Scenario
 from locoman.scenarios.wall import WallScenario
 from locoman.sim.protocol import Simulator
 
+if TYPE_CHECKING:
+    from locoman.sim import MujocoSim
+
 SIMS = ("mujoco", "kinematic")
 PERCEPTIONS = ("ideal", "noisy", "camera")
 REPLANS = ("full", "frozen", "timeout", "stop-and-go")
 
-SCENARIOS: dict[str, Callable[..., Scenario]] = {"ball": BallScenario, "wall": WallScenario}
+SCENARIOS: dict[str, Callable[..., Scenario]] = {
+    "ball": BallScenario,
+    "door": DoorScenario,
+    "wall": WallScenario,
+}
 
 
 def make_scenario(name: str, *, target: Sequence[float] | np.ndarray | None = None) -> Scenario:
@@ -64,6 +75,7 @@ def run_scenario(
     drift: float = 0.0,
     settings: RunSettings | None = None,
     robot: Robot | None = None,
+    video: str | Path | None = None,
 ) -> RunResult:
     """Run scenario ``name`` end to end and return its `RunResult`.
 
@@ -80,6 +92,8 @@ def run_scenario(
         drift: each step lands off its footprint by a seeded error up to ``drift`` [m, rad].
         settings: how to run (`RunSettings()` when None).
         robot: the robot (JVRC-1 when None).
+        video: an MP4 file to render the run into, from the camera following the robot with
+            the footprints drawn (MuJoCo only; `VideoRecorder`).
 
     Raises:
         InvalidInput: an unknown or not yet available option, a bad target, move or drift.
@@ -98,18 +112,29 @@ def run_scenario(
     step_drift = StepDrift(drift, seed=seed)  # validates drift
     scenario = make_scenario(name, target=target)
     robot = Robot() if robot is None else robot
+    if video is not None and sim != "mujoco":
+        raise InvalidInput(f"a video needs the mujoco simulator, not {sim}")
     simulator = make_simulator(sim, robot, scenario)
-    return run(
-        scenario,
-        simulator,
-        sim_name=sim,
-        perception=perception,
-        replan=replan,
-        settings=settings,
-        seed=seed,
-        move=object_move,
-        drift=step_drift.scale,
-    )
+    with ExitStack() as stack:
+        observer = None
+        if video is not None:
+            from locoman.viz.video import VideoRecorder
+
+            sim_mujoco = cast("MujocoSim", simulator)
+            observer = stack.enter_context(VideoRecorder(sim_mujoco, video)).observe
+
+        return run(
+            scenario,
+            simulator,
+            sim_name=sim,
+            perception=perception,
+            replan=replan,
+            settings=settings,
+            seed=seed,
+            move=object_move,
+            drift=step_drift.scale,
+            observer=observer,
+        )
 
 
 __all__ = [
@@ -118,6 +143,7 @@ __all__ = [
     "SCENARIOS",
     "SIMS",
     "BallScenario",
+    "DoorScenario",
     "ObjectMove",
     "Replan",
     "RunResult",

@@ -5,7 +5,9 @@ through the robot model (its ``left_camera`` and ``right_camera`` frames), the i
 rendered only when the estimator needs them (`StereoCameras` on MuJoCo; on the kinematic
 simulator, which renders nothing, a ray-traced scene of the ball on a tiled floor,
 `ball_on_ground`), and the estimate is recorded with the ground truth, its error, and whether
-the true target was inside both images.
+the true target was inside both images. MuJoCo also renders where the robot sees its own body
+(its feet as it walks, its arm and hand as it reaches): the estimator takes those pixels as
+occluders (`CamShiftTracker`).
 """
 
 from __future__ import annotations
@@ -36,7 +38,7 @@ class PerceptionUpdate:
 
     def to_dict(self) -> dict[str, Any]:
         """JSON form: the estimate's (``t``, ``position``, ``truth``, ``error``, ``found``,
-        ``measurement``, ``covariance``) and ``in_view``."""
+        ``measurement``, ``covariance``, ``measurement_covariance``) and ``in_view``."""
         return {**self.estimate.to_dict(), "in_view": self.in_view}
 
 
@@ -91,8 +93,8 @@ class Perception:
             return None
         truth = np.asarray(self.simulator.object_state(self.target_object).position, dtype=float)
         poses = self.camera_poses()
-        images = self._images(truth, poses) if self.estimator.needs_images else None
-        estimate = self.estimator.update(t, truth, images, poses)
+        images, masks = self._images(truth, poses) if self.estimator.needs_images else (None, None)
+        estimate = self.estimator.update(t, truth, images, poses, masks)
         seen = all(bool(self.camera.in_image(self.camera.project(truth, T))) for T in poses)
         self.updates.append(PerceptionUpdate(estimate, seen))
         return estimate
@@ -103,12 +105,15 @@ class Perception:
             return float("nan")
         return sum(u.in_view for u in self.updates) / len(self.updates)
 
-    def _images(self, truth: np.ndarray, poses: tuple[pin.SE3, pin.SE3]) -> list[np.ndarray]:
+    def _images(
+        self, truth: np.ndarray, poses: tuple[pin.SE3, pin.SE3]
+    ) -> tuple[list[np.ndarray], list[np.ndarray] | None]:
+        """The (left, right) images and the robot's own pixels in them (None: not rendered)."""
         if self._stereo is not None:
             capture = self._stereo.capture()
-            return [capture.left, capture.right]
+            return [capture.left, capture.right], list(self._stereo.self_masks())
         scene = ball_on_ground(truth, radius=self.radius)
-        return [scene.render(self.camera, T, rng=self.rng) for T in poses]
+        return [scene.render(self.camera, T, rng=self.rng) for T in poses], None
 
     def close(self) -> None:
         """Free the rendering context, if any."""

@@ -6,7 +6,8 @@ hand is on its target.
 2. Perceive the target object (`Perception`: ``ideal``, ``noisy`` or ``camera``, at
    ``perception_rate`` of simulated time) and plan footsteps and the final posture for its
    grasp point (Algorithm 1, `FootstepPlanner`); the initial plan is the first entry of
-   ``replans``.
+   ``replans``. A target the scene hides from the cameras (`Scenario.visible`) is taken to
+   be at `Scenario.assumed_position` until first seen; that sighting asks for a replan.
 3. Walk: the pattern generator's feet and CoM drive the controller, the waist upright, the upper
    body held as it stands, the gaze on the latest estimate. Replanning in the loop
    (`OnlinePlan`): each landing re-roots the replanner at the measured sole pose and asks for a
@@ -44,6 +45,7 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass
 
 import numpy as np
@@ -56,18 +58,24 @@ from locoman.control.standing import standing_configuration
 from locoman.control.walking_stabilizer import MeasuredRobot, WalkingStabilizer
 from locoman.errors import InvalidInput
 from locoman.perception.filter import ReplanTrigger
+from locoman.perception.pipeline import Estimate
 from locoman.planning import Footstep, FootstepPlanner, Replanner
 from locoman.robots import SIDES, Robot
 from locoman.scenarios.disturbances import ObjectMove, StepDrift
 from locoman.scenarios.online import OnlinePlan, walk_step
 from locoman.scenarios.perceive import Perception
+from locoman.scenarios.phase import AfterGrasp
 from locoman.scenarios.result import Replan, RunResult, Trace
 from locoman.scenarios.scenario import Scenario
 from locoman.sim.object_motion import set_object_state
 from locoman.sim.objects import ObjectState
 from locoman.sim.protocol import Simulator
 from locoman.tasks.com_polygon import edge_distances
+from locoman.walking import Footstep as WalkFootstep
 from locoman.walking import PatternGenerator, StepTiming, WalkSample
+
+Observer = Callable[[Sequence[WalkFootstep]], None]
+"""Called after every control period with the footprints being walked (e.g. a video)."""
 
 
 @dataclass(frozen=True)
@@ -204,6 +212,7 @@ def run(
     seed: int = 0,
     move: ObjectMove | None = None,
     drift: float = 0.0,
+    observer: Observer | None = None,
 ) -> RunResult:
     """Run ``scenario`` on ``simulator`` (built with the scenario's objects), from half-sitting
     at the origin.
@@ -216,6 +225,8 @@ def run(
         seed: seed of the perception noise and of the landing drift.
         move: the target object's scripted roll during the walk, if any.
         drift: scale of the landing errors [m, rad] (`StepDrift`).
+        observer: called after every control period of the walk and reach with the
+            footprints being walked (`Observer`; a video recorder, for instance).
     """
     settings = RunSettings() if settings is None else settings
     wall_start = time.perf_counter()
@@ -270,14 +281,18 @@ def run(
 
     estimate = sensing.update(0.0)
     start_feet = [recorder.sole_pose(q0, side) for side in SIDES]
-    if estimate is None or estimate.position is None:
+    goal = _sighted(scenario, sensing, estimate)
+    trigger = ReplanTrigger()  # its first update, once the target is in sight, asks a replan
+    if goal is not None and estimate is not None:
+        trigger.update(0.0, goal, estimate.covariance)
+    else:
+        goal = scenario.assumed_position()  # hidden: head for where it should be
+    if goal is None:
         truth = scenario.grasp_point(simulator.object_state(scenario.target_object))
         return failed(
             f"{perception} perception did not find the target at start", start_feet, truth
         )
-    trigger = ReplanTrigger()
-    trigger.update(0.0, estimate.position, estimate.covariance)
-    target = _grasp_point(scenario, estimate.position)
+    target = _grasp_point(scenario, goal)
     planner = FootstepPlanner(
         robot, com_margin=settings.com_margin, step_margin=settings.step_margin
     )
@@ -295,16 +310,14 @@ def run(
         scenario,
         simulator,
         replanner,
-        _Sensing(sensing, trigger, estimate.position, move),
+        _Sensing(sensing, trigger, goal, move),
         step_drift,
         settings,
         recorder,
+        observer,
     )
     replans.extend(loop.replans)
-    q = simulator.q_measured()
-    palm = robot.frame_placement(robot.palm_frame(scenario.hand), q).translation
-    grasp_point = scenario.grasp_point(simulator.object_state(scenario.target_object))
-    task_error = float(np.linalg.norm(palm - grasp_point))
+    task_error, grasp_point = _task_error(scenario, simulator)
     status = simulator.status
     reason = loop.reason
     if not reason and task_error > scenario.tolerance:
@@ -313,6 +326,25 @@ def run(
             f"(tolerance {scenario.tolerance * 100:.1f} cm)"
         )
     grasped = not status.fallen and simulator.grasp(scenario.hand, scenario.target_object)
+    footsteps = loop.footsteps
+    if not reason and loop.transfer is not None:
+        phase = AfterGrasp(
+            simulator,
+            loop.controller,
+            loop.q_ref,
+            loop.transfer,
+            recorder,
+            planner,
+            settings,
+            grasped=grasped,
+            observer=observer,
+        )
+        outcome = scenario.after_grasp(phase)
+        if outcome is not None:  # the scenario's phase judges the run from the world
+            reason, footsteps = outcome.reason, footsteps + outcome.footsteps
+            replans.extend(outcome.replans)
+            task_error, grasp_point = _task_error(scenario, simulator)
+            status = simulator.status
     return result(
         success=not reason,
         fell=status.fallen,
@@ -321,7 +353,7 @@ def run(
         task_error=task_error,
         sim_time=simulator.time,
         real_time_factor=simulator.time / loop.wall_time if loop.wall_time > 0 else 0.0,
-        footsteps_executed=loop.footsteps,
+        footsteps_executed=footsteps,
         grasp_point=grasp_point,
         hand_activation=loop.controller.hand_activation,
         grasped=grasped,
@@ -347,6 +379,8 @@ class _Loop:
     replans: list[Replan]
     reason: str
     wall_time: float
+    q_ref: np.ndarray
+    transfer: ReachTransfer | None
 
 
 def _ready(robot: Robot, recorder: _Recorder, settings: RunSettings) -> np.ndarray:
@@ -366,6 +400,27 @@ def _xy(footstep: Footstep) -> np.ndarray:
     return np.array([footstep.x, footstep.y])
 
 
+def _task_error(scenario: Scenario, simulator: Simulator) -> tuple[float, np.ndarray]:
+    """Distance from the palm point to the grasp point in the simulated world [m], and that
+    grasp point (3,) [m]."""
+    robot = simulator.robot
+    palm = robot.frame_placement(robot.palm_frame(scenario.hand), simulator.q_measured())
+    grasp_point = scenario.grasp_point(simulator.object_state(scenario.target_object))
+    return float(np.linalg.norm(palm.translation - grasp_point)), grasp_point
+
+
+def _sighted(
+    scenario: Scenario, perception: Perception, estimate: Estimate | None
+) -> np.ndarray | None:
+    """The estimated position of the target object [m] if there is one and the scene leaves
+    the object in sight of the cameras (`Scenario.visible`), else None."""
+    if estimate is None or estimate.position is None:
+        return None
+    eye = np.mean([pose.translation for pose in perception.camera_poses()], axis=0)
+    truth = perception.simulator.object_state(scenario.target_object).position
+    return estimate.position if scenario.visible(eye, np.asarray(truth, dtype=float)) else None
+
+
 def _grasp_point(scenario: Scenario, position: np.ndarray) -> np.ndarray:
     """The grasp point of the target object estimated at ``position`` [m]."""
     state = ObjectState(scenario.target_object, position, np.eye(3), np.zeros(3))
@@ -380,6 +435,7 @@ def _walk_and_reach(
     drift: StepDrift,
     settings: RunSettings,
     recorder: _Recorder,
+    observer: Observer | None,
 ) -> _Loop:
     """Walk the plan, replanning as the feet land and the target moves, transfer the CoM and
     reach; the control loop."""
@@ -424,9 +480,10 @@ def _walk_and_reach(
             palm = recorder.palm(q_ref, scenario.hand)
             goal = _grasp_point(scenario, sensing.goal)
             hidden = float(np.linalg.norm(palm - goal)) < settings.occluded
-            if estimate.position is not None and not hidden:
-                sensing.goal = estimate.position
-                moved = sensing.trigger.update(t, estimate.position, estimate.covariance)
+            seen = _sighted(scenario, sensing.perception, estimate)
+            if seen is not None and not hidden:
+                sensing.goal = seen
+                moved = sensing.trigger.update(t, seen, estimate.covariance)
                 if transfer is None:
                     controller.set_gaze_target(sensing.goal)
                     if moved:
@@ -462,6 +519,8 @@ def _walk_and_reach(
         out = controller.step(q_ref)
         q_ref = out.q_des
         status = simulator.step(q_ref, qd_des=out.v)
+        if observer is not None:
+            observer(generator.footprints)
         recorder.add(
             q,
             sample,
@@ -491,7 +550,15 @@ def _walk_and_reach(
         if simulator.time >= settings.max_time:
             reason = f"the hand did not settle on its target within {settings.max_time:g} s"
             break
-    return _Loop(controller, footsteps, online.records, reason, time.perf_counter() - start)
+    return _Loop(
+        controller,
+        footsteps,
+        online.records,
+        reason,
+        time.perf_counter() - start,
+        q_ref,
+        transfer,
+    )
 
 
 def _inside_limits(robot: Robot, q: np.ndarray, margin: float) -> np.ndarray:

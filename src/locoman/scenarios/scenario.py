@@ -3,12 +3,16 @@
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from locoman.sim.objects import ObjectState, SceneObject
 from locoman.tasks import Obstacle
 from locoman.tasks.hand import Orientation
+
+if TYPE_CHECKING:
+    from locoman.scenarios.phase import AfterGrasp, PhaseOutcome
 
 
 class Scenario(ABC):
@@ -39,6 +43,24 @@ class Scenario(ABC):
     def obstacles(self) -> list[Obstacle]:
         """Ground obstacles the footprints keep off (none by default)."""
         return []
+
+    def assumed_position(self) -> np.ndarray | None:
+        """(3,) where the target object is taken to be [m] until the cameras first see it; None
+        (the default): the run needs it in sight at the start."""
+        return None
+
+    def visible(self, eye: np.ndarray, point: np.ndarray) -> bool:
+        """Whether the scene leaves ``point`` (3,) in sight of a camera at ``eye`` (3,) [m]
+        (True by default: nothing in the scene hides the target)."""
+        del eye, point
+        return True
+
+    def after_grasp(self, phase: AfterGrasp) -> PhaseOutcome | None:
+        """A phase once the hand has reached the target and closed on it (or failed to:
+        ``phase.grasped``), e.g. the door's pull; its outcome then judges the run. None (the
+        default): the run ends at the grasp."""
+        del phase
+        return None
 
     def __repr__(self) -> str:
         return f"{type(self).__name__}({self.name!r}, {self.hand} hand -> {self.target_object!r})"

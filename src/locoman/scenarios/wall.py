@@ -123,12 +123,21 @@ class WallScenario(BallScenario):
         c, s = np.cos(w.yaw), np.sin(w.yaw)
         return [PolygonObstacle(corners @ np.array([[c, s], [-s, c]]) + w.position)]
 
-    def first_guess(self) -> np.ndarray:
-        """(3,) the grasp point the robot heads for while the ball is hidden: that of a ball
-        in the middle of the ``RANDOM`` ranges behind this wall [m]."""
+    def assumed_position(self) -> np.ndarray:
+        """(3,) where the robot takes the ball to be while it is hidden: a ball in the middle
+        of the ``RANDOM`` ranges behind this wall [m]."""
         far_face = self.wall.position[0] + self.wall.thickness / 2
         behind, ball_y = (float(np.mean(RANDOM[key])) for key in ("behind", "ball_y"))
-        return np.array([far_face + behind, ball_y, 2 * self.radius])
+        return np.array([far_face + behind, ball_y, self.radius])
+
+    def first_guess(self) -> np.ndarray:
+        """(3,) the grasp point the robot heads for while the ball is hidden: that of the
+        `assumed_position` [m]."""
+        return self.assumed_position() + np.array([0.0, 0.0, self.radius])
+
+    def visible(self, eye: np.ndarray, point: np.ndarray) -> bool:
+        """Not `hides`: the wall leaves ``point`` in sight of ``eye``."""
+        return not self.hides(eye, point)
 
     def hides(self, eye: Sequence[float] | np.ndarray, point: Sequence[float] | np.ndarray) -> bool:
         """True when the wall blocks the sight line from ``eye`` (3,) to ``point`` (3,) [m]

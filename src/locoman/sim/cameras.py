@@ -1,4 +1,6 @@
-"""The robot's stereo cameras rendered from the simulation, as RGB images for perception."""
+"""The robot's stereo cameras rendered from the simulation, as RGB images for perception, with
+the pixels where the robot sees its own body (its arms, hands and feet are in the view as it
+walks to and reaches for an object)."""
 
 from __future__ import annotations
 
@@ -9,7 +11,7 @@ import numpy as np
 
 from locoman.sim.mujoco_sim import MujocoSim
 from locoman.sim.render import Renderer
-from locoman.sim.robot_model import CAMERA_FRAMES
+from locoman.sim.robot_model import CAMERA_FRAMES, robot_names
 
 
 @dataclass(frozen=True)
@@ -41,6 +43,8 @@ class StereoCameras:
         width, height = (int(v) for v in m.cam_resolution[self._left])
         self.width, self.height = width, height
         self._renderer = Renderer(m, width=width, height=height)
+        root = m.body(robot_names(sim.robot).root).id
+        self._robot_geoms = m.body_rootid[m.geom_bodyid] == root
 
     def intrinsics(self) -> np.ndarray:
         """(3, 3) pinhole matrix K of both cameras (OpenCV convention, pixels), pixel centres at
@@ -56,6 +60,15 @@ class StereoCameras:
         """Both images of the current state."""
         left, right = (self._renderer.render(self.sim.data, name) for name in CAMERA_FRAMES)
         return StereoImages(time=self.sim.time, left=left, right=right)
+
+    def self_masks(self) -> tuple[np.ndarray, np.ndarray]:
+        """(left, right) (height, width) bool: where each camera sees a geom of the robot's own
+        body, in the current state (a segmentation render per camera, as long as `capture`)."""
+        left, right = (self._renderer.render_geoms(self.sim.data, n) for n in CAMERA_FRAMES)
+        return self._robot_pixels(left), self._robot_pixels(right)
+
+    def _robot_pixels(self, geoms: np.ndarray) -> np.ndarray:
+        return (geoms >= 0) & self._robot_geoms[np.maximum(geoms, 0)]
 
     def close(self) -> None:
         """Free the rendering context."""

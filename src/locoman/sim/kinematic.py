@@ -16,7 +16,8 @@ the touching soles. Nothing can fall in a kinematic world: the robot counts as f
 motion would tip a real one over, the ZMP leaving the support polygon by more than
 ``zmp_tolerance`` (or no sole on the ground). A bent-over posture is no fall here.
 Spherical objects (balls, balloons) can be grasped: a held object moves rigidly with the palm;
-others stay where they are.
+a door's handle can be grasped: the held leaf turns with the palm (`KinematicDoor`); others stay
+where they are.
 """
 
 from __future__ import annotations
@@ -30,8 +31,9 @@ from scipy.spatial import ConvexHull
 
 from locoman.errors import InvalidInput, UnknownChoice
 from locoman.robots import SIDES, Robot
+from locoman.sim.kinematic_door import KinematicDoor
 from locoman.sim.monitor import SimStatus, tilt
-from locoman.sim.objects import ObjectState, SceneObject
+from locoman.sim.objects import Door, ObjectState, SceneObject
 from locoman.sim.params import SimParams
 from locoman.tasks.com_polygon import edge_distances
 from locoman.tasks.footprint import sole_corners
@@ -88,6 +90,7 @@ class KinematicSim:
             if len(position := getattr(o, "position", ())) == 3
         }
         self._velocities = {name: np.zeros(3) for name in self._positions}
+        self._doors = {n: KinematicDoor(o) for n, o in self.objects.items() if isinstance(o, Door)}
         self._held: dict[str, tuple[str, np.ndarray]] = {}  # side -> (object, offset from palm)
         self._time = 0.0
         self._wall = 0.0
@@ -219,7 +222,10 @@ class KinematicSim:
         return self._polygon.copy()
 
     def object_state(self, name: str) -> ObjectState:
-        """Position and velocity of a scene object (held ones move with the palm)."""
+        """Position and velocity of a scene object (held ones move with the palm); a door's
+        leaf, with its hinge angle."""
+        if name in self._doors:
+            return self._doors[name].state()
         if name not in self._positions:
             raise UnknownChoice("object", name, list(self._positions))
         return ObjectState(
@@ -261,6 +267,8 @@ class KinematicSim:
     def grasp_distance(self, side: str, obj: str) -> float:
         """Distance from the ``side`` palm point to the surface of ``obj`` [m] (negative
         inside)."""
+        if obj in self._doors:
+            return self._doors[obj].distance(self._palm(side))
         radius = self._sphere(obj)
         return float(np.linalg.norm(self._palm(side) - self._positions[obj])) - radius
 
@@ -271,6 +279,10 @@ class KinematicSim:
             return self._held[side][0] == obj
         if self.grasp_distance(side, obj) > self.params.grasp_tolerance:
             return False
+        if obj in self._doors:
+            self._doors[obj].grasp(self._palm(side))
+            self._held[side] = (obj, np.zeros(3))
+            return True
         self._held[side] = (obj, self._positions[obj] - self._palm(side))
         return True
 
@@ -279,6 +291,8 @@ class KinematicSim:
         if side not in SIDES:
             raise UnknownChoice("side", side, SIDES)
         held = self._held.pop(side, None)
+        if held is not None and held[0] in self._doors:
+            self._doors[held[0]].release()
         return None if held is None else held[0]
 
     def held(self, side: str) -> str | None:
@@ -292,6 +306,9 @@ class KinematicSim:
         for name in self._velocities:
             self._velocities[name] = np.zeros(3)
         for side, (name, offset) in self._held.items():
+            if name in self._doors:
+                self._doors[name].follow(self._palm(side))
+                continue
             position = self._palm(side) + offset
             self._velocities[name] = (position - self._positions[name]) / self.dt
             self._positions[name] = position

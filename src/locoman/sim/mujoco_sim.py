@@ -25,7 +25,7 @@ from locoman.sim.build import build_model
 from locoman.sim.contacts import ContactReader, ContactSnapshot
 from locoman.sim.grasp import Grasps
 from locoman.sim.monitor import DivergenceMonitor, SimStatus, fall_reason, tilt
-from locoman.sim.objects import Ground, ObjectState, SceneObject
+from locoman.sim.objects import Ball, Ground, ObjectState, SceneObject
 from locoman.sim.params import SimParams
 from locoman.sim.robot_model import robot_names
 
@@ -303,6 +303,34 @@ class MujocoSim:
             velocity=velocity[3:].copy(),
             angle=angle,
         )
+
+    def set_object_state(
+        self, name: str, position: np.ndarray, velocity: np.ndarray | None = None
+    ) -> None:
+        """Put the object ``name`` at ``position`` (3,) [m], upright, moving at ``velocity``
+        (3,) [m/s] (at rest when None); a `Ball` of radius r [m] rolls without slipping:
+        angular velocity e_z x v / r [rad/s]. Writes the body's free joint
+        (x y z qw qx qy qz; linear velocity in the world, angular in the body frame, here the
+        world's), then `mujoco.mj_forward`.
+
+        Raises:
+            UnknownChoice: no such object. InvalidInput: bad vectors, or an object without a
+                free joint (a table, a door).
+        """
+        if name not in self.objects:
+            raise UnknownChoice("object", name, list(self.objects))
+        p = self._vector(position, 3, "object position")
+        v = np.zeros(3) if velocity is None else self._vector(velocity, 3, "object velocity")
+        obj = self.objects[name]
+        body = self.model.body(obj.body)
+        joint = int(body.jntadr[0])
+        if body.jntnum[0] != 1 or self.model.jnt_type[joint] != mujoco.mjtJoint.mjJNT_FREE:
+            raise InvalidInput(f"object {name!r} has no free joint: it cannot be moved")
+        qadr, vadr = int(self.model.jnt_qposadr[joint]), int(self.model.jnt_dofadr[joint])
+        spin = np.cross([0.0, 0.0, 1.0], v) / obj.radius if isinstance(obj, Ball) else np.zeros(3)
+        self.data.qpos[qadr : qadr + 7] = [*p, 1.0, 0.0, 0.0, 0.0]
+        self.data.qvel[vadr : vadr + 6] = [*v, *spin]
+        mujoco.mj_forward(self.model, self.data)
 
     # -- grasping -----------------------------------------------------------------------------
     def grasp(self, side: str, obj: str) -> bool:

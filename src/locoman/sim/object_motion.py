@@ -1,20 +1,18 @@
 """Moving a free scene object (a ball) during a run, in either simulator.
 
-`set_object_state` places the object's main body at a position with a linear velocity; a ball
-on the ground also gets the spin of rolling without slipping. `KinematicSim` does it itself
-(`KinematicSim.set_object_state`); for `MujocoSim` the free joint of the body is written here
-through its public ``model`` and ``data`` (MuJoCo's free joint: x y z qw qx qy qz, then the
-linear velocity in the world frame and the angular velocity in the body frame).
+`set_object_state` places the object's main body at a position with a linear velocity, through
+the simulator's own ``set_object_state`` (`KinematicSim.set_object_state`,
+`MujocoSim.set_object_state`: a ball on the ground also gets the spin of rolling without
+slipping).
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any
 
 import numpy as np
 
-from locoman.errors import InvalidInput, UnknownChoice
+from locoman.errors import InvalidInput
 from locoman.sim.protocol import Simulator
 
 
@@ -32,32 +30,10 @@ def set_object_state(
     """
     p = _vector(position, "object position")
     v = _vector(velocity, "object velocity")
-    direct = getattr(sim, "set_object_state", None)
-    if direct is not None:
-        direct(name, p, v)
-        return
-    model, data = getattr(sim, "model", None), getattr(sim, "data", None)
-    objects = getattr(sim, "objects", {})
-    if model is None or data is None:
+    move = getattr(sim, "set_object_state", None)
+    if move is None:
         raise InvalidInput(f"{type(sim).__name__} cannot move objects")
-    if name not in objects:
-        raise UnknownChoice("object", name, list(objects))
-    _set_mujoco_free_body(model, data, objects[name], p, v)
-
-
-def _set_mujoco_free_body(model: Any, data: Any, obj: Any, p: np.ndarray, v: np.ndarray) -> None:
-    import mujoco
-
-    body = model.body(obj.body)
-    if body.jntnum[0] != 1 or model.jnt_type[body.jntadr[0]] != mujoco.mjtJoint.mjJNT_FREE:
-        raise InvalidInput(f"object {obj.name!r} has no free joint: it cannot be moved")
-    joint = int(body.jntadr[0])
-    qadr, vadr = int(model.jnt_qposadr[joint]), int(model.jnt_dofadr[joint])
-    data.qpos[qadr : qadr + 7] = [*p, 1.0, 0.0, 0.0, 0.0]
-    radius = getattr(obj, "radius", None)
-    spin = np.zeros(3) if radius is None else np.cross([0.0, 0.0, 1.0], v) / radius
-    data.qvel[vadr : vadr + 6] = [*v, *spin]
-    mujoco.mj_forward(model, data)
+    move(name, p, v)
 
 
 def _vector(value: Sequence[float] | np.ndarray, what: str) -> np.ndarray:

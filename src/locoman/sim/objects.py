@@ -246,7 +246,8 @@ class Door(SceneObject):
 
     The hinge axis stands at ``hinge_position``; the closed leaf extends ``width`` along the
     door's local +y (``yaw`` turns it about z), its faces look along local x. A positive angle
-    opens it toward local -x (away from a robot facing +x at yaw 0).
+    opens it toward local -x: a robot on the -x side facing +x (at yaw 0) pulls it open. The
+    handle is a bar along local x through the leaf, `HANDLE_INSET` from the latch edge.
 
     Attributes:
         hinge_position: (x, y) of the hinge axis [m].
@@ -279,6 +280,23 @@ class Door(SceneObject):
         )
         if self.damping < 0.0:
             raise InvalidInput(f"Door.damping must be >= 0, got {self.damping}")
+
+    HANDLE_INSET = 0.1
+    """[m] the handle's axis from the leaf's latch edge."""
+    HANDLE_REACH = 0.06
+    """[m] the handle's bar sticks out this far from each face of the leaf."""
+    HANDLE_RADIUS = 0.015
+    """[m] of the handle's bar."""
+
+    def handle(self, angle: float = 0.0) -> np.ndarray:
+        """(3,) world position of the end of the handle's bar on the -x face (the pulling side)
+        with the leaf at hinge ``angle`` [rad] [m]."""
+        local = np.array(
+            [-(self.thickness / 2.0 + self.HANDLE_REACH), self.width - self.HANDLE_INSET]
+        )
+        c, s = math.cos(self.yaw + angle), math.sin(self.yaw + angle)
+        x, y = np.array([[c, -s], [s, c]]) @ local + np.asarray(self.hinge_position, dtype=float)
+        return np.array([x, y, self.handle_height])
 
     @property
     def body(self) -> str:
@@ -328,20 +346,20 @@ class Door(SceneObject):
             mass=self.mass,
             rgba=list(self.rgba),
         )
-        grip = 0.06  # [m] clearance of the handle from the leaf's face
+        grip = self.HANDLE_REACH
         add(
             leaf.add_geom,
             name=f"{self.name}_handle",
             type=mujoco.mjtGeom.mjGEOM_CAPSULE,
             fromto=[
                 -(self.thickness / 2.0 + grip),
-                self.width - 0.1,
+                self.width - self.HANDLE_INSET,
                 self.handle_height,
                 self.thickness / 2.0 + grip,
-                self.width - 0.1,
+                self.width - self.HANDLE_INSET,
                 self.handle_height,
             ],
-            size=[0.015, 0.0, 0.0],
+            size=[self.HANDLE_RADIUS, 0.0, 0.0],
             mass=0.2,
             rgba=[0.75, 0.7, 0.2, 1.0],
         )

@@ -141,6 +141,41 @@ class Renderer:
     ) -> np.ndarray:
         """(height, width, 3) uint8 RGB image of ``data`` seen from a model camera (by name) or
         a free `mujoco.MjvCamera`, with ``markers`` drawn in."""
+        self._update_scene(data, camera)
+        for marker in markers:
+            if self.scene.ngeom >= self.scene.maxgeom:
+                break
+            mujoco.mjv_initGeom(
+                self.scene.geoms[self.scene.ngeom],
+                int(marker.type),
+                np.asarray(marker.size, dtype=float),
+                np.asarray(marker.pos, dtype=float),
+                np.asarray(marker.rotation, dtype=float).ravel(),
+                np.asarray(marker.rgba, dtype=np.float32),
+            )
+            self.scene.ngeom += 1
+        return self._read()
+
+    def render_geoms(self, data: mujoco.MjData, camera: str | mujoco.MjvCamera) -> np.ndarray:
+        """(height, width) int32 segmentation of the same view as `render`: the id of the
+        model geom seen at each pixel, -1 where none is (sky, decorations)."""
+        self._update_scene(data, camera)
+        flags = (mujoco.mjtRndFlag.mjRND_SEGMENT, mujoco.mjtRndFlag.mjRND_IDCOLOR)
+        for flag in flags:
+            self.scene.flags[flag] = True
+        try:
+            ids = self._read().astype(np.int32)
+        finally:
+            for flag in flags:
+                self.scene.flags[flag] = False
+        segment = ids[..., 0] + ids[..., 1] * (1 << 8) + ids[..., 2] * (1 << 16)  # segid + 1
+        lookup = np.full(self.scene.ngeom + 1, -1, dtype=np.int32)
+        for geom in self.scene.geoms[: self.scene.ngeom]:
+            if geom.segid >= 0 and geom.objtype == mujoco.mjtObj.mjOBJ_GEOM:
+                lookup[geom.segid + 1] = geom.objid
+        return lookup[np.clip(segment, 0, self.scene.ngeom)]
+
+    def _update_scene(self, data: mujoco.MjData, camera: str | mujoco.MjvCamera) -> None:
         if isinstance(camera, str):
             cam = mujoco.MjvCamera()
             cam.type = mujoco.mjtCamera.mjCAMERA_FIXED
@@ -160,18 +195,8 @@ class Renderer:
             mujoco.mjtCatBit.mjCAT_ALL,
             self.scene,
         )
-        for marker in markers:
-            if self.scene.ngeom >= self.scene.maxgeom:
-                break
-            mujoco.mjv_initGeom(
-                self.scene.geoms[self.scene.ngeom],
-                int(marker.type),
-                np.asarray(marker.size, dtype=float),
-                np.asarray(marker.pos, dtype=float),
-                np.asarray(marker.rotation, dtype=float).ravel(),
-                np.asarray(marker.rgba, dtype=np.float32),
-            )
-            self.scene.ngeom += 1
+
+    def _read(self) -> np.ndarray:
         mujoco.mjr_render(self._rect, self.scene, self._context)
         mujoco.mjr_readPixels(self._rgb, None, self._rect, self._context)
         return np.flipud(self._rgb).copy()

@@ -53,16 +53,17 @@ class ObstacleClearanceTask(MinimumTask):
         self.obstacles = obstacles
 
     def evaluate(self, state: AugmentedState) -> tuple[np.ndarray, np.ndarray]:
-        values, grads = [], []
-        for row in range(2, len(state.sides)):
-            pose = state.footsteps[row]
-            for o in self.obstacles:
-                d, g = o.clearance(pose, self.sole)
-                values.append(d)
-                grads.append(g @ state.footstep_jacobians[row])
-        m = len(values)
-        J_chain = np.array(grads, dtype=float).reshape(m, state.chain.size)
-        return np.array(values, dtype=float), state.augment(np.zeros((m, state.nv)), J_chain)
+        poses = np.asarray(state.footsteps[2:], dtype=float).reshape(-1, 3)
+        J_feet = state.footstep_jacobians[2:]  # (n, 3, 3k)
+        values = np.empty((len(poses), len(self.obstacles)))
+        J_chain = np.empty((len(poses), len(self.obstacles), state.chain.size))
+        for i, o in enumerate(self.obstacles):
+            values[:, i], g = o.clearances(poses, self.sole)
+            J_chain[:, i] = np.einsum("ni,nij->nj", g, J_feet)
+        m = values.size  # rows: footprint-major, one per obstacle
+        return values.reshape(m), state.augment(
+            np.zeros((m, state.nv)), J_chain.reshape(m, state.chain.size)
+        )
 
     def _describe(self) -> str:
         return f"{len(self.obstacles)} obstacles, {super()._describe()}"

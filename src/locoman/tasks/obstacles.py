@@ -14,28 +14,47 @@ import numpy as np
 
 from locoman.errors import InvalidInput
 from locoman.robots import SoleGeometry
-from locoman.tasks.footprint import (
-    corner_pose_jacobians,
-    local_point_jacobian,
-    rot2,
-    sole_corners,
-    world_corners,
-)
+from locoman.tasks.footprint import S2, sole_corners
 
 
-def rectangle_sdf(p_local: np.ndarray, half: np.ndarray) -> tuple[float, np.ndarray]:
-    """Signed distance of a point (2,) to a centred rectangle of half sizes ``half`` (positive
-    outside) [m], and its gradient w.r.t. the point."""
+def rectangle_sdf(p_local: np.ndarray, half: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Signed distance of points (n, 2) to a centred rectangle of half sizes ``half`` (positive
+    outside) [m], (n,), and its gradients (n, 2) w.r.t. the points."""
+    rows = np.arange(len(p_local))
     sign = np.where(p_local >= 0, 1.0, -1.0)
     q = np.abs(p_local) - half
     outside = np.maximum(q, 0.0)
-    d_out = float(np.linalg.norm(outside))
-    if d_out > 0:
-        return d_out, sign * outside / d_out
-    i = int(np.argmax(q))
-    grad = np.zeros(2)
-    grad[i] = sign[i]
-    return float(q[i]), grad
+    d_out = np.linalg.norm(outside, axis=1)
+    nearest = np.argmax(q, axis=1)  # inside: the nearest edge
+    grad = np.zeros_like(q)
+    grad[rows, nearest] = sign[rows, nearest]
+    out = d_out > 0
+    grad[out] = sign[out] * outside[out] / d_out[out, None]
+    return np.where(out, d_out, q[rows, nearest]), grad
+
+
+def _poses(poses: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Footprint poses (n, 3) (x, y, yaw) [m, rad] checked finite, and their rotations (n, 2, 2)."""
+    poses = np.asarray(poses, dtype=float)
+    if poses.ndim != 2 or poses.shape[1] != 3 or not np.all(np.isfinite(poses)):
+        raise InvalidInput(f"footprint poses must be finite (n, 3) (x, y, yaw), got {poses.shape}")
+    c, s = np.cos(poses[:, 2]), np.sin(poses[:, 2])
+    return poses, np.stack([np.stack([c, -s], axis=1), np.stack([s, c], axis=1)], axis=1)
+
+
+def _local_points(poses: np.ndarray, R: np.ndarray, points: np.ndarray) -> np.ndarray:
+    """(n, m, 2) world ``points`` (m, 2) in the frame of each footprint: R^T (point - t)."""
+    return np.einsum("nji,nmj->nmi", R, points[None] - poses[:, None, :2])
+
+
+def _local_point_gradients(p_local: np.ndarray, grad: np.ndarray, R: np.ndarray) -> np.ndarray:
+    """(n, 3) derivative w.r.t. the footprint pose of ``grad . p_local`` for one fixed world point
+    per footprint, given its local coordinates (n, 2) and the gradient (n, 2) in them:
+    d p_local / d t = -R^T and d p_local / d yaw = -S2 p_local."""
+    out = np.empty((len(grad), 3))
+    out[:, :2] = -np.einsum("nji,ni->nj", R, grad)
+    out[:, 2] = -np.einsum("ni,ij,nj->n", grad, S2, p_local)
+    return out
 
 
 @dataclass(frozen=True)
@@ -64,9 +83,15 @@ class DiscObstacle:
 
     def clearance(self, pose: np.ndarray, sole: SoleGeometry) -> tuple[float, np.ndarray]:
         """Distance between the footprint at ``pose`` and the disc [m] and its (3,) gradient."""
-        p_local, J_local = local_point_jacobian(pose, self.center)
+        d, grad = self.clearances(np.asarray(pose, dtype=float)[None], sole)
+        return float(d[0]), grad[0]
+
+    def clearances(self, poses: np.ndarray, sole: SoleGeometry) -> tuple[np.ndarray, np.ndarray]:
+        """`clearance` of the footprints at ``poses`` (n, 3): (n,) [m] and (n, 3) gradients."""
+        poses, R = _poses(poses)
+        p_local = _local_points(poses, R, self.center[None])[:, 0]
         d, grad = rectangle_sdf(p_local, np.array([sole.length, sole.width]) / 2)
-        return d - self.radius, grad @ J_local
+        return d - self.radius, _local_point_gradients(p_local, grad, R)
 
     def to_dict(self) -> dict[str, Any]:
         """JSON form."""
@@ -123,26 +148,46 @@ class PolygonObstacle:
     def clearance(self, pose: np.ndarray, sole: SoleGeometry) -> tuple[float, np.ndarray]:
         """Separating-axis gap between the footprint at ``pose`` and the polygon [m] (the
         largest over the edge normals of both) and its (3,) gradient w.r.t. the pose."""
-        local = sole_corners(sole)
-        corners = world_corners(pose, local)
-        a, n = self._edges()
+        d, grad = self.clearances(np.asarray(pose, dtype=float)[None], sole)
+        return float(d[0]), grad[0]
+
+    def clearances(self, poses: np.ndarray, sole: SoleGeometry) -> tuple[np.ndarray, np.ndarray]:
+        """`clearance` of the footprints at ``poses`` (n, 3): (n,) [m] and (n, 3) gradients."""
+        poses, R = _poses(poses)
+        n_rows = np.arange(len(poses))
+        local = sole_corners(sole)  # (4, 2)
+        corners = poses[:, None, :2] + np.einsum("nij,kj->nki", R, local)  # (n, 4, 2)
+        a, normal = self._edges()
         # axes of the polygon: gap = min over the sole's corners of n.(c - a)
-        proj = np.einsum("eki,ei->ek", corners[None, :, :] - a[:, None, :], n)
-        k_min = np.argmin(proj, axis=1)
-        gaps = proj[np.arange(len(a)), k_min]
-        i = int(np.argmax(gaps))
-        best, grad = float(gaps[i]), n[i] @ corner_pose_jacobians(pose, local)[k_min[i]]
-        # axes of the sole: gap = min over the polygon's vertices of the local coordinate - half
+        proj = np.einsum("nkei,ei->nek", corners[:, :, None, :] - a[None, None], normal)
+        k_min = np.argmin(proj, axis=2)  # (n, E)
+        gaps = np.take_along_axis(proj, k_min[..., None], axis=2)[..., 0]
+        # axes of the sole: gap = min over the polygon's vertices of +-(local coordinate) - half
         half = np.array([sole.length, sole.width]) / 2
-        p_local = (self.vertices - pose[:2]) @ rot2(float(pose[2]))
-        for axis in range(2):
-            for sign in (1.0, -1.0):
-                values = sign * p_local[:, axis] - half[axis]
-                j = int(np.argmin(values))
-                if values[j] > best:
-                    _, J_local = local_point_jacobian(pose, self.vertices[j])
-                    best, grad = float(values[j]), sign * J_local[axis]
-        return best, grad
+        p_local = _local_points(poses, R, self.vertices)  # (n, V, 2)
+        signed = np.stack(  # (n, V, 4): axes +x, -x, +y, -y
+            [p_local[..., 0], -p_local[..., 0], p_local[..., 1], -p_local[..., 1]], axis=2
+        ) - np.repeat(half, 2)
+        j_min = np.argmin(signed, axis=1)  # (n, 4)
+        sole_gaps = np.take_along_axis(signed, j_min[:, None, :], axis=1)[:, 0]
+        # the largest gap; ties go to the polygon's axes, then to the sole's in that order
+        e = np.argmax(gaps, axis=1)
+        candidates = np.column_stack([gaps[n_rows, e], sole_gaps])
+        best = np.argmax(candidates, axis=1)
+        # polygon axis: d/d pose of n.(corner) with d corner / d yaw = S2 R local
+        k = k_min[n_rows, e]
+        grad = np.empty((len(poses), 3))
+        grad[:, :2] = normal[e]
+        grad[:, 2] = np.einsum("ni,ij,njl,nl->n", normal[e], S2, R, local[k])
+        on_sole = best > 0
+        if np.any(on_sole):
+            axis = best[on_sole] - 1
+            rows = n_rows[on_sole]
+            vertex = p_local[rows, j_min[rows, axis]]
+            direction = np.zeros((len(rows), 2))
+            direction[np.arange(len(rows)), axis // 2] = np.where(axis % 2 == 0, 1.0, -1.0)
+            grad[on_sole] = _local_point_gradients(vertex, direction, R[on_sole])
+        return candidates[n_rows, best], grad
 
     def to_dict(self) -> dict[str, Any]:
         """JSON form."""

@@ -3,13 +3,17 @@ over time, the ZMP's margin in the support polygon and the hand's error."""
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 from matplotlib.axes import Axes
+from matplotlib.patches import Circle, Polygon
 
+from locoman.scenarios import make_scenario
 from locoman.scenarios.result import RunResult
+from locoman.tasks import DiscObstacle, Obstacle
 from locoman.viz.footprints import SIDE_COLORS, draw_footprints, plane_figure, sole_corners
 
 # label, Trace field, columns, line style
@@ -27,16 +31,22 @@ def plot_run(
     *,
     sole_length: float = 0.252,
     sole_width: float = 0.10,
+    obstacles: Sequence[Obstacle] | None = None,
 ) -> None:
     """Save a PNG of ``result`` to ``path``: above, the executed footprints (sole_length x
     sole_width [m], JVRC-1's by default; the starting feet dashed, the steps numbered), the CoM
     and ZMP curves in the plane and the grasp point; below, x and y over time (single support
     shaded in the stance foot's colour), and the ZMP margin inside the support polygon with the
-    hand's error."""
+    hand's error. The ground ``obstacles`` the planner kept the footprints off are shaded (by
+    default those of the scenario ``result.scenario`` at its defaults, the scene ``locoman
+    run`` builds: the wall scenario's wall grown by its body clearance)."""
     trace = result.trace
+    if obstacles is None:
+        obstacles = make_scenario(result.scenario).obstacles()
     soles = sole_corners(result.footsteps_executed, length=sole_length, width=sole_width)
     points = np.vstack([*soles, result.grasp_point[None, :2]])
     figure, grid, plane = plane_figure(points, min_height=1.8)
+    _obstacles(plane, obstacles)
     draw_footprints(plane, result.footsteps_executed, soles)
     for label, field, style in CURVES:
         plane.plot(*getattr(trace, field)[:, :2].T, label=label, **style)
@@ -68,6 +78,21 @@ def plot_run(
         )
     _margins(figure.add_subplot(grid[1, 2]), result)
     figure.savefig(path, dpi=110)
+
+
+def _obstacles(plane: Axes, obstacles: Sequence[Obstacle]) -> None:
+    """The ground obstacles, shaded grey (one legend entry)."""
+    for i, o in enumerate(obstacles):
+        style: dict[str, Any] = {
+            "color": "0.6",
+            "alpha": 0.5,
+            "label": "obstacle" if i == 0 else None,
+        }
+        if isinstance(o, DiscObstacle):
+            plane.add_patch(Circle((o.x, o.y), o.radius, **style))
+        else:
+            plane.add_patch(Polygon(o.vertices, closed=True, **style))
+        plane.update_datalim(o.vertices if not isinstance(o, DiscObstacle) else [o.center])
 
 
 def _margins(panel: Axes, result: RunResult) -> None:

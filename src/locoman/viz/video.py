@@ -4,7 +4,7 @@ footprints drawn on the ground."""
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 from pathlib import Path
 from typing import Protocol
 
@@ -88,6 +88,7 @@ class VideoRecorder:
         self.frames = 0
         self._open = True
         self._markers: list[Marker] = []
+        self._footprints: Sequence[Footprint] = ()
         self._next = sim.time
         self._renderer = Renderer(sim.model, width=width, height=height)
         self.path.parent.mkdir(parents=True, exist_ok=True)
@@ -115,6 +116,16 @@ class VideoRecorder:
         self.capture()
         self._next += 1.0 / self.fps
         return True
+
+    def observe(self, footprints: Sequence[Footprint]) -> None:
+        """A run's observer (`locoman.scenarios.runner.Observer`): draw ``footprints`` (when
+        they changed) and capture a frame when one is due."""
+        if self.sim.time + 1e-9 < self._next:
+            return
+        if footprints != self._footprints:
+            self.set_footprints(footprints)
+            self._footprints = footprints
+        self.maybe_capture()
 
     def close(self) -> Path:
         """Finish the file; returns its path."""

@@ -1,0 +1,142 @@
+"""The door scenario: walk to a hinged door, grasp its handle, pull it open walking backwards
+(the paper's door-opening demonstration).
+
+The robot starts at the origin facing +x. The door stands across its path, its closed leaf
+along y in the plane x = ``center[0]``, the leaf's middle at y = ``center[1]``, the hinge on the
+-y side, the handle (`Door.handle`) ``center[2]`` above the ground near the +y (latch) edge. It
+opens toward the robot (`Door`: a positive hinge angle turns the latch toward -x). The right
+hand goes to the end of the handle's bar on the robot's side; once it holds it, `pull_open`
+walks the robot backwards in segments of ``OPEN_STEP``, the hand on the handle's arc, to
+``open_to``. Success is judged from the simulated world: the hinge angle at the end is at least
+``SUCCESS_ANGLE`` and the robot did not fall.
+
+Ranges (checked, `InvalidInput` outside; `DoorScenario.randomized` draws within ``RANDOM``):
+
+| parameter | range | default |
+|---|---|---|
+| ``center`` x: the closed leaf's plane | 1.2 .. 2.0 m | 1.5 |
+| ``center`` y: the middle of the leaf | -0.6 .. -0.1 m | -0.35 (the handle straight ahead) |
+| ``center`` z: the handle's height | 0.9 .. 1.1 m | 1.0 |
+| ``open_to``: the angle the pull aims for | 45 .. 75 deg | 60 |
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import replace
+
+import numpy as np
+
+from locoman.errors import InvalidInput
+from locoman.scenarios.phase import AfterGrasp, PhaseOutcome
+from locoman.scenarios.pull import pull_open
+from locoman.scenarios.scenario import Scenario
+from locoman.sim.objects import Door, ObjectState, SceneObject
+from locoman.tasks import Obstacle, PolygonObstacle
+from locoman.tasks.hand import validate_point
+
+RANGES = {"x": (1.2, 2.0), "y": (-0.6, -0.1), "z": (0.9, 1.1), "open_to": (45.0, 75.0)}
+"""Accepted range of each parameter ([m]; ``open_to`` [deg])."""
+RANDOM = {"x": (1.4, 1.6), "y": (-0.45, -0.25)}
+"""Ranges [m] that `DoorScenario.randomized` draws the door's place from."""
+SUCCESS_ANGLE = 45.0
+"""[deg] the door counts as open from this hinge angle on."""
+OPEN_STEP = 15.0
+"""[deg] the leaf turns this much per segment of the pull."""
+LEAF_CLEARANCE = 0.04
+"""[m] the leaf's rectangle is grown by this much for the footprints (the approach planner's,
+on top of its own footprint margin, and the pull's); less than the handle's reach off the face,
+as the planner refuses a palm target inside an obstacle."""
+
+
+class DoorScenario(Scenario):
+    """A door across the robot's path, pulled open with the right hand.
+
+    Args:
+        center: (x of the closed leaf's plane, y of its middle, the handle's height) [m].
+        open_to: hinge angle the pull aims for [deg].
+    """
+
+    name = "door"
+    target_object = "door"
+    hand = "right"
+
+    def __init__(
+        self, *, center: Sequence[float] | np.ndarray = (1.5, -0.35, 1.0), open_to: float = 60.0
+    ):
+        c = validate_point(center, "door centre")
+        for key, value in (("x", c[0]), ("y", c[1]), ("z", c[2]), ("open_to", open_to)):
+            lo, hi = RANGES[key]
+            if not (np.isfinite(value) and lo <= value <= hi):
+                unit = "deg" if key == "open_to" else "m"
+                raise InvalidInput(
+                    f"door scenario: {key} must be in [{lo}, {hi}] {unit}, got {value:g}"
+                )
+        self.center = c
+        self.open_to = float(open_to)
+        width = Door.width
+        self.door = Door(
+            name=self.target_object,
+            hinge_position=(float(c[0]), float(c[1]) - width / 2),
+            handle_height=float(c[2]),
+        )
+
+    @classmethod
+    def randomized(cls, seed: int) -> DoorScenario:
+        """The default door moved to x, y drawn uniformly from ``RANDOM`` by ``seed``."""
+        rng = np.random.default_rng(seed)
+        x, y = (float(rng.uniform(*RANDOM[key])) for key in ("x", "y"))
+        return cls(center=(x, y, cls().center[2]))
+
+    def objects(self) -> list[SceneObject]:
+        return [self.door]
+
+    def grasp_point(self, state: ObjectState) -> np.ndarray:
+        """The handle's end on the robot's side, for the leaf's origin (on the hinge axis) at
+        ``state.position`` and its hinge angle (closed when the state has none: an estimate)."""
+        hinge = (float(state.position[0]), float(state.position[1]))
+        angle = 0.0 if state.angle is None else float(state.angle)
+        return replace(self.door, hinge_position=hinge).handle(angle)
+
+    def obstacles(self, angle: float = 0.0) -> list[Obstacle]:
+        """The planner's obstacle with the leaf at hinge ``angle`` [rad]: the leaf's rectangle
+        grown by ``LEAF_CLEARANCE``."""
+        d, grow = self.door, LEAF_CLEARANCE
+        half_t = d.thickness / 2 + grow
+        leaf = np.array(
+            [[-half_t, -grow], [half_t, -grow], [half_t, d.width + grow], [-half_t, d.width + grow]]
+        )
+        return [PolygonObstacle(self._to_world(leaf, angle))]
+
+    def _to_world(self, local: np.ndarray, angle: float) -> np.ndarray:
+        """(k, 2) points of the door's frame with the leaf at ``angle`` [rad], in the world."""
+        c, s = math.cos(self.door.yaw + angle), math.sin(self.door.yaw + angle)
+        return local @ np.array([[c, s], [-s, c]]) + np.asarray(self.door.hinge_position)
+
+    def after_grasp(self, phase: AfterGrasp) -> PhaseOutcome:
+        """Pull the door open to ``open_to`` (`pull_open`); success from the world's hinge."""
+        if not phase.grasped:
+            return PhaseOutcome(reason="the hand did not close on the door's handle")
+        outcome = pull_open(
+            phase,
+            hand=self.hand,
+            door=self.target_object,
+            handle=self.door.handle,
+            obstacles=self.obstacles,
+            goal=math.radians(self.open_to),
+            segment=math.radians(OPEN_STEP),
+        )
+        angle = math.degrees(phase.simulator.object_state(self.target_object).angle or 0.0)
+        outcome.extra["door_angle_deg"] = angle
+        if not outcome.reason and angle < SUCCESS_ANGLE:
+            outcome.reason = (
+                f"the door opened {angle:.1f} deg only (success from {SUCCESS_ANGLE:g})"
+            )
+        return outcome
+
+    def __repr__(self) -> str:
+        return (
+            f"DoorScenario(center={np.round(self.center, 3).tolist()}, "
+            f"open_to={self.open_to:g} deg)"
+        )

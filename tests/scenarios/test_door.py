@@ -1,0 +1,150 @@
+"""The door scenario: the kinematic door model, the scene's ranges, and the pull judged from the
+simulated world's hinge angle."""
+
+import math
+import re
+from types import SimpleNamespace
+from typing import cast
+
+import mujoco
+import numpy as np
+import pytest
+
+from locoman import cli
+from locoman.errors import InvalidInput
+from locoman.robots import Robot
+from locoman.scenarios import DoorScenario, make_simulator, run
+from locoman.scenarios.door import RANDOM, SUCCESS_ANGLE
+from locoman.scenarios.phase import AfterGrasp
+from locoman.sim.kinematic_door import HINGE_RANGE, KinematicDoor
+from locoman.sim.objects import Door
+
+
+def _mujoco_handle_end(door: Door, angle: float) -> np.ndarray:
+    """The end of the handle's bar on the leaf's -x face, from MuJoCo's compiled ``door`` with
+    its hinge at ``angle`` [rad]."""
+    spec = mujoco.MjSpec()
+    door.add_to(spec)
+    model = spec.compile()
+    data = mujoco.MjData(model)
+    data.qpos[model.joint(door.hinge).qposadr[0]] = angle
+    mujoco.mj_forward(model, data)
+    g, leaf = model.geom(f"{door.name}_handle").id, model.body(door.body).id
+    axis = data.geom_xmat[g].reshape(3, 3)[:, 2]  # a capsule lies along its local z
+    ends = data.geom_xpos[g] + np.outer([1.0, -1.0], axis) * model.geom_size[g, 1]
+    R_leaf = data.xmat[leaf].reshape(3, 3)
+    local_x = [(R_leaf.T @ (e - data.xpos[leaf]))[0] for e in ends]
+    return ends[int(np.argmin(local_x))]
+
+
+@pytest.mark.parametrize("angle", [0.0, 0.4, 1.0])
+@pytest.mark.parametrize("yaw", [0.0, 0.3])
+def test_the_handle_end_is_where_mujoco_puts_it(angle, yaw):
+    door = Door(hinge_position=(1.4, -0.7), yaw=yaw, handle_height=0.95)
+    np.testing.assert_allclose(door.handle(angle), _mujoco_handle_end(door, angle), atol=1e-9)
+
+
+def test_a_positive_angle_opens_the_leaf_toward_the_robot():
+    door = Door(hinge_position=(1.5, -0.8))
+    assert door.handle(0.5)[0] < door.handle(0.0)[0] - 0.3  # toward -x, where the robot is
+
+
+def test_the_kinematic_leaf_turns_with_the_palm_on_the_arc():
+    door = Door(hinge_position=(1.5, -0.8))
+    model = KinematicDoor(door)
+    grip = np.array([0.0, 0.0, 0.02])  # the palm 2 cm above the bar's end
+    palm = door.handle(0.0) + grip
+    model.grasp(palm)
+    for angle in (0.3, 0.8, 1.2):
+        model.follow(door.handle(angle) + grip)
+        assert model.angle == pytest.approx(angle, abs=1e-9)
+        assert model.off_arc(door.handle(angle) + grip) == pytest.approx(0.02, abs=1e-9)
+    # moving radially (toward the hinge) does not turn the leaf
+    hinge = np.array([*door.hinge_position, door.handle_height])
+    model.follow(hinge + 0.5 * (door.handle(1.2) - hinge))
+    assert model.angle == pytest.approx(1.2, abs=1e-9)
+    model.follow(door.handle(3.0))  # beyond the hinge's range
+    assert model.angle == HINGE_RANGE[1]
+    model.release()
+    model.follow(door.handle(0.2))
+    assert model.angle == HINGE_RANGE[1]
+
+
+def test_the_kinematic_sim_reports_the_hinge_angle_of_a_held_door():
+    scenario = DoorScenario()
+    sim = make_simulator("kinematic", Robot(), scenario)
+    state = sim.object_state("door")
+    assert state.angle == 0.0
+    np.testing.assert_allclose(scenario.grasp_point(state), scenario.door.handle(0.0))
+    assert not sim.grasp("right", "door")  # the palm is far from the handle at the start
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        ({"center": (20.0, -0.35, 1.0)}, "door scenario: x must be in [1.2, 2.0] m, got 20"),
+        ({"center": (1.5, 0.9, 1.0)}, "door scenario: y must be in [-0.6, -0.1] m, got 0.9"),
+        ({"center": (1.5, -0.35, 1.5)}, "door scenario: z must be in [0.9, 1.1] m, got 1.5"),
+        ({"open_to": 90.0}, "door scenario: open_to must be in [45.0, 75.0] deg, got 90"),
+    ],
+)
+def test_a_door_out_of_range_is_refused(kwargs, message):
+    with pytest.raises(InvalidInput, match=re.escape(message)):
+        DoorScenario(**kwargs)
+
+
+def test_the_cli_refuses_a_door_at_20_m(capsys):
+    argv = ["run", "door", "--sim", "kinematic", "--target", "20", "-0.35", "1"]
+    assert cli.main(argv) == cli.EXIT_BAD_INPUT
+    err = capsys.readouterr().err
+    assert "x must be in [1.2, 2.0] m, got 20" in err and err.count("\n") == 1
+
+
+def test_randomized_doors_are_seeded_and_in_range():
+    doors = [DoorScenario.randomized(seed) for seed in range(5)]
+    assert [d.center.tolist() for d in doors] == [
+        DoorScenario.randomized(seed).center.tolist() for seed in range(5)
+    ]
+    for d in doors:
+        assert RANDOM["x"][0] <= d.center[0] <= RANDOM["x"][1]
+        assert RANDOM["y"][0] <= d.center[1] <= RANDOM["y"][1]
+    assert len({tuple(d.center) for d in doors}) == 5
+
+
+def test_a_run_whose_hand_did_not_close_on_the_handle_fails():
+    phase = cast(AfterGrasp, SimpleNamespace(grasped=False))
+    outcome = DoorScenario().after_grasp(phase)
+    assert outcome.reason == "the hand did not close on the door's handle"
+
+
+@pytest.fixture(scope="module")
+def kinematic_pull():
+    scenario = DoorScenario()
+    sim = make_simulator("kinematic", Robot(), scenario)
+    return scenario, sim, run(scenario, sim, sim_name="kinematic")
+
+
+def test_the_kinematic_robot_pulls_the_door_open_walking_backwards(kinematic_pull):
+    _, sim, result = kinematic_pull
+    angle = math.degrees(sim.object_state("door").angle)  # the world's hinge, not the plan
+    assert angle >= SUCCESS_ANGLE
+    assert result.success and not result.fell and result.grasped
+    assert sim.held("right") == "door"
+    # the hand is on the handle where the world has it at the end
+    assert result.task_error < 0.01
+    # the pull walked backwards: from where the grasp stood to 30 cm behind it at least
+    pulls = [r for r in result.replans if r.reason == "door turned"]
+    assert len(pulls) >= 3 and all(r.accepted for r in pulls)
+    footsteps = result.footsteps_executed
+    at_grasp = footsteps[len(footsteps) - sum(r.steps for r in pulls) - 1]
+    assert max(f.x for f in footsteps[-2:]) < at_grasp.x - 0.3
+
+
+@pytest.mark.slow
+def test_the_mujoco_robot_pulls_the_door_open():
+    scenario = DoorScenario()
+    sim = make_simulator("mujoco", Robot(), scenario)
+    result = run(scenario, sim, sim_name="mujoco")
+    angle = math.degrees(sim.object_state("door").angle or 0.0)  # MuJoCo's hinge joint
+    assert angle >= SUCCESS_ANGLE
+    assert result.success and not result.fell and result.grasped
