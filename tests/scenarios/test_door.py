@@ -128,6 +128,7 @@ def test_the_kinematic_robot_pulls_the_door_open_walking_backwards(kinematic_pul
     _, sim, result = kinematic_pull
     angle = math.degrees(sim.object_state("door").angle)  # the world's hinge, not the plan
     assert angle >= SUCCESS_ANGLE
+    assert result.to_dict()["measured"]["door_angle_deg"] == pytest.approx(angle)  # in the JSON
     assert result.success and not result.fell and result.grasped
     assert sim.held("right") == "door"
     # the hand is on the handle where the world has it at the end

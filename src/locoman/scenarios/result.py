@@ -139,6 +139,8 @@ class RunResult:
         hand_activation: when the hand task entered the stack (None if it never did).
         grasped: whether the simulator's grasp engaged at the end.
         trace: the samples.
+        measured: what the scenario measured in the world after the grasp (e.g. the door's
+            ``door_angle_deg``), by name.
     """
 
     scenario: str
@@ -164,6 +166,7 @@ class RunResult:
     hand_activation: Activation | None
     grasped: bool
     trace: Trace = field(repr=False)
+    measured: dict[str, float] = field(default_factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
         """JSON form of DESIGN section 11 (``run``), plus the extra fields above."""
@@ -193,5 +196,6 @@ class RunResult:
             if activation is None
             else {"t": activation.time, "posture_error": activation.posture_error},
             "grasped": self.grasped,
+            "measured": {name: _plain(v) for name, v in self.measured.items()},
             "trace": self.trace.to_dict(),
         }

@@ -327,6 +327,7 @@ def run(
         )
     grasped = not status.fallen and simulator.grasp(scenario.hand, scenario.target_object)
     footsteps = loop.footsteps
+    measured: dict[str, float] = {}
     if not reason and loop.transfer is not None:
         phase = AfterGrasp(
             simulator,
@@ -343,6 +344,7 @@ def run(
         if outcome is not None:  # the scenario's phase judges the run from the world
             reason, footsteps = outcome.reason, footsteps + outcome.footsteps
             replans.extend(outcome.replans)
+            measured.update(outcome.extra)
             task_error, grasp_point = _task_error(scenario, simulator)
             status = simulator.status
     return result(
@@ -358,6 +360,7 @@ def run(
         hand_activation=loop.controller.hand_activation,
         grasped=grasped,
         trace=recorder.trace(),
+        measured=measured,
     )
 
 
