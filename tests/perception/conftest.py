@@ -1,11 +1,14 @@
-"""Shared fixtures: JVRC-1's head cameras at half-sitting, the camera model, the ball colour."""
+"""Shared fixtures: JVRC-1's head cameras at half-sitting, the camera model, the ball colour,
+and the MuJoCo stage that renders them (skipped without a headless OpenGL backend)."""
 
 from __future__ import annotations
 
 import pinocchio as pin
 import pytest
 
+from locoman.errors import RendererUnavailable
 from locoman.perception import BALL_HUE, CameraModel, ColorModel
+from locoman.perception.stage import BallStage
 from locoman.robots import Robot
 
 
@@ -25,3 +28,14 @@ def camera() -> CameraModel:
 @pytest.fixture(scope="session")
 def orange() -> ColorModel:
     return ColorModel.from_hsv_range(BALL_HUE)
+
+
+@pytest.fixture(scope="module")
+def stage(tmp_path_factory):
+    """JVRC-1 and a ball in MuJoCo, rendered by the head cameras (one per test module)."""
+    try:
+        stage = BallStage(cache_dir=tmp_path_factory.mktemp("mujoco_cache"))
+    except RendererUnavailable as e:
+        pytest.skip(f"no headless OpenGL backend can start here: {e}")
+    yield stage
+    stage.close()

@@ -7,9 +7,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from locoman.errors import InvalidInput, RendererUnavailable
+from locoman.errors import InvalidInput
 from locoman.perception import CamShiftTracker, TrackStatus, make_estimator
-from locoman.perception.stage import BallStage, gaze_posture
+from locoman.perception.stage import gaze_posture
 from locoman.perception.synthetic import ball_on_ground
 
 RADIUS = 0.10
@@ -67,16 +67,6 @@ def test_a_ball_cut_by_the_robot_is_occluded_not_tracked(camera, orange, head_po
 def test_bad_occluder_mask(orange, clear_view):
     with pytest.raises(InvalidInput, match=r"^occluder mask must be \(240, 320\) like its image"):
         CamShiftTracker(orange).update(clear_view, np.zeros((10, 10), dtype=bool))
-
-
-@pytest.fixture(scope="module")
-def stage(tmp_path_factory):
-    try:
-        stage = BallStage(cache_dir=tmp_path_factory.mktemp("mujoco_cache"))
-    except RendererUnavailable as e:
-        pytest.skip(f"no headless OpenGL backend can start here: {e}")
-    yield stage
-    stage.close()
 
 
 def _look_at(stage, ball):

@@ -10,7 +10,7 @@ import math
 import numpy as np
 import pytest
 
-from locoman.errors import InvalidInput, RendererUnavailable
+from locoman.errors import InvalidInput
 from locoman.perception import (
     BALL_HUE,
     CamShiftTracker,
@@ -28,16 +28,6 @@ CENTRE_TOLERANCE = 0.6
 """Largest distance between the tracked sphere centre and the projection of the ball's [px]
 (measured on MuJoCo renders at 1 to 2.6 m all over the image: at most 0.29 px, 0.15 px high on
 average)."""
-
-
-@pytest.fixture(scope="module")
-def stage(tmp_path_factory):
-    try:
-        stage = BallStage(cache_dir=tmp_path_factory.mktemp("mujoco_cache"))
-    except RendererUnavailable as e:
-        pytest.skip(f"no headless OpenGL backend can start here: {e}")
-    yield stage
-    stage.close()
 
 
 def _visibility(stage, T) -> str:
