@@ -17,7 +17,7 @@ def _load(name: str):
 
 
 def test_every_example_has_a_smoke_test():
-    tested = {"hqp_priorities", "walk_forward", "plan_ball"}
+    tested = {"hqp_priorities", "walk_forward", "plan_ball", "replan_moving_ball", "open_door"}
     assert {p.stem for p in EXAMPLES.glob("*.py")} == tested
 
 
@@ -37,3 +37,17 @@ def test_plan_ball(tmp_path):
     assert plan["status"] == "reached"
     assert plan["hand_error"] <= 0.005
     assert (tmp_path / "plan_ball.png").stat().st_size > 10_000
+
+
+def test_replan_moving_ball(tmp_path):
+    result = _load("replan_moving_ball").main(str(tmp_path))
+    assert result.success and result.task_error <= 0.01
+    assert any(r.reason == "target moved" and r.accepted for r in result.replans)
+    saved = json.loads((tmp_path / "replan_moving_ball.json").read_text())
+    assert saved["grasp_point"][1] > 0.25  # the ball's new place, 0.3 m to the left
+    assert (tmp_path / "replan_moving_ball.png").stat().st_size > 10_000
+
+
+def test_open_door():
+    result = _load("open_door").main()
+    assert result.success and result.measured["door_angle_deg"] >= 45.0
