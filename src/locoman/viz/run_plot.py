@@ -73,9 +73,7 @@ def plot_run(
             panel.plot(trace.t, getattr(trace, field)[:, column], label=label, **style)
         panel.set_xlabel("t [s]")
         panel.set_ylabel(f"{name} [m]")
-        panel.set_title(
-            f"{name} over time (shaded: single support, stance foot's colour)", fontsize=9
-        )
+        panel.set_title(f"{name} over time (shaded: single support)", fontsize=9)
     _margins(figure.add_subplot(grid[1, 2]), result)
     figure.savefig(path, dpi=110)
 
