@@ -14,6 +14,8 @@ from locoman.planning.grid_path import grid_path
 from locoman.robots import Robot
 from locoman.scenarios.wall import BODY_CLEARANCE, RANDOM, WallScenario
 from locoman.sim.objects import ObjectState
+from locoman.tasks import PolygonObstacle
+from locoman.tasks.obstacle_clearance import STANCE_CLEARANCE
 
 EYE_HEIGHT = 1.5  # [m], about JVRC-1's head camera
 TOO_MANY_STEPS = "more than 2 above the fewest"  # that bound ignores obstacles: a detour
@@ -48,13 +50,20 @@ def crossings(footsteps, base):
 
 def sound_detour(plan, scenario, target, planner):
     """Failures of a plan around the wall (empty when sound): the independent check (the step
-    count aside), footprints off the grown wall, no swing or stance across the wall."""
+    count aside), footprints off the grown wall, the midpoint of each pair of consecutive
+    footprints with a planned one (the pelvis's path) a stance clearance further off, no swing
+    or stance across the wall."""
     fails = [f for f in check_plan(plan.to_dict(), target) if TOO_MANY_STEPS not in f]
     base = wall_base(scenario)
-    for j, pose in enumerate(poses(plan.footsteps)):
+    p = poses(plan.footsteps)
+    for j, pose in enumerate(p):
         gap = base.clearance(pose, planner.sole)[0]
         if gap < BODY_CLEARANCE + planner.obstacle_margin - 1e-4:
             fails.append(f"footprint {j} is {gap:.3f} m from the wall")
+    body = BODY_CLEARANCE + STANCE_CLEARANCE + planner.obstacle_margin
+    for j, d in enumerate(base.signed_distance((p[1:-1, :2] + p[2:, :2]) / 2), start=1):
+        if d < body - 1e-4:
+            fails.append(f"the midpoint of footprints {j}, {j + 1} is {d:.3f} m from the wall")
     return fails + [
         f"footprints {i}, {j} straddle the wall" for i, j in crossings(plan.footsteps, base)
     ]
@@ -173,13 +182,13 @@ def test_straight_walking_guess_stays_stuck_in_the_wall(robot, scenario):
 
 
 def test_the_bare_base_lets_the_plan_step_over_the_wall(planner, scenario):
-    """Why the planner's obstacle is grown: the footprint clearance alone keeps the soles off
-    the base, but a step is longer than the wall is thick."""
-    bare = scenario.obstacles(grow=0.0)
-    plan = planner.plan(grasp(scenario), obstacles=bare)
+    """Why the planner's obstacle is grown: the footprint clearance alone (the base as a low
+    obstacle) keeps the soles off the base, but a step is longer than the wall is thick."""
+    low = [PolygonObstacle(wall_base(scenario).vertices)]
+    plan = planner.plan(grasp(scenario), obstacles=low)
     assert plan.reached, plan.reason
-    assert all(bare[0].clearance(p, planner.sole)[0] >= 0.02 - 1e-4 for p in poses(plan.footsteps))
-    assert crossings(plan.footsteps, bare[0])
+    assert all(low[0].clearance(p, planner.sole)[0] >= 0.02 - 1e-4 for p in poses(plan.footsteps))
+    assert crossings(plan.footsteps, low[0])
 
 
 def test_path_guess_walks_around_the_wall(planner, scenario):

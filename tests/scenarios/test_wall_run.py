@@ -12,7 +12,8 @@ import pytest
 from locoman.planning import FootstepPlanner
 from locoman.robots import Robot
 from locoman.scenarios import RunResult, make_simulator, run
-from locoman.scenarios.wall import WallScenario
+from locoman.scenarios.wall import BODY_CLEARANCE, WallScenario
+from locoman.tasks.obstacle_clearance import STANCE_CLEARANCE
 
 
 class _Watched(WallScenario):
@@ -61,6 +62,16 @@ def test_every_footprint_keeps_off_the_grown_wall(wall_run: WallRun) -> None:
         for f in wall_run.result.footsteps_executed
     ]
     assert min(gaps) > margin - 1e-3
+
+
+def test_the_pelvis_path_keeps_off_the_wall(wall_run: WallRun) -> None:
+    """The midpoint of every executed stance after the start (where the pelvis passes) keeps
+    the stance clearance of a tall obstacle from the wall's base, beyond the grown wall."""
+    margin = FootstepPlanner(Robot()).obstacle_margin
+    (base,) = wall_run.scenario.obstacles(grow=0.0)
+    p = np.array([[f.x, f.y] for f in wall_run.result.footsteps_executed])
+    d = base.signed_distance((p[1:-1] + p[2:]) / 2)
+    assert d.min() > BODY_CLEARANCE + STANCE_CLEARANCE + margin - 1e-3
 
 
 def test_the_first_sighting_asks_for_a_replan(wall_run: WallRun) -> None:

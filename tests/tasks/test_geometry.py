@@ -140,3 +140,50 @@ def test_batched_clearances_match_single_poses_references_and_finite_differences
     smooth = np.all(np.abs(fd - grad) < 1e-5, axis=1)
     assert smooth.mean() > 0.95  # the rest sit where the active axis or corner switches
     np.testing.assert_allclose(grad[smooth], fd[smooth], atol=1e-5)
+
+
+@pytest.mark.parametrize(
+    "obstacle",
+    [
+        DiscObstacle(0.4, -0.1, 0.15, tall=True),
+        PolygonObstacle(np.array([[0.6, -0.4], [1.0, -0.3], [0.9, 0.3], [0.5, 0.2]]), tall=True),
+    ],
+)
+def test_point_clearances_match_a_dense_boundary_and_finite_differences(obstacle):
+    rng = np.random.default_rng(5)
+    points = np.column_stack([rng.uniform(-0.3, 1.3, 300), rng.uniform(-0.8, 0.8, 300)])
+    d, grad = obstacle.point_clearances(points)
+    assert np.any(d < 0) and np.any(d > 0)
+    # reference: the distance to a densely sampled boundary, signed by the inside test
+    if isinstance(obstacle, DiscObstacle):
+        angle = np.linspace(0, 2 * np.pi, 20001)
+        boundary = obstacle.center + obstacle.radius * np.column_stack(
+            [np.cos(angle), np.sin(angle)]
+        )
+        inside = np.linalg.norm(points - obstacle.center, axis=1) < obstacle.radius
+    else:
+        v = obstacle.vertices
+        t = np.linspace(0, 1, 5001)[:, None]
+        boundary = np.vstack(
+            [a + t * (b - a) for a, b in zip(v, np.roll(v, -1, axis=0), strict=True)]
+        )
+        e = np.roll(v, -1, axis=0) - v
+        w = points[:, None] - v[None]
+        inside = np.all(e[None, :, 0] * w[..., 1] - e[None, :, 1] * w[..., 0] > 0, axis=1)
+    nearest = np.linalg.norm(points[:, None] - boundary[None], axis=2).min(axis=1)
+    np.testing.assert_allclose(d, np.where(inside, -nearest, nearest), atol=1e-4)
+    eps = 1e-7
+    fd = np.column_stack(
+        [
+            (
+                obstacle.point_clearances(points + eps * e)[0]
+                - obstacle.point_clearances(points - eps * e)[0]
+            )
+            / (2 * eps)
+            for e in np.eye(2)
+        ]
+    )
+    smooth = np.all(np.abs(fd - grad) < 1e-5, axis=1)
+    assert smooth.mean() > 0.95  # the rest sit where the nearest feature switches
+    np.testing.assert_allclose(grad[smooth], fd[smooth], atol=1e-5)
+    np.testing.assert_allclose(np.linalg.norm(grad, axis=1), 1.0)

@@ -91,6 +91,20 @@ def test_obstacle_clearance_task(robot, check, obstacle):
     assert f.shape == (4,)
 
 
+@pytest.mark.parametrize("n_links", [1, 4])
+@pytest.mark.parametrize(
+    "obstacle",
+    [
+        DiscObstacle(0.3, 0.0, 0.1, tall=True),
+        PolygonObstacle(np.array([[0.6, -0.4], [1.0, -0.3], [0.9, 0.3], [0.5, 0.2]]), tall=True),
+    ],
+)
+def test_obstacle_clearance_task_with_stance_rows(robot, check, obstacle, n_links):
+    task = ObstacleClearanceTask(robot.description.sole, obstacles=[obstacle], stance=0.2)
+    f = check(task, 6, n_links)
+    assert f.shape == (2 * n_links,)  # one per footprint, one per pair (1, 2), (2, 3), ...
+
+
 def test_self_collision_task(robot, check):
     task = SelfCollisionTask(robot, activation=10.0)
     f = check(task, 7, 1, atol=2e-5, rtol=1e-4)

@@ -13,6 +13,8 @@ from locoman.tasks import (
     HandTask,
     JointLimitsTask,
     NominalStepTask,
+    ObstacleClearanceTask,
+    PolygonObstacle,
     PostureTask,
     SelfCollisionTask,
     SoleTask,
@@ -155,3 +157,25 @@ def test_reprs_say_what_the_task_aims_at(robot, collision):
     assert repr(StepLimitsTask(robot.description.step_limits)).startswith(
         "StepLimitsTask('step_limits', inequality, left step"
     )
+
+
+def test_tall_obstacles_add_the_stance_midpoints_and_keep_the_footprint_rows(robot):
+    """The rows of a tall obstacle: those of the same low obstacle, then the clearance of each
+    pair's midpoint, from footprints the chain puts where the links say."""
+    chain = FootstepChain(
+        support=np.array([0.0, 0.096, 0.0]), other=np.array([0.0, -0.096, 0.0]), support_side="left"
+    )
+    aug = AugmentedRobot(robot, chain)
+    links = np.array([0.2, -0.19, 0.0, 0.2, 0.19, 0.0])  # right 0.2 m ahead, then left 0.4 m
+    state = aug.state(robot.half_sitting(), links)
+    box = np.array([[0.5, -1.0], [0.7, -1.0], [0.7, 1.0], [0.5, 1.0]])
+    sole = robot.description.sole
+    low = ObstacleClearanceTask(sole, obstacles=[PolygonObstacle(box)]).error(state)
+    tall = ObstacleClearanceTask(sole, obstacles=[PolygonObstacle(box, tall=True)], stance=0.2)
+    f = tall.error(state)
+    np.testing.assert_allclose(f[:2], low)
+    # pairs (right at start, right at x=0.2) and (right at 0.2, left at 0.4): x = 0.1 and 0.3
+    np.testing.assert_allclose(f[2:], [0.5 - 0.1 - 0.2, 0.5 - 0.3 - 0.2], atol=1e-9)
+    assert "1 tall" in repr(tall)
+    with pytest.raises(InvalidInput, match="stance clearance must be a number >= 0 m"):
+        ObstacleClearanceTask(sole, stance=-0.1)

@@ -7,9 +7,11 @@ hidden from the start (`WallScenario.hides`). The plain optimizer (zero links,
 planner's default initial guess walks a grid path around it (``docs/scenarios/wall.md``). The
 ball's grasp point is its top, as in `BallScenario`.
 
-For the planner the wall is a `PolygonObstacle` (`WallScenario.obstacles`): its base grown by
-``BODY_CLEARANCE`` on every side. The footprint-obstacle clearance alone would let a step
-straddle a 0.1 to 0.2 m thick wall (a swing over it), and would let the body brush it.
+For the planner the wall is a tall `PolygonObstacle` (`WallScenario.obstacles`): its base grown
+by ``BODY_CLEARANCE`` on every side. The footprint-obstacle clearance alone would let a step
+straddle a 0.1 to 0.2 m thick wall (a swing over it); being tall, the planner also keeps the
+stance midpoints (the pelvis's path) a further ``STANCE_CLEARANCE`` off it, so that the arms
+do not strike it while the robot turns about its end.
 
 Ranges (checked, `InvalidInput` outside; `WallScenario.randomized` draws within ``RANDOM``):
 
@@ -116,12 +118,12 @@ class WallScenario(BallScenario):
         return [*super().objects(), self.wall]
 
     def obstacles(self, grow: float = BODY_CLEARANCE) -> list[Obstacle]:
-        """The planner's obstacles: the wall's base rectangle grown by ``grow`` [m]."""
+        """The planner's obstacles: the wall's base rectangle grown by ``grow`` [m], tall."""
         w = self.wall
         half = np.array([w.length / 2 + grow, w.thickness / 2 + grow])
         corners = np.array([[1, 1], [-1, 1], [-1, -1], [1, -1]]) * half
         c, s = np.cos(w.yaw), np.sin(w.yaw)
-        return [PolygonObstacle(corners @ np.array([[c, s], [-s, c]]) + w.position)]
+        return [PolygonObstacle(corners @ np.array([[c, s], [-s, c]]) + w.position, tall=True)]
 
     def assumed_position(self) -> np.ndarray:
         """(3,) where the robot takes the ball to be while it is hidden: a ball in the middle

@@ -1,4 +1,5 @@
-"""Clearance of every planned footprint from the ground obstacles."""
+"""Clearance of every planned footprint from the ground obstacles, and of the stance midpoints
+(the pelvis's path) from the tall ones."""
 
 from __future__ import annotations
 
@@ -12,27 +13,44 @@ from locoman.tasks.base import MinimumTask
 from locoman.tasks.obstacles import DiscObstacle, Obstacle, PolygonObstacle
 from locoman.tasks.state import AugmentedState
 
+STANCE_CLEARANCE = 0.30
+"""[m] default clearance of each stance midpoint from a tall obstacle, beyond the sole's
+``margin``: with the wall scenario's 0.15 m growth the pelvis passes 0.47 m from the wall, the
+robot's half shoulder width and the arms' swing while it turns (in MuJoCo a wrist swings up to
+0.55 m out of the pelvis; ``docs/scenarios/wall.md``)."""
+
 
 class ObstacleClearanceTask(MinimumTask):
-    """Inequality task: one row per planned footprint and obstacle, clearance >= ``margin`` [m].
+    """Inequality task: one row per planned footprint and obstacle, clearance >= ``margin`` [m];
+    then one row per tall obstacle and consecutive pair of footprints with a planned one, the
+    signed distance of their midpoint (where the pelvis passes) minus ``stance`` >= ``margin``.
 
     The two current feet (rows 0 and 1) do not move and get no rows; the planner checks them
     once before planning.
 
     Args:
         sole: the sole rectangle.
-        obstacles: discs and convex polygons on the ground.
+        obstacles: discs and convex polygons on the ground (``tall`` ones also get stance rows).
         margin: minimal clearance [m].
+        stance: extra clearance of a stance midpoint from a tall obstacle [m].
     """
 
     name = "obstacle_clearance"
     what = "obstacle margin"
 
     def __init__(
-        self, sole: SoleGeometry, *, obstacles: Sequence[Obstacle] = (), margin: float = 0.02
+        self,
+        sole: SoleGeometry,
+        *,
+        obstacles: Sequence[Obstacle] = (),
+        margin: float = 0.02,
+        stance: float = STANCE_CLEARANCE,
     ):
         self.sole = sole
         self.set_target(margin)
+        if not (isinstance(stance, (int, float)) and np.isfinite(stance) and stance >= 0):
+            raise InvalidInput(f"stance clearance must be a number >= 0 m, got {stance!r}")
+        self.stance = float(stance)
         self.obstacles: tuple[Obstacle, ...] = ()
         self.set_obstacles(obstacles)
 
@@ -61,9 +79,28 @@ class ObstacleClearanceTask(MinimumTask):
             values[:, i], g = o.clearances(poses, self.sole)
             J_chain[:, i] = np.einsum("ni,nij->nj", g, J_feet)
         m = values.size  # rows: footprint-major, one per obstacle
-        return values.reshape(m), state.augment(
-            np.zeros((m, state.nv)), J_chain.reshape(m, state.chain.size)
-        )
+        f_mid, J_mid = self._stance_rows(state)
+        f = np.concatenate([values.reshape(m), f_mid])
+        J = np.vstack([J_chain.reshape(m, state.chain.size), J_mid])
+        return f, state.augment(np.zeros((len(f), state.nv)), J)
+
+    def _stance_rows(self, state: AugmentedState) -> tuple[np.ndarray, np.ndarray]:
+        """Values (p,) and chain Jacobian (p, 3k) of the stance rows: pair-major, one per tall
+        obstacle, for the pairs (1, 2), (2, 3), ... of footprints."""
+        tall = [o for o in self.obstacles if o.tall]
+        poses = np.asarray(state.footsteps, dtype=float).reshape(-1, 3)[1:]
+        J_feet = np.asarray(state.footstep_jacobians)[1:, :2]  # (n, 2, 3k)
+        if not tall or len(poses) < 2:
+            return np.zeros(0), np.zeros((0, state.chain.size))
+        mid = (poses[:-1, :2] + poses[1:, :2]) / 2
+        J_mid = (J_feet[:-1] + J_feet[1:]) / 2  # (p, 2, 3k)
+        values, J = [], []
+        for o in tall:
+            d, g = o.point_clearances(mid)
+            values.append(d - self.stance)
+            J.append(np.einsum("pi,pij->pj", g, J_mid))
+        return np.stack(values, axis=1).ravel(), np.stack(J, axis=1).reshape(-1, J_mid.shape[2])
 
     def _describe(self) -> str:
-        return f"{len(self.obstacles)} obstacles, {super()._describe()}"
+        tall = sum(o.tall for o in self.obstacles)
+        return f"{len(self.obstacles)} obstacles ({tall} tall), {super()._describe()}"

@@ -3,6 +3,8 @@
 Coordinates are in the world, on the ground [m]. The clearance of a footprint is a signed
 distance between the sole rectangle and the obstacle: exact for a disc, the separating-axis
 gap for a polygon (a lower bound of the distance, positive exactly when they are disjoint).
+An obstacle marked ``tall`` (a wall, not a kerb) also keeps the walking body off it: the planner
+holds the midpoint of consecutive footprints away from it (`ObstacleClearanceTask`).
 """
 
 from __future__ import annotations
@@ -59,11 +61,13 @@ def _local_point_gradients(p_local: np.ndarray, grad: np.ndarray, R: np.ndarray)
 
 @dataclass(frozen=True)
 class DiscObstacle:
-    """A disc on the ground: centre ``(x, y)`` [m] and ``radius`` [m]."""
+    """A disc on the ground: centre ``(x, y)`` [m] and ``radius`` [m]; ``tall``: the body must
+    keep off it too."""
 
     x: float
     y: float
     radius: float
+    tall: bool = False
 
     def __post_init__(self) -> None:
         values = (self.x, self.y, self.radius)
@@ -79,7 +83,18 @@ class DiscObstacle:
 
     def signed_distance(self, points: np.ndarray) -> np.ndarray:
         """(m,) signed distance of points (m, 2) to the disc, negative inside [m]."""
-        return np.linalg.norm(points - self.center, axis=1) - self.radius
+        return self.point_clearances(points)[0]
+
+    def point_clearances(self, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Signed distance of points (m, 2) to the disc [m], (m,), and its gradients (m, 2)
+        w.r.t. the points (any unit vector at the centre)."""
+        w = np.asarray(points, dtype=float) - self.center
+        r = np.linalg.norm(w, axis=1)
+        grad = np.zeros_like(w)
+        grad[:, 0] = 1.0
+        away = r > 0
+        grad[away] = w[away] / r[away, None]
+        return r - self.radius, grad
 
     def clearance(self, pose: np.ndarray, sole: SoleGeometry) -> tuple[float, np.ndarray]:
         """Distance between the footprint at ``pose`` and the disc [m] and its (3,) gradient."""
@@ -94,15 +109,18 @@ class DiscObstacle:
         return d - self.radius, _local_point_gradients(p_local, grad, R)
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON form."""
-        return {"type": "disc", "x": self.x, "y": self.y, "radius": self.radius}
+        """JSON form (``"tall": true`` only for a tall disc)."""
+        out = {"type": "disc", "x": self.x, "y": self.y, "radius": self.radius}
+        return {**out, "tall": True} if self.tall else out
 
 
 @dataclass(frozen=True)
 class PolygonObstacle:
-    """A convex polygon on the ground, vertices (m, 2) [m] in either order (stored CCW)."""
+    """A convex polygon on the ground, vertices (m, 2) [m] in either order (stored CCW);
+    ``tall``: the body must keep off it too."""
 
     vertices: np.ndarray
+    tall: bool = False
 
     def __post_init__(self) -> None:
         try:
@@ -136,14 +154,29 @@ class PolygonObstacle:
 
     def signed_distance(self, points: np.ndarray) -> np.ndarray:
         """(m,) signed distance of points (m, 2) to the polygon, negative inside [m]."""
+        return self.point_clearances(points)[0]
+
+    def point_clearances(self, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Signed distance of points (m, 2) to the polygon, negative inside [m], (m,), and its
+        gradients (m, 2) w.r.t. the points: outside, the unit vector from the nearest boundary
+        point; inside, the outward normal of the nearest edge."""
+        points = np.asarray(points, dtype=float)
+        rows = np.arange(len(points))
         a, n = self._edges()
-        b = np.roll(a, -1, axis=0)
+        e = np.roll(a, -1, axis=0) - a
         w = points[:, None, :] - a[None]  # (m, E, 2)
-        e = b - a
         t = np.clip(np.einsum("mei,ei->me", w, e) / np.einsum("ei,ei->e", e, e), 0.0, 1.0)
-        seg = np.linalg.norm(w - t[..., None] * e[None], axis=2).min(axis=1)
-        depth = np.einsum("mei,ei->me", w, n).max(axis=1)
-        return np.where(depth > 0, seg, depth)
+        offset = w - t[..., None] * e[None]  # from the nearest point of each edge
+        seg = np.linalg.norm(offset, axis=2)
+        nearest = np.argmin(seg, axis=1)
+        depth = np.einsum("mei,ei->me", w, n)
+        deepest = np.argmax(depth, axis=1)
+        outside = depth[rows, deepest] > 0
+        d = np.where(outside, seg[rows, nearest], depth[rows, deepest])
+        grad = n[deepest].copy()
+        out = outside & (seg[rows, nearest] > 0)
+        grad[out] = offset[rows[out], nearest[out]] / seg[rows[out], nearest[out], None]
+        return d, grad
 
     def clearance(self, pose: np.ndarray, sole: SoleGeometry) -> tuple[float, np.ndarray]:
         """Separating-axis gap between the footprint at ``pose`` and the polygon [m] (the
@@ -190,8 +223,9 @@ class PolygonObstacle:
         return candidates[n_rows, best], grad
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON form."""
-        return {"type": "polygon", "vertices": self.vertices.tolist()}
+        """JSON form (``"tall": true`` only for a tall polygon)."""
+        out = {"type": "polygon", "vertices": self.vertices.tolist()}
+        return {**out, "tall": True} if self.tall else out
 
 
 Obstacle = DiscObstacle | PolygonObstacle
