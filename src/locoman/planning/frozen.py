@@ -13,6 +13,7 @@ clearance and the anchor's motion as rows. No Pinocchio call is made.
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -22,13 +23,13 @@ import numpy as np
 import pinocchio as pin
 
 from locoman.planning.augmented import AugmentedRobot
-from locoman.planning.chain import FootstepChain
+from locoman.planning.chain import FootstepChain, relative
 from locoman.robots import Robot
 from locoman.tasks import (
     FootprintSeparationTask,
     ObstacleClearanceTask,
 )
-from locoman.tasks.footprint import S2
+from locoman.tasks.footprint import S2, rot2
 from locoman.tasks.limits import StepLimitsTask
 
 DAMPING = 1e-6  # regularization of the QP's Hessian [1/m^2]
@@ -40,12 +41,46 @@ STALL_RATIO = 0.25  # an iteration that cuts the hand error by less than this st
 INSERTION_GAIN = 0.005  # [m], the least a new step must cut the hand error to be useful
 USELESS_INSERTIONS = 2  # that many useless steps in a row: unreachable
 REPAIRS = 5  # iterations allowed to repair footprint constraints with the palm on the target
+YAW_SAMPLES = 64  # headings tried by the one-free-link reachability test
 DAQP_INF = 1e30
 
 
 def _se2(pose: np.ndarray) -> pin.SE3:
     """The SE(3) of a ground pose (x, y, yaw)."""
     return pin.SE3(pin.utils.rpyToMatrix(0.0, 0.0, float(pose[2])), np.array([*pose[:2], 0.0]))
+
+
+def _in_place(links: np.ndarray, footsteps: np.ndarray) -> np.ndarray:
+    """``links`` with two steps in place: each foot of the final stance (the last two rows of
+    their ``footsteps``) back where it was, so the anchor keeps its side."""
+    return np.concatenate(
+        [links, relative(footsteps[-1], footsteps[-2]), relative(footsteps[-2], footsteps[-1])]
+    )
+
+
+def one_link_reaches(
+    previous: np.ndarray,
+    last: np.ndarray,
+    hand: np.ndarray,
+    target: np.ndarray,
+    box: tuple[np.ndarray, np.ndarray],
+    tolerance: float,
+) -> bool:
+    """Whether a link inside ``box`` (two (3,) bounds) from footprint ``previous`` (x, y,
+    yaw), then the fixed ``last`` link, can put the palm point ``hand`` (anchor frame) within
+    ``tolerance`` [m] of ``target`` horizontally. Footprint separation and clearance are
+    ignored, so False is certain. With the link's heading theta the palm is ``p + R(yaw) d +
+    R(yaw + theta) arm``: the needed (dx, dy) is affine in R(theta); headings are sampled and
+    the gap between samples (the need moves |arm| per radian) is added to the tolerance."""
+    lo, hi = box
+    theta = np.linspace(lo[2], hi[2], YAW_SAMPLES)
+    arm = last[:2] + rot2(float(last[2])) @ hand[:2]
+    base = rot2(float(previous[2])).T @ (target[:2] - previous[:2])
+    c, s = np.cos(theta), np.sin(theta)
+    need = base - np.column_stack([c * arm[0] - s * arm[1], s * arm[0] + c * arm[1]])
+    gap = np.linalg.norm(need - np.minimum(np.maximum(need, lo[:2]), hi[:2]), axis=1)
+    spacing = (hi[2] - lo[2]) / (YAW_SAMPLES - 1)
+    return bool(gap.min() <= tolerance + float(np.linalg.norm(arm)) * spacing / 2)
 
 
 @dataclass(frozen=True)
@@ -146,9 +181,12 @@ class FrozenSolver:
         *,
         locked: int = 0,
         deadline: float = np.inf,
+        grow: bool = True,
     ) -> FrozenResult:
         """Links that bring the palm point to ``target`` [m], from ``links``; the first
-        ``locked`` links do not move; iterating stops at ``deadline`` (`time.perf_counter`)."""
+        ``locked`` links do not move; iterating stops at ``deadline`` (`time.perf_counter`).
+        A stall adds two steps, unless ``grow`` is False: then it fails (a caller after fewer
+        steps than ``links`` already had gains nothing from adding them back)."""
         target = np.asarray(target, dtype=float)
         dz = abs(posture.hand[2] - target[2])
         if dz > self.hand_tolerance:
@@ -165,10 +203,10 @@ class FrozenSolver:
             anchor = footsteps[-1]
             e_vec = posture.point(posture.hand, anchor)[:2] - target[:2]
             e = float(np.linalg.norm(e_vec))
-            rows = self._constraints(aug, links, sides, clearance)
-            violated = any(v.size and v.min() < minimum - 1e-4 for v, _, minimum in rows)
+            rows = None  # built only for the QP or the final check (an insertion skips them)
             if e <= self.hand_tolerance:
-                if not violated:
+                rows = self._constraints(aug, links, sides, clearance)
+                if not any(v.size and v.min() < minimum - 1e-4 for v, _, minimum in rows):
                     return FrozenResult(links, footsteps, True, "", iteration)
                 repairs += 1
                 if repairs > REPAIRS:
@@ -179,7 +217,20 @@ class FrozenSolver:
                 return FrozenResult(links, footsteps, False, why, iteration)
             free = np.arange(3 * locked, links.size - 3)
             stalled = e > max(self.hand_tolerance, (1.0 - STALL_RATIO) * e_previous)
+            if free.size == 3 and e > self.hand_tolerance and not stalled:  # one free link:
+                # a stall is certain when its box cannot reach, so do not iterate toward it
+                stalled = not one_link_reaches(
+                    footsteps[-3],
+                    links[-3:],
+                    posture.hand,
+                    target,
+                    (lo[free], hi[free]),
+                    self.hand_tolerance,
+                )
             if stalled or free.size == 0:
+                if not grow:
+                    why = f"stalled with {links.size // 3} steps, the palm {e:.3f} m away"
+                    return FrozenResult(links, footsteps, False, why, iteration)
                 if stalled:
                     no_gain = bool(insertions) and e > insertions[-1] - INSERTION_GAIN
                     useless = useless + 1 if no_gain else 0
@@ -187,17 +238,22 @@ class FrozenSolver:
                         why = f"adding steps stopped helping: the palm stays {e:.3f} m away"
                         return FrozenResult(links, footsteps, False, why, iteration)
                     insertions.append(e)
-                links, e_previous = self._insert(chain, links), np.inf
+                links, e_previous = _in_place(links, footsteps), np.inf
                 sides = chain.sides(links.size // 3)
                 lo, hi = self.step_limits.boxes(sides[2:])
+                # clipped into the limits: the first new footprint moves forward when the
+                # stance is staggered beyond the backward limit, and the anchor follows it
+                links = np.minimum(np.maximum(links, lo), hi)
                 continue
+            if rows is None:
+                rows = self._constraints(aug, links, sides, clearance)
             J_anchor = chain.end_jacobian(footsteps)[:, free]
             box = (
                 np.maximum(lo - links, -LINK_STEP)[free],
                 np.minimum(hi - links, LINK_STEP)[free],
             )
             links[free] += self._step(J_anchor, anchor, posture, e_vec, box, rows, free)
-            links = np.clip(links, lo, hi)
+            links = np.minimum(np.maximum(links, lo), hi)
             e_previous = e
         why = f"no convergence within {self.max_iterations} iterations"
         return FrozenResult(links, chain.footsteps(links), False, why, self.max_iterations)
@@ -221,13 +277,6 @@ class FrozenSolver:
             rows.append((f, J_aug[:, self.robot.nv :], clearance.minimum))
         return rows
 
-    def _insert(self, chain: FootstepChain, links: np.ndarray) -> np.ndarray:
-        """``links`` with two steps in place (each foot back where it was, so the anchor keeps
-        its side), clipped into the step limits (the first new footprint moves forward when the
-        stance is staggered beyond the backward limit; the anchor follows it)."""
-        links = chain.step_in_place(chain.step_in_place(links))
-        return self.step_limits.clip(links, chain.sides(links.size // 3)[2:])
-
     def _step(
         self,
         J_anchor: np.ndarray,
@@ -241,16 +290,17 @@ class FrozenSolver:
         """The change of the ``free`` links: one dense QP. ``J_anchor`` (3, n) is the anchor's
         Jacobian on them, ``box`` their bounds, ``rows`` the chain constraints."""
         arm = posture.point(posture.hand, anchor)[:2] - anchor[:2]
-        J_hand = J_anchor[:2] + np.outer(S2 @ arm, J_anchor[2])
-        goal = -e_vec * min(1.0, HAND_STEP / float(np.linalg.norm(e_vec)))
+        J_hand = J_anchor[:2] + (S2 @ arm)[:, None] * J_anchor[2]
+        goal = -e_vec * min(1.0, HAND_STEP / math.hypot(e_vec[0], e_vec[1]))
         n = free.size
-        H = J_hand.T @ J_hand + DAMPING * np.eye(n)
+        H = J_hand.T @ J_hand
+        H.flat[:: n + 1] += DAMPING
         f = -J_hand.T @ goal
         A = np.vstack([J[:, free] for _, J, _ in rows] + [J_anchor])
-        lower = [box[0]] + [minimum - v for v, _, minimum in rows] + [np.full(3, -ANCHOR_STEP)]
-        upper = [box[1]] + [np.full(v.size, DAQP_INF) for v, _, _ in rows]
-        upper.append(np.full(3, ANCHOR_STEP))
-        bl, bu = np.concatenate(lower), np.concatenate(upper)
+        m = A.shape[0]
+        bl = np.concatenate([box[0], *(minimum - v for v, _, minimum in rows), [-ANCHOR_STEP] * 3])
+        bu = np.full(n + m, DAQP_INF)
+        bu[:n], bu[-3:] = box[1], ANCHOR_STEP
         bu = np.maximum(bu, bl)
         x, _, flag, _ = daqp.solve(H, f, A, bu, bl, np.zeros(bu.size, dtype=np.intc))
         if flag < 1:  # infeasible linearization: a plain least-squares step inside the box

@@ -168,9 +168,11 @@ class Replanner:
         candidate = self._solve(self.links, deadline)
         handed = self.strategy == "timeout" and candidate.status == "timeout"
         accepted = candidate.reached or (handed and candidate.iterations > 0)
+        # a frozen solve that added steps stalled with fewer: fewer are not tried again
+        grown = self.strategy == "frozen" and candidate.steps > self.plan.steps
         if accepted:
             self._adopt(candidate, full=self.strategy != "frozen")
-            if candidate.reached:
+            if candidate.reached and not grown:
                 self._fewer_steps(deadline)
         ms = (time.perf_counter() - t0) * 1000
         late = self.strategy == "stop-and-go" and ms > STEP_PERIOD * 1000
@@ -185,10 +187,11 @@ class Replanner:
             status, self.plan, candidate.reason, late, ms, candidate.iterations, self.strategy
         )
 
-    def _solve(self, links: np.ndarray, deadline: float) -> Plan:
-        """The strategy's re-convergence from the current posture and ``links``."""
+    def _solve(self, links: np.ndarray, deadline: float, *, grow: bool = True) -> Plan:
+        """The strategy's re-convergence from the current posture and ``links``; ``grow``
+        False: a frozen solve fails rather than add steps."""
         return (
-            self._frozen(links, deadline)
+            self._frozen(links, deadline, grow=grow)
             if self.strategy == "frozen"
             else self._full(links, deadline)
         )
@@ -207,7 +210,7 @@ class Replanner:
             deadline=deadline,
         )
 
-    def _frozen(self, links: np.ndarray, deadline: float) -> Plan:
+    def _frozen(self, links: np.ndarray, deadline: float, *, grow: bool = True) -> Plan:
         """The chain alone under the frozen posture (no Pinocchio call), from ``links``."""
         result = self.frozen.solve(
             self.posture,
@@ -217,6 +220,7 @@ class Replanner:
             self.clearance,
             locked=self.locked,
             deadline=deadline,
+            grow=grow,
         )
         footsteps = result.footsteps
         anchor = footsteps[-1]
@@ -237,14 +241,17 @@ class Replanner:
     def _fewer_steps(self, deadline: float) -> None:
         """While the plan has more than two steps above the fewest its final stance needs,
         try it without a pair of footprints (`without_pair`), re-converged; keep the first
-        that reaches."""
+        that reaches. ``frozen``, the real-time strategy, re-converges without adding steps
+        back and stops at its first failed removal (the next replan tries again)."""
         limits = self.planner.step_limits
         while True:
             for links in without_pair(self.chain, self.links, limits, locked=self.locked):
-                candidate = self._solve(links, deadline)
+                candidate = self._solve(links, deadline, grow=False)
                 if candidate.reached and candidate.steps < self.plan.steps:
                     self._adopt(candidate, full=self.strategy != "frozen")
                     break
+                if self.strategy == "frozen":
+                    return
             else:
                 return
 
