@@ -135,7 +135,14 @@ def _add_run(sub: Any) -> None:
         nargs=3,
         type=_finite,
         metavar=("X", "Y", "Z"),
-        help="the object's position, for ball its centre [m] (default 2.0 0.0 0.10)",
+        help="the object's position [m]: the ball's centre (default 2.0 0.0 0.10); for the door "
+        "the x of its plane, the y of its middle and the handle height (1.5 -0.35 1.0)",
+    )
+    p.add_argument(
+        "--placement",
+        type=int,
+        metavar="SEED",
+        help="place the object at random within the scenario's documented ranges (seeded)",
     )
     p.add_argument(
         "--move",
@@ -175,6 +182,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
         drift=args.drift,
         settings=RunSettings(law=args.law),
         video=args.video,
+        placement=args.placement,
     )
     _write_json(args.json, result.to_dict())
     if args.plot:

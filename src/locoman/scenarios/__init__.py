@@ -10,7 +10,7 @@ result.success, result.task_error, result.to_dict()  # JSON of DESIGN section 11
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from contextlib import ExitStack
 from pathlib import Path
 from typing import TYPE_CHECKING, cast
@@ -35,18 +35,31 @@ SIMS = ("mujoco", "kinematic")
 PERCEPTIONS = ("ideal", "noisy", "camera")
 REPLANS = ("full", "frozen", "timeout", "stop-and-go")
 
-SCENARIOS: dict[str, Callable[..., Scenario]] = {
+SCENARIOS: dict[str, type[Scenario]] = {
     "ball": BallScenario,
     "door": DoorScenario,
     "wall": WallScenario,
 }
 
 
-def make_scenario(name: str, *, target: Sequence[float] | np.ndarray | None = None) -> Scenario:
-    """The scenario ``name``; ``target`` is its object's position (the ball's centre) [m]."""
+def make_scenario(
+    name: str,
+    *,
+    target: Sequence[float] | np.ndarray | None = None,
+    placement: int | None = None,
+) -> Scenario:
+    """The scenario ``name``; ``target`` is its object's position (the ball's centre) [m], or
+    ``placement`` a seed that places it at random within the scenario's documented ranges."""
     if name not in SCENARIOS:
         raise UnknownChoice("scenario", name, sorted(SCENARIOS))
-    return SCENARIOS[name]() if target is None else SCENARIOS[name](center=target)
+    cls = SCENARIOS[name]
+    if placement is not None:
+        if target is not None:
+            raise InvalidInput("give either a target or a random placement, not both")
+        return cls.randomized(placement)
+    if target is None:
+        return cls()
+    return cls(center=target)  # type: ignore[call-arg]  # every scenario takes its object's centre
 
 
 def make_simulator(name: str, robot: Robot, scenario: Scenario) -> Simulator:
@@ -76,6 +89,7 @@ def run_scenario(
     settings: RunSettings | None = None,
     robot: Robot | None = None,
     video: str | Path | None = None,
+    placement: int | None = None,
 ) -> RunResult:
     """Run scenario ``name`` end to end and return its `RunResult`.
 
@@ -92,6 +106,8 @@ def run_scenario(
         drift: each step lands off its footprint by a seeded error up to ``drift`` [m, rad].
         settings: how to run (`RunSettings()` when None).
         robot: the robot (JVRC-1 when None).
+        placement: a seed placing the object at random within the scenario's documented
+            ranges (instead of ``target``).
         video: an MP4 file to render the run into, from the camera following the robot with
             the footprints drawn (MuJoCo only; `VideoRecorder`).
 
@@ -110,7 +126,7 @@ def run_scenario(
             raise InvalidInput(f"--move needs 2 numbers (DX DY) [m], got {len(move)}")
         object_move = ObjectMove(float(move[0]), float(move[1]), float(move_at))
     step_drift = StepDrift(drift, seed=seed)  # validates drift
-    scenario = make_scenario(name, target=target)
+    scenario = make_scenario(name, target=target, placement=placement)
     robot = Robot() if robot is None else robot
     if video is not None and sim != "mujoco":
         raise InvalidInput(f"a video needs the mujoco simulator, not {sim}")

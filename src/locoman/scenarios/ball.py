@@ -6,6 +6,9 @@ away. The palm's orientation is left free: asking for the palm down as well make
 fold JVRC-1 over straight knees at their limit, a posture the walk cannot blend into. With
 ``grasp="side"`` the grasp point is instead the point of the ball's equator that faces the
 robot's start (the origin).
+
+Randomized placement (`BallScenario.randomized`): the centre's x and y drawn uniformly from
+``RANDOM`` (1.6 to 2.4 m ahead, 0.4 m to either side), on the ground.
 """
 
 from __future__ import annotations
@@ -23,6 +26,7 @@ from locoman.tasks.hand import validate_point
 GRASPS = ("top", "side")
 DEFAULT_CENTER = (2.0, 0.0, 0.10)  # [m]
 DEFAULT_RADIUS = 0.10  # [m]
+RANDOM = {"x": (1.6, 2.4), "y": (-0.4, 0.4)}  # [m], the ball's centre of a randomized scene
 
 
 class BallScenario(Scenario):
@@ -62,6 +66,13 @@ class BallScenario(Scenario):
         self.radius = float(radius)
         self.hand = hand
         self.grasp = grasp
+
+    @classmethod
+    def randomized(cls, seed: int) -> BallScenario:
+        """The default ball moved to x, y drawn uniformly from ``RANDOM`` by ``seed``."""
+        rng = np.random.default_rng(seed)
+        x, y = (float(rng.uniform(*RANDOM[key])) for key in ("x", "y"))
+        return cls(center=(x, y, DEFAULT_RADIUS))
 
     def objects(self) -> list[SceneObject]:
         return [Ball(name=self.target_object, position=tuple(self.center), radius=self.radius)]

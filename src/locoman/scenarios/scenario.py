@@ -32,6 +32,12 @@ class Scenario(ABC):
     orientation: Orientation = None
     tolerance: float = 0.01
 
+    @classmethod
+    @abstractmethod
+    def randomized(cls, seed: int) -> Scenario:
+        """The scenario with its object placed at random (by ``seed``) within the documented
+        ranges of its module."""
+
     @abstractmethod
     def objects(self) -> list[SceneObject]:
         """The scene objects (the ground is added by the simulators)."""
