@@ -12,6 +12,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
+import pinocchio as pin
 from numpy.typing import ArrayLike
 
 from locoman.errors import InvalidInput
@@ -20,6 +21,8 @@ from locoman.perception.stereo import rig_pose
 from locoman.robots import Robot
 from locoman.sim import Ball, MujocoSim, SceneObject, SimParams, StereoCameras
 
+CAMERAS = ("left_camera", "right_camera")
+"""The robot's camera frames, left first."""
 GAZE_JOINTS = ("NECK_Y", "NECK_P")
 """Neck joints that `gaze_posture` turns (yaw, pitch)."""
 
@@ -60,9 +63,15 @@ def gaze_posture(
     return q
 
 
-def camera_poses(robot: Robot, q: np.ndarray) -> tuple[Pose, Pose]:
-    """(T_world_left, T_world_right) of the robot's cameras at configuration ``q``."""
-    return robot.frame_placement("left_camera", q), robot.frame_placement("right_camera", q)
+def camera_poses(
+    robot: Robot, q: np.ndarray, data: pin.Data | None = None
+) -> tuple[pin.SE3, pin.SE3]:
+    """(T_world_left, T_world_right) of the robot's cameras at configuration ``q``: one forward
+    kinematics pass into ``data`` (the robot's own when None; pass another to leave it alone)."""
+    data = robot.data if data is None else data
+    pin.framesForwardKinematics(robot.model, data, q)
+    left, right = (data.oMf[robot.frame_id(frame)].copy() for frame in CAMERAS)
+    return left, right
 
 
 class BallStage:

@@ -20,13 +20,12 @@ import pinocchio as pin
 
 from locoman.perception import CameraModel
 from locoman.perception.pipeline import Estimate, make_estimator
+from locoman.perception.stage import camera_poses
 from locoman.perception.synthetic import ball_on_ground
 from locoman.robots import Robot
 from locoman.sim.cameras import StereoCameras
 from locoman.sim.mujoco_sim import MujocoSim
 from locoman.sim.protocol import Simulator
-
-CAMERAS = ("left_camera", "right_camera")
 
 
 @dataclass(frozen=True)
@@ -74,7 +73,6 @@ class Perception:
         )
         self.estimator = make_estimator(name, rate=rate, camera=self.camera, seed=seed)
         self._data = self.robot.model.createData()  # the controller owns robot.data
-        self._frames = [self.robot.frame_id(frame) for frame in CAMERAS]
         self._stereo: StereoCameras | None = None
         if self.estimator.needs_images and isinstance(simulator, MujocoSim):
             self._stereo = StereoCameras(simulator)
@@ -83,9 +81,7 @@ class Perception:
 
     def camera_poses(self) -> tuple[pin.SE3, pin.SE3]:
         """World poses of the left and right cameras at the measured configuration."""
-        pin.framesForwardKinematics(self.robot.model, self._data, self.simulator.q_measured())
-        left, right = (self._data.oMf[f].copy() for f in self._frames)
-        return left, right
+        return camera_poses(self.robot, self.simulator.q_measured(), self._data)
 
     def update(self, t: float) -> Estimate | None:
         """The update due at ``t`` [s] (None when none is due)."""
