@@ -208,6 +208,7 @@ BENCHMARKS = {
     "perception": "locoman.perception.benchmark",
     "plan": "locoman.planning.benchmark",
     "replan": "locoman.planning.replan_benchmark",
+    "scenarios": "locoman.scenarios.benchmark",
 }
 """Benchmark name -> module with ``run_benchmark(**options) -> dict`` and ``format_table``."""
 
@@ -216,11 +217,28 @@ def _add_bench(sub: Any) -> None:
     p = sub.add_parser(
         "bench",
         help="run a benchmark and print its table",
-        description="Measure HQP solve, plan, replan and control times, or perception error "
-        "against distance; print a table (medians, min, max) and optionally write JSON.",
+        description="Measure HQP solve, plan, replan and control times, perception error "
+        "against distance, or run every scenario on its acceptance options; print a table "
+        "and optionally write JSON.",
     )
     p.add_argument("what", choices=sorted(BENCHMARKS), help="which benchmark")
     p.add_argument("--trials", type=int, default=20, help="trials per row of `replan` (20)")
+    p.add_argument(
+        "--seeds", type=int, default=5, help="random placements per scenario of `scenarios` (5)"
+    )
+    p.add_argument(
+        "--scenario",
+        action="append",
+        metavar="NAME",
+        help="only this scenario in `scenarios` (repeatable; default all)",
+    )
+    p.add_argument("--jobs", type=int, default=1, help="runs side by side in `scenarios` (1)")
+    p.add_argument(
+        "--sim",
+        choices=("mujoco", "kinematic"),
+        default="mujoco",
+        help="simulator of `scenarios` (mujoco)",
+    )
     p.add_argument("--json", metavar="FILE", help="write the measurements as JSON")
     p.set_defaults(handler=_cmd_bench)
 
@@ -229,7 +247,12 @@ def _cmd_bench(args: argparse.Namespace) -> int:
     import importlib
 
     module = importlib.import_module(BENCHMARKS[args.what])
-    options = {"trials": args.trials} if args.what == "replan" else {}
+    options: dict[str, Any] = {}
+    if args.what == "replan":
+        options = {"trials": args.trials}
+    elif args.what == "scenarios":
+        scenarios = None if args.scenario is None else tuple(args.scenario)
+        options = {"seeds": args.seeds, "jobs": args.jobs, "scenarios": scenarios, "sim": args.sim}
     result = module.run_benchmark(**options)
     print(module.format_table(result))
     _write_json(args.json, result)
