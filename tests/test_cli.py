@@ -39,6 +39,9 @@ def test_help_of_every_command(command, capsys):
         ),
         (["fly"], "argument command: invalid choice: 'fly'"),
         (["bench", "warp"], "argument what: invalid choice: 'warp'"),
+        (["run", "kitchen"], "argument SCENARIO: invalid choice: 'kitchen'"),
+        (["run", "ball", "--placement", "-1"], "argument --placement: '-1' is negative"),
+        (["run", "ball", "--seed", "1.5"], "argument --seed: '1.5' is not an integer"),
     ],
 )
 def test_bad_input_exits_2_with_one_line(argv, message, capsys):
@@ -71,6 +74,20 @@ def test_unreachable_plan_exits_1_with_one_line(argv, capsys, tmp_path):
     err = capsys.readouterr().err
     assert err.startswith("locoman plan: ") and err.count("\n") == 1, err
     assert '"status": "unreachable"' in path.read_text()
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["run", "door", "--target", "20", "0", "1"], "door scenario: x must be in [1.2, 2.0] m"),
+        (["run", "ball", "--move", "3", "0", "--move-at", "1"], "--move of 3 m is too long"),
+    ],
+)
+def test_scenario_options_out_of_range_exit_2_with_one_line(argv, message, capsys):
+    assert main([*argv, "--sim", "kinematic"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1, err
+    assert message in err
 
 
 def test_negative_obstacle_radius_exits_2(capsys):

@@ -36,6 +36,16 @@ def _finite(text: str) -> float:
     return value
 
 
+def _count(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"{text!r} is negative: a seed is an integer >= 0")
+    return value
+
+
 def _write_json(path: str | None, payload: dict[str, Any]) -> None:
     if path:
         Path(path).parent.mkdir(parents=True, exist_ok=True)
@@ -126,7 +136,7 @@ def _add_run(sub: Any) -> None:
         "--perception", choices=PERCEPTIONS, default="ideal", help="target estimate (ideal)"
     )
     p.add_argument("--replan", choices=REPLANS, default="full", help="replanning strategy")
-    p.add_argument("--seed", type=int, default=0, help="seed of the perception noise")
+    p.add_argument("--seed", type=_count, default=0, help="seed of the perception noise")
     p.add_argument(
         "--law", choices=("hqp", "projected"), default="hqp", help="controller law (hqp)"
     )
@@ -140,7 +150,7 @@ def _add_run(sub: Any) -> None:
     )
     p.add_argument(
         "--placement",
-        type=int,
+        type=_count,
         metavar="SEED",
         help="place the object at random within the scenario's documented ranges (seeded)",
     )

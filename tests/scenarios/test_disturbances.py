@@ -40,7 +40,11 @@ def test_the_roll_goes_straight_at_its_speed_then_stops():
 
 @pytest.mark.parametrize(
     ("args", "message"),
-    [((0.0, 0.3, -1.0), "--move-at must be >= 0 s"), ((0.0, np.inf, 1.0), "finite numbers")],
+    [
+        ((0.0, 0.3, -1.0), "--move-at must be >= 0 s"),
+        ((0.0, np.inf, 1.0), "finite numbers"),
+        ((0.9, 0.9, 1.0), "too long: at most 1 m"),
+    ],
 )
 def test_a_bad_move_is_refused(args, message):
     with pytest.raises(InvalidInput, match=message):

@@ -1,7 +1,8 @@
 """Scripted disturbances of a run: the target object moved during the walk, landing drift.
 
 `ObjectMove`: from time ``at`` the object rolls in a straight line by ``(dx, dy)`` at a constant
-``speed``, then stays (``locoman run ball --move DX DY --move-at T``).
+``speed``, then stays (``locoman run ball --move DX DY --move-at T``); at most ``MAX_MOVE`` (the
+paper's goal changes reach 0.5 m).
 
 `StepDrift`: each step lands away from its planned footprint by a seeded random error, uniform
 in [-scale, scale] in x [m], y [m] and yaw [rad] (``--drift S``). The error is given to the
@@ -21,6 +22,9 @@ import numpy as np
 from locoman.errors import InvalidInput
 from locoman.walking import Footstep
 
+MAX_MOVE = 1.0
+"""[m] the longest roll of an `ObjectMove`."""
+
 
 @dataclass(frozen=True)
 class ObjectMove:
@@ -39,6 +43,10 @@ class ObjectMove:
             raise InvalidInput(f"--move-at must be >= 0 s, got {self.at:g}")
         if self.speed <= 0:
             raise InvalidInput(f"the roll speed must be > 0 m/s, got {self.speed:g}")
+        if math.hypot(self.dx, self.dy) > MAX_MOVE:
+            raise InvalidInput(
+                f"--move of {math.hypot(self.dx, self.dy):g} m is too long: at most {MAX_MOVE:g} m"
+            )
 
     @property
     def duration(self) -> float:
