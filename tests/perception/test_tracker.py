@@ -8,7 +8,13 @@ import numpy as np
 import pytest
 
 from locoman.errors import InvalidInput
-from locoman.perception import CamShiftTracker, ColorModel, TrackerParams, TrackStatus
+from locoman.perception import (
+    CamShiftTracker,
+    ColorModel,
+    RoundShape,
+    TrackerParams,
+    TrackStatus,
+)
 from locoman.perception.synthetic import ball_on_ground
 
 RADIUS = 0.10
@@ -35,7 +41,9 @@ def test_the_ball_is_found_among_distractors(camera, orange, head_poses):
 
 def test_bad_tracker_input():
     with pytest.raises(InvalidInput, match=r"^tracker min_fill must be in \(0, 1\], got 2$"):
-        TrackerParams(min_fill=2)
+        RoundShape(min_fill=2)
+    with pytest.raises(InvalidInput, match=r"^tracker threshold must be in \(0, 255\), got 300$"):
+        TrackerParams(threshold=300)
     with pytest.raises(InvalidInput, match=r"^tracker image must be RGB \(H, W, 3\), got shape"):
         CamShiftTracker(ColorModel.from_hsv_range((0, 20))).update(np.zeros((10, 10)))
     with pytest.raises(InvalidInput, match="no pixel of the target passed the masks"):

@@ -29,6 +29,13 @@ links at 14-17: a wider interval (up to 20) merges the ball with the robot's han
 lies on, and the blob is then refused as not round (the ball is lost although in view). The
 synthetic test ball (`synthetic.BALL_RGB`) is at hue 11."""
 
+HANDLE_HUE = (60, 75)
+"""OpenCV hue interval of the door's green handle bar (120 to 150 degrees). MuJoCo renders the
+bar (`Door.HANDLE_RGBA`, RGB 0.1, 0.8, 0.25) at hues 66-69; nothing else of the door scene is
+green: JVRC-1's links are orange (14-17) and grey, the ball orange (7-12), the floor and the
+leaf grey, the door posts brown below the saturation mask, the sky blue (about 105) and below
+it too."""
+
 
 @dataclass(frozen=True, eq=False)
 class ColorModel:

@@ -3,8 +3,9 @@
 - ``ideal``: the ground truth.
 - ``noisy``: the ground truth plus stereo noise (`StereoNoiseModel`) when the target is in the
   view of both cameras, then the `TargetFilter`.
-- ``camera``: CAMShift in the left and right images, sphere-centre correction, triangulation,
-  a stereo size check against occlusions, then the `TargetFilter`.
+- ``camera``: CAMShift in the left and right images for the target's colour and shape (a ball
+  or a bar, `TargetModel`), the ball's sphere-centre correction, triangulation, a stereo size
+  check against occlusions, the offset to the object's position, then the `TargetFilter`.
 
 Perception runs at `Estimator.rate` [Hz] of simulated time (10 Hz by default); the caller asks
 `Estimator.due` before rendering images (``cameras = locoman.sim.StereoCameras(sim)``)::
@@ -30,10 +31,10 @@ from numpy.typing import ArrayLike
 
 from locoman.errors import InvalidInput, UnknownChoice
 from locoman.perception.camera import CameraModel, Pose, pose_rt
-from locoman.perception.color import BALL_HUE, ColorModel
 from locoman.perception.filter import FilterParams, TargetFilter
 from locoman.perception.noise import NoiseParams, StereoNoiseModel
 from locoman.perception.stereo import Triangulation, rig_pose, triangulate
+from locoman.perception.target import BALL, TargetModel
 from locoman.perception.tracker import CamShiftTracker, TrackerParams, TrackResult
 
 ESTIMATORS = ("ideal", "noisy", "camera")
@@ -242,24 +243,24 @@ class NoisyEstimator(Estimator):
 
 
 class CameraEstimator(Estimator):
-    """The vision pipeline: CAMShift in both images, sphere-centre correction, triangulation,
-    stereo size check, filter.
+    """The vision pipeline: CAMShift in both images, the target shape's image point (the
+    sphere-centre correction of a ball), triangulation, stereo size check, the target model's
+    offset to the object's position, filter.
 
     Args:
-        color: colour model of the target (the orange ball's hues `BALL_HUE` when None).
+        target: what to look for (`TargetModel`; the orange ball `BALL` when None).
         tracker_params: thresholds of both trackers.
         noise: noise model giving each measurement's covariance (defaults when None).
         filter_params: tuning of the target filter.
-        sphere: the target is a sphere: correct each image centroid to the projection of its
-            centre (`CameraModel.sphere_centre`) before triangulating.
         max_reprojection: largest reprojection error of a valid triangulation [px].
-        max_size_mismatch: largest difference [px] between the apparent radii of the target
-            that the two images imply at the same distance (`size_mismatch`); an occluder closer
-            than the target cuts it differently in each image (parallax), which biases the
-            disparity. Whole balls on MuJoCo renders differ by at most 0.07 px. Below it, the
-            mismatch m counts as a disparity error of the same size: the measurement's
-            covariance is the noise model's with sigma_disparity^2 + m^2.
         rate, camera: as for `Estimator`.
+
+    The size check: the two images must imply the same target size at the triangulated point
+    within the target's ``max_size_mismatch`` (`size_mismatch`); an occluder closer than the
+    target cuts it differently in each image (parallax), which biases the disparity. Whole balls
+    on MuJoCo renders differ by at most 0.07 px. Below it, the mismatch m counts as a disparity
+    error of the same size: the measurement's covariance is the noise model's with
+    sigma_disparity^2 + m^2.
     """
 
     name = "camera"
@@ -268,27 +269,23 @@ class CameraEstimator(Estimator):
     def __init__(
         self,
         *,
-        color: ColorModel | None = None,
+        target: TargetModel | None = None,
         tracker_params: TrackerParams | None = None,
         noise: NoiseParams | None = None,
         filter_params: FilterParams | None = None,
-        sphere: bool = True,
         max_reprojection: float = 2.0,
-        max_size_mismatch: float = 0.1,
         rate: float = 10.0,
         camera: CameraModel | None = None,
     ):
         super().__init__(rate=rate, camera=camera)
-        color = color if color is not None else ColorModel.from_hsv_range(BALL_HUE)
-        self.trackers = (
-            CamShiftTracker(color, params=tracker_params),
-            CamShiftTracker(color, params=tracker_params),
+        self.target = target if target is not None else BALL
+        self.trackers = tuple(
+            CamShiftTracker(self.target.color, shape=self.target.shape, params=tracker_params)
+            for _ in range(2)
         )
         self.noise = noise if noise is not None else NoiseParams()
         self.filter = TargetFilter(params=filter_params)
-        self.sphere = sphere
         self.max_reprojection = max_reprojection
-        self.max_size_mismatch = max_size_mismatch
         self.last_tracks: tuple[TrackResult, TrackResult] | None = None
         self.last_triangulation: Triangulation | None = None
 
@@ -319,7 +316,7 @@ class CameraEstimator(Estimator):
         self.last_tracks, self.last_triangulation = tracks, None
         if not all(track.found for track in tracks):
             return None
-        uv_left, uv_right = (self._centre(track) for track in tracks)
+        uv_left, uv_right = (self._image_point(track) for track in tracks)
         result = triangulate(
             self.camera, uv_left, uv_right, left, right, max_reprojection=self.max_reprojection
         )
@@ -327,30 +324,32 @@ class CameraEstimator(Estimator):
         if not result.valid:
             return None
         mismatch = self.size_mismatch(tracks, result.p_world, left, right)
-        if mismatch > self.max_size_mismatch:
+        if mismatch > self.target.max_size_mismatch:
             return None
         sigma = math.hypot(self.noise.sigma_disparity, mismatch)
         noise = replace(self.noise, sigma_disparity=sigma)
         model = _noise_model(self.camera, noise, left, right)
-        return result.p_world, model.covariance(result.p_world, rig_pose(left, right))
+        covariance = model.covariance(result.p_world, rig_pose(left, right))
+        return result.p_world - self.target.offset, covariance
 
     def size_mismatch(
         self, tracks: tuple[TrackResult, TrackResult], p_world: np.ndarray, left: Pose, right: Pose
     ) -> float:
-        """How differently large the two images see the sphere at the triangulated point [px]:
-        each camera's distance d and angular radius alpha (`CameraModel.sphere_fit`) give a
-        radius d sin(alpha) [m]; their difference, seen from the left camera's distance."""
+        """How differently large the two images see the target at the triangulated point [px]:
+        each camera's distance and blob give a target size [m] (`TargetShape.size`: for a
+        sphere, d sin(alpha) with its angular radius alpha from `CameraModel.sphere_fit`);
+        their difference, seen from the left camera's distance."""
         sizes, distances = [], []
         for track, T in zip(tracks, (left, right), strict=True):
             distance = float(np.linalg.norm(p_world - pose_rt(T)[1]))
-            alpha = self.camera.sphere_fit(np.asarray(track.uv, dtype=float), track.radius)[1]
-            sizes.append(distance * math.sin(alpha))
+            uv = np.asarray(track.uv, dtype=float)
+            sizes.append(self.target.shape.size(self.camera, uv, track.radius, distance))
             distances.append(distance)
         return self.camera.fx * abs(sizes[0] - sizes[1]) / distances[0]
 
-    def _centre(self, track: TrackResult) -> np.ndarray:
+    def _image_point(self, track: TrackResult) -> np.ndarray:
         uv = np.asarray(track.uv, dtype=float)
-        return self.camera.sphere_centre(uv, track.radius) if self.sphere else uv
+        return self.target.shape.image_point(self.camera, uv, track.radius)
 
 
 def make_estimator(
@@ -361,10 +360,10 @@ def make_estimator(
     seed: int | None = None,
     noise: NoiseParams | None = None,
     filter_params: FilterParams | None = None,
-    color: ColorModel | None = None,
+    target: TargetModel | None = None,
 ) -> Estimator:
     """The estimator called ``name`` (one of `ESTIMATORS`); options that do not apply to it
-    (``seed`` and ``noise`` for ``ideal``, ``color`` for all but ``camera``) are ignored."""
+    (``seed`` and ``noise`` for ``ideal``, ``target`` for all but ``camera``) are ignored."""
     if name == "ideal":
         return IdealEstimator(rate=rate, camera=camera)
     if name == "noisy":
@@ -373,7 +372,7 @@ def make_estimator(
         )
     if name == "camera":
         return CameraEstimator(
-            color=color, noise=noise, filter_params=filter_params, rate=rate, camera=camera
+            target=target, noise=noise, filter_params=filter_params, rate=rate, camera=camera
         )
     raise UnknownChoice("perception", name, ESTIMATORS)
 

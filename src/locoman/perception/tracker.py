@@ -4,9 +4,10 @@ Per frame: back-project the target's hue histogram (`ColorModel`), run ``cv2.Cam
 previous window, then refine the centre to sub-pixel accuracy from the blob of likely pixels
 under the CAMShift ellipse (CAMShift's own centre is the centre of an integer window, biased by
 half a pixel): the centroid of the blob's silhouette, its interior pixels weighing 1 and its edge
-pixels the share of them that the target covers. The target is lost when that blob is too small,
-too thin or not round (drift to clutter, window collapse); while lost, every frame searches the
-whole image for the largest round blob and re-acquires it.
+pixels the share of them that the target covers. The target is lost when that blob is too small
+or does not fill its shape's hull (`TargetShape`: a round ball, an elongated bar; drift to
+clutter, window collapse); while lost, every frame searches the whole image for the largest
+plausible blob and re-acquires it.
 
 A frame may come with an occluder mask: the pixels of known occluders, the robot's own arms,
 hands and feet (`locoman.sim.StereoCameras.capture` renders them). Those pixels are never the
@@ -25,6 +26,7 @@ import numpy as np
 
 from locoman.errors import InvalidInput
 from locoman.perception.color import ColorModel
+from locoman.perception.shape import RoundShape, TargetShape
 
 Window = tuple[int, int, int, int]
 """An image rectangle (x, y, w, h) [px]: top-left corner, width and height."""
@@ -51,16 +53,12 @@ class TrackerParams:
     Attributes:
         threshold: back-projection level (0-255) above which a pixel belongs to a blob.
         min_area: smallest blob area [px^2] accepted as the target.
-        min_fill: smallest blob area over the area of its enclosing circle; a whole ball gives
-            0.86 (7 px radius) to 0.97 (60 px) on MuJoCo renders; clutter strands, a collapsed
-            window or a ball partly hidden (by a hand, a table edge) less.
         max_iterations: CAMShift iterations per frame.
         epsilon: CAMShift convergence, window shift [px].
     """
 
     threshold: int = 64
     min_area: float = 12.0
-    min_fill: float = 0.8
     max_iterations: int = 10
     epsilon: float = 0.5
 
@@ -69,8 +67,6 @@ class TrackerParams:
             raise InvalidInput(f"tracker threshold must be in (0, 255), got {self.threshold}")
         if self.min_area <= 0:
             raise InvalidInput(f"tracker min_area must be > 0 px^2, got {self.min_area}")
-        if not 0 < self.min_fill <= 1:
-            raise InvalidInput(f"tracker min_fill must be in (0, 1], got {self.min_fill}")
 
 
 @dataclass(frozen=True)
@@ -81,8 +77,8 @@ class TrackResult:
         status: tracking, truncated or lost.
         uv: centroid of the target in the image (u right, v down) [px]; None when lost.
         radius: apparent radius, ``sqrt(area / pi)`` [px]; 0 when lost.
-        confidence: in [0, 1]: blob roundness (area over enclosing-circle area) times its mean
-            back-projection / 255; 0 when lost.
+        confidence: in [0, 1]: the blob's fill of its shape's hull (`TargetShape.fill`) times
+            its mean back-projection / 255; 0 when lost.
         window: the CAMShift search window carried to the next frame; None when lost.
     """
 
@@ -105,7 +101,7 @@ LOST = TrackResult(TrackStatus.LOST)
 class _Blob:
     xs: np.ndarray  # columns of its pixels in the image [px]
     ys: np.ndarray  # rows of its pixels in the image [px]
-    fill: float  # area over enclosing-circle area
+    fill: float  # area over the area of the shape's hull
 
     @property
     def area(self) -> float:
@@ -114,15 +110,24 @@ class _Blob:
 
 
 class CamShiftTracker:
-    """Follows one target of a known colour through a sequence of RGB images of one camera.
+    """Follows one target of a known colour and shape through a sequence of RGB images of one
+    camera.
 
     Args:
         color: colour model of the target.
+        shape: how the target images (a `RoundShape` when None).
         params: thresholds (defaults when None).
     """
 
-    def __init__(self, color: ColorModel, *, params: TrackerParams | None = None):
+    def __init__(
+        self,
+        color: ColorModel,
+        *,
+        shape: TargetShape | None = None,
+        params: TrackerParams | None = None,
+    ):
         self.color = color
+        self.shape = shape if shape is not None else RoundShape()
         self.params = params if params is not None else TrackerParams()
         self._criteria = (
             cv2.TERM_CRITERIA_EPS | cv2.TERM_CRITERIA_COUNT,
@@ -200,7 +205,7 @@ class CamShiftTracker:
         return _bounding_window(best.xs, best.ys)
 
     def _blobs(self, prob: np.ndarray, origin: tuple[int, int]) -> list[_Blob]:
-        """Blobs of ``prob >= threshold`` that are large and round enough.
+        """Blobs of ``prob >= threshold`` that are large enough and fill their shape's hull.
 
         Blobs are found after a morphological opening (speckle removed), then take back every
         likely pixel within 2 px of them, so that their centroid and area use the whole target.
@@ -219,9 +224,8 @@ class CamShiftTracker:
             ys, xs = np.nonzero(near & (above[box] > 0))
             x0, y0 = box[1].start, box[0].start
             xs, ys = xs + x0 + origin[0], ys + y0 + origin[1]
-            _, enclosing = cv2.minEnclosingCircle(np.column_stack([xs, ys]).astype(np.float32))
-            fill = xs.size / (math.pi * max(enclosing + 0.5, 1.0) ** 2)
-            if fill >= self.params.min_fill:
+            fill = self.shape.fill(xs, ys)
+            if fill >= self.shape.min_fill:
                 blobs.append(_Blob(xs, ys, fill))
         return blobs
 

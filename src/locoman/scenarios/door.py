@@ -29,6 +29,7 @@ from dataclasses import replace
 import numpy as np
 
 from locoman.errors import InvalidInput
+from locoman.perception import HANDLE_HUE, BarShape, ColorModel, TargetModel
 from locoman.scenarios.phase import AfterGrasp, PhaseOutcome
 from locoman.scenarios.pull import pull_open
 from locoman.scenarios.scenario import Scenario
@@ -44,6 +45,9 @@ SUCCESS_ANGLE = 45.0
 """[deg] the door counts as open from this hinge angle on."""
 OPEN_STEP = 15.0
 """[deg] the leaf turns this much per segment of the pull."""
+HANDLE_SIZE_MISMATCH = 0.3
+"""[px] largest difference of the handle's apparent sizes in the two images (the stereo size
+check of `CameraEstimator`): ..."""
 LEAF_CLEARANCE = 0.04
 """[m] the leaf's rectangle is grown by this much for the footprints (the approach planner's,
 on top of its own footprint margin, and the pull's); less than the handle's reach off the face,
@@ -98,6 +102,18 @@ class DoorScenario(Scenario):
         hinge = (float(state.position[0]), float(state.position[1]))
         angle = 0.0 if state.angle is None else float(state.angle)
         return replace(self.door, hinge_position=hinge).handle(angle)
+
+    def camera_target(self) -> TargetModel:
+        """The handle's green bar (`HANDLE_HUE`, elongated); the pipeline measures the middle
+        of its visible part (`Door.handle_centre`), which is the hinge origin (what the door
+        reports as its position) plus a fixed offset while the door is closed."""
+        x, y = self.door.hinge_position
+        return TargetModel(
+            ColorModel.from_hsv_range(HANDLE_HUE),
+            BarShape(),
+            offset=self.door.handle_centre(0.0) - np.array([x, y, 0.0]),
+            max_size_mismatch=HANDLE_SIZE_MISMATCH,
+        )
 
     def obstacles(self, angle: float = 0.0) -> list[Obstacle]:
         """The planner's obstacle with the leaf at hinge ``angle`` [rad]: the leaf's rectangle

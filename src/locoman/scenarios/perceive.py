@@ -5,7 +5,11 @@ through the robot model (its ``left_camera`` and ``right_camera`` frames), the i
 rendered only when the estimator needs them (`StereoCameras` on MuJoCo; on the kinematic
 simulator, which renders nothing, a ray-traced scene of the ball on a tiled floor,
 `ball_on_ground`), and the estimate is recorded with the ground truth, its error, and whether
-the true target was inside both images. MuJoCo also renders where the robot sees its own body
+the true target was inside both images. The camera pipeline looks for the scenario's
+`TargetModel` (the orange ball, a door's green handle bar); the point it sees and whose view is
+recorded is the object's position plus the target's offset (`TargetModel.seen_point`). The
+kinematic simulator's synthetic scene has balls only: a bar target there is refused. MuJoCo
+also renders where the robot sees its own body
 (its feet as it walks, its arm and hand as it reaches): the estimator takes those pixels as
 occluders (`CamShiftTracker`).
 """
@@ -18,7 +22,8 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
-from locoman.perception import CameraModel
+from locoman.errors import InvalidInput
+from locoman.perception import BALL, CameraModel, RoundShape, TargetModel
 from locoman.perception.pipeline import Estimate, make_estimator
 from locoman.perception.stage import camera_poses
 from locoman.perception.synthetic import ball_on_ground
@@ -48,6 +53,7 @@ class Perception:
         name: ``ideal``, ``noisy`` or ``camera`` (`make_estimator`).
         simulator: where the robot and the object are.
         target_object: the object's name in the simulator.
+        target: what the camera pipeline looks for (the orange ball `BALL` when None).
         radius: the object's radius, for the kinematic simulator's synthetic images [m].
         rate: perception updates per second of simulated time [Hz].
         seed: seed of the perception noise (and of the synthetic images' pixel noise).
@@ -59,6 +65,7 @@ class Perception:
         simulator: Simulator,
         target_object: str,
         *,
+        target: TargetModel | None = None,
         radius: float,
         rate: float = 10.0,
         seed: int = 0,
@@ -71,11 +78,19 @@ class Perception:
         self.camera = CameraModel.from_description(
             self.robot.description, width=width, height=height
         )
-        self.estimator = make_estimator(name, rate=rate, camera=self.camera, seed=seed)
+        self.target = target if target is not None else BALL
+        self.estimator = make_estimator(
+            name, rate=rate, camera=self.camera, seed=seed, target=self.target
+        )
         self._data = self.robot.model.createData()  # the controller owns robot.data
         self._stereo: StereoCameras | None = None
         if self.estimator.needs_images and isinstance(simulator, MujocoSim):
             self._stereo = StereoCameras(simulator)
+        elif self.estimator.needs_images and not isinstance(self.target.shape, RoundShape):
+            raise InvalidInput(
+                f"{name} perception of {target_object!r} needs the MuJoCo simulator (the "
+                "kinematic one renders balls only); use perception ideal or noisy"
+            )
         self.rng = np.random.default_rng(seed)
         self.updates: list[PerceptionUpdate] = []
 
@@ -91,7 +106,8 @@ class Perception:
         poses = self.camera_poses()
         images, masks = self._images(truth, poses) if self.estimator.needs_images else (None, None)
         estimate = self.estimator.update(t, truth, images, poses, masks)
-        seen = all(bool(self.camera.in_image(self.camera.project(truth, T))) for T in poses)
+        point = self.target.seen_point(truth)
+        seen = all(bool(self.camera.in_image(self.camera.project(point, T))) for T in poses)
         self.updates.append(PerceptionUpdate(estimate, seen))
         return estimate
 
@@ -108,7 +124,7 @@ class Perception:
         if self._stereo is not None:
             capture = self._stereo.capture()
             return [capture.left, capture.right], list(self._stereo.self_masks())
-        scene = ball_on_ground(truth, radius=self.radius)
+        scene = ball_on_ground(self.target.seen_point(truth), radius=self.radius)
         return [scene.render(self.camera, T, rng=self.rng) for T in poses], None
 
     def close(self) -> None:

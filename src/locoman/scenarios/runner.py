@@ -9,7 +9,8 @@ hand is on its target.
    ``replans``. A target the scene hides from the cameras (`Scenario.visible`) is taken to
    be at `Scenario.assumed_position` until first seen; that sighting asks for a replan.
 3. Walk: the pattern generator's feet and CoM drive the controller, the waist upright, the upper
-   body held as it stands, the gaze on the latest estimate. Replanning in the loop
+   body held as it stands, the gaze on the latest estimate (on the point the cameras measure,
+   `TargetModel.seen_point`: a door's handle, not its hinge). Replanning in the loop
    (`OnlinePlan`): each landing re-roots the replanner at the measured sole pose and asks for a
    replan; the `ReplanTrigger` asks for one when the estimate has moved enough; a new plan
    reaches the pattern generator once its compute time has passed in simulated time.
@@ -240,6 +241,7 @@ def run(
         perception,
         simulator,
         scenario.target_object,
+        target=scenario.camera_target(),
         radius=float(getattr(target_object, "radius", 0.1)),
         rate=settings.perception_rate,
         seed=seed,
@@ -467,7 +469,7 @@ def _walk_and_reach(
     stabilizer = WalkingStabilizer(robot, zc=settings.walk_height, dt=dt)
     q_ref = simulator.q_measured()  # the controller integrates its own configuration
     controller.set_posture(q_ref)  # walk with the upper body as it stands
-    controller.set_gaze_target(sensing.goal)
+    controller.set_gaze_target(sensing.perception.target.seen_point(sensing.goal))
     footsteps = list(plan.footsteps[:2])
     move_start = np.asarray(simulator.object_state(scenario.target_object).position, dtype=float)
     transfer: ReachTransfer | None = None
@@ -488,7 +490,7 @@ def _walk_and_reach(
                 sensing.goal = seen
                 moved = sensing.trigger.update(t, seen, estimate.covariance)
                 if transfer is None:
-                    controller.set_gaze_target(sensing.goal)
+                    controller.set_gaze_target(sensing.perception.target.seen_point(seen))
                     if moved:
                         online.set_target(_grasp_point(scenario, sensing.goal))
             if armed:  # the latest goal, less what the servos leave off the palm

@@ -7,6 +7,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from locoman.perception.target import BALL, TargetModel
 from locoman.sim.objects import ObjectState, SceneObject
 from locoman.tasks import Obstacle
 from locoman.tasks.hand import Orientation
@@ -60,6 +61,11 @@ class Scenario(ABC):
         (True by default: nothing in the scene hides the target)."""
         del eye, point
         return True
+
+    def camera_target(self) -> TargetModel:
+        """What the camera pipeline looks for to find the target object (`TargetModel`; the
+        default: the orange ball, `BALL`)."""
+        return BALL
 
     def after_grasp(self, phase: AfterGrasp) -> PhaseOutcome | None:
         """A phase once the hand has reached the target and closed on it (or failed to:

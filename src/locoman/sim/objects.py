@@ -287,13 +287,26 @@ class Door(SceneObject):
     """[m] the handle's bar sticks out this far from each face of the leaf."""
     HANDLE_RADIUS = 0.015
     """[m] of the handle's bar."""
+    HANDLE_RGBA = (0.1, 0.8, 0.25, 1.0)
+    """Green (hue 133 degrees), a hue nothing else of the scene has, for the camera pipeline
+    (`locoman.perception.HANDLE_HUE`)."""
 
     def handle(self, angle: float = 0.0) -> np.ndarray:
         """(3,) world position of the end of the handle's bar on the -x face (the pulling side)
         with the leaf at hinge ``angle`` [rad] [m]."""
-        local = np.array(
-            [-(self.thickness / 2.0 + self.HANDLE_REACH), self.width - self.HANDLE_INSET]
-        )
+        return self._on_handle_axis(self.thickness / 2.0 + self.HANDLE_REACH, angle)
+
+    def handle_centre(self, angle: float = 0.0) -> np.ndarray:
+        """(3,) world position of the middle of the handle's visible part on the -x face [m],
+        on the bar's axis halfway from the face to the tip of its end cap, with the leaf at
+        hinge ``angle`` [rad]: the point the camera pipeline measures."""
+        reach = self.HANDLE_REACH + self.HANDLE_RADIUS
+        return self._on_handle_axis(self.thickness / 2.0 + reach / 2.0, angle)
+
+    def _on_handle_axis(self, depth: float, angle: float) -> np.ndarray:
+        """(3,) world point of the handle's axis ``depth`` [m] toward -x from the leaf's
+        mid-plane, with the leaf at hinge ``angle`` [rad]."""
+        local = np.array([-depth, self.width - self.HANDLE_INSET])
         c, s = math.cos(self.yaw + angle), math.sin(self.yaw + angle)
         x, y = np.array([[c, -s], [s, c]]) @ local + np.asarray(self.hinge_position, dtype=float)
         return np.array([x, y, self.handle_height])
@@ -361,7 +374,7 @@ class Door(SceneObject):
             ],
             size=[self.HANDLE_RADIUS, 0.0, 0.0],
             mass=0.2,
-            rgba=[0.75, 0.7, 0.2, 1.0],
+            rgba=list(self.HANDLE_RGBA),
         )
 
 
