@@ -4,6 +4,8 @@ A tiny ray caster: spheres (Lambert + Phong shading) and textured planes (tiles 
 cluttered palette of non-orange colours, including greyish browns that only the saturation mask
 rejects), seen through a `CameraModel` from a world pose, anti-aliased by supersampling, with
 Gaussian pixel noise. Exact geometry, so that measured errors come from the image pipeline only.
+A bar (a door's handle) is a row of overlapping spheres (`bar`), in front of a plane for the
+door's leaf (`handle_on_leaf`).
 """
 
 from __future__ import annotations
@@ -34,6 +36,15 @@ CLUTTER_PALETTE: tuple[Vec3, ...] = (
     (0.80, 0.66, 0.56),
 )
 """Background colours: greys, blues, greens, purple, olive, and low-saturation browns/skin."""
+
+GREY_PALETTE: tuple[Vec3, ...] = (
+    (0.50, 0.50, 0.50),
+    (0.30, 0.30, 0.32),
+    (0.78, 0.78, 0.75),
+    (0.85, 0.85, 0.90),
+    (0.50, 0.42, 0.35),
+)
+"""Background colours without hue for the green handle: greys and a low-saturation brown."""
 
 
 @dataclass(frozen=True)
@@ -185,6 +196,30 @@ def _distractors(anchor: np.ndarray, e1: np.ndarray, e2: np.ndarray) -> tuple[Sp
         (0.5, -0.7, (0.6, 0.6, 0.6)),
     )
     return tuple(Sphere(_vec3(anchor + a * e1 + b * e2), 0.12, rgb) for a, b, rgb in placements)
+
+
+def bar(start: ArrayLike, end: ArrayLike, radius: float, rgb: Vec3) -> tuple[Sphere, ...]:
+    """A capsule of ``radius`` [m] along the segment ``start`` to ``end`` (world [m]), as
+    spheres a third of the radius apart: its outline ripples by radius / 72 (0.2 mm for the
+    handle's 15 mm)."""
+    a, b = np.asarray(start, dtype=float), np.asarray(end, dtype=float)
+    count = max(int(np.ceil(np.linalg.norm(b - a) / (radius / 3.0))), 1) + 1
+    return tuple(Sphere(_vec3(a + k * (b - a)), radius, rgb) for k in np.linspace(0, 1, count))
+
+
+def handle_on_leaf(
+    start: ArrayLike, end: ArrayLike, radius: float, rgb: Vec3, *, normal: ArrayLike, seed: int = 0
+) -> SyntheticScene:
+    """A handle bar from ``start`` (on the leaf's face) to ``end`` (world [m]) before a door
+    leaf, the plane through ``start`` facing ``normal`` (toward the robot), over a tiled floor
+    z = 0, both tiled with `GREY_PALETTE`."""
+    return SyntheticScene(
+        spheres=bar(start, end, radius, rgb),
+        planes=(
+            TexturedPlane((0.0, 0.0, 0.0), (0.0, 0.0, 1.0), 0.3, seed, GREY_PALETTE),
+            TexturedPlane(_vec3(start), _vec3(normal), 0.5, seed + 1, GREY_PALETTE),
+        ),
+    )
 
 
 def ball_on_ground(

@@ -14,6 +14,7 @@ grasp point is computed from): the triangulated point less the offset.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -22,6 +23,7 @@ from numpy.typing import ArrayLike
 from locoman.errors import InvalidInput
 from locoman.perception.color import BALL_HUE, ColorModel
 from locoman.perception.shape import RoundShape, TargetShape
+from locoman.perception.synthetic import SyntheticScene
 
 
 @dataclass(frozen=True, eq=False)
@@ -35,12 +37,15 @@ class TargetModel:
             pipeline triangulates.
         max_size_mismatch: largest difference [px] between the apparent sizes of the target
             that the two images imply at the same distance (`CameraEstimator.size_mismatch`).
+        scene: the synthetic scene (`SyntheticScene`) of the object at a position [m], for a
+            simulator that renders nothing (None: a ball on a tiled floor, `ball_on_ground`).
     """
 
     color: ColorModel
     shape: TargetShape = field(default_factory=RoundShape)
     offset: np.ndarray = field(default_factory=lambda: np.zeros(3))
     max_size_mismatch: float = 0.1
+    scene: Callable[[np.ndarray], SyntheticScene] | None = None
 
     def __post_init__(self) -> None:
         offset = np.asarray(self.offset, dtype=float)

@@ -30,6 +30,7 @@ import numpy as np
 
 from locoman.errors import InvalidInput
 from locoman.perception import HANDLE_HUE, BarShape, ColorModel, TargetModel
+from locoman.perception.synthetic import SyntheticScene, handle_on_leaf
 from locoman.scenarios.phase import AfterGrasp, PhaseOutcome
 from locoman.scenarios.pull import pull_open
 from locoman.scenarios.scenario import Scenario
@@ -113,7 +114,17 @@ class DoorScenario(Scenario):
             BarShape(),
             offset=self.door.handle_centre(0.0) - np.array([x, y, 0.0]),
             max_size_mismatch=HANDLE_SIZE_MISMATCH,
+            scene=self._synthetic_scene,
         )
+
+    def _synthetic_scene(self, position: np.ndarray) -> SyntheticScene:
+        """The handle's bar before the closed leaf, the leaf's origin at ``position`` [m] (for
+        the kinematic simulator's camera images)."""
+        door = replace(self.door, hinge_position=(float(position[0]), float(position[1])))
+        start, end = door.handle_bar(0.0)
+        c, s = math.cos(door.yaw), math.sin(door.yaw)
+        rgb = Door.HANDLE_RGBA[:3]
+        return handle_on_leaf(start, end, Door.HANDLE_RADIUS, rgb, normal=(-c, -s, 0.0))
 
     def obstacles(self, angle: float = 0.0) -> list[Obstacle]:
         """The planner's obstacle with the leaf at hinge ``angle`` [rad]: the leaf's rectangle

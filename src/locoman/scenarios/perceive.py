@@ -3,15 +3,14 @@
 At each due update (`Estimator.due`), the camera poses come from the measured configuration
 through the robot model (its ``left_camera`` and ``right_camera`` frames), the images are
 rendered only when the estimator needs them (`StereoCameras` on MuJoCo; on the kinematic
-simulator, which renders nothing, a ray-traced scene of the ball on a tiled floor,
-`ball_on_ground`), and the estimate is recorded with the ground truth, its error, and whether
-the true target was inside both images. The camera pipeline looks for the scenario's
-`TargetModel` (the orange ball, a door's green handle bar); the point it sees and whose view is
-recorded is the object's position plus the target's offset (`TargetModel.seen_point`). The
-kinematic simulator's synthetic scene has balls only: a bar target there is refused. MuJoCo
-also renders where the robot sees its own body
-(its feet as it walks, its arm and hand as it reaches): the estimator takes those pixels as
-occluders (`CamShiftTracker`).
+simulator, which renders nothing, a ray-traced scene: the target's `TargetModel.scene`, by
+default the ball on a tiled floor, `ball_on_ground`), and the estimate is recorded with the
+ground truth, its error, and whether the true target was inside both images. The camera
+pipeline looks for the scenario's `TargetModel` (the orange ball, a door's green handle bar);
+the point it sees, whose view is recorded, is the object's position plus the target's offset
+(`TargetModel.seen_point`). MuJoCo also renders where the robot sees its own body (its feet as
+it walks, its arm and hand as it reaches): the estimator takes those pixels as occluders
+(`CamShiftTracker`).
 """
 
 from __future__ import annotations
@@ -22,8 +21,7 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
-from locoman.errors import InvalidInput
-from locoman.perception import BALL, CameraModel, RoundShape, TargetModel
+from locoman.perception import BALL, CameraModel, TargetModel
 from locoman.perception.pipeline import Estimate, make_estimator
 from locoman.perception.stage import camera_poses
 from locoman.perception.synthetic import ball_on_ground
@@ -54,7 +52,8 @@ class Perception:
         simulator: where the robot and the object are.
         target_object: the object's name in the simulator.
         target: what the camera pipeline looks for (the orange ball `BALL` when None).
-        radius: the object's radius, for the kinematic simulator's synthetic images [m].
+        radius: the object's radius, for the kinematic simulator's synthetic images of a ball
+            (a target without its own `TargetModel.scene`) [m].
         rate: perception updates per second of simulated time [Hz].
         seed: seed of the perception noise (and of the synthetic images' pixel noise).
     """
@@ -86,11 +85,6 @@ class Perception:
         self._stereo: StereoCameras | None = None
         if self.estimator.needs_images and isinstance(simulator, MujocoSim):
             self._stereo = StereoCameras(simulator)
-        elif self.estimator.needs_images and not isinstance(self.target.shape, RoundShape):
-            raise InvalidInput(
-                f"{name} perception of {target_object!r} needs the MuJoCo simulator (the "
-                "kinematic one renders balls only); use perception ideal or noisy"
-            )
         self.rng = np.random.default_rng(seed)
         self.updates: list[PerceptionUpdate] = []
 
@@ -124,7 +118,10 @@ class Perception:
         if self._stereo is not None:
             capture = self._stereo.capture()
             return [capture.left, capture.right], list(self._stereo.self_masks())
-        scene = ball_on_ground(self.target.seen_point(truth), radius=self.radius)
+        if self.target.scene is not None:
+            scene = self.target.scene(truth)
+        else:
+            scene = ball_on_ground(self.target.seen_point(truth), radius=self.radius)
         return [scene.render(self.camera, T, rng=self.rng) for T in poses], None
 
     def close(self) -> None:

@@ -296,6 +296,11 @@ class Door(SceneObject):
         with the leaf at hinge ``angle`` [rad] [m]."""
         return self._on_handle_axis(self.thickness / 2.0 + self.HANDLE_REACH, angle)
 
+    def handle_bar(self, angle: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+        """(start, end) (3,) world points [m] of the handle's axis on the -x side, from the
+        leaf's -x face to the bar's end (`handle`), with the leaf at hinge ``angle`` [rad]."""
+        return self._on_handle_axis(self.thickness / 2.0, angle), self.handle(angle)
+
     def handle_centre(self, angle: float = 0.0) -> np.ndarray:
         """(3,) world position of the middle of the handle's visible part on the -x face [m],
         on the bar's axis halfway from the face to the tip of its end cap, with the leaf at
