@@ -16,11 +16,12 @@ from locoman.robots import Robot
 from locoman.scenarios.door import DoorScenario
 from locoman.sim import Ball, Door
 
-HANDLE_ERROR = 0.015
+HANDLE_ERROR = 0.02
 """[m] bound on one measurement of the handle's reference point at 0.5 to 1.6 m (the approach:
-the door starts 1.2 to 2.0 m ahead, 1.5 m by default). The ball's largest error at 1.5 m on
-the same renders is 0.9 cm (docs/perception.md); the handle's blob has a fifteenth of the
-ball's pixels (about 40 px^2 at 1.5 m), its centroid noisier: measured at most 0.5 cm here."""
+the door starts 1.2 to 2.0 m ahead, 1.5 m by default). The ball's largest error on the same
+renders is 0.9 cm at 1.5 m and 2.4 cm at 2 m (docs/perception.md); the handle's blob has a
+fifteenth of the ball's pixels (about 40 px^2 at 1.5 m), and over 90 random placements at 0.5
+to 2 m its largest error was 1.7 cm (mean 0.4 to 0.7 cm); straight ahead, as here, 0.5 cm."""
 OUT_OF_SIGHT = Ball(position=(-3.0, 0.0, 0.1))  # the stage's ball, behind the robot
 
 

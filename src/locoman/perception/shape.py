@@ -72,10 +72,10 @@ class RoundShape(TargetShape):
 
 @dataclass(frozen=True)
 class BarShape(TargetShape):
-    """A bar (a capsule seen from any side: a rounded rectangle). The handle's bar on MuJoCo
-    renders at 0.5 to 2 m fills 0.72 to 0.88 of its smallest rotated rectangle (the rounded
-    ends and the pixel grid's staircase on a 6 x 10 px blob); a thin diagonal strand of clutter
-    or a blob cut by a hand fills less."""
+    """A bar (a capsule seen from any side: a rounded rectangle). The door's handle on MuJoCo
+    renders at 0.5 to 2.5 m fills 0.71 to 0.93 of its smallest rotated rectangle (less than 1:
+    the rounded ends and the pixel grid's staircase on a 6 x 10 px blob); a ragged strand of
+    clutter fills less."""
 
     min_fill: float = 0.65
 

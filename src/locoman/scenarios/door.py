@@ -48,7 +48,9 @@ OPEN_STEP = 15.0
 """[deg] the leaf turns this much per segment of the pull."""
 HANDLE_SIZE_MISMATCH = 0.3
 """[px] largest difference of the handle's apparent sizes in the two images (the stereo size
-check of `CameraEstimator`): ..."""
+check of `CameraEstimator`, `TargetModel.max_size_mismatch`): the whole bar on MuJoCo renders
+at 0.5 to 2 m differs by up to 0.25 px (the two cameras see a short bar from slightly different
+sides), more than a ball's 0.07 px."""
 LEAF_CLEARANCE = 0.04
 """[m] the leaf's rectangle is grown by this much for the footprints (the approach planner's,
 on top of its own footprint margin, and the pull's); less than the handle's reach off the face,
