@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from locoman.errors import InvalidInput, RendererUnavailable
-from locoman.perception import CameraEstimator, TargetModel, TrackStatus
+from locoman.perception import BALL, CameraEstimator, TargetModel, TrackStatus, make_estimator
 from locoman.perception.stage import BallStage, camera_poses, gaze_posture
 from locoman.planning import FootstepPlanner
 from locoman.robots import Robot
@@ -129,3 +129,16 @@ def test_bad_target_model(scenario):
         TargetModel(color, offset=np.zeros(2))
     with pytest.raises(InvalidInput, match=r"^target max_size_mismatch must be > 0 px, got 0"):
         TargetModel(color, max_size_mismatch=0.0)
+
+
+def test_noisy_perception_measures_where_the_cameras_would_look(head_poses):
+    """``noisy`` puts its noise and its view check on the target's seen point: an object whose
+    own position is out of view but whose offset point is in view is measured, near its
+    position."""
+    position = np.array([2.0, -3.0, 0.1])  # 3 m to the right: out of view
+    offset = TargetModel(BALL.color, offset=np.array([0.0, 3.0, 0.0]))  # seen straight ahead
+    assert not make_estimator("noisy", seed=0).update(0.0, position, None, head_poses).found
+    estimate = make_estimator("noisy", seed=0, target=offset).update(
+        0.0, position, None, head_poses
+    )
+    assert estimate.found and estimate.error < 0.02

@@ -201,12 +201,15 @@ class IdealEstimator(Estimator):
 
 
 class NoisyEstimator(Estimator):
-    """Ground truth plus stereo noise, when both cameras see the target, then filtered.
+    """Ground truth plus stereo noise, when both cameras see the target, then filtered. The
+    noise and the view are those of the point the cameras would measure (the truth plus the
+    target's offset, `TargetModel.seen_point`: a door's handle, not its hinge).
 
     Args:
         noise: calibration of the noise model (defaults when None).
         seed: seed of the noise generator (numpy ``default_rng``).
         filter_params: tuning of the target filter.
+        target: the target the cameras would see (the ball `BALL`, no offset, when None).
         rate, camera: as for `Estimator`.
     """
 
@@ -218,10 +221,12 @@ class NoisyEstimator(Estimator):
         noise: NoiseParams | None = None,
         seed: int | None = None,
         filter_params: FilterParams | None = None,
+        target: TargetModel | None = None,
         rate: float = 10.0,
         camera: CameraModel | None = None,
     ):
         super().__init__(rate=rate, camera=camera)
+        self.target = target if target is not None else BALL
         self.noise = noise if noise is not None else NoiseParams()
         self.rng = np.random.default_rng(seed)
         self.filter = TargetFilter(params=filter_params)
@@ -233,13 +238,13 @@ class NoisyEstimator(Estimator):
         poses: tuple[Pose, Pose] | None,
         occluders: tuple[np.ndarray, np.ndarray] | None = None,
     ) -> Measurement:
-        p = _require(truth, "noisy", "truth_world")
+        p = self.target.seen_point(_require(truth, "noisy", "truth_world"))
         left, right = _require(poses, "noisy", "camera_poses")
         if not all(self.camera.in_image(self.camera.project(p, T)) for T in (left, right)):
             return None
         model = _noise_model(self.camera, self.noise, left, right)
         rig = rig_pose(left, right)
-        return model.sample(p, rig, self.rng), model.covariance(p, rig)
+        return model.sample(p, rig, self.rng) - self.target.offset, model.covariance(p, rig)
 
 
 class CameraEstimator(Estimator):
@@ -363,12 +368,17 @@ def make_estimator(
     target: TargetModel | None = None,
 ) -> Estimator:
     """The estimator called ``name`` (one of `ESTIMATORS`); options that do not apply to it
-    (``seed`` and ``noise`` for ``ideal``, ``target`` for all but ``camera``) are ignored."""
+    (``seed``, ``noise`` and ``target`` for ``ideal``) are ignored."""
     if name == "ideal":
         return IdealEstimator(rate=rate, camera=camera)
     if name == "noisy":
         return NoisyEstimator(
-            noise=noise, seed=seed, filter_params=filter_params, rate=rate, camera=camera
+            noise=noise,
+            seed=seed,
+            filter_params=filter_params,
+            target=target,
+            rate=rate,
+            camera=camera,
         )
     if name == "camera":
         return CameraEstimator(
