@@ -3,11 +3,14 @@
 At each due update (`Estimator.due`), the camera poses come from the measured configuration
 through the robot model (its ``left_camera`` and ``right_camera`` frames), the images are
 rendered only when the estimator needs them (`StereoCameras` on MuJoCo; on the kinematic
-simulator, which renders nothing, a ray-traced scene of the ball on a tiled floor,
-`ball_on_ground`), and the estimate is recorded with the ground truth, its error, and whether
-the true target was inside both images. MuJoCo also renders where the robot sees its own body
-(its feet as it walks, its arm and hand as it reaches): the estimator takes those pixels as
-occluders (`CamShiftTracker`).
+simulator, which renders nothing, a ray-traced scene: the target's `TargetModel.scene`, by
+default the ball on a tiled floor, `ball_on_ground`), and the estimate is recorded with the
+ground truth, its error, and whether the true target was inside both images. The camera
+pipeline looks for the scenario's `TargetModel` (the orange ball, a door's green handle bar);
+the point it sees, whose view is recorded, is the object's position plus the target's offset
+(`TargetModel.seen_point`). MuJoCo also renders where the robot sees its own body (its feet as
+it walks, its arm and hand as it reaches): the estimator takes those pixels as occluders
+(`CamShiftTracker`).
 """
 
 from __future__ import annotations
@@ -18,7 +21,7 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
-from locoman.perception import CameraModel
+from locoman.perception import BALL, CameraModel, TargetModel
 from locoman.perception.pipeline import Estimate, make_estimator
 from locoman.perception.stage import camera_poses
 from locoman.perception.synthetic import ball_on_ground
@@ -48,7 +51,9 @@ class Perception:
         name: ``ideal``, ``noisy`` or ``camera`` (`make_estimator`).
         simulator: where the robot and the object are.
         target_object: the object's name in the simulator.
-        radius: the object's radius, for the kinematic simulator's synthetic images [m].
+        target: what the camera pipeline looks for (the orange ball `BALL` when None).
+        radius: the object's radius, for the kinematic simulator's synthetic images of a ball
+            (a target without its own `TargetModel.scene`) [m].
         rate: perception updates per second of simulated time [Hz].
         seed: seed of the perception noise (and of the synthetic images' pixel noise).
     """
@@ -59,6 +64,7 @@ class Perception:
         simulator: Simulator,
         target_object: str,
         *,
+        target: TargetModel | None = None,
         radius: float,
         rate: float = 10.0,
         seed: int = 0,
@@ -71,7 +77,10 @@ class Perception:
         self.camera = CameraModel.from_description(
             self.robot.description, width=width, height=height
         )
-        self.estimator = make_estimator(name, rate=rate, camera=self.camera, seed=seed)
+        self.target = target if target is not None else BALL
+        self.estimator = make_estimator(
+            name, rate=rate, camera=self.camera, seed=seed, target=self.target
+        )
         self._data = self.robot.model.createData()  # the controller owns robot.data
         self._stereo: StereoCameras | None = None
         if self.estimator.needs_images and isinstance(simulator, MujocoSim):
@@ -91,7 +100,8 @@ class Perception:
         poses = self.camera_poses()
         images, masks = self._images(truth, poses) if self.estimator.needs_images else (None, None)
         estimate = self.estimator.update(t, truth, images, poses, masks)
-        seen = all(bool(self.camera.in_image(self.camera.project(truth, T))) for T in poses)
+        point = self.target.seen_point(truth)
+        seen = all(bool(self.camera.in_image(self.camera.project(point, T))) for T in poses)
         self.updates.append(PerceptionUpdate(estimate, seen))
         return estimate
 
@@ -108,7 +118,10 @@ class Perception:
         if self._stereo is not None:
             capture = self._stereo.capture()
             return [capture.left, capture.right], list(self._stereo.self_masks())
-        scene = ball_on_ground(truth, radius=self.radius)
+        if self.target.scene is not None:
+            scene = self.target.scene(truth)
+        else:
+            scene = ball_on_ground(self.target.seen_point(truth), radius=self.radius)
         return [scene.render(self.camera, T, rng=self.rng) for T in poses], None
 
     def close(self) -> None:
