@@ -378,6 +378,8 @@ class Balloon(SceneObject):
         radius: [m].
         rubber_mass: mass beyond the enclosed air [kg].
         drag_coefficient: of a sphere (about 0.47).
+        scripted: its flight is computed outside MuJoCo (`BalloonFlight`) and written every
+            control period: no contacts, its weight compensated, no air forces here.
     """
 
     name: str = "balloon"
@@ -386,6 +388,7 @@ class Balloon(SceneObject):
     rubber_mass: float = 0.005
     drag_coefficient: float = 0.47
     rgba: RGBA = (0.1, 0.35, 1.0, 1.0)
+    scripted: bool = False
 
     def __post_init__(self) -> None:
         _positive(
@@ -418,6 +421,7 @@ class Balloon(SceneObject):
     def add_to(self, spec: mujoco.MjSpec) -> None:
         body = add(spec.worldbody.add_body, name=self.name, pos=list(self.position))
         body.add_freejoint().name = self.name
+        contacts = {"contype": 0, "conaffinity": 0} if self.scripted else {}
         add(
             body.add_geom,
             name=self.name,
@@ -425,9 +429,14 @@ class Balloon(SceneObject):
             size=[self.radius, 0.0, 0.0],
             mass=self.displaced_air + self.rubber_mass,
             rgba=list(self.rgba),
+            **contacts,
         )
+        if self.scripted:
+            body.gravcomp = 1.0
 
     def air_forces(self, model: mujoco.MjModel, data: mujoco.MjData, *, wind: np.ndarray) -> None:
+        if self.scripted:
+            return
         dof = model.jnt_dofadr[model.body(self.name).jntadr[0]]
         relative = data.qvel[dof : dof + 3] - wind
         area = math.pi * self.radius**2

@@ -1,0 +1,61 @@
+"""The balloon's flight model and its wind schedule."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from locoman.errors import InvalidInput
+from locoman.sim.balloon_flight import MAX_WIND, BalloonFlight, WindSchedule
+from locoman.sim.objects import Balloon
+
+BALLOON = Balloon(position=(1.0, 0.0, 2.5), radius=0.13, rubber_mass=1e-4, scripted=True)
+
+
+def test_it_falls_at_the_analytic_terminal_speed_in_still_air():
+    flight = BalloonFlight(BALLOON, WindSchedule())
+    v_t = BALLOON.terminal_speed()
+    g_net = 9.81 * BALLOON.rubber_mass / flight.mass
+    flight.advance(1.0)  # from rest: v(t) = v_t tanh(g' t / v_t)
+    assert -flight.velocity[2] == pytest.approx(v_t * math.tanh(g_net / v_t), rel=1e-3)
+    flight.advance(30.0)
+    assert -flight.velocity[2] == pytest.approx(v_t, rel=1e-3)
+    assert np.allclose(flight.velocity[:2], 0.0)
+    assert 0.2 < v_t < 0.4
+
+
+def test_its_horizontal_velocity_converges_to_a_wind_step():
+    flight = BalloonFlight(BALLOON, WindSchedule([(2.0, 0.3, -0.2)]))
+    flight.advance(2.0)
+    assert np.allclose(flight.velocity[:2], 0.0)
+    flight.advance(3.0)
+    assert 0.0 < flight.velocity[0] < 0.3 and -0.2 < flight.velocity[1] < 0.0
+    flight.advance(40.0)
+    assert flight.velocity[:2] == pytest.approx([0.3, -0.2], abs=1e-3)
+    # the vertical terminal speed is unchanged by a horizontal wind only at the limit
+    assert -flight.velocity[2] == pytest.approx(BALLOON.terminal_speed(), rel=2e-2)
+
+
+def test_the_schedule_holds_each_wind_from_its_time_on():
+    wind = WindSchedule([(1.0, 0.2, 0.0), (3.0, 0.0, -0.1)])
+    assert wind.at(0.5).tolist() == [0.0, 0.0, 0.0]
+    assert wind.at(1.0).tolist() == [0.2, 0.0, 0.0]
+    assert wind.at(2.9).tolist() == [0.2, 0.0, 0.0]
+    assert wind.at(10.0).tolist() == [0.0, -0.1, 0.0]
+
+
+@pytest.mark.parametrize(
+    ("changes", "message"),
+    [
+        ([(-1.0, 0.1, 0.0)], "wind time must be >= 0 s, got -1"),
+        ([(1.0, math.nan, 0.0)], "a wind change needs 3 finite numbers T VX VY"),
+        ([(1.0, 0.1)], "a wind change needs 3 finite numbers T VX VY"),
+        ([(2.0, 0.1, 0.0), (1.0, 0.0, 0.0)], "wind times must increase, got 1 s after 2 s"),
+        ([(0.0, MAX_WIND, 1.0)], f"is above the maximum {MAX_WIND:g} m/s"),
+    ],
+)
+def test_a_bad_schedule_is_refused_with_its_reason(changes, message):
+    with pytest.raises(InvalidInput, match=message.replace("(", r"\(")):
+        WindSchedule(changes)
