@@ -43,7 +43,7 @@ class WindSchedule:
     """
 
     def __init__(self, changes: Iterable[Sequence[float]] = ()):
-        rows = []
+        rows: list[tuple[float, float, float]] = []
         for change in changes:
             values = tuple(float(v) for v in change)
             if len(values) != 3 or not all(math.isfinite(v) for v in values):
