@@ -129,7 +129,7 @@ def test_left_hand_and_polygon_obstacle(planner):
         (
             {"target": (1, 0, 1), "hand": "middle"},
             UnknownChoice,
-            "unknown hand 'middle'; valid: left, right",
+            "unknown hand 'middle'; valid: left, right, both",
         ),
         (
             {"target": (1, 0, 1), "support": "both"},

@@ -122,3 +122,11 @@ def test_self_collision_task(robot, check):
 )
 def test_regularization_and_bound_tasks(robot, check, task_factory):
     check(task_factory(robot), 8, 3)
+
+
+@pytest.mark.parametrize("n_links", [0, 2])
+def test_both_hands_task(robot, check, n_links):
+    from locoman.tasks.both_hands import BothHandsTask
+
+    f = check(BothHandsTask(robot, target=np.array([0.6, 0.1, 1.0]), spacing=0.3), 7, n_links)
+    assert f.shape == (6,)

@@ -39,10 +39,11 @@ from locoman.control.state import robot_state
 from locoman.errors import InvalidInput, UnknownChoice
 from locoman.robots import SIDES, Robot
 from locoman.tasks.angular_momentum import AngularMomentumTask
+from locoman.tasks.both_hands import HANDS, hand_task
 from locoman.tasks.com import ComTask
 from locoman.tasks.frame_pose import FramePoseTask
 from locoman.tasks.gaze import GazeTask
-from locoman.tasks.hand import HandTask, Orientation
+from locoman.tasks.hand import Orientation
 from locoman.tasks.posture import PostureTask
 from locoman.tasks.sole import yaw_rotation
 from locoman.walking import WalkSample
@@ -62,7 +63,8 @@ class ControlStep:
         q_des: (nq,) ``integrate(q, v dt)``, the next configuration.
         hand_active: True once the hand task has entered the stack.
         errors: norm of each task's error at ``q`` by task name [m or rad]; ``hand`` is the
-            palm point's distance to its target (inf without a target) even while inactive.
+            palm point's distance to its target (the norm of both palms' position errors for
+            both hands; inf without a target) even while inactive.
         time_ms: wall time of the tick [ms].
     """
 
@@ -79,7 +81,7 @@ class WholeBodyController:
 
     Args:
         robot: the robot.
-        hand: the reaching hand, ``left`` or ``right``.
+        hand: the reaching hand, ``left``, ``right`` or ``both`` (`BothHandsTask`).
         law: ``"projected"`` (eq. 11-13, damped) or ``"hqp"`` (joint limits as bounds).
         gains: task gains (`Gains()` when None).
         dt: control period [s] (200 Hz by default).
@@ -103,8 +105,8 @@ class WholeBodyController:
         ramp: float = 1.0,
         backend: str = "daqp",
     ):
-        if hand not in SIDES:
-            raise UnknownChoice("hand", hand, SIDES)
+        if hand not in HANDS:
+            raise UnknownChoice("hand", hand, HANDS)
         if not (np.isfinite(dt) and dt > 0):
             raise InvalidInput(f"dt must be a positive number of seconds, got {dt}")
         self.robot = robot
@@ -116,7 +118,7 @@ class WholeBodyController:
         g = self.gains
         self.feet = {side: FramePoseTask(robot, robot.sole_frame(side)) for side in SIDES}
         self.com = ComTask()
-        self.hand = HandTask(robot, hand)
+        self.hand = hand_task(robot, hand)
         self.gaze = GazeTask(robot)
         self.posture = PostureTask(robot)
         self._hand = StackTask(self.hand, gain=g.hand)
@@ -246,7 +248,8 @@ class WholeBodyController:
         self._v = v
         q_des = self.robot.integrate(q, v * self.dt)
         errors = {e.name: _norm(e.error) for level in self.levels for e in level.tasks}
-        errors["hand"] = _norm(self._hand.error[:3]) if self._hand_armed else math.inf
+        e_hand = self._hand.error[: self.hand.position_rows]
+        errors["hand"] = _norm(e_hand) if self._hand_armed else math.inf
         self._k += 1
         return ControlStep(
             t=t,

@@ -2,10 +2,11 @@
 
 The goal stance puts a nominal reach point (palm target in the stance frame) on the target:
 0.30 m ahead at table height, up to 0.60 m near the ground where the robot bends over (the
-arm then clears the legs), 0.22 m to the hand's side. When obstacles block the straight walk,
-candidate stances around the target are tried (reach shortened, approach direction turned by
-up to 60 degrees), each reached along its shortest grid path, and the walk with the fewest
-steps wins; a second walk, whose steps keep the soles off the obstacles, is the fallback.
+arm then clears the legs), 0.22 m to the hand's side (straight ahead for both hands). When
+obstacles block the straight walk, candidate stances around the target are tried (reach
+shortened, approach direction turned by up to 60 degrees), each reached along its shortest grid
+path, and the walk with the fewest steps wins; a second walk, whose steps keep the soles off
+the obstacles, is the fallback.
 """
 
 from __future__ import annotations
@@ -25,7 +26,7 @@ GRID_RESOLUTION = 0.1  # [m], cells of the detour search
 def reach_point(height: float, hand: str) -> np.ndarray:
     """(2,) nominal palm target in the goal stance frame for a target at ``height`` [m]."""
     ahead = 0.30 + 0.30 * float(np.clip((0.9 - height) / 0.8, 0.0, 1.0))
-    return np.array([ahead, -0.22 if hand == "right" else 0.22])
+    return np.array([ahead, {"right": -0.22, "left": 0.22}.get(hand, 0.0)])
 
 
 def segment_clearance(o: Obstacle, a: np.ndarray, b: np.ndarray) -> float:

@@ -35,7 +35,8 @@ class RobotFrames:
         sole_offset: sole centre in that parent frame, by side [m].
         sole_length: sole rectangle length [m].
         sole_width: sole rectangle width [m].
-        hand_frame: URDF parent frame of the palm frame of the planned hand.
+        hand_frame: URDF parent frame of the palm frame of the planned hand (of the right
+            one for both hands: the left mirrors it).
         hand_offset: palm point in that parent frame [m].
         step_limits: step limits of a left step (a right step mirrors dy and dyaw).
     """
@@ -54,7 +55,7 @@ class RobotFrames:
         """The frames of ``robot`` for a plan with ``hand``."""
         frames = robot.description.frames
         soles = {side: frames[robot.sole_frame(side)] for side in ("left", "right")}
-        palm = frames[robot.palm_frame(hand)]
+        palm = frames[robot.palm_frame("right" if hand == "both" else hand)]
         return RobotFrames(
             joint_names=list(robot.joint_names),
             sole_frame={side: spec.parent for side, spec in soles.items()},
@@ -76,7 +77,7 @@ class Plan:
             deadline in a state where every constraint holds, the palm not yet on the target).
         reason: one line saying why when unreachable, else ``""``.
         target: (3,) palm point target in the world [m].
-        hand: ``left`` or ``right``.
+        hand: ``left``, ``right`` or ``both``.
         orientation: None, ``"palm_down"`` or a (3, 3) rotation of the palm frame.
         footsteps: the two current feet (the other foot, then the support foot), then the
             planned steps in order. When unreachable: the two current feet only.

@@ -53,6 +53,7 @@ from locoman.tasks import (
     StepLimitsTask,
     Task,
 )
+from locoman.tasks.both_hands import HANDS, BothHandsTask, hand_task
 from locoman.tasks.hand import Orientation, validate_orientation, validate_point
 
 GUESSES = ("auto", "walk", "straight", "none")
@@ -116,7 +117,7 @@ class _Run:
     """One planning run: the augmented robot, its task levels, the history of the chain."""
 
     aug: AugmentedRobot
-    hand: HandTask
+    hand: HandTask | BothHandsTask
     obstacles: ObstacleClearanceTask
     levels: list[list[Task]]
     history: list[np.ndarray] = field(default_factory=list)
@@ -228,6 +229,7 @@ class FootstepPlanner:
             clearance=clearance + self.obstacle_margin + 0.03,
         )
         self.reach_height = {side: reach_height(robot, side) for side in SIDES}
+        self.reach_height["both"] = min(self.reach_height.values())
 
     # -- public API ------------------------------------------------------------------------
     def plan(
@@ -244,7 +246,8 @@ class FootstepPlanner:
 
         Args:
             target: (3,) palm point target in the world [m].
-            hand: ``left`` or ``right``.
+            hand: ``left``, ``right`` or ``both`` (`BothHandsTask`: ``target`` is then the
+                palms' midpoint, and no orientation can be asked).
             obstacles: ground obstacles that no footprint may touch.
             orientation: None, ``"palm_down"`` (the hand points at the ground) or a (3, 3)
                 rotation of the palm frame.
@@ -253,7 +256,8 @@ class FootstepPlanner:
             support: current support foot (footprint 0, it does not move). Default: the right
                 foot when the target lies more than 45 degrees to the left of the current
                 heading (the left foot steps first, turning left), the left foot when more
-                than 45 degrees to the right, else the foot opposite to the hand.
+                than 45 degrees to the right, else the foot opposite to the hand (the left
+                one for both hands).
 
         Returns:
             a `Plan`; ``status`` is ``"unreachable"`` with a one-line ``reason`` when no plan
@@ -264,8 +268,8 @@ class FootstepPlanner:
         """
         t0 = time.perf_counter()
         p_target = validate_point(target, "target")
-        if hand not in SIDES:
-            raise UnknownChoice("hand", hand, SIDES)
+        if hand not in HANDS:
+            raise UnknownChoice("hand", hand, HANDS)
         q0 = self._validate_start(q_start)
         feet = self._feet(q0)
         stance = stance_of(feet["left"], feet["right"])
@@ -319,8 +323,8 @@ class FootstepPlanner:
         """
         t0 = time.perf_counter()
         p_target = validate_point(target, "target")
-        if hand not in SIDES:
-            raise UnknownChoice("hand", hand, SIDES)
+        if hand not in HANDS:
+            raise UnknownChoice("hand", hand, HANDS)
         run = self._run(chain, p_target, hand, obstacles, orientation, locked=locked)
         feet = {chain.support_side: chain.support, other_side(chain.support_side): chain.other}
         stance = stance_of(feet["left"], feet["right"])
@@ -344,7 +348,7 @@ class FootstepPlanner:
         clearance = ObstacleClearanceTask(
             self.sole, obstacles=obstacles, margin=self.obstacle_margin
         )
-        hand_task = HandTask(self.robot, hand, target=target, orientation=R_target)
+        task = hand_task(self.robot, hand, target=target, orientation=R_target)
         bounds: list[Task] = [self.joint_limits, self.step_limits]
         if locked:
             bounds.append(LockedLinksTask(locked))
@@ -354,11 +358,11 @@ class FootstepPlanner:
             [self.self_collision],
             [self.separation, clearance],
             list(self.soles),
-            [hand_task],
+            [task],
             [GazeTask(self.robot, target=target)],
             [self.posture, self.nominal_step],
         ]
-        return _Run(AugmentedRobot(self.robot, chain), hand_task, clearance, levels, locked=locked)
+        return _Run(AugmentedRobot(self.robot, chain), task, clearance, levels, locked=locked)
 
     # -- input -------------------------------------------------------------------------------
     def _validate_start(self, q_start: np.ndarray | None) -> np.ndarray:
@@ -707,7 +711,7 @@ def _default_support(stance: np.ndarray, target: np.ndarray, hand: str) -> str:
         return "right"
     if bearing < -np.pi / 4:
         return "left"
-    return other_side(hand)
+    return other_side(hand) if hand in SIDES else "left"
 
 
 def _scaled(rows: Rows, gain: float, limit: float) -> Rows:

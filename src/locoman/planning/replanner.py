@@ -23,6 +23,7 @@ from locoman.planning.plan import Footstep, Plan
 from locoman.planning.planner import FootstepPlanner
 from locoman.planning.prune import without_pair
 from locoman.tasks import Obstacle, ObstacleClearanceTask
+from locoman.tasks.both_hands import palm_point
 from locoman.tasks.hand import validate_point
 
 STRATEGIES = ("full", "frozen", "timeout", "stop-and-go")
@@ -268,7 +269,7 @@ class Replanner:
         if full:
             robot = self.planner.robot
             robot.forward(plan.final_q)
-            palm = robot.data.oMf[robot.frame_id(robot.palm_frame(plan.hand))].translation
+            palm = palm_point(robot, robot.data, plan.hand)
             self.posture = FrozenPosture.of(plan.final_q, poses, palm, plan.com)
 
     def __repr__(self) -> str:

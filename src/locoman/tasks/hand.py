@@ -65,6 +65,7 @@ class HandTask(Task):
     """
 
     name = "hand"
+    position_rows = 3  # the first rows, of the palm position
 
     def __init__(
         self,
