@@ -11,7 +11,7 @@ from locoman.errors import InvalidInput
 from locoman.sim.balloon_flight import MAX_WIND, BalloonFlight, WindSchedule
 from locoman.sim.objects import Balloon
 
-BALLOON = Balloon(position=(1.0, 0.0, 2.5), radius=0.13, rubber_mass=1e-4, scripted=True)
+BALLOON = Balloon(position=(1.0, 0.0, 2.5), radius=0.13, rubber_mass=6.2e-5, scripted=True)
 
 
 def test_it_falls_at_the_analytic_terminal_speed_in_still_air():

@@ -20,6 +20,7 @@ import numpy as np
 from locoman.errors import InvalidInput, UnknownChoice
 from locoman.robots import Robot
 from locoman.scenarios.ball import BallScenario
+from locoman.scenarios.balloon import BalloonScenario
 from locoman.scenarios.disturbances import ObjectMove, StepDrift
 from locoman.scenarios.door import DoorScenario
 from locoman.scenarios.result import Replan, RunResult, Trace
@@ -37,6 +38,7 @@ REPLANS = ("full", "frozen", "timeout", "stop-and-go")
 
 SCENARIOS: dict[str, type[Scenario]] = {
     "ball": BallScenario,
+    "balloon": BalloonScenario,
     "door": DoorScenario,
     "wall": WallScenario,
 }
@@ -47,19 +49,27 @@ def make_scenario(
     *,
     target: Sequence[float] | np.ndarray | None = None,
     placement: int | None = None,
+    **options: object,
 ) -> Scenario:
     """The scenario ``name``; ``target`` is its object's position (the ball's centre) [m], or
-    ``placement`` a seed that places it at random within the scenario's documented ranges."""
+    ``placement`` a seed that places it at random within the scenario's documented ranges;
+    ``options`` are the scenario's own (`Scenario.options`, e.g. the balloon's ``wind``), None
+    for its default."""
     if name not in SCENARIOS:
         raise UnknownChoice("scenario", name, sorted(SCENARIOS))
     cls = SCENARIOS[name]
+    given = {key: value for key, value in options.items() if value is not None}
+    for key in given:
+        if key not in cls.options:
+            raise InvalidInput(f"--{key} is not an option of the {name} scenario")
     if placement is not None:
         if target is not None:
             raise InvalidInput("give either a target or a random placement, not both")
-        return cls.randomized(placement)
+        return cls.randomized(placement, **given)
     if target is None:
-        return cls()
-    return cls(center=target)  # type: ignore[call-arg]  # every scenario takes its object's centre
+        return cls(**given)
+    # every scenario takes its object's centre
+    return cls(center=target, **given)  # type: ignore[call-arg]
 
 
 def make_simulator(name: str, robot: Robot, scenario: Scenario) -> Simulator:
@@ -90,11 +100,12 @@ def run_scenario(
     robot: Robot | None = None,
     video: str | Path | None = None,
     placement: int | None = None,
+    wind: Sequence[Sequence[float]] | None = None,
 ) -> RunResult:
     """Run scenario ``name`` end to end and return its `RunResult`.
 
     Args:
-        name: ``ball``.
+        name: a scenario of `SCENARIOS` (``ball``, ``balloon``, ``door``, ``wall``).
         sim: ``kinematic`` or ``mujoco``.
         perception: ``ideal`` (ground truth), ``noisy`` (ground truth plus stereo noise,
             filtered) or ``camera`` (the stereo images, CAMShift, triangulation, filtered).
@@ -110,6 +121,8 @@ def run_scenario(
             ranges (instead of ``target``).
         video: an MP4 file to render the run into, from the camera following the robot with
             the footprints drawn (MuJoCo only; `VideoRecorder`).
+        wind: the balloon's wind changes ``(t, vx, vy)`` [s, m/s] (`WindSchedule`; None: the
+            scenario's default).
 
     Raises:
         InvalidInput: an unknown or not yet available option, a bad target, move or drift.
@@ -126,7 +139,7 @@ def run_scenario(
             raise InvalidInput(f"--move needs 2 numbers (DX DY) [m], got {len(move)}")
         object_move = ObjectMove(float(move[0]), float(move[1]), float(move_at))
     step_drift = StepDrift(drift, seed=seed)  # validates drift
-    scenario = make_scenario(name, target=target, placement=placement)
+    scenario = make_scenario(name, target=target, placement=placement, wind=wind)
     robot = Robot() if robot is None else robot
     if video is not None and sim != "mujoco":
         raise InvalidInput(f"a video needs the mujoco simulator, not {sim}")
@@ -159,6 +172,7 @@ __all__ = [
     "SCENARIOS",
     "SIMS",
     "BallScenario",
+    "BalloonScenario",
     "DoorScenario",
     "ObjectMove",
     "Replan",

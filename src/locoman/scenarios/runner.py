@@ -66,10 +66,11 @@ from locoman.scenarios.online import OnlinePlan, walk_step
 from locoman.scenarios.perceive import Perception
 from locoman.scenarios.phase import AfterGrasp
 from locoman.scenarios.result import Replan, RunResult, Trace
-from locoman.scenarios.scenario import Scenario
+from locoman.scenarios.scenario import Scenario, Verdict
 from locoman.sim.object_motion import set_object_state
 from locoman.sim.objects import ObjectState
 from locoman.sim.protocol import Simulator
+from locoman.tasks.both_hands import palm_point
 from locoman.tasks.com_polygon import edge_distances
 from locoman.walking import Footstep as WalkFootstep
 from locoman.walking import PatternGenerator, StepTiming, WalkSample
@@ -136,13 +137,12 @@ class _Recorder:
         self.robot = robot
         self.data = robot.model.createData()  # the controller owns robot.data
         self.soles = {side: robot.frame_id(robot.sole_frame(side)) for side in SIDES}
-        self.palms = {side: robot.frame_id(robot.palm_frame(side)) for side in SIDES}
         self.rows: dict[str, list] = {name: [] for name in Trace.__dataclass_fields__}
 
-    def palm(self, q: np.ndarray, side: str) -> np.ndarray:
-        """(3,) world position of the ``side`` palm point at ``q`` [m]."""
+    def palm(self, q: np.ndarray, hand: str) -> np.ndarray:
+        """(3,) world position of the ``hand``'s palm point at ``q`` (`palm_point`) [m]."""
         pin.framesForwardKinematics(self.robot.model, self.data, q)
-        return np.array(self.data.oMf[self.palms[side]].translation)
+        return palm_point(self.robot, self.data, hand)
 
     def sole_pose(self, q: np.ndarray, side: str) -> Footstep:
         """Where the ``side`` sole is at ``q``: centre on the ground and heading."""
@@ -284,7 +284,7 @@ def run(
     goal = _sighted(scenario, sensing, estimate)
     trigger = ReplanTrigger()  # its first update, once the target is in sight, asks a replan
     if goal is not None and estimate is not None:
-        trigger.update(0.0, goal, estimate.covariance)
+        trigger.update(0.0, _grasp_point(scenario, goal), estimate.covariance)
     else:
         goal = scenario.assumed_position()  # hidden: head for where it should be
     if goal is None:
@@ -320,14 +320,21 @@ def run(
     task_error, grasp_point = _task_error(scenario, simulator)
     status = simulator.status
     reason = loop.reason
-    if not reason and task_error > scenario.tolerance:
+    measured: dict[str, float] = {}
+    if loop.verdict is not None:  # the scenario judged the run from the world
+        task_error = loop.verdict.task_error
+        measured.update(loop.verdict.extra)
+    elif not reason and task_error > scenario.tolerance:
         reason = (
             f"the palm ends {task_error * 100:.1f} cm from the grasp point "
             f"(tolerance {scenario.tolerance * 100:.1f} cm)"
         )
-    grasped = not status.fallen and simulator.grasp(scenario.hand, scenario.target_object)
+    grasped = (
+        not status.fallen
+        and loop.verdict is None
+        and simulator.grasp(scenario.hand, scenario.target_object)
+    )
     footsteps = loop.footsteps
-    measured: dict[str, float] = {}
     if not reason and loop.transfer is not None:
         phase = AfterGrasp(
             simulator,
@@ -384,6 +391,7 @@ class _Loop:
     wall_time: float
     q_ref: np.ndarray
     transfer: ReachTransfer | None
+    verdict: Verdict | None
 
 
 def _ready(robot: Robot, recorder: _Recorder, settings: RunSettings) -> np.ndarray:
@@ -404,12 +412,13 @@ def _xy(footstep: Footstep) -> np.ndarray:
 
 
 def _task_error(scenario: Scenario, simulator: Simulator) -> tuple[float, np.ndarray]:
-    """Distance from the palm point to the grasp point in the simulated world [m], and that
-    grasp point (3,) [m]."""
+    """Distance from the palm point (`palm_point`) to the grasp point in the simulated world
+    [m], and that grasp point (3,) [m]."""
     robot = simulator.robot
-    palm = robot.frame_placement(robot.palm_frame(scenario.hand), simulator.q_measured())
+    robot.forward(simulator.q_measured())
+    palm = palm_point(robot, robot.data, scenario.hand)
     grasp_point = scenario.grasp_point(simulator.object_state(scenario.target_object))
-    return float(np.linalg.norm(palm.translation - grasp_point)), grasp_point
+    return float(np.linalg.norm(palm - grasp_point)), grasp_point
 
 
 def _sighted(
@@ -422,6 +431,12 @@ def _sighted(
     eye = np.mean([pose.translation for pose in perception.camera_poses()], axis=0)
     truth = perception.simulator.object_state(scenario.target_object).position
     return estimate.position if scenario.visible(eye, np.asarray(truth, dtype=float)) else None
+
+
+def _gaze(scenario: Scenario, sensing: _Sensing) -> np.ndarray:
+    """Where to look for the latest goal, from the cameras (`Scenario.gaze_point`) [m]."""
+    eye = np.mean([pose.translation for pose in sensing.perception.camera_poses()], axis=0)
+    return scenario.gaze_point(eye, sensing.goal)
 
 
 def _grasp_point(scenario: Scenario, position: np.ndarray) -> np.ndarray:
@@ -467,12 +482,13 @@ def _walk_and_reach(
     stabilizer = WalkingStabilizer(robot, zc=settings.walk_height, dt=dt)
     q_ref = simulator.q_measured()  # the controller integrates its own configuration
     controller.set_posture(q_ref)  # walk with the upper body as it stands
-    controller.set_gaze_target(sensing.goal)
+    controller.set_gaze_target(_gaze(scenario, sensing))
     footsteps = list(plan.footsteps[:2])
     move_start = np.asarray(simulator.object_state(scenario.target_object).position, dtype=float)
     transfer: ReachTransfer | None = None
     armed = False
     reason = ""
+    verdict = None
     start = time.perf_counter()
     while True:
         t = generator.time
@@ -482,13 +498,14 @@ def _walk_and_reach(
         if estimate is not None:
             palm = recorder.palm(q_ref, scenario.hand)
             goal = _grasp_point(scenario, sensing.goal)
-            hidden = float(np.linalg.norm(palm - goal)) < settings.occluded
+            near = float(np.linalg.norm(palm - goal)) < settings.occluded
+            hidden = scenario.hand_hides_target and near
             seen = _sighted(scenario, sensing.perception, estimate)
             if seen is not None and not hidden:
                 sensing.goal = seen
-                moved = sensing.trigger.update(t, seen, estimate.covariance)
+                moved = sensing.trigger.update(t, _grasp_point(scenario, seen), estimate.covariance)
                 if transfer is None:
-                    controller.set_gaze_target(sensing.goal)
+                    controller.set_gaze_target(_gaze(scenario, sensing))
                     if moved:
                         online.set_target(_grasp_point(scenario, sensing.goal))
             if armed:  # the latest goal, less what the servos leave off the palm
@@ -539,11 +556,16 @@ def _walk_and_reach(
             footsteps.append(recorder.sole_pose(simulator.q_measured(), side))
             held = recorder.sole_pose(q_ref, side)  # where the controller holds it, see above
             online.on_landed(generator.time, in_flight, side, (held.x, held.y, held.yaw))
+        verdict = scenario.watch(simulator)
         if status.fallen:
             reason = f"the robot fell at t = {status.fall_time:.2f} s: {status.fall_reason}"
             break
+        if verdict is not None:
+            reason = verdict.reason
+            break
         if (
-            transfer is not None
+            scenario.ends_when_settled
+            and transfer is not None
             and sample.t >= transfer.end_time
             and controller.activation.ramp.value(sample.t) == 1.0
             and out.errors["hand"] < settings.stop_error
@@ -561,6 +583,7 @@ def _walk_and_reach(
         time.perf_counter() - start,
         q_ref,
         transfer,
+        verdict,
     )
 
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
+from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -13,6 +14,22 @@ from locoman.tasks.hand import Orientation
 
 if TYPE_CHECKING:
     from locoman.scenarios.phase import AfterGrasp, PhaseOutcome
+    from locoman.sim.protocol import Simulator
+
+
+@dataclass(frozen=True)
+class Verdict:
+    """A scenario's judgement that ends the run (`Scenario.watch`).
+
+    Attributes:
+        reason: why the run failed, judged from the simulated world ("" on success).
+        task_error: the run's task error [m] (e.g. the balloon's centre to the palms' midpoint).
+        extra: measured quantities for the result, by name.
+    """
+
+    reason: str
+    task_error: float
+    extra: dict[str, float] = field(default_factory=dict)
 
 
 class Scenario(ABC):
@@ -20,10 +37,16 @@ class Scenario(ABC):
 
     Attributes:
         name: the scenario's name (``locoman run NAME``).
-        hand: ``left`` or ``right``.
+        hand: ``left``, ``right`` or ``both`` (the palms' midpoint goes to the grasp point).
         target_object: name of the scene object the hand goes to.
         orientation: palm orientation at the grasp (see `HandTask`).
         tolerance: largest final distance of the palm point to the grasp point of a success [m].
+        options: names of the scenario's own keyword options (``locoman run`` options such as
+            ``--wind``), taken by its constructor and `randomized`.
+        ends_when_settled: the run ends once the hand has settled on its target (else only at
+            a `watch` verdict, a fall or the time limit).
+        hand_hides_target: the palm near the grasp point hides the object from the cameras
+            (`RunSettings.occluded`).
     """
 
     name: str
@@ -31,6 +54,9 @@ class Scenario(ABC):
     target_object: str
     orientation: Orientation = None
     tolerance: float = 0.01
+    options: tuple[str, ...] = ()
+    ends_when_settled: bool = True
+    hand_hides_target: bool = True
 
     @classmethod
     @abstractmethod
@@ -60,6 +86,19 @@ class Scenario(ABC):
         (True by default: nothing in the scene hides the target)."""
         del eye, point
         return True
+
+    def gaze_point(self, eye: np.ndarray, point: np.ndarray) -> np.ndarray:
+        """Where a camera at ``eye`` (3,) looks while walking to the object estimated at
+        ``point`` (3,) [m]: the object itself by default."""
+        del eye
+        return point
+
+    def watch(self, simulator: Simulator) -> Verdict | None:
+        """Called after every control period of the walk and reach: moves what the scene
+        scripts (e.g. a falling balloon) and returns a `Verdict` to end the run there, judged
+        from the simulated world; None (the default): the run goes on."""
+        del simulator
+        return None
 
     def after_grasp(self, phase: AfterGrasp) -> PhaseOutcome | None:
         """A phase once the hand has reached the target and closed on it (or failed to:

@@ -1,0 +1,195 @@
+"""The balloon scenario: catch a falling balloon between both hands (the paper's IV-B).
+
+A light balloon (`BALLOON`: radius 0.13 m, 0.062 g heavier than the air it displaces, so its
+terminal speed in still air is 0.201 m/s) is let go at rest from ``center`` and falls through a
+wind that changes on a schedule (`WindSchedule`). Its flight is ours (`BalloonFlight`, written
+into the simulator every control period): it passes through everything, and the catch is
+judged geometrically in the simulated world. No dynamics of the balloon is assumed by the
+robot: its goal is the balloon's latest estimated x, y at the catch height ``catch_height``
+(`grasp_point`); the planner puts the midpoint of both palms there, the palms `DEFAULT_SPACING`
+(the balloon's diameter) apart across the stance (``hand="both"``).
+
+The catch is judged in the simulated world (`watch`) when the balloon's centre comes down to
+the height of the palms' midpoint: success if it is then within ``tolerance`` (5 cm) of that
+midpoint, between the palms along their axis, and the palms are no farther apart than the
+balloon's diameter plus twice that tolerance (they hold it); else a miss. The run also fails
+when the robot falls (or the balloon touches the ground first, which a miss precedes).
+
+Ranges (checked, `InvalidInput` outside; `BalloonScenario.randomized` draws within ``RANDOM``):
+
+| parameter | range | default |
+|---|---|---|
+| ``center`` x, y: where it is let go | 0.5 .. 3.0 m, -1.0 .. 1.0 m | 1.2, 0.0 |
+| ``center`` z | 1.5 .. 3.5 m | 2.5 |
+| ``catch_height``: the palms' midpoint height | 0.8 .. 1.2 m | 1.0 |
+| wind changes ``(t, vx, vy)`` | t >= 0 s, increasing; speed <= 5 m/s | `DEFAULT_WIND` |
+
+The balloon's start is taken as known (`assumed_position`: where it is let go) until the
+cameras see it: at the start the head looks straight ahead and the balloon is above its view.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Sequence
+from dataclasses import replace
+
+import numpy as np
+import pinocchio as pin
+
+from locoman.errors import InvalidInput
+from locoman.robots import SIDES
+from locoman.scenarios.scenario import Scenario, Verdict
+from locoman.sim.balloon_flight import BalloonFlight, WindSchedule
+from locoman.sim.objects import Balloon, ObjectState, SceneObject
+from locoman.sim.protocol import Simulator
+from locoman.tasks.hand import validate_point
+
+BALLOON = Balloon(
+    name="balloon",
+    position=(1.2, 0.0, 2.5),
+    radius=0.13,
+    rubber_mass=6.2e-5,
+    rgba=(1.0, 0.3, 0.0, 1.0),  # the ball's orange: the hue the camera tracker follows
+    scripted=True,
+)
+DEFAULT_WIND = ((0.5, 0.0, 0.3), (3.0, 0.0, -0.2), (4.5, 0.0, 0.0))
+"""A 0.3 m/s gust to the robot's left from 0.5 s, a counter-gust from 3 s that stops the
+drift, still air from 4.5 s: the balloon drifts 0.33 m to the left during the walk (by 4.5 s),
+so the plan follows it, and then comes straight down."""
+MAX_GAZE_ELEVATION = 0.35
+"""[rad] the highest the gaze looks above the horizon while walking (the neck alone)."""
+RANGES = {"x": (0.5, 3.0), "y": (-1.0, 1.0), "z": (1.5, 3.5), "catch_height": (0.8, 1.2)}
+"""Accepted range of each parameter [m]."""
+RANDOM = {"x": (1.0, 1.5), "y": (-0.3, 0.3)}
+"""Ranges [m] that `BalloonScenario.randomized` draws the release point from (z stays 2.5 m)."""
+
+
+class BalloonScenario(Scenario):
+    """A balloon let go at ``center`` (3,) [m] in the wind ``wind``, caught with both hands at
+    ``catch_height`` [m].
+
+    Args:
+        center: where the balloon's centre is let go, at rest [m].
+        wind: the wind's changes ``(t, vx, vy)`` [s, m/s] (`WindSchedule`; None: the default).
+        catch_height: the height of the palms' midpoint at the catch [m].
+    """
+
+    name = "balloon"
+    hand = "both"
+    target_object = "balloon"
+    tolerance = 0.05
+    options = ("wind",)
+    ends_when_settled = False
+    hand_hides_target = False
+
+    def __init__(
+        self,
+        *,
+        center: Sequence[float] | np.ndarray = BALLOON.position,
+        wind: Iterable[Sequence[float]] | None = None,
+        catch_height: float = 1.0,
+    ):
+        self.center = validate_point(center, "balloon start")
+        for axis, value in zip("xyz", self.center, strict=True):
+            _check_range(f"balloon start {axis}", value, RANGES[axis])
+        _check_range("catch height", catch_height, RANGES["catch_height"])
+        self.wind = WindSchedule(DEFAULT_WIND if wind is None else wind)
+        self.catch_height = float(catch_height)
+        x, y, z = (float(v) for v in self.center)
+        self.balloon = replace(BALLOON, position=(x, y, z))
+        self._flight: BalloonFlight | None = None
+        self._data: pin.Data | None = None
+
+    @classmethod
+    def randomized(
+        cls, seed: int, *, wind: Iterable[Sequence[float]] | None = None
+    ) -> BalloonScenario:
+        """The default balloon let go at x, y drawn uniformly from ``RANDOM`` by ``seed``."""
+        rng = np.random.default_rng(seed)
+        x, y = (float(rng.uniform(*RANDOM[key])) for key in ("x", "y"))
+        return cls(center=(x, y, BALLOON.position[2]), wind=wind)
+
+    def objects(self) -> list[SceneObject]:
+        return [self.balloon]
+
+    def grasp_point(self, state: ObjectState) -> np.ndarray:
+        """The balloon's x, y at the catch height: no dynamics assumed."""
+        x, y = np.asarray(state.position, dtype=float)[:2]
+        return np.array([x, y, self.catch_height])
+
+    def assumed_position(self) -> np.ndarray:
+        return self.center.copy()
+
+    def gaze_point(self, eye: np.ndarray, point: np.ndarray) -> np.ndarray:
+        """The balloon, or, when it is more than `MAX_GAZE_ELEVATION` above the horizon of
+        ``eye``, the point in its direction at that elevation: looking higher bends the whole
+        upper body back (seen: the robot toppled backward gazing 40 degrees up); the balloon
+        enters the images as it comes down."""
+        d = point - eye
+        top = math.hypot(d[0], d[1]) * math.tan(MAX_GAZE_ELEVATION)
+        return eye + np.array([d[0], d[1], min(d[2], top)])
+
+    @property
+    def flight(self) -> BalloonFlight:
+        """The balloon's flight in the current run."""
+        if self._flight is None:
+            self._flight = BalloonFlight(self.balloon, self.wind)
+        return self._flight
+
+    def watch(self, simulator: Simulator) -> Verdict | None:
+        """Fly the balloon to the simulator's time, then judge once it is down to the palms'
+        height: caught or missed (None before)."""
+        if self._flight is not None and simulator.time < self._flight.time:  # a new run
+            self._flight = None
+        flight = self.flight
+        flight.drive(simulator, simulator.time)
+        ball = flight.position
+        left, right = self._palms(simulator)
+        middle = 0.5 * (left + right)
+        off = ball - middle
+        error = float(np.linalg.norm(off))
+        across = left - right
+        half = 0.5 * float(np.linalg.norm(across))
+        along = abs(float(off @ across)) / max(2.0 * half, 1e-9)
+        measured = {"catch_error": error, "balloon_height": float(ball[2])}
+        if ball[2] - self.balloon.radius <= 0.0:
+            why = f"the balloon reached the ground at t = {simulator.time:.2f} s"
+            return Verdict(why, error, measured)
+        if ball[2] > middle[2]:  # not down to the hands yet
+            return None
+        measured["catch_time"] = simulator.time
+        held = 2.0 * half <= 2.0 * (self.balloon.radius + self.tolerance)  # palms on it
+        if error <= self.tolerance and along <= half and held:
+            return Verdict("", error, measured)
+        why = (
+            f"the balloon came down to the hands at t = {simulator.time:.2f} s "
+            f"{error * 100:.1f} cm from their midpoint"
+            + ("" if held else f", the palms {2.0 * half:.2f} m apart")
+        )
+        return Verdict(why, error, measured)
+        return None
+
+    def _palms(self, simulator: Simulator) -> tuple[np.ndarray, np.ndarray]:
+        """(3,) world positions of the left and right palm points of the simulated robot [m]."""
+        robot = simulator.robot
+        if self._data is None:
+            self._data = robot.model.createData()
+        pin.framesForwardKinematics(robot.model, self._data, simulator.q_measured())
+        left, right = (
+            self._data.oMf[robot.frame_id(robot.palm_frame(side))].translation.copy()
+            for side in SIDES
+        )
+        return left, right
+
+    def __repr__(self) -> str:
+        return (
+            f"BalloonScenario(center={np.round(self.center, 3).tolist()}, "
+            f"catch_height={self.catch_height:g}, {self.wind!r})"
+        )
+
+
+def _check_range(what: str, value: float, bounds: tuple[float, float]) -> None:
+    lo, hi = bounds
+    if not (math.isfinite(value) and lo <= value <= hi):
+        raise InvalidInput(f"{what} must be in [{lo:g}, {hi:g}] m, got {value:g}")
