@@ -101,11 +101,12 @@ class SyntheticScene:
             edge[:, 1:] |= ids[:, 1:] != ids[:, :-1]
             edge[1:, :] |= ids[1:, :] != ids[:-1, :]
             rows, cols = np.nonzero(cv2.dilate(edge, np.ones((3, 3), np.uint8)))
-            offsets = (np.arange(supersample) + 0.5) / supersample - 0.5
-            du, dv = (a.ravel() for a in np.meshgrid(offsets, offsets))
-            samples = np.stack([cols[:, None] + du, rows[:, None] + dv], axis=-1).reshape(-1, 2)
-            fine, _ = self._shade(origin, camera.backproject(samples, T_world_camera))
-            rgb[rows, cols] = fine.reshape(rows.size, -1, 3).mean(axis=1)
+            if rows.size:  # none when the whole view is one object (the sky)
+                offsets = (np.arange(supersample) + 0.5) / supersample - 0.5
+                du, dv = (a.ravel() for a in np.meshgrid(offsets, offsets))
+                samples = np.stack([cols[:, None] + du, rows[:, None] + dv], axis=-1).reshape(-1, 2)
+                fine, _ = self._shade(origin, camera.backproject(samples, T_world_camera))
+                rgb[rows, cols] = fine.reshape(rows.size, -1, 3).mean(axis=1)
         image = rgb * 255.0
         if pixel_noise > 0:
             gen = rng if rng is not None else np.random.default_rng()

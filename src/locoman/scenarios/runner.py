@@ -331,7 +331,7 @@ def run(
         )
     grasped = (
         not status.fallen
-        and loop.verdict is None
+        and scenario.hand in SIDES  # two palms hold by pressing, not by a grasp
         and simulator.grasp(scenario.hand, scenario.target_object)
     )
     footsteps = loop.footsteps
