@@ -136,7 +136,8 @@ def _add_run(sub: Any) -> None:
         type=_finite,
         metavar=("X", "Y", "Z"),
         help="the object's position [m]: the ball's centre (default 2.0 0.0 0.10); for the door "
-        "the x of its plane, the y of its middle and the handle height (1.5 -0.35 1.0)",
+        "the x of its plane, the y of its middle and the handle height (1.5 -0.35 1.0); where "
+        "the balloon is let go (1.2 0.0 2.5)",
     )
     p.add_argument(
         "--placement",
@@ -161,6 +162,15 @@ def _add_run(sub: Any) -> None:
         metavar="S",
         help="each step lands off its footprint by a seeded error up to S [m and rad] (0)",
     )
+    p.add_argument(
+        "--wind",
+        action="append",
+        nargs=3,
+        type=_finite,
+        metavar=("T", "VX", "VY"),
+        help="balloon: from time T [s] the wind is VX VY [m/s] (repeatable, times increasing; "
+        "default: 0.5 0 0.3, 3 0 -0.2, 4.5 0 0)",
+    )
     p.add_argument("--json", metavar="FILE", help="write the run as JSON")
     p.add_argument("--video", metavar="FILE", help="render an MP4 of the run")
     p.add_argument("--plot", metavar="FILE", help="draw footprints, CoM and ZMP (PNG)")
@@ -183,6 +193,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
         settings=RunSettings(law=args.law),
         video=args.video,
         placement=args.placement,
+        wind=args.wind,
     )
     _write_json(args.json, result.to_dict())
     if args.plot:
