@@ -17,7 +17,14 @@ def _load(name: str):
 
 
 def test_every_example_has_a_smoke_test():
-    tested = {"hqp_priorities", "walk_forward", "plan_ball", "replan_moving_ball", "open_door"}
+    tested = {
+        "hqp_priorities",
+        "walk_forward",
+        "plan_ball",
+        "replan_moving_ball",
+        "open_door",
+        "catch_balloon",
+    }
     assert {p.stem for p in EXAMPLES.glob("*.py")} == tested
 
 
@@ -51,3 +58,12 @@ def test_replan_moving_ball(tmp_path):
 def test_open_door():
     result = _load("open_door").main()
     assert result.success and result.measured["door_angle_deg"] >= 45.0
+
+
+def test_catch_balloon(tmp_path):
+    result = _load("catch_balloon").main(str(tmp_path))
+    assert result.success and result.measured["catch_error"] <= 0.05
+    assert any(r.reason == "target moved" for r in result.replans)
+    saved = json.loads((tmp_path / "catch_balloon.json").read_text())
+    assert saved["scenario"] == "balloon" and saved["grasp_point"][1] > 0.25  # drifted left
+    assert (tmp_path / "catch_balloon.png").stat().st_size > 10_000

@@ -9,10 +9,11 @@ hand is on its target.
    ``replans``. A target the scene hides from the cameras (`Scenario.visible`) is taken to
    be at `Scenario.assumed_position` until first seen; that sighting asks for a replan.
 3. Walk: the pattern generator's feet and CoM drive the controller, the waist upright, the upper
-   body held as it stands, the gaze on the latest estimate. Replanning in the loop
-   (`OnlinePlan`): each landing re-roots the replanner at the measured sole pose and asks for a
-   replan; the `ReplanTrigger` asks for one when the estimate has moved enough; a new plan
-   reaches the pattern generator once its compute time has passed in simulated time.
+   body held as it stands, the gaze on the latest estimate (`Scenario.gaze_point`). Replanning
+   in the loop (`OnlinePlan`): each landing re-roots the replanner at the measured sole pose
+   and asks for a replan; the `ReplanTrigger` asks for one when the estimate's grasp point has
+   moved enough (a falling balloon does not move its catch point); a new plan reaches the
+   pattern generator once its compute time has passed in simulated time.
 4. Reach (the paper's upper-body tasks "at the final step"): the feet stay, the CoM and the
    waist move to the latest plan's final posture (`ReachTransfer`), the posture task turns to
    that posture (the gaze leaves: the final posture looks where the planner made it look).
@@ -21,7 +22,9 @@ hand is on its target.
    is the latest estimate's grasp point, less the offset of the measured palm from the
    controller's (what the servos leave off: none in the kinematic simulator).
 5. Stop when the CoM has arrived, the hand task is in and its error is below ``stop_error``, and
-   the robot has stopped; or at a fall, or at ``max_time``. Then close the hand.
+   the robot has stopped (unless the scenario ends itself: `Scenario.ends_when_settled`); or at
+   a `Scenario.watch` verdict, judged in the simulated world after every control period (a
+   caught balloon); or at a fall, or at ``max_time``. Then close the hand (one hand only).
 
 The controller integrates its own configuration (``q_des`` feeds its next tick, as the stack of
 tasks runs on HRP-2) and the simulator's joint servos track it; the kinematic simulator makes it

@@ -1,0 +1,101 @@
+"""The balloon scenario: a catch with both hands judged from the simulated world, a miss, its
+options and their validation (the kinematic simulation; MuJoCo in test_balloon_mujoco.py)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from locoman import cli
+from locoman.errors import InvalidInput
+from locoman.robots import SIDES, Robot
+from locoman.scenarios import BalloonScenario, make_scenario, make_simulator, run
+from locoman.scenarios.balloon import RANDOM
+
+
+@pytest.fixture(scope="module")
+def robot() -> Robot:
+    return Robot()
+
+
+def _run(robot: Robot, scenario: BalloonScenario, **options):
+    simulator = make_simulator("kinematic", robot, scenario)
+    return run(scenario, simulator, sim_name="kinematic", **options), simulator
+
+
+def _palms(robot: Robot, simulator) -> list[np.ndarray]:
+    q = simulator.q_measured()
+    return [robot.frame_placement(robot.palm_frame(side), q).translation for side in SIDES]
+
+
+def test_the_drifting_balloon_is_caught_between_both_palms_in_the_world(robot):
+    result, simulator = _run(robot, BalloonScenario(), perception="ideal")
+    assert result.success, result.reason
+    balloon = simulator.object_state("balloon").position
+    left, right = _palms(robot, simulator)
+    middle = 0.5 * (left + right)
+    assert np.linalg.norm(balloon - middle) <= 0.05  # judged here, from the world
+    assert abs(balloon[2] - middle[2]) < 0.01  # at the moment it came down to the hands
+    assert balloon[1] > 0.3  # the wind drifted it to the left ...
+    assert any(r.reason == "target moved" for r in result.replans[1:])  # ... and the plan moved
+    assert np.linalg.norm(left - right) == pytest.approx(0.26, abs=0.02)  # the palms hold it
+    assert result.task_error == result.measured["catch_error"]
+    assert result.measured["catch_time"] == pytest.approx(result.sim_time)
+    assert not result.fell and not result.grasped
+
+
+def test_a_balloon_blown_away_after_the_walk_is_missed(robot):
+    late_gust = [(7.0, 0.0, -1.0)]  # once the robot stands, 1 m/s to its right
+    result, simulator = _run(robot, BalloonScenario(wind=late_gust), perception="ideal")
+    assert not result.success
+    assert "from their midpoint" in result.reason or "reached the ground" in result.reason
+    balloon = simulator.object_state("balloon").position
+    left, right = _palms(robot, simulator)
+    assert np.linalg.norm(balloon - 0.5 * (left + right)) > 0.05
+    assert result.task_error == pytest.approx(np.linalg.norm(balloon - 0.5 * (left + right)))
+
+
+def test_random_placements_stay_in_their_documented_ranges():
+    for seed in range(5):
+        scenario = make_scenario("balloon", placement=seed)
+        assert isinstance(scenario, BalloonScenario)
+        x, y, z = scenario.center
+        assert RANDOM["x"][0] <= x <= RANDOM["x"][1] and RANDOM["y"][0] <= y <= RANDOM["y"][1]
+        assert z == 2.5
+    assert make_scenario("balloon", placement=3).center.tolist() == (
+        make_scenario("balloon", placement=3).center.tolist()
+    )
+    windy = make_scenario("balloon", placement=1, wind=[(0.0, 0.1, 0.0)])
+    assert isinstance(windy, BalloonScenario) and windy.wind.changes == ((0.0, 0.1, 0.0),)
+
+
+@pytest.mark.parametrize(
+    ("options", "message"),
+    [
+        ({"center": (1.2, 0.0, 5.0)}, r"balloon start z must be in \[1.5, 3.5\] m, got 5"),
+        ({"catch_height": 2.0}, r"catch height must be in \[0.8, 1.2\] m, got 2"),
+        ({"wind": [(1.0, 9.0, 0.0)]}, "wind speed 9 m/s at t = 1 s is above the maximum 5 m/s"),
+    ],
+)
+def test_bad_options_are_refused(options, message):
+    with pytest.raises(InvalidInput, match=message):
+        BalloonScenario(**options)
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["balloon", "--wind", "-1", "0", "0"], "wind time must be >= 0 s, got -1"),
+        (
+            ["balloon", "--wind", "2", "0", "0", "--wind", "1", "0", "0"],
+            "wind times must increase, got 1 s after 2 s",
+        ),
+        (["ball", "--wind", "1", "0", "0"], "--wind is not an option of the ball scenario"),
+        (["balloon", "--target", "1", "0", "9"], "balloon start z must be in [1.5, 3.5] m"),
+    ],
+)
+def test_bad_input_on_the_command_line_exits_2_with_one_line(argv, message, capsys):
+    code = cli.main(["run", *argv, "--sim", "kinematic"])
+    assert code == 2
+    err = capsys.readouterr().err.strip()
+    assert message in err and "\n" not in err
