@@ -44,15 +44,18 @@ def test_the_drifting_balloon_is_caught_between_both_palms_in_the_world(robot):
     assert not result.fell and not result.grasped
 
 
-def test_a_balloon_blown_away_after_the_walk_is_missed(robot):
-    late_gust = [(7.0, 0.0, -1.0)]  # once the robot stands, 1 m/s to its right
-    result, simulator = _run(robot, BalloonScenario(wind=late_gust), perception="ideal")
-    assert not result.success
-    assert "from their midpoint" in result.reason or "reached the ground" in result.reason
+def test_a_balloon_that_comes_down_before_the_hands_are_up_is_missed(robot):
+    early = BalloonScenario(center=(1.5, 0.0, 1.5), wind=[])  # down at the hands mid-walk
+    result, simulator = _run(robot, early, perception="ideal")
+    assert not result.success and not result.fell
+    assert "from their midpoint" in result.reason, result.reason
     balloon = simulator.object_state("balloon").position
     left, right = _palms(robot, simulator)
-    assert np.linalg.norm(balloon - 0.5 * (left + right)) > 0.05
-    assert result.task_error == pytest.approx(np.linalg.norm(balloon - 0.5 * (left + right)))
+    middle = 0.5 * (left + right)
+    assert balloon[2] == pytest.approx(middle[2], abs=0.01)  # judged as it came down to them
+    assert result.task_error == pytest.approx(np.linalg.norm(balloon - middle))
+    assert result.task_error > 0.05 or np.linalg.norm(left - right) > 0.36
+    assert result.measured["catch_time"] < 8.0  # before the hands could be up
 
 
 def test_random_placements_stay_in_their_documented_ranges():
