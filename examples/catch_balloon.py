@@ -2,11 +2,11 @@
 
 The balloon is let go at rest 1.2 m ahead, 2.5 m high; it falls at about 0.2 m/s while a gust
 (0.3 m/s to the left from 0.5 s, a counter-gust from 3 s, still air from 4.5 s) drifts it
-0.33 m sideways. The robot perceives it at 10 Hz (``noisy``: the stereo noise model, filtered),
-replans its footsteps as the estimate moves, and puts both palms around the balloon's latest
-estimated x, y at 1 m; the catch is judged in the simulated world. Kinematic simulation by
-default (``sim="mujoco"`` for the physics). Run: ``python examples/catch_balloon.py [OUT_DIR]``;
-writes ``catch_balloon.json`` and ``catch_balloon.png``.
+0.33 m sideways. The robot perceives it at 10 Hz (``ideal``: its true position; ``camera``
+for the stereo images), replans its footsteps as the estimate moves, and puts both palms around
+the balloon's latest estimated x, y at 1 m; the catch is judged in the simulated world.
+Kinematic simulation by default (``sim="mujoco"`` for the physics).
+Run: ``python examples/catch_balloon.py [OUT_DIR]``; writes ``catch_balloon.json`` and ``catch_balloon.png``.
 """
 
 from __future__ import annotations
@@ -25,7 +25,7 @@ def main(out_dir: str = "out", sim: str = "kinematic") -> RunResult:
     gust = [(0.5, 0.0, 0.3), (3.0, 0.0, -0.2), (4.5, 0.0, 0.0)]  # (t [s], vx, vy [m/s])
     scenario = BalloonScenario(center=(1.2, 0.0, 2.5), wind=gust, catch_height=1.0)
     simulator = make_simulator(sim, Robot(), scenario)
-    result = run(scenario, simulator, sim_name=sim, perception="noisy")
+    result = run(scenario, simulator, sim_name=sim, perception="ideal")
     for r in result.replans:
         print(f"  t={r.t:5.2f} s  {r.reason:12s} {r.ms:6.1f} ms")
     balloon = simulator.object_state("balloon").position
