@@ -6,7 +6,8 @@ The balloon is let go at rest 1.2 m ahead, 2.5 m high; it falls at about 0.2 m/s
 for the stereo images), replans its footsteps as the estimate moves, and puts both palms around
 the balloon's latest estimated x, y at 1 m; the catch is judged in the simulated world.
 Kinematic simulation by default (``sim="mujoco"`` for the physics).
-Run: ``python examples/catch_balloon.py [OUT_DIR]``; writes ``catch_balloon.json`` and ``catch_balloon.png``.
+Run: ``python examples/catch_balloon.py [OUT_DIR]``; writes ``catch_balloon.json`` and
+``catch_balloon.png``.
 """
 
 from __future__ import annotations
