@@ -59,7 +59,10 @@ def _add_plan(sub: Any) -> None:
         help="palm point target in the world [m]",
     )
     p.add_argument(
-        "--hand", choices=("right", "left"), default="right", help="hand (default right)"
+        "--hand",
+        choices=("right", "left", "both"),
+        default="right",
+        help="hand (default right); both: TARGET is the palms' midpoint",
     )
     p.add_argument(
         "--obstacle",

@@ -50,3 +50,15 @@ def test_a_two_hand_plan_puts_the_palms_around_the_target_across_its_stance(robo
 def test_two_hands_take_no_orientation(robot):
     with pytest.raises(InvalidInput, match="a two-hand target takes no palm orientation"):
         FootstepPlanner(robot).plan(np.array([1.0, 0.0, 1.0]), hand="both", orientation="palm_down")
+
+
+def test_the_plan_command_plans_with_both_hands(tmp_path):
+    import json
+
+    from locoman import cli
+
+    out = tmp_path / "plan.json"
+    code = cli.main(["plan", "--target", "1.2", "0.3", "1.0", "--hand", "both", "--json", str(out)])
+    assert code == cli.EXIT_OK
+    plan = json.loads(out.read_text())
+    assert plan["hand"] == "both" and plan["status"] == "reached" and plan["hand_error"] < 1e-3
