@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import json
 import math
 
 import numpy as np
 import pytest
 
+from locoman import cli
 from locoman.control.state import robot_state
 from locoman.errors import InvalidInput
 from locoman.planning import FootstepPlanner
@@ -53,10 +55,6 @@ def test_two_hands_take_no_orientation(robot):
 
 
 def test_the_plan_command_plans_with_both_hands(tmp_path):
-    import json
-
-    from locoman import cli
-
     out = tmp_path / "plan.json"
     code = cli.main(["plan", "--target", "1.2", "0.3", "1.0", "--hand", "both", "--json", str(out)])
     assert code == cli.EXIT_OK
