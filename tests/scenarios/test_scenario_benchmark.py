@@ -30,3 +30,10 @@ def test_wall_defaults_run_in_a_worker_and_fill_the_table():
     table = format_table(result)
     assert "| wall | - | yes |" in table
     assert "wall: 1/1 succeeded" in table
+
+
+def test_every_scenario_has_acceptance_options():
+    from locoman.scenarios import SCENARIOS
+    from locoman.scenarios.benchmark import ACCEPTANCE
+
+    assert set(ACCEPTANCE) == set(SCENARIOS)

@@ -22,10 +22,11 @@ ACCEPTANCE: dict[str, dict[str, Any]] = {
     "ball": {"perception": "camera", "move": (0.0, 0.3), "move_at": 3.0},
     "door": {"perception": "camera"},
     "wall": {"perception": "noisy"},
+    "balloon": {"perception": "camera"},
 }
 """Scenario name -> the `run_scenario` options of its acceptance runs."""
 
-MEASURED_KEYS = ("door_angle_deg",)
+MEASURED_KEYS = ("door_angle_deg", "catch_error")
 """`RunResult.measured` entries the table shows, when a run has them."""
 
 
@@ -92,7 +93,7 @@ def format_table(result: dict[str, Any]) -> str:
     counts: dict[str, list[int]] = {}
     for row in result["rows"]:
         error = "-" if row["task_error"] is None else f"{row['task_error'] * 1000:.1f}"
-        measured = ", ".join(f"{k} {v:.1f}" for k, v in row["measured"].items()) or "-"
+        measured = ", ".join(_measured(k, v) for k, v in row["measured"].items()) or "-"
         placement = "-" if row["placement"] is None else str(row["placement"])
         lines.append(
             f"| {row['scenario']} | {placement} | {'yes' if row['success'] else 'no'} "
@@ -106,3 +107,12 @@ def format_table(result: dict[str, Any]) -> str:
     lines.append("")
     lines += [f"{name}: {ok}/{total} succeeded" for name, (ok, total) in counts.items()]
     return "\n".join(lines)
+
+
+def _measured(key: str, value: float | None) -> str:
+    """One `MEASURED_KEYS` entry for the table: the door's angle [deg], the catch error [mm]."""
+    if value is None:
+        return f"{key} -"
+    if key == "catch_error":
+        return f"catch {value * 1000:.1f} mm"
+    return f"door {value:.1f} deg"

@@ -420,8 +420,9 @@ def _task_error(scenario: Scenario, simulator: Simulator) -> tuple[float, np.nda
     """Distance from the palm point (`palm_point`) to the grasp point in the simulated world
     [m], and that grasp point (3,) [m]."""
     robot = simulator.robot
-    robot.forward(simulator.q_measured())
-    palm = palm_point(robot, robot.data, scenario.hand)
+    data = robot.model.createData()  # the controller owns robot.data
+    pin.framesForwardKinematics(robot.model, data, simulator.q_measured())
+    palm = palm_point(robot, data, scenario.hand)
     grasp_point = scenario.grasp_point(simulator.object_state(scenario.target_object))
     return float(np.linalg.norm(palm - grasp_point)), grasp_point
 
