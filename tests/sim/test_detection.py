@@ -55,7 +55,21 @@ def test_a_base_rotated_by_60_deg_is_fallen_at_the_first_step(robot, standing_si
     q[2] += 0.2
     q[3:7] = pin.Quaternion(pin.rpy.rpyToMatrix(0.0, math.radians(60.0), 0.0)).coeffs()
     standing_sim.reset(q)
-    status = standing_sim.step(q)
+    status = standing_sim.step(robot.half_sitting())  # the controller means it upright
+    assert status.fallen
+    assert status.fall_reason == "base tilted 60 deg (limit 45)"
+    standing_sim.reset()
+
+
+def test_the_tilt_is_measured_from_the_commanded_base_orientation(robot, standing_sim):
+    q = robot.half_sitting()
+    q[2] += 0.2
+    q[3:7] = pin.Quaternion(pin.rpy.rpyToMatrix(0.0, math.radians(50.0), 0.0)).coeffs()
+    standing_sim.reset(q)
+    assert not standing_sim.step(q).fallen  # bent over on purpose (a reach to the ground)
+    commanded = q.copy()
+    commanded[3:7] = pin.Quaternion(pin.rpy.rpyToMatrix(0.0, math.radians(-10.0), 0.0)).coeffs()
+    status = standing_sim.step(commanded)
     assert status.fallen
     assert status.fall_reason == "base tilted 60 deg (limit 45)"
     standing_sim.reset()

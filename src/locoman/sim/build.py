@@ -12,14 +12,14 @@ import mujoco
 import locoman
 from locoman.errors import RobotDescriptionError, SimulationError
 from locoman.robots import SIDES, Robot
-from locoman.sim import _spec, meshes, objects, params, primitives, robot_model
+from locoman.sim import _spec, meshes, objects, params, robot_model
 from locoman.sim.model_cache import ModelCache, cache_key, default_cache_dir
 from locoman.sim.objects import Ground, SceneObject
 from locoman.sim.params import SimParams
 from locoman.sim.robot_model import add_robot, robot_names
 
 OFFSCREEN_SIZE = (1280, 720)  # [px] largest image the renderers can make
-_BUILDER_MODULES = (_spec, meshes, objects, params, primitives, robot_model)
+_BUILDER_MODULES = (_spec, meshes, objects, params, robot_model)
 _MESH_FILE = re.compile(r'filename\s*=\s*"([^"]+)"')
 
 
@@ -59,8 +59,8 @@ def scene_objects(given: Sequence[SceneObject] | None) -> tuple[SceneObject, ...
 
 def build_spec(robot: Robot, scene: Sequence[SceneObject], *, params: SimParams) -> mujoco.MjSpec:
     """The spec of the robot in the scene, with an inactive grasp weld per hand and graspable
-    object. Hands do not collide with graspable objects: the palm point lies inside the hand's
-    collision primitive, so the hand must reach the surface it grasps (the weld holds)."""
+    object. Hands do not collide with graspable objects: the palm point lies on or inside the
+    hand's collision hull, so the hand must reach the surface it grasps (the weld holds)."""
     spec = _spec.new_spec(robot.description.name)
     add_robot(spec, robot, params=params)
     names = robot_names(robot)

@@ -40,6 +40,11 @@ def tilt(R: np.ndarray) -> float:
     return math.acos(max(-1.0, min(1.0, float(R[2, 2]))))
 
 
+def tilt_from(R: np.ndarray, R_reference: np.ndarray) -> float:
+    """Angle between the z axes of two frames [rad]."""
+    return math.acos(max(-1.0, min(1.0, float(R[:, 2] @ R_reference[:, 2]))))
+
+
 def fall_reason(
     *,
     base_height: float,
@@ -47,12 +52,16 @@ def fall_reason(
     R_world_base: np.ndarray,
     ground_touches: tuple[str, ...],
     params: SimParams,
+    R_world_commanded: np.ndarray | None = None,
 ) -> str | None:
-    """Why the robot counts as fallen (base lower than ``min_height`` [m], tilted beyond
-    ``params.fall_tilt``, a non-foot part on the ground), or None."""
+    """Why the robot counts as fallen (base lower than ``min_height`` [m], its z axis tilted
+    beyond ``params.fall_tilt`` from that of the commanded base orientation
+    ``R_world_commanded`` (the vertical when None: a robot bending over on purpose has not
+    fallen), a non-foot part on the ground), or None."""
     if base_height < min_height:
         return f"base at {base_height:.3f} m, below {min_height:.3f} m"
-    angle = tilt(R_world_base)
+    reference = np.eye(3) if R_world_commanded is None else R_world_commanded
+    angle = tilt_from(R_world_base, reference)
     if angle > params.fall_tilt:
         limit = math.degrees(params.fall_tilt)
         return f"base tilted {math.degrees(angle):.0f} deg (limit {limit:.0f})"

@@ -89,6 +89,7 @@ class MujocoSim:
         self._wall = 0.0
         self._sim_time = 0.0
         self._target = np.zeros(len(self._act))  # servo targets of the last command [rad]
+        self._commanded: np.ndarray | None = None  # base orientation of the last command
         self.reset()
 
     # -- state in Pinocchio conventions --------------------------------------------------------
@@ -110,6 +111,7 @@ class MujocoSim:
         d.qvel[self._free_v + 3 : self._free_v + 6] = v[3:6]
         d.qvel[self._vadr] = v[self._pin_v]
         self._target = q[self._pin_q]
+        self._commanded = None
         d.ctrl[self._act] = self._target
         mujoco.mj_forward(m, d)
         self._divergence.reset(d)
@@ -172,11 +174,16 @@ class MujocoSim:
         velocity, default 0), their targets interpolated linearly over the period's physics
         steps from the last command (first-order hold, as a servo amplifier interpolates its
         set-points; a step change of the targets every period makes the contact forces ripple
-        at the control rate). Returns the status; a fall is a flag, a divergence raises
-        `SimulationDiverged` (again on every call until `reset`)."""
+        at the control rate). The free flyer's orientation is where the controller means the
+        base to be: a tilt beyond ``fall_tilt`` from it is a fall (see `fall_reason`). Returns
+        the status; a fall is a flag, a divergence raises `SimulationDiverged` (again on every
+        call until `reset`)."""
         if self._diverged is not None:
             raise self._diverged
         q_des = self._vector(q_des, self.robot.nq, "q_des", finite=False)
+        quat = q_des[3:7]
+        norm = float(np.linalg.norm(quat))
+        self._commanded = _quat_to_matrix(quat / norm) if np.isfinite(norm) and norm > 0 else None
         target = q_des[self._pin_q]
         if qd_des is not None:
             qd = self._vector(qd_des, self.robot.nv, "qd_des", finite=False)[self._pin_v]
@@ -218,6 +225,7 @@ class MujocoSim:
                 R_world_base=self.base_rotation,
                 ground_touches=self.contacts.ground_touches(self.data),
                 params=self.params,
+                R_world_commanded=self._commanded,
             )
             if reason is not None:
                 self._status = SimStatus(self.time, True, reason, self.time)

@@ -85,7 +85,8 @@ class SimParams:
         contact: contact parameters.
         fall_height: the robot has fallen when its base is lower than this fraction of its
             half-sitting height ...
-        fall_tilt: ... or tilted by more than this from the vertical [rad] ...
+        fall_tilt: ... or its z axis tilted by more than this from that of the commanded base
+            orientation (the last ``q_des``'s free flyer; the vertical before any) [rad] ...
         max_speed: the simulation diverged when a generalized speed exceeds this [m/s, rad/s].
         grasp_tolerance: the palm must be this close to an object's surface to grasp it [m].
         camera_size: (width, height) of the robot's camera images [px]; with the description's

@@ -1,5 +1,5 @@
 """The robot in a `mujoco.MjSpec`: bodies, joints and inertias of the reduced Pinocchio model,
-visual meshes, collision primitives, sole boxes, servos, sites and cameras.
+visual meshes, collision hulls, sole boxes, servos, sites and cameras.
 
 Names: a body is named after the URDF link its joint moves, a joint and its servo after the
 Pinocchio joint (the free joint is ``root_joint``); the description's operational frames become
@@ -22,7 +22,6 @@ from locoman.robots import SIDES, Robot
 from locoman.sim._spec import add, quat_wxyz, set_damping
 from locoman.sim.meshes import VisualMesh, visual_meshes
 from locoman.sim.params import ServoGains, SimParams
-from locoman.sim.primitives import fit_primitive
 
 VISUAL_GROUP = 2
 COLLISION_GROUP = 3
@@ -154,7 +153,7 @@ def add_robot(spec: mujoco.MjSpec, robot: Robot, *, params: SimParams) -> None:
         meshes = meshes_by_joint.get(j, [])
         _add_meshes(spec, body, meshes)
         if meshes and j not in sole_joints.values():  # a foot collides through its sole only
-            _add_primitive(body, f"{body_names[j]}_collision", meshes, params)
+            _add_collision_hull(spec, body, f"{body_names[j]}_collision", meshes, params)
     names = robot_names(robot)
     _add_soles(robot, bodies, names, params)
     _add_sites(robot, bodies, names)
@@ -182,18 +181,24 @@ def _add_meshes(spec: mujoco.MjSpec, body: mujoco.MjsBody, meshes: list[VisualMe
         )
 
 
-def _add_primitive(
-    body: mujoco.MjsBody, name: str, meshes: list[VisualMesh], params: SimParams
+def _add_collision_hull(
+    spec: mujoco.MjSpec,
+    body: mujoco.MjsBody,
+    name: str,
+    meshes: list[VisualMesh],
+    params: SimParams,
 ) -> None:
-    """One collision primitive enclosing all the body's meshes."""
-    prim = fit_primitive(np.vstack([m.vertices for m in meshes]))
+    """The convex hull of all the body's meshes as its collision geom (a mesh of vertices only:
+    MuJoCo collides a mesh by its convex hull), the shape the planner's self-collision task
+    keeps apart (`SelfCollisionTask`). An enclosing box or capsule is much larger where a link
+    tapers: the chest's box, 0.44 x 0.35 x 0.20 m, hit the thigh of a final posture rolling the
+    waist 0.74 rad whose hulls were 13 cm apart, and the waist roll servo stalled at its limit."""
+    add(spec.add_mesh, name=name, uservert=np.vstack([m.vertices for m in meshes]).ravel().tolist())
     add(
         body.add_geom,
         name=name,
-        type=prim.type,
-        size=list(prim.size),
-        pos=list(prim.pos),
-        quat=list(prim.quat),
+        type=mujoco.mjtGeom.mjGEOM_MESH,
+        meshname=name,
         friction=list(params.contact.friction),
         solref=list(params.contact.solref),
         solimp=list(params.contact.solimp),
