@@ -66,6 +66,42 @@ def test_the_shift_is_bounded(robot) -> None:
     assert np.linalg.norm(sample.com[:2] - reference.com[:2]) == pytest.approx(0.01)
 
 
+def test_once_released_the_corrections_fade_to_zero_without_feedback(robot) -> None:
+    q = robot.half_sitting()
+    v = np.zeros(robot.nv)
+    v[1] = 0.3
+    com = robot.com(q)
+    generator = PatternGenerator(
+        Footstep("left", com[0], 0.1, 0.0), Footstep("right", com[0], -0.1, 0.0), zc=ZC
+    )
+    stabilizer = WalkingStabilizer(robot, zc=ZC)
+    for _ in range(100):
+        reference = generator.sample()
+        last = stabilizer.correct(reference, _Measured(q, v))
+        generator.tick()
+    shift = last.com[:2] - reference.com[:2]
+    assert np.linalg.norm(shift) > 1e-3
+    stabilizer.release(reference.t, 1.0)
+    still = _Measured(q, -3.0 * v)  # the feedback would now push the other way
+    shifts = []
+    for _ in range(300):  # 1.5 s
+        reference = generator.sample()
+        sample = stabilizer.correct(reference, still)
+        shifts.append(sample.com[:2] - reference.com[:2])
+        generator.tick()
+    shifts_arr = np.array(shifts)
+    np.testing.assert_allclose(shifts_arr[0], shift, rtol=1e-5)  # one tick in: no jump
+    along = shifts_arr @ shift / (shift @ shift)  # the fraction of the shift still applied
+    assert np.all(np.diff(along) <= 1e-12) and np.all(along >= -1e-12)
+    assert np.max(np.abs(np.diff(along))) < 0.01  # smooth: at most 1 % per tick
+    np.testing.assert_allclose(shifts_arr[-100:], 0.0, atol=1e-12)  # gone after 1 s
+
+
+def test_a_release_needs_a_positive_duration(robot) -> None:
+    with pytest.raises(InvalidInput, match="release duration"):
+        WalkingStabilizer(robot, zc=ZC).release(0.0, 0.0)
+
+
 @pytest.mark.parametrize(
     "kwargs",
     [

@@ -5,6 +5,12 @@ On stiff position servos the robot sways on the compliance of its legs and conta
 near 3 Hz on JVRC-1): the CoM then follows its reference within 2 mm, yet at that frequency
 2 mm of CoM motion is 5 cm of ZMP (``p = c - c'' / omega^2``). Feeding back the measured DCM
 ``xi = c + c' / omega`` into the commanded CoM damps that sway (`WalkingStabilizer`).
+
+It stabilizes the walk, not the reach that follows (`WalkingStabilizer.release`): with the feet
+still and the final CoM over one foot, the force difference control lifts the other foot until
+it carries nothing, and the DCM feedback keeps moving the CoM; the free foot tapped between 0
+and 150 N, the robot crept about its stance foot by 20 deg in 10 s (wall scenario in MuJoCo),
+the palm correction chased the drift and the hand never settled.
 """
 
 from __future__ import annotations
@@ -16,6 +22,7 @@ from typing import Protocol, runtime_checkable
 
 import numpy as np
 
+from locoman.control.profile import smooth_step
 from locoman.control.stabilizer import FootForceDifference
 from locoman.errors import InvalidInput
 from locoman.robots import Robot
@@ -90,10 +97,23 @@ class WalkingStabilizer:
         self.force_difference = force_difference or FootForceDifference(dt=dt)
         self.error = np.zeros(2)  # e_f [m]
         self.shift = np.zeros(2)  # delta of the last sample [m]
+        self._release: tuple[float, float, float, np.ndarray] | None = None
+
+    def release(self, t: float, duration: float) -> None:
+        """Stop the feedback at time ``t`` [s]: from then on `correct` takes the corrections of
+        the last sample (the soles' offset, the CoM shift) back to zero along a quintic smooth
+        step of ``duration`` [s] (no jump of the commanded CoM or soles) and then leaves the
+        samples as they are. For the reach after the walk (module docstring)."""
+        if not (math.isfinite(duration) and duration > 0.0):
+            raise InvalidInput(f"release duration must be finite and > 0 s, got {duration}")
+        self._release = (float(t), float(duration), self.force_difference.offset, self.shift.copy())
 
     def correct(self, sample: WalkSample, sim: MeasuredRobot) -> WalkSample:
         """``sample`` with its soles' heights and its CoM corrected from ``sim``'s
-        measurements (taken after its last step)."""
+        measurements (taken after its last step); once released, with the fading
+        corrections."""
+        if self._release is not None:
+            return self._fading(sample, *self._release)
         out = self.force_difference.correct(sample, sim.foot_forces())
         q, v = sim.q_measured(), sim.v_measured()
         com_velocity = self.robot.com_jacobian(q) @ v
@@ -107,3 +127,17 @@ class WalkingStabilizer:
             shift *= self.max_shift / norm
         self.shift = shift
         return dataclasses.replace(out, com=out.com + np.array([shift[0], shift[1], 0.0]))
+
+    def _fading(
+        self, sample: WalkSample, t0: float, duration: float, offset: float, shift: np.ndarray
+    ) -> WalkSample:
+        """``sample`` with the fraction still left at its time of the released corrections."""
+        left = 1.0 - smooth_step((sample.t - t0) / duration)[0]
+        self.shift = left * shift
+        half = np.array([0.0, 0.0, 0.5 * left * offset])
+        return dataclasses.replace(
+            sample,
+            com=sample.com + np.array([self.shift[0], self.shift[1], 0.0]),
+            left=dataclasses.replace(sample.left, position=sample.left.position + half),
+            right=dataclasses.replace(sample.right, position=sample.right.position - half),
+        )

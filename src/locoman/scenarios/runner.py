@@ -27,8 +27,10 @@ The controller integrates its own configuration (``q_des`` feeds its next tick, 
 tasks runs on HRP-2) and the simulator's joint servos track it; the kinematic simulator makes it
 its state. On a simulator that measures foot forces and the robot's state (MuJoCo) the
 pattern's sample first goes through the `WalkingStabilizer` (foot force difference control, the
-stabilizer HRP-2 had in firmware, and DCM feedback on the commanded CoM). The trace and the
-task error are measured on the simulated robot.
+stabilizer HRP-2 had in firmware, and DCM feedback on the commanded CoM) while walking; for the
+reach it is released, its corrections fading to zero over the transfer (with the CoM over one
+foot it unloaded the other and the robot crept about its stance foot). The trace and the task
+error are measured on the simulated robot.
 
 The replanner is re-rooted at the landed sole's pose in the controller's configuration, which
 the kinematic simulator makes its state: where the pattern put the foot, landing drift
@@ -99,7 +101,8 @@ class RunSettings:
         stop_speed: ... and every joint and base speed below this [rad/s, m/s].
         max_time: the run stops at this simulated time at the latest [s].
         stabilize: the `WalkingStabilizer` on the pattern's samples whenever the simulator
-            measures foot forces and the robot's state (MuJoCo); False turns it off.
+            measures foot forces and the robot's state (MuJoCo), released for the reach (its
+            corrections fade out over the transfer); False turns it off.
         step_margin: the planner's step limits shrink by this much (m, rad): a sole slips by
             a millimetre or so when it lands in MuJoCo, and the executed steps must stay
             within the limits.
@@ -511,6 +514,7 @@ def _walk_and_reach(
             controller.set_posture(_inside_limits(robot, final.final_q, settings.limit_margin))
             controller.set_gaze_target(None)  # the final posture holds the gaze the planner gave
             controller.regulate_momentum(False)  # the reach is slow
+            stabilizer.release(sample.t, settings.reach_duration)  # it stabilizes the walk
         if transfer is not None and not armed and sample.t >= transfer.end_time:
             target = _grasp_point(scenario, sensing.goal)  # the latest estimate
             controller.set_hand_target(target, orientation=scenario.orientation)
