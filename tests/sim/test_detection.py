@@ -77,7 +77,7 @@ def test_the_tilt_is_measured_from_the_commanded_base_orientation(robot, standin
 
 def test_a_robot_lying_face_down_touches_the_ground_with_its_body(robot, standing_sim):
     q = robot.half_sitting()
-    q[2] = 0.2
+    q[2] = 0.15  # the links' hulls: at 0.2 m only the wrists touch
     q[3:7] = pin.Quaternion(pin.rpy.rpyToMatrix(0.0, math.pi / 2, 0.0)).coeffs()
     standing_sim.reset(q)
     touches = standing_sim.contacts.ground_touches(standing_sim.data)

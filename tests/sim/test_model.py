@@ -17,6 +17,7 @@ from locoman.errors import InvalidInput, SimulationError
 from locoman.robots import Robot, jvrc1_description
 from locoman.sim import Ball, MujocoSim, ServoGains, SimParams, build_model
 from locoman.sim.model_cache import ModelCache
+from locoman.sim.robot_model import COLLISION_GROUP, VISUAL_GROUP
 
 
 def _random_configuration(robot: Robot, seed: int) -> np.ndarray:
@@ -96,10 +97,15 @@ def test_only_the_soles_touch_anything_at_half_sitting(robot, standing_sim):
 def test_visual_meshes_are_converted_and_never_collide(standing_sim):
     m = standing_sim.model
     meshes = [g for g in range(m.ngeom) if m.geom_type[g] == mujoco.mjtGeom.mjGEOM_MESH]
-    assert len(meshes) == 35  # every visual of the URDF, fingers included
-    assert m.nmesh == 35 and m.mesh_face.shape[0] == 8733  # the DAE files' triangles
-    for g in meshes:
+    visuals = [g for g in meshes if m.geom_group[g] == VISUAL_GROUP]
+    assert len(visuals) == 35  # every visual of the URDF, fingers included
+    faces = sum(int(m.mesh_facenum[m.geom_dataid[g]]) for g in visuals)
+    assert faces == 8733  # the DAE files' triangles
+    for g in visuals:
         assert m.geom_contype[g] == 0 and m.geom_conaffinity[g] == 0
+    hulls = [g for g in meshes if m.geom_group[g] == COLLISION_GROUP]  # one per link but the feet
+    assert m.nmesh == len(visuals) + len(hulls)
+    assert all(m.geom(g).name.endswith("_collision") for g in hulls)
 
 
 def test_cameras_sit_at_the_urdf_frames_looking_along_their_optical_axis(robot, standing_sim):
