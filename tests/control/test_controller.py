@@ -99,3 +99,42 @@ def test_the_reach_transfer_starts_where_the_walk_ends_and_stops_at_rest():
     np.testing.assert_allclose(mid.com_velocity, numeric / (2 * dt), atol=1e-6)
     assert first.left.position is not start.left.position  # its own still feet
     np.testing.assert_allclose(first.left.velocity, 0.0)
+
+
+def test_a_capped_task_rate_keeps_its_direction_and_small_errors_are_untouched(robot):
+    from locoman.control.stack import StackTask
+    from locoman.tasks.gaze import GazeTask
+
+    task = StackTask(GazeTask(robot), gain=3.0, max_rate=0.5)
+    J, v = np.zeros((2, robot.nv)), np.zeros(robot.nv)
+    big = np.array([0.6, -0.8])  # -gain e has norm 3
+    np.testing.assert_allclose(task.rate(None, big, J, v), -0.5 * big, atol=1e-12)
+    small = np.array([0.03, 0.04])  # -gain e has norm 0.15, below the cap
+    np.testing.assert_allclose(task.rate(None, small, J, v), -3.0 * small, atol=1e-12)
+    with pytest.raises(InvalidInput, match="max_rate of gaze must be a positive number"):
+        StackTask(GazeTask(robot), gain=3.0, max_rate=0.0)
+
+
+@pytest.mark.parametrize("speed", [0.5, 2.0])
+def test_the_gaze_turns_to_a_far_target_no_faster_than_its_speed(robot, speed):
+    left, right = Footstep("left", 0.0, 0.096), Footstep("right", 0.0, -0.096)
+    generator = PatternGenerator(left, right, zc=0.78)
+    q = standing_configuration(robot, robot.half_sitting(), com=np.array([0.0, 0.0, 0.78]))
+    controller = WholeBodyController(robot, gaze_speed=speed, ramp=0.05)
+    controller.set_posture(q)
+    controller.set_gaze_target(np.array([0.5, 2.0, 1.2]))  # 70 degrees to the left
+    errors = []
+    for _ in range(400):  # 2 s
+        controller.track(generator.sample())
+        out = controller.step(q)
+        q = out.q_des
+        errors.append(out.errors["gaze"])
+        generator.tick()
+    closing = -np.diff(errors) / controller.dt  # [1/s]: how fast the error shrinks
+    assert errors[0] > 0.7
+    assert np.max(closing[20:]) < speed * 1.05  # once ramped in, at most the cap
+    if speed < 1.0:
+        assert np.max(closing[20:]) > speed * 0.9  # the cap is what limits it
+        assert errors[-1] < errors[0] - speed * 1.5
+    else:
+        assert errors[-1] < 0.05  # the exponential approach, then converged

@@ -87,6 +87,10 @@ class WholeBodyController:
         dt: control period [s] (200 Hz by default).
         damping: damping of the projected law's pseudo-inverses.
         posture_threshold: posture error below which the hand task enters [rad].
+        gaze_speed: the gaze closes its error no faster than this [rad/s] (`StackTask`
+            ``max_rate``): a gaze target that jumps (a first sighting, a target high above)
+            swings the head and waist calmly, where ``gain * error`` whipped the waist yaw by
+            0.8 rad/s and spun JVRC-1 0.35 rad on its soles in MuJoCo (the balloon).
         ramp: duration of the smooth insertion of a task [s] (the posture and the gaze when
             they get a target, the hand at its activation, the momentum when switched on).
         backend: HQP backend of the ``hqp`` law (see `HqpLaw`).
@@ -102,6 +106,7 @@ class WholeBodyController:
         dt: float = 0.005,
         damping: float = 1e-3,
         posture_threshold: float = 0.05,
+        gaze_speed: float = 0.5,
         ramp: float = 1.0,
         backend: str = "daqp",
     ):
@@ -122,7 +127,7 @@ class WholeBodyController:
         self.gaze = GazeTask(robot)
         self.posture = PostureTask(robot)
         self._hand = StackTask(self.hand, gain=g.hand)
-        self._gaze = StackTask(self.gaze, gain=g.gaze)
+        self._gaze = StackTask(self.gaze, gain=g.gaze, max_rate=gaze_speed)
         self._posture = StackTask(self.posture, gain=g.posture, rows=upper_body_rows(robot))
         self.waist = FramePoseTask(robot, robot.joint_names[0], name="waist")  # the free flyer
         self._waist = StackTask(self.waist, gain=g.waist, rows=np.arange(3, 6))

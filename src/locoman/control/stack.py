@@ -61,6 +61,8 @@ class StackTask:
         gain: convergence rate of its error [1/s].
         rows: indices of the task's rows to use (all when None), e.g. the upper body of a
             posture task.
+        max_rate: the feedback rate ``-gain * e`` is scaled down to this norm when above it
+            [error unit/s] (None: no cap); a large error then closes at a bounded speed.
 
     Attributes:
         enabled: whether the task is in the stack.
@@ -69,13 +71,25 @@ class StackTask:
         error: (m,) the (selected) error at the last `rows_at` call.
     """
 
-    def __init__(self, task: Task, *, gain: float, rows: np.ndarray | None = None):
+    def __init__(
+        self,
+        task: Task,
+        *,
+        gain: float,
+        rows: np.ndarray | None = None,
+        max_rate: float | None = None,
+    ):
         if not task.equality:
             raise InvalidInput(f"the stack of tasks takes equality tasks; {task!r} is not one")
         if not (np.isfinite(gain) and gain > 0):
             raise InvalidInput(f"gain of {task.name} must be a positive number [1/s], got {gain}")
+        if max_rate is not None and not (np.isfinite(max_rate) and max_rate > 0):
+            raise InvalidInput(
+                f"max_rate of {task.name} must be a positive number or None, got {max_rate}"
+            )
         self.task = task
         self.gain = float(gain)
+        self.max_rate = None if max_rate is None else float(max_rate)
         self.rows = None if rows is None else np.asarray(rows, dtype=int)
         self._select = _selection(self.rows)
         self._tracking = task if isinstance(task, TrackingTask) else None
@@ -99,9 +113,13 @@ class StackTask:
     def rate(
         self, state: AugmentedState, e: np.ndarray, J: np.ndarray, v_prev: np.ndarray
     ) -> np.ndarray:
-        """(m,) desired ``J v``: ``r = -gain * e`` minus the target's feedforward, blended with
-        ``J v_prev`` while the activation is below 1."""
+        """(m,) desired ``J v``: ``r = -gain * e`` (capped at ``max_rate``) minus the target's
+        feedforward, blended with ``J v_prev`` while the activation is below 1."""
         rate = -self.gain * e
+        if self.max_rate is not None:
+            norm = float(np.linalg.norm(rate))
+            if norm > self.max_rate:
+                rate *= self.max_rate / norm
         if self._tracking is not None:
             feedforward = self._tracking.target_rate(state)
             rate -= feedforward if self._select is None else feedforward[self._select]
