@@ -173,7 +173,7 @@ def test_q_start_off_the_ground_is_invalid(planner):
     [
         ((1.0, 0.0, 3.0), (), "target height 3.00 m is above the reach of the right palm"),
         ((50.0, 0.0, 0.8), (), "target is 50.0 m away, beyond the maximum walking distance 10.0 m"),
-        ((1.0, 0.0, 0.5), ((1.1, 0.0, 0.3),), "target (1.00, 0.00) lies inside obstacle 0"),
+        ((1.0, 0.0, 0.5), ((1.1, 0.0, 0.3, True),), "target (1.00, 0.00) lies inside obstacle 0"),
         ((1.0, 0.0, -0.2), (), "target is below the ground"),
         ((1.0, 0.0, 0.5), ((0.0, 0.2, 0.1),), "the current left foot overlaps obstacle 0"),
     ],

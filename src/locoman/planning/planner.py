@@ -420,8 +420,8 @@ class FootstepPlanner:
                 f"target is {distance:.1f} m away, beyond the maximum walking distance "
                 f"{self.max_walk_distance:.1f} m"
             )
-        for i, o in enumerate(obstacles):
-            if o.signed_distance(target[None, :2])[0] <= 0:
+        for i, o in enumerate(obstacles):  # a palm reaches over a low obstacle, not a tall one
+            if o.tall and o.signed_distance(target[None, :2])[0] <= 0:
                 where = f"({target[0]:.2f}, {target[1]:.2f})"
                 return f"target {where} lies inside obstacle {i} ({_describe(o)})"
             for side, pose in feet.items():

@@ -112,9 +112,16 @@ class Replanner:
         self._adopt(plan)
 
     # -- events ------------------------------------------------------------------------------
-    def set_target(self, target: Sequence[float] | np.ndarray) -> None:
-        """Move the hand and gaze targets to ``target`` (3,) [m]; takes effect at `replan`."""
+    def set_target(
+        self, target: Sequence[float] | np.ndarray, *, obstacles: Sequence[Obstacle] | None = None
+    ) -> None:
+        """Move the hand and gaze targets to ``target`` (3,) [m], and the ground obstacles to
+        ``obstacles`` when given (those that move with the target); takes effect at `replan`."""
         self.target = validate_point(target, "target")
+        if obstacles is not None:
+            self.clearance = ObstacleClearanceTask(
+                self.planner.sole, obstacles=obstacles, margin=self.planner.obstacle_margin
+            )
 
     def on_step_landed(self, side: str, measured_pose: Sequence[float] | np.ndarray) -> None:
         """Re-root the chain at planned footprint 1, which the ``side`` foot just landed on,

@@ -21,6 +21,7 @@ from locoman.errors import InvalidInput, UnknownChoice
 from locoman.robots import SIDES
 from locoman.scenarios.scenario import Scenario
 from locoman.sim.objects import Ball, ObjectState, SceneObject
+from locoman.tasks import DiscObstacle, Obstacle
 from locoman.tasks.hand import validate_point
 
 GRASPS = ("top", "side")
@@ -76,6 +77,11 @@ class BallScenario(Scenario):
 
     def objects(self) -> list[SceneObject]:
         return [Ball(name=self.target_object, position=tuple(self.center), radius=self.radius)]
+
+    def footprint(self, position: np.ndarray) -> list[Obstacle]:
+        """The disc the ball covers on the ground: a foot that steps on it kicks it away (seen
+        in MuJoCo, a replanned last step's toe 4 cm into it)."""
+        return [DiscObstacle(float(position[0]), float(position[1]), self.radius)]
 
     def grasp_point(self, state: ObjectState) -> np.ndarray:
         c = np.asarray(state.position, dtype=float)

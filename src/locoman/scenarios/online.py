@@ -19,6 +19,7 @@ the generator (`PatternGenerator.replace_steps` from `PatternGenerator.first_mod
 from __future__ import annotations
 
 import copy
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import cast
 
@@ -28,6 +29,7 @@ from locoman.planning import Footstep, Plan, Replanner
 from locoman.planning.replanner import ReplanResult
 from locoman.scenarios.disturbances import StepDrift
 from locoman.scenarios.result import Replan
+from locoman.tasks import Obstacle
 from locoman.walking import Footstep as WalkFootstep
 from locoman.walking import PatternGenerator, Side
 
@@ -93,10 +95,13 @@ class OnlinePlan:
         """The generator's index of the replanner's footprint 2 (the locked step)."""
         return self.landed + self.inserted
 
-    def set_target(self, target: np.ndarray) -> None:
-        """The hand's target moved to ``target`` (3,) [m]: ask for a replan."""
+    def set_target(
+        self, target: np.ndarray, *, obstacles: Sequence[Obstacle] | None = None
+    ) -> None:
+        """The hand's target moved to ``target`` (3,) [m], with the ground ``obstacles`` when
+        they moved too (`Replanner.set_target`): ask for a replan."""
         self.target = np.array(target, dtype=float)
-        self.replanner.set_target(self.target)
+        self.replanner.set_target(self.target, obstacles=obstacles)
         self.request("target moved")
 
     def request(self, reason: str) -> None:

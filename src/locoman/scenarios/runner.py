@@ -76,6 +76,7 @@ from locoman.scenarios.scenario import Scenario, Verdict
 from locoman.sim.object_motion import set_object_state
 from locoman.sim.objects import ObjectState
 from locoman.sim.protocol import Simulator
+from locoman.tasks import Obstacle
 from locoman.tasks.both_hands import palm_point
 from locoman.tasks.com_polygon import edge_distances
 from locoman.walking import Footstep as WalkFootstep
@@ -308,7 +309,7 @@ def run(
         target,
         hand=scenario.hand,
         orientation=scenario.orientation,
-        obstacles=scenario.obstacles(),
+        obstacles=_obstacles(scenario, goal),
     )
     replans.append(Replan(0.0, plan.timing_ms, "initial", steps=plan.steps, applied_at=0.0))
     if not plan.reached:
@@ -449,6 +450,12 @@ def _gaze(scenario: Scenario, sensing: _Sensing) -> np.ndarray:
     return scenario.gaze_point(eye, sensing.perception.target.seen_point(sensing.goal))
 
 
+def _obstacles(scenario: Scenario, position: np.ndarray) -> list[Obstacle]:
+    """The scene's ground obstacles and the ground the target object covers at ``position``
+    (`Scenario.footprint`) [m]."""
+    return [*scenario.obstacles(), *scenario.footprint(position)]
+
+
 def _grasp_point(scenario: Scenario, position: np.ndarray) -> np.ndarray:
     """The grasp point of the target object estimated at ``position`` [m]."""
     state = ObjectState(scenario.target_object, position, np.eye(3), np.zeros(3))
@@ -517,7 +524,10 @@ def _walk_and_reach(
                 if transfer is None:
                     controller.set_gaze_target(_gaze(scenario, sensing))
                     if moved:
-                        online.set_target(_grasp_point(scenario, sensing.goal))
+                        online.set_target(
+                            _grasp_point(scenario, sensing.goal),
+                            obstacles=_obstacles(scenario, sensing.goal),
+                        )
             if armed:  # the latest goal, less what the servos leave off the palm
                 off = recorder.palm(simulator.q_measured(), scenario.hand) - palm
                 target = _grasp_point(scenario, sensing.goal) - off

@@ -77,6 +77,12 @@ class Scenario(ABC):
         """Ground obstacles the footprints keep off (none by default)."""
         return []
 
+    def footprint(self, position: np.ndarray) -> list[Obstacle]:
+        """Ground the target object covers when at ``position`` (3,) [m], which the feet keep
+        off as it moves with the object's estimate (none by default)."""
+        del position
+        return []
+
     def assumed_position(self) -> np.ndarray | None:
         """(3,) where the target object is taken to be [m] until the cameras first see it; None
         (the default): the run needs it in sight at the start."""
