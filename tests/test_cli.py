@@ -65,7 +65,8 @@ def test_console_script_runs():
     [
         ["plan", "--target", "1.0", "0.0", "3.0"],
         ["plan", "--target", "50.0", "0.0", "0.8"],
-        ["plan", "--target", "1.0", "0.0", "0.1", "--obstacle", "1.0", "0.0", "0.3"],
+        ["plan", "--target", "1.0", "0.0", "-0.1"],
+        ["plan", "--target", "1.0", "0.0", "0.8", "--obstacle", "0.0", "0.2", "0.1"],
     ],
 )
 def test_unreachable_plan_exits_1_with_one_line(argv, capsys, tmp_path):

@@ -23,7 +23,7 @@ def test_wall_defaults_run_in_a_worker_and_fill_the_table():
     result = run_benchmark(scenarios=("wall",), seeds=0, sim="kinematic")
     (row,) = result["rows"]
     assert row["scenario"] == "wall" and row["placement"] is None
-    assert row["options"] == {"perception": "noisy"}
+    assert row["options"] == {"perception": "noisy", "replan": "frozen"}
     assert row["success"], row["reason"]
     assert row["steps"] > 0 and row["replans"] >= 1  # the hidden target's sighting replans
     assert row["task_error"] < 0.01

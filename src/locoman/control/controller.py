@@ -90,7 +90,10 @@ class WholeBodyController:
         gaze_speed: the gaze closes its error no faster than this [rad/s] (`StackTask`
             ``max_rate``): a gaze target that jumps (a first sighting, a target high above)
             swings the head and waist calmly, where ``gain * error`` whipped the waist yaw by
-            0.8 rad/s and spun JVRC-1 0.35 rad on its soles in MuJoCo (the balloon).
+            0.8 rad/s and spun JVRC-1 0.35 rad on its soles in MuJoCo (the balloon). Measured
+            on the balloon in the kinematic simulator (ideal, noisy seeds 0-2): 0.3 and 0.4
+            rad/s catch 4 of 4, 0.5 and 0.6 3-4 of 4, 0.8 and more (uncapped too) fall in 2
+            to 4 of 4; a ball rolling at 0.5 m/s 2 m away moves 0.25 rad/s.
         ramp: duration of the smooth insertion of a task [s] (the posture and the gaze when
             they get a target, the hand at its activation, the momentum when switched on).
         backend: HQP backend of the ``hqp`` law (see `HqpLaw`).
@@ -106,7 +109,7 @@ class WholeBodyController:
         dt: float = 0.005,
         damping: float = 1e-3,
         posture_threshold: float = 0.05,
-        gaze_speed: float = 0.5,
+        gaze_speed: float = 0.3,
         ramp: float = 1.0,
         backend: str = "daqp",
     ):

@@ -5,7 +5,8 @@ wall time).
 Each run is a fresh process (`run_scenario` in a spawned worker): MuJoCo's rendering contexts
 and the BLAS thread limit start clean, and ``jobs`` runs go side by side. The acceptance
 options of each scenario are `ACCEPTANCE`: the camera pipeline everywhere but for the wall,
-whose target is hidden behind the wall at first (``noisy``); the ball rolls 0.3 m sideways from
+whose target is hidden behind the wall at first (``noisy``) and whose grid-path footsteps the
+``frozen`` replanner corrects online (the issue's workflow); the ball rolls 0.3 m sideways from
 3 s, as the paper's ball moves during the walk.
 """
 
@@ -21,7 +22,7 @@ from locoman.errors import InvalidInput, UnknownChoice
 ACCEPTANCE: dict[str, dict[str, Any]] = {
     "ball": {"perception": "camera", "move": (0.0, 0.3), "move_at": 3.0},
     "door": {"perception": "camera"},
-    "wall": {"perception": "noisy"},
+    "wall": {"perception": "noisy", "replan": "frozen"},
     "balloon": {"perception": "camera"},
 }
 """Scenario name -> the `run_scenario` options of its acceptance runs."""
