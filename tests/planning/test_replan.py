@@ -189,3 +189,23 @@ def test_replan_keeps_clear_of_an_obstacle(planner, strategy):
     if strategy == "frozen":  # steps come in pairs along the detour: more than the fewest + 2
         fails = [f for f in fails if "above the fewest" not in f]
     assert fails == []
+
+
+def test_frozen_moves_the_steps_for_a_target_seen_a_little_higher(planner, plan):
+    # a perceived target's height wanders by millimetres: the footsteps still follow it
+    # horizontally, and the reach's hand task takes up the height (at most 3 cm)
+    replanner = Replanner(planner, plan, strategy="frozen")
+    target = moved(0.1, 0.05) + np.array([0.0, 0.0, 0.012])
+    replanner.set_target(target)
+    result = replanner.replan()
+    assert result.status == "reached", result.reason
+    new = result.plan
+    assert new.footsteps[-1] != plan.footsteps[-1]
+    palm = replanner.posture.point(
+        replanner.posture.hand, replanner.chain.footsteps(replanner.links)[-1]
+    )
+    assert np.linalg.norm(palm[:2] - target[:2]) <= planner.hand_tolerance + 1e-9
+    assert abs(palm[2] - target[2]) == pytest.approx(0.012, abs=planner.hand_tolerance)
+    replanner.set_target(target + np.array([0.0, 0.0, 0.03]))  # 4.2 cm off: refused
+    refused = replanner.replan()
+    assert refused.status == "failed" and "at most 0.03 m" in refused.reason

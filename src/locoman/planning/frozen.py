@@ -149,7 +149,13 @@ class FrozenSolver:
     Args:
         robot: the robot (only its ``nv`` and step limits are read).
         step_limits, separation: the planner's tasks (their values and Jacobians only).
-        hand_tolerance: [m].
+        hand_tolerance: largest horizontal distance of the palm point to the target of a
+            converged solve [m].
+        height_tolerance: largest height difference of the frozen palm point from the target
+            that a solve accepts [m]: the posture cannot change it, and the reach's hand task
+            takes it up; a perceived target's height wanders by millimetres (the wall's noisy
+            estimate: 2 to 9 mm), and a refusal would leave the footsteps where the old target
+            put them, the palm 0.7 m off.
         max_iterations: QP iterations per replan.
         max_steps: the most links.
     """
@@ -161,10 +167,12 @@ class FrozenSolver:
         separation: FootprintSeparationTask,
         *,
         hand_tolerance: float = 0.001,
+        height_tolerance: float = 0.03,
         max_iterations: int = 100,
         max_steps: int = 60,
     ):
         self.robot = robot
+        self.height_tolerance = height_tolerance
         self.step_limits = step_limits
         self.separation = separation
         self.hand_tolerance = hand_tolerance
@@ -189,8 +197,11 @@ class FrozenSolver:
         steps than ``links`` already had gains nothing from adding them back)."""
         target = np.asarray(target, dtype=float)
         dz = abs(posture.hand[2] - target[2])
-        if dz > self.hand_tolerance:
-            why = f"a frozen posture keeps the palm height: {dz:.3f} m off"
+        if dz > self.height_tolerance:
+            why = (
+                f"a frozen posture keeps the palm height: {dz:.3f} m off "
+                f"(at most {self.height_tolerance:g} m)"
+            )
             return FrozenResult(links, chain.footsteps(links), False, why, 0)
         aug = AugmentedRobot(self.robot, chain)
         links = np.asarray(links, dtype=float).copy()
