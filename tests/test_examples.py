@@ -24,6 +24,7 @@ def test_every_example_has_a_smoke_test():
         "replan_moving_ball",
         "open_door",
         "catch_balloon",
+        "wall_detour",
     }
     assert {p.stem for p in EXAMPLES.glob("*.py")} == tested
 
@@ -67,3 +68,9 @@ def test_catch_balloon(tmp_path):
     saved = json.loads((tmp_path / "catch_balloon.json").read_text())
     assert saved["scenario"] == "balloon" and saved["grasp_point"][1] > 0.25  # drifted left
     assert (tmp_path / "catch_balloon.png").stat().st_size > 10_000
+
+
+def test_wall_detour():
+    alone, guided, result = _load("wall_detour").main()
+    assert alone.status == "unreachable" and guided.reached  # the local minimum, then around
+    assert result.success, result.reason

@@ -57,8 +57,9 @@ DEFAULT_WIND = ((0.5, 0.0, 0.3), (3.0, 0.0, -0.2), (4.5, 0.0, 0.0))
 """A 0.3 m/s gust to the robot's left from 0.5 s, a counter-gust from 3 s that stops the
 drift, still air from 4.5 s: the balloon drifts 0.33 m to the left during the walk (by 4.5 s),
 so the plan follows it, and then comes straight down."""
-MAX_GAZE_ELEVATION = 0.5
-"""[rad] the highest the gaze looks above the horizon while walking (the neck alone)."""
+MAX_GAZE_ELEVATION = 0.7
+"""[rad] the highest the gaze looks above the horizon while walking (docs/scenarios/balloon.md,
+"Gaze": at 0.5 rad the balloon stayed at the top edge of the images, truncated, in placement 3)."""
 RANGES = {"x": (0.5, 3.0), "y": (-1.0, 1.0), "z": (1.5, 3.5), "catch_height": (0.8, 1.2)}
 """Accepted range of each parameter [m]."""
 RANDOM = {"x": (1.0, 1.5), "y": (-0.3, 0.3)}
