@@ -37,9 +37,8 @@ from dataclasses import replace
 import numpy as np
 import pinocchio as pin
 
-from locoman.errors import InvalidInput
 from locoman.robots import SIDES
-from locoman.scenarios.scenario import Scenario, Verdict
+from locoman.scenarios.scenario import Scenario, Verdict, check_range
 from locoman.sim.balloon_flight import BalloonFlight, WindSchedule
 from locoman.sim.objects import Balloon, ObjectState, SceneObject
 from locoman.sim.protocol import Simulator
@@ -93,8 +92,8 @@ class BalloonScenario(Scenario):
     ):
         self.center = validate_point(center, "balloon start")
         for axis, value in zip("xyz", self.center, strict=True):
-            _check_range(f"balloon start {axis}", value, RANGES[axis])
-        _check_range("catch height", catch_height, RANGES["catch_height"])
+            check_range(f"balloon start {axis}", value, RANGES[axis])
+        check_range("catch height", catch_height, RANGES["catch_height"])
         self.wind = WindSchedule(DEFAULT_WIND if wind is None else wind)
         self.catch_height = float(catch_height)
         x, y, z = (float(v) for v in self.center)
@@ -169,7 +168,6 @@ class BalloonScenario(Scenario):
             + ("" if held else f", the palms {2.0 * half:.2f} m apart")
         )
         return Verdict(why, error, measured)
-        return None
 
     def _palms(self, simulator: Simulator) -> tuple[np.ndarray, np.ndarray]:
         """(3,) world positions of the left and right palm points of the simulated robot [m]."""
@@ -188,9 +186,3 @@ class BalloonScenario(Scenario):
             f"BalloonScenario(center={np.round(self.center, 3).tolist()}, "
             f"catch_height={self.catch_height:g}, {self.wind!r})"
         )
-
-
-def _check_range(what: str, value: float, bounds: tuple[float, float]) -> None:
-    lo, hi = bounds
-    if not (math.isfinite(value) and lo <= value <= hi):
-        raise InvalidInput(f"{what} must be in [{lo:g}, {hi:g}] m, got {value:g}")

@@ -28,12 +28,11 @@ from dataclasses import replace
 
 import numpy as np
 
-from locoman.errors import InvalidInput
 from locoman.perception import HANDLE_HUE, BarShape, ColorModel, TargetModel
 from locoman.perception.synthetic import SyntheticScene, handle_on_leaf
 from locoman.scenarios.phase import AfterGrasp, PhaseOutcome
 from locoman.scenarios.pull import pull_open
-from locoman.scenarios.scenario import Scenario
+from locoman.scenarios.scenario import Scenario, check_range
 from locoman.sim.objects import Door, ObjectState, SceneObject
 from locoman.tasks import Obstacle, PolygonObstacle
 from locoman.tasks.hand import validate_point
@@ -74,12 +73,8 @@ class DoorScenario(Scenario):
     ):
         c = validate_point(center, "door centre")
         for key, value in (("x", c[0]), ("y", c[1]), ("z", c[2]), ("open_to", open_to)):
-            lo, hi = RANGES[key]
-            if not (np.isfinite(value) and lo <= value <= hi):
-                unit = "deg" if key == "open_to" else "m"
-                raise InvalidInput(
-                    f"door scenario: {key} must be in [{lo}, {hi}] {unit}, got {value:g}"
-                )
+            unit = "deg" if key == "open_to" else "m"
+            check_range(f"door scenario: {key}", value, RANGES[key], unit)
         self.center = c
         self.open_to = float(open_to)
         width = Door.width

@@ -32,8 +32,8 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from locoman.errors import InvalidInput
 from locoman.scenarios.ball import DEFAULT_RADIUS, BallScenario
+from locoman.scenarios.scenario import check_range
 from locoman.sim.objects import SceneObject, Wall
 from locoman.tasks import Obstacle, PolygonObstacle
 
@@ -91,9 +91,7 @@ class WallScenario(BallScenario):
             "ball_y": self.center[1],
         }
         for key, value in values.items():
-            lo, hi = RANGES[key]
-            if not (np.isfinite(value) and lo <= value <= hi):
-                raise InvalidInput(f"wall scenario: {key} must be in [{lo}, {hi}] m, got {value:g}")
+            check_range(f"wall scenario: {key}", value, RANGES[key])
         self.wall = Wall(
             name="wall",
             position=(float(wall_distance), float(wall_offset)),
