@@ -90,11 +90,7 @@ class Replanner:
             raise InvalidInput(f"locked must be an integer in [0, {plan.steps}], got {locked!r}")
         self.planner = planner
         self.strategy = strategy
-        self.clearance = ObstacleClearanceTask(
-            planner.sole,
-            obstacles=plan.obstacles if obstacles is None else obstacles,
-            margin=planner.obstacle_margin,
-        )
+        self.clearance = self._clearance(plan.obstacles if obstacles is None else obstacles)
         self.frozen = FrozenSolver(
             planner.robot,
             planner.step_limits,
@@ -119,9 +115,13 @@ class Replanner:
         ``obstacles`` when given (those that move with the target); takes effect at `replan`."""
         self.target = validate_point(target, "target")
         if obstacles is not None:
-            self.clearance = ObstacleClearanceTask(
-                self.planner.sole, obstacles=obstacles, margin=self.planner.obstacle_margin
-            )
+            self.clearance = self._clearance(obstacles)
+
+    def _clearance(self, obstacles: Sequence[Obstacle]) -> ObstacleClearanceTask:
+        """The planner's footprint clearance task from ``obstacles``."""
+        return ObstacleClearanceTask(
+            self.planner.sole, obstacles=obstacles, margin=self.planner.obstacle_margin
+        )
 
     def on_step_landed(self, side: str, measured_pose: Sequence[float] | np.ndarray) -> None:
         """Re-root the chain at planned footprint 1, which the ``side`` foot just landed on,

@@ -92,6 +92,10 @@ class Perception:
         """World poses of the left and right cameras at the measured configuration."""
         return camera_poses(self.robot, self.simulator.q_measured(), self._data)
 
+    def eye(self) -> np.ndarray:
+        """(3,) the midpoint of the two cameras at the measured configuration [m]."""
+        return np.mean([pose.translation for pose in self.camera_poses()], axis=0)
+
     def update(self, t: float) -> Estimate | None:
         """The update due at ``t`` [s] (None when none is due)."""
         if not self.estimator.due(t):

@@ -326,7 +326,7 @@ def run(
         observer,
     )
     replans.extend(loop.replans)
-    task_error, grasp_point = _task_error(scenario, simulator)
+    task_error, grasp_point = _task_error(scenario, simulator, recorder)
     status = simulator.status
     reason = loop.reason
     measured: dict[str, float] = {}
@@ -361,7 +361,7 @@ def run(
             reason, footsteps = outcome.reason, footsteps + outcome.footsteps
             replans.extend(outcome.replans)
             measured.update(outcome.extra)
-            task_error, grasp_point = _task_error(scenario, simulator)
+            task_error, grasp_point = _task_error(scenario, simulator, recorder)
             status = simulator.status
     return result(
         success=not reason,
@@ -420,13 +420,12 @@ def _xy(footstep: Footstep) -> np.ndarray:
     return np.array([footstep.x, footstep.y])
 
 
-def _task_error(scenario: Scenario, simulator: Simulator) -> tuple[float, np.ndarray]:
+def _task_error(
+    scenario: Scenario, simulator: Simulator, recorder: _Recorder
+) -> tuple[float, np.ndarray]:
     """Distance from the palm point (`palm_point`) to the grasp point in the simulated world
     [m], and that grasp point (3,) [m]."""
-    robot = simulator.robot
-    data = robot.model.createData()  # the controller owns robot.data
-    pin.framesForwardKinematics(robot.model, data, simulator.q_measured())
-    palm = palm_point(robot, data, scenario.hand)
+    palm = recorder.palm(simulator.q_measured(), scenario.hand)
     grasp_point = scenario.grasp_point(simulator.object_state(scenario.target_object))
     return float(np.linalg.norm(palm - grasp_point)), grasp_point
 
@@ -438,7 +437,7 @@ def _sighted(
     the object in sight of the cameras (`Scenario.visible`), else None."""
     if estimate is None or estimate.position is None:
         return None
-    eye = np.mean([pose.translation for pose in perception.camera_poses()], axis=0)
+    eye = perception.eye()
     truth = perception.simulator.object_state(scenario.target_object).position
     return estimate.position if scenario.visible(eye, np.asarray(truth, dtype=float)) else None
 
@@ -446,8 +445,9 @@ def _sighted(
 def _gaze(scenario: Scenario, sensing: _Sensing) -> np.ndarray:
     """Where to look for the latest goal: the point of it the cameras measure
     (`TargetModel.seen_point`), as the scenario looks at it (`Scenario.gaze_point`) [m]."""
-    eye = np.mean([pose.translation for pose in sensing.perception.camera_poses()], axis=0)
-    return scenario.gaze_point(eye, sensing.perception.target.seen_point(sensing.goal))
+    return scenario.gaze_point(
+        sensing.perception.eye(), sensing.perception.target.seen_point(sensing.goal)
+    )
 
 
 def _obstacles(scenario: Scenario, position: np.ndarray) -> list[Obstacle]:

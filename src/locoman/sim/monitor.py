@@ -35,14 +35,11 @@ class SimStatus:
     fall_time: float | None = None
 
 
-def tilt(R: np.ndarray) -> float:
-    """Angle between a frame's z axis and the world vertical [rad]."""
-    return math.acos(max(-1.0, min(1.0, float(R[2, 2]))))
-
-
-def tilt_from(R: np.ndarray, R_reference: np.ndarray) -> float:
-    """Angle between the z axes of two frames [rad]."""
-    return math.acos(max(-1.0, min(1.0, float(R[:, 2] @ R_reference[:, 2]))))
+def tilt(R: np.ndarray, R_reference: np.ndarray | None = None) -> float:
+    """Angle between a frame's z axis and that of ``R_reference`` (the world vertical when
+    None) [rad]."""
+    up = R[2, 2] if R_reference is None else R[:, 2] @ R_reference[:, 2]
+    return math.acos(max(-1.0, min(1.0, float(up))))
 
 
 def fall_reason(
@@ -60,8 +57,7 @@ def fall_reason(
     fallen), a non-foot part on the ground), or None."""
     if base_height < min_height:
         return f"base at {base_height:.3f} m, below {min_height:.3f} m"
-    reference = np.eye(3) if R_world_commanded is None else R_world_commanded
-    angle = tilt_from(R_world_base, reference)
+    angle = tilt(R_world_base, R_world_commanded)
     if angle > params.fall_tilt:
         limit = math.degrees(params.fall_tilt)
         return f"base tilted {math.degrees(angle):.0f} deg (limit {limit:.0f})"

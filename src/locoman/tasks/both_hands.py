@@ -84,11 +84,6 @@ class BothHandsTask(Task):
             raise InvalidInput("a two-hand target takes no palm orientation (None only)")
         self.target = validate_point(target, "hand target")
 
-    def midpoint(self, state: AugmentedState) -> np.ndarray:
-        """(3,) the midpoint of the two palm points [m]."""
-        left, right = (state.placement(f).translation for f in self.palms)
-        return 0.5 * (left + right)
-
     def position_error(self, state: AugmentedState) -> float:
         """Norm of both palms' position errors [m] (each palm is at most that far off)."""
         return float(np.linalg.norm(self.error(state)))
