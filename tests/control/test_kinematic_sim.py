@@ -3,9 +3,10 @@
 import numpy as np
 import pytest
 
+from locoman.constants import GRAVITY
 from locoman.errors import InvalidInput, UnknownChoice
 from locoman.sim import Ball
-from locoman.sim.kinematic import GRAVITY, KinematicSim
+from locoman.sim.kinematic import KinematicSim
 from locoman.sim.mujoco_sim import MujocoSim
 from locoman.sim.protocol import Simulator
 

@@ -20,12 +20,11 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
+from locoman.constants import GRAVITY
 from locoman.control.profile import smooth_step
 from locoman.errors import InvalidInput
 from locoman.tasks.hand import validate_point
 from locoman.walking import FootState, WalkSample
-
-GRAVITY = 9.81  # [m/s^2]
 
 
 class ReachTransfer:

@@ -22,13 +22,12 @@ from typing import Protocol, runtime_checkable
 
 import numpy as np
 
+from locoman.constants import GRAVITY
 from locoman.control.profile import smooth_step
 from locoman.control.stabilizer import FootForceDifference
 from locoman.errors import InvalidInput
 from locoman.robots import Robot
 from locoman.walking import WalkSample
-
-GRAVITY = 9.81  # [m/s^2]
 
 
 @runtime_checkable

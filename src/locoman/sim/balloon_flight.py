@@ -24,6 +24,7 @@ from collections.abc import Iterable, Sequence
 
 import numpy as np
 
+from locoman.constants import GRAVITY
 from locoman.errors import InvalidInput
 from locoman.sim.object_motion import set_object_state
 from locoman.sim.objects import AIR_DENSITY, Balloon
@@ -31,7 +32,6 @@ from locoman.sim.protocol import Simulator
 
 MAX_WIND = 5.0  # [m/s], the strongest wind of a schedule (a fresh breeze)
 MAX_SUBSTEP = 1e-3  # [s]
-GRAVITY = 9.81  # [m/s^2]
 
 
 class WindSchedule:

@@ -29,6 +29,7 @@ import numpy as np
 import pinocchio as pin
 from scipy.spatial import ConvexHull
 
+from locoman.constants import GRAVITY
 from locoman.errors import InvalidInput, UnknownChoice
 from locoman.robots import SIDES, Robot
 from locoman.sim.kinematic_door import KinematicDoor
@@ -37,8 +38,6 @@ from locoman.sim.objects import Door, ObjectState, SceneObject
 from locoman.sim.params import SimParams
 from locoman.tasks.com_polygon import edge_distances
 from locoman.tasks.footprint import sole_corners
-
-GRAVITY = 9.81  # [m/s^2]
 
 
 class KinematicSim:

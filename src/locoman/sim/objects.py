@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
+from locoman.constants import GRAVITY
 from locoman.errors import InvalidInput
 from locoman.sim._spec import add, set_damping, set_texture
 
@@ -429,7 +430,7 @@ class Balloon(SceneObject):
         """Mass of the air the balloon displaces (and encloses) [kg]."""
         return AIR_DENSITY * 4.0 / 3.0 * math.pi * self.radius**3
 
-    def terminal_speed(self, gravity: float = 9.81) -> float:
+    def terminal_speed(self, gravity: float = GRAVITY) -> float:
         """Speed at which drag balances the rubber's weight in still air [m/s]."""
         area = math.pi * self.radius**2
         return math.sqrt(
