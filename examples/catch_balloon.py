@@ -32,7 +32,8 @@ def main(out_dir: str = "out", sim: str = "kinematic") -> RunResult:
     balloon = simulator.object_state("balloon").position
     print(
         f"success: {result.success} {result.reason}; balloon at {balloon.round(3).tolist()} m, "
-        f"{result.measured['catch_error'] * 1000:.1f} mm from the palms' midpoint at "
+        f"{result.measured.get('catch_error', float('nan')) * 1000:.1f} mm from the palms' "
+        f"midpoint at "
         f"t = {result.measured.get('catch_time', float('nan')):.2f} s"
     )
     out = Path(out_dir)
