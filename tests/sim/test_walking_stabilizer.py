@@ -31,14 +31,22 @@ class _Measured:
         return {side: np.array([0.0, 0.0, 306.0]) for side in ("left", "right")}
 
 
-def test_the_commanded_com_moves_against_the_measured_dcm_error(robot) -> None:
+def _standing(robot, base_velocity: tuple[int, float]):
+    """Half-sitting, the base moving along axis ``base_velocity[0]`` at ``[1]`` [m/s]: the
+    configuration, the velocity, the CoM and a standing pattern generator under it."""
     q = robot.half_sitting()
     v = np.zeros(robot.nv)
-    v[0] = 0.1  # the base (and so the CoM, the joints still) moves forward at 0.1 m/s
+    v[base_velocity[0]] = base_velocity[1]
     com = robot.com(q)
     generator = PatternGenerator(
         Footstep("left", com[0], 0.1, 0.0), Footstep("right", com[0], -0.1, 0.0), zc=ZC
     )
+    return q, v, com, generator
+
+
+def test_the_commanded_com_moves_against_the_measured_dcm_error(robot) -> None:
+    # the base (and so the CoM, the joints still) moves forward at 0.1 m/s
+    q, v, com, generator = _standing(robot, (0, 0.1))
     stabilizer = WalkingStabilizer(robot, zc=ZC, dcm_gain=0.2, time_constant=0.02)
     measured = _Measured(q, v)
     for _ in range(200):  # 1 s: the error's low-pass filter has settled
@@ -52,13 +60,7 @@ def test_the_commanded_com_moves_against_the_measured_dcm_error(robot) -> None:
 
 
 def test_the_shift_is_bounded(robot) -> None:
-    q = robot.half_sitting()
-    v = np.zeros(robot.nv)
-    v[1] = 2.0
-    com = robot.com(q)
-    generator = PatternGenerator(
-        Footstep("left", com[0], 0.1, 0.0), Footstep("right", com[0], -0.1, 0.0), zc=ZC
-    )
+    q, v, _, generator = _standing(robot, (1, 2.0))
     stabilizer = WalkingStabilizer(robot, zc=ZC, dcm_gain=1.0, max_shift=0.01)
     for _ in range(100):
         reference = generator.sample()
@@ -67,13 +69,7 @@ def test_the_shift_is_bounded(robot) -> None:
 
 
 def test_once_released_the_corrections_fade_to_zero_without_feedback(robot) -> None:
-    q = robot.half_sitting()
-    v = np.zeros(robot.nv)
-    v[1] = 0.3
-    com = robot.com(q)
-    generator = PatternGenerator(
-        Footstep("left", com[0], 0.1, 0.0), Footstep("right", com[0], -0.1, 0.0), zc=ZC
-    )
+    q, v, _, generator = _standing(robot, (1, 0.3))
     stabilizer = WalkingStabilizer(robot, zc=ZC)
     for _ in range(100):
         reference = generator.sample()
