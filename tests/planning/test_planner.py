@@ -22,11 +22,6 @@ CASES = {
 
 
 @pytest.fixture(scope="module")
-def planner() -> FootstepPlanner:
-    return FootstepPlanner(Robot())
-
-
-@pytest.fixture(scope="module")
 def plans(planner):
     out = {}
     for name, (target, discs) in CASES.items():

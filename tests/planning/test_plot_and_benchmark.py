@@ -1,16 +1,8 @@
 """The plan plot (a headless smoke run) and the benchmark's result and table."""
 
-import pytest
-
-from locoman.planning import DiscObstacle, FootstepPlanner
+from locoman.planning import DiscObstacle
 from locoman.planning import benchmark as bench
-from locoman.robots import Robot
 from locoman.viz import plot_plan
-
-
-@pytest.fixture(scope="module")
-def planner():
-    return FootstepPlanner(Robot())
 
 
 def test_plot_plan_writes_a_png(planner, tmp_path):

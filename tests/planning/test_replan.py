@@ -6,9 +6,8 @@ import pytest
 from independent_check import check_plan
 
 from locoman.errors import InvalidInput, UnknownChoice
-from locoman.planning import DiscObstacle, FootstepChain, FootstepPlanner, Replanner
+from locoman.planning import DiscObstacle, FootstepChain, Replanner
 from locoman.planning.replan_benchmark import GOAL_CHANGES, format_table, run_benchmark
-from locoman.robots import Robot
 
 BALL = np.array([2.0, 0.0, 0.10])
 
@@ -16,11 +15,6 @@ BALL = np.array([2.0, 0.0, 0.10])
 def moved(dx, dy):
     """The ball moved horizontally by (dx, dy) [m]."""
     return BALL + np.array([dx, dy, 0.0])
-
-
-@pytest.fixture(scope="module")
-def planner():
-    return FootstepPlanner(Robot())
 
 
 @pytest.fixture(scope="module")

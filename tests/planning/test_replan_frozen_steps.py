@@ -3,17 +3,11 @@
 import numpy as np
 import pytest
 
-from locoman.planning import FootstepPlanner, Replanner
+from locoman.planning import Replanner
 from locoman.planning.frozen import one_link_reaches
-from locoman.robots import Robot
 from locoman.tasks.limits import side_step_limits
 
 BALL = np.array([2.0, 0.0, 0.10])
-
-
-@pytest.fixture(scope="module")
-def planner():
-    return FootstepPlanner(Robot())
 
 
 @pytest.fixture(scope="module")
