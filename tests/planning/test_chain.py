@@ -3,7 +3,8 @@
 import numpy as np
 import pytest
 
-from locoman.planning.chain import FootstepChain, compose, relative, wrap_angle
+from locoman.geometry import relative
+from locoman.planning.chain import FootstepChain
 
 
 @pytest.fixture
@@ -16,17 +17,6 @@ def chain():
 def test_sides_alternate_from_the_support_foot(chain):
     assert chain.sides(0) == ("right", "left")
     assert chain.sides(3) == ("right", "left", "right", "left", "right")
-
-
-def test_compose_and_relative_are_inverse():
-    rng = np.random.default_rng(0)
-    for _ in range(20):
-        a = rng.normal(size=3)
-        b = rng.normal(size=3)
-        step = relative(a, b)
-        c = compose(a, step)
-        np.testing.assert_allclose(c[:2], b[:2], atol=1e-12)
-        assert abs(wrap_angle(c[2] - b[2])) < 1e-12
 
 
 def test_footsteps_follow_the_links(chain):

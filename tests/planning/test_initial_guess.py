@@ -5,9 +5,10 @@ from itertools import pairwise
 import numpy as np
 import pytest
 
-from locoman.planning.chain import FootstepChain, relative, wrap_angle
+from locoman.geometry import relative, stance_midpoint, wrap_angle
+from locoman.planning.chain import FootstepChain
 from locoman.planning.grid_path import grid_path
-from locoman.planning.initial_guess import WalkGuess, foot_of, goal_stance, lookahead, stance_of
+from locoman.planning.initial_guess import WalkGuess, foot_of, goal_stance, lookahead
 from locoman.robots import jvrc1_description
 from locoman.tasks import DiscObstacle, side_step_limits
 
@@ -36,7 +37,7 @@ def test_walk_stays_within_the_limits_and_ends_on_the_goal(goal, support):
         step = relative(previous, pose)
         assert np.all(step >= box[:, 0] - 1e-12) and np.all(step <= box[:, 1] + 1e-12)
         previous = pose
-    final = stance_of(poses[-1], poses[-2])
+    final = stance_midpoint(poses[-1], poses[-2])
     assert np.linalg.norm(final[:2] - goal[:2]) < 0.05  # close: the optimizer refines it
     assert abs(wrap_angle(final[2] - goal[2])) < 0.1
 

@@ -37,6 +37,7 @@ from locoman.control.projected import ProjectedLaw
 from locoman.control.stack import ResolutionLaw, StackLevel, StackTask
 from locoman.control.state import robot_state
 from locoman.errors import InvalidInput, UnknownChoice
+from locoman.geometry import yaw_rotation
 from locoman.robots import SIDES, Robot
 from locoman.tasks.angular_momentum import AngularMomentumTask
 from locoman.tasks.both_hands import HANDS, hand_task
@@ -45,7 +46,6 @@ from locoman.tasks.frame_pose import FramePoseTask
 from locoman.tasks.gaze import GazeTask
 from locoman.tasks.hand import Orientation
 from locoman.tasks.posture import PostureTask
-from locoman.tasks.sole import yaw_rotation
 from locoman.walking import WalkSample
 
 LAWS = ("projected", "hqp")

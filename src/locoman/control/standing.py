@@ -20,11 +20,11 @@ from locoman.control.projected import ProjectedLaw
 from locoman.control.stack import StackLevel, StackTask
 from locoman.control.state import robot_state
 from locoman.errors import InvalidInput
+from locoman.geometry import yaw_rotation
 from locoman.robots import SIDES, Robot
 from locoman.tasks.com import ComTask
 from locoman.tasks.frame_pose import FramePoseTask
 from locoman.tasks.posture import PostureTask
-from locoman.tasks.sole import yaw_rotation
 
 
 def standing_configuration(

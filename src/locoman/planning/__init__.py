@@ -5,9 +5,10 @@ ground are `DiscObstacle` and `PolygonObstacle`. `Replanner` keeps a plan up to 
 robot walks and the target moves (`ReplanResult`).
 """
 
+from locoman.geometry import Footstep
 from locoman.planning.augmented import AugmentedRobot
 from locoman.planning.chain import FootstepChain
-from locoman.planning.plan import Footstep, Plan, RobotFrames
+from locoman.planning.plan import Plan, RobotFrames
 from locoman.planning.planner import FootstepPlanner, TrustRegion
 from locoman.planning.replanner import Replanner, ReplanResult
 from locoman.tasks.obstacles import DiscObstacle, PolygonObstacle

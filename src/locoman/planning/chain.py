@@ -12,30 +12,7 @@ import math
 
 import numpy as np
 
-from locoman.robots import SIDES
-from locoman.tasks.footprint import S2, rot2
-
-
-def wrap_angle(angle: float) -> float:
-    """Angle wrapped into [-pi, pi) [rad]."""
-    return float((angle + np.pi) % (2 * np.pi) - np.pi)
-
-
-def compose(pose: np.ndarray, step: np.ndarray) -> np.ndarray:
-    """The pose (x, y, yaw) reached from ``pose`` by ``step`` (dx, dy, dyaw) in its frame."""
-    p = pose[:2] + rot2(float(pose[2])) @ step[:2]
-    return np.array([p[0], p[1], pose[2] + step[2]])
-
-
-def relative(pose_a: np.ndarray, pose_b: np.ndarray) -> np.ndarray:
-    """The step (dx, dy, dyaw) that takes ``pose_a`` to ``pose_b`` (b in the frame of a)."""
-    d = rot2(float(pose_a[2])).T @ (pose_b[:2] - pose_a[:2])
-    return np.array([d[0], d[1], wrap_angle(float(pose_b[2] - pose_a[2]))])
-
-
-def other_side(side: str) -> str:
-    """``right`` for ``left`` and vice versa."""
-    return SIDES[1 - SIDES.index(side)]
+from locoman.geometry import S2, other_side, relative
 
 
 class FootstepChain:

@@ -22,14 +22,14 @@ import daqp
 import numpy as np
 import pinocchio as pin
 
+from locoman.geometry import S2, relative, rot2
 from locoman.planning.augmented import AugmentedRobot
-from locoman.planning.chain import FootstepChain, relative
+from locoman.planning.chain import FootstepChain
 from locoman.robots import Robot
 from locoman.tasks import (
     FootprintSeparationTask,
     ObstacleClearanceTask,
 )
-from locoman.tasks.footprint import S2, rot2
 from locoman.tasks.limits import StepLimitsTask
 
 DAMPING = 1e-6  # regularization of the QP's Hessian [1/m^2]

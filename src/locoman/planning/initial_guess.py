@@ -17,17 +17,10 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from locoman.planning.chain import FootstepChain, compose, other_side, wrap_angle
+from locoman.geometry import compose, other_side, rot2, stance_midpoint, wrap_angle
+from locoman.planning.chain import FootstepChain
 from locoman.robots import StepLimits
 from locoman.tasks import Obstacle, side_step_limits
-from locoman.tasks.footprint import rot2
-
-
-def stance_of(pose_a: np.ndarray, pose_b: np.ndarray) -> np.ndarray:
-    """Stance ``(x, y, yaw)``: midpoint of two footprints and their mean heading."""
-    yaw = float(pose_a[2] + 0.5 * wrap_angle(pose_b[2] - pose_a[2]))
-    mid = 0.5 * (pose_a[:2] + pose_b[:2])
-    return np.array([mid[0], mid[1], yaw])
 
 
 def foot_of(stance: np.ndarray, side: str, width: float) -> np.ndarray:
@@ -138,7 +131,7 @@ class WalkGuess:
         the steps keep the soles' centres ``free`` from the ``obstacles`` where they can.
         """
         previous, side = chain.support, chain.support_side
-        stance = stance_of(chain.support, chain.other)
+        stance = stance_midpoint(chain.support, chain.other)
         inner = waypoints[1:-1] if waypoints is not None else np.zeros((0, 2))
         path = np.vstack([stance[:2], inner, goal[:2]])
         goal_feet = {s: foot_of(goal, s, self.width) for s in ("left", "right")}

@@ -7,22 +7,9 @@ from typing import Any
 
 import numpy as np
 
+from locoman.geometry import Footstep
 from locoman.robots import Robot, StepLimits
 from locoman.tasks import Obstacle
-
-
-@dataclass(frozen=True)
-class Footstep:
-    """A footprint: the sole centre on the ground ``(x, y)`` [m] and its heading ``yaw`` [rad]."""
-
-    side: str
-    x: float
-    y: float
-    yaw: float
-
-    def to_dict(self) -> dict[str, Any]:
-        """JSON form ``{side, x, y, yaw}``."""
-        return {"side": self.side, "x": self.x, "y": self.y, "yaw": self.yaw}
 
 
 @dataclass(frozen=True)

@@ -23,13 +23,14 @@ import numpy as np
 import pinocchio as pin
 
 from locoman.errors import HqpError, InvalidInput, UnknownChoice
+from locoman.geometry import Footstep, other_side, relative, stance_midpoint, wrap_angle
 from locoman.hqp import Level, solve
 from locoman.planning.approach import Approach
 from locoman.planning.augmented import AugmentedRobot
-from locoman.planning.chain import FootstepChain, other_side, relative, wrap_angle
-from locoman.planning.initial_guess import WalkGuess, stance_of
+from locoman.planning.chain import FootstepChain
+from locoman.planning.initial_guess import WalkGuess
 from locoman.planning.lock import LockedLinksTask
-from locoman.planning.plan import Footstep, Plan, RobotFrames
+from locoman.planning.plan import Plan, RobotFrames
 from locoman.planning.reach import reach_height
 from locoman.planning.step_bound import fewest_steps
 from locoman.robots import SIDES, Robot
@@ -272,7 +273,7 @@ class FootstepPlanner:
             raise UnknownChoice("hand", hand, HANDS)
         q0 = self._validate_start(q_start)
         feet = self._feet(q0)
-        stance = stance_of(feet["left"], feet["right"])
+        stance = stance_midpoint(feet["left"], feet["right"])
         if support is None:
             support = _default_support(stance, p_target, hand)
         elif support not in SIDES:
@@ -327,7 +328,7 @@ class FootstepPlanner:
             raise UnknownChoice("hand", hand, HANDS)
         run = self._run(chain, p_target, hand, obstacles, orientation, locked=locked)
         feet = {chain.support_side: chain.support, other_side(chain.support_side): chain.other}
-        stance = stance_of(feet["left"], feet["right"])
+        stance = stance_midpoint(feet["left"], feet["right"])
         reason = self._out_of_range(p_target, hand, stance, run.obstacles.obstacles, feet)
         if reason:
             return self._unreachable(run, reason, q, 0, t0)
@@ -473,7 +474,7 @@ class FootstepPlanner:
         the step limits, and half-sitting on their final stance."""
         links = self._clip(chain, chain.links_from_footsteps(poses))
         final = chain.footsteps(links)
-        return _moved_half_sitting(self.robot, stance_of(final[-1], final[-2])), links
+        return _moved_half_sitting(self.robot, stance_midpoint(final[-1], final[-2])), links
 
     def _clip(self, chain: FootstepChain, links: np.ndarray) -> np.ndarray:
         """``links`` clipped into the step limits of their sides."""
@@ -569,8 +570,8 @@ class FootstepPlanner:
         step = relative(state.footsteps[-3], state.footsteps[-1])
         if np.linalg.norm(step[:2]) < 0.01 and abs(step[2]) < 0.02:
             return True
-        start = stance_of(state.footsteps[0], state.footsteps[1])
-        final = stance_of(state.footsteps[-1], state.footsteps[-2])
+        start = stance_midpoint(state.footsteps[0], state.footsteps[1])
+        final = stance_midpoint(state.footsteps[-1], state.footsteps[-2])
         return state.n_links > fewest_steps(start, final, self.step_limits.limits_left) + 1
 
     def _step(self, run: _Run, state: AugmentedState, values: Values) -> np.ndarray:
@@ -654,8 +655,8 @@ class FootstepPlanner:
             hand=run.hand.side,
             orientation=run.hand.orientation,
             footsteps=[
-                Footstep(side, float(x), float(y), float(yaw))
-                for side, (x, y, yaw) in zip(state.sides, state.footsteps, strict=True)
+                Footstep.at(side, pose)
+                for side, pose in zip(state.sides, state.footsteps, strict=True)
             ],
             final_q=state.q.copy(),
             hand_error=run.hand.position_error(state),

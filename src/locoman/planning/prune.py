@@ -9,8 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from locoman.geometry import stance_midpoint
 from locoman.planning.chain import FootstepChain
-from locoman.planning.initial_guess import stance_of
 from locoman.planning.step_bound import fewest_steps
 from locoman.tasks import StepLimitsTask
 
@@ -24,7 +24,7 @@ def without_pair(
     link is never the last one (the final stance keeps its two footprints)."""
     poses = chain.footsteps(links)
     k = links.size // 3
-    start, final = stance_of(poses[0], poses[1]), stance_of(poses[-1], poses[-2])
+    start, final = stance_midpoint(poses[0], poses[1]), stance_midpoint(poses[-1], poses[-2])
     if k <= fewest_steps(start, final, step_limits.limits_left) + 2 or k - locked < 4:
         return []
     candidates = []

@@ -17,9 +17,10 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from locoman.errors import InvalidInput, UnknownChoice
+from locoman.geometry import Footstep
 from locoman.planning.chain import FootstepChain
 from locoman.planning.frozen import FrozenPosture, FrozenSolver
-from locoman.planning.plan import Footstep, Plan
+from locoman.planning.plan import Plan
 from locoman.planning.planner import FootstepPlanner
 from locoman.planning.prune import without_pair
 from locoman.tasks import Obstacle, ObstacleClearanceTask
@@ -288,13 +289,10 @@ class Replanner:
 
 def _poses(footsteps: Sequence[Footstep]) -> np.ndarray:
     """(n, 3) poses (x, y, yaw) of footsteps."""
-    return np.array([[f.x, f.y, f.yaw] for f in footsteps])
+    return np.array([f.pose for f in footsteps])
 
 
 def _footsteps(chain: FootstepChain, poses: np.ndarray) -> list[Footstep]:
     """Footsteps of a plan from the chain's poses (rows in plan order)."""
     sides = chain.sides(len(poses) - 2)
-    return [
-        Footstep(s, float(x), float(y), float(yaw))
-        for s, (x, y, yaw) in zip(sides, poses, strict=True)
-    ]
+    return [Footstep.at(s, pose) for s, pose in zip(sides, poses, strict=True)]

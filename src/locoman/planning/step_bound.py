@@ -14,7 +14,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from locoman.planning.chain import wrap_angle
+from locoman.geometry import wrap_angle
 from locoman.robots import StepLimits
 
 

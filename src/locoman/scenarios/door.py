@@ -28,6 +28,7 @@ from dataclasses import replace
 
 import numpy as np
 
+from locoman.geometry import rot2
 from locoman.perception import HANDLE_HUE, BarShape, ColorModel, TargetModel
 from locoman.perception.synthetic import SyntheticScene, handle_on_leaf
 from locoman.scenarios.phase import AfterGrasp, PhaseOutcome
@@ -135,8 +136,7 @@ class DoorScenario(Scenario):
 
     def _to_world(self, local: np.ndarray, angle: float) -> np.ndarray:
         """(k, 2) points of the door's frame with the leaf at ``angle`` [rad], in the world."""
-        c, s = math.cos(self.door.yaw + angle), math.sin(self.door.yaw + angle)
-        return local @ np.array([[c, s], [-s, c]]) + np.asarray(self.door.hinge_position)
+        return local @ rot2(self.door.yaw + angle).T + np.asarray(self.door.hinge_position)
 
     def after_grasp(self, phase: AfterGrasp) -> PhaseOutcome:
         """Pull the door open to ``open_to`` (`pull_open`); success from the world's hinge."""

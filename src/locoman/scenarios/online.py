@@ -30,8 +30,7 @@ from locoman.planning.replanner import ReplanResult
 from locoman.scenarios.disturbances import StepDrift
 from locoman.scenarios.result import Replan
 from locoman.tasks import Obstacle
-from locoman.walking import Footstep as WalkFootstep
-from locoman.walking import PatternGenerator, Side
+from locoman.walking import PatternGenerator
 
 
 @dataclass
@@ -82,7 +81,7 @@ class OnlinePlan:
         self.requests: list[str] = []
         self.records: list[Replan] = []
         self._in_place: set[int] = set()
-        self._drifted: dict[int, WalkFootstep] = {}
+        self._drifted: dict[int, Footstep] = {}
         self._drift_step(self.next)
 
     @property
@@ -163,7 +162,7 @@ class OnlinePlan:
         self.queued = None
         first = max(g.first_modifiable, self.next)
         planned = self.replanner.plan.footsteps[2 + first - self.next :]
-        steps = [self._drifted.get(first + i, walk_step(f)) for i, f in enumerate(planned)]
+        steps = [self._drifted.get(first + i, f) for i, f in enumerate(planned)]
         g.replace_steps(first, steps)
         detail = queued.result.reason
         if queued.in_place:
@@ -216,8 +215,3 @@ class OnlinePlan:
             return
         self._drifted[index] = self.drift.displace(g.plan[index])
         g.set_step(index, self._drifted[index])
-
-
-def walk_step(footstep: Footstep) -> WalkFootstep:
-    """A plan's footprint as the pattern generator's (which checks the side)."""
-    return WalkFootstep(cast(Side, footstep.side), footstep.x, footstep.y, footstep.yaw)

@@ -30,14 +30,12 @@ import numpy as np
 
 from locoman.control.reach_transfer import ReachTransfer
 from locoman.control.walking_stabilizer import MeasuredRobot, WalkingStabilizer
+from locoman.geometry import rot2, stance_midpoint, yaw_rotation
 from locoman.planning import Footstep
 from locoman.robots import SIDES
-from locoman.scenarios.online import walk_step
 from locoman.scenarios.phase import AfterGrasp, PhaseOutcome
 from locoman.scenarios.result import Replan
 from locoman.tasks import Obstacle
-from locoman.tasks.sole import yaw_rotation
-from locoman.walking import Footstep as WalkFootstep
 from locoman.walking import PatternGenerator, WalkSample, walk_footsteps
 
 MAX_STEP = (0.10, 0.05)
@@ -76,15 +74,14 @@ class _Puller:
     def hold(self, point: np.ndarray, turn: float) -> None:
         """Aim the palm at ``point`` (3,) [m], turned by ``turn`` [rad] about z from its
         orientation at the grasp (the leaf's turn: the grasp holds the palm to it)."""
-        c, s = math.cos(turn), math.sin(turn)
-        R = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]) @ self.palm_rotation
+        R = yaw_rotation(turn) @ self.palm_rotation
         self.phase.controller.set_hand_target(point, orientation=R)
 
     def tick(
         self,
         sample: WalkSample,
         waist: tuple[np.ndarray, np.ndarray] | None,
-        footprints: Sequence[WalkFootstep],
+        footprints: Sequence[Footstep],
     ) -> bool:
         """Track ``sample`` (its time is the segment's) one period, walking ``footprints``
         (for the run's observer); True at a fall."""
@@ -170,7 +167,7 @@ def pull_open(
         duration=settings.reach_duration,
     )
     ctl.regulate_momentum(True)
-    standing = [walk_step(phase.recorder.sole_pose(puller.q_ref, side)) for side in SIDES]
+    standing = [phase.recorder.sole_pose(puller.q_ref, side) for side in SIDES]
     grasped_at = angle()
     puller.hold(handle(grasped_at), 0.0)
     for k in range(round(up.duration / puller.dt)):
@@ -178,7 +175,9 @@ def pull_open(
             return fell()
     # 2. segments: the stance keeps the offset from the handle it had at the grasp
     feet_now = {side: phase.recorder.sole_pose(puller.q_ref, side) for side in SIDES}
-    offset = _stance(feet_now)[:2] - handle(angle())[:2]
+    offset = (
+        stance_midpoint(feet_now["left"].pose, feet_now["right"].pose)[:2] - handle(angle())[:2]
+    )
     sole = sim.robot.description.sole
     for _ in range(max_segments):
         start = angle()
@@ -214,8 +213,8 @@ def pull_open(
             )
             return outcome
         generator = PatternGenerator(
-            walk_step(feet_now["left"]),
-            walk_step(feet_now["right"]),
+            feet_now["left"],
+            feet_now["right"],
             zc=settings.walk_height,
             steps=steps,
             timing=settings.timing,
@@ -247,25 +246,13 @@ def pull_open(
     return outcome
 
 
-def _stance(feet: dict[str, Footstep]) -> np.ndarray:
-    """(x, y, heading) of the midpoint of the two feet [m, rad]."""
-    left, right = feet["left"], feet["right"]
-    yaw = math.atan2(
-        math.sin(left.yaw) + math.sin(right.yaw), math.cos(left.yaw) + math.cos(right.yaw)
-    )
-    return np.array([(left.x + right.x) / 2, (left.y + right.y) / 2, yaw])
-
-
 def stance_steps(
     feet: dict[str, Footstep], goal: np.ndarray, max_step: tuple[float, float]
-) -> tuple[WalkFootstep, ...]:
+) -> tuple[Footstep, ...]:
     """The steps that move the stance of ``feet`` (its midpoint) to ``goal`` (2,) [m] at the
     same heading, each at most ``max_step`` (along, across the heading) [m]: a regular walk
     (`walk_footsteps`), the feet side by side at the end."""
-    x, y, yaw = _stance(feet)
-    c, s = math.cos(yaw), math.sin(yaw)
-    dx, dy = np.array([[c, s], [-s, c]]) @ (np.asarray(goal, dtype=float) - [x, y])
+    x, y, yaw = stance_midpoint(feet["left"].pose, feet["right"].pose)
+    dx, dy = rot2(yaw).T @ (np.asarray(goal, dtype=float) - [x, y])
     n = max(2, math.ceil(abs(dx) / max_step[0]), math.ceil(abs(dy) / max_step[1]))
-    return walk_footsteps(
-        walk_step(feet["left"]), walk_step(feet["right"]), n, dx=dx / n, dy=dy / n
-    )
+    return walk_footsteps(feet["left"], feet["right"], n, dx=dx / n, dy=dy / n)

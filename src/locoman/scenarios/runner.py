@@ -68,7 +68,7 @@ from locoman.perception.pipeline import Estimate
 from locoman.planning import Footstep, FootstepPlanner, Replanner
 from locoman.robots import SIDES, Robot
 from locoman.scenarios.disturbances import ObjectMove, StepDrift
-from locoman.scenarios.online import OnlinePlan, walk_step
+from locoman.scenarios.online import OnlinePlan
 from locoman.scenarios.perceive import Perception
 from locoman.scenarios.phase import AfterGrasp
 from locoman.scenarios.result import Replan, RunResult, Trace
@@ -79,10 +79,9 @@ from locoman.sim.protocol import Simulator
 from locoman.tasks import Obstacle
 from locoman.tasks.both_hands import palm_point
 from locoman.tasks.com_polygon import edge_distances
-from locoman.walking import Footstep as WalkFootstep
 from locoman.walking import PatternGenerator, StepTiming, WalkSample
 
-Observer = Callable[[Sequence[WalkFootstep]], None]
+Observer = Callable[[Sequence[Footstep]], None]
 """Called after every control period with the footprints being walked (e.g. a video)."""
 
 
@@ -157,7 +156,7 @@ class _Recorder:
         pin.framesForwardKinematics(self.robot.model, self.data, q)
         M = self.data.oMf[self.soles[side]]
         yaw = math.atan2(M.rotation[1, 0], M.rotation[0, 0])
-        return Footstep(side, float(M.translation[0]), float(M.translation[1]), yaw)
+        return Footstep.at(side, np.array([M.translation[0], M.translation[1], yaw]))
 
     def add(
         self,
@@ -477,12 +476,12 @@ def _walk_and_reach(
     robot = simulator.robot
     dt = simulator.params.control_period
     plan = replanner.plan
-    feet = {f.side: walk_step(f) for f in plan.footsteps[:2]}
+    feet = {f.side: f for f in plan.footsteps[:2]}
     generator = PatternGenerator(
         feet["left"],
         feet["right"],
         zc=settings.walk_height,
-        steps=[walk_step(f) for f in plan.footsteps[2:]],
+        steps=plan.footsteps[2:],
         timing=settings.timing,
         dt=dt,
     )

@@ -32,6 +32,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from locoman.geometry import rot2
 from locoman.scenarios.ball import DEFAULT_RADIUS, BallScenario
 from locoman.scenarios.scenario import check_range
 from locoman.sim.objects import SceneObject, Wall
@@ -120,8 +121,7 @@ class WallScenario(BallScenario):
         w = self.wall
         half = np.array([w.length / 2 + grow, w.thickness / 2 + grow])
         corners = np.array([[1, 1], [-1, 1], [-1, -1], [1, -1]]) * half
-        c, s = np.cos(w.yaw), np.sin(w.yaw)
-        return [PolygonObstacle(corners @ np.array([[c, s], [-s, c]]) + w.position, tall=True)]
+        return [PolygonObstacle(corners @ rot2(w.yaw).T + w.position, tall=True)]
 
     def assumed_position(self) -> np.ndarray:
         """(3,) where the robot takes the ball to be while it is hidden: a ball in the middle

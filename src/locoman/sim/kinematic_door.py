@@ -17,6 +17,7 @@ import math
 
 import numpy as np
 
+from locoman.geometry import yaw_rotation
 from locoman.sim.objects import Door, ObjectState
 
 HINGE_RANGE = (-0.1, 2.0)
@@ -64,12 +65,10 @@ class KinematicDoor:
         """The leaf's state as MuJoCo reports it: its origin on the hinge axis at the ground,
         its orientation, no velocity, and the hinge angle."""
         x, y = self.door.hinge_position
-        c, s = math.cos(self.door.yaw + self.angle), math.sin(self.door.yaw + self.angle)
-        rotation = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
         return ObjectState(
             name=self.door.name,
             position=np.array([x, y, 0.0]),
-            rotation=rotation,
+            rotation=yaw_rotation(self.door.yaw + self.angle),
             velocity=np.zeros(3),
             angle=self.angle,
         )

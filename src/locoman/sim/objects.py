@@ -17,6 +17,7 @@ import numpy as np
 
 from locoman.constants import GRAVITY
 from locoman.errors import InvalidInput
+from locoman.geometry import rot2
 from locoman.sim._spec import add, set_damping, set_texture
 
 RGBA = tuple[float, float, float, float]
@@ -313,8 +314,7 @@ class Door(SceneObject):
         """(3,) world point of the handle's axis ``depth`` [m] toward -x from the leaf's
         mid-plane, with the leaf at hinge ``angle`` [rad]."""
         local = np.array([-depth, self.width - self.HANDLE_INSET])
-        c, s = math.cos(self.yaw + angle), math.sin(self.yaw + angle)
-        x, y = np.array([[c, -s], [s, c]]) @ local + np.asarray(self.hinge_position, dtype=float)
+        x, y = rot2(self.yaw + angle) @ local + np.asarray(self.hinge_position, dtype=float)
         return np.array([x, y, self.handle_height])
 
     @property

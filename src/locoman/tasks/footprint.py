@@ -8,16 +8,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from locoman.geometry import S2, rot2
 from locoman.robots import SoleGeometry
-
-S2 = np.array([[0.0, -1.0], [1.0, 0.0]])
-"""Rotation by +90 degrees: d R(yaw) / d yaw = S2 R(yaw)."""
-
-
-def rot2(yaw: float) -> np.ndarray:
-    """(2, 2) rotation of the plane by ``yaw`` [rad]."""
-    c, s = np.cos(yaw), np.sin(yaw)
-    return np.array([[c, -s], [s, c]])
 
 
 def sole_corners(sole: SoleGeometry) -> np.ndarray:

@@ -15,8 +15,9 @@ from typing import Any
 import numpy as np
 
 from locoman.errors import InvalidInput
+from locoman.geometry import S2
 from locoman.robots import SoleGeometry
-from locoman.tasks.footprint import S2, sole_corners
+from locoman.tasks.footprint import sole_corners
 
 
 def rectangle_sdf(p_local: np.ndarray, half: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -2,21 +2,14 @@
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from locoman.errors import InvalidInput
+from locoman.geometry import yaw_rotation
 from locoman.robots import Robot
 from locoman.tasks.base import Task
 from locoman.tasks.rotation import rotation_error
 from locoman.tasks.state import AugmentedState
-
-
-def yaw_rotation(yaw: float) -> np.ndarray:
-    """(3, 3) rotation about the world z axis by ``yaw`` [rad]."""
-    c, s = math.cos(yaw), math.sin(yaw)
-    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
 class SoleTask(Task):

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from typing import Any, Protocol
 
@@ -11,6 +10,8 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from matplotlib.gridspec import GridSpec
 from matplotlib.patches import Polygon
+
+from locoman.geometry import rot2
 
 SIDE_COLORS = {"left": (0.15, 0.45, 1.0), "right": (1.0, 0.25, 0.2)}
 
@@ -31,11 +32,7 @@ class Footprint(Protocol):
 def sole_corners(footprints: Sequence[Footprint], *, length: float, width: float) -> list[Any]:
     """(4, 2) corners of each sole rectangle (length x width [m]) in the world plane."""
     half = np.array([[1, 1], [-1, 1], [-1, -1], [1, -1]]) * [length / 2, width / 2]
-    return [
-        half @ np.array([[math.cos(f.yaw), math.sin(f.yaw)], [-math.sin(f.yaw), math.cos(f.yaw)]])
-        + [f.x, f.y]
-        for f in footprints
-    ]
+    return [half @ rot2(f.yaw).T + [f.x, f.y] for f in footprints]
 
 
 def plane_figure(points: np.ndarray, *, min_height: float) -> tuple[Figure, GridSpec, Axes]:

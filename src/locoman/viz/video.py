@@ -3,16 +3,15 @@ footprints drawn on the ground."""
 
 from __future__ import annotations
 
-import math
 from collections.abc import Iterable, Sequence
 from pathlib import Path
 from typing import Protocol
 
 import cv2
 import mujoco
-import numpy as np
 
 from locoman.errors import InvalidInput, VideoError
+from locoman.geometry import yaw_rotation
 from locoman.sim.mujoco_sim import MujocoSim
 from locoman.sim.render import Marker, Renderer
 from locoman.sim.robot_model import TRACK_CAMERA
@@ -43,13 +42,12 @@ def footprint_markers(
     """Thin boxes of the sole's ``length`` x ``width`` [m] lying on the ground."""
     markers = []
     for fp in footprints:
-        c, s = math.cos(fp.yaw), math.sin(fp.yaw)
         markers.append(
             Marker(
                 type=mujoco.mjtGeom.mjGEOM_BOX,
                 size=(length / 2.0, width / 2.0, FOOTPRINT_THICKNESS / 2.0),
                 pos=(fp.x, fp.y, FOOTPRINT_THICKNESS / 2.0),
-                rotation=np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]),
+                rotation=yaw_rotation(fp.yaw),
                 rgba=FOOTPRINT_RGBA.get(fp.side, (0.5, 0.5, 0.5, 0.55)),
             )
         )

@@ -5,10 +5,11 @@ timing, the ZMP reference, swing-foot trajectories, and `PatternGenerator`, an o
 whose plan may change at any tick except for steps already started. docs/walking.md has the math.
 """
 
+from locoman.geometry import Footstep, Side
 from locoman.walking.benchmark import TickTimes, tick_time_benchmark
 from locoman.walking.cart_table import CartTable, cart_table
 from locoman.walking.foot_trajectory import FootState, swing_state
-from locoman.walking.footsteps import Footstep, Side, walk_footsteps
+from locoman.walking.footsteps import walk_footsteps
 from locoman.walking.gains import PreviewGains, preview_gains
 from locoman.walking.generator import PatternGenerator, WalkSample
 from locoman.walking.schedule import Support

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from locoman.walking.footsteps import Footstep
+from locoman.geometry import Footstep
 
 
 @dataclass(frozen=True)

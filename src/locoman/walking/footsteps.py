@@ -1,62 +1,14 @@
-"""Footsteps: where a sole is put on the ground, and regular walks made of them."""
+"""Regular walks made of footsteps (`locoman.geometry.Footstep`), and the midpoint of two."""
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
-from typing import Literal
 
 import numpy as np
 from numpy.typing import NDArray
 
 from locoman.errors import InvalidInput, UnknownChoice
-from locoman.walking._checks import finite
-
-Side = Literal["left", "right"]
-SIDES: tuple[Side, Side] = ("left", "right")
-
-
-@dataclass(frozen=True)
-class Footstep:
-    """Pose of a sole centre on flat ground (z = 0) in the world frame.
-
-    Attributes:
-        side: which foot, "left" or "right".
-        x, y: position of the sole centre [m].
-        yaw: heading of the sole about z [rad].
-    """
-
-    side: Side
-    x: float
-    y: float
-    yaw: float = 0.0
-
-    def __post_init__(self) -> None:
-        if self.side not in SIDES:
-            raise UnknownChoice("side", str(self.side), SIDES)
-        for name in ("x", "y", "yaw"):
-            unit = "[rad]" if name == "yaw" else "[m]"
-            object.__setattr__(self, name, finite(f"footstep {name}", getattr(self, name), unit))
-
-    @property
-    def position(self) -> NDArray[np.float64]:
-        """(2,) sole centre (x, y) [m]."""
-        return np.array([self.x, self.y])
-
-    def moved(self, dx: float, dy: float, dyaw: float, *, side: Side | None = None) -> Footstep:
-        """The pose displaced by (dx, dy) [m] in this sole's frame and turned by dyaw [rad]."""
-        cos, sin = math.cos(self.yaw), math.sin(self.yaw)
-        return Footstep(
-            self.side if side is None else side,
-            self.x + cos * dx - sin * dy,
-            self.y + sin * dx + cos * dy,
-            self.yaw + dyaw,
-        )
-
-
-def other_side(side: Side) -> Side:
-    """The opposite foot."""
-    return "right" if side == "left" else "left"
+from locoman.geometry import SIDES, Footstep, Side, other_side, stance_midpoint
 
 
 def midpoint(left: Footstep, right: Footstep) -> NDArray[np.float64]:
@@ -88,11 +40,8 @@ def walk_footsteps(
         raise InvalidInput(f"n_steps must be an integer >= 0, got {n_steps!r}")
     if first is not None and first not in SIDES:
         raise UnknownChoice("side", str(first), SIDES)
-    mid = midpoint(left, right)
-    heading = math.atan2(
-        math.sin(left.yaw) + math.sin(right.yaw), math.cos(left.yaw) + math.cos(right.yaw)
-    )
-    body = Footstep("left", float(mid[0]), float(mid[1]), heading)  # the body frame as a pose
+    body = Footstep.at("left", stance_midpoint(left.pose, right.pose))  # the body frame
+    heading = body.yaw
     half_width = (
         (left.y - right.y) * math.cos(heading) - (left.x - right.x) * math.sin(heading)
     ) / 2.0

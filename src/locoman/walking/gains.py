@@ -18,8 +18,8 @@ import numpy as np
 import scipy.linalg
 from numpy.typing import NDArray
 
+from locoman.checks import positive
 from locoman.errors import InvalidInput
-from locoman.walking._checks import positive
 from locoman.walking.cart_table import cart_table
 
 

@@ -10,11 +10,11 @@ from numbers import Integral
 import numpy as np
 from numpy.typing import NDArray
 
+from locoman.checks import positive
 from locoman.errors import InvalidInput
-from locoman.walking._checks import positive
+from locoman.geometry import Footstep
 from locoman.walking.cart_table import cart_table
 from locoman.walking.foot_trajectory import FootState, stance_state, swing_state
-from locoman.walking.footsteps import Footstep
 from locoman.walking.gains import PreviewGains, preview_gains
 from locoman.walking.schedule import Phase, Support, replan, standing
 from locoman.walking.timing import StepTiming

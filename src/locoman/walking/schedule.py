@@ -23,7 +23,8 @@ from typing import Literal
 import numpy as np
 from numpy.typing import NDArray
 
-from locoman.walking.footsteps import Footstep, midpoint, other_side
+from locoman.geometry import Footstep, other_side
+from locoman.walking.footsteps import midpoint
 from locoman.walking.timing import PhaseTicks
 
 Support = Literal["double", "left", "right"]

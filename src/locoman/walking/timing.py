@@ -4,8 +4,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from locoman.checks import nonnegative, positive, ticks
 from locoman.errors import InvalidInput
-from locoman.walking._checks import nonnegative, positive, ticks
 
 
 @dataclass(frozen=True)

@@ -8,10 +8,10 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from locoman.checks import nonnegative
 from locoman.errors import InvalidInput
-from locoman.walking._checks import nonnegative
+from locoman.geometry import Footstep
 from locoman.walking.foot_trajectory import FootState
-from locoman.walking.footsteps import Footstep
 from locoman.walking.generator import PatternGenerator, WalkSample
 
 

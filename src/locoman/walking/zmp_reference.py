@@ -8,7 +8,7 @@ from collections.abc import Sequence
 import numpy as np
 from numpy.typing import NDArray
 
-from locoman.walking.footsteps import Footstep
+from locoman.geometry import Footstep
 from locoman.walking.schedule import Phase, replan, standing
 from locoman.walking.timing import StepTiming
 

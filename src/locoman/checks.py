@@ -1,4 +1,7 @@
-"""Input checks shared by the walking modules: each raises `InvalidInput` naming the value."""
+"""Input checks used wherever input enters: each raises `InvalidInput` naming the value.
+
+Foundation floor: imports nothing of locoman but `errors`.
+"""
 
 from __future__ import annotations
 

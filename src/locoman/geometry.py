@@ -1,0 +1,121 @@
+"""Planar geometry of the ground: poses ``(x, y, yaw)``, the one `Footstep` type, rotations.
+
+A pose is an array ``(x, y, yaw)`` [m, m, rad]; a step ``(dx, dy, dyaw)`` is a pose in the frame
+of another. A *stance* is the midpoint of two footprints with their mean heading.
+
+Foundation floor: imports nothing of locoman but `errors` and `checks`, so that every layer
+(walking's pure numerics included) can use it.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, Literal, cast
+
+import numpy as np
+from numpy.typing import NDArray
+
+from locoman.checks import finite
+from locoman.errors import UnknownChoice
+
+Side = Literal["left", "right"]
+SIDES: tuple[Side, Side] = ("left", "right")
+
+S2 = np.array([[0.0, -1.0], [1.0, 0.0]])
+"""Rotation by +90 degrees: d R(yaw) / d yaw = S2 R(yaw)."""
+
+
+def other_side(side: str) -> Side:
+    """``right`` for ``left`` and vice versa."""
+    return "right" if side == "left" else "left"
+
+
+def wrap_angle(angle: float) -> float:
+    """Angle wrapped into [-pi, pi) [rad]."""
+    return float((angle + np.pi) % (2 * np.pi) - np.pi)
+
+
+def rot2(yaw: float) -> NDArray[np.float64]:
+    """(2, 2) rotation of the plane by ``yaw`` [rad]."""
+    c, s = math.cos(yaw), math.sin(yaw)
+    return np.array([[c, -s], [s, c]])
+
+
+def yaw_rotation(yaw: float) -> NDArray[np.float64]:
+    """(3, 3) rotation about the world z axis by ``yaw`` [rad]."""
+    c, s = math.cos(yaw), math.sin(yaw)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def compose(pose: np.ndarray, step: np.ndarray) -> NDArray[np.float64]:
+    """The pose (x, y, yaw) reached from ``pose`` by ``step`` (dx, dy, dyaw) in its frame."""
+    p = pose[:2] + rot2(float(pose[2])) @ step[:2]
+    return np.array([p[0], p[1], pose[2] + step[2]])
+
+
+def relative(pose_a: np.ndarray, pose_b: np.ndarray) -> NDArray[np.float64]:
+    """The step (dx, dy, dyaw) that takes ``pose_a`` to ``pose_b`` (b in the frame of a)."""
+    d = rot2(float(pose_a[2])).T @ (pose_b[:2] - pose_a[:2])
+    return np.array([d[0], d[1], wrap_angle(float(pose_b[2] - pose_a[2]))])
+
+
+def stance_midpoint(pose_a: np.ndarray, pose_b: np.ndarray) -> NDArray[np.float64]:
+    """Stance ``(x, y, yaw)`` of two footprints: their midpoint [m] and mean heading [rad]
+    (``pose_a``'s heading turned half the wrapped turn to ``pose_b``'s)."""
+    yaw = float(pose_a[2] + 0.5 * wrap_angle(pose_b[2] - pose_a[2]))
+    mid = 0.5 * (pose_a[:2] + pose_b[:2])
+    return np.array([mid[0], mid[1], yaw])
+
+
+@dataclass(frozen=True)
+class Footstep:
+    """A footprint: the pose of a sole centre on flat ground (z = 0) in the world frame.
+
+    Attributes:
+        side: which foot, ``"left"`` or ``"right"``.
+        x, y: position of the sole centre [m].
+        yaw: heading of the sole about z [rad].
+    """
+
+    side: Side
+    x: float
+    y: float
+    yaw: float = 0.0
+
+    def __post_init__(self) -> None:
+        if self.side not in SIDES:
+            raise UnknownChoice("side", str(self.side), SIDES)
+        for name in ("x", "y", "yaw"):
+            unit = "[rad]" if name == "yaw" else "[m]"
+            object.__setattr__(self, name, finite(f"footstep {name}", getattr(self, name), unit))
+
+    @staticmethod
+    def at(side: str, pose: np.ndarray) -> Footstep:
+        """The footstep of ``side`` at ``pose`` (x, y, yaw) [m, m, rad]."""
+        x, y, yaw = (float(v) for v in pose)
+        return Footstep(cast(Side, side), x, y, yaw)  # the side is checked in __post_init__
+
+    @property
+    def position(self) -> NDArray[np.float64]:
+        """(2,) sole centre (x, y) [m]."""
+        return np.array([self.x, self.y])
+
+    @property
+    def pose(self) -> NDArray[np.float64]:
+        """(3,) pose (x, y, yaw) [m, m, rad]."""
+        return np.array([self.x, self.y, self.yaw])
+
+    def moved(self, dx: float, dy: float, dyaw: float, *, side: Side | None = None) -> Footstep:
+        """The pose displaced by (dx, dy) [m] in this sole's frame and turned by dyaw [rad]."""
+        cos, sin = math.cos(self.yaw), math.sin(self.yaw)
+        return Footstep(
+            self.side if side is None else side,
+            self.x + cos * dx - sin * dy,
+            self.y + sin * dx + cos * dy,
+            self.yaw + dyaw,
+        )
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON form ``{side, x, y, yaw}``."""
+        return {"side": self.side, "x": self.x, "y": self.y, "yaw": self.yaw}
