@@ -36,6 +36,7 @@ lint: venv
 	$(BIN)/ruff check src tests benchmarks examples
 	$(BIN)/ruff format --check src tests benchmarks examples
 	$(BIN)/mypy
+	$(BIN)/lint-imports
 
 test: venv system-deps lint
 	$(BIN)/python -m pytest -q -n 2

@@ -14,6 +14,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, NoReturn
 
+from locoman.bench import BENCHMARKS
 from locoman.errors import InvalidInput, LocomanError
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
@@ -226,17 +227,6 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
 
 # -- bench -----------------------------------------------------------------------------------
-BENCHMARKS = {
-    "control": "locoman.control.benchmark",
-    "hqp": "locoman.hqp.benchmark",
-    "perception": "locoman.perception.benchmark",
-    "plan": "locoman.planning.benchmark",
-    "replan": "locoman.planning.replan_benchmark",
-    "scenarios": "locoman.scenarios.benchmark",
-}
-"""Benchmark name -> module with ``run_benchmark(**options) -> dict`` and ``format_table``."""
-
-
 def _add_bench(sub: Any) -> None:
     p = sub.add_parser(
         "bench",

@@ -5,7 +5,7 @@ import pytest
 
 from locoman.errors import HqpError
 from locoman.hqp import BACKENDS, solve
-from locoman.hqp.benchmark import random_hierarchy, whole_body_hierarchy
+from locoman.hqp.problems import random_hierarchy, whole_body_hierarchy
 
 from .reference import reference_solve
 

@@ -6,9 +6,9 @@ from __future__ import annotations
 import pinocchio as pin
 import pytest
 
+from locoman.bench.stage import BallStage
 from locoman.errors import RendererUnavailable
 from locoman.perception import BALL_HUE, CameraModel, ColorModel
-from locoman.perception.stage import BallStage
 from locoman.robots import Robot
 
 

@@ -8,9 +8,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from locoman.bench.stage import BallStage
 from locoman.errors import InvalidInput, RendererUnavailable
 from locoman.perception import BALL, CameraEstimator, TargetModel, TrackStatus, make_estimator
-from locoman.perception.stage import BallStage, camera_poses, gaze_posture
+from locoman.perception.gaze import camera_poses, gaze_posture
 from locoman.planning import FootstepPlanner
 from locoman.robots import Robot
 from locoman.scenarios.door import DoorScenario

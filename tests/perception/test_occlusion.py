@@ -9,7 +9,7 @@ import pytest
 
 from locoman.errors import InvalidInput
 from locoman.perception import CamShiftTracker, TrackStatus, make_estimator
-from locoman.perception.stage import gaze_posture
+from locoman.perception.gaze import gaze_posture
 from locoman.perception.synthetic import ball_on_ground
 
 RADIUS = 0.10

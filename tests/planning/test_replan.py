@@ -7,7 +7,6 @@ from independent_check import check_plan
 
 from locoman.errors import InvalidInput, UnknownChoice
 from locoman.planning import DiscObstacle, FootstepChain, Replanner
-from locoman.planning.replan_benchmark import GOAL_CHANGES, format_table, run_benchmark
 
 BALL = np.array([2.0, 0.0, 0.10])
 
@@ -145,19 +144,6 @@ def test_step_count_adapts(planner, plan, strategy, farther):
     assert back.status == "reached", back.reason
     assert back.plan.steps < result.plan.steps
     assert check_plan(back.plan.to_dict(), BALL) == []
-
-
-def test_benchmark_rows_and_table():
-    result = run_benchmark(trials=1, seed=1)
-    for strategy in ("full", "frozen"):
-        rows = result[strategy]
-        assert [r["goal_change_m"] for r in rows] == list(GOAL_CHANGES)
-        for r in rows:
-            assert r["trials"] == 1 and 0.0 <= r["converged"] <= 1.0
-            assert r["min_ms"] <= r["avg_ms"] <= r["max_ms"]
-    assert set(result["mid_walk"]) == {"1", "3", "5"}
-    table = format_table(result)
-    assert "Table I" in table and "Table II" in table and "595.1" in table
 
 
 def test_end_jacobian_and_links_match_the_chain():

@@ -11,7 +11,6 @@ step = controller.step(q)                        # step.v (nv,), step.q_des (nq,
 """
 
 from locoman.control.activation import Activation, HandActivation, Ramp
-from locoman.control.benchmark import ControlTimes, control_tick_benchmark
 from locoman.control.controller import (
     LAWS,
     ControlStep,
@@ -34,7 +33,6 @@ __all__ = [
     "LAWS",
     "Activation",
     "ControlStep",
-    "ControlTimes",
     "FootForceDifference",
     "Gains",
     "HandActivation",
@@ -49,7 +47,6 @@ __all__ = [
     "StackTask",
     "WalkingStabilizer",
     "WholeBodyController",
-    "control_tick_benchmark",
     "robot_state",
     "smooth_step",
     "standing_configuration",

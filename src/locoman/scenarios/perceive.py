@@ -22,8 +22,8 @@ import numpy as np
 import pinocchio as pin
 
 from locoman.perception import BALL, CameraModel, TargetModel
+from locoman.perception.gaze import camera_poses
 from locoman.perception.pipeline import Estimate, make_estimator
-from locoman.perception.stage import camera_poses
 from locoman.perception.synthetic import ball_on_ground
 from locoman.robots import Robot
 from locoman.sim.cameras import StereoCameras

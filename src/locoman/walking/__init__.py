@@ -6,7 +6,6 @@ whose plan may change at any tick except for steps already started. docs/walking
 """
 
 from locoman.geometry import Footstep, Side
-from locoman.walking.benchmark import TickTimes, tick_time_benchmark
 from locoman.walking.cart_table import CartTable, cart_table
 from locoman.walking.foot_trajectory import FootState, swing_state
 from locoman.walking.footsteps import walk_footsteps
@@ -27,14 +26,12 @@ __all__ = [
     "Side",
     "StepTiming",
     "Support",
-    "TickTimes",
     "WalkSample",
     "WalkTrajectory",
     "cart_table",
     "generate_walk",
     "preview_gains",
     "swing_state",
-    "tick_time_benchmark",
     "walk_footsteps",
     "zmp_reference",
 ]

@@ -20,10 +20,11 @@ from typing import Any
 
 import numpy as np
 
+from locoman.bench.stage import BallStage
 from locoman.perception.camera import CameraModel, pose_rt
+from locoman.perception.gaze import camera_poses, gaze_posture
 from locoman.perception.noise import error_components, fit_noise_model, target_depth
 from locoman.perception.pipeline import CameraEstimator
-from locoman.perception.stage import BallStage, camera_poses, gaze_posture
 from locoman.perception.stereo import rig_pose, triangulate
 
 DISTANCES = (0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0)

@@ -7,8 +7,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from locoman.walking.footsteps import Footstep, walk_footsteps
-from locoman.walking.generator import PatternGenerator
+from locoman.walking import Footstep, PatternGenerator, walk_footsteps
 
 
 @dataclass(frozen=True)

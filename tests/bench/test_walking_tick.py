@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from locoman.walking import tick_time_benchmark
+from locoman.bench.walking_tick import tick_time_benchmark
 
 
 def test_benchmark_walks_ten_steps_and_times_every_tick_and_change():

@@ -1,6 +1,6 @@
 """The controller benchmark: its measurements and its table (no timing is asserted)."""
 
-from locoman.control.benchmark import control_tick_benchmark, format_table
+from locoman.bench.control import control_tick_benchmark, format_table
 
 
 def test_benchmark_table(robot):

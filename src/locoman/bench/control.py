@@ -15,10 +15,11 @@ from typing import Any
 
 import numpy as np
 
+from locoman.bench.walking_tick import tick_time_benchmark
 from locoman.control.controller import LAWS, WholeBodyController
 from locoman.control.standing import standing_configuration
 from locoman.robots import Robot
-from locoman.walking import Footstep, PatternGenerator, tick_time_benchmark, walk_footsteps
+from locoman.walking import Footstep, PatternGenerator, walk_footsteps
 
 BUDGET_CONTROL_MS = 1.0  # median controller tick, full stack
 BUDGET_WALK_MS = 0.1  # median pattern-generator tick

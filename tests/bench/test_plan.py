@@ -1,16 +1,6 @@
-"""The plan plot (a headless smoke run) and the benchmark's result and table."""
+"""The planning benchmark: its result and table (no timing is asserted)."""
 
-from locoman.planning import DiscObstacle
-from locoman.planning import benchmark as bench
-from locoman.viz import plot_plan
-
-
-def test_plot_plan_writes_a_png(planner, tmp_path):
-    plan = planner.plan((2.0, 0.0, 0.10), obstacles=[DiscObstacle(1.0, 0.0, 0.3)])
-    out = plot_plan(plan, tmp_path / "plan.png")
-    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-    unreachable = planner.plan((1.0, 0.0, 3.0))
-    assert plot_plan(unreachable, tmp_path / "unreachable.png").stat().st_size > 0
+from locoman.bench import plan as bench
 
 
 def test_benchmark_result_and_table(monkeypatch):

@@ -2,8 +2,8 @@
 
 import pytest
 
+from locoman.bench.scenarios import format_table, run_benchmark
 from locoman.errors import InvalidInput, UnknownChoice
-from locoman.scenarios.benchmark import format_table, run_benchmark
 
 
 @pytest.mark.parametrize(
@@ -33,7 +33,7 @@ def test_wall_defaults_run_in_a_worker_and_fill_the_table():
 
 
 def test_every_scenario_has_acceptance_options():
+    from locoman.bench.scenarios import ACCEPTANCE
     from locoman.scenarios import SCENARIOS
-    from locoman.scenarios.benchmark import ACCEPTANCE
 
     assert set(ACCEPTANCE) == set(SCENARIOS)

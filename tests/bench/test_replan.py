@@ -1,0 +1,16 @@
+"""The replanning benchmark: its rows and table (no timing is asserted)."""
+
+from locoman.bench.replan import GOAL_CHANGES, format_table, run_benchmark
+
+
+def test_benchmark_rows_and_table():
+    result = run_benchmark(trials=1, seed=1)
+    for strategy in ("full", "frozen"):
+        rows = result[strategy]
+        assert [r["goal_change_m"] for r in rows] == list(GOAL_CHANGES)
+        for r in rows:
+            assert r["trials"] == 1 and 0.0 <= r["converged"] <= 1.0
+            assert r["min_ms"] <= r["avg_ms"] <= r["max_ms"]
+    assert set(result["mid_walk"]) == {"1", "3", "5"}
+    table = format_table(result)
+    assert "Table I" in table and "Table II" in table and "595.1" in table
