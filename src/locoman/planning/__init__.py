@@ -8,8 +8,9 @@ robot walks and the target moves (`ReplanResult`).
 from locoman.geometry import Footstep
 from locoman.planning.augmented import AugmentedRobot
 from locoman.planning.chain import FootstepChain
+from locoman.planning.hierarchy import TrustRegion
 from locoman.planning.plan import Plan, RobotFrames
-from locoman.planning.planner import FootstepPlanner, TrustRegion
+from locoman.planning.planner import FootstepPlanner
 from locoman.planning.replanner import Replanner, ReplanResult
 from locoman.tasks.obstacles import DiscObstacle, PolygonObstacle
 

@@ -16,121 +16,74 @@ start from zero links (the plain Algorithm 1) or from walking guesses of the cha
 from __future__ import annotations
 
 import time
-from collections.abc import Iterator, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 
 import numpy as np
-import pinocchio as pin
 
 from locoman.errors import HqpError, InvalidInput, UnknownChoice
-from locoman.geometry import Footstep, other_side, relative, stance_midpoint, wrap_angle
-from locoman.hqp import Level, solve
+from locoman.geometry import Footstep, other_side, relative, stance_midpoint
+from locoman.hqp import solve
 from locoman.planning.approach import Approach
 from locoman.planning.augmented import AugmentedRobot
 from locoman.planning.chain import FootstepChain
+from locoman.planning.entry import default_support, out_of_range, sole_poses, validate_start
+from locoman.planning.hierarchy import Hierarchy, Tolerances, TrustRegion, Values
 from locoman.planning.initial_guess import WalkGuess
 from locoman.planning.lock import LockedLinksTask
 from locoman.planning.plan import Plan, RobotFrames
 from locoman.planning.reach import reach_height
+from locoman.planning.starts import Starts
 from locoman.planning.step_bound import fewest_steps
 from locoman.robots import SIDES, Robot
 from locoman.tasks import (
     AugmentedState,
-    BoundTask,
     ComPolygonTask,
-    DiscObstacle,
     FootprintSeparationTask,
     GazeTask,
-    HandTask,
     JointLimitsTask,
-    MinimumTask,
     NominalStepTask,
     Obstacle,
     ObstacleClearanceTask,
     PostureTask,
-    Rows,
     SelfCollisionTask,
     SoleTask,
     StepLimitsTask,
     Task,
 )
-from locoman.tasks.both_hands import HANDS, BothHandsTask, hand_task
+from locoman.tasks.both_hands import HANDS, hand_task
 from locoman.tasks.hand import Orientation, validate_orientation, validate_point
 
-GUESSES = ("auto", "walk", "straight", "none")
-GAINS = {"hand": (1.0, 0.15), "gaze": (1.0, 0.3), "posture": (0.3, 0.5), "nominal_step": (0.3, 0.2)}
-"""Gain and largest norm of an equality task's target change per iteration, by task name
-(others: gain 1, no limit)."""
-SOLE_POSITION_TOLERANCE = 1e-4  # [m]
-SOLE_ROTATION_TOLERANCE = 1e-3  # [rad]
-ORIENTATION_TOLERANCE = 1e-2  # [rad]
-CONSTRAINT_TOLERANCE = 1e-4  # [m], slack of the inequality constraints in the final check
-POLISH_BELOW = 10.0  # hand errors under this many tolerances drop gaze and posture levels
 INSERTION_GAIN = 0.005  # [m], the least a new step must cut the hand error to be useful
 USELESS_INSERTIONS = 2  # that many useless steps in a row: unreachable
-WALK_BEYOND = 0.3  # [m], goal stances farther away start from the walking guess
 MAX_REMOVALS = 4  # attempts at one step less per plan
 REMOVAL_ITERATIONS = 15  # iterations an attempt may take to reach again
 FIXED_POINT_STEP = 1e-7  # a step this small (every variable) short of a plan: stuck
-SAFE_SOLE_SLACK = 10.0  # an intermediate state handed over at a deadline: soles within 1 mm
 
-
-@dataclass(frozen=True)
-class TrustRegion:
-    """Largest change of each variable in one iteration.
-
-    Attributes:
-        base_translation: [m]. base_rotation: [rad]. joint: [rad].
-        step_translation: dx, dy of a virtual link [m]. step_rotation: its dyaw [rad].
-        stance_translation, stance_rotation: motion of each final footprint [m], [rad]; the
-            links add up along the chain, so this bound is a row level of its own, first.
-        stance_shrink_below: hand error under which the stance bound shrinks in proportion [m].
-        stance_floor: the smallest fraction it shrinks to.
-    """
-
-    base_translation: float = 0.3
-    base_rotation: float = 0.3
-    joint: float = 0.3
-    step_translation: float = 0.2
-    step_rotation: float = 0.2
-    stance_translation: float = 0.15
-    stance_rotation: float = 0.15
-    stance_shrink_below: float = 0.1
-    stance_floor: float = 0.2
-
-    def vector(self, nv: int, n_links: int) -> np.ndarray:
-        """(nv + 3k,) bound on ``|dx|``."""
-        robot = np.full(nv, self.joint)
-        robot[:3] = self.base_translation
-        robot[3:6] = self.base_rotation
-        link = [self.step_translation, self.step_translation, self.step_rotation]
-        return np.concatenate([robot, np.tile(link, n_links)])
-
-    def stance(self, hand_error: float) -> np.ndarray:
-        """(6,) bound on the motion (x, y, yaw) of each of the two final footprints."""
-        scale = float(np.clip(hand_error / self.stance_shrink_below, self.stance_floor, 1.0))
-        limit = [self.stance_translation, self.stance_translation, self.stance_rotation]
-        return scale * np.tile(limit, 2)
+Point = tuple[np.ndarray, np.ndarray]
+"""A point of the iterations: (q, links)."""
 
 
 @dataclass
-class _Run:
-    """One planning run: the augmented robot, its task levels, the history of the chain."""
+class _Progress:
+    """What `FootstepPlanner._iterate` carries from one iteration to the next.
 
-    aug: AugmentedRobot
-    hand: HandTask | BothHandsTask
-    obstacles: ObstacleClearanceTask
-    levels: list[list[Task]]
-    history: list[np.ndarray] = field(default_factory=list)
-    locked: int = 0  # the first links, held fixed (footprints the feet are moving to)
+    Attributes:
+        removed_at: iteration of the last attempt at one step less (the run's start before).
+        e_previous: hand error of the previous iteration [m] (inf after a change of links).
+        insertions: hand error when each link was added [m].
+        useless: links added in a row that cut the hand error by less than `INSERTION_GAIN`.
+        removals: attempts at one step less so far.
+        best: the last reached point. safe: the last iterate within every constraint.
+    """
 
-    @property
-    def row_tasks(self) -> list[Task]:
-        """Every task that gives QP rows (not bounds)."""
-        return [t for level in self.levels for t in level if not isinstance(t, BoundTask)]
-
-
-Values = dict[Task, tuple[np.ndarray, np.ndarray]]
+    removed_at: int
+    e_previous: float = np.inf
+    insertions: list[float] = field(default_factory=list)
+    useless: int = 0
+    removals: int = 0
+    best: Point | None = None
+    safe: Point | None = None
 
 
 class FootstepPlanner:
@@ -193,14 +146,11 @@ class FootstepPlanner:
         for name, count in (("max_iterations", max_iterations), ("max_steps", max_steps)):
             if not (isinstance(count, int) and count > 0):
                 raise InvalidInput(f"{name} must be a positive integer, got {count!r}")
-        if initial_guess not in GUESSES:
-            raise UnknownChoice("initial guess", initial_guess, GUESSES)
         self.robot = robot
         self.max_iterations = max_iterations
         self.hand_tolerance = float(hand_tolerance)
         self.max_walk_distance = float(max_walk_distance)
         self.max_steps = max_steps
-        self.initial_guess = initial_guess
         self.stall_ratio = float(stall_ratio)
         self.trust_region = TrustRegion() if trust_region is None else trust_region
         self.backend = backend
@@ -229,6 +179,8 @@ class FootstepPlanner:
             ),
             clearance=clearance + self.obstacle_margin + 0.03,
         )
+        self.starts = Starts(robot, self.approach, self.step_limits, initial_guess)
+        self.tolerances = Tolerances(hand=self.hand_tolerance)
         self.reach_height = {side: reach_height(robot, side) for side in SIDES}
         self.reach_height["both"] = min(self.reach_height.values())
 
@@ -271,11 +223,11 @@ class FootstepPlanner:
         p_target = validate_point(target, "target")
         if hand not in HANDS:
             raise UnknownChoice("hand", hand, HANDS)
-        q0 = self._validate_start(q_start)
-        feet = self._feet(q0)
+        q0 = validate_start(self.robot, q_start)
+        feet = sole_poses(self.robot, q0)
         stance = stance_midpoint(feet["left"], feet["right"])
         if support is None:
-            support = _default_support(stance, p_target, hand)
+            support = default_support(stance, p_target, hand)
         elif support not in SIDES:
             raise UnknownChoice("support", support, SIDES)
         chain = FootstepChain(
@@ -288,7 +240,7 @@ class FootstepPlanner:
             return self._unreachable(run, reason, q0, 0, t0)
         failed: list[Plan] = []
         done = 0
-        for q, links in self._starts(run, q0, stance, p_target, hand, ground):
+        for q, links in self.starts(run.aug.chain, q0, stance, p_target, hand, ground):
             run.history = []
             plan = self._iterate(run, q, links, q0, t0, done)
             if plan.reached:
@@ -343,8 +295,8 @@ class FootstepPlanner:
         orientation: Orientation,
         *,
         locked: int = 0,
-    ) -> _Run:
-        """The task levels for a palm ``target`` on the augmented robot of ``chain``."""
+    ) -> Hierarchy:
+        """The hierarchy for a palm ``target`` on the augmented robot of ``chain``."""
         R_target = validate_orientation(orientation)
         clearance = ObstacleClearanceTask(
             self.sole, obstacles=obstacles, margin=self.obstacle_margin
@@ -363,40 +315,8 @@ class FootstepPlanner:
             [GazeTask(self.robot, target=target)],
             [self.posture, self.nominal_step],
         ]
-        return _Run(AugmentedRobot(self.robot, chain), task, clearance, levels, locked=locked)
-
-    # -- input -------------------------------------------------------------------------------
-    def _validate_start(self, q_start: np.ndarray | None) -> np.ndarray:
-        robot = self.robot
-        if q_start is None:
-            return robot.half_sitting()
-        q = np.asarray(q_start, dtype=float)
-        if q.shape != (robot.nq,) or not np.all(np.isfinite(q)):
-            raise InvalidInput(f"q_start must be {robot.nq} finite numbers, got shape {q.shape}")
-        if np.any(q[7:] < robot.lower_limits) or np.any(q[7:] > robot.upper_limits):
-            raise InvalidInput("q_start violates the joint limits")
-        q = q.copy()
-        q[3:7] /= np.linalg.norm(q[3:7])
-        robot.forward(q)
-        for side in SIDES:
-            M = robot.data.oMf[robot.frame_id(robot.sole_frame(side))]
-            if abs(M.translation[2]) > 1e-3 or M.rotation[2, 2] < 1 - 1e-6:
-                tilt = float(np.arccos(min(1.0, M.rotation[2, 2])))
-                raise InvalidInput(
-                    f"q_start must stand with both soles flat on the ground; the {side} sole is "
-                    f"at z = {M.translation[2]:.4f} m, tilted {tilt:.4f} rad"
-                )
-        return q
-
-    def _feet(self, q: np.ndarray) -> dict[str, np.ndarray]:
-        """Footprint poses (x, y, yaw) of the soles at ``q``."""
-        self.robot.forward(q)
-        feet = {}
-        for side in SIDES:
-            M = self.robot.data.oMf[self.robot.frame_id(self.robot.sole_frame(side))]
-            yaw = np.arctan2(M.rotation[1, 0], M.rotation[0, 0])
-            feet[side] = np.array([M.translation[0], M.translation[1], yaw])
-        return feet
+        aug = AugmentedRobot(self.robot, chain)
+        return Hierarchy(aug, task, clearance, self.soles, levels, self.tolerances, locked=locked)
 
     def _out_of_range(
         self,
@@ -406,84 +326,26 @@ class FootstepPlanner:
         obstacles: tuple[Obstacle, ...],
         feet: dict[str, np.ndarray],
     ) -> str:
-        """One line when the goal is out of range for sure, else ``""``."""
-        if target[2] < 0:
-            return f"target is below the ground (z = {target[2]:.3f} m)"
-        top = self.reach_height[hand]
-        if target[2] > top:
-            return (
-                f"target height {target[2]:.2f} m is above the reach of the {hand} palm "
-                f"({top:.2f} m)"
-            )
-        distance = float(np.linalg.norm(target[:2] - stance[:2]))
-        if distance > self.max_walk_distance:
-            return (
-                f"target is {distance:.1f} m away, beyond the maximum walking distance "
-                f"{self.max_walk_distance:.1f} m"
-            )
-        for i, o in enumerate(obstacles):  # a palm reaches over a low obstacle, not a tall one
-            if o.tall and o.signed_distance(target[None, :2])[0] <= 0:
-                where = f"({target[0]:.2f}, {target[1]:.2f})"
-                return f"target {where} lies inside obstacle {i} ({_describe(o)})"
-            for side, pose in feet.items():
-                if o.clearance(pose, self.sole)[0] < 0:
-                    return f"the current {side} foot overlaps obstacle {i} ({_describe(o)})"
-        return ""
-
-    # -- initial point -------------------------------------------------------------------------
-    def _starts(
-        self,
-        run: _Run,
-        q0: np.ndarray,
-        stance: np.ndarray,
-        target: np.ndarray,
-        hand: str,
-        obstacles: tuple[Obstacle, ...],
-    ) -> Iterator[tuple[np.ndarray, np.ndarray]]:
-        """Initial points to iterate from, in order, each made when the previous run ended
-        unreachable: zero links at ``q0`` (Algorithm 1 from scratch) and the walking guesses
-        (`Approach.walks`: the best walk, then near obstacles one that keeps the soles off
-        them) with half-sitting moved onto their final stance. With ``initial_guess="auto"``
-        the guesses come first when the goal stance lies more than `WALK_BEYOND` away;
-        ``"none"`` uses zero links only, ``"walk"`` and ``"straight"`` the guesses only (zero
-        links when no walk reaches a goal stance); ``"straight"`` plans its guess as if there
-        were no obstacles."""
-        scratch = (q0, np.zeros(0))
-        if self.initial_guess == "none":
-            yield scratch
-            return
-        seen = () if self.initial_guess == "straight" else obstacles
-        goals = self.approach.goals(stance, target, hand, seen)
-        chain = run.aug.chain
-        routes = self.approach.walks(chain, stance, goals, seen) if goals.size else iter(())
-        walks = (self._guess(chain, poses) for poses in routes)
-        first = next(walks, None)
-        if first is None:  # every stance near the target is blocked or cut off
-            yield scratch
-            return
-        near = np.linalg.norm(goals[0][:2] - stance[:2]) <= WALK_BEYOND
-        if self.initial_guess == "auto" and near:
-            yield scratch
-        yield first
-        yield from walks
-        if self.initial_guess == "auto" and not near:
-            yield scratch
-
-    def _guess(self, chain: FootstepChain, poses: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """The initial point of a walk: the links of footprints ``poses`` (k, 3), clipped into
-        the step limits, and half-sitting on their final stance."""
-        links = self._clip(chain, chain.links_from_footsteps(poses))
-        final = chain.footsteps(links)
-        return _moved_half_sitting(self.robot, stance_midpoint(final[-1], final[-2])), links
+        """One line when the goal is out of range for sure, else ``""`` (`out_of_range`)."""
+        return out_of_range(
+            target,
+            hand=hand,
+            reach_height=self.reach_height[hand],
+            max_walk_distance=self.max_walk_distance,
+            stance=stance,
+            obstacles=obstacles,
+            feet=feet,
+            sole=self.sole,
+        )
 
     def _clip(self, chain: FootstepChain, links: np.ndarray) -> np.ndarray:
         """``links`` clipped into the step limits of their sides."""
-        return self.step_limits.clip(links, chain.sides(links.size // 3)[2:])
+        return self.starts.clip(chain, links)
 
     # -- iterations ------------------------------------------------------------------------------
     def _iterate(
         self,
-        run: _Run,
+        run: Hierarchy,
         q: np.ndarray,
         links: np.ndarray,
         q0: np.ndarray,
@@ -494,39 +356,35 @@ class FootstepPlanner:
         """Algorithm 1 from ``(q, links)``; ``done`` iterations were spent before this run;
         stops at ``deadline`` (`resume`)."""
         aug = run.aug
-        e_previous = np.inf
-        insertions: list[float] = []  # hand error when each link was added
-        useless = 0
-        best: tuple[np.ndarray, np.ndarray] | None = None  # the last reached point
-        safe: tuple[np.ndarray, np.ndarray] | None = None  # the last iterate within constraints
-        removals, removed_at = 0, done
+        p = _Progress(removed_at=done)
         stuck = False
         for iteration in range(done + 1, done + self.max_iterations + 1):
             state = aug.state(q, links)
             run.history.append(state.footsteps.copy())
-            values = {task: task.evaluate(state) for task in run.row_tasks}
+            values = run.values(state)
             e = run.hand.position_error(state)
             if time.perf_counter() > deadline:
-                return self._late(run, best, safe, q0, iteration - 1, t0)
+                return self._late(run, p, q0, iteration - 1, t0)
             late = deadline < np.inf and iteration > done + 1
-            if late and not self._violations(run, values, sole_slack=SAFE_SOLE_SLACK):
-                safe = (q, links)
-            if not self._unmet(run, state, values):
-                best = (q, links)
-                if removals < MAX_REMOVALS and self._removable(state, run.locked):
-                    removals, removed_at = removals + 1, iteration
-                    links, e_previous = links[:-3], np.inf
+            if late and not run.violations(values, sole_slack=self.tolerances.safe_sole_slack):
+                p.safe = (q, links)
+            if not run.unmet(state, values):
+                p.best = (q, links)
+                if p.removals < MAX_REMOVALS and self._removable(state, run.locked):
+                    p.removals, p.removed_at = p.removals + 1, iteration
+                    links, p.e_previous = links[:-3], np.inf
                     continue
                 return self._reached(run, state, iteration, t0)
-            stalled = e > (1.0 - self.stall_ratio) * e_previous and e > self.hand_tolerance
-            if best is not None:  # trying one step less: back to the last plan if it fails
-                if stalled or iteration - removed_at > REMOVAL_ITERATIONS:
-                    return self._reached(run, aug.state(*best), iteration, t0)
+            stalled = e > (1.0 - self.stall_ratio) * p.e_previous and e > self.hand_tolerance
+            if p.best is not None:  # trying one step less: back to the last plan if it fails
+                if stalled or iteration - p.removed_at > REMOVAL_ITERATIONS:
+                    return self._reached(run, aug.state(*p.best), iteration, t0)
             elif stalled:
-                useless = useless + 1 if insertions and e > insertions[-1] - INSERTION_GAIN else 0
+                no_gain = bool(p.insertions) and e > p.insertions[-1] - INSERTION_GAIN
+                p.useless = p.useless + 1 if no_gain else 0
                 k = state.n_links
-                if useless >= USELESS_INSERTIONS or k >= self.max_steps:
-                    why = "adding steps stopped helping" if useless else "the most steps allowed"
+                if p.useless >= USELESS_INSERTIONS or k >= self.max_steps:
+                    why = "adding steps stopped helping" if p.useless else "the most steps allowed"
                     return self._unreachable(
                         run,
                         f"{why}: the {run.hand.side} palm stays {e:.3f} m from the target "
@@ -535,8 +393,8 @@ class FootstepPlanner:
                         iteration,
                         t0,
                     )
-                insertions.append(e)
-                links, e_previous = self._clip(aug.chain, aug.chain.step_in_place(links)), np.inf
+                p.insertions.append(e)
+                links, p.e_previous = self._clip(aug.chain, aug.chain.step_in_place(links)), np.inf
                 continue
             try:
                 dx = self._step(run, state, values)
@@ -547,13 +405,13 @@ class FootstepPlanner:
                 break
             q, links = aug.integrate(q, links, dx)
             q, links = self.robot.clip_to_limits(q), self._clip(aug.chain, links)
-            e_previous = e
+            p.e_previous = e
         if stuck and deadline < np.inf:
-            return self._late(run, best, safe, q0, iteration, t0)
-        if best is not None:
-            return self._reached(run, aug.state(*best), iteration, t0)
+            return self._late(run, p, q0, iteration, t0)
+        if p.best is not None:
+            return self._reached(run, aug.state(*p.best), iteration, t0)
         state = aug.state(q, links)
-        unmet = self._unmet(run, state, {t: t.evaluate(state) for t in run.row_tasks})
+        unmet = run.unmet(state, run.values(state))
         why = (
             f"stuck at a fixed point after {iteration - done} iterations"
             if stuck
@@ -574,39 +432,9 @@ class FootstepPlanner:
         final = stance_midpoint(state.footsteps[-1], state.footsteps[-2])
         return state.n_links > fewest_steps(start, final, self.step_limits.limits_left) + 1
 
-    def _step(self, run: _Run, state: AugmentedState, values: Values) -> np.ndarray:
-        """Augmented step: the HQP of the levels' linearized rows under the bounds."""
-        e = run.hand.position_error(state)
-        trust = self.trust_region.vector(state.nv, state.n_links)
-        lb, ub = -trust, trust.copy()
-        levels = []
-        if state.n_links:  # the links add up: bound the final stance's motion as rows
-            stance = self.trust_region.stance(e)
-            J = state.augment(np.zeros((6, state.nv)), state.footstep_jacobians[-2:].reshape(6, -1))
-            levels.append(Level(J, -stance, stance, name="stance_trust"))
-        polish = e < POLISH_BELOW * self.hand_tolerance
-        for tasks in run.levels[: -2 if polish else None]:
-            rows = []
-            for task in tasks:
-                if isinstance(task, BoundTask):
-                    idx, lo, hi = task.step_bounds(state)
-                    lb[idx] = np.maximum(lb[idx], lo)
-                    ub[idx] = np.minimum(ub[idx], hi)
-                    continue
-                gain, limit = GAINS.get(task.name, (1.0, np.inf))
-                r = task.rows(state, *values[task])
-                if r.size:
-                    rows.append(_scaled(r, gain, limit) if task.equality else r)
-            if rows:
-                levels.append(
-                    Level(
-                        np.vstack([r.A for r in rows]),
-                        np.concatenate([r.lower for r in rows]),
-                        np.concatenate([r.upper for r in rows]),
-                        name="+".join(t.name for t in tasks),
-                    )
-                )
-        ub = np.maximum(ub, lb)
+    def _step(self, run: Hierarchy, state: AugmentedState, values: Values) -> np.ndarray:
+        """Augmented step: the HQP of the hierarchy at ``state`` (`Hierarchy.qp`)."""
+        levels, lb, ub = run.qp(state, values, self.trust_region)
         try:
             return np.asarray(solve(levels, lb=lb, ub=ub, backend=self.backend).x)
         except HqpError:
@@ -614,40 +442,8 @@ class FootstepPlanner:
                 raise
             return np.asarray(solve(levels, lb=lb, ub=ub, backend=self.fallback_backend).x)
 
-    def _unmet(self, run: _Run, state: AugmentedState, values: Values) -> list[str]:
-        """What keeps the state from being a reached plan (empty when it is one)."""
-        unmet = []
-        e = run.hand.position_error(state)
-        if e > self.hand_tolerance:
-            unmet.append(f"hand error {e * 1000:.1f} mm")
-        if run.hand.orientation is not None:
-            e_rot = float(np.linalg.norm(values[run.hand][0][3:]))
-            if e_rot > ORIENTATION_TOLERANCE:
-                unmet.append(f"hand orientation error {e_rot:.3f} rad")
-        return unmet + self._violations(run, values)
-
-    def _violations(self, run: _Run, values: Values, *, sole_slack: float = 1.0) -> list[str]:
-        """The constraints (soles on their footprints within ``sole_slack`` times their
-        tolerances, inequalities) that the state violates."""
-        unmet = []
-        for sole in self.soles:
-            err = values[sole][0]
-            off = float(np.linalg.norm(err[:3]))
-            turn = float(np.linalg.norm(err[3:]))
-            if (
-                off > sole_slack * SOLE_POSITION_TOLERANCE
-                or turn > sole_slack * SOLE_ROTATION_TOLERANCE
-            ):
-                unmet.append(f"{sole.side} sole off its footprint by {off * 1000:.2f} mm")
-        for task in run.row_tasks:
-            if isinstance(task, MinimumTask):
-                f = values[task][0]
-                if f.size and f.min() < task.minimum - CONSTRAINT_TOLERANCE:
-                    unmet.append(f"{task.what} {f.min():.4f} m < {task.minimum:.3f} m")
-        return unmet
-
     # -- results ---------------------------------------------------------------------------------
-    def _reached(self, run: _Run, state: AugmentedState, iterations: int, t0: float) -> Plan:
+    def _reached(self, run: Hierarchy, state: AugmentedState, iterations: int, t0: float) -> Plan:
         return Plan(
             status="reached",
             reason="",
@@ -670,28 +466,22 @@ class FootstepPlanner:
         )
 
     def _late(
-        self,
-        run: _Run,
-        best: tuple[np.ndarray, np.ndarray] | None,
-        safe: tuple[np.ndarray, np.ndarray] | None,
-        q0: np.ndarray,
-        iterations: int,
-        t0: float,
+        self, run: Hierarchy, p: _Progress, q0: np.ndarray, iterations: int, t0: float
     ) -> Plan:
         """The plan at the deadline: the last reached point, else the last iterate past the
         start that violated no constraint (``status == "timeout"``), else unreachable."""
-        if best is not None:
-            return self._reached(run, run.aug.state(*best), iterations, t0)
-        if safe is None:
+        if p.best is not None:
+            return self._reached(run, run.aug.state(*p.best), iterations, t0)
+        if p.safe is None:
             why = f"out of time after {iterations} iterations, with no iterate within constraints"
             return self._unreachable(run, why, q0, iterations, t0)
-        state = run.aug.state(*safe)
+        state = run.aug.state(*p.safe)
         e = run.hand.position_error(state)
         why = f"out of time after {iterations} iterations, the palm {e * 1000:.1f} mm away"
         return replace(self._reached(run, state, iterations, t0), status="timeout", reason=why)
 
     def _unreachable(
-        self, run: _Run, reason: str, q0: np.ndarray, iterations: int, t0: float
+        self, run: Hierarchy, reason: str, q0: np.ndarray, iterations: int, t0: float
     ) -> Plan:
         plan = self._reached(run, run.aug.state(q0, np.zeros(0)), iterations, t0)
         return replace(plan, status="unreachable", reason=reason)
@@ -700,42 +490,5 @@ class FootstepPlanner:
         return (
             f"FootstepPlanner({self.robot!r}, hand_tolerance={self.hand_tolerance} m, "
             f"com_margin={self.com.minimum} m, max_iterations={self.max_iterations}, "
-            f"initial_guess={self.initial_guess!r})"
+            f"initial_guess={self.starts.initial_guess!r})"
         )
-
-
-def _default_support(stance: np.ndarray, target: np.ndarray, hand: str) -> str:
-    """The support foot: the one away from a turn over 45 degrees, else opposite the hand."""
-    to_target = target[:2] - stance[:2]
-    bearing = wrap_angle(float(np.arctan2(to_target[1], to_target[0]) - stance[2]))
-    if bearing > np.pi / 4:
-        return "right"
-    if bearing < -np.pi / 4:
-        return "left"
-    return other_side(hand) if hand in SIDES else "left"
-
-
-def _scaled(rows: Rows, gain: float, limit: float) -> Rows:
-    """Equality rows ``A dx = -e`` as ``A dx = -gain e``, that target's norm clamped to
-    ``limit`` (a bounded task step per iteration)."""
-    target = gain * rows.lower
-    norm = float(np.linalg.norm(target))
-    if norm > limit:
-        target *= limit / norm
-    return Rows(rows.A, target, target)
-
-
-def _describe(o: Obstacle) -> str:
-    if isinstance(o, DiscObstacle):
-        return f"disc at ({o.x:.2f}, {o.y:.2f}), radius {o.radius:.2f} m"
-    return f"polygon of {len(o.vertices)} vertices"
-
-
-def _moved_half_sitting(robot: Robot, stance: np.ndarray) -> np.ndarray:
-    """Half-sitting (stance at the origin, facing +x) moved onto ``stance`` (x, y, yaw)."""
-    q = robot.half_sitting()
-    c, s = np.cos(stance[2]), np.sin(stance[2])
-    R = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-    M = pin.SE3(R, np.array([stance[0], stance[1], 0.0]))
-    q[:7] = pin.SE3ToXYZQUAT(M * pin.XYZQUATToSE3(q[:7]))
-    return q

@@ -5,7 +5,7 @@ in the support polygon, self-collision, footprint separation and obstacle cleara
 the final footprints, the hand, the gaze, the posture (and the nominal step of the chain).
 """
 
-from locoman.tasks.base import BoundTask, MinimumTask, Rows, Task
+from locoman.tasks.base import BoundTask, MinimumTask, Task
 from locoman.tasks.com_polygon import ComPolygonTask
 from locoman.tasks.footprint_separation import FootprintSeparationTask
 from locoman.tasks.gaze import GazeTask
@@ -34,7 +34,6 @@ __all__ = [
     "ObstacleClearanceTask",
     "PolygonObstacle",
     "PostureTask",
-    "Rows",
     "SelfCollisionTask",
     "SoleTask",
     "StepLimitsTask",

@@ -10,27 +10,13 @@ then the chain). A *bound* task has selection rows only and enters the QP as var
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from locoman.errors import InvalidInput
+from locoman.hqp import Level
 from locoman.tasks.state import AugmentedState
-
-
-@dataclass(frozen=True)
-class Rows:
-    """Linearized rows ``lower <= A dx <= upper`` of a task (equality where lower == upper)."""
-
-    A: np.ndarray
-    lower: np.ndarray
-    upper: np.ndarray
-
-    @property
-    def size(self) -> int:
-        """Number of rows."""
-        return int(self.A.shape[0])
 
 
 class Task(ABC):
@@ -64,16 +50,17 @@ class Task(ABC):
         """``(error, jacobian)`` together (tasks override it to share work between the two)."""
         return self.error(state), self.jacobian(state)
 
-    def rows(self, state: AugmentedState, f: np.ndarray, J: np.ndarray) -> Rows:
-        """Rows of the step ``dx`` from the value ``f`` and Jacobian ``J`` at the state:
-        ``J dx = -f`` (equality) or ``lower - f <= J dx <= upper - f``."""
+    def rows(self, state: AugmentedState, f: np.ndarray, J: np.ndarray) -> Level:
+        """The HQP level (named after the task) of the step ``dx`` from the value ``f`` and
+        Jacobian ``J`` at the state: ``J dx = -f`` (equality) or ``lower - f <= J dx <=
+        upper - f``."""
         if self.equality:
-            return Rows(J, -f, -f)
+            return Level(J, -f, -f, name=self.name)
         lower, upper = self.limits(state, f.size)
-        return Rows(J, lower - f, upper - f)
+        return Level(J, lower - f, upper - f, name=self.name)
 
-    def linearize(self, state: AugmentedState) -> Rows:
-        """Rows of the step ``dx`` at the state (`evaluate`, then `rows`)."""
+    def linearize(self, state: AugmentedState) -> Level:
+        """The level of the step ``dx`` at the state (`evaluate`, then `rows`)."""
         return self.rows(state, *self.evaluate(state))
 
     def _describe(self) -> str:

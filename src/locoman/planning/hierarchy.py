@@ -1,0 +1,207 @@
+"""The hierarchy the planner solves at each iteration: its task levels, highest priority first,
+the per-iteration step bounds (`TrustRegion`), and the tolerances that judge a plan.
+
+Levels (the paper's list, docs/planning.md): bounds (joint and step limits, locked links), CoM
+in the final support polygon, self-collision, footprint separation and obstacle clearance, the
+soles on the final footprints, the hand, the gaze, posture and nominal step. The motion of the
+final stance is bounded by a row level of its own, first (the links add up along the chain).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from locoman.hqp import Level
+from locoman.planning.augmented import AugmentedRobot
+from locoman.tasks import (
+    AugmentedState,
+    BoundTask,
+    HandTask,
+    MinimumTask,
+    ObstacleClearanceTask,
+    SoleTask,
+    Task,
+)
+from locoman.tasks.both_hands import BothHandsTask
+
+GAINS = {"hand": (1.0, 0.15), "gaze": (1.0, 0.3), "posture": (0.3, 0.5), "nominal_step": (0.3, 0.2)}
+"""Gain and largest norm of an equality task's target change per iteration, by task name
+(others: gain 1, no limit)."""
+POLISH_BELOW = 10.0  # hand errors under this many tolerances drop gaze and posture levels
+
+Values = dict[Task, tuple[np.ndarray, np.ndarray]]
+"""Each row task's (value, Jacobian) at a state."""
+
+
+@dataclass(frozen=True)
+class TrustRegion:
+    """Largest change of each variable in one iteration.
+
+    Attributes:
+        base_translation: [m]. base_rotation: [rad]. joint: [rad].
+        step_translation: dx, dy of a virtual link [m]. step_rotation: its dyaw [rad].
+        stance_translation, stance_rotation: motion of each final footprint [m], [rad]; the
+            links add up along the chain, so this bound is a row level of its own, first.
+        stance_shrink_below: hand error under which the stance bound shrinks in proportion [m].
+        stance_floor: the smallest fraction it shrinks to.
+    """
+
+    base_translation: float = 0.3
+    base_rotation: float = 0.3
+    joint: float = 0.3
+    step_translation: float = 0.2
+    step_rotation: float = 0.2
+    stance_translation: float = 0.15
+    stance_rotation: float = 0.15
+    stance_shrink_below: float = 0.1
+    stance_floor: float = 0.2
+
+    def vector(self, nv: int, n_links: int) -> np.ndarray:
+        """(nv + 3k,) bound on ``|dx|``."""
+        robot = np.full(nv, self.joint)
+        robot[:3] = self.base_translation
+        robot[3:6] = self.base_rotation
+        link = [self.step_translation, self.step_translation, self.step_rotation]
+        return np.concatenate([robot, np.tile(link, n_links)])
+
+    def stance(self, hand_error: float) -> np.ndarray:
+        """(6,) bound on the motion (x, y, yaw) of each of the two final footprints."""
+        scale = float(np.clip(hand_error / self.stance_shrink_below, self.stance_floor, 1.0))
+        limit = [self.stance_translation, self.stance_translation, self.stance_rotation]
+        return scale * np.tile(limit, 2)
+
+
+@dataclass(frozen=True)
+class Tolerances:
+    """What a reached plan may leave unmet.
+
+    Attributes:
+        hand: distance of the palm point to the target [m].
+        sole_position, sole_rotation: a sole off its footprint [m], [rad].
+        orientation: the palm's orientation error, when one is asked [rad].
+        constraint: slack of the inequality constraints [m].
+        safe_sole_slack: an intermediate state handed over at a deadline keeps its soles
+            within this many sole tolerances (1 mm).
+    """
+
+    hand: float = 0.001
+    sole_position: float = 1e-4
+    sole_rotation: float = 1e-3
+    orientation: float = 1e-2
+    constraint: float = 1e-4
+    safe_sole_slack: float = 10.0
+
+
+@dataclass
+class Hierarchy:
+    """The levels of one planning run on the augmented robot, and the chain's history.
+
+    Attributes:
+        aug: the augmented robot (robot and footstep chain).
+        hand: the manipulation task. obstacles: the footprints' obstacle clearance.
+        soles: the two sole tasks (judged apart: a plan's soles are on their footprints).
+        levels: task lists, highest priority first; `BoundTask`s enter as variable bounds.
+        tolerances: what a reached plan may leave unmet.
+        locked: the first links, held fixed (footprints the feet are moving to).
+        history: footstep poses (k+2, 3) at every iteration.
+    """
+
+    aug: AugmentedRobot
+    hand: HandTask | BothHandsTask
+    obstacles: ObstacleClearanceTask
+    soles: list[SoleTask]
+    levels: list[list[Task]]
+    tolerances: Tolerances
+    locked: int = 0
+    history: list[np.ndarray] = field(default_factory=list)
+
+    @property
+    def row_tasks(self) -> list[Task]:
+        """Every task that gives QP rows (not bounds)."""
+        return [t for level in self.levels for t in level if not isinstance(t, BoundTask)]
+
+    def values(self, state: AugmentedState) -> Values:
+        """Every row task's (value, Jacobian) at ``state``."""
+        return {task: task.evaluate(state) for task in self.row_tasks}
+
+    def qp(
+        self, state: AugmentedState, values: Values, trust: TrustRegion
+    ) -> tuple[list[Level], np.ndarray, np.ndarray]:
+        """The HQP of one step at ``state``: levels of the linearized rows (the stance's trust
+        row level first; gaze and posture dropped once the hand is near) and the bounds."""
+        e = self.hand.position_error(state)
+        bound = trust.vector(state.nv, state.n_links)
+        lb, ub = -bound, bound.copy()
+        levels = []
+        if state.n_links:  # the links add up: bound the final stance's motion as rows
+            stance = trust.stance(e)
+            J = state.augment(np.zeros((6, state.nv)), state.footstep_jacobians[-2:].reshape(6, -1))
+            levels.append(Level(J, -stance, stance, name="stance_trust"))
+        polish = e < POLISH_BELOW * self.tolerances.hand
+        for tasks in self.levels[: -2 if polish else None]:
+            rows = []
+            for task in tasks:
+                if isinstance(task, BoundTask):
+                    idx, lo, hi = task.step_bounds(state)
+                    lb[idx] = np.maximum(lb[idx], lo)
+                    ub[idx] = np.minimum(ub[idx], hi)
+                    continue
+                gain, limit = GAINS.get(task.name, (1.0, np.inf))
+                level = task.rows(state, *values[task])
+                if level.n_rows:
+                    rows.append(_scaled(level, gain, limit) if task.equality else level)
+            if rows:
+                levels.append(_stacked(rows, name="+".join(t.name for t in tasks)))
+        return levels, lb, np.maximum(ub, lb)
+
+    def unmet(self, state: AugmentedState, values: Values) -> list[str]:
+        """What keeps the state from being a reached plan (empty when it is one)."""
+        unmet = []
+        e = self.hand.position_error(state)
+        if e > self.tolerances.hand:
+            unmet.append(f"hand error {e * 1000:.1f} mm")
+        if self.hand.orientation is not None:
+            e_rot = float(np.linalg.norm(values[self.hand][0][3:]))
+            if e_rot > self.tolerances.orientation:
+                unmet.append(f"hand orientation error {e_rot:.3f} rad")
+        return unmet + self.violations(values)
+
+    def violations(self, values: Values, *, sole_slack: float = 1.0) -> list[str]:
+        """The constraints (soles on their footprints within ``sole_slack`` times their
+        tolerances, inequalities) that the state violates."""
+        tol = self.tolerances
+        unmet = []
+        for sole in self.soles:
+            err = values[sole][0]
+            off = float(np.linalg.norm(err[:3]))
+            turn = float(np.linalg.norm(err[3:]))
+            if off > sole_slack * tol.sole_position or turn > sole_slack * tol.sole_rotation:
+                unmet.append(f"{sole.side} sole off its footprint by {off * 1000:.2f} mm")
+        for task in self.row_tasks:
+            if isinstance(task, MinimumTask):
+                f = values[task][0]
+                if f.size and f.min() < task.minimum - tol.constraint:
+                    unmet.append(f"{task.what} {f.min():.4f} m < {task.minimum:.3f} m")
+        return unmet
+
+
+def _scaled(level: Level, gain: float, limit: float) -> Level:
+    """Equality rows ``A dx = -e`` as ``A dx = -gain e``, that target's norm clamped to
+    ``limit`` (a bounded task step per iteration)."""
+    target = gain * level.lower
+    norm = float(np.linalg.norm(target))
+    if norm > limit:
+        target *= limit / norm
+    return Level(level.A, target, target, name=level.name)
+
+
+def _stacked(levels: list[Level], *, name: str) -> Level:
+    """The rows of ``levels`` (tasks of one priority) as one level."""
+    return Level(
+        np.vstack([level.A for level in levels]),
+        np.concatenate([level.lower for level in levels]),
+        np.concatenate([level.upper for level in levels]),
+        name=name,
+    )
