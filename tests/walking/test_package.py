@@ -1,5 +1,6 @@
 """locoman.walking is pure numerics: it imports nothing of locoman but the foundation floor
-(`errors`, `checks`, `geometry`, which import nothing else of locoman) and the package root."""
+(`errors`, `checks`, `geometry`, which import nothing else of locoman) and the package root
+(which imports nothing)."""
 
 from __future__ import annotations
 
@@ -23,7 +24,6 @@ def test_walking_imports_only_the_foundation_floor_from_locoman():
         "locoman.checks",
         "locoman.errors",
         "locoman.geometry",
-        "locoman.threads",
     ]
 
 
@@ -32,5 +32,4 @@ def test_the_foundation_floor_imports_nothing_else_of_locoman():
         "locoman",
         "locoman.checks",
         "locoman.errors",
-        "locoman.threads",
     ]

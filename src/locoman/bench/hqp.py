@@ -23,6 +23,7 @@ from locoman.errors import HqpError
 from locoman.hqp.backends import BACKENDS, DEFAULT_BACKEND, solve
 from locoman.hqp.level import FloatArray, Level
 from locoman.hqp.problems import Hierarchy, random_hierarchy, whole_body_hierarchy
+from locoman.threads import limit_blas_threads_once
 
 
 def naive_qpsolvers(
@@ -158,6 +159,7 @@ def run_benchmark(*, repeats: int = 200, seed: int = 0, instances: int = 5) -> d
     """Time the backends on random hierarchies (n = 20, 40, 60, 100; 5 levels, half of them
     inequality levels, some infeasible) and on ``instances`` whole-body hierarchies (a typical
     tick, and one at the joint limits); ``repeats`` solves per problem and backend."""
+    limit_blas_threads_once()
     rng = np.random.default_rng(seed)
     cases: dict[str, dict[str, Any]] = {}
     for n in (20, 40, 60, 100):

@@ -1,4 +1,4 @@
-"""The stack-of-tasks controller (DESIGN section 8): prioritized tasks resolved at 200 Hz.
+"""The stack-of-tasks controller (docs/control.md): prioritized tasks resolved at 200 Hz.
 
 ```python
 from locoman.control import WholeBodyController

@@ -1,4 +1,4 @@
-"""The whole-body controller: the stack of tasks at the control rate (DESIGN section 8).
+"""The whole-body controller: the stack of tasks at the control rate (docs/control.md).
 
 Levels, highest priority first (self-collision is not in the stack: the planner's final
 posture is collision-free and the walking stack keeps the arms near it):
@@ -46,6 +46,7 @@ from locoman.tasks.frame_pose import FramePoseTask
 from locoman.tasks.gaze import GazeTask
 from locoman.tasks.hand import Orientation
 from locoman.tasks.posture import PostureTask
+from locoman.threads import limit_blas_threads_once
 from locoman.walking import WalkSample
 
 LAWS = ("projected", "hqp")
@@ -117,6 +118,7 @@ class WholeBodyController:
             raise UnknownChoice("hand", hand, HANDS)
         if not (np.isfinite(dt) and dt > 0):
             raise InvalidInput(f"dt must be a positive number of seconds, got {dt}")
+        limit_blas_threads_once()
         self.robot = robot
         self.dt = float(dt)
         self.gains = Gains() if gains is None else gains

@@ -20,10 +20,10 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
+from locoman.checks import validate_point
 from locoman.constants import GRAVITY
 from locoman.control.profile import smooth_step
 from locoman.errors import InvalidInput
-from locoman.tasks.hand import validate_point
 from locoman.walking import FootState, WalkSample
 
 

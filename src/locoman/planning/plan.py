@@ -1,4 +1,4 @@
-"""The result of footstep-and-posture planning, and its JSON form (DESIGN section 11)."""
+"""The result of footstep-and-posture planning, and its JSON form (docs/json.md)."""
 
 from __future__ import annotations
 
@@ -107,7 +107,7 @@ class Plan:
         return len(self.footsteps) - 2
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON form of DESIGN section 11 (plain lists and numbers)."""
+        """JSON form of docs/json.md (plain lists and numbers)."""
         fr = self.frames
         orientation = self.orientation
         if isinstance(orientation, np.ndarray):

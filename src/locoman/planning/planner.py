@@ -21,6 +21,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from locoman.checks import validate_point
 from locoman.errors import HqpError, InvalidInput, UnknownChoice
 from locoman.geometry import Footstep, other_side, relative, stance_midpoint
 from locoman.hqp import solve
@@ -52,7 +53,8 @@ from locoman.tasks import (
     Task,
 )
 from locoman.tasks.both_hands import HANDS, hand_task
-from locoman.tasks.hand import Orientation, validate_orientation, validate_point
+from locoman.tasks.hand import Orientation, validate_orientation
+from locoman.threads import limit_blas_threads_once
 
 INSERTION_GAIN = 0.005  # [m], the least a new step must cut the hand error to be useful
 USELESS_INSERTIONS = 2  # that many useless steps in a row: unreachable
@@ -146,6 +148,7 @@ class FootstepPlanner:
         for name, count in (("max_iterations", max_iterations), ("max_steps", max_steps)):
             if not (isinstance(count, int) and count > 0):
                 raise InvalidInput(f"{name} must be a positive integer, got {count!r}")
+        limit_blas_threads_once()
         self.robot = robot
         self.max_iterations = max_iterations
         self.hand_tolerance = float(hand_tolerance)

@@ -16,6 +16,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from locoman.checks import validate_point
 from locoman.errors import InvalidInput, UnknownChoice
 from locoman.geometry import Footstep
 from locoman.planning.chain import FootstepChain
@@ -25,7 +26,6 @@ from locoman.planning.planner import FootstepPlanner
 from locoman.planning.prune import without_pair
 from locoman.tasks import Obstacle, ObstacleClearanceTask
 from locoman.tasks.both_hands import palm_point
-from locoman.tasks.hand import validate_point
 
 STRATEGIES = ("full", "frozen", "timeout", "stop-and-go")
 STEP_PERIOD = 0.8  # [s], one stepping period: the `timeout` budget and the `stop-and-go` limit

@@ -4,7 +4,7 @@
 from locoman.scenarios import run_scenario
 
 result = run_scenario("ball", sim="kinematic")       # ball at (2.0, 0.0, 0.10), r = 0.10 m
-result.success, result.task_error, result.to_dict()  # JSON of DESIGN section 11
+result.success, result.task_error, result.to_dict()  # JSON of docs/json.md
 ```
 """
 

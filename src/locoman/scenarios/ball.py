@@ -17,12 +17,12 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from locoman.checks import validate_point
 from locoman.errors import InvalidInput, UnknownChoice
 from locoman.robots import SIDES
 from locoman.scenarios.scenario import Scenario
 from locoman.sim.objects import Ball, ObjectState, SceneObject
 from locoman.tasks import DiscObstacle, Obstacle
-from locoman.tasks.hand import validate_point
 
 GRASPS = ("top", "side")
 DEFAULT_CENTER = (2.0, 0.0, 0.10)  # [m]

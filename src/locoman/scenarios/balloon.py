@@ -37,12 +37,12 @@ from dataclasses import replace
 import numpy as np
 import pinocchio as pin
 
+from locoman.checks import check_range, validate_point
 from locoman.robots import SIDES
-from locoman.scenarios.scenario import Scenario, Verdict, check_range
+from locoman.scenarios.scenario import Scenario, Verdict
 from locoman.sim.balloon_flight import BalloonFlight, WindSchedule
 from locoman.sim.objects import Balloon, ObjectState, SceneObject
 from locoman.sim.protocol import Simulator
-from locoman.tasks.hand import validate_point
 
 BALLOON = Balloon(
     name="balloon",

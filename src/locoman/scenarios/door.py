@@ -28,15 +28,15 @@ from dataclasses import replace
 
 import numpy as np
 
+from locoman.checks import check_range, validate_point
 from locoman.geometry import rot2
 from locoman.perception import HANDLE_HUE, BarShape, ColorModel, TargetModel
 from locoman.perception.synthetic import SyntheticScene, handle_on_leaf
 from locoman.scenarios.phase import AfterGrasp, PhaseOutcome
 from locoman.scenarios.pull import pull_open
-from locoman.scenarios.scenario import Scenario, check_range
+from locoman.scenarios.scenario import Scenario
 from locoman.sim.objects import Door, ObjectState, SceneObject
 from locoman.tasks import Obstacle, PolygonObstacle
-from locoman.tasks.hand import validate_point
 
 RANGES = {"x": (1.2, 2.0), "y": (-0.6, -0.1), "z": (0.9, 1.1), "open_to": (45.0, 75.0)}
 """Accepted range of each parameter ([m]; ``open_to`` [deg])."""

@@ -1,4 +1,4 @@
-"""The outcome of a scenario run and its JSON form (DESIGN section 11, ``run``)."""
+"""The outcome of a scenario run and its JSON form (docs/json.md, ``run``)."""
 
 from __future__ import annotations
 
@@ -169,7 +169,7 @@ class RunResult:
     measured: dict[str, float] = field(default_factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON form of DESIGN section 11 (``run``), plus the extra fields above."""
+        """JSON form of docs/json.md (``run``), plus the extra fields above."""
         activation = self.hand_activation
         return {
             "scenario": self.scenario,

@@ -8,7 +8,6 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from locoman.errors import InvalidInput
 from locoman.perception.target import BALL, TargetModel
 from locoman.sim.objects import ObjectState, SceneObject
 from locoman.tasks import Obstacle
@@ -122,11 +121,3 @@ class Scenario(ABC):
 
     def __repr__(self) -> str:
         return f"{type(self).__name__}({self.name!r}, {self.hand} hand -> {self.target_object!r})"
-
-
-def check_range(what: str, value: float, bounds: tuple[float, float], unit: str = "m") -> None:
-    """Raise `InvalidInput` naming ``what`` and its range unless ``value`` is a finite number
-    within ``bounds`` (lo, hi) [``unit``]."""
-    lo, hi = bounds
-    if not (np.isfinite(value) and lo <= value <= hi):
-        raise InvalidInput(f"{what} must be in [{lo}, {hi}] {unit}, got {value:g}")

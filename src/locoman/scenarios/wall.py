@@ -32,9 +32,9 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from locoman.checks import check_range
 from locoman.geometry import rot2
 from locoman.scenarios.ball import DEFAULT_RADIUS, BallScenario
-from locoman.scenarios.scenario import check_range
 from locoman.sim.objects import SceneObject, Wall
 from locoman.tasks import Obstacle, PolygonObstacle
 

@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
+from locoman.checks import positive_attributes
 from locoman.constants import GRAVITY
 from locoman.errors import InvalidInput
 from locoman.geometry import rot2
@@ -22,12 +23,6 @@ from locoman.sim._spec import add, set_damping, set_texture
 
 RGBA = tuple[float, float, float, float]
 AIR_DENSITY = 1.204  # [kg/m^3] at 20 degC
-
-
-def _positive(owner: object, **values: float) -> None:
-    for name, value in values.items():
-        if not (math.isfinite(value) and value > 0.0):
-            raise InvalidInput(f"{type(owner).__name__}.{name} must be > 0, got {value}")
 
 
 def _yaw_quat(yaw: float) -> list[float]:
@@ -99,7 +94,7 @@ class Ground(SceneObject):
     rgb2: tuple[float, float, float] = (0.55, 0.58, 0.62)
 
     def __post_init__(self) -> None:
-        _positive(self, square=self.square)
+        positive_attributes(self, square=self.square)
 
     def add_to(self, spec: mujoco.MjSpec) -> None:
         add(
@@ -167,7 +162,7 @@ class Ball(SceneObject):
     friction: tuple[float, float, float] = (1.0, 0.005, 0.0005)
 
     def __post_init__(self) -> None:
-        _positive(self, radius=self.radius, mass=self.mass)
+        positive_attributes(self, radius=self.radius, mass=self.mass)
 
     def add_to(self, spec: mujoco.MjSpec) -> None:
         body = add(spec.worldbody.add_body, name=self.name, pos=list(self.position))
@@ -211,7 +206,7 @@ class Table(SceneObject):
     rgba: RGBA = (0.55, 0.38, 0.22, 1.0)
 
     def __post_init__(self) -> None:
-        _positive(self, length=self.size[0], width=self.size[1], height=self.height)
+        positive_attributes(self, length=self.size[0], width=self.size[1], height=self.height)
 
     def add_to(self, spec: mujoco.MjSpec) -> None:
         top = 0.03
@@ -272,7 +267,7 @@ class Door(SceneObject):
     rgba: RGBA = (0.85, 0.85, 0.9, 1.0)
 
     def __post_init__(self) -> None:
-        _positive(
+        positive_attributes(
             self,
             width=self.width,
             height=self.height,
@@ -410,7 +405,7 @@ class Balloon(SceneObject):
     scripted: bool = False
 
     def __post_init__(self) -> None:
-        _positive(
+        positive_attributes(
             self,
             radius=self.radius,
             rubber_mass=self.rubber_mass,
@@ -483,7 +478,7 @@ class Wall(SceneObject):
     rgba: RGBA = (0.7, 0.65, 0.6, 1.0)
 
     def __post_init__(self) -> None:
-        _positive(self, length=self.length, thickness=self.thickness, height=self.height)
+        positive_attributes(self, length=self.length, thickness=self.thickness, height=self.height)
 
     def add_to(self, spec: mujoco.MjSpec) -> None:
         add(

@@ -1,6 +1,6 @@
 """Tasks of the augmented robot (robot + virtual footstep chain): errors and Jacobians.
 
-Listed in the planner's priority order (DESIGN section 5): bounds (joint and step limits), CoM
+Listed in the planner's priority order (docs/planning.md): bounds (joint and step limits), CoM
 in the support polygon, self-collision, footprint separation and obstacle clearance, soles on
 the final footprints, the hand, the gaze, the posture (and the nominal step of the chain).
 """

@@ -6,8 +6,8 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
+from locoman.checks import validate_point
 from locoman.robots import Robot
-from locoman.tasks.hand import validate_point
 from locoman.tasks.state import AugmentedState
 from locoman.tasks.tracking import TrackingTask
 

@@ -15,10 +15,11 @@ import math
 import numpy as np
 import pinocchio as pin
 
+from locoman.checks import validate_point
 from locoman.errors import InvalidInput, UnknownChoice
 from locoman.robots import SIDES, Robot
 from locoman.tasks.base import Task
-from locoman.tasks.hand import HandTask, Orientation, validate_point
+from locoman.tasks.hand import HandTask, Orientation
 from locoman.tasks.state import AugmentedState
 
 DEFAULT_SPACING = 0.26  # [m], between the palm points

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from locoman.tasks.hand import validate_point
+from locoman.checks import validate_point, validate_vector
 from locoman.tasks.state import AugmentedState
-from locoman.tasks.tracking import TrackingTask, validate_vector
+from locoman.tasks.tracking import TrackingTask
 
 
 class ComTask(TrackingTask):

@@ -5,11 +5,12 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
+from locoman.checks import validate_vector
 from locoman.errors import InvalidInput
 from locoman.robots import Robot
 from locoman.tasks.rotation import rotation_error
 from locoman.tasks.state import AugmentedState
-from locoman.tasks.tracking import TrackingTask, validate_vector
+from locoman.tasks.tracking import TrackingTask
 
 _I3 = np.eye(3)
 

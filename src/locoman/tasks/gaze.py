@@ -7,9 +7,9 @@ import math
 import numpy as np
 import pinocchio as pin
 
+from locoman.checks import validate_point
 from locoman.robots import Robot
 from locoman.tasks.base import Task
-from locoman.tasks.hand import validate_point
 from locoman.tasks.state import AugmentedState
 
 _I3 = np.eye(3)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
+from locoman.checks import validate_point
 from locoman.errors import InvalidInput, RobotDescriptionError
 from locoman.robots import Robot
 from locoman.tasks.base import Task
@@ -15,19 +16,6 @@ Orientation = str | np.ndarray | None
 """None, ``"palm_down"`` or a (3, 3) rotation ``R_world_palm``."""
 
 DOWN = np.array([0.0, 0.0, -1.0])
-
-
-def validate_point(target: object, what: str) -> np.ndarray:
-    """``target`` as a (3,) float array; `InvalidInput` naming ``what`` if not 3 finite numbers."""
-    try:
-        p = np.asarray(target, dtype=float)
-    except (TypeError, ValueError) as e:
-        raise InvalidInput(f"{what} must be 3 finite numbers [m], got {target!r}") from e
-    if p.shape != (3,):
-        raise InvalidInput(f"{what} must be 3 finite numbers [m], got shape {p.shape}")
-    if not np.all(np.isfinite(p)):
-        raise InvalidInput(f"{what} must be 3 finite numbers [m], got {p.tolist()}")
-    return p
 
 
 def validate_orientation(orientation: object) -> Orientation:

@@ -11,7 +11,6 @@ from abc import abstractmethod
 
 import numpy as np
 
-from locoman.errors import InvalidInput
 from locoman.tasks.base import Task
 from locoman.tasks.state import AugmentedState
 
@@ -22,14 +21,3 @@ class TrackingTask(Task):
     @abstractmethod
     def target_rate(self, state: AugmentedState) -> np.ndarray:
         """(m,) change rate of `error` due to the target's motion alone, at fixed q."""
-
-
-def validate_vector(value: object, size: int, what: str) -> np.ndarray:
-    """``value`` as a (size,) float array; `InvalidInput` naming ``what`` otherwise."""
-    try:
-        v = np.asarray(value, dtype=float)
-    except (TypeError, ValueError) as e:
-        raise InvalidInput(f"{what} must be {size} finite numbers, got {value!r}") from e
-    if v.shape != (size,) or not np.all(np.isfinite(v)):
-        raise InvalidInput(f"{what} must be {size} finite numbers, got {value!r}")
-    return v.copy()
