@@ -33,6 +33,7 @@ def test_help_of_every_command(command, capsys):
         (["plan", "--target", "1", "abc", "0.5"], "argument --target: 'abc' is not a number"),
         (["plan", "--target", "1", "0"], "argument --target: expected 3 arguments"),
         (["plan"], "the following arguments are required: --target"),
+
         (
             ["plan", "--target", "1", "0", "1", "--hand", "middle"],
             "argument --hand: invalid choice: 'middle'",
@@ -65,7 +66,6 @@ def test_console_script_runs():
     [
         ["plan", "--target", "1.0", "0.0", "3.0"],
         ["plan", "--target", "50.0", "0.0", "0.8"],
-        ["plan", "--target", "1.0", "0.0", "-0.1"],
         ["plan", "--target", "1.0", "0.0", "0.8", "--obstacle", "0.0", "0.2", "0.1"],
     ],
 )

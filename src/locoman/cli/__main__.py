@@ -1,0 +1,7 @@
+"""``python -m locoman.cli``: the ``locoman`` command."""
+
+import sys
+
+from locoman.cli import main
+
+sys.exit(main())

@@ -1,0 +1,102 @@
+"""``locoman bench``: a benchmark's table on stdout, its measurements as JSON."""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+from typing import Any, NamedTuple
+
+from locoman.cli.arguments import EXIT_OK, add_quiet, bounded
+from locoman.cli.outputs import check_outputs
+from locoman.errors import InvalidInput
+from locoman.outputs import JSON_FORMATS, OutputSet
+
+MAX_TRIALS = 1000
+"""The most ``--trials`` a benchmark repeats (``replan`` at 1000 takes about an hour)."""
+
+
+class Benchmark(NamedTuple):
+    """A module with ``run_benchmark(**options) -> dict`` and ``format_table(result) -> str``;
+    ``trials``: the keyword of ``run_benchmark`` that ``--trials`` sets (None: it does not
+    repeat)."""
+
+    module: str
+    trials: str | None
+
+
+BENCHMARKS = {
+    "control": Benchmark("locoman.control.benchmark", None),
+    "hqp": Benchmark("locoman.hqp.benchmark", "repeats"),
+    "perception": Benchmark("locoman.perception.benchmark", "trials"),
+    "plan": Benchmark("locoman.planning.benchmark", "repeats"),
+    "replan": Benchmark("locoman.planning.replan_benchmark", "trials"),
+    "scenarios": Benchmark("locoman.scenarios.benchmark", None),
+}
+
+
+def add_parser(sub: Any) -> None:
+    """Register ``bench`` on the subparsers ``sub``."""
+    p = sub.add_parser(
+        "bench",
+        help="run a benchmark and print its table",
+        description="Measure HQP solve, plan, replan and control times, perception error "
+        "against distance, or run every scenario on its acceptance options; print a table "
+        "and optionally write JSON.",
+    )
+    p.add_argument("what", choices=sorted(BENCHMARKS), help="which benchmark")
+    repeating = ", ".join(name for name, b in sorted(BENCHMARKS.items()) if b.trials)
+    p.add_argument(
+        "--trials",
+        type=bounded(1, MAX_TRIALS),
+        metavar="N",
+        help=f"repetitions per row, in [1, {MAX_TRIALS}], of {repeating} (default: each "
+        "benchmark's own)",
+    )
+    p.add_argument(
+        "--seeds",
+        type=bounded(0, MAX_TRIALS),
+        default=5,
+        help="random placements per scenario of `scenarios`",
+    )
+    p.add_argument(
+        "--scenario",
+        action="append",
+        metavar="NAME",
+        help="only this scenario in `scenarios` (repeatable; default all)",
+    )
+    p.add_argument(
+        "--jobs", type=bounded(1, 64), default=1, help="runs side by side in `scenarios`"
+    )
+    p.add_argument(
+        "--sim", choices=("mujoco", "kinematic"), default="mujoco", help="simulator of `scenarios`"
+    )
+    p.add_argument("--json", metavar="FILE", help="write the measurements as JSON (.json)")
+    add_quiet(p)
+    p.set_defaults(handler=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the benchmark ``args.what``, print its table, write its JSON."""
+    bench = BENCHMARKS[args.what]
+    options: dict[str, Any] = {}
+    if args.trials is not None:
+        if bench.trials is None:
+            repeating = ", ".join(n for n, b in sorted(BENCHMARKS.items()) if b.trials)
+            raise InvalidInput(
+                f"--trials does not apply to `bench {args.what}` (it does not repeat); it applies "
+                f"to {repeating}"
+            )
+        options[bench.trials] = args.trials
+    if args.what == "scenarios":
+        scenarios = None if args.scenario is None else tuple(args.scenario)
+        options |= {"seeds": args.seeds, "jobs": args.jobs, "scenarios": scenarios, "sim": args.sim}
+    paths = check_outputs(args, json=JSON_FORMATS)
+    args.activity.doing = f"the {args.what} benchmark"
+    module = importlib.import_module(bench.module)
+    result = module.run_benchmark(**options)
+    print(module.format_table(result))
+    with OutputSet(list(paths.values())) as outputs:
+        if paths["json"] is not None:
+            outputs.write_json(paths["json"], result)
+        args.activity.written = outputs.commit()
+    return EXIT_OK

@@ -1,0 +1,98 @@
+"""``locoman plan``: footsteps and the final posture for a hand target (Algorithm 1)."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from typing import Any
+
+from locoman.cli.arguments import EXIT_FAILED, EXIT_OK, finite, one_line
+from locoman.cli.outputs import check_outputs
+from locoman.errors import InvalidInput
+from locoman.outputs import JSON_FORMATS, OutputSet, plot_formats
+
+
+def add_parser(sub: Any) -> None:
+    """Register ``plan`` on the subparsers ``sub``."""
+    p = sub.add_parser(
+        "plan",
+        help="plan footsteps and the final posture for a hand target",
+        description="Plan footsteps and the final whole-body posture (Algorithm 1) so that the "
+        "palm point of one hand reaches TARGET, starting from half-sitting at the origin.",
+        populate=_arguments,
+    )
+    p.set_defaults(handler=run)
+
+
+def _arguments(p: argparse.ArgumentParser) -> None:
+    from locoman.tasks.both_hands import HANDS
+
+    p.add_argument(
+        "--target",
+        nargs=3,
+        type=finite,
+        required=True,
+        metavar=("X", "Y", "Z"),
+        help="palm point target in the world [m], Z >= 0 (on or above the ground)",
+    )
+    p.add_argument(
+        "--hand",
+        choices=HANDS,
+        default="right",
+        help="the hand that reaches; both: TARGET is the palms' midpoint",
+    )
+    p.add_argument(
+        "--obstacle",
+        nargs=3,
+        type=finite,
+        action="append",
+        default=[],
+        metavar=("X", "Y", "R"),
+        help="disc obstacle on the ground [m], R >= 0 (repeatable)",
+    )
+    p.add_argument("--palm-down", action="store_true", help="also ask for the palm facing down")
+    p.add_argument("--json", metavar="FILE", help="write the plan as JSON (.json)")
+    p.add_argument(
+        "--plot", metavar="FILE", help="draw footprints, support polygon, CoM, chain (.png, ...)"
+    )
+
+
+def run(args: argparse.Namespace) -> int:
+    """Plan, write the outputs as a set, print one summary line."""
+    x, y, z = args.target
+    if z < 0:
+        raise InvalidInput(f"--target Z = {z:g} m is below the ground; a palm target has Z >= 0 m")
+    import numpy as np
+
+    from locoman.planning import DiscObstacle, FootstepPlanner
+    from locoman.robots import Robot
+
+    obstacles = [DiscObstacle(ox, oy, r) for ox, oy, r in args.obstacle]
+    paths = check_outputs(args, json=JSON_FORMATS, plot=plot_formats)
+    args.activity.doing = "planning"
+    planner = FootstepPlanner(Robot())
+    plan = planner.plan(
+        np.array([x, y, z]),
+        hand=args.hand,
+        obstacles=obstacles,
+        orientation="palm_down" if args.palm_down else None,
+    )
+    args.activity.doing = "writing the outputs"
+    with OutputSet(list(paths.values())) as outputs:
+        if paths["json"] is not None:
+            outputs.write_json(paths["json"], plan.to_dict())
+        if paths["plot"] is not None:
+            from locoman.viz import plot_plan
+
+            plot_plan(plan, outputs.path(paths["plot"]))
+        args.activity.written = outputs.commit()
+    steps = len(plan.footsteps) - 2
+    print(
+        f"plan {plan.status}: {steps} steps, hand error {plan.hand_error * 1000:.2f} mm, "
+        f"CoM margin {plan.com_margin * 100:.1f} cm, {plan.iterations} iterations, "
+        f"{plan.timing_ms:.0f} ms"
+    )
+    if plan.status != "reached":
+        print(one_line(f"locoman plan: {plan.reason}"), file=sys.stderr)
+        return EXIT_FAILED
+    return EXIT_OK

@@ -1,0 +1,146 @@
+"""``locoman run``: a scenario end to end (plan, walk, control, simulate, reach)."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from typing import Any
+
+from locoman.cli.arguments import EXIT_FAILED, EXIT_OK, add_quiet, count, finite, one_line
+from locoman.cli.outputs import check_outputs
+from locoman.errors import InvalidInput
+from locoman.outputs import JSON_FORMATS, VIDEO_FORMATS, OutputSet, plot_formats
+
+
+def add_parser(sub: Any) -> None:
+    """Register ``run`` on the subparsers ``sub``."""
+    p = sub.add_parser(
+        "run",
+        help="run a scenario end to end (plan, walk, control, simulate)",
+        description="Run SCENARIO: plan the footsteps and final posture, walk them with the "
+        "pattern generator and the stack-of-tasks controller in the simulator, reach, and report "
+        "whether the hand got to its grasp point. Needs MuJoCo (MUJOCO_GL=egl or osmesa "
+        "headless).",
+        populate=_arguments,
+    )
+    p.set_defaults(handler=run)
+
+
+def _arguments(p: argparse.ArgumentParser) -> None:
+    from locoman.control.controller import LAWS
+    from locoman.scenarios import PERCEPTIONS, REPLANS, SCENARIOS, SIMS, RunSettings
+    from locoman.scenarios.disturbances import MAX_DRIFT, MAX_MOVE
+
+    names = sorted(SCENARIOS)
+    p.add_argument("scenario", choices=names, metavar="SCENARIO", help=", ".join(names))
+    p.add_argument("--sim", choices=SIMS, default="mujoco", help="simulator")
+    p.add_argument("--perception", choices=PERCEPTIONS, default="ideal", help="target estimate")
+    p.add_argument("--replan", choices=REPLANS, default="full", help="replanning strategy")
+    p.add_argument("--seed", type=count, default=0, help="seed of the perception noise, >= 0")
+    p.add_argument("--law", choices=LAWS, default="hqp", help="controller law")
+    p.add_argument(
+        "--target",
+        nargs=3,
+        type=finite,
+        metavar=("X", "Y", "Z"),
+        help="the object's position [m]: the ball's centre (default 2.0 0.0 0.10, Z >= its "
+        "radius 0.10); for the door the x of its plane, the y of its middle and the handle "
+        "height (1.5 -0.35 1.0); where the balloon is let go (1.2 0.0 2.5); the wall's ball",
+    )
+    p.add_argument(
+        "--placement",
+        type=count,
+        metavar="SEED",
+        help="place the object at random within the scenario's documented ranges (seeded)",
+    )
+    p.add_argument(
+        "--move",
+        nargs=2,
+        type=finite,
+        metavar=("DX", "DY"),
+        help=f"the object rolls by DX DY [m], at most {MAX_MOVE:g} m, during the walk "
+        "(with --move-at)",
+    )
+    max_time = RunSettings().max_time
+    p.add_argument(
+        "--move-at",
+        type=finite,
+        metavar="T",
+        help=f"when the object starts rolling [s], in [0, {max_time:g}); a move after the run "
+        "has ended is refused (exit 2, no file written)",
+    )
+    p.add_argument(
+        "--drift",
+        type=finite,
+        default=0.0,
+        metavar="S",
+        help=f"each step lands off its footprint by a seeded error up to S [m and rad], in "
+        f"[0, {MAX_DRIFT:g}]",
+    )
+    p.add_argument(
+        "--wind",
+        action="append",
+        nargs=3,
+        type=finite,
+        metavar=("T", "VX", "VY"),
+        help="balloon: from time T [s] the wind is VX VY [m/s] (repeatable, times increasing; "
+        "default: 0.5 0 0.3, 3 0 -0.2, 4.5 0 0)",
+    )
+    p.add_argument("--json", metavar="FILE", help="write the run as JSON (.json)")
+    p.add_argument("--video", metavar="FILE", help="render the run (.mp4, MuJoCo only)")
+    p.add_argument("--plot", metavar="FILE", help="draw footprints, CoM and ZMP (.png, ...)")
+    add_quiet(p)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the scenario, write the outputs as a set, print one summary line."""
+    from locoman import scenarios
+
+    settings = scenarios.RunSettings(law=args.law)
+    if args.move_at is not None and args.move_at >= settings.max_time:
+        raise InvalidInput(
+            f"--move-at {args.move_at:g} s is too late: a run stops at {settings.max_time:g} s "
+            "at the latest"
+        )
+    paths = check_outputs(args, json=JSON_FORMATS, plot=plot_formats, video=VIDEO_FORMATS)
+    args.activity.doing = f"the {args.scenario} run"
+    with OutputSet(list(paths.values())) as outputs:
+        video = paths["video"]
+        result = scenarios.run_scenario(
+            args.scenario,
+            sim=args.sim,
+            perception=args.perception,
+            replan=args.replan,
+            seed=args.seed,
+            target=args.target,
+            move=args.move,
+            move_at=args.move_at,
+            drift=args.drift,
+            settings=settings,
+            video=None if video is None else outputs.path(video),
+            placement=args.placement,
+            wind=args.wind,
+        )
+        if args.move_at is not None and args.move_at > result.sim_time:
+            raise InvalidInput(
+                f"--move-at {args.move_at:g} s is after the run's end at {result.sim_time:.2f} s:"
+                " the object never moved; give a time during the walk"
+            )
+        args.activity.doing = "writing the outputs"
+        if paths["json"] is not None:
+            outputs.write_json(paths["json"], result.to_dict())
+        if paths["plot"] is not None:
+            from locoman.viz.run_plot import plot_run
+
+            plot_run(result, outputs.path(paths["plot"]))
+        args.activity.written = outputs.commit()
+    steps = len(result.footsteps_executed) - 2
+    print(
+        f"run {args.scenario} ({args.sim}): {'success' if result.success else 'failure'}, "
+        f"{steps} steps, hand {result.task_error * 1000:.1f} mm from the grasp point, "
+        f"{result.sim_time:.2f} s simulated in {result.wall_time:.1f} s"
+    )
+    if not result.success:
+        print(one_line(f"locoman run: {result.reason}"), file=sys.stderr)
+        return EXIT_FAILED
+    return EXIT_OK
