@@ -67,7 +67,10 @@ def run(args: argparse.Namespace) -> int:
     from locoman.planning import DiscObstacle, FootstepPlanner
     from locoman.robots import Robot
 
-    obstacles = [DiscObstacle(ox, oy, r) for ox, oy, r in args.obstacle]
+    obstacles = [
+        DiscObstacle(ox, oy, r, label=f"--obstacle {ox:g} {oy:g} {r:g}")
+        for ox, oy, r in args.obstacle
+    ]
     paths = check_outputs(args, json=JSON_FORMATS, plot=plot_formats)
     args.activity.doing = "planning"
     planner = FootstepPlanner(Robot())

@@ -421,12 +421,12 @@ class FootstepPlanner:
                 f"{self.max_walk_distance:.1f} m"
             )
         for i, o in enumerate(obstacles):  # a palm reaches over a low obstacle, not a tall one
+            name = f"{o.label or f'obstacle {i}'} ({_describe(o)})"
             if o.tall and o.signed_distance(target[None, :2])[0] <= 0:
-                where = f"({target[0]:.2f}, {target[1]:.2f})"
-                return f"target {where} lies inside obstacle {i} ({_describe(o)})"
+                return f"target ({target[0]:.2f}, {target[1]:.2f}) lies inside {name}"
             for side, pose in feet.items():
                 if o.clearance(pose, self.sole)[0] < 0:
-                    return f"the current {side} foot overlaps obstacle {i} ({_describe(o)})"
+                    return f"the current {side} foot overlaps {name}"
         return ""
 
     # -- initial point -------------------------------------------------------------------------

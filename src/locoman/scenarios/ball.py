@@ -81,7 +81,8 @@ class BallScenario(Scenario):
     def footprint(self, position: np.ndarray) -> list[Obstacle]:
         """The disc the ball covers on the ground: a foot that steps on it kicks it away (seen
         in MuJoCo, a replanned last step's toe 4 cm into it)."""
-        return [DiscObstacle(float(position[0]), float(position[1]), self.radius)]
+        label = "the ball (--target)"
+        return [DiscObstacle(float(position[0]), float(position[1]), self.radius, label=label)]
 
     def grasp_point(self, state: ObjectState) -> np.ndarray:
         c = np.asarray(state.position, dtype=float)

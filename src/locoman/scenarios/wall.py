@@ -87,11 +87,20 @@ class WallScenario(BallScenario):
             "wall_length": wall_length,
             "wall_thickness": wall_thickness,
             "wall_height": wall_height,
-            "behind": self.center[0] - wall_distance - wall_thickness / 2,
-            "ball_y": self.center[1],
         }
         for key, value in values.items():
             check_range(f"wall scenario: {key}", value, RANGES[key])
+        far_face = wall_distance + wall_thickness / 2
+        lo, hi = RANGES["behind"]
+        check_range(
+            f"wall scenario: the ball's centre (--target) X, {lo:g} to {hi:g} m beyond the "
+            f"wall's far face at {far_face:g} m,",
+            self.center[0],
+            (round(far_face + lo, 6), round(far_face + hi, 6)),
+        )
+        check_range(
+            "wall scenario: the ball's centre (--target) Y", self.center[1], RANGES["ball_y"]
+        )
         self.wall = Wall(
             name="wall",
             position=(float(wall_distance), float(wall_offset)),

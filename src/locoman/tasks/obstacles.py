@@ -9,7 +9,7 @@ holds the midpoint of consecutive footprints away from it (`ObstacleClearanceTas
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -62,12 +62,13 @@ def _local_point_gradients(p_local: np.ndarray, grad: np.ndarray, R: np.ndarray)
 @dataclass(frozen=True)
 class DiscObstacle:
     """A disc on the ground: centre ``(x, y)`` [m] and ``radius`` [m]; ``tall``: the body must
-    keep off it too."""
+    keep off it too; ``label``: how messages name it (default "obstacle N", N its index)."""
 
     x: float
     y: float
     radius: float
     tall: bool = False
+    label: str = field(default="", compare=False)
 
     def __post_init__(self) -> None:
         values = (self.x, self.y, self.radius)
@@ -117,10 +118,12 @@ class DiscObstacle:
 @dataclass(frozen=True)
 class PolygonObstacle:
     """A convex polygon on the ground, vertices (m, 2) [m] in either order (stored CCW);
-    ``tall``: the body must keep off it too."""
+    ``tall``: the body must keep off it too; ``label``: how messages name it (default
+    "obstacle N", N its index)."""
 
     vertices: np.ndarray
     tall: bool = False
+    label: str = field(default="", compare=False)
 
     def __post_init__(self) -> None:
         try:
