@@ -112,9 +112,9 @@ def test_geometry_of_the_default_scene(scenario):
         ({"wall_length": 0.2}, "wall_length"),
         ({"wall_height": 0.5}, "wall_height"),
         ({"wall_offset": float("nan")}, "wall_offset"),
-        ({"center": (4.0, 0.0, 0.1)}, "behind"),
-        ({"center": (1.5, 0.0, 0.1)}, "behind"),
-        ({"center": (2.0, -2.0, 0.1)}, "ball_y"),
+        ({"center": (4.0, 0.0, 0.1)}, r"\(--target\) X, .* must be in \[1.675, 2.575\] m, got 4"),
+        ({"center": (1.5, 0.0, 0.1)}, r"\(--target\) X, .* must be in \[1.675, 2.575\] m, got 1.5"),
+        ({"center": (2.0, -2.0, 0.1)}, r"\(--target\) Y must be in \[-0.6, 0.6\] m, got -2"),
         ({"center": (2.0, 0.0, 0.05)}, "below its radius"),
     ],
 )
