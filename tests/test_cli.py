@@ -33,7 +33,6 @@ def test_help_of_every_command(command, capsys):
         (["plan", "--target", "1", "abc", "0.5"], "argument --target: 'abc' is not a number"),
         (["plan", "--target", "1", "0"], "argument --target: expected 3 arguments"),
         (["plan"], "the following arguments are required: --target"),
-
         (
             ["plan", "--target", "1", "0", "1", "--hand", "middle"],
             "argument --hand: invalid choice: 'middle'",

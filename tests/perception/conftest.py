@@ -31,11 +31,11 @@ def orange() -> ColorModel:
 
 
 @pytest.fixture(scope="module")
-def stage(tmp_path_factory):
+def stage(tmp_path_factory, without_renderer):
     """JVRC-1 and a ball in MuJoCo, rendered by the head cameras (one per test module)."""
     try:
         stage = BallStage(cache_dir=tmp_path_factory.mktemp("mujoco_cache"))
     except RendererUnavailable as e:
-        pytest.skip(f"no headless OpenGL backend can start here: {e}")
+        without_renderer(e)
     yield stage
     stage.close()

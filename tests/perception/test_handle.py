@@ -25,13 +25,14 @@ to 2 m its largest error was 1.7 cm (mean 0.4 to 0.7 cm); straight ahead, as her
 OUT_OF_SIGHT = Ball(position=(-3.0, 0.0, 0.1))  # the stage's ball, behind the robot
 
 
-def _stage(door: Door, tmp_path_factory) -> BallStage:
+def _stage(door: Door, tmp_path_factory, without_renderer) -> BallStage:
     try:
         return BallStage(
             ball=OUT_OF_SIGHT, objects=[door], cache_dir=tmp_path_factory.mktemp("cache")
         )
     except RendererUnavailable as e:
-        pytest.skip(f"no headless OpenGL backend can start here: {e}")
+        without_renderer(e)
+        raise
 
 
 @pytest.fixture(scope="module")
@@ -40,8 +41,8 @@ def scenario() -> DoorScenario:
 
 
 @pytest.fixture(scope="module")
-def door_stage(scenario, tmp_path_factory):
-    stage = _stage(scenario.door, tmp_path_factory)
+def door_stage(scenario, tmp_path_factory, without_renderer):
+    stage = _stage(scenario.door, tmp_path_factory, without_renderer)
     yield stage
     stage.close()
 

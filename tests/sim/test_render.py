@@ -18,11 +18,11 @@ from locoman.sim import render as render_module
 
 
 @pytest.fixture(scope="module")
-def backend() -> str:
+def backend(without_renderer) -> str:
     try:
         return gl_backend()
     except RendererUnavailable as e:
-        pytest.skip(f"no headless OpenGL backend can start here: {e}")
+        without_renderer(e)
 
 
 @pytest.fixture(scope="module")

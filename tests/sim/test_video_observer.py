@@ -5,8 +5,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import pytest
-
 from locoman.errors import RendererUnavailable
 from locoman.sim import gl_backend
 
@@ -20,12 +18,12 @@ class Step:
 
 
 def test_observe_captures_at_the_frame_rate_and_redraws_changed_footprints(
-    robot, make_sim, tmp_path, monkeypatch
+    robot, make_sim, tmp_path, monkeypatch, without_renderer
 ):
     try:
         gl_backend()
     except RendererUnavailable as e:
-        pytest.skip(f"no headless OpenGL backend can start here: {e}")
+        without_renderer(e)
     from locoman.viz.video import VideoRecorder
 
     sim = make_sim([])
