@@ -28,11 +28,17 @@ VIDEO_FORMATS = (".mp4",)
 """What `locoman.viz.video.VideoRecorder` writes (OpenCV's ``mp4v``)."""
 
 
+COMMON_PLOT_FORMATS = (".png", ".pdf", ".svg")
+"""Listed first in messages."""
+
+
 def plot_formats() -> tuple[str, ...]:
-    """The extensions matplotlib's ``savefig`` writes (imports matplotlib)."""
+    """The extensions matplotlib's ``savefig`` writes, the common ones first (imports
+    matplotlib)."""
     from matplotlib.backend_bases import FigureCanvasBase
 
-    return tuple(f".{name}" for name in sorted(FigureCanvasBase.get_supported_filetypes()))
+    names = sorted(f".{name}" for name in FigureCanvasBase.get_supported_filetypes())
+    return tuple(sorted(names, key=lambda name: name not in COMMON_PLOT_FORMATS))
 
 
 def check_output(path: str | Path, *, option: str, formats: Sequence[str]) -> Path:
@@ -47,13 +53,19 @@ def check_output(path: str | Path, *, option: str, formats: Sequence[str]) -> Pa
     if not text.strip():
         raise InvalidInput(f"{option} needs a file name ({allowed}), got an empty string")
     out = Path(text)
+    named = f"{option} {_short(text)}"
     if out.is_dir() or text.endswith(os.sep):
-        raise InvalidInput(f"{option} {text} is a directory; give a file name in it ({allowed})")
+        raise InvalidInput(f"{named} is a directory; give a file name in it ({allowed})")
     if out.suffix.lower() not in formats:
         shown = f"'{out.suffix}'" if out.suffix else "no extension"
-        raise InvalidInput(f"{option} {text}: {shown} is not a supported format; use {allowed}")
-    check_output_dir(out.parent, option=f"{option} {text}:")
+        raise InvalidInput(f"{named}: {shown} is not a supported format; use {allowed}")
+    check_output_dir(out.parent, option=f"{named}:")
     return out
+
+
+def _short(text: str, limit: int = 40) -> str:
+    """A path shown in at most ``limit`` characters (its start elided)."""
+    return text if len(text) <= limit else "..." + text[-(limit - 3) :]
 
 
 def check_output_dir(directory: str | Path, *, option: str) -> Path:
@@ -71,7 +83,7 @@ def check_output_dir(directory: str | Path, *, option: str) -> Path:
     except OSError as e:
         reason = e.strerror or type(e).__name__
         raise InvalidInput(
-            f"{option} cannot write in the directory {where} ({reason.lower()})"
+            f"{option} cannot write in the directory {_short(str(where))} ({reason.lower()})"
         ) from None
     return where
 

@@ -16,12 +16,9 @@ SHOWN_ARGUMENTS = 5
 
 
 def one_line(text: str, limit: int = MAX_LINE) -> str:
-    """``text`` on one line of at most ``limit`` characters (the middle elided)."""
+    """``text`` on one line of at most ``limit`` characters (the end elided)."""
     line = " ".join(text.split())
-    if len(line) <= limit:
-        return line
-    keep = limit - 5
-    return f"{line[: keep - keep // 4]} ... {line[-(keep // 4) :]}"
+    return line if len(line) <= limit else line[: limit - 4] + " ..."
 
 
 class HelpFormatter(argparse.HelpFormatter):

@@ -47,7 +47,9 @@ class Activity:
 @contextmanager
 def sigint_once() -> Iterator[None]:
     """Within the block, the first SIGINT raises `KeyboardInterrupt` and the next ones are
-    ignored; the previous handler is restored on exit (main thread only, else a no-op)."""
+    ignored; on exit the previous handler is restored, or, after an interrupt, SIGINT stays
+    ignored (the process is about to exit 130: a late Ctrl-C must not turn that into a
+    traceback). Main thread only, else a no-op."""
     if threading.current_thread() is not threading.main_thread():
         yield
         return
@@ -62,4 +64,4 @@ def sigint_once() -> Iterator[None]:
     try:
         yield
     finally:
-        signal.signal(signal.SIGINT, previous)
+        signal.signal(signal.SIGINT, signal.SIG_IGN if seen else previous)

@@ -6,7 +6,6 @@ import argparse
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
-from locoman.errors import InvalidInput
 from locoman.outputs import check_output
 
 Formats = Sequence[str] | Callable[[], Sequence[str]]
@@ -18,7 +17,7 @@ def check_outputs(args: argparse.Namespace, **formats: Formats) -> dict[str, Pat
     the ``args.activity``'s outputs (named in the line of an interrupted command).
 
     Raises:
-        InvalidInput: a path that cannot be written, or one path given to two options.
+        InvalidInput: a path that cannot be written.
     """
     paths: dict[str, Path | None] = {}
     for name, allowed in formats.items():
@@ -27,11 +26,7 @@ def check_outputs(args: argparse.Namespace, **formats: Formats) -> dict[str, Pat
             paths[name] = None
             continue
         options = allowed() if callable(allowed) else allowed
-        path = check_output(value, option=f"--{name}", formats=options)
-        for other, seen in paths.items():
-            if seen is not None and seen.resolve() == path.resolve():
-                raise InvalidInput(f"--{other} and --{name} both write {value}; give two files")
-        paths[name] = path
+        paths[name] = check_output(value, option=f"--{name}", formats=options)
     activity = getattr(args, "activity", None)
     if activity is not None:
         activity.outputs = [p for p in paths.values() if p is not None]
