@@ -12,7 +12,7 @@ from locoman.errors import InvalidInput
 from locoman.outputs import JSON_FORMATS, OutputSet
 
 MAX_TRIALS = 1000
-"""The most ``--trials`` a benchmark repeats (``replan`` at 1000 takes about an hour)."""
+"""The most ``--trials`` a benchmark repeats."""
 
 
 class Benchmark(NamedTuple):
