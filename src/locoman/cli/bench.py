@@ -12,7 +12,9 @@ from locoman.errors import InvalidInput
 from locoman.outputs import JSON_FORMATS, OutputSet
 
 MAX_TRIALS = 1000
-"""The most ``--trials`` a benchmark repeats."""
+"""The most ``--trials`` a benchmark repeats (and ``--seeds`` of ``scenarios``)."""
+MAX_JOBS = 64
+"""The most runs of ``bench scenarios`` side by side."""
 
 
 class Benchmark(NamedTuple):
@@ -56,7 +58,8 @@ def add_parser(sub: Any) -> None:
         "--seeds",
         type=bounded(0, MAX_TRIALS),
         default=5,
-        help="random placements per scenario of `scenarios`",
+        metavar="N",
+        help=f"random placements per scenario of `scenarios`, in [0, {MAX_TRIALS}]",
     )
     p.add_argument(
         "--scenario",
@@ -65,7 +68,11 @@ def add_parser(sub: Any) -> None:
         help="only this scenario in `scenarios` (repeatable; default all)",
     )
     p.add_argument(
-        "--jobs", type=bounded(1, 64), default=1, help="runs side by side in `scenarios`"
+        "--jobs",
+        type=bounded(1, MAX_JOBS),
+        default=1,
+        metavar="N",
+        help=f"runs side by side in `scenarios`, in [1, {MAX_JOBS}]",
     )
     p.add_argument(
         "--sim", choices=("mujoco", "kinematic"), default="mujoco", help="simulator of `scenarios`"
