@@ -122,7 +122,7 @@ def _cmd_plan(args: argparse.Namespace) -> int:
 
 # -- run -------------------------------------------------------------------------------------
 def _add_run(sub: Any) -> None:
-    from locoman.scenarios import PERCEPTIONS, REPLANS, SCENARIOS, SIMS
+    from locoman.scenarios import DEFAULT_SIM, PERCEPTIONS, REPLANS, SCENARIOS, SIMS
 
     p = sub.add_parser(
         "run",
@@ -134,7 +134,9 @@ def _add_run(sub: Any) -> None:
     p.add_argument(
         "scenario", choices=sorted(SCENARIOS), metavar="SCENARIO", help=", ".join(sorted(SCENARIOS))
     )
-    p.add_argument("--sim", choices=SIMS, default="mujoco", help="simulator (default mujoco)")
+    p.add_argument(
+        "--sim", choices=SIMS, default=DEFAULT_SIM, help=f"simulator (default {DEFAULT_SIM})"
+    )
     p.add_argument(
         "--perception", choices=PERCEPTIONS, default="ideal", help="target estimate (ideal)"
     )
@@ -191,23 +193,34 @@ def _add_run(sub: Any) -> None:
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
-    from locoman.scenarios import RunSettings, run_scenario
+    from contextlib import ExitStack
 
-    result = run_scenario(
-        args.scenario,
-        sim=args.sim,
-        perception=args.perception,
-        replan=args.replan,
-        seed=args.seed,
-        target=args.target,
-        move=args.move,
-        move_at=args.move_at,
-        drift=args.drift,
-        settings=RunSettings(law=args.law),
-        video=args.video,
-        placement=args.placement,
-        wind=args.wind,
-    )
+    from locoman import scenarios
+    from locoman.scenarios import ControlSettings, Observer, RunSettings
+
+    if args.video is not None and args.sim != "mujoco":
+        raise InvalidInput(f"a video needs the mujoco simulator, not {args.sim}")
+    with ExitStack() as stack:
+        observers: list[Observer] = []
+        if args.video is not None:
+            from locoman.viz.video import RunVideo
+
+            observers.append(stack.enter_context(RunVideo(args.video)))
+        result = scenarios.run_scenario(
+            args.scenario,
+            sim=args.sim,
+            perception=args.perception,
+            replan=args.replan,
+            seed=args.seed,
+            target=args.target,
+            move=args.move,
+            move_at=args.move_at,
+            drift=args.drift,
+            settings=RunSettings(control=ControlSettings(law=args.law)),
+            placement=args.placement,
+            wind=args.wind,
+            observers=observers,
+        )
     _write_json(args.json, result.to_dict())
     if args.plot:
         from locoman.viz.run_plot import plot_run

@@ -70,7 +70,7 @@ def test_the_hand_task_enters_only_below_the_posture_threshold(ball_run):
     assert trace.hand_active[first] and not trace.hand_active[:first].any()
     assert trace.hand_active[first:].all()  # latched
     assert trace.t[first] == pytest.approx(activation.time)
-    assert activation.posture_error < 0.05  # RunSettings().posture_threshold
+    assert activation.posture_error < 0.05  # ControlSettings().posture_threshold
     assert trace.posture_error[first] == pytest.approx(activation.posture_error)
     assert trace.posture_error[first - 1] >= 0.05 or np.isinf(trace.hand_error[first - 1])
     assert trace.posture_error[:first].max() > 0.5  # it did have to converge first
@@ -105,3 +105,9 @@ def test_the_json_of_design_section_11(ball_run):
     assert all(a != b for a, b in itertools.pairwise(sides))  # feet alternate
     assert data["sim_time"] == pytest.approx(trace["t"][-1] + 0.005)
     assert ball_run.real_time_factor > 0
+
+
+def test_the_observer_sees_every_period_and_every_landing(observed_ball_run):
+    result, ticks = observed_ball_run
+    np.testing.assert_array_equal(ticks.t, result.trace.t)  # one tick per recorded period
+    assert ticks.landed == list(range(len(result.footsteps_executed) - 2))

@@ -15,7 +15,7 @@ from locoman.errors import InvalidInput
 from locoman.robots import Robot
 from locoman.scenarios import DoorScenario, make_simulator, run
 from locoman.scenarios.door import RANDOM, SUCCESS_ANGLE
-from locoman.scenarios.phase import AfterGrasp
+from locoman.scenarios.phases import AfterGrasp
 from locoman.sim.kinematic_door import HINGE_RANGE, KinematicDoor
 from locoman.sim.objects import Door
 
@@ -113,7 +113,8 @@ def test_randomized_doors_are_seeded_and_in_range():
 
 def test_a_run_whose_hand_did_not_close_on_the_handle_fails():
     phase = cast(AfterGrasp, SimpleNamespace(grasped=False))
-    outcome = DoorScenario().after_grasp(phase)
+    outcome = DoorScenario().after_grasp(phase).tick(0.0)
+    assert outcome is not None
     assert outcome.reason == "the hand did not close on the door's handle"
 
 
@@ -149,3 +150,12 @@ def test_the_mujoco_robot_pulls_the_door_open():
     angle = math.degrees(sim.object_state("door").angle or 0.0)  # MuJoCo's hinge joint
     assert angle >= SUCCESS_ANGLE
     assert result.success and not result.fell and result.grasped
+
+
+def test_the_trace_time_goes_on_through_the_pull(kinematic_pull):
+    """The pull runs on the run's clock (its samples once restarted at the transfer's end)."""
+    _, _, result = kinematic_pull
+    assert np.all(np.diff(result.trace.t) > 0)
+    assert result.trace.t[-1] == pytest.approx(result.sim_time, abs=0.01)
+    pulls = [r for r in result.replans if r.reason == "door turned"]
+    assert pulls and all(r.t > result.hand_activation.time for r in pulls)

@@ -13,7 +13,7 @@ from locoman.planning import FootstepPlanner
 from locoman.robots import Robot
 from locoman.scenarios import make_scenario
 from locoman.scenarios.ball import BallScenario
-from locoman.scenarios.runner import RunSettings
+from locoman.scenarios.settings import RunSettings
 from locoman.sim import MujocoSim
 from locoman.sim.objects import ObjectState
 
@@ -37,7 +37,7 @@ def reach_posture(robot: Robot) -> np.ndarray:
     scenario = make_scenario("ball", placement=3)
     settings = RunSettings()
     planner = FootstepPlanner(
-        robot, com_margin=settings.com_margin, step_margin=settings.step_margin
+        robot, com_margin=settings.planner.com_margin, step_margin=settings.planner.step_margin
     )
     assert isinstance(scenario, BallScenario)
     ball = ObjectState(scenario.target_object, scenario.center, np.eye(3), np.zeros(3))

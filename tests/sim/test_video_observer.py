@@ -46,3 +46,40 @@ def test_observe_captures_at_the_frame_rate_and_redraws_changed_footprints(
     assert frames == 30  # t = 0, 1/30, ..., 29/30 s
     assert drawn == [2, 3]  # once per change of footprints
     assert (tmp_path / "walk.mp4").stat().st_size > 1000
+
+
+def test_a_run_video_films_the_run_it_observes(robot, make_sim, tmp_path):
+    try:
+        gl_backend()
+    except RendererUnavailable as e:
+        pytest.skip(f"no headless OpenGL backend can start here: {e}")
+    from types import SimpleNamespace
+
+    from locoman.viz.video import RunVideo
+
+    sim = make_sim([])
+    sim.reset()
+    q = robot.half_sitting()
+    feet = (Step("left", 0.0, 0.1, 0.0), Step("right", 0.0, -0.1, 0.0))
+    with RunVideo(tmp_path / "run.mp4", width=160, height=90) as video:
+        while sim.time < 0.5 - 1e-9:
+            sim.step(q)
+            video.on_tick(
+                SimpleNamespace(simulator=sim, reference=SimpleNamespace(footprints=feet))
+            )
+        assert video.recorder is not None
+        frames = video.recorder.frames
+    assert frames == 15  # from the first period on, one frame per 1/30 s
+    assert (tmp_path / "run.mp4").stat().st_size > 1000
+
+
+def test_a_run_video_needs_mujoco(robot):
+    from types import SimpleNamespace
+
+    from locoman.errors import InvalidInput
+    from locoman.sim.kinematic import KinematicSim
+    from locoman.viz.video import RunVideo
+
+    video = RunVideo("unused.mp4")
+    with pytest.raises(InvalidInput, match="a video needs the mujoco simulator, not KinematicSim"):
+        video.on_tick(SimpleNamespace(simulator=KinematicSim(robot, [])))

@@ -4,16 +4,16 @@
 from locoman.scenarios import run_scenario
 
 result = run_scenario("ball", sim="kinematic")       # ball at (2.0, 0.0, 0.10), r = 0.10 m
-result.success, result.task_error, result.to_dict()  # JSON of DESIGN section 11
+result.success, result.task_error, result.to_dict()  # the JSON of `locoman run --json`
 ```
+
+A run is a pipeline (`run`: ready, perceive, plan, phases, result) whose phases tick one
+`ControlLoop`; observers (`Observer`: a video, a progress bar) see every control period.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
-from contextlib import ExitStack
-from pathlib import Path
-from typing import TYPE_CHECKING, cast
 
 import numpy as np
 
@@ -23,16 +23,24 @@ from locoman.scenarios.ball import BallScenario
 from locoman.scenarios.balloon import BalloonScenario
 from locoman.scenarios.disturbances import ObjectMove, StepDrift
 from locoman.scenarios.door import DoorScenario
+from locoman.scenarios.loop import ControlLoop, Observer, Tick
 from locoman.scenarios.result import Replan, RunResult, Trace
-from locoman.scenarios.runner import RunSettings, run
+from locoman.scenarios.runner import run
 from locoman.scenarios.scenario import Scenario
+from locoman.scenarios.settings import (
+    ControlSettings,
+    PerceptionSettings,
+    PlannerSettings,
+    ReplanSettings,
+    RunSettings,
+)
+from locoman.scenarios.verdict import Verdict
 from locoman.scenarios.wall import WallScenario
 from locoman.sim.protocol import Simulator
 
-if TYPE_CHECKING:
-    from locoman.sim import MujocoSim
-
 SIMS = ("mujoco", "kinematic")
+DEFAULT_SIM = "mujoco"
+"""The simulator of `run_scenario` and ``locoman run`` when none is named."""
 PERCEPTIONS = ("ideal", "noisy", "camera")
 REPLANS = ("full", "frozen", "timeout", "stop-and-go")
 
@@ -88,7 +96,7 @@ def make_simulator(name: str, robot: Robot, scenario: Scenario) -> Simulator:
 def run_scenario(
     name: str,
     *,
-    sim: str = "kinematic",
+    sim: str = DEFAULT_SIM,
     perception: str = "ideal",
     replan: str = "full",
     seed: int = 0,
@@ -98,15 +106,15 @@ def run_scenario(
     drift: float = 0.0,
     settings: RunSettings | None = None,
     robot: Robot | None = None,
-    video: str | Path | None = None,
     placement: int | None = None,
     wind: Sequence[Sequence[float]] | None = None,
+    observers: Sequence[Observer] = (),
 ) -> RunResult:
     """Run scenario ``name`` end to end and return its `RunResult`.
 
     Args:
         name: a scenario of `SCENARIOS` (``ball``, ``balloon``, ``door``, ``wall``).
-        sim: ``kinematic`` or ``mujoco``.
+        sim: ``mujoco`` (the default, `DEFAULT_SIM`) or ``kinematic``.
         perception: ``ideal`` (ground truth), ``noisy`` (ground truth plus stereo noise,
             filtered) or ``camera`` (the stereo images, CAMShift, triangulation, filtered).
         replan: ``full``, ``frozen``, ``timeout`` or ``stop-and-go`` (`OnlinePlan`).
@@ -119,10 +127,10 @@ def run_scenario(
         robot: the robot (JVRC-1 when None).
         placement: a seed placing the object at random within the scenario's documented
             ranges (instead of ``target``).
-        video: an MP4 file to render the run into, from the camera following the robot with
-            the footprints drawn (MuJoCo only; `VideoRecorder`).
         wind: the balloon's wind changes ``(t, vx, vy)`` [s, m/s] (`WindSchedule`; None: the
             scenario's default).
+        observers: called after every control period with its `Tick` (`Observer`; e.g.
+            ``locoman.viz.video.RunVideo``, which ``locoman run --video`` passes).
 
     Raises:
         InvalidInput: an unknown or not yet available option, a bad target, move or drift.
@@ -141,46 +149,45 @@ def run_scenario(
     step_drift = StepDrift(drift, seed=seed)  # validates drift
     scenario = make_scenario(name, target=target, placement=placement, wind=wind)
     robot = Robot() if robot is None else robot
-    if video is not None and sim != "mujoco":
-        raise InvalidInput(f"a video needs the mujoco simulator, not {sim}")
     simulator = make_simulator(sim, robot, scenario)
-    with ExitStack() as stack:
-        observer = None
-        if video is not None:
-            from locoman.viz.video import VideoRecorder
-
-            sim_mujoco = cast("MujocoSim", simulator)
-            observer = stack.enter_context(VideoRecorder(sim_mujoco, video)).observe
-
-        return run(
-            scenario,
-            simulator,
-            sim_name=sim,
-            perception=perception,
-            replan=replan,
-            settings=settings,
-            seed=seed,
-            move=object_move,
-            drift=step_drift.scale,
-            observer=observer,
-        )
+    return run(
+        scenario,
+        simulator,
+        sim_name=sim,
+        perception=perception,
+        replan=replan,
+        settings=settings,
+        seed=seed,
+        move=object_move,
+        drift=step_drift.scale,
+        observers=observers,
+    )
 
 
 __all__ = [
+    "DEFAULT_SIM",
     "PERCEPTIONS",
     "REPLANS",
     "SCENARIOS",
     "SIMS",
     "BallScenario",
     "BalloonScenario",
+    "ControlLoop",
+    "ControlSettings",
     "DoorScenario",
     "ObjectMove",
+    "Observer",
+    "PerceptionSettings",
+    "PlannerSettings",
     "Replan",
+    "ReplanSettings",
     "RunResult",
     "RunSettings",
     "Scenario",
     "StepDrift",
+    "Tick",
     "Trace",
+    "Verdict",
     "WallScenario",
     "make_scenario",
     "make_simulator",

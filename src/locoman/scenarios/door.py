@@ -30,9 +30,10 @@ import numpy as np
 
 from locoman.perception import HANDLE_HUE, BarShape, ColorModel, TargetModel
 from locoman.perception.synthetic import SyntheticScene, handle_on_leaf
-from locoman.scenarios.phase import AfterGrasp, PhaseOutcome
-from locoman.scenarios.pull import pull_open
+from locoman.scenarios.phases import AfterGrasp, Done, Judged, Phase
+from locoman.scenarios.phases.pull import PullPhase
 from locoman.scenarios.scenario import Scenario, check_range
+from locoman.scenarios.verdict import Verdict
 from locoman.sim.objects import Door, ObjectState, SceneObject
 from locoman.tasks import Obstacle, PolygonObstacle
 from locoman.tasks.hand import validate_point
@@ -138,12 +139,12 @@ class DoorScenario(Scenario):
         c, s = math.cos(self.door.yaw + angle), math.sin(self.door.yaw + angle)
         return local @ np.array([[c, s], [-s, c]]) + np.asarray(self.door.hinge_position)
 
-    def after_grasp(self, phase: AfterGrasp) -> PhaseOutcome:
-        """Pull the door open to ``open_to`` (`pull_open`); success from the world's hinge."""
-        if not phase.grasped:
-            return PhaseOutcome(reason="the hand did not close on the door's handle")
-        outcome = pull_open(
-            phase,
+    def after_grasp(self, start: AfterGrasp) -> Phase:
+        """Pull the door open to ``open_to`` (`PullPhase`); success from the world's hinge."""
+        if not start.grasped:
+            return Done(Verdict("the hand did not close on the door's handle"))
+        pull = PullPhase(
+            start,
             hand=self.hand,
             door=self.target_object,
             handle=self.door.handle,
@@ -151,13 +152,15 @@ class DoorScenario(Scenario):
             goal=math.radians(self.open_to),
             segment=math.radians(OPEN_STEP),
         )
-        angle = math.degrees(phase.simulator.object_state(self.target_object).angle or 0.0)
-        outcome.extra["door_angle_deg"] = angle
-        if not outcome.reason and angle < SUCCESS_ANGLE:
-            outcome.reason = (
-                f"the door opened {angle:.1f} deg only (success from {SUCCESS_ANGLE:g})"
-            )
-        return outcome
+
+        def judge(verdict: Verdict) -> Verdict:
+            angle = math.degrees(pull.angle())
+            reason = verdict.reason
+            if not reason and angle < SUCCESS_ANGLE:
+                reason = f"the door opened {angle:.1f} deg only (success from {SUCCESS_ANGLE:g})"
+            return Verdict(reason, verdict.task_error, {**verdict.extra, "door_angle_deg": angle})
+
+        return Judged(pull, judge)
 
     def __repr__(self) -> str:
         return (

@@ -61,6 +61,7 @@ class OnlinePlan:
         generator: the pattern generator.
         drift: landing errors given to each step just before its lift-off (`StepDrift`).
         budget_ms: wall-time budget of each replan [ms] (the strategy's default when None).
+        records: the list the replans are recorded into (a new one when None).
     """
 
     def __init__(
@@ -70,6 +71,7 @@ class OnlinePlan:
         *,
         drift: StepDrift | None = None,
         budget_ms: float | None = None,
+        records: list[Replan] | None = None,
     ):
         self.replanner = replanner
         self.generator = generator
@@ -80,7 +82,7 @@ class OnlinePlan:
         self.inserted = 0  # steps in place inserted, all before the generator's step `next`
         self.queued: _Queued | None = None
         self.requests: list[str] = []
-        self.records: list[Replan] = []
+        self.records: list[Replan] = [] if records is None else records
         self._in_place: set[int] = set()
         self._drifted: dict[int, WalkFootstep] = {}
         self._drift_step(self.next)

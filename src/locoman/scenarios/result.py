@@ -1,4 +1,4 @@
-"""The outcome of a scenario run and its JSON form (DESIGN section 11, ``run``)."""
+"""The outcome of a scenario run and its JSON form (``locoman run --json``)."""
 
 from __future__ import annotations
 
@@ -11,6 +11,7 @@ import numpy as np
 from locoman.control.activation import Activation
 from locoman.planning import Footstep
 from locoman.scenarios.perceive import PerceptionUpdate
+from locoman.tasks import Obstacle
 
 
 @dataclass(frozen=True)
@@ -141,6 +142,8 @@ class RunResult:
         trace: the samples.
         measured: what the scenario measured in the world after the grasp (e.g. the door's
             ``door_angle_deg``), by name.
+        obstacles: the ground obstacles the footprints were kept off (the scene's and the
+            ground the target object covered, at its latest estimate), as in `Plan`.
     """
 
     scenario: str
@@ -167,9 +170,10 @@ class RunResult:
     grasped: bool
     trace: Trace = field(repr=False)
     measured: dict[str, float] = field(default_factory=dict)
+    obstacles: tuple[Obstacle, ...] = ()
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON form of DESIGN section 11 (``run``), plus the extra fields above."""
+        """JSON form of ``locoman run --json``, plus the extra fields above."""
         activation = self.hand_activation
         return {
             "scenario": self.scenario,
@@ -197,5 +201,6 @@ class RunResult:
             else {"t": activation.time, "posture_error": activation.posture_error},
             "grasped": self.grasped,
             "measured": {name: _plain(v) for name, v in self.measured.items()},
+            "obstacles": [o.to_dict() for o in self.obstacles],
             "trace": self.trace.to_dict(),
         }

@@ -3,35 +3,20 @@
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
-from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
 import numpy as np
 
 from locoman.errors import InvalidInput
 from locoman.perception.target import BALL, TargetModel
+from locoman.scenarios.verdict import Verdict
 from locoman.sim.objects import ObjectState, SceneObject
 from locoman.tasks import Obstacle
 from locoman.tasks.hand import Orientation
 
 if TYPE_CHECKING:
-    from locoman.scenarios.phase import AfterGrasp, PhaseOutcome
+    from locoman.scenarios.phases import AfterGrasp, Phase
     from locoman.sim.protocol import Simulator
-
-
-@dataclass(frozen=True)
-class Verdict:
-    """A scenario's judgement that ends the run (`Scenario.watch`).
-
-    Attributes:
-        reason: why the run failed, judged from the simulated world ("" on success).
-        task_error: the run's task error [m] (e.g. the balloon's centre to the palms' midpoint).
-        extra: measured quantities for the result, by name.
-    """
-
-    reason: str
-    task_error: float
-    extra: dict[str, float] = field(default_factory=dict)
 
 
 class Scenario(ABC):
@@ -48,7 +33,7 @@ class Scenario(ABC):
         ends_when_settled: the run ends once the hand has settled on its target (else only at
             a `watch` verdict, a fall or the time limit).
         hand_hides_target: the palm near the grasp point hides the object from the cameras
-            (`RunSettings.occluded`).
+            (`PerceptionSettings.occluded`).
     """
 
     name: str
@@ -107,17 +92,17 @@ class Scenario(ABC):
         return point
 
     def watch(self, simulator: Simulator) -> Verdict | None:
-        """Called after every control period of the walk and reach: moves what the scene
+        """Called after every control period of the walk and reach (`Watch`): moves what the scene
         scripts (e.g. a falling balloon) and returns a `Verdict` to end the run there, judged
         from the simulated world; None (the default): the run goes on."""
         del simulator
         return None
 
-    def after_grasp(self, phase: AfterGrasp) -> PhaseOutcome | None:
-        """A phase once the hand has reached the target and closed on it (or failed to:
-        ``phase.grasped``), e.g. the door's pull; its outcome then judges the run. None (the
-        default): the run ends at the grasp."""
-        del phase
+    def after_grasp(self, start: AfterGrasp) -> Phase | None:
+        """The phase to run on the loop once the hand has reached the target and closed on it
+        (or failed to: ``start.grasped``), e.g. the door's pull; its verdict then judges the
+        run. None (the default): the run ends at the grasp."""
+        del start
         return None
 
     def __repr__(self) -> str:

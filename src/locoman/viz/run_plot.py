@@ -11,7 +11,6 @@ import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.patches import Circle, Polygon
 
-from locoman.scenarios import make_scenario
 from locoman.scenarios.result import RunResult
 from locoman.tasks import DiscObstacle, Obstacle
 from locoman.viz.footprints import SIDE_COLORS, draw_footprints, plane_figure, sole_corners
@@ -38,11 +37,11 @@ def plot_run(
     and ZMP curves in the plane and the grasp point; below, x and y over time (single support
     shaded in the stance foot's colour), and the ZMP margin inside the support polygon with the
     hand's error. The ground ``obstacles`` the planner kept the footprints off are shaded (by
-    default those of the scenario ``result.scenario`` at its defaults, the scene ``locoman
-    run`` builds: the wall scenario's wall grown by its body clearance)."""
+    default the run's, `RunResult.obstacles`: e.g. the wall scenario's wall grown by its body
+    clearance)."""
     trace = result.trace
     if obstacles is None:
-        obstacles = make_scenario(result.scenario).obstacles()
+        obstacles = result.obstacles
     soles = sole_corners(result.footsteps_executed, length=sole_length, width=sole_width)
     points = np.vstack([*soles, result.grasp_point[None, :2]])
     figure, grid, plane = plane_figure(points, min_height=1.8)

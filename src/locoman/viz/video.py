@@ -1,5 +1,5 @@
 """MP4 videos of a simulation, seen from the camera that follows the robot, with the planned
-footprints drawn on the ground."""
+footprints drawn on the ground; `RunVideo` films a scenario run as one of its observers."""
 
 from __future__ import annotations
 
@@ -13,6 +13,7 @@ import mujoco
 import numpy as np
 
 from locoman.errors import InvalidInput, VideoError
+from locoman.scenarios.loop import Tick
 from locoman.sim.mujoco_sim import MujocoSim
 from locoman.sim.render import Marker, Renderer
 from locoman.sim.robot_model import TRACK_CAMERA
@@ -118,8 +119,8 @@ class VideoRecorder:
         return True
 
     def observe(self, footprints: Sequence[Footprint]) -> None:
-        """A run's observer (`locoman.scenarios.runner.Observer`): draw ``footprints`` (when
-        they changed) and capture a frame when one is due."""
+        """Draw ``footprints`` (when they changed) and capture a frame when one is due (once
+        per control period: `RunVideo`)."""
         if self.sim.time + 1e-9 < self._next:
             return
         if footprints != self._footprints:
@@ -136,6 +137,47 @@ class VideoRecorder:
         return self.path
 
     def __enter__(self) -> VideoRecorder:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+
+class RunVideo:
+    """A scenario run's observer (`locoman.scenarios.Observer`) that films it into the MP4
+    file ``path`` (`VideoRecorder`, opened on the run's simulator at its first period; MuJoCo
+    only), the footprints being walked drawn on the ground.
+
+    Args:
+        path: the MP4 file to write.
+        fps: frames per simulated second.
+        width, height: frame size [px].
+    """
+
+    def __init__(self, path: str | Path, *, fps: float = 30.0, width: int = 640, height: int = 360):
+        if fps <= 0:
+            raise InvalidInput(f"fps must be > 0, got {fps}")
+        self.path = Path(path)
+        self.fps, self.width, self.height = fps, width, height
+        self.recorder: VideoRecorder | None = None
+
+    def on_tick(self, tick: Tick) -> None:
+        """Film the period that ``tick`` ends."""
+        if self.recorder is None:
+            sim = tick.simulator
+            if not isinstance(sim, MujocoSim):
+                raise InvalidInput(f"a video needs the mujoco simulator, not {type(sim).__name__}")
+            self.recorder = VideoRecorder(
+                sim, self.path, fps=self.fps, width=self.width, height=self.height
+            )
+        self.recorder.observe(tick.reference.footprints)
+
+    def close(self) -> None:
+        """Finish the file, if the run got to film anything."""
+        if self.recorder is not None:
+            self.recorder.close()
+
+    def __enter__(self) -> RunVideo:
         return self
 
     def __exit__(self, *exc: object) -> None:

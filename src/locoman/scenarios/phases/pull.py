@@ -1,0 +1,252 @@
+"""The pull phase: the hand holds a door's handle, the robot walks backwards and the hand follows
+the handle's arc about the hinge until the leaf is open.
+
+1. Stand up: from the reach's final posture, the CoM goes back over the midpoint of the feet at
+   the walking height and the waist upright (`ReachTransfer`), the hand holding the handle
+   where it is; the angular momentum regulation of the walk blends back in.
+2. Segments: the next arc point is the handle with the leaf ``segment`` further open (the
+   angle measured in the simulated world). The stance keeps the offset from the handle it had
+   at the grasp, at the same heading (`stance_steps`: short regular steps to it); a footprint
+   on the leaf at the segment's end fails the phase. The pattern generator walks the steps,
+   the hand target slides along the arc with the walk's progress (the CoM reference's share of
+   the way to the new stance) and the palm turns about z with the leaf. The robot then stands
+   until the CoM reference is at rest and the hand on its target, so the next segment starts
+   from standing. (`FootstepPlanner` reaches every arc point from the grasp stance without a
+   step, twisting the torso: its footsteps cannot follow the door; ``docs/scenarios/door.md``.)
+3. Stop once the world's hinge angle is within a degree of ``goal``, at a fall, at a
+   footprint on the leaf, or after ``max_segments``.
+
+The phase runs on the run's `ControlLoop` (its stabilizer restarted: the reach released it),
+one period per `PullPhase.tick`. The hand target is the handle's arc point at the planned
+angle: in MuJoCo the grasp weld pulls the leaf, in the kinematic simulator the leaf follows
+the palm (`KinematicDoor`).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Generator
+from dataclasses import replace
+from typing import cast
+
+import numpy as np
+
+from locoman.control.controller import walking_waist
+from locoman.control.reach_transfer import ReachTransfer
+from locoman.planning import Footstep
+from locoman.robots import SIDES
+from locoman.scenarios.loop import Reference
+from locoman.scenarios.online import walk_step
+from locoman.scenarios.phases.base import AfterGrasp
+from locoman.scenarios.result import Replan
+from locoman.scenarios.verdict import Verdict
+from locoman.tasks import Obstacle
+from locoman.tasks.sole import yaw_rotation
+from locoman.walking import Footstep as WalkFootstep
+from locoman.walking import PatternGenerator, walk_footsteps
+
+MAX_STEP = (0.10, 0.05)
+"""[m] largest step of the pull along and across the heading (short: the hand stays on the
+handle while the body moves)."""
+SETTLE = 0.5
+"""[s] the robot stands at least this long after each segment before the angle is measured ..."""
+SETTLE_ERROR = 0.005
+"""... until the hand's error is below this [m] ..."""
+REST_SPEED = 1e-4
+"""... and the CoM reference slower than this [m/s] (the next walk starts from rest: a
+velocity step of the reference is a spike of the ZMP) ..."""
+SETTLE_MAX = 3.0
+"""... or for this long at most [s]."""
+
+
+class PullPhase:
+    """Pull the held door ``door`` open to ``goal`` [rad] walking backwards (see the module).
+
+    Args:
+        start: the run at the grasp (`AfterGrasp`).
+        hand: the hand that holds the handle.
+        door: the door's name in the simulator (its state's ``angle`` is the hinge's).
+        handle: (3,) world position of the held point of the handle at a hinge angle [rad] [m].
+        obstacles: the ground obstacles the footprints keep off with the leaf at a hinge angle
+            [rad].
+        goal: hinge angle to open to [rad]; segment: the leaf's turn per segment [rad].
+        max_step: largest step along and across the heading [m] (`stance_steps`).
+        max_segments: at most this many segments.
+
+    Its verdict: "" unless it fell or a footprint would land on the leaf (the scenario judges
+    the final angle); each segment is recorded as a `Replan` in the loop's ``replans``.
+    """
+
+    def __init__(
+        self,
+        start: AfterGrasp,
+        *,
+        hand: str,
+        door: str,
+        handle: Callable[[float], np.ndarray],
+        obstacles: Callable[[float], list[Obstacle]],
+        goal: float,
+        segment: float,
+        max_step: tuple[float, float] = MAX_STEP,
+        max_segments: int = 8,
+    ):
+        self.loop = loop = start.loop
+        self.door = door
+        self.handle = handle
+        self.obstacles = obstacles
+        self.goal = goal
+        self.segment = segment
+        self.max_step = max_step
+        self.max_segments = max_segments
+        robot = loop.simulator.robot
+        self.palm_rotation = robot.frame_placement(robot.palm_frame(hand), loop.q_ref).rotation
+        self.hand_error = math.inf
+        self._script = self._pull(start.held)
+
+    def tick(self, t: float) -> Verdict | None:
+        """One period of the pull at the loop's time ``t`` [s]."""
+        del t
+        try:
+            next(self._script)
+        except StopIteration as stop:
+            return cast(Verdict, stop.value)
+        return None
+
+    def angle(self) -> float:
+        """The door's hinge angle in the simulated world [rad]."""
+        return float(self.loop.simulator.object_state(self.door).angle or 0.0)
+
+    def hold(self, point: np.ndarray, turn: float) -> None:
+        """Aim the palm at ``point`` (3,) [m], turned by ``turn`` [rad] about z from its
+        orientation at the grasp (the leaf's turn: the grasp holds the palm to it)."""
+        R = yaw_rotation(turn) @ self.palm_rotation
+        self.loop.controller.set_hand_target(point, orientation=R)
+
+    def _track(self, reference: Reference) -> Verdict | None:
+        """One period of ``reference`` (its sample at the loop's time); a fall's verdict."""
+        loop = self.loop
+        sample = replace(reference.sample, t=loop.t)
+        tick = loop.tick(replace(reference, sample=sample))
+        self.hand_error = tick.output.errors["hand"]
+        return tick.verdict
+
+    def _feet(self) -> dict[str, Footstep]:
+        """The soles' poses in the controller's configuration."""
+        return {side: self.loop.recorder.sole_pose(self.loop.q_ref, side) for side in SIDES}
+
+    def _pull(self, held: Reference) -> Generator[None, None, Verdict]:
+        """The pull, one yield per control period; returns its verdict."""
+        loop, settings, handle = self.loop, self.loop.settings, self.handle
+        dt = loop.dt
+        loop.restart_stabilizer()  # the reach released it; the pull walks again
+        # 1. stand up, holding the handle where it is
+        end = held.sample
+        middle = np.mean([f.position for f in (end.left, end.right)], axis=0)
+        yaw = float(np.mean([f.yaw for f in (end.left, end.right)]))
+        waist = held.waist if held.waist is not None else walking_waist(end)
+        up = ReachTransfer(
+            replace(end, t=0.0),
+            waist_start=waist[0],
+            com=np.array([middle[0], middle[1], settings.walk_height]),
+            waist=yaw_rotation(yaw),
+            duration=settings.reach_duration,
+        )
+        loop.controller.regulate_momentum(True)
+        standing = [walk_step(f) for f in self._feet().values()]
+        grasped_at = self.angle()
+        self.hold(handle(grasped_at), 0.0)
+        for k in range(round(up.duration / dt)):
+            reference = Reference(up.sample(k * dt), up.waist(k * dt), standing)
+            if (verdict := self._track(reference)) is not None:
+                return verdict
+            yield
+        # 2. segments: the stance keeps the offset from the handle it had at the grasp
+        offset = _stance(self._feet())[:2] - handle(self.angle())[:2]
+        sole = loop.simulator.robot.description.sole
+        for _ in range(self.max_segments):
+            start = self.angle()
+            if start >= self.goal - math.radians(1.0):
+                break
+            aim = min(start + self.segment, self.goal)
+            t0 = loop.t
+            feet_now = self._feet()
+            steps = stance_steps(feet_now, handle(aim)[:2] + offset, self.max_step)
+            poses = np.array([[f.x, f.y, f.yaw] for f in steps]).reshape(-1, 3)
+            hit = [
+                o
+                for o in self.obstacles(aim)
+                if poses.size and float(np.min(o.clearances(poses, sole)[0])) < 0.0
+            ]
+            loop.replans.append(
+                Replan(
+                    t0,
+                    0.0,
+                    "door turned",
+                    accepted=not hit,
+                    steps=len(steps),
+                    applied_at=None if hit else t0,
+                    detail="a footprint overlaps the leaf" if hit else "",
+                )
+            )
+            if hit:
+                return Verdict(
+                    f"the steps to pull the door from {math.degrees(start):.1f} to "
+                    f"{math.degrees(aim):.1f} deg put a foot on the leaf"
+                )
+            generator = PatternGenerator(
+                walk_step(feet_now["left"]),
+                walk_step(feet_now["right"]),
+                zc=settings.walk_height,
+                steps=steps,
+                timing=settings.timing,
+                dt=dt,
+            )
+            c0 = generator.sample().com[:2]
+            way = (steps[-1].x + steps[-2].x, steps[-1].y + steps[-2].y) if len(steps) > 1 else c0
+            way = np.asarray(way) / (2.0 if len(steps) > 1 else 1.0) - c0
+            while not generator.finished:
+                sample = generator.sample()
+                share = float(
+                    np.clip(np.dot(sample.com[:2] - c0, way) / max(way @ way, 1e-12), 0, 1)
+                )
+                now = start + share * (aim - start)
+                self.hold(handle(now), now - grasped_at)
+                reference = Reference(sample, None, generator.footprints, generator)
+                if (verdict := self._track(reference)) is not None:
+                    return verdict
+                yield
+            self.hold(handle(aim), aim - grasped_at)
+            for k in range(round(SETTLE_MAX / dt)):  # the CoM comes to rest
+                sample = generator.sample()
+                reference = Reference(sample, None, generator.footprints, generator)
+                if (verdict := self._track(reference)) is not None:
+                    return verdict
+                yield
+                still = float(np.linalg.norm(sample.com_velocity)) < REST_SPEED
+                if k * dt >= SETTLE and still and self.hand_error < SETTLE_ERROR:
+                    break
+        return Verdict("")
+
+
+def _stance(feet: dict[str, Footstep]) -> np.ndarray:
+    """(x, y, heading) of the midpoint of the two feet [m, rad]."""
+    left, right = feet["left"], feet["right"]
+    yaw = math.atan2(
+        math.sin(left.yaw) + math.sin(right.yaw), math.cos(left.yaw) + math.cos(right.yaw)
+    )
+    return np.array([(left.x + right.x) / 2, (left.y + right.y) / 2, yaw])
+
+
+def stance_steps(
+    feet: dict[str, Footstep], goal: np.ndarray, max_step: tuple[float, float]
+) -> tuple[WalkFootstep, ...]:
+    """The steps that move the stance of ``feet`` (its midpoint) to ``goal`` (2,) [m] at the
+    same heading, each at most ``max_step`` (along, across the heading) [m]: a regular walk
+    (`walk_footsteps`), the feet side by side at the end."""
+    x, y, yaw = _stance(feet)
+    c, s = math.cos(yaw), math.sin(yaw)
+    dx, dy = np.array([[c, s], [-s, c]]) @ (np.asarray(goal, dtype=float) - [x, y])
+    n = max(2, math.ceil(abs(dx) / max_step[0]), math.ceil(abs(dy) / max_step[1]))
+    return walk_footsteps(
+        walk_step(feet["left"]), walk_step(feet["right"]), n, dx=dx / n, dy=dy / n
+    )

@@ -1,0 +1,112 @@
+"""The reach (the paper's upper-body tasks "at the final step"): the feet stay, the CoM and the
+waist move to the final posture of the walk's latest plan (`ReachTransfer`), the posture task
+turns to that posture (kept ``limit_margin`` inside the joint limits) and the gaze leaves (the
+final posture looks where the planner made it look); the stabilizer is released, its
+corrections fading out over the transfer (with the CoM over one foot it unloaded the other and
+the robot crept about its stance foot).
+
+Once the CoM and the waist have arrived the hand is armed on the goal's grasp point; it enters
+once the posture error is below its threshold. At each perception update the hand target is
+the latest goal's grasp point, less the offset of the measured palm from the controller's (what
+the servos leave off: none in the kinematic simulator). Done when the CoM has arrived, the hand
+task is in and its error below ``stop_error`` and the robot has stopped (unless the scenario
+ends itself: `Scenario.ends_when_settled`); or at a fall, a watch's verdict or the time limit.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+import pinocchio as pin
+
+from locoman.control.controller import walking_waist
+from locoman.control.reach_transfer import ReachTransfer
+from locoman.planning import Plan
+from locoman.robots import Robot
+from locoman.scenarios.loop import ControlLoop, Reference
+from locoman.scenarios.phases.base import out_of_time
+from locoman.scenarios.sensing import Sensing
+from locoman.scenarios.verdict import Verdict
+from locoman.walking import Footstep as WalkFootstep
+from locoman.walking import WalkSample
+
+
+class ReachPhase:
+    """Reach the goal from the walk's end (see the module).
+
+    Args:
+        loop: the run's control loop.
+        sensing: the target's estimate and the latest goal.
+        final: the plan walked, whose final posture and CoM the reach goes to.
+        start: the walk's last reference (the transfer starts from it, at the loop's time).
+        footprints: the footprints the walk ended on (for the observers).
+    """
+
+    def __init__(
+        self,
+        loop: ControlLoop,
+        sensing: Sensing,
+        final: Plan,
+        start: WalkSample,
+        footprints: Sequence[WalkFootstep],
+    ):
+        self.loop = loop
+        self.sensing = sensing
+        self.footprints = footprints
+        settings, ctl = loop.settings, loop.controller
+        R_final = np.asarray(pin.Quaternion(final.final_q[3:7]).toRotationMatrix())
+        self.transfer = ReachTransfer(
+            start,
+            waist_start=walking_waist(start)[0],
+            com=final.com,
+            waist=R_final,
+            duration=settings.reach_duration,
+        )
+        robot = loop.simulator.robot
+        ctl.set_posture(inside_limits(robot, final.final_q, settings.limit_margin))
+        ctl.set_gaze_target(None)  # the final posture holds the gaze the planner gave
+        ctl.regulate_momentum(False)  # the reach is slow
+        loop.stabilizer.release(loop.t, settings.reach_duration)  # it stabilizes the walk
+        self.armed = False
+
+    def held(self) -> Reference:
+        """The reference the reach holds at its end (feet, CoM, waist)."""
+        end = self.transfer.end_time
+        return Reference(self.transfer.sample(end), waist=self.transfer.waist(end))
+
+    def tick(self, t: float) -> Verdict | None:
+        """Perceive, re-aim the armed hand and track the transfer one period at ``t`` [s]."""
+        loop, ctl, scenario = self.loop, self.loop.controller, self.sensing.scenario
+        sighting = self.sensing.update(t, loop.q_ref)
+        goal = self.sensing.goal
+        if sighting is not None and self.armed:  # the goal, less what the servos leave off
+            palm = loop.recorder.palm(loop.simulator.q_measured(), scenario.hand)
+            target = goal.grasp_point - (palm - sighting.palm)
+            ctl.set_hand_target(target, orientation=scenario.orientation)
+        sample = self.transfer.sample(t)
+        arrived = sample.t >= self.transfer.end_time
+        if arrived and not self.armed:
+            ctl.set_hand_target(goal.grasp_point, orientation=scenario.orientation)
+            self.armed = True
+        reference = Reference(sample, self.transfer.waist(sample.t), self.footprints)
+        tick = loop.tick(reference)
+        if tick.verdict is not None:
+            return tick.verdict
+        settings, out = loop.settings, tick.output
+        if (
+            scenario.ends_when_settled
+            and arrived
+            and ctl.activation.ramp.value(sample.t) == 1.0
+            and out.errors["hand"] < settings.stop_error
+            and float(np.max(np.abs(out.v))) < settings.stop_speed
+        ):
+            return Verdict("")
+        return out_of_time(loop)
+
+
+def inside_limits(robot: Robot, q: np.ndarray, margin: float) -> np.ndarray:
+    """``q`` with its joint angles at least ``margin`` [rad] inside the joint limits."""
+    out = np.array(q, dtype=float)
+    out[7:] = np.clip(out[7:], robot.lower_limits + margin, robot.upper_limits - margin)
+    return out

@@ -1,0 +1,95 @@
+"""The walk: the pattern generator walks the plan while the replanner follows the feet and the
+target (`OnlinePlan`).
+
+The pattern generator's feet and CoM drive the controller, the waist upright, the upper body
+held as it stands, the gaze on the latest goal's gaze point (`Goal`). Each landing re-roots the
+replanner at the sole's pose in the controller's configuration and asks for a replan; the
+`ReplanTrigger` asks for one when the goal's grasp point has moved enough; a new plan reaches
+the pattern generator once its compute time has passed in simulated time. The phase is done
+when the generator has walked every step (before that period: the reach takes it), or at a
+fall, a watch's verdict or the time limit.
+"""
+
+from __future__ import annotations
+
+from locoman.planning import Plan, Replanner
+from locoman.scenarios.disturbances import StepDrift
+from locoman.scenarios.loop import ControlLoop, Reference
+from locoman.scenarios.online import OnlinePlan, walk_step
+from locoman.scenarios.phases.base import out_of_time
+from locoman.scenarios.sensing import Sensing
+from locoman.scenarios.settings import RunSettings
+from locoman.scenarios.verdict import Verdict
+from locoman.walking import PatternGenerator
+
+
+class WalkPhase:
+    """Walk ``replanner``'s plan on ``loop``, replanning online (see the module).
+
+    Args:
+        loop: the run's control loop (its controller's configuration where the walk starts).
+        sensing: the target's estimate and the latest goal (it has one).
+        replanner: the warm planning state of the initial plan.
+        settings: the run's settings (walking height, timing, replan budget).
+        drift: the landing errors of the steps (`StepDrift`).
+    """
+
+    def __init__(
+        self,
+        loop: ControlLoop,
+        sensing: Sensing,
+        replanner: Replanner,
+        *,
+        settings: RunSettings,
+        drift: StepDrift,
+    ):
+        self.loop = loop
+        self.sensing = sensing
+        plan = replanner.plan
+        feet = {f.side: walk_step(f) for f in plan.footsteps[:2]}
+        self.generator = PatternGenerator(
+            feet["left"],
+            feet["right"],
+            zc=settings.control.walk_height,
+            steps=[walk_step(f) for f in plan.footsteps[2:]],
+            timing=settings.control.timing,
+            dt=loop.dt,
+        )
+        self.online = OnlinePlan(
+            replanner,
+            self.generator,
+            drift=drift,
+            budget_ms=settings.replanning.budget_ms,
+            records=loop.replans,
+        )
+        self.done = False  # every step walked: the reach follows
+        loop.controller.set_posture(loop.q_ref)  # walk with the upper body as it stands
+        loop.controller.set_gaze_target(sensing.goal.gaze_point)
+
+    @property
+    def plan(self) -> Plan:
+        """The plan walked (the latest one the generator got, re-rooted at every landing)."""
+        return self.online.plan
+
+    def tick(self, t: float) -> Verdict | None:
+        """Perceive, replan when asked and due, and walk one period at ``t`` [s]."""
+        loop, online, generator = self.loop, self.online, self.generator
+        sighting = self.sensing.update(t, loop.q_ref)
+        if sighting is not None and sighting.new_goal:
+            goal = self.sensing.goal
+            loop.controller.set_gaze_target(goal.gaze_point)
+            if sighting.moved:
+                online.set_target(goal.grasp_point, obstacles=goal.ground)
+        online.tick(t)
+        if generator.finished:
+            self.done = True
+            return Verdict("")
+        reference = Reference(
+            generator.sample(), footprints=generator.footprints, generator=generator
+        )
+        tick = loop.tick(reference)
+        landing = tick.landing
+        if landing is not None:
+            held = landing.held  # where the controller holds the sole (docs/scenarios)
+            online.on_landed(loop.t, landing.index, landing.side, (held.x, held.y, held.yaw))
+        return tick.verdict or out_of_time(loop)

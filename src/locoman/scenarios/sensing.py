@@ -1,0 +1,130 @@
+"""Perception in the run's loop: the estimate at its rate, the goal it gives, and whether it
+moved enough to replan.
+
+At each perception update the scene's scripted move (`ObjectMove`) has put the object where it
+is; the estimate becomes the new `Goal` if the scene leaves the object in sight of the cameras
+(`Scenario.visible`) and the hand does not hide it (`Scenario.hand_hides_target`: the palm of
+the controller's configuration within ``occluded`` of the grasp point); the `ReplanTrigger`
+says whether its grasp point moved enough to replan.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from locoman.errors import LocomanError
+from locoman.perception.filter import ReplanTrigger
+from locoman.perception.pipeline import Estimate
+from locoman.scenarios.disturbances import ObjectMove
+from locoman.scenarios.goal import Goal
+from locoman.scenarios.perceive import Perception
+from locoman.scenarios.recorder import Recorder
+from locoman.scenarios.scenario import Scenario
+from locoman.sim.object_motion import set_object_state
+
+
+@dataclass(frozen=True)
+class Sighting:
+    """One perception update.
+
+    Attributes:
+        new_goal: the estimate became the goal (in sight, not hidden by the hand).
+        moved: ... and its grasp point moved enough to replan (`ReplanTrigger`).
+        palm: (3,) the palm point at the controller's configuration [m].
+    """
+
+    new_goal: bool
+    moved: bool
+    palm: np.ndarray
+
+
+class Sensing:
+    """The target's estimate through ``perception`` and the run's latest `Goal`.
+
+    Args:
+        scenario: the hooks that make a goal of an estimate.
+        perception: the estimator on the simulator.
+        recorder: measures the palm point.
+        occluded: the hand hides the object within this distance of the grasp point [m].
+        move: the object's scripted move, if any.
+    """
+
+    def __init__(
+        self,
+        scenario: Scenario,
+        perception: Perception,
+        recorder: Recorder,
+        *,
+        occluded: float,
+        move: ObjectMove | None = None,
+    ):
+        self.scenario = scenario
+        self.perception = perception
+        self.recorder = recorder
+        self.occluded = occluded
+        self.move = move
+        self.trigger = ReplanTrigger()  # its first update, once the target is in sight, replans
+        state = perception.simulator.object_state(scenario.target_object)
+        self.move_start = np.asarray(state.position, dtype=float)
+        self.latest: Goal | None = None  # the latest goal, None before one is known
+        self._last: float | None = None
+
+    @property
+    def goal(self) -> Goal:
+        """The latest goal (`start` found the first)."""
+        if self.latest is None:
+            raise LocomanError("the run has no goal: Sensing.start found none")
+        return self.latest
+
+    def start(self) -> Goal | None:
+        """The goal at time 0: the estimate if the target is in sight, else where the scenario
+        assumes it (`Scenario.assumed_position`); None when there is neither."""
+        estimate = self.perception.update(0.0)
+        self._last = 0.0
+        eye = self.perception.eye()
+        seen = self._sighted(estimate, eye)
+        if seen is not None and estimate is not None:
+            self.latest = self._make(seen, eye)
+            self.trigger.update(0.0, self.latest.grasp_point, estimate.covariance)
+            return self.latest
+        assumed = self.scenario.assumed_position()  # hidden: head for where it should be
+        self.latest = None if assumed is None else self._make(assumed, eye)
+        return self.latest
+
+    def update(self, t: float, q_ref: np.ndarray) -> Sighting | None:
+        """Move the scripted object and update perception at time ``t`` [s], the controller
+        at ``q_ref`` (nq,); None when no update is due (or one was made at ``t`` already)."""
+        if self._last is not None and t == self._last:
+            return None
+        self._last = t
+        scenario, sim = self.scenario, self.perception.simulator
+        if self.move is not None and self.move.active(t):
+            set_object_state(sim, scenario.target_object, *self.move.state(self.move_start, t))
+        estimate = self.perception.update(t)
+        if estimate is None:
+            return None
+        palm = self.recorder.palm(q_ref, scenario.hand)
+        near = float(np.linalg.norm(palm - self.goal.grasp_point)) < self.occluded
+        hidden = scenario.hand_hides_target and near
+        eye = None if estimate.position is None else self.perception.eye()
+        seen = None if eye is None else self._sighted(estimate, eye)
+        if seen is None or hidden or eye is None:
+            return Sighting(False, False, palm)
+        self.latest = self._make(seen, eye)
+        moved = self.trigger.update(t, self.latest.grasp_point, estimate.covariance)
+        return Sighting(True, moved, palm)
+
+    def _sighted(self, estimate: Estimate | None, eye: np.ndarray) -> np.ndarray | None:
+        """The estimated position [m] if there is one and the scene leaves the object in
+        sight of the cameras at ``eye`` (`Scenario.visible`), else None."""
+        position = None if estimate is None else estimate.position
+        if position is None:
+            return None
+        sim = self.perception.simulator
+        truth = np.asarray(sim.object_state(self.scenario.target_object).position, dtype=float)
+        return position if self.scenario.visible(eye, truth) else None
+
+    def _make(self, position: np.ndarray, eye: np.ndarray) -> Goal:
+        return Goal.of(self.scenario, position, eye=eye, target=self.perception.target)

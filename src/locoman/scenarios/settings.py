@@ -1,0 +1,109 @@
+"""How a scenario is run: its settings, grouped by the concern they tune.
+
+`RunSettings` holds one group per stage of the run: the planner (`PlannerSettings`), the
+control loop (`ControlSettings`), perception (`PerceptionSettings`) and replanning
+(`ReplanSettings`); each has one default, documented here and nowhere else.
+
+The planner's margin of the final CoM inside the support polygon is 0.04 m in a run where
+``locoman plan`` (`FootstepPlanner`) uses 0.02 m: in a run the reach's CoM transfer moves the
+ZMP past the final CoM by about ``z_c / g * c''``, which the larger margin keeps inside the
+soles. Both are the values the acceptance runs and the plan tests were measured with.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from locoman.control.gains import Gains
+from locoman.walking import StepTiming
+
+
+@dataclass(frozen=True)
+class PlannerSettings:
+    """The footstep planner of the run (`FootstepPlanner`).
+
+    Attributes:
+        com_margin: margin of the final CoM inside the support polygon [m] (see the module).
+        step_margin: the step limits shrink by this much (m, rad): a sole slips by a
+            millimetre or so when it lands in MuJoCo, and the executed steps must stay within
+            the limits.
+    """
+
+    com_margin: float = 0.04
+    step_margin: tuple[float, float] = (0.005, 0.01)
+
+
+@dataclass(frozen=True)
+class ControlSettings:
+    """The control loop: controller, walk, reach and when the run stops.
+
+    Attributes:
+        law: the controller's resolution law, ``hqp`` (joint limits hold: the planner's final
+            postures sit on some of them) or ``projected`` (the paper's, no limits).
+        gains: task gains (`Gains()` when None).
+        walk_height: CoM height while walking [m]; low enough that the knees stay bent on the
+            longest steps (JVRC-1: 0.78 m for 0.3 m strides).
+        timing: step timing (`StepTiming()` when None: 0.7 s single, 0.1 s double support).
+        reach_duration: time of the CoM transfer to the final posture's CoM [s].
+        posture_threshold: posture error below which the hand task enters [rad].
+        limit_margin: the posture reference is kept this far inside the joint limits [rad]
+            (the planner's final postures sit on some of them).
+        stabilize: the `WalkingStabilizer` on the references whenever the simulator measures
+            foot forces and the robot's state (MuJoCo), released for the reach (its
+            corrections fade out over the transfer); False turns it off.
+        stop_error: the run stops once the hand task's error is below this [m] ...
+        stop_speed: ... and every joint and base speed below this [rad/s, m/s].
+        max_time: the walk and the reach stop at this simulated time at the latest [s].
+    """
+
+    law: str = "hqp"
+    gains: Gains | None = None
+    walk_height: float = 0.78
+    timing: StepTiming | None = None
+    reach_duration: float = 3.0
+    posture_threshold: float = 0.05
+    limit_margin: float = 0.05
+    stabilize: bool = True
+    stop_error: float = 0.001
+    stop_speed: float = 0.01
+    max_time: float = 60.0
+
+
+@dataclass(frozen=True)
+class PerceptionSettings:
+    """Perception in the loop (`Perception`).
+
+    Attributes:
+        rate: perception updates per second of simulated time [Hz].
+        occluded: once the palm is this close to the grasp point [m], the hand hides the
+            object from the cameras (seen in MuJoCo: the estimate sinks by 2 to 4 cm as the
+            palm covers the top of the ball): perception no longer moves the goal.
+    """
+
+    rate: float = 10.0
+    occluded: float = 0.3
+
+
+@dataclass(frozen=True)
+class ReplanSettings:
+    """Replanning in the loop (`OnlinePlan`).
+
+    Attributes:
+        budget_ms: wall-time budget of each replan [ms] (None: the strategy's default, a
+            stepping period for ``timeout``, none for the others).
+    """
+
+    budget_ms: float | None = None
+
+
+@dataclass(frozen=True)
+class RunSettings:
+    """How a scenario is run, by concern (see the module).
+
+    ``RunSettings(control=ControlSettings(law="projected"))`` changes one setting.
+    """
+
+    planner: PlannerSettings = field(default_factory=PlannerSettings)
+    control: ControlSettings = field(default_factory=ControlSettings)
+    perception: PerceptionSettings = field(default_factory=PerceptionSettings)
+    replanning: ReplanSettings = field(default_factory=ReplanSettings)
