@@ -19,17 +19,24 @@ class Step:
     yaw: float
 
 
-def test_observe_captures_at_the_frame_rate_and_redraws_changed_footprints(
-    robot, make_sim, tmp_path, monkeypatch
-):
+@pytest.fixture
+def empty_sim(make_sim):
+    """A MuJoCo scene of the robot alone, reset; skips without a headless OpenGL backend."""
     try:
         gl_backend()
     except RendererUnavailable as e:
         pytest.skip(f"no headless OpenGL backend can start here: {e}")
-    from locoman.viz.video import VideoRecorder
-
     sim = make_sim([])
     sim.reset()
+    return sim
+
+
+def test_observe_captures_at_the_frame_rate_and_redraws_changed_footprints(
+    robot, empty_sim, tmp_path, monkeypatch
+):
+    from locoman.viz.video import VideoRecorder
+
+    sim = empty_sim
     q = robot.half_sitting()
     first = (Step("left", 0.4, 0.1, 0.0), Step("right", 0.6, -0.1, 0.0))
     second = (*first, Step("left", 0.8, 0.1, 0.0))
@@ -48,17 +55,12 @@ def test_observe_captures_at_the_frame_rate_and_redraws_changed_footprints(
     assert (tmp_path / "walk.mp4").stat().st_size > 1000
 
 
-def test_a_run_video_films_the_run_it_observes(robot, make_sim, tmp_path):
-    try:
-        gl_backend()
-    except RendererUnavailable as e:
-        pytest.skip(f"no headless OpenGL backend can start here: {e}")
+def test_a_run_video_films_the_run_it_observes(robot, empty_sim, tmp_path):
     from types import SimpleNamespace
 
     from locoman.viz.video import RunVideo
 
-    sim = make_sim([])
-    sim.reset()
+    sim = empty_sim
     q = robot.half_sitting()
     feet = (Step("left", 0.0, 0.1, 0.0), Step("right", 0.0, -0.1, 0.0))
     with RunVideo(tmp_path / "run.mp4", width=160, height=90) as video:
