@@ -138,3 +138,30 @@ def test_importing_the_scenarios_loads_no_plotting():
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]"
+
+
+class Judge:
+    """A watch counting its periods, with a verdict from its ``at``-th on."""
+
+    def __init__(self, at: int | None) -> None:
+        self.at, self.periods = at, 0
+
+    def tick(self, t: float) -> Verdict | None:
+        self.periods += 1
+        return Verdict("judged", 0.0) if self.at is not None and self.periods >= self.at else None
+
+
+def test_every_watch_sees_every_period_and_the_first_verdict_ends_it(robot):
+    loop = _loop(robot)
+    first, second = Judge(at=2), Judge(at=None)
+    loop.watches.extend([first, second])
+    feet = {side: walk_step(loop.recorder.sole_pose(loop.q_ref, side)) for side in SIDES}
+    standing = PatternGenerator(
+        feet["left"], feet["right"], zc=loop.settings.walk_height, steps=[], dt=loop.dt
+    )
+    verdicts = [
+        loop.tick(Reference(standing.sample(), generator=standing)).verdict for _ in range(3)
+    ]
+    assert [v is None for v in verdicts] == [True, False, False]
+    assert verdicts[1] is not None and verdicts[1].reason == "judged"
+    assert (first.periods, second.periods) == (3, 3)

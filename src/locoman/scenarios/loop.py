@@ -101,13 +101,6 @@ class Observer(Protocol):
         """Called after each period, with its `Tick`."""
 
 
-class Watch(Protocol):
-    """Judges the simulated world after every period (`locoman.scenarios.phases.Watch`)."""
-
-    def tick(self, t: float) -> Verdict | None:
-        """A `Verdict` to end the run at time ``t`` [s], else None."""
-
-
 class ControlLoop:
     """Owns the controller, the stabilizer, the simulator, the recorder and the observers of
     a run; `tick` runs one control period (see the module).
@@ -136,7 +129,7 @@ class ControlLoop:
         self.settings = settings
         self.recorder = recorder
         self.observers = list(observers)
-        self.watches: list[Watch] = []
+        self.watches: list[Phase] = []  # judged after every period (they run no period)
         self.dt = simulator.params.control_period
         self.q_ref = simulator.q_measured()  # the controller integrates its own configuration
         self.measured = (
@@ -179,8 +172,9 @@ class ControlLoop:
         self.periods += 1
         landing = self._advance(reference.generator)
         verdict = None
-        for watch in self.watches:  # every watch sees every period
-            verdict = watch.tick(self.t) if verdict is None else verdict
+        for watch in self.watches:  # every watch sees every period (it may move the scene)
+            judged = watch.tick(self.t)
+            verdict = judged if verdict is None else verdict
         if status.fallen:
             reason = f"the robot fell at t = {status.fall_time:.2f} s: {status.fall_reason}"
             verdict = Verdict(reason)
