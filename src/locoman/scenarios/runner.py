@@ -92,17 +92,7 @@ def run(
     simulator.reset(q0)
     start_feet = [recorder.sole_pose(q0, side) for side in SIDES]
     # 2. perceive
-    target_object = next(o for o in scenario.objects() if o.name == scenario.target_object)
-    eyes = Perception(
-        perception,
-        simulator,
-        scenario.target_object,
-        target=scenario.camera_target(),
-        radius=float(getattr(target_object, "radius", 0.1)),
-        rate=settings.perception.rate,
-        seed=seed,
-    )
-    sensing = Sensing(scenario, eyes, recorder, occluded=settings.perception.occluded, move=move)
+    sensing = _sensing(scenario, simulator, recorder, perception, settings, seed=seed, move=move)
     first = sensing.start()
     if first is None:
         truth = scenario.grasp_point(simulator.object_state(scenario.target_object))
@@ -255,6 +245,31 @@ class _Report:
             hand_activation=None,
             grasped=False,
         )
+
+
+def _sensing(
+    scenario: Scenario,
+    simulator: Simulator,
+    recorder: Recorder,
+    perception: str,
+    settings: RunSettings,
+    *,
+    seed: int,
+    move: ObjectMove | None,
+) -> Sensing:
+    """The run's perception ``perception`` of the scenario's target object, at the perception
+    settings' rate, seeded by ``seed``, the object moved by ``move``."""
+    target_object = next(o for o in scenario.objects() if o.name == scenario.target_object)
+    eyes = Perception(
+        perception,
+        simulator,
+        scenario.target_object,
+        target=scenario.camera_target(),
+        radius=float(getattr(target_object, "radius", 0.1)),
+        rate=settings.perception.rate,
+        seed=seed,
+    )
+    return Sensing(scenario, eyes, recorder, occluded=settings.perception.occluded, move=move)
 
 
 def ready(robot: Robot, walk_height: float) -> np.ndarray:
