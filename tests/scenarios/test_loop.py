@@ -13,7 +13,6 @@ from locoman.control.controller import WholeBodyController
 from locoman.robots import SIDES, Robot
 from locoman.scenarios import BallScenario, ControlSettings
 from locoman.scenarios.loop import ControlLoop, Reference, Tick
-from locoman.scenarios.online import walk_step
 from locoman.scenarios.perceive import Perception
 from locoman.scenarios.phases import Done
 from locoman.scenarios.recorder import Recorder
@@ -56,7 +55,7 @@ def _loop(robot: Robot, observers=()) -> ControlLoop:
 def test_a_loop_ticked_from_outside_walks_and_records_each_landing(robot):
     seen = Seen()
     loop = _loop(robot, [seen])
-    feet = {side: walk_step(loop.recorder.sole_pose(loop.q_ref, side)) for side in SIDES}
+    feet = {side: loop.recorder.sole_pose(loop.q_ref, side) for side in SIDES}
     steps = walk_footsteps(feet["left"], feet["right"], 2, dx=STEP, dy=0.0)
     generator = PatternGenerator(
         feet["left"], feet["right"], zc=loop.settings.walk_height, steps=steps, dt=loop.dt
@@ -155,7 +154,7 @@ def test_every_watch_sees_every_period_and_the_first_verdict_ends_it(robot):
     loop = _loop(robot)
     first, second = Judge(at=2), Judge(at=None)
     loop.watches.extend([first, second])
-    feet = {side: walk_step(loop.recorder.sole_pose(loop.q_ref, side)) for side in SIDES}
+    feet = {side: loop.recorder.sole_pose(loop.q_ref, side) for side in SIDES}
     standing = PatternGenerator(
         feet["left"], feet["right"], zc=loop.settings.walk_height, steps=[], dt=loop.dt
     )

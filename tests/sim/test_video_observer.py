@@ -20,12 +20,13 @@ class Step:
 
 
 @pytest.fixture
-def empty_sim(make_sim):
-    """A MuJoCo scene of the robot alone, reset; skips without a headless OpenGL backend."""
+def empty_sim(make_sim, without_renderer):
+    """A MuJoCo scene of the robot alone, reset; without a headless OpenGL backend, skipped
+    (failed under CI, `without_renderer`)."""
     try:
         gl_backend()
     except RendererUnavailable as e:
-        pytest.skip(f"no headless OpenGL backend can start here: {e}")
+        without_renderer(e)
     sim = make_sim([])
     sim.reset()
     return sim

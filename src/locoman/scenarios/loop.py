@@ -30,7 +30,6 @@ from locoman.scenarios.settings import ControlSettings
 from locoman.scenarios.verdict import Verdict
 from locoman.sim.monitor import SimStatus
 from locoman.sim.protocol import Simulator
-from locoman.walking import Footstep as WalkFootstep
 from locoman.walking import PatternGenerator, WalkSample
 
 
@@ -49,7 +48,7 @@ class Reference:
 
     sample: WalkSample
     waist: tuple[np.ndarray, np.ndarray] | None = None
-    footprints: Sequence[WalkFootstep] = ()
+    footprints: Sequence[Footstep] = ()
     generator: PatternGenerator | None = None
 
 

@@ -37,7 +37,7 @@ class Recorder:
         pin.framesForwardKinematics(self.robot.model, self.data, q)
         M = self.data.oMf[self.soles[side]]
         yaw = math.atan2(M.rotation[1, 0], M.rotation[0, 0])
-        return Footstep(side, float(M.translation[0]), float(M.translation[1]), yaw)
+        return Footstep.at(side, np.array([M.translation[0], M.translation[1], yaw]))
 
     def add(
         self,

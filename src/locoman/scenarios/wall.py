@@ -32,6 +32,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from locoman.geometry import rot2
 from locoman.scenarios.ball import DEFAULT_RADIUS, BallScenario
 from locoman.scenarios.scenario import check_range
 from locoman.sim.objects import SceneObject, Wall
@@ -87,11 +88,20 @@ class WallScenario(BallScenario):
             "wall_length": wall_length,
             "wall_thickness": wall_thickness,
             "wall_height": wall_height,
-            "behind": self.center[0] - wall_distance - wall_thickness / 2,
-            "ball_y": self.center[1],
         }
         for key, value in values.items():
             check_range(f"wall scenario: {key}", value, RANGES[key])
+        far_face = wall_distance + wall_thickness / 2
+        lo, hi = RANGES["behind"]
+        check_range(
+            f"wall scenario: the ball's centre (--target) X, {lo:g} to {hi:g} m beyond the "
+            f"wall's far face at {far_face:g} m,",
+            self.center[0],
+            (round(far_face + lo, 6), round(far_face + hi, 6)),
+        )
+        check_range(
+            "wall scenario: the ball's centre (--target) Y", self.center[1], RANGES["ball_y"]
+        )
         self.wall = Wall(
             name="wall",
             position=(float(wall_distance), float(wall_offset)),
@@ -120,8 +130,7 @@ class WallScenario(BallScenario):
         w = self.wall
         half = np.array([w.length / 2 + grow, w.thickness / 2 + grow])
         corners = np.array([[1, 1], [-1, 1], [-1, -1], [1, -1]]) * half
-        c, s = np.cos(w.yaw), np.sin(w.yaw)
-        return [PolygonObstacle(corners @ np.array([[c, s], [-s, c]]) + w.position, tall=True)]
+        return [PolygonObstacle(corners @ rot2(w.yaw).T + w.position, tall=True)]
 
     def assumed_position(self) -> np.ndarray:
         """(3,) where the robot takes the ball to be while it is hidden: a ball in the middle

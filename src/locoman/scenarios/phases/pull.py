@@ -33,16 +33,14 @@ import numpy as np
 
 from locoman.control.controller import walking_waist
 from locoman.control.reach_transfer import ReachTransfer
+from locoman.geometry import rot2, stance_midpoint, yaw_rotation
 from locoman.planning import Footstep
 from locoman.robots import SIDES
 from locoman.scenarios.loop import Reference
-from locoman.scenarios.online import walk_step
 from locoman.scenarios.phases.base import AfterGrasp
 from locoman.scenarios.result import Replan
 from locoman.scenarios.verdict import Verdict
 from locoman.tasks import Obstacle
-from locoman.tasks.sole import yaw_rotation
-from locoman.walking import Footstep as WalkFootstep
 from locoman.walking import PatternGenerator, walk_footsteps
 
 MAX_STEP = (0.10, 0.05)
@@ -152,7 +150,7 @@ class PullPhase:
             duration=settings.reach_duration,
         )
         loop.controller.regulate_momentum(True)
-        standing = [walk_step(f) for f in self._feet().values()]
+        standing = list(self._feet().values())
         grasped_at = self.angle()
         self.hold(handle(grasped_at), 0.0)
         for k in range(round(up.duration / dt)):
@@ -161,7 +159,9 @@ class PullPhase:
                 return verdict
             yield
         # 2. segments: the stance keeps the offset from the handle it had at the grasp
-        offset = _stance(self._feet())[:2] - handle(self.angle())[:2]
+        feet = self._feet()
+        offset = stance_midpoint(feet["left"].pose, feet["right"].pose)[:2]
+        offset = offset - handle(self.angle())[:2]
         sole = loop.simulator.robot.description.sole
         for _ in range(self.max_segments):
             start = self.angle()
@@ -194,8 +194,8 @@ class PullPhase:
                     f"{math.degrees(aim):.1f} deg put a foot on the leaf"
                 )
             generator = PatternGenerator(
-                walk_step(feet_now["left"]),
-                walk_step(feet_now["right"]),
+                feet_now["left"],
+                feet_now["right"],
                 zc=settings.walk_height,
                 steps=steps,
                 timing=settings.timing,
@@ -228,25 +228,13 @@ class PullPhase:
         return Verdict("")
 
 
-def _stance(feet: dict[str, Footstep]) -> np.ndarray:
-    """(x, y, heading) of the midpoint of the two feet [m, rad]."""
-    left, right = feet["left"], feet["right"]
-    yaw = math.atan2(
-        math.sin(left.yaw) + math.sin(right.yaw), math.cos(left.yaw) + math.cos(right.yaw)
-    )
-    return np.array([(left.x + right.x) / 2, (left.y + right.y) / 2, yaw])
-
-
 def stance_steps(
     feet: dict[str, Footstep], goal: np.ndarray, max_step: tuple[float, float]
-) -> tuple[WalkFootstep, ...]:
+) -> tuple[Footstep, ...]:
     """The steps that move the stance of ``feet`` (its midpoint) to ``goal`` (2,) [m] at the
     same heading, each at most ``max_step`` (along, across the heading) [m]: a regular walk
     (`walk_footsteps`), the feet side by side at the end."""
-    x, y, yaw = _stance(feet)
-    c, s = math.cos(yaw), math.sin(yaw)
-    dx, dy = np.array([[c, s], [-s, c]]) @ (np.asarray(goal, dtype=float) - [x, y])
+    x, y, yaw = stance_midpoint(feet["left"].pose, feet["right"].pose)
+    dx, dy = rot2(yaw).T @ (np.asarray(goal, dtype=float) - [x, y])
     n = max(2, math.ceil(abs(dx) / max_step[0]), math.ceil(abs(dy) / max_step[1]))
-    return walk_footsteps(
-        walk_step(feet["left"]), walk_step(feet["right"]), n, dx=dx / n, dy=dy / n
-    )
+    return walk_footsteps(feet["left"], feet["right"], n, dx=dx / n, dy=dy / n)

@@ -22,13 +22,13 @@ import pinocchio as pin
 
 from locoman.control.controller import walking_waist
 from locoman.control.reach_transfer import ReachTransfer
+from locoman.geometry import Footstep
 from locoman.planning import Plan
 from locoman.robots import Robot
 from locoman.scenarios.loop import ControlLoop, Reference
 from locoman.scenarios.phases.base import out_of_time
 from locoman.scenarios.sensing import Sensing
 from locoman.scenarios.verdict import Verdict
-from locoman.walking import Footstep as WalkFootstep
 from locoman.walking import WalkSample
 
 
@@ -49,7 +49,7 @@ class ReachPhase:
         sensing: Sensing,
         final: Plan,
         start: WalkSample,
-        footprints: Sequence[WalkFootstep],
+        footprints: Sequence[Footstep],
     ):
         self.loop = loop
         self.sensing = sensing

@@ -15,7 +15,7 @@ from __future__ import annotations
 from locoman.planning import Plan, Replanner
 from locoman.scenarios.disturbances import StepDrift
 from locoman.scenarios.loop import ControlLoop, Reference
-from locoman.scenarios.online import OnlinePlan, walk_step
+from locoman.scenarios.online import OnlinePlan
 from locoman.scenarios.phases.base import out_of_time
 from locoman.scenarios.sensing import Sensing
 from locoman.scenarios.settings import RunSettings
@@ -46,12 +46,12 @@ class WalkPhase:
         self.loop = loop
         self.sensing = sensing
         plan = replanner.plan
-        feet = {f.side: walk_step(f) for f in plan.footsteps[:2]}
+        feet = {f.side: f for f in plan.footsteps[:2]}
         self.generator = PatternGenerator(
             feet["left"],
             feet["right"],
             zc=settings.control.walk_height,
-            steps=[walk_step(f) for f in plan.footsteps[2:]],
+            steps=plan.footsteps[2:],
             timing=settings.control.timing,
             dt=loop.dt,
         )
