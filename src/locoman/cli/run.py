@@ -28,12 +28,13 @@ def add_parser(sub: Any) -> None:
 
 def _arguments(p: argparse.ArgumentParser) -> None:
     from locoman.control.controller import LAWS
-    from locoman.scenarios import PERCEPTIONS, REPLANS, SCENARIOS, SIMS, RunSettings
+    from locoman.scenarios import DEFAULT_SIM, PERCEPTIONS, REPLANS, SCENARIOS, SIMS
     from locoman.scenarios.disturbances import MAX_DRIFT, MAX_MOVE
+    from locoman.scenarios.settings import ControlSettings
 
     names = sorted(SCENARIOS)
     p.add_argument("scenario", choices=names, metavar="SCENARIO", help=", ".join(names))
-    p.add_argument("--sim", choices=SIMS, default="mujoco", help="simulator")
+    p.add_argument("--sim", choices=SIMS, default=DEFAULT_SIM, help="simulator")
     p.add_argument("--perception", choices=PERCEPTIONS, default="ideal", help="target estimate")
     p.add_argument("--replan", choices=REPLANS, default="full", help="replanning strategy")
     p.add_argument("--seed", type=count, default=0, help="seed of the perception noise, >= 0")
@@ -61,7 +62,7 @@ def _arguments(p: argparse.ArgumentParser) -> None:
         help=f"the object rolls by DX DY [m], at most {MAX_MOVE:g} m, during the walk "
         "(with --move-at)",
     )
-    max_time = RunSettings().max_time
+    max_time = ControlSettings().max_time
     p.add_argument(
         "--move-at",
         type=finite,
@@ -94,18 +95,28 @@ def _arguments(p: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run the scenario, write the outputs as a set, print one summary line."""
-    from locoman import scenarios
+    from contextlib import ExitStack
 
-    settings = scenarios.RunSettings(law=args.law)
-    if args.move_at is not None and args.move_at >= settings.max_time:
+    from locoman import scenarios
+    from locoman.scenarios import ControlSettings, Observer, RunSettings
+
+    settings = RunSettings(control=ControlSettings(law=args.law))
+    max_time = settings.control.max_time
+    if args.move_at is not None and args.move_at >= max_time:
         raise InvalidInput(
-            f"--move-at {args.move_at:g} s is too late: a run stops at {settings.max_time:g} s "
-            "at the latest"
+            f"--move-at {args.move_at:g} s is too late: a run stops at {max_time:g} s at the latest"
         )
+    if args.video is not None and args.sim != "mujoco":
+        raise InvalidInput(f"a video needs the mujoco simulator, not {args.sim}")
     paths = check_outputs(args, json=JSON_FORMATS, plot=plot_formats, video=VIDEO_FORMATS)
     args.activity.doing = f"the {args.scenario} run"
-    with OutputSet(list(paths.values())) as outputs:
-        video = paths["video"]
+    with OutputSet(list(paths.values())) as outputs, ExitStack() as observing:
+        observers: list[Observer] = []
+        if paths["video"] is not None:
+            from locoman.viz.video import RunVideo
+
+            video = RunVideo(outputs.path(paths["video"]))
+            observers.append(observing.enter_context(video))
         result = scenarios.run_scenario(
             args.scenario,
             sim=args.sim,
@@ -117,10 +128,11 @@ def run(args: argparse.Namespace) -> int:
             move_at=args.move_at,
             drift=args.drift,
             settings=settings,
-            video=None if video is None else outputs.path(video),
             placement=args.placement,
             wind=args.wind,
+            observers=observers,
         )
+        observing.close()  # the video complete before the set is committed
         if args.move_at is not None and args.move_at > result.sim_time:
             raise InvalidInput(
                 f"--move-at {args.move_at:g} s is after the run's end at {result.sim_time:.2f} s:"
