@@ -4,7 +4,7 @@
 from locoman.scenarios import run_scenario
 
 result = run_scenario("ball", sim="kinematic")       # ball at (2.0, 0.0, 0.10), r = 0.10 m
-result.success, result.task_error, result.to_dict()  # the JSON of `locoman run --json`
+result.success, result.task_error, result.to_dict()  # JSON of docs/json.md
 ```
 
 A run is a pipeline (`run`: ready, perceive, plan, phases, result) whose phases tick one

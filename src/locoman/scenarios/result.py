@@ -1,4 +1,4 @@
-"""The outcome of a scenario run and its JSON form (``locoman run --json``)."""
+"""The outcome of a scenario run and its JSON form (docs/json.md, ``run``)."""
 
 from __future__ import annotations
 
@@ -173,7 +173,7 @@ class RunResult:
     obstacles: tuple[Obstacle, ...] = ()
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON form of ``locoman run --json``, plus the extra fields above."""
+        """JSON form of docs/json.md (``run``), plus the extra fields above."""
         activation = self.hand_activation
         return {
             "scenario": self.scenario,

@@ -7,7 +7,6 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from locoman.errors import InvalidInput
 from locoman.perception.target import BALL, TargetModel
 from locoman.scenarios.verdict import Verdict
 from locoman.sim.objects import ObjectState, SceneObject
@@ -15,7 +14,7 @@ from locoman.tasks import Obstacle
 from locoman.tasks.hand import Orientation
 
 if TYPE_CHECKING:
-    from locoman.scenarios.phases import AfterGrasp, Phase
+    from locoman.scenarios.loop import AfterGrasp, Phase
     from locoman.sim.protocol import Simulator
 
 
@@ -107,11 +106,3 @@ class Scenario(ABC):
 
     def __repr__(self) -> str:
         return f"{type(self).__name__}({self.name!r}, {self.hand} hand -> {self.target_object!r})"
-
-
-def check_range(what: str, value: float, bounds: tuple[float, float], unit: str = "m") -> None:
-    """Raise `InvalidInput` naming ``what`` and its range unless ``value`` is a finite number
-    within ``bounds`` (lo, hi) [``unit``]."""
-    lo, hi = bounds
-    if not (np.isfinite(value) and lo <= value <= hi):
-        raise InvalidInput(f"{what} must be in [{lo}, {hi}] {unit}, got {value:g}")

@@ -6,7 +6,7 @@ Only the protocol and the after-grasp hand-over are imported here (`Scenario` us
 phases themselves are in their modules (``walk``, ``reach``, ``pull``, ``watch``).
 """
 
-from locoman.scenarios.loop import Phase
-from locoman.scenarios.phases.base import AfterGrasp, Done, Judged
+from locoman.scenarios.loop import AfterGrasp, Phase
+from locoman.scenarios.phases.base import Done, Judged
 
 __all__ = ["AfterGrasp", "Done", "Judged", "Phase"]

@@ -1,29 +1,12 @@
-"""What the phases share: the hand-over after the grasp (`AfterGrasp`), a phase that is done
-at once (`Done`), one judged at its end (`Judged`), and the run's time limit."""
+"""What the phases share: a phase that is done at once (`Done`), one judged at its end
+(`Judged`), and the run's time limit."""
 
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
 
-from locoman.scenarios.loop import ControlLoop, Phase, Reference
+from locoman.scenarios.loop import ControlLoop, Phase
 from locoman.scenarios.verdict import Verdict
-
-
-@dataclass(frozen=True)
-class AfterGrasp:
-    """The run when the hand has closed on the target (or failed to): what a scenario's phase
-    after the grasp starts from (`Scenario.after_grasp`).
-
-    Attributes:
-        loop: the run's control loop, the hand task in the stack at the grasp point.
-        held: the reach's reference at its end (the feet, the CoM and the waist it holds).
-        grasped: whether the simulator's grasp engaged (the phase judges a run without it).
-    """
-
-    loop: ControlLoop
-    held: Reference
-    grasped: bool = True
 
 
 class Done:

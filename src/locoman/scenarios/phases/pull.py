@@ -36,8 +36,7 @@ from locoman.control.reach_transfer import ReachTransfer
 from locoman.geometry import rot2, stance_midpoint, yaw_rotation
 from locoman.planning import Footstep
 from locoman.robots import SIDES
-from locoman.scenarios.loop import Reference
-from locoman.scenarios.phases.base import AfterGrasp
+from locoman.scenarios.loop import AfterGrasp, Reference
 from locoman.scenarios.result import Replan
 from locoman.scenarios.verdict import Verdict
 from locoman.tasks import Obstacle
