@@ -10,7 +10,8 @@ balloon's) and the observers (a video, a progress bar: `Observer`) see the `Tick
 
 The phases of a run (`locoman.scenarios.phases`) decide the reference and when they are done;
 ``loop.run(phase)`` ticks a phase until its `Verdict`; from outside (a viewer), call
-``phase.tick(loop.t)`` once per frame instead.
+``phase.tick(loop.t)`` once per frame instead. `AfterGrasp` is what a scenario's phase after
+the grasp starts from (`Scenario.after_grasp`).
 """
 
 from __future__ import annotations
