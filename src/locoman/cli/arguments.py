@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import sys
 from collections.abc import Callable
 from typing import Any, NoReturn
 
@@ -19,6 +20,16 @@ def one_line(text: str, limit: int = MAX_LINE) -> str:
     """``text`` on one line of at most ``limit`` characters (the end elided)."""
     line = " ".join(text.split())
     return line if len(line) <= limit else line[: limit - 4] + " ..."
+
+
+def report(summary: str, *, command: str, failure: str | None) -> int:
+    """Print the ``summary`` line on stdout and, for a job that failed, its reason ``failure``
+    on stderr; returns the exit code (`EXIT_OK` or `EXIT_FAILED`)."""
+    print(summary)
+    if failure is None:
+        return EXIT_OK
+    print(one_line(f"locoman {command}: {failure}"), file=sys.stderr)
+    return EXIT_FAILED
 
 
 class HelpFormatter(argparse.HelpFormatter):
@@ -96,10 +107,7 @@ def finite(text: str) -> float:
 
 def count(text: str) -> int:
     """An integer >= 0 (a seed)."""
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+    value = _integer(text)
     if value < 0:
         raise argparse.ArgumentTypeError(f"{text!r} is negative: a seed is an integer >= 0")
     return value
@@ -109,16 +117,20 @@ def bounded(lo: int, hi: int) -> Callable[[str], int]:
     """The type of an integer in [lo, hi]."""
 
     def parse(text: str) -> int:
-        try:
-            value = int(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+        value = _integer(text)
         if not lo <= value <= hi:
             raise argparse.ArgumentTypeError(f"{value} is not in [{lo}, {hi}]")
         return value
 
     parse.__name__ = f"integer in [{lo}, {hi}]"
     return parse
+
+
+def _integer(text: str) -> int:
+    try:
+        return int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
 
 
 def add_quiet(parser: argparse.ArgumentParser) -> None:

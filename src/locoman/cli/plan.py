@@ -3,11 +3,12 @@
 from __future__ import annotations
 
 import argparse
-import sys
+from functools import partial
+from pathlib import Path
 from typing import Any
 
-from locoman.cli.arguments import EXIT_FAILED, EXIT_OK, finite, one_line
-from locoman.cli.outputs import check_outputs
+from locoman.cli.arguments import finite, report
+from locoman.cli.outputs import check_outputs, write_results
 from locoman.errors import InvalidInput
 from locoman.outputs import JSON_FORMATS, OutputSet, plot_formats
 
@@ -80,22 +81,21 @@ def run(args: argparse.Namespace) -> int:
         obstacles=obstacles,
         orientation="palm_down" if args.palm_down else None,
     )
-    args.activity.doing = "writing the outputs"
     with OutputSet(list(paths.values())) as outputs:
-        if paths["json"] is not None:
-            outputs.write_json(paths["json"], plan.to_dict())
-        if paths["plot"] is not None:
-            from locoman.viz import plot_plan
-
-            plot_plan(plan, outputs.path(paths["plot"]))
-        args.activity.written = outputs.commit()
+        write_results(
+            outputs, paths, args.activity, payload=plan.to_dict(), draw=partial(_plot, plan)
+        )
     steps = len(plan.footsteps) - 2
-    print(
+    return report(
         f"plan {plan.status}: {steps} steps, hand error {plan.hand_error * 1000:.2f} mm, "
         f"CoM margin {plan.com_margin * 100:.1f} cm, {plan.iterations} iterations, "
-        f"{plan.timing_ms:.0f} ms"
+        f"{plan.timing_ms:.0f} ms",
+        command="plan",
+        failure=None if plan.status == "reached" else plan.reason,
     )
-    if plan.status != "reached":
-        print(one_line(f"locoman plan: {plan.reason}"), file=sys.stderr)
-        return EXIT_FAILED
-    return EXIT_OK
+
+
+def _plot(plan: Any, path: Path) -> None:
+    from locoman.viz import plot_plan
+
+    plot_plan(plan, path)

@@ -3,11 +3,12 @@
 from __future__ import annotations
 
 import argparse
-import sys
+from functools import partial
+from pathlib import Path
 from typing import Any
 
-from locoman.cli.arguments import EXIT_FAILED, EXIT_OK, add_quiet, count, finite, one_line
-from locoman.cli.outputs import check_outputs
+from locoman.cli.arguments import add_quiet, count, finite, report
+from locoman.cli.outputs import check_outputs, write_results
 from locoman.errors import InvalidInput
 from locoman.outputs import JSON_FORMATS, VIDEO_FORMATS, OutputSet, plot_formats
 
@@ -126,21 +127,20 @@ def run(args: argparse.Namespace) -> int:
                 f"--move-at {args.move_at:g} s is after the run's end at {result.sim_time:.2f} s:"
                 " the object never moved; give a time during the walk"
             )
-        args.activity.doing = "writing the outputs"
-        if paths["json"] is not None:
-            outputs.write_json(paths["json"], result.to_dict())
-        if paths["plot"] is not None:
-            from locoman.viz.run_plot import plot_run
-
-            plot_run(result, outputs.path(paths["plot"]))
-        args.activity.written = outputs.commit()
+        write_results(
+            outputs, paths, args.activity, payload=result.to_dict(), draw=partial(_plot, result)
+        )
     steps = len(result.footsteps_executed) - 2
-    print(
+    return report(
         f"run {args.scenario} ({args.sim}): {'success' if result.success else 'failure'}, "
         f"{steps} steps, hand {result.task_error * 1000:.1f} mm from the grasp point, "
-        f"{result.sim_time:.2f} s simulated in {result.wall_time:.1f} s"
+        f"{result.sim_time:.2f} s simulated in {result.wall_time:.1f} s",
+        command="run",
+        failure=None if result.success else result.reason,
     )
-    if not result.success:
-        print(one_line(f"locoman run: {result.reason}"), file=sys.stderr)
-        return EXIT_FAILED
-    return EXIT_OK
+
+
+def _plot(result: Any, path: Path) -> None:
+    from locoman.viz.run_plot import plot_run
+
+    plot_run(result, path)
