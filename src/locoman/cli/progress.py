@@ -60,3 +60,53 @@ class Progress:
 
     def __exit__(self, *exc: object) -> None:
         self.close()
+
+
+class RunProgress:
+    """A run's observer (`locoman.scenarios.Observer`): a bar of simulated time toward the
+    expected end (the steps left at the step period, the final double support and the reach),
+    with the plan updates (the footprints walked changed: a replan took effect) and the steps
+    landed; it also keeps the ``activity``'s simulated time for the Ctrl-C line.
+
+    Args:
+        activity: the command's `Activity`.
+        desc: the bar's label.
+        reach_duration: the reach after the walk [s] (`RunSettings`).
+        quiet: no bar (the simulated time is still kept).
+    """
+
+    def __init__(self, activity: Any, *, desc: str, reach_duration: float, quiet: bool):
+        self.activity = activity
+        self.reach_duration = reach_duration
+        self.updates = 0
+        self.steps = 0
+        self._footprints: Any = None
+        self.expected_end: float | None = None  # [s] simulated
+        self._bar = Progress(desc, total=None, unit="s", quiet=quiet)
+
+    def on_tick(self, tick: Any) -> None:
+        """Follow the period that ``tick`` (`locoman.scenarios.Tick`) ends."""
+        self.activity.sim_time = tick.t
+        self.steps += tick.landing is not None
+        walked = tick.reference.footprints
+        if walked and walked is not self._footprints and walked != self._footprints:
+            self.updates += self._footprints is not None
+            self._footprints = walked
+        generator = tick.reference.generator
+        if generator is not None:
+            timing = generator.timing
+            period = timing.single_support + timing.double_support
+            left = len(generator.remaining_steps) * period + timing.final_double_support
+            self.expected_end = tick.t + left + self.reach_duration
+        total = None if self.expected_end is None else round(max(self.expected_end, tick.t), 1)
+        self._bar.set(round(tick.t, 2), total=total, replans=self.updates, steps=self.steps)
+
+    def close(self) -> None:
+        """Remove the bar."""
+        self._bar.close()
+
+    def __enter__(self) -> RunProgress:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
