@@ -28,14 +28,15 @@ from dataclasses import replace
 
 import numpy as np
 
+from locoman.checks import check_range, validate_point
+from locoman.geometry import rot2
 from locoman.perception import HANDLE_HUE, BarShape, ColorModel, TargetModel
 from locoman.perception.synthetic import SyntheticScene, handle_on_leaf
 from locoman.scenarios.phase import AfterGrasp, PhaseOutcome
 from locoman.scenarios.pull import pull_open
-from locoman.scenarios.scenario import Scenario, check_range
+from locoman.scenarios.scenario import Scenario
 from locoman.sim.objects import Door, ObjectState, SceneObject
 from locoman.tasks import Obstacle, PolygonObstacle
-from locoman.tasks.hand import validate_point
 
 RANGES = {"x": (1.2, 2.0), "y": (-0.6, -0.1), "z": (0.9, 1.1), "open_to": (45.0, 75.0)}
 """Accepted range of each parameter ([m]; ``open_to`` [deg])."""
@@ -135,8 +136,7 @@ class DoorScenario(Scenario):
 
     def _to_world(self, local: np.ndarray, angle: float) -> np.ndarray:
         """(k, 2) points of the door's frame with the leaf at ``angle`` [rad], in the world."""
-        c, s = math.cos(self.door.yaw + angle), math.sin(self.door.yaw + angle)
-        return local @ np.array([[c, s], [-s, c]]) + np.asarray(self.door.hinge_position)
+        return local @ rot2(self.door.yaw + angle).T + np.asarray(self.door.hinge_position)
 
     def after_grasp(self, phase: AfterGrasp) -> PhaseOutcome:
         """Pull the door open to ``open_to`` (`pull_open`); success from the world's hinge."""
