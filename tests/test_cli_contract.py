@@ -187,7 +187,8 @@ def test_bench_trials_reach_the_benchmark(monkeypatch, capsys):
     monkeypatch.setattr(f"{bench.module}.run_benchmark", lambda **o: seen.update(o) or {})
     monkeypatch.setattr(f"{bench.module}.format_table", lambda result: "table")
     code, out, _ = _invoke(["bench", "hqp", "--trials", "5"], capsys)
-    assert code == 0 and out == "table\n" and seen == {bench.trials: 5}
+    assert code == 0 and out == "table\n"
+    assert set(seen) == {bench.trials, "progress"} and seen[bench.trials] == 5
 
 
 def test_locoman_alone_prints_the_usage_and_the_commands(capsys):

@@ -4,7 +4,11 @@ from locoman.bench.replan import GOAL_CHANGES, format_table, run_benchmark
 
 
 def test_benchmark_rows_and_table():
-    result = run_benchmark(trials=1, seed=1)
+    reports = []
+    result = run_benchmark(trials=1, seed=1, progress=lambda done, total: reports.append(done))
+    timed = sum(len(rows) for rows in (result["full"], result["frozen"]))
+    timed += sum(len(rows) for steps in result["mid_walk"].values() for rows in steps.values())
+    assert reports == list(range(1, timed + 1))  # one report per replan timed
     for strategy in ("full", "frozen"):
         rows = result[strategy]
         assert [r["goal_change_m"] for r in rows] == list(GOAL_CHANGES)

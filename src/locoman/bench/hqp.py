@@ -19,6 +19,7 @@ from typing import Any
 
 import numpy as np
 
+from locoman.bench.progress import Counter, Report
 from locoman.errors import HqpError
 from locoman.hqp.backends import BACKENDS, DEFAULT_BACKEND, solve
 from locoman.hqp.level import FloatArray, Level
@@ -155,19 +156,30 @@ def _case(problems: list[Hierarchy], repeats: int) -> dict[str, Any]:
     return row
 
 
-def run_benchmark(*, repeats: int = 200, seed: int = 0, instances: int = 5) -> dict[str, Any]:
+def run_benchmark(
+    *, repeats: int = 200, seed: int = 0, instances: int = 5, progress: Report | None = None
+) -> dict[str, Any]:
     """Time the backends on random hierarchies (n = 20, 40, 60, 100; 5 levels, half of them
     inequality levels, some infeasible) and on ``instances`` whole-body hierarchies (a typical
-    tick, and one at the joint limits); ``repeats`` solves per problem and backend."""
+    tick, and one at the joint limits); ``repeats`` solves per problem and backend (a quarter
+    on each random one, split over the instances, at least 5); ``progress`` hears of every
+    case."""
     limit_blas_threads_once()
     rng = np.random.default_rng(seed)
     cases: dict[str, dict[str, Any]] = {}
-    for n in (20, 40, 60, 100):
+    sizes, whole_body = (
+        (20, 40, 60, 100),
+        (("whole-body n=60", 1.0), ("whole-body at limits", 20.0)),
+    )
+    count = Counter(len(sizes) + len(whole_body), progress)
+    for n in sizes:
         problem = random_hierarchy(rng, n, 5, p_empty=0.0)
         cases[f"random n={n}"] = _case([problem], max(5, repeats // 4))
-    for label, reach in (("whole-body n=60", 1.0), ("whole-body at limits", 20.0)):
+        count()
+    for label, reach in whole_body:
         problems = [whole_body_hierarchy(rng, reach=reach) for _ in range(instances)]
         cases[label] = _case(problems, max(5, repeats // instances))
+        count()
     wb = cases["whole-body n=60"]["backends"]
     default_ms = wb[DEFAULT_BACKEND]["median_ms"]
     naive_ms = wb["qpsolvers"].get("median_ms")

@@ -20,6 +20,7 @@ from typing import Any
 
 import numpy as np
 
+from locoman.bench.progress import Counter, Report
 from locoman.bench.stage import BallStage
 from locoman.perception.camera import CameraModel, pose_rt
 from locoman.perception.gaze import camera_poses, gaze_posture
@@ -88,11 +89,17 @@ def ball_placement(
 
 
 def measure_accuracy(
-    stage: BallStage, distances: Sequence[float], *, trials: int, seed: int = 0
+    stage: BallStage,
+    distances: Sequence[float],
+    *,
+    trials: int,
+    seed: int = 0,
+    progress: Report | None = None,
 ) -> tuple[list[Sample], list[int]]:
     """Triangulate ``trials`` ball placements per distance: the samples of the found pairs and
-    the number found per distance."""
+    the number found per distance; ``progress`` hears of every placement."""
     rng = np.random.default_rng(seed)
+    placed = Counter(len(distances) * trials, progress)
     samples: list[Sample] = []
     found = []
     for distance in distances:
@@ -103,6 +110,7 @@ def measure_accuracy(
             images, poses = stage.capture()
             truth = stage.ball_position()
             measured = CameraEstimator(camera=stage.camera).update(0.0, truth, images, poses)
+            placed()
             if measured.measurement is None:
                 continue
             count += 1
@@ -128,6 +136,7 @@ def run_benchmark(
     camera_size: tuple[int, int] = (320, 240),
     tracker_frames: int = 40,
     stage: BallStage | None = None,
+    progress: Report | None = None,
 ) -> dict[str, Any]:
     """Measure the camera pipeline's 3D error against distance and its computing times.
 
@@ -138,6 +147,7 @@ def run_benchmark(
         camera_size: (width, height) of the camera images [px].
         tracker_frames: frames of the timed sequence (ball crossing the view at 2 m).
         stage: the MuJoCo stage to use (a new one at ``camera_size`` when None).
+        progress: hears of every placement.
 
     Returns:
         JSON-ready: ``camera``, ``baseline`` [m], ``rows`` (`DistanceStats` per distance),
@@ -151,7 +161,9 @@ def run_benchmark(
     stage = stage if stage is not None else BallStage(camera_size=camera_size)
     try:
         camera = stage.camera
-        samples, found = measure_accuracy(stage, distances, trials=trials, seed=seed)
+        samples, found = measure_accuracy(
+            stage, distances, trials=trials, seed=seed, progress=progress
+        )
         left, right = camera_poses(stage.robot, stage.robot.half_sitting())
         baseline = float(np.linalg.norm(pose_rt(left)[1] - pose_rt(right)[1]))
         fitted = fit_noise_model(

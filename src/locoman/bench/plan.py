@@ -10,6 +10,8 @@ from typing import Any
 
 import numpy as np
 
+from locoman.bench.progress import Counter, Report
+
 BALL = (2.0, 0.0, 0.10)
 SWEEP_DISTANCES = (0.5, 1.0, 2.0, 3.0, 4.0)  # [m]
 SWEEP_DIRECTIONS = 8
@@ -24,7 +26,9 @@ def _summary(times: list[float]) -> dict[str, float]:
     }
 
 
-def run_benchmark(*, repeats: int = 5, seed: int = 0) -> dict[str, Any]:
+def run_benchmark(
+    *, repeats: int = 5, seed: int = 0, progress: Report | None = None
+) -> dict[str, Any]:
     """Plan the ground ball at (2.0, 0, 0.10) ``repeats`` times with the right hand, then a
     sweep of palm targets at 0.8 m height, 0.5 to 4 m away in 8 directions (jittered by up to
     5 degrees with ``seed``).
@@ -32,14 +36,19 @@ def run_benchmark(*, repeats: int = 5, seed: int = 0) -> dict[str, Any]:
     Returns:
         ``{"ball": {target, median_ms, min_ms, max_ms, iterations, steps, status},
         "sweep": [{distance, direction_deg, target, ms, iterations, steps, status}, ...],
-        "sweep_summary": {median_ms, min_ms, max_ms, reached, total}}``.
+        "sweep_summary": {median_ms, min_ms, max_ms, reached, total}}``; ``progress`` hears of
+        every plan timed.
     """
     from locoman.planning.planner import FootstepPlanner
     from locoman.robots import Robot
 
     planner = FootstepPlanner(Robot())
     planner.plan(BALL)  # warm-up: imports and first-call costs stay out of the timings
-    ball = [planner.plan(BALL) for _ in range(repeats)]
+    count = Counter(repeats + len(SWEEP_DISTANCES) * SWEEP_DIRECTIONS, progress)
+    ball = []
+    for _ in range(repeats):
+        ball.append(planner.plan(BALL))
+        count()
     result: dict[str, Any] = {
         "ball": {
             "target": list(BALL),
@@ -56,6 +65,7 @@ def run_benchmark(*, repeats: int = 5, seed: int = 0) -> dict[str, Any]:
             angle = 2 * np.pi * i / SWEEP_DIRECTIONS + np.deg2rad(rng.uniform(-5, 5))
             target = (distance * np.cos(angle), distance * np.sin(angle), SWEEP_HEIGHT)
             plan = planner.plan(target)
+            count()
             sweep.append(
                 {
                     "distance": distance,

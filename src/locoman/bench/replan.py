@@ -12,6 +12,7 @@ from typing import Any
 
 import numpy as np
 
+from locoman.bench.progress import Counter, Report
 from locoman.planning.plan import Plan
 from locoman.planning.planner import FootstepPlanner
 from locoman.planning.replanner import Replanner
@@ -36,20 +37,24 @@ PAPER = {
 """Tables I and II of the paper (C++, 2011), by goal change in `GOAL_CHANGES` order [ms]."""
 
 
-def run_benchmark(*, trials: int = 20, seed: int = 0) -> dict[str, Any]:
+def run_benchmark(
+    *, trials: int = 20, seed: int = 0, progress: Report | None = None
+) -> dict[str, Any]:
     """``{"full": rows, "frozen": rows, "mid_walk": {steps: {"full": rows, "frozen": rows}}}``,
     one row per goal change: ``goal_change_m``, ``trials``, ``min_ms``, ``max_ms``,
-    ``avg_ms``, ``iterations_avg``, ``converged`` (a fraction)."""
+    ``avg_ms``, ``iterations_avg``, ``converged`` (a fraction); ``progress`` hears of every
+    replan timed."""
     planner = FootstepPlanner(Robot())
     plan = planner.plan(BALL, hand="right")
     if not plan.reached:
         raise RuntimeError(f"the benchmark's plan failed: {plan.reason}")
     rng = np.random.default_rng(seed)
-    result: dict[str, Any] = {s: _rows(planner, plan, s, 0, trials, rng) for s in STRATEGIES}
+    mid_walk = [steps for steps in MID_WALK_STEPS if steps < plan.steps]
+    count = Counter((1 + len(mid_walk)) * len(STRATEGIES) * len(GOAL_CHANGES) * trials, progress)
+    result: dict[str, Any] = {s: _rows(planner, plan, s, 0, trials, rng, count) for s in STRATEGIES}
     result["mid_walk"] = {
-        str(steps): {s: _rows(planner, plan, s, steps, trials, rng) for s in STRATEGIES}
-        for steps in MID_WALK_STEPS
-        if steps < plan.steps
+        str(steps): {s: _rows(planner, plan, s, steps, trials, rng, count) for s in STRATEGIES}
+        for steps in mid_walk
     }
     return result
 
@@ -69,8 +74,10 @@ def _rows(
     steps: int,
     trials: int,
     rng: np.random.Generator,
+    count: Counter,
 ) -> list[dict[str, Any]]:
-    """One row per goal change, each over ``trials`` random horizontal directions."""
+    """One row per goal change, each over ``trials`` random horizontal directions (each one
+    counted by ``count``)."""
     rows = []
     for change in GOAL_CHANGES:
         ms, iterations, converged = [], [], 0
@@ -81,6 +88,7 @@ def _rows(
             ms.append(result.ms)
             iterations.append(result.iterations)
             converged += result.status == "reached"
+            count()
         rows.append(
             {
                 "goal_change_m": change,

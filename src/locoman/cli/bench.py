@@ -8,6 +8,7 @@ from typing import Any, NamedTuple
 
 from locoman.cli.arguments import EXIT_OK, add_quiet, bounded
 from locoman.cli.outputs import check_outputs
+from locoman.cli.progress import Progress
 from locoman.errors import InvalidInput
 from locoman.outputs import JSON_FORMATS, OutputSet
 
@@ -20,7 +21,7 @@ MAX_JOBS = 64
 class Benchmark(NamedTuple):
     """A module with ``run_benchmark(**options) -> dict`` and ``format_table(result) -> str``;
     ``trials``: the keyword of ``run_benchmark`` that ``--trials`` sets (None: it does not
-    repeat)."""
+    repeat); one that repeats also takes ``progress`` (`locoman.bench.progress.Report`)."""
 
     module: str
     trials: str | None
@@ -100,7 +101,10 @@ def run(args: argparse.Namespace) -> int:
     paths = check_outputs(args, json=JSON_FORMATS)
     args.activity.doing = f"the {args.what} benchmark"
     module = importlib.import_module(bench.module)
-    result = module.run_benchmark(**options)
+    with Progress(f"bench {args.what}", total=None, unit="", quiet=args.quiet) as bar:
+        if bench.trials is not None:
+            options["progress"] = lambda done, total: bar.set(done, total=total)
+        result = module.run_benchmark(**options)
     print(module.format_table(result))
     with OutputSet(list(paths.values())) as outputs:
         if paths["json"] is not None:
