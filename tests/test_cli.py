@@ -79,7 +79,10 @@ def test_unreachable_plan_exits_1_with_one_line(argv, capsys, tmp_path):
 @pytest.mark.parametrize(
     ("argv", "message"),
     [
-        (["run", "door", "--target", "20", "0", "1"], "door scenario: x must be in [1.2, 2.0] m"),
+        (
+            ["run", "door", "--target", "20", "0", "1"],
+            "door scenario: --target X must be in [1.2, 2.0] m",
+        ),
         (["run", "ball", "--move", "3", "0", "--move-at", "1"], "--move of 3 m is too long"),
     ],
 )

@@ -75,7 +75,10 @@ def test_random_placements_stay_in_their_documented_ranges():
 @pytest.mark.parametrize(
     ("options", "message"),
     [
-        ({"center": (1.2, 0.0, 5.0)}, r"balloon start z must be in \[1.5, 3.5\] m, got 5"),
+        (
+            {"center": (1.2, 0.0, 5.0)},
+            r"balloon scenario: --target Z \(its start\) must be in \[1.5, 3.5\] m, got 5",
+        ),
         ({"catch_height": 2.0}, r"catch height must be in \[0.8, 1.2\] m, got 2"),
         ({"wind": [(1.0, 9.0, 0.0)]}, "wind speed 9 m/s at t = 1 s is above the maximum 5 m/s"),
     ],
@@ -94,7 +97,10 @@ def test_bad_options_are_refused(options, message):
             "wind times must increase, got 1 s after 2 s",
         ),
         (["ball", "--wind", "1", "0", "0"], "--wind is not an option of the ball scenario"),
-        (["balloon", "--target", "1", "0", "9"], "balloon start z must be in [1.5, 3.5] m"),
+        (
+            ["balloon", "--target", "1", "0", "9"],
+            "balloon scenario: --target Z (its start) must be in [1.5, 3.5] m",
+        ),
     ],
 )
 def test_bad_input_on_the_command_line_exits_2_with_one_line(argv, message, capsys):

@@ -82,9 +82,18 @@ def test_the_kinematic_sim_reports_the_hinge_angle_of_a_held_door():
 @pytest.mark.parametrize(
     ("kwargs", "message"),
     [
-        ({"center": (20.0, -0.35, 1.0)}, "door scenario: x must be in [1.2, 2.0] m, got 20"),
-        ({"center": (1.5, 0.9, 1.0)}, "door scenario: y must be in [-0.6, -0.1] m, got 0.9"),
-        ({"center": (1.5, -0.35, 1.5)}, "door scenario: z must be in [0.9, 1.1] m, got 1.5"),
+        (
+            {"center": (20.0, -0.35, 1.0)},
+            "door scenario: --target X must be in [1.2, 2.0] m, got 20",
+        ),
+        (
+            {"center": (1.5, 0.9, 1.0)},
+            "door scenario: --target Y must be in [-0.6, -0.1] m, got 0.9",
+        ),
+        (
+            {"center": (1.5, -0.35, 1.5)},
+            "door scenario: --target Z must be in [0.9, 1.1] m, got 1.5",
+        ),
         ({"open_to": 90.0}, "door scenario: open_to must be in [45.0, 75.0] deg, got 90"),
     ],
 )
@@ -97,7 +106,7 @@ def test_the_cli_refuses_a_door_at_20_m(capsys):
     argv = ["run", "door", "--sim", "kinematic", "--target", "20", "-0.35", "1"]
     assert cli.main(argv) == cli.EXIT_BAD_INPUT
     err = capsys.readouterr().err
-    assert "x must be in [1.2, 2.0] m, got 20" in err and err.count("\n") == 1
+    assert "--target X must be in [1.2, 2.0] m, got 20" in err and err.count("\n") == 1
 
 
 def test_randomized_doors_are_seeded_and_in_range():

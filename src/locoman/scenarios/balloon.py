@@ -92,7 +92,9 @@ class BalloonScenario(Scenario):
     ):
         self.center = validate_point(center, "balloon start")
         for axis, value in zip("xyz", self.center, strict=True):
-            check_range(f"balloon start {axis}", value, RANGES[axis])
+            check_range(
+                f"balloon scenario: --target {axis.upper()} (its start)", value, RANGES[axis]
+            )
         check_range("catch height", catch_height, RANGES["catch_height"])
         self.wind = WindSchedule(DEFAULT_WIND if wind is None else wind)
         self.catch_height = float(catch_height)

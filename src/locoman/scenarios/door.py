@@ -73,9 +73,9 @@ class DoorScenario(Scenario):
         self, *, center: Sequence[float] | np.ndarray = (1.5, -0.35, 1.0), open_to: float = 60.0
     ):
         c = validate_point(center, "door centre")
-        for key, value in (("x", c[0]), ("y", c[1]), ("z", c[2]), ("open_to", open_to)):
-            unit = "deg" if key == "open_to" else "m"
-            check_range(f"door scenario: {key}", value, RANGES[key], unit)
+        for key, value in zip("xyz", c, strict=True):  # the user's --target X Y Z
+            check_range(f"door scenario: --target {key.upper()}", value, RANGES[key])
+        check_range("door scenario: open_to", open_to, RANGES["open_to"], "deg")
         self.center = c
         self.open_to = float(open_to)
         width = Door.width
