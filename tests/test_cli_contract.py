@@ -25,7 +25,8 @@ OLD = "a previous run's file\n"
 class Row:
     """``argv`` (``{tmp}`` is the test's directory) exits ``code`` with one stderr line holding
     every string of ``says``; ``work``: whether the command may start its work; ``absent``:
-    files (under ``tmp``) that must not exist afterwards."""
+    files (under ``tmp``) that must not exist afterwards; ``extra``: files made beforehand (name
+    to text)."""
 
     argv: tuple[str, ...]
     code: int
@@ -52,10 +53,26 @@ ROWS = {
         ("--json /proc/x.json", "cannot write"),
     ),
     "plan --plot of an unknown format, --json not left behind": Row(
-        ("plan", "--target", "2", "0", "0.1", "--json", "{tmp}/p.json", "--plot", "{tmp}/p.xyz"),
+        (
+            "plan",
+            "--target",
+            "2",
+            "0",
+            "0.1",
+            "--json",
+            "{tmp}/new/p.json",
+            "--plot",
+            "{tmp}/p.xyz",
+        ),
         2,
         ("--plot", "'.xyz' is not a supported format", ".png", ".pdf", ".svg"),
-        absent=("p.json", "p.xyz"),
+        absent=("new", "p.xyz"),  # not even the directory of --json
+    ),
+    "--json under a file": Row(
+        ("plan", "--target", "2", "0", "0.1", "--json", "{tmp}/afile/p.json"),
+        2,
+        ("afile is a file, not a directory",),
+        extra={"afile": ""},
     ),
     "run --plot of an unknown format": Row(
         ("run", "ball", "--sim", "kinematic", "--plot", "{tmp}/b.xyz"),
@@ -133,6 +150,8 @@ def test_row(name, tmp_path, capsys, request):
     if not row.work:
         request.getfixturevalue("no_work")
     argv = [a.replace("{tmp}", str(tmp_path)) for a in row.argv]
+    for name, text in row.extra.items():
+        (tmp_path / name).write_text(text)
     code, _, err = _invoke(argv, capsys)
     assert code == row.code, err
     assert err.count("\n") == 1 and len(err.rstrip("\n")) <= 200, err

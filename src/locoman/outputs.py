@@ -43,7 +43,8 @@ def plot_formats() -> tuple[str, ...]:
 
 def check_output(path: str | Path, *, option: str, formats: Sequence[str]) -> Path:
     """``path`` as a `Path` once it is known to be writable as a file of one of ``formats``
-    (extensions with their dot, lower case); missing directories are created.
+    (extensions with their dot, lower case); missing directories are created when it is
+    written (`OutputSet`).
 
     Raises:
         InvalidInput: one line naming ``option`` (e.g. ``--json``), what is wrong and the fix.
@@ -69,21 +70,26 @@ def _short(text: str, limit: int = 40) -> str:
 
 
 def check_output_dir(directory: str | Path, *, option: str) -> Path:
-    """``directory`` created if missing and checked writable (a file is made and removed).
+    """``directory`` checked writable, or creatable if missing (its nearest existing ancestor
+    is a writable directory); nothing is left behind (a probe file is made and removed).
 
     Raises:
         InvalidInput: one line starting with ``option`` naming the directory and the reason.
     """
     where = Path(directory)
+    existing = where
+    while not existing.exists() and existing != existing.parent:
+        existing = existing.parent
+    if not existing.is_dir():
+        raise InvalidInput(f"{option} {_short(str(existing))} is a file, not a directory")
     try:
-        where.mkdir(parents=True, exist_ok=True)
-        fd, probe = tempfile.mkstemp(dir=where, prefix=".locoman-probe-")
+        fd, probe = tempfile.mkstemp(dir=existing, prefix=".locoman-probe-")
         os.close(fd)
         os.unlink(probe)
     except OSError as e:
         reason = e.strerror or type(e).__name__
         raise InvalidInput(
-            f"{option} cannot write in the directory {_short(str(where))} ({reason.lower()})"
+            f"{option} cannot write in the directory {_short(str(existing))} ({reason.lower()})"
         ) from None
     return where
 
@@ -104,10 +110,11 @@ class OutputSet:
 
     def path(self, final: Path) -> Path:
         """The temporary file to write in place of ``final`` (created empty, same directory and
-        extension)."""
+        extension; the directory is created if missing)."""
         if final not in self.final:
             raise KeyError(f"{final} is not a path of this set")
         if final not in self._staged:
+            final.parent.mkdir(parents=True, exist_ok=True)
             fd, name = tempfile.mkstemp(
                 dir=final.parent, prefix=f".{final.stem}.", suffix=final.suffix
             )
