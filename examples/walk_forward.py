@@ -29,8 +29,7 @@ def main(out_dir: str = "out") -> Path:
     print(f"{len(steps)} steps in {walk.t[-1]:.1f} s, max |ZMP - reference| {error * 1000:.1f} mm")
     path = Path(out_dir) / "walk_forward.png"
     path.parent.mkdir(parents=True, exist_ok=True)
-    sole = robot.description.sole
-    plot_walk(walk, path, sole_length=sole.length, sole_width=sole.width, title="10 steps forward")
+    plot_walk(walk, path, sole=robot.description.sole, title="10 steps forward")
     return path
 
 

@@ -18,6 +18,8 @@ from typing import TYPE_CHECKING, cast
 import numpy as np
 
 from locoman.errors import InvalidInput, UnknownChoice
+from locoman.perception import ESTIMATORS as PERCEPTIONS
+from locoman.planning.replanner import STRATEGIES as REPLANS
 from locoman.robots import Robot
 from locoman.scenarios.ball import BallScenario
 from locoman.scenarios.balloon import BalloonScenario
@@ -33,8 +35,6 @@ if TYPE_CHECKING:
     from locoman.sim import MujocoSim
 
 SIMS = ("mujoco", "kinematic")
-PERCEPTIONS = ("ideal", "noisy", "camera")
-REPLANS = ("full", "frozen", "timeout", "stop-and-go")
 
 SCENARIOS: dict[str, type[Scenario]] = {
     "ball": BallScenario,

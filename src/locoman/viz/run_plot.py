@@ -11,6 +11,7 @@ import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.patches import Circle, Polygon
 
+from locoman.robots import SoleGeometry, jvrc1_description
 from locoman.scenarios import make_scenario
 from locoman.scenarios.result import RunResult
 from locoman.tasks import DiscObstacle, Obstacle
@@ -29,21 +30,21 @@ def plot_run(
     result: RunResult,
     path: str | Path,
     *,
-    sole_length: float = 0.252,
-    sole_width: float = 0.10,
+    sole: SoleGeometry | None = None,
     obstacles: Sequence[Obstacle] | None = None,
 ) -> None:
-    """Save a PNG of ``result`` to ``path``: above, the executed footprints (sole_length x
-    sole_width [m], JVRC-1's by default; the starting feet dashed, the steps numbered), the CoM
-    and ZMP curves in the plane and the grasp point; below, x and y over time (single support
-    shaded in the stance foot's colour), and the ZMP margin inside the support polygon with the
-    hand's error. The ground ``obstacles`` the planner kept the footprints off are shaded (by
-    default those of the scenario ``result.scenario`` at its defaults, the scene ``locoman
-    run`` builds: the wall scenario's wall grown by its body clearance)."""
+    """Save a PNG of ``result`` to ``path``: above, the executed footprints (``sole``
+    rectangles, the default robot's when None; the starting feet dashed, the steps numbered),
+    the CoM and ZMP curves in the plane and the grasp point; below, x and y over time (single
+    support shaded in the stance foot's colour), and the ZMP margin inside the support polygon
+    with the hand's error. The ground ``obstacles`` the planner kept the footprints off are
+    shaded (by default those of the scenario ``result.scenario`` at its defaults, the scene
+    ``locoman run`` builds: the wall scenario's wall grown by its body clearance)."""
     trace = result.trace
     if obstacles is None:
         obstacles = make_scenario(result.scenario).obstacles()
-    soles = sole_corners(result.footsteps_executed, length=sole_length, width=sole_width)
+    sole = jvrc1_description().sole if sole is None else sole
+    soles = sole_corners(result.footsteps_executed, length=sole.length, width=sole.width)
     points = np.vstack([*soles, result.grasp_point[None, :2]])
     figure, grid, plane = plane_figure(points, min_height=1.8)
     _obstacles(plane, obstacles)

@@ -9,6 +9,7 @@ from typing import Any
 import numpy as np
 from matplotlib.axes import Axes
 
+from locoman.robots import SoleGeometry, jvrc1_description
 from locoman.viz.footprints import SIDE_COLORS, draw_footprints, plane_figure, sole_corners
 from locoman.walking import WalkTrajectory
 
@@ -24,15 +25,15 @@ def plot_walk(
     trajectory: WalkTrajectory,
     path: str | Path,
     *,
-    sole_length: float = 0.252,
-    sole_width: float = 0.10,
+    sole: SoleGeometry | None = None,
     title: str = "ZMP preview control walk",
 ) -> None:
-    """Save a PNG of ``trajectory`` to ``path``: the footprints as sole rectangles (sole_length x
-    sole_width [m], JVRC-1's by default; the starting feet dashed, the steps numbered from 1),
+    """Save a PNG of ``trajectory`` to ``path``: the footprints as ``sole`` rectangles (the
+    default robot's when None; the starting feet dashed, the steps numbered from 1),
     the CoM, ZMP reference and cart-table ZMP in the plane; below, x and y over time and the
     sole heights, single support shaded."""
-    soles = sole_corners(trajectory.footprints, length=sole_length, width=sole_width)
+    sole = jvrc1_description().sole if sole is None else sole
+    soles = sole_corners(trajectory.footprints, length=sole.length, width=sole.width)
     figure, grid, plane = plane_figure(np.vstack([*soles, trajectory.com[:, :2]]), min_height=1.6)
     draw_footprints(plane, trajectory.footprints, soles)
     for label, field, style in CURVES:
