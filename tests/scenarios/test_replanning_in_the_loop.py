@@ -78,8 +78,11 @@ def test_each_replan_is_listed_and_applied_after_its_compute_time(moved_run):
         for t, before, now in zip(moved_run.trace.t[1:], support, support[1:], strict=False)
         if before != "double" and now == "double"
     }
+    # a landing asks for a replan at once; while another plan is in flight (its compute time
+    # not yet passed: longer on a loaded machine) it starts when that plan is applied
+    applied = {round(r.applied_at, 3) for r in replans if r.applied_at is not None}
     landed = [r for r in replans if "landed step" in r.reason]
-    assert landed and {round(r.t, 3) for r in landed} <= landings
+    assert landed and {round(r.t, 3) for r in landed} <= landings | applied
     for r in replans[1:]:
         assert r.ms > 0.0
         if r.accepted:

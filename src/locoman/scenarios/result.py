@@ -11,6 +11,7 @@ import numpy as np
 from locoman.control.activation import Activation
 from locoman.planning import Footstep
 from locoman.scenarios.perceive import PerceptionUpdate
+from locoman.tasks import Obstacle
 
 
 @dataclass(frozen=True)
@@ -141,6 +142,8 @@ class RunResult:
         trace: the samples.
         measured: what the scenario measured in the world after the grasp (e.g. the door's
             ``door_angle_deg``), by name.
+        obstacles: the ground obstacles the footprints were kept off (the scene's and the
+            ground the target object covered, at its latest estimate), as in `Plan`.
     """
 
     scenario: str
@@ -167,6 +170,7 @@ class RunResult:
     grasped: bool
     trace: Trace = field(repr=False)
     measured: dict[str, float] = field(default_factory=dict)
+    obstacles: tuple[Obstacle, ...] = ()
 
     def to_dict(self) -> dict[str, Any]:
         """JSON form of docs/json.md (``run``), plus the extra fields above."""
@@ -197,5 +201,6 @@ class RunResult:
             else {"t": activation.time, "posture_error": activation.posture_error},
             "grasped": self.grasped,
             "measured": {name: _plain(v) for name, v in self.measured.items()},
+            "obstacles": [o.to_dict() for o in self.obstacles],
             "trace": self.trace.to_dict(),
         }
