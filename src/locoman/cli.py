@@ -233,6 +233,7 @@ BENCHMARKS = {
     "plan": "locoman.planning.benchmark",
     "replan": "locoman.planning.replan_benchmark",
     "scenarios": "locoman.scenarios.benchmark",
+    "walking": "locoman.bench.walking",
 }
 """Benchmark name -> module with ``run_benchmark(**options) -> dict`` and ``format_table``."""
 

@@ -10,3 +10,16 @@ def test_benchmark_walks_ten_steps_and_times_every_tick_and_change():
     assert result.ticks == round((0.6 + 0.8 + 11 * 0.8 - 0.1 + 1.0) / 0.005)
     assert result.changes == 10
     assert 0 < result.median_ms <= result.p99_ms <= result.max_ms
+
+
+def test_walking_bench_plans_the_six_step_walk_and_prints_its_rows():
+    from locoman.bench.walking import format_table, run_benchmark
+
+    result = run_benchmark(trials=2)
+    # 0.6 s hold + 0.8 s shift, 6 steps and the closing one of 0.8 s less the last DS, the
+    # final 1 s, and t = 0
+    assert result["walk"]["samples"] == round((0.6 + 0.8 + 7 * 0.8 - 0.1 + 1.0) / 0.005) + 1
+    assert 0 < result["walk"]["median_ms"] and 0 < result["tick"]["median_ms"]
+    table = format_table(result)
+    for row in ("walk planned (6 steps", "online tick", "footstep change"):
+        assert row in table

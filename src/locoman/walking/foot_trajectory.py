@@ -11,11 +11,14 @@ With ``tau`` in [0, 1] the phase of the swing:
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TypeVar
 
 import numpy as np
 from numpy.typing import NDArray
 
 from locoman.walking.footsteps import Footstep
+
+Floats = TypeVar("Floats", float, NDArray[np.float64])
 
 
 @dataclass(frozen=True)
@@ -45,11 +48,10 @@ def stance_state(foot: Footstep) -> FootState:
     return FootState(position, still, still, foot.yaw, 0.0, 0.0)
 
 
-def swing_state(
-    start: Footstep, target: Footstep, *, tau: float, duration: float, height: float
-) -> FootState:
-    """The swing foot at phase ``tau`` in [0, 1] of a swing of ``duration`` [s] from ``start`` to
-    ``target`` with clearance ``height`` [m]; ``target.yaw`` is reached as given (no wrapping)."""
+def _profiles(tau: Floats, duration: Floats, height: float) -> tuple[Floats, ...]:
+    """``(s, s', s'', z, z', z'')`` at phase tau (a number or an array) of a swing of
+    ``duration`` [s] and clearance ``height`` [m]: the horizontal fraction and its rates
+    [1, 1/s, 1/s²], the height and its rates [m, m/s, m/s²]."""
     w = tau * (1.0 - tau)  # the profiles are polynomials in w and tau
     s = tau**4 * (35.0 - 84.0 * tau + 70.0 * tau**2 - 20.0 * tau**3)
     ds = 140.0 * w**3 / duration
@@ -57,6 +59,15 @@ def swing_state(
     z = 256.0 * height * w**4
     dz = 1024.0 * height * w**3 * (1.0 - 2.0 * tau) / duration
     ddz = 1024.0 * height * w * w * (3.0 * (1.0 - 2.0 * tau) ** 2 - 2.0 * w) / duration**2
+    return s, ds, dds, z, dz, ddz
+
+
+def swing_state(
+    start: Footstep, target: Footstep, *, tau: float, duration: float, height: float
+) -> FootState:
+    """The swing foot at phase ``tau`` in [0, 1] of a swing of ``duration`` [s] from ``start`` to
+    ``target`` with clearance ``height`` [m]; ``target.yaw`` is reached as given (no wrapping)."""
+    s, ds, dds, z, dz, ddz = _profiles(tau, duration, height)
     dx, dy, dyaw = target.x - start.x, target.y - start.y, target.yaw - start.yaw
     return FootState(
         np.array([start.x + s * dx, start.y + s * dy, z]),
@@ -66,3 +77,23 @@ def swing_state(
         ds * dyaw,
         dds * dyaw,
     )
+
+
+def swing_arrays(
+    start: NDArray[np.float64],
+    change: NDArray[np.float64],
+    *,
+    tau: NDArray[np.float64],
+    duration: NDArray[np.float64],
+    height: float,
+) -> tuple[NDArray[np.float64], ...]:
+    """`swing_state` at n samples at once: lift-off poses ``start`` (n, 3) as (x, y, yaw) [m, rad],
+    ``change`` (n, 3) from lift-off to touch-down, phases ``tau`` (n,) of swings of ``duration``
+    (n,) [s]. Returns position, velocity, acceleration (n, 3) [m, m/s, m/s²], yaw, yaw rate,
+    yaw acceleration (n,) [rad, rad/s, rad/s²]."""
+    s, ds, dds, z, dz, ddz = _profiles(tau, duration, height)
+    position = start + s[:, None] * change
+    velocity, acceleration = ds[:, None] * change, dds[:, None] * change
+    yaws = position[:, 2].copy(), velocity[:, 2].copy(), acceleration[:, 2].copy()
+    position[:, 2], velocity[:, 2], acceleration[:, 2] = z, dz, ddz
+    return position, velocity, acceleration, *yaws

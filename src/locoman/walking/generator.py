@@ -6,6 +6,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass
 from numbers import Integral
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -13,12 +14,16 @@ from numpy.typing import NDArray
 from locoman.errors import InvalidInput
 from locoman.walking._checks import positive
 from locoman.walking.cart_table import cart_table
-from locoman.walking.foot_trajectory import FootState, stance_state, swing_state
+from locoman.walking.foot_trajectory import FootState, stance_state, swing_arrays
 from locoman.walking.footsteps import Footstep
 from locoman.walking.gains import PreviewGains, preview_gains
+from locoman.walking.preview_run import PreviewRun, step_matrix
 from locoman.walking.schedule import Phase, Support, replan, standing
+from locoman.walking.stretch import Stretch, compute_stretch
 from locoman.walking.timing import StepTiming
 from locoman.walking.zmp_reference import sample_zmp
+
+CHUNK = 256  # ticks computed at once ahead of `tick`
 
 
 @dataclass(frozen=True)
@@ -89,59 +94,59 @@ class PatternGenerator:
         self._com_height = positive("com_height", zc if com_height is None else com_height, "[m]")
         model = cart_table(zc=zc, dt=dt, g=g)
         self._dt = dt
-        self._b, self._zmp_row = model.b[:, None], model.c
-        self._a_closed = model.a - self._b * self._gains.kx  # jerk = drive - kx @ x
+        self._model, self._step = model, step_matrix(model, self._gains)
         # preview weights with the remainder of the infinite-horizon gains on the last sample,
         # and their tail sums: the reference is held at its last value past the plan's end
         self._weights = self._gains.f.copy()
         self._weights[-1] += self._gains.terminal
-        self._tail = np.append(np.cumsum(self._weights[::-1])[::-1], 0.0)
-        self._state = np.zeros((3, 2))  # rows c, c', c''; columns x, y
-        self._state[0] = (left.x + right.x) / 2.0, (left.y + right.y) / 2.0
-        self._error_sum = np.zeros(2)  # re-based at plan changes, see _set_phases
+        # rows c, c', c'' (the cart-table state) and the sum of ZMP errors (re-based at plan
+        # changes, see _set_phases); columns x, y
+        s0 = np.zeros((4, 2))
+        s0[0] = (left.x + right.x) / 2.0, (left.y + right.y) / 2.0
         self._k = 0
         self._plan: list[Footstep] = []
         stand = standing(0, left, right)
-        self._zbase, self._zref = 0, stand.zmp_start[None, :]
-        self._set_phases([stand])
+        self._run = self._preview_run(0, stand.zmp_start[None, :])
+        self._use_phases([stand])
+        self._ahead = self._stretch(s0, 0)
         self.replace_steps(0, steps)
 
     # -- running ---------------------------------------------------------------------------------
 
     def tick(self) -> WalkSample:
         """Advance one period dt and return the new sample."""
-        k, x = self._k, self._state
-        self._error_sum += self._zmp_row @ x - self._zmp_ref_at(k)
-        drive = self._preview(k) - self._gains.ks * self._error_sum
-        self._state = self._a_closed @ x + self._b * drive
-        self._k = k = k + 1
+        if self._k == self._ahead.k[-1]:  # the last sample computed: compute the next ones
+            self._ahead = self._stretch(self._now(), CHUNK)
+        self._k = k = self._k + 1
         phases = self._phases
         while self._p + 1 < len(phases) and phases[self._p + 1].start <= k:
             self._p += 1
         return self.sample()
 
+    def advance(self, ticks: int) -> Stretch:
+        """Advance ``ticks`` periods at once (the same as as many `tick` calls, up to round-off)
+        and return the samples passed, the current one first (`preview_run`)."""
+        self._ahead = stretch = self._stretch(self._now(), int(ticks))
+        self._k += int(ticks)
+        self._p = int(stretch.phase[-1])
+        return stretch
+
     def sample(self) -> WalkSample:
         """The sample at the current time (what the last `tick` returned)."""
-        x, k = self._state, self._k
+        k, ahead = self._k, self._ahead
+        i = k - int(ahead.k[0])
         phase = self._phases[self._p]
         left, right = self._stance[self._p]
         if phase.target is not None:
-            length = phase.end - phase.start
-            swing = swing_state(
-                phase.left if phase.target.side == "left" else phase.right,
-                phase.target,
-                tau=(k - phase.start) / length,
-                duration=length * self._dt,
-                height=self._timing.swing_height,
-            )
+            swing = self._swing(self._p, phase.target, k - phase.start)
             left, right = (swing, right) if phase.target.side == "left" else (left, swing)
         return WalkSample(
             t=k * self._dt,
-            com=np.array([x[0, 0], x[0, 1], self._com_height]),
-            com_velocity=np.array([x[1, 0], x[1, 1], 0.0]),
-            com_acceleration=np.array([x[2, 0], x[2, 1], 0.0]),
-            zmp_ref=self._zmp_ref_at(k).copy(),
-            zmp=self._zmp_row @ x,
+            com=ahead.com[i],
+            com_velocity=ahead.com_velocity[i],
+            com_acceleration=ahead.com_acceleration[i],
+            zmp_ref=ahead.zmp_ref[i],
+            zmp=ahead.zmp[i],
             left=left,
             right=right,
             support=phase.support,
@@ -206,6 +211,21 @@ class PatternGenerator:
         return self._gains
 
     @property
+    def com_height(self) -> float:
+        """Height reported for the CoM [m]."""
+        return self._com_height
+
+    @property
+    def zmp_coefficient(self) -> float:
+        """``-zc / g`` [s²]: the cart-table ZMP is ``c + zmp_coefficient * c''``."""
+        return float(self._model.c[2])
+
+    @property
+    def phases(self) -> tuple[Phase, ...]:
+        """The schedule in use (support phases over samples)."""
+        return tuple(self._phases)
+
+    @property
     def timing(self) -> StepTiming:
         """The phase durations and swing height in use."""
         return self._timing
@@ -261,24 +281,59 @@ class PatternGenerator:
         """Use ``phases`` from now on, re-basing the error sum so that the change acts through
         the increments of the reference only (Katayama's incremental law): no jerk kick."""
         k = self._k
-        before = self._preview(k - 1)
+        now = self._now().copy()
+        before = self._run.preview(k - 1)
+        self._use_phases(phases)
+        self._run = self._preview_run(k, sample_zmp(phases, k, max(k, phases[-1].end)))
+        now[3] += (self._run.preview(k - 1) - before) / self._gains.ks
+        self._ahead = self._stretch(now, 0)
+
+    def _use_phases(self, phases: list[Phase]) -> None:
+        """Make ``phases`` the schedule (the stance feet of each, no swing computed yet)."""
         self._phases = phases
-        self._p = max(i for i, phase in enumerate(phases) if phase.start <= k)
+        self._p = max(i for i, phase in enumerate(phases) if phase.start <= self._k)
         self._stance = [(stance_state(p.left), stance_state(p.right)) for p in phases]
-        self._zbase = k
-        self._zref = sample_zmp(phases, k, max(k, phases[-1].end))
-        self._error_sum += (self._preview(k - 1) - before) / self._gains.ks
+        self._swings: dict[int, tuple[Any, ...]] = {}
 
-    def _zmp_ref_at(self, k: int) -> NDArray[np.float64]:
-        """(2,) ZMP reference at sample k >= the last rebuild [m]."""
-        return self._zref[min(k - self._zbase, len(self._zref) - 1)]
+    def _now(self) -> NDArray[np.float64]:
+        """(4, 2) the closed loop's state at the current sample (read-only)."""
+        return self._ahead.state[self._k - int(self._ahead.k[0])]
 
-    def _preview(self, k: int) -> NDArray[np.float64]:
-        """(2,) preview term sum_j w_j zmp_ref(k + j), j = 1..N, for k >= the last rebuild - 1."""
-        zref, i = self._zref, k + 1 - self._zbase
-        window = zref[i : i + len(self._weights)]
-        m = len(window)
-        return self._weights[:m] @ window + self._tail[m] * zref[-1]
+    def _preview_run(self, zbase: int, zref: NDArray[np.float64]) -> PreviewRun:
+        """The closed loop on the reference ``zref`` from sample ``zbase`` on."""
+        return PreviewRun(self._model, self._gains, self._weights, zbase, zref, self._step)
+
+    def _stretch(self, s0: NDArray[np.float64], ticks: int) -> Stretch:
+        """``ticks`` samples from the current one, at state ``s0`` (4, 2)."""
+        return compute_stretch(
+            self._run,
+            tuple(self._phases),
+            k0=self._k,
+            s0=s0,
+            ticks=ticks,
+            first_phase=self._p,
+            com_height=self._com_height,
+        )
+
+    def _swing(self, p: int, target: Footstep, i: int) -> FootState:
+        """The swing foot to ``target`` ``i`` samples into the single support phase ``p`` (the
+        arrays of the whole swing are computed at its first sample)."""
+        if p not in self._swings:
+            phase = self._phases[p]
+            start = phase.left if target.side == "left" else phase.right
+            length = phase.end - phase.start
+            arrays = swing_arrays(
+                np.array([[start.x, start.y, start.yaw]]),
+                np.array([[target.x - start.x, target.y - start.y, target.yaw - start.yaw]]),
+                tau=np.arange(length + 1) / length,
+                duration=np.full(length + 1, length * self._dt),
+                height=self._timing.swing_height,
+            )
+            for array in arrays[:3]:
+                array.flags.writeable = False
+            self._swings[p] = (*arrays[:3], *(values.tolist() for values in arrays[3:]))
+        position, velocity, acceleration, yaw, rate, acc = self._swings[p]
+        return FootState(position[i], velocity[i], acceleration[i], yaw[i], rate[i], acc[i])
 
 
 def _is_index(value: object) -> bool:

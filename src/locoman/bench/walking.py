@@ -1,0 +1,90 @@
+"""``locoman bench walking``: the pattern generator planning a whole walk, and its online tick.
+
+A 6-step walk of 0.2 m strides on JVRC-1's stance (7 footsteps with the two starting feet), at
+z_c = 0.78 m, 0.7 s single + 0.1 s double support, 200 Hz: `PatternGenerator` built on the
+plan, then `generate_walk` (CoM, ZMP, supports and feet trajectories to the end of the final
+double support). The online tick and the cost of a footstep change come from
+`locoman.walking.tick_time_benchmark` (a 10-step walk, the last step moved at every landing).
+"""
+
+from __future__ import annotations
+
+import os
+import time
+from dataclasses import asdict
+from typing import Any
+
+import numpy as np
+
+from locoman.walking import (
+    Footstep,
+    PatternGenerator,
+    generate_walk,
+    tick_time_benchmark,
+    walk_footsteps,
+)
+
+BUDGET_WALK_MS = 5.0  # median, a 6-step walk planned
+BUDGET_TICK_MS = 0.02  # median online tick
+LEFT, RIGHT = Footstep("left", 0.0, 0.096), Footstep("right", 0.0, -0.096)
+
+
+def walk_plan_times(*, trials: int = 50, steps: int = 6, stride: float = 0.2) -> dict[str, Any]:
+    """Wall times [ms] of planning a walk of ``steps`` of ``stride`` [m], ``trials`` times."""
+    footsteps = walk_footsteps(LEFT, RIGHT, steps, dx=stride)
+    ms, cpu = [], []
+    for _ in range(trials):
+        start, start_cpu = time.perf_counter(), time.thread_time()
+        walk = generate_walk(PatternGenerator(LEFT, RIGHT, zc=0.78, steps=footsteps))
+        ms.append((time.perf_counter() - start) * 1e3)
+        cpu.append((time.thread_time() - start_cpu) * 1e3)
+    return {
+        "steps": steps,
+        "samples": len(walk.t),
+        "median_ms": float(np.median(ms)),
+        "p99_ms": float(np.percentile(ms, 99)),
+        "cpu_median_ms": float(np.median(cpu)),
+        "trials": trials,
+    }
+
+
+def run_benchmark(*, trials: int = 50) -> dict[str, Any]:
+    """The walk planned, the online tick, the budgets and the load."""
+    load = os.getloadavg()[0]
+    walk = walk_plan_times(trials=trials)
+    tick = asdict(tick_time_benchmark())
+    return {
+        "load": load,
+        "walk": walk,
+        "tick": tick,
+        "budget": {
+            "walk_ms": BUDGET_WALK_MS,
+            "tick_ms": BUDGET_TICK_MS,
+            "walk_ok": walk["median_ms"] <= BUDGET_WALK_MS,
+            "tick_ok": tick["median_ms"] <= BUDGET_TICK_MS,
+        },
+    }
+
+
+def format_table(result: dict[str, Any]) -> str:
+    """The benchmark as a text table."""
+    walk, tick, budget = result["walk"], result["tick"], result["budget"]
+
+    def verdict(ok: bool) -> str:
+        return "OK" if ok else "MISSED"
+
+    planned = f"walk planned ({walk['steps']} steps, {walk['samples']} samples)"
+    return "\n".join(
+        [
+            f"pattern generator, load {result['load']:.2f}",
+            f"{'':<44} {'median':>9} {'p99':>9} {'count':>6}  budget",
+            f"{'':<44} {'[ms]':>9} {'[ms]':>9}",
+            f"{planned:<44} {walk['median_ms']:9.3f} {walk['p99_ms']:9.3f} {walk['trials']:6d}"
+            f"  <= {budget['walk_ms']} ms: {verdict(budget['walk_ok'])}",
+            f"{'  the same, CPU time of the thread':<44} {walk['cpu_median_ms']:9.3f}",
+            f"{'online tick':<44} {tick['median_ms']:9.4f} {tick['p99_ms']:9.4f} {tick['ticks']:6d}"
+            f"  <= {budget['tick_ms']} ms: {verdict(budget['tick_ok'])}",
+            f"{'footstep change (last step moved)':<44} {tick['change_median_ms']:9.3f}"
+            f" {'':>9} {tick['changes']:6d}",
+        ]
+    )
