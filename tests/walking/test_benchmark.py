@@ -19,7 +19,7 @@ def test_walking_bench_plans_the_six_step_walk_and_prints_its_rows():
     # 0.6 s hold + 0.8 s shift, 6 steps and the closing one of 0.8 s less the last DS, the
     # final 1 s, and t = 0
     assert result["walk"]["samples"] == round((0.6 + 0.8 + 7 * 0.8 - 0.1 + 1.0) / 0.005) + 1
-    assert 0 < result["walk"]["median_ms"] and 0 < result["tick"]["median_ms"]
+    assert result["walk"]["median_ms"] > 0 and result["tick"]["median_ms"] > 0
     table = format_table(result)
     for row in ("walk planned (6 steps", "online tick", "footstep change"):
         assert row in table
