@@ -111,7 +111,7 @@ class WholeBodyController:
         posture_threshold: float = 0.05,
         gaze_speed: float = 0.3,
         ramp: float = 1.0,
-        backend: str = "daqp",
+        backend: str = "cascade",
     ):
         if hand not in HANDS:
             raise UnknownChoice("hand", hand, HANDS)

@@ -19,7 +19,8 @@ import numpy as np
 
 from locoman.control.stack import LevelRows
 from locoman.errors import InvalidInput
-from locoman.hqp import solve_equalities
+from locoman.hqp import HqpSolution, solve_equalities
+from locoman.hqp.bounded import WorkingSet, solve_bounded
 from locoman.robots import Robot
 from locoman.tasks.limits import JointLimitsTask
 
@@ -52,7 +53,7 @@ class HqpLaw:
         dt: float,
         limit_rate: float = 5.0,
         velocity_scale: float = 1.0,
-        backend: str = "daqp",
+        backend: str = "cascade",
     ):
         if not (np.isfinite(dt) and dt > 0):
             raise InvalidInput(f"dt must be a positive number of seconds, got {dt}")
@@ -69,6 +70,9 @@ class HqpLaw:
         self.limits = JointLimitsTask(robot)
         self.velocity_limit = velocity_scale * np.asarray(robot.model.velocityLimit[6:], float)
         self._free = np.full(robot.nv, -np.inf)  # lower bounds before the joints' are set
+        self._warm: tuple[WorkingSet, ...] = ()  # the last two ticks' working sets
+        self._x: np.ndarray | None = None
+        self.solution: HqpSolution | None = None
 
     def bounds(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(nv,) bounds on ``v`` at ``q`` [m/s, rad/s]; the free flyer's are infinite."""
@@ -88,7 +92,13 @@ class HqpLaw:
         rate = np.concatenate([lv.rate for lv in active])
         sizes, names = [lv.size for lv in active], [lv.name for lv in active]
         lb, ub = self.bounds(q)
-        return solve_equalities(J, rate, sizes, names, lb, ub, backend=self.backend).x
+        if self.backend != "cascade" or not (np.isfinite(J).all() and np.isfinite(rate).all()):
+            self.solution = solve_equalities(J, rate, sizes, names, lb, ub, backend=self.backend)
+            return self.solution.x
+        self.solution, work = solve_bounded(J, rate, sizes, names, lb, ub, warm=self._warm, x0=self._x)
+        self._warm = (work, *self._warm[:1])
+        self._x = self.solution.x
+        return self._x
 
     def __repr__(self) -> str:
         return (

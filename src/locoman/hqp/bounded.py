@@ -1,0 +1,363 @@
+"""Strict-priority equality levels under bounds: a primal active set on the bounds, warm started.
+
+The problem of a controller tick: levels ``A_i x = b_i`` (least squares, highest first) and
+hard bounds ``lb <= x <= ub``; the answer is the lexicographic optimum, the minimum-norm one
+among ties (what `solve_cascade` returns).
+
+* **Target of a working set.** With the bounds of a working set W held at their sides
+  (``x_W`` fixed), the levels on the free variables are a hierarchy of equalities without
+  constraints: the null-space cascade solves it in closed form (one rank-revealing QR per
+  level, then the minimum-norm point of the freedom left). That is the target ``t(W)``.
+* **Primal active set.** From a point within the bounds whose W entries sit on their sides,
+  step toward ``t(W)``; a bound met on the way joins W and the step is taken again. At
+  ``t(W)`` the certificate below either proves the point optimal or names a bound of W whose
+  release improves a level without touching the levels above it. W starts from the previous
+  tick's working set, which rarely changes: most ticks are one target and one certificate.
+* **Certificate** (KKT, level by level). x is the lexicographic optimum when, for every
+  level i, it minimizes ``f_i = 1/2 ||A_i x - b_i||^2`` under the bounds and ``A_j x = A_j x``
+  (j < i): with N an orthonormal basis of ``null(A_{<i})`` and ``g = A_i' (A_i x - b_i)``,
+  ``N' g + N_W' nu = 0`` (``N_W``: the rows of N of the bounds in W) with ``nu >= 0`` at an
+  upper side, ``<= 0`` at a lower one (free when ``lb == ub``). A level met exactly
+  (``g = 0``) passes at once; the minimum norm is checked as a last level (``g = x``, N the
+  null space of every level). The check is independent of how x was found: any multipliers
+  that pass prove optimality.
+
+When a step or a certificate meets degeneracy (dependent bounds in the null space, cycling),
+`solve_bounded` hands the problem to the general cascade, warm started at the current point.
+
+Tolerances: a bound is met within ``FEAS_TOL * (1 + |side|)``; stationarity within
+``STATIONARITY_TOL * (1 + |g|)``; a multiplier has the wrong sign beyond
+``DUAL_TOL * max(1, |nu|, |g|)``; a level is met exactly when ``|g| <= EXACT_TOL``.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from itertools import accumulate
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.optimize import nnls
+
+from locoman.errors import HqpError
+from locoman.hqp.cascade import _dormqr, _exact_step, _RowSpace, _tall_solve, solve_cascade
+from locoman.hqp.daqp_native import solve_daqp_equalities
+from locoman.hqp.level import equality_levels
+from locoman.hqp.solution import HqpSolution, LevelInfo, Status
+from locoman.hqp.validate import validate_problem
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.intp]
+
+FEAS_TOL = 1e-9
+STATIONARITY_TOL = 1e-7
+DUAL_TOL = 1e-9
+EXACT_TOL = 1e-12
+MAX_ROUNDS = 60
+
+
+@dataclass(frozen=True)
+class WorkingSet:
+    """Bounds held at a side: ``index`` (w,) of the variables, ``upper`` (w,) True at the upper
+    bound (the warm start of the next solve)."""
+
+    index: IntArray
+    upper: NDArray[np.bool_]
+
+    @classmethod
+    def empty(cls) -> WorkingSet:
+        """No bound held."""
+        return cls(np.zeros(0, dtype=np.intp), np.zeros(0, dtype=bool))
+
+
+@dataclass(frozen=True)
+class Verdict:
+    """Result of `certify`: ``optimal``; else ``level`` (index, ``len(sizes)`` for the minimum
+    norm) that fails and ``release``, the positions in the working set of the bounds that a
+    direction improving that level leaves (None or empty: none found)."""
+
+    optimal: bool
+    level: int = -1
+    release: IntArray | None = None
+
+
+def certify(
+    A: FloatArray,
+    b: FloatArray,
+    ends: list[int],
+    x: FloatArray,
+    work: WorkingSet,
+    pinned: NDArray[np.bool_],
+) -> Verdict:
+    """Check the KKT conditions of every level at x (see the module docstring).
+
+    Args:
+        A, b: (m, n), (m,) the stacked levels; level i is rows ``ends[i-1]:ends[i]``.
+        x: (n,) the point, within the bounds, with the working set's entries on their sides.
+        work: the bounds active at x.
+        pinned: (w,) True for a bound of W with ``lb == ub`` (its multiplier is free).
+    """
+    n = A.shape[1]
+    N: FloatArray | None = None  # null(A_{<i}): from the first level that needs it on
+    start = 0
+    for i, end in enumerate([*ends, -1]):
+        if N is not None and N.shape[1] == 0:
+            break  # nothing moves without changing a level above: the rest is optimal
+        if end < 0:  # the minimum norm, below every level
+            g = x
+        else:
+            rows = A[start:end]
+            g = rows.T @ (rows @ x - b[start:end])
+        scale = float(np.abs(g).max()) if g.size else 0.0
+        if scale > EXACT_TOL:
+            if N is None:  # one QR of the levels above
+                N = _null_space(A[:start])
+            release = _stationary(N, g, scale, work, pinned) if N.shape[1] else None
+            if release is not None:
+                return Verdict(False, i, release)
+        if end >= 0 and N is not None:
+            space = _RowSpace(rows @ N)
+            N = space.rotate(N)[:, space.rank :]
+        start = max(end, start)
+    return Verdict(True)
+
+
+def _null_space(A: FloatArray) -> FloatArray:
+    """(n, d) orthonormal basis of the null space of A (m, n), Fortran order."""
+    n = A.shape[1]
+    if A.shape[0] == 0:
+        return np.eye(n, order="F")
+    space = _RowSpace(A)
+    return space.rotate(np.eye(n, order="F"))[:, space.rank :]
+
+
+def _stationary(
+    N: FloatArray, g: FloatArray, scale: float, work: WorkingSet, pinned: NDArray[np.bool_]
+) -> IntArray | None:
+    """None when ``N' g + N_W' nu = 0`` has a solution with the signs of the working set
+    (nonnegative least squares); else the positions in the working set of the bounds that
+    the improving direction ``-N residual`` leaves (it keeps the levels above: it is in N)."""
+    ng = N.T @ g
+    W = work.index
+    if W.size == 0:
+        return None if float(np.abs(ng).max()) <= STATIONARITY_TOL * (1.0 + scale) else W
+    # nu = sign * mu, mu >= 0 (free for a pinned bound: both signs as two columns)
+    C = N[W].T * np.where(work.upper, 1.0, -1.0)  # (d, w)
+    C = np.hstack([C, -C[:, pinned]]) if pinned.any() else C
+    mu, _ = nnls(C, -ng)
+    residual = ng + C @ mu
+    if float(np.abs(residual).max()) <= STATIONARITY_TOL * (1.0 + scale):
+        return None
+    # the direction moves off the bounds of W where (C' residual) > 0, only there
+    leave = (C.T @ residual)[: W.size]
+    return np.flatnonzero(leave > DUAL_TOL * (1.0 + scale) * max(1.0, float(np.abs(leave).max())))
+
+
+def target(
+    A: FloatArray, b: FloatArray, ends: list[int], x: FloatArray, held: NDArray[np.bool_]
+) -> FloatArray:
+    """``t(W)``: the lexicographic minimum-norm optimum of the levels with the ``held``
+    variables (n,) kept at their values in x (n,) and the others free, no bound."""
+    free = ~held
+    AF = A[:, free]
+    rhs = b - A[:, held] @ x[held]
+    nf = AF.shape[1]
+    xf = np.zeros(nf)
+    Z = np.eye(nf, order="F")
+    bounds = list(zip([0, *ends[:-1]], ends, strict=True))
+    i = 0
+    while i < len(bounds) and Z.shape[1] > 0:
+        k = Z.shape[1]
+        j, rows = i, 0  # the run of levels from i whose rows fit in the freedom left
+        while j < len(bounds) and rows + bounds[j][1] - bounds[j][0] <= k:
+            rows += bounds[j][1] - bounds[j][0]
+            j += 1
+        if j > i:  # met exactly at once when the run's rows are independent
+            start, end = bounds[i][0], bounds[j - 1][1]
+            M = AF[start:end] @ Z
+            exact = _exact_step(M, rhs[start:end] - AF[start:end] @ xf)
+            if exact is not None:
+                dz, qr, tau = exact
+                xf = xf + Z @ dz
+                Z = _dormqr("R", "N", qr, tau, Z, 64 * nf + 64)[0][:, rows:]
+                i = j
+                continue
+        start, end = bounds[i]
+        i += 1
+        M = AF[start:end] @ Z
+        r = rhs[start:end] - AF[start:end] @ xf
+        if M.shape[0] >= k:
+            dz = _tall_solve(M, r)
+            if dz is not None:  # full column rank: no freedom left
+                xf = xf + Z @ dz
+                Z = Z[:, :0]
+                break
+        space = _RowSpace(M)
+        if space.rank == 0:
+            continue
+        ZQ = space.rotate(Z)
+        xf = xf + ZQ[:, : space.rank] @ space.coefficients(r)
+        Z = ZQ[:, space.rank :]
+    if Z.shape[1]:
+        xf = xf - Z @ (Z.T @ xf)
+    out = x.copy()
+    out[free] = xf
+    return out
+
+
+@dataclass
+class BoundedResult:
+    """What `active_set` found: ``x`` (n,), its ``work`` set, ``rounds`` (targets computed),
+    and ``optimal`` (False: degenerate or out of rounds; x is then feasible, not certified)."""
+
+    x: FloatArray
+    work: WorkingSet
+    rounds: int
+    optimal: bool
+
+
+def active_set(
+    A: FloatArray,
+    b: FloatArray,
+    ends: list[int],
+    lb: FloatArray,
+    ub: FloatArray,
+    *,
+    work: WorkingSet,
+    x0: FloatArray | None,
+    alternative: WorkingSet | None = None,
+) -> BoundedResult:
+    """The primal active set of the module docstring from the working set ``work`` and the
+    point ``x0`` (clipped into the bounds; zero if None). When ``work``'s target is not the
+    optimum, the target of ``alternative`` (another likely working set) is tried at once."""
+    n = A.shape[1]
+    work = _finite(work, lb, ub)
+    held = np.zeros(n, dtype=bool)
+    upper = np.zeros(n, dtype=bool)
+    held[work.index], upper[work.index] = True, work.upper
+    x = np.zeros(n) if x0 is None else np.array(x0, dtype=float)
+    np.clip(x, lb, ub, out=x)
+    x[held] = np.where(upper[held], ub[held], lb[held])
+    for rounds in range(1, MAX_ROUNDS + 1):
+        t = target(A, b, ends, x, held)
+        d = t - x
+        with np.errstate(divide="ignore", invalid="ignore"):
+            ratio = np.where(d > 0.0, (ub - x) / d, np.where(d < 0.0, (lb - x) / d, np.inf))
+        ratio[held | (np.abs(d) <= 1e-15 * (1.0 + np.abs(x)))] = np.inf
+        block = int(np.argmin(ratio))
+        alpha = float(ratio[block])
+        if alpha < 1.0 and rounds == 1 and alternative is not None:
+            guess = _guess(A, b, ends, lb, ub, alternative)
+            if guess is not None:
+                return BoundedResult(guess[0], guess[1], 2, True)
+        if alpha < 1.0:  # a bound on the way joins the working set
+            x = x + max(alpha, 0.0) * d
+            held[block], upper[block] = True, bool(d[block] > 0.0)
+            x[block] = ub[block] if upper[block] else lb[block]
+            continue
+        x = np.clip(t, lb, ub)
+        current = _working(held, upper)
+        verdict = certify(A, b, ends, x, current, lb[current.index] == ub[current.index])
+        if verdict.optimal:
+            return BoundedResult(x, current, rounds, True)
+        if rounds == 1 and alternative is not None:  # e.g. a working set that flips each tick
+            guess = _guess(A, b, ends, lb, ub, alternative)
+            if guess is not None:
+                return BoundedResult(guess[0], guess[1], 2, True)
+        if verdict.release is None or verdict.release.size == 0:
+            return BoundedResult(x, current, rounds, False)
+        held[current.index[verdict.release]] = False
+    return BoundedResult(x, _working(held, upper), MAX_ROUNDS, False)
+
+
+def _working(held: NDArray[np.bool_], upper: NDArray[np.bool_]) -> WorkingSet:
+    """The held bounds (n,) and their sides as a working set."""
+    index = np.flatnonzero(held)
+    return WorkingSet(index, upper[index])
+
+
+def _guess(
+    A: FloatArray, b: FloatArray, ends: list[int], lb: FloatArray, ub: FloatArray, work: WorkingSet
+) -> tuple[FloatArray, WorkingSet] | None:
+    """The target of ``work`` when it is within the bounds and `certify` proves it optimal;
+    else None."""
+    n = A.shape[1]
+    work = _finite(work, lb, ub)
+    held = np.zeros(n, dtype=bool)
+    held[work.index] = True
+    x = np.zeros(n)
+    x[work.index] = np.where(work.upper, ub[work.index], lb[work.index])
+    t = target(A, b, ends, x, held)
+    if (t > ub + _margin(ub)).any() or (t < lb - _margin(lb)).any():
+        return None
+    t = np.clip(t, lb, ub)
+    return (t, work) if certify(A, b, ends, t, work, lb[work.index] == ub[work.index]).optimal else None
+
+
+def _finite(work: WorkingSet, lb: FloatArray, ub: FloatArray) -> WorkingSet:
+    """``work`` without the bounds that are infinite at its side."""
+    keep = np.where(work.upper, np.isfinite(ub[work.index]), np.isfinite(lb[work.index]))
+    return WorkingSet(work.index[keep], work.upper[keep])
+
+
+def _margin(side: FloatArray) -> FloatArray:
+    """``FEAS_TOL * (1 + |side|)`` (n,)."""
+    return FEAS_TOL * (1.0 + np.abs(side))
+
+
+def solve_bounded(
+    A: FloatArray,
+    b: FloatArray,
+    sizes: list[int],
+    names: list[str],
+    lb: FloatArray,
+    ub: FloatArray,
+    *,
+    warm: tuple[WorkingSet, ...] = (),
+    x0: FloatArray | None = None,
+) -> tuple[HqpSolution, WorkingSet]:
+    """The lexicographic optimum of consecutive equality levels of ``A x = b`` (level i the
+    next ``sizes[i]`` rows, named ``names[i]``) under ``lb <= x <= ub``, by `active_set` from
+    ``warm`` (the last ticks' working sets, latest first: the first is the start, the second
+    the alternative) and ``x0`` (the last tick's x), else by the general cascade; DAQP's hierarchical
+    mode, checked by `certify`, if the cascade fails. Returns the solution and its working
+    set (the next warm start). Inputs must be well formed (finite, ``lb <= ub``)."""
+    t0 = time.perf_counter()
+    ends = list(accumulate(sizes))
+    start = warm[0] if warm else WorkingSet.empty()
+    other = warm[1] if len(warm) > 1 else None
+    result = active_set(A, b, ends, lb, ub, work=start, x0=x0, alternative=other)
+    x, status, backend = result.x, Status.OPTIMAL, "bounded"
+    if not result.optimal:
+        levels = equality_levels(A, b, sizes, names)
+        try:
+            x, backend = solve_cascade(validate_problem(levels, lb, ub), result.x).x, "cascade"
+        except HqpError:
+            x, backend = solve_daqp_equalities(A, b, sizes, names, lb, ub).x, "daqp"
+            if not certify(A, b, ends, x, _active(x, lb, ub), np.zeros(0, bool)).optimal:
+                status = Status.UNCERTIFIED
+    violations = [
+        float(np.sum((A[i:j] @ x - b[i:j]) ** 2)) for i, j in zip([0, *ends[:-1]], ends)
+    ]
+    solution = HqpSolution(
+        x=x,
+        level_violations=violations,
+        status=status,
+        backend=backend,
+        levels=[
+            LevelInfo(name, "equality", size, v)
+            for name, size, v in zip(names, sizes, violations, strict=True)
+        ],
+        time_ms=(time.perf_counter() - t0) * 1e3,
+        iterations=result.rounds,
+    )
+    return solution, (result.work if result.optimal else _active(x, lb, ub))
+
+
+def _active(x: FloatArray, lb: FloatArray, ub: FloatArray) -> WorkingSet:
+    """The bounds x (n,) sits on (within ``FEAS_TOL``), as a working set."""
+    at_up = ub - x <= FEAS_TOL * (1.0 + np.abs(ub))
+    at_lo = (x - lb <= FEAS_TOL * (1.0 + np.abs(lb))) & ~at_up
+    index = np.flatnonzero(at_up | at_lo)
+    return WorkingSet(index, at_up[index])
