@@ -1,26 +1,35 @@
 """The controller benchmark: its measurements and its table (no timing is asserted)."""
 
-from locoman.control.benchmark import control_tick_benchmark, format_table
+import math
+
+from locoman.control.benchmark import LAWS, MOTIONS, control_tick_benchmark, format_table
 
 
-def test_benchmark_table(robot):
-    times = {law: control_tick_benchmark(robot, law=law, steps=1) for law in ("projected", "hqp")}
-    for law, t in times.items():
-        assert (
-            t.law == law and t.ticks > 300 and t.rows == 45
-        )  # feet 12, CoM 3, waist 3, momentum 2, hand 3, gaze 2, posture 20
+def test_benchmark_times_every_law_on_both_motions_and_checks_the_hqp_ticks(robot):
+    runs = [
+        control_tick_benchmark(robot, law=law, motion=motion, steps=1)
+        for motion in MOTIONS
+        for law in LAWS
+    ]
+    for t in runs:
+        # feet 12, CoM 3, waist 3, momentum 2, hand 3, gaze 2, posture 20
+        assert t.ticks > 300 and t.rows == 45
         assert 0 < t.median_ms <= t.p99_ms <= t.max_ms
+        if t.law == "projected":
+            assert math.isnan(t.certified) and math.isnan(t.max_gap)
+        else:
+            assert 0.0 <= t.certified <= 1.0 and t.max_gap > -1e-6
+    exact = [t for t in runs if t.law == "hqp"]
+    assert all(t.certified == 1.0 and t.max_gap < 1e-4 for t in exact)
     result = {
+        "robot": "jvrc1",
         "nv": robot.nv,
-        "control": {law: vars(t) for law, t in times.items()},
-        "walking": {"median_ms": 0.05, "p99_ms": 0.1, "max_ms": 0.2, "ticks": 10},
-        "budget": {
-            "control_ms": 1.0,
-            "walking_ms": 0.1,
-            "control_ok": {"projected": True, "hqp": False},
-            "walking_ok": True,
-        },
+        "load": 1.0,
+        "control": [vars(t) for t in runs],
+        "walking": {"median_ms": 0.01, "p99_ms": 0.1, "max_ms": 0.2, "ticks": 10},
+        "budget": {"control_ms": 0.2, "walking_ms": 0.02, "walking_ok": True},
     }
     table = format_table(result).splitlines()
-    assert "controller projected (45 rows, nv 38)" in table[2] and table[2].endswith("OK")
-    assert table[3].endswith("MISSED") and table[4].startswith("pattern generator")
+    assert table[0].startswith("controller tick, jvrc1 (nv 38)")
+    assert len(table) == 3 + len(runs) + 1 and table[-1].startswith("pattern generator")
+    assert table[3].split()[:2] == ["normal", "projected"]

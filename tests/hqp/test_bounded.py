@@ -6,6 +6,7 @@ from itertools import accumulate
 import numpy as np
 import pytest
 
+from locoman.hqp import solve_equalities
 from locoman.hqp.bounded import WorkingSet, certify, solve_bounded
 
 from .reference import reference_solve
@@ -13,9 +14,11 @@ from .reference import reference_solve
 TOL = 1e-6  # |v - v_ref| <= TOL * max(1, v_ref) on every level
 
 
-def _draw(seed: int):
+def _draw(seed: int, *, pin: bool = False):
     """Equality levels under bounds: n in [8, 40], 2 to 6 levels, duplicated rows (rank
-    deficiency), a level contradicting the one above, tight, pinned and infinite bounds."""
+    deficiency), a level contradicting the one above, tight and infinite bounds, and with
+    ``pin`` some ``lb == ub`` (which the reference's box cannot take: ProxQP calls it
+    infeasible)."""
     rng = np.random.default_rng(seed)
     n = int(rng.integers(8, 41))
     blocks = []
@@ -34,7 +37,7 @@ def _draw(seed: int):
     lb, ub = centre - half, centre + half
     free = rng.random(n) < 0.2
     lb[free], ub[free] = -np.inf, np.inf
-    pinned = (~free) & (rng.random(n) < 0.05)
+    pinned = (~free) & (rng.random(n) < 0.05) & pin
     ub[pinned] = lb[pinned]
     A = np.vstack([a for a, _ in blocks])
     b = np.concatenate([v for _, v in blocks])
@@ -64,6 +67,18 @@ def test_random_bounded_hierarchies_agree_with_the_reference(seed):
     assert np.all(sol.x >= lb - 1e-9) and np.all(sol.x <= ub + 1e-9)
 
 
+@pytest.mark.parametrize("seed", range(20))
+def test_pinned_bounds_agree_with_the_general_cascade(seed):
+    A, b, sizes, lb, ub = _draw(seed, pin=True)
+    sol, _ = _solve(A, b, sizes, lb, ub)
+    names = [f"level {i}" for i in range(len(sizes))]
+    cascade = solve_equalities(A, b, sizes, names, lb, ub, backend="cascade")
+    assert sol.status == "optimal"
+    for v, v_ref in zip(sol.level_violations, cascade.level_violations, strict=True):
+        assert abs(v - v_ref) <= TOL * max(1.0, v_ref)
+    assert np.all(sol.x >= lb - 1e-9) and np.all(sol.x <= ub + 1e-9)
+
+
 @pytest.mark.parametrize("seed", [2, 5, 11])
 def test_any_warm_start_gives_the_same_answer(seed):
     A, b, sizes, lb, ub = _draw(seed)
@@ -87,7 +102,7 @@ def test_the_certificate_accepts_the_optimum_and_rejects_the_other_order():
     """The optimum of the levels in the other order meets every bound but is not the
     lexicographic optimum of these levels: the KKT check must say so."""
     for seed in range(40):
-        A, b, sizes, lb, ub = _draw(seed)
+        A, b, sizes, lb, ub = _draw(seed, pin=True)
         if len(sizes) < 2:
             continue
         ends = list(accumulate(sizes))

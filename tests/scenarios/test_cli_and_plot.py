@@ -79,19 +79,21 @@ def test_plot_of_a_run(ball_run, tmp_path):
 
 def test_bench_control_prints_the_table(monkeypatch, capsys, tmp_path):
     canned = {
+        "robot": "jvrc1",
         "nv": 38,
-        "control": {
-            law: {"median_ms": 0.5, "p99_ms": 1.0, "max_ms": 2.0, "cpu_median_ms": 0.5,
-                  "ticks": 10, "rows": 46}
+        "load": 1.0,
+        "control": [
+            {"law": law, "motion": "normal", "median_ms": 0.5, "p99_ms": 1.0, "max_ms": 2.0,
+             "cpu_median_ms": 0.5, "ticks": 10, "rows": 46, "certified": 1.0, "max_gap": 0.0,
+             "median_gap": 0.0}
             for law in ("projected", "hqp")
-        },
+        ],
         "walking": {"median_ms": 0.05, "p99_ms": 0.1, "max_ms": 0.2, "ticks": 10},
-        "budget": {"control_ms": 1.0, "walking_ms": 0.1,
-                   "control_ok": {"projected": True, "hqp": True}, "walking_ok": True},
+        "budget": {"control_ms": 0.2, "walking_ms": 0.02, "walking_ok": True},
     }  # fmt: skip
     monkeypatch.setattr("locoman.control.benchmark.run_benchmark", lambda: canned)
     out = tmp_path / "bench.json"
     assert cli.main(["bench", "control", "--json", str(out)]) == cli.EXIT_OK
     table = capsys.readouterr().out
-    assert "controller projected (46 rows, nv 38)" in table and "pattern generator" in table
+    assert "normal       projected" in table and "pattern generator" in table
     assert json.loads(out.read_text())["budget"]["walking_ok"] is True

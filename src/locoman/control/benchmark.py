@@ -2,124 +2,207 @@
 
 A closed kinematic loop (the commanded configuration becomes the next one) walks 8 steps of
 0.2 m on JVRC-1 with every task of the stack in: feet, CoM, waist, angular momentum, hand (its
-threshold set so that it enters at once), gaze and posture. Each law is timed over the same walk.
-``locoman bench control`` prints `format_table`, with the pattern generator's tick beside it
-(`locoman.walking.tick_time_benchmark`).
+threshold set so that it enters at once), gaze and posture, on two motions:
+
+* ``normal``: the palm target circles 10 cm around a point in reach ahead of the CoM at
+  5 cm/s (relative to the body), and the gaze follows it;
+* ``conflicting``: the target is out of reach (0.5 m beyond the last step, 0.6 m high): the
+  hand level cannot be met, the levels fight and joint velocity limits saturate.
+
+Each law is timed over the same walk: ``projected`` (eq. 11-13), ``hqp`` (the exact cascade,
+the default) and ``hqp-daqp`` (DAQP's hierarchical mode). For the HQP laws every tick's
+problem is solved again by the general cascade (`locoman.hqp.solve_equalities`, untimed), and
+the largest level gap ``(v - v_ref) / max(v_ref, 1e-6)`` over the run is reported with the
+share of ticks the law certified optimal. ``locoman bench control`` prints `format_table`, with
+the pattern generator's tick beside it (`locoman.walking.tick_time_benchmark`).
 """
 
 from __future__ import annotations
 
+import os
 import time
 from dataclasses import asdict, dataclass
 from typing import Any
 
 import numpy as np
 
-from locoman.control.controller import LAWS, WholeBodyController
+from locoman.control.controller import WholeBodyController
+from locoman.control.hqp_law import HqpLaw
 from locoman.control.standing import standing_configuration
+from locoman.hqp import solve_equalities
 from locoman.robots import Robot
 from locoman.walking import Footstep, PatternGenerator, tick_time_benchmark, walk_footsteps
 
-BUDGET_CONTROL_MS = 1.0  # median controller tick, full stack
-BUDGET_WALK_MS = 0.1  # median pattern-generator tick
+BUDGET_CONTROL_MS = 0.20  # median controller tick, full stack (issue 18)
+BUDGET_WALK_MS = 0.02  # median pattern-generator tick
+MOTIONS = ("normal", "conflicting")
+LAWS = {
+    "projected": ("projected", "cascade"),
+    "hqp": ("hqp", "cascade"),
+    "hqp-daqp": ("hqp", "daqp"),
+}
+"""Benchmark name -> (controller law, HQP backend)."""
+CIRCLE = np.array([0.30, -0.22, -0.05])  # centre of the normal motion's target from the CoM [m]
+RADIUS, SPEED = 0.10, 0.05  # [m], [m/s]
 
 
 @dataclass(frozen=True)
 class ControlTimes:
-    """Wall-clock cost of one controller tick [ms] over a walk.
+    """Wall-clock cost of one controller tick [ms] over a walk, and the law's priorities.
 
     Attributes:
-        law: the resolution law.
+        law: the benchmark's law name (`LAWS`). motion: ``normal`` or ``conflicting``.
         median_ms, p99_ms, max_ms: wall time of one tick (`track` + `step`).
-        cpu_median_ms: median CPU time of the thread in one tick (what the tick costs when
-            other processes share the cores).
-        ticks: number of ticks timed.
-        rows: rows of the stack (all levels) in a tick.
+        cpu_median_ms: median CPU time of the thread in one tick.
+        ticks: number of ticks timed. rows: rows of the stack (all levels) in a tick.
+        certified: share of ticks the law returned as the proven lexicographic optimum
+            (nan for the projected law).
+        max_gap, median_gap: largest and median over the ticks of the largest level gap
+            against the general cascade (nan for the projected law).
     """
 
     law: str
+    motion: str
     median_ms: float
     p99_ms: float
     max_ms: float
     cpu_median_ms: float
     ticks: int
     rows: int
+    certified: float
+    max_gap: float
+    median_gap: float
 
 
 def control_tick_benchmark(
-    robot: Robot, *, law: str, steps: int = 8, stride: float = 0.2, zc: float = 0.78
+    robot: Robot,
+    *,
+    law: str,
+    motion: str = "conflicting",
+    steps: int = 8,
+    stride: float = 0.2,
+    zc: float = 0.78,
+    check: bool = True,
 ) -> ControlTimes:
-    """Time every tick of the full stack with ``law`` on a walk of ``steps`` of ``stride`` [m]
-    at CoM height ``zc`` [m]."""
+    """Time every tick of the full stack with ``law`` (a `LAWS` name) on ``motion`` during a
+    walk of ``steps`` of ``stride`` [m] at CoM height ``zc`` [m]; ``check``: compare each HQP
+    tick with the general cascade (untimed)."""
     left, right = Footstep("left", 0.0, 0.096), Footstep("right", 0.0, -0.096)
     q = standing_configuration(robot, robot.half_sitting(), com=np.array([0.0, 0.0, zc]))
     generator = PatternGenerator(
         left, right, zc=zc, steps=walk_footsteps(left, right, steps, dx=stride)
     )
-    controller = WholeBodyController(robot, law=law, posture_threshold=1e3)
+    kind, backend = LAWS[law]
+    controller = WholeBodyController(robot, law=kind, backend=backend, posture_threshold=1e3)
     controller.set_posture(q)
-    target = np.array([steps * stride + 0.5, -0.2, 0.6])
-    controller.set_gaze_target(target)
-    controller.set_hand_target(target)
+    far = np.array([steps * stride + 0.5, -0.2, 0.6])
     ticks: list[float] = []
     cpu: list[float] = []
+    gaps: list[float] = []
+    certified = 0
     while not generator.finished:
         sample = generator.sample()
+        target = far if motion == "conflicting" else _circle(sample.com, sample.t)
         start, start_cpu = time.perf_counter(), time.thread_time()
+        controller.set_gaze_target(target)
+        controller.set_hand_target(target)
         controller.track(sample)
         q = controller.step(q).q_des
         ticks.append(time.perf_counter() - start)
         cpu.append(time.thread_time() - start_cpu)
+        if isinstance(controller.law, HqpLaw) and controller.law.solution is not None:
+            certified += controller.law.solution.optimal
+            if check:
+                gaps.append(_gap(controller.law))
         generator.tick()
     ms = np.array(ticks) * 1e3
+    hqp = isinstance(controller.law, HqpLaw)
     return ControlTimes(
         law=law,
+        motion=motion,
         median_ms=float(np.median(ms)),
         p99_ms=float(np.percentile(ms, 99)),
         max_ms=float(np.max(ms)),
         cpu_median_ms=float(np.median(cpu)) * 1e3,
         ticks=int(ms.size),
         rows=sum(e.error.size for level in controller.levels for e in level.tasks),
+        certified=certified / ms.size if hqp else float("nan"),
+        max_gap=float(np.max(gaps)) if gaps else float("nan"),
+        median_gap=float(np.median(gaps)) if gaps else float("nan"),
+    )
+
+
+def _circle(com: np.ndarray, t: float) -> np.ndarray:
+    """The normal motion's target at time t [s]: on a circle in the y-z plane ahead of the
+    CoM, at ``SPEED`` [m/s]."""
+    angle = SPEED / RADIUS * t
+    return com + CIRCLE + RADIUS * np.array([0.0, np.cos(angle), np.sin(angle)])
+
+
+def _gap(law: HqpLaw) -> float:
+    """The largest level gap of the law's last solution against the general cascade."""
+    J, rate, sizes, names, lb, ub = law.problem
+    reference = solve_equalities(J, rate, sizes, names, lb, ub, backend="cascade")
+    solution = law.solution
+    if solution is None:
+        return float("nan")
+    return max(
+        (v - r) / max(r, 1e-6)
+        for v, r in zip(solution.level_violations, reference.level_violations, strict=True)
     )
 
 
 def run_benchmark() -> dict[str, Any]:
-    """Controller ticks of every law and the pattern generator's tick, with the budgets."""
+    """Controller ticks of every law on both motions and the pattern generator's tick, with
+    the budgets and the load."""
+    load = os.getloadavg()[0]
     robot = Robot()
-    laws = {law: asdict(control_tick_benchmark(robot, law=law)) for law in LAWS}
+    runs = [
+        asdict(control_tick_benchmark(robot, law=law, motion=motion))
+        for motion in MOTIONS
+        for law in LAWS
+    ]
     walk = asdict(tick_time_benchmark())
     return {
         "robot": robot.description.name,
         "nv": robot.nv,
-        "control": laws,
+        "load": load,
+        "control": runs,
         "walking": walk,
         "budget": {
             "control_ms": BUDGET_CONTROL_MS,
             "walking_ms": BUDGET_WALK_MS,
-            "control_ok": {law: t["median_ms"] <= BUDGET_CONTROL_MS for law, t in laws.items()},
             "walking_ok": walk["median_ms"] <= BUDGET_WALK_MS,
         },
     }
 
 
 def format_table(result: dict[str, Any]) -> str:
-    """The benchmark as a text table: median, p99 and max per tick, and the budgets."""
+    """The benchmark as a text table: per motion and law the median, p99 and max tick, the
+    share certified and the largest level gap; then the pattern generator's tick."""
     budget = result["budget"]
     lines = [
-        f"{'tick':<38} {'median':>9} {'p99':>9} {'max':>9} {'cpu med':>9} {'ticks':>6}  budget",
-        f"{'':<38} {'[ms]':>9} {'[ms]':>9} {'[ms]':>9} {'[ms]':>9}",
+        f"controller tick, {result['robot']} (nv {result['nv']}), load {result['load']:.2f}",
+        f"{'motion':<12} {'law':<10} {'median':>8} {'p99':>8} {'max':>8} {'cpu med':>8} "
+        f"{'ticks':>6} {'certified':>9} {'max gap':>9} {'med gap':>9}  budget",
+        f"{'':<12} {'':<10} {'[ms]':>8} {'[ms]':>8} {'[ms]':>8} {'[ms]':>8}",
     ]
-    for law, t in result["control"].items():
-        ok = "OK" if budget["control_ok"][law] else "MISSED"
-        name = f"controller {law} ({t['rows']} rows, nv {result['nv']})"
+    for t in result["control"]:
+        ok = "OK" if t["median_ms"] <= budget["control_ms"] else "MISSED"
         lines.append(
-            f"{name:<38} {t['median_ms']:9.3f} {t['p99_ms']:9.3f} {t['max_ms']:9.3f} "
-            f"{t['cpu_median_ms']:9.3f} {t['ticks']:6d}  <= {budget['control_ms']} ms median: {ok}"
+            f"{t['motion']:<12} {t['law']:<10} {t['median_ms']:8.3f} {t['p99_ms']:8.3f} "
+            f"{t['max_ms']:8.3f} {t['cpu_median_ms']:8.3f} {t['ticks']:6d} "
+            f"{_share(t['certified']):>9} {t['max_gap']:9.2g} {t['median_gap']:9.2g}"
+            f"  <= {budget['control_ms']} ms median: {ok}"
         )
     w = result["walking"]
     ok = "OK" if budget["walking_ok"] else "MISSED"
     lines.append(
-        f"{'pattern generator':<38} {w['median_ms']:9.3f} {w['p99_ms']:9.3f} {w['max_ms']:9.3f} "
-        f"{'':>9} {w['ticks']:6d}  <= {budget['walking_ms']} ms median: {ok}"
+        f"{'pattern generator tick':<23} {w['median_ms']:8.4f} {w['p99_ms']:8.3f} "
+        f"{w['max_ms']:8.3f} {'':>8} {w['ticks']:6d}  <= {budget['walking_ms']} ms median: {ok}"
     )
     return "\n".join(lines)
+
+
+def _share(value: float) -> str:
+    return "-" if np.isnan(value) else f"{100 * value:.1f} %"

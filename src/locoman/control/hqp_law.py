@@ -35,13 +35,12 @@ class HqpLaw:
             a joint early and gently (a joint stopped at once by its limit makes the momentum,
             so the ZMP, jump).
         velocity_scale: multiple of the URDF velocity limits allowed (> 0).
-        backend: HQP backend (`locoman.hqp.solve`); DAQP's hierarchical mode by default. On
-            the controller's problems (strict equality levels under bounds, 38 variables) the
-            exact cascade costs about 2.5 ms median on the benchmark walk of `bench control`
-            (an unreachable hand, many bounds active; DAQP 0.12 ms) and 0.35 ms on the
-            kinematic ball run (DAQP 0.2 ms): over the 1 ms tick budget. DAQP's answers are
-            then not always the lexicographic optimum (on the benchmark walk the hand level is
-            left about 4 % above its optimum, median; on the ball run within 1e-5).
+        backend: ``"cascade"`` (default): the exact lexicographic optimum, by
+            `locoman.hqp.bounded.solve_bounded` warm started from the last two ticks' working
+            sets and certified by its KKT check (the general cascade if that fails); any
+            other `locoman.hqp` backend by name, e.g. ``"daqp"`` (DAQP's hierarchical mode:
+            faster, but its answers are not always the lexicographic optimum, see
+            docs/control.md).
     """
 
     name = "hqp"
@@ -72,7 +71,9 @@ class HqpLaw:
         self._free = np.full(robot.nv, -np.inf)  # lower bounds before the joints' are set
         self._warm: tuple[WorkingSet, ...] = ()  # the last two ticks' working sets
         self._x: np.ndarray | None = None
-        self.solution: HqpSolution | None = None
+        self.solution: HqpSolution | None = None  # the last tick's, and its problem:
+        self.problem: tuple[np.ndarray, np.ndarray, list[int], list[str], np.ndarray, np.ndarray]
+        self.problem = (np.zeros((0, robot.nv)), np.zeros(0), [], [], self._free, -self._free)
 
     def bounds(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(nv,) bounds on ``v`` at ``q`` [m/s, rad/s]; the free flyer's are infinite."""
@@ -92,10 +93,13 @@ class HqpLaw:
         rate = np.concatenate([lv.rate for lv in active])
         sizes, names = [lv.size for lv in active], [lv.name for lv in active]
         lb, ub = self.bounds(q)
+        self.problem = (J, rate, sizes, names, lb, ub)
         if self.backend != "cascade" or not (np.isfinite(J).all() and np.isfinite(rate).all()):
             self.solution = solve_equalities(J, rate, sizes, names, lb, ub, backend=self.backend)
             return self.solution.x
-        self.solution, work = solve_bounded(J, rate, sizes, names, lb, ub, warm=self._warm, x0=self._x)
+        self.solution, work = solve_bounded(
+            J, rate, sizes, names, lb, ub, warm=self._warm, x0=self._x
+        )
         self._warm = (work, *self._warm[:1])
         self._x = self.solution.x
         return self._x

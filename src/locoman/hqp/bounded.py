@@ -33,6 +33,7 @@ Tolerances: a bound is met within ``FEAS_TOL * (1 + |side|)``; stationarity with
 from __future__ import annotations
 
 import time
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from itertools import accumulate
 
@@ -89,6 +90,7 @@ def certify(
     x: FloatArray,
     work: WorkingSet,
     pinned: NDArray[np.bool_],
+    bases: dict[int, FloatArray] | None = None,
 ) -> Verdict:
     """Check the KKT conditions of every level at x (see the module docstring).
 
@@ -97,8 +99,8 @@ def certify(
         x: (n,) the point, within the bounds, with the working set's entries on their sides.
         work: the bounds active at x.
         pinned: (w,) True for a bound of W with ``lb == ub`` (its multiplier is free).
+        bases: known bases of ``null(A_{<i})`` by level (`target`'s with nothing held).
     """
-    n = A.shape[1]
     N: FloatArray | None = None  # null(A_{<i}): from the first level that needs it on
     start = 0
     for i, end in enumerate([*ends, -1]):
@@ -109,6 +111,8 @@ def certify(
         else:
             rows = A[start:end]
             g = rows.T @ (rows @ x - b[start:end])
+        if bases is not None and i in bases:
+            N = bases[i]
         scale = float(np.abs(g).max()) if g.size else 0.0
         if scale > EXACT_TOL:
             if N is None:  # one QR of the levels above
@@ -116,7 +120,7 @@ def certify(
             release = _stationary(N, g, scale, work, pinned) if N.shape[1] else None
             if release is not None:
                 return Verdict(False, i, release)
-        if end >= 0 and N is not None:
+        if end >= 0 and N is not None and not (bases is not None and i + 1 in bases):
             space = _RowSpace(rows @ N)
             N = space.rotate(N)[:, space.rank :]
         start = max(end, start)
@@ -155,10 +159,17 @@ def _stationary(
 
 
 def target(
-    A: FloatArray, b: FloatArray, ends: list[int], x: FloatArray, held: NDArray[np.bool_]
+    A: FloatArray,
+    b: FloatArray,
+    ends: list[int],
+    x: FloatArray,
+    held: NDArray[np.bool_],
+    bases: dict[int, FloatArray] | None = None,
 ) -> FloatArray:
     """``t(W)``: the lexicographic minimum-norm optimum of the levels with the ``held``
-    variables (n,) kept at their values in x (n,) and the others free, no bound."""
+    variables (n,) kept at their values in x (n,) and the others free, no bound. ``bases``
+    receives the null-space bases of the free variables met on the way: key i, the basis of
+    ``null(A_{<i})`` (``len(ends)``: of every level); nothing held, these are `certify`'s."""
     free = ~held
     AF = A[:, free]
     rhs = b - A[:, held] @ x[held]
@@ -168,6 +179,8 @@ def target(
     bounds = list(zip([0, *ends[:-1]], ends, strict=True))
     i = 0
     while i < len(bounds) and Z.shape[1] > 0:
+        if bases is not None:
+            bases[i] = Z
         k = Z.shape[1]
         j, rows = i, 0  # the run of levels from i whose rows fit in the freedom left
         while j < len(bounds) and rows + bounds[j][1] - bounds[j][0] <= k:
@@ -188,9 +201,9 @@ def target(
         M = AF[start:end] @ Z
         r = rhs[start:end] - AF[start:end] @ xf
         if M.shape[0] >= k:
-            dz = _tall_solve(M, r)
-            if dz is not None:  # full column rank: no freedom left
-                xf = xf + Z @ dz
+            tall = _tall_solve(M, r)
+            if tall is not None:  # full column rank: no freedom left
+                xf = xf + Z @ tall
                 Z = Z[:, :0]
                 break
         space = _RowSpace(M)
@@ -199,6 +212,8 @@ def target(
         ZQ = space.rotate(Z)
         xf = xf + ZQ[:, : space.rank] @ space.coefficients(r)
         Z = ZQ[:, space.rank :]
+    if bases is not None:
+        bases[len(bounds) if i == len(bounds) else i] = Z
     if Z.shape[1]:
         xf = xf - Z @ (Z.T @ xf)
     out = x.copy()
@@ -226,11 +241,12 @@ def active_set(
     *,
     work: WorkingSet,
     x0: FloatArray | None,
-    alternative: WorkingSet | None = None,
+    alternatives: Sequence[Callable[[], WorkingSet | None]] = (),
 ) -> BoundedResult:
     """The primal active set of the module docstring from the working set ``work`` and the
     point ``x0`` (clipped into the bounds; zero if None). When ``work``'s target is not the
-    optimum, the target of ``alternative`` (another likely working set) is tried at once."""
+    optimum, the working sets that ``alternatives`` propose (other likely ones) are tried at
+    once, in turn, before the one-bound-at-a-time steps."""
     n = A.shape[1]
     work = _finite(work, lb, ub)
     held = np.zeros(n, dtype=bool)
@@ -240,17 +256,18 @@ def active_set(
     np.clip(x, lb, ub, out=x)
     x[held] = np.where(upper[held], ub[held], lb[held])
     for rounds in range(1, MAX_ROUNDS + 1):
-        t = target(A, b, ends, x, held)
+        bases: dict[int, FloatArray] | None = None if held.any() else {}
+        t = target(A, b, ends, x, held, bases)
         d = t - x
         with np.errstate(divide="ignore", invalid="ignore"):
             ratio = np.where(d > 0.0, (ub - x) / d, np.where(d < 0.0, (lb - x) / d, np.inf))
         ratio[held | (np.abs(d) <= 1e-15 * (1.0 + np.abs(x)))] = np.inf
         block = int(np.argmin(ratio))
         alpha = float(ratio[block])
-        if alpha < 1.0 and rounds == 1 and alternative is not None:
-            guess = _guess(A, b, ends, lb, ub, alternative)
+        if alpha < 1.0 and rounds == 1:
+            guess = _first_guess(A, b, ends, lb, ub, alternatives)
             if guess is not None:
-                return BoundedResult(guess[0], guess[1], 2, True)
+                return guess
         if alpha < 1.0:  # a bound on the way joins the working set
             x = x + max(alpha, 0.0) * d
             held[block], upper[block] = True, bool(d[block] > 0.0)
@@ -258,13 +275,13 @@ def active_set(
             continue
         x = np.clip(t, lb, ub)
         current = _working(held, upper)
-        verdict = certify(A, b, ends, x, current, lb[current.index] == ub[current.index])
+        verdict = certify(A, b, ends, x, current, lb[current.index] == ub[current.index], bases)
         if verdict.optimal:
             return BoundedResult(x, current, rounds, True)
-        if rounds == 1 and alternative is not None:  # e.g. a working set that flips each tick
-            guess = _guess(A, b, ends, lb, ub, alternative)
+        if rounds == 1:
+            guess = _first_guess(A, b, ends, lb, ub, alternatives)
             if guess is not None:
-                return BoundedResult(guess[0], guess[1], 2, True)
+                return guess
         if verdict.release is None or verdict.release.size == 0:
             return BoundedResult(x, current, rounds, False)
         held[current.index[verdict.release]] = False
@@ -275,6 +292,23 @@ def _working(held: NDArray[np.bool_], upper: NDArray[np.bool_]) -> WorkingSet:
     """The held bounds (n,) and their sides as a working set."""
     index = np.flatnonzero(held)
     return WorkingSet(index, upper[index])
+
+
+def _first_guess(
+    A: FloatArray,
+    b: FloatArray,
+    ends: list[int],
+    lb: FloatArray,
+    ub: FloatArray,
+    alternatives: Sequence[Callable[[], WorkingSet | None]],
+) -> BoundedResult | None:
+    """The first of the proposed working sets whose target is proven optimal, else None."""
+    for tries, propose in enumerate(alternatives, start=2):
+        work = propose()
+        guess = None if work is None else _guess(A, b, ends, lb, ub, work)
+        if guess is not None:
+            return BoundedResult(guess[0], guess[1], tries, True)
+    return None
 
 
 def _guess(
@@ -292,7 +326,11 @@ def _guess(
     if (t > ub + _margin(ub)).any() or (t < lb - _margin(lb)).any():
         return None
     t = np.clip(t, lb, ub)
-    return (t, work) if certify(A, b, ends, t, work, lb[work.index] == ub[work.index]).optimal else None
+    return (
+        (t, work)
+        if certify(A, b, ends, t, work, lb[work.index] == ub[work.index]).optimal
+        else None
+    )
 
 
 def _finite(work: WorkingSet, lb: FloatArray, ub: FloatArray) -> WorkingSet:
@@ -320,14 +358,18 @@ def solve_bounded(
     """The lexicographic optimum of consecutive equality levels of ``A x = b`` (level i the
     next ``sizes[i]`` rows, named ``names[i]``) under ``lb <= x <= ub``, by `active_set` from
     ``warm`` (the last ticks' working sets, latest first: the first is the start, the second
-    the alternative) and ``x0`` (the last tick's x), else by the general cascade; DAQP's hierarchical
+    the first alternative, the bounds active at DAQP's hierarchical answer the next one) and
+    ``x0`` (the last tick's x), else by the general cascade; DAQP's hierarchical
     mode, checked by `certify`, if the cascade fails. Returns the solution and its working
     set (the next warm start). Inputs must be well formed (finite, ``lb <= ub``)."""
     t0 = time.perf_counter()
     ends = list(accumulate(sizes))
     start = warm[0] if warm else WorkingSet.empty()
-    other = warm[1] if len(warm) > 1 else None
-    result = active_set(A, b, ends, lb, ub, work=start, x0=x0, alternative=other)
+    proposals: list[Callable[[], WorkingSet | None]] = []
+    if len(warm) > 1:
+        proposals.append(lambda: warm[1])
+    proposals.append(lambda: _active(solve_daqp_equalities(A, b, sizes, names, lb, ub).x, lb, ub))
+    result = active_set(A, b, ends, lb, ub, work=start, x0=x0, alternatives=proposals)
     x, status, backend = result.x, Status.OPTIMAL, "bounded"
     if not result.optimal:
         levels = equality_levels(A, b, sizes, names)
@@ -337,9 +379,7 @@ def solve_bounded(
             x, backend = solve_daqp_equalities(A, b, sizes, names, lb, ub).x, "daqp"
             if not certify(A, b, ends, x, _active(x, lb, ub), np.zeros(0, bool)).optimal:
                 status = Status.UNCERTIFIED
-    violations = [
-        float(np.sum((A[i:j] @ x - b[i:j]) ** 2)) for i, j in zip([0, *ends[:-1]], ends)
-    ]
+    violations = np.add.reduceat((A @ x - b) ** 2, [0, *ends[:-1]]).tolist()
     solution = HqpSolution(
         x=x,
         level_violations=violations,
