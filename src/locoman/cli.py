@@ -227,7 +227,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
 # -- bench -----------------------------------------------------------------------------------
 BENCHMARKS = {
-    "control": "locoman.control.benchmark",
+    "control": "locoman.bench.contenders",
     "hqp": "locoman.hqp.benchmark",
     "perception": "locoman.perception.benchmark",
     "plan": "locoman.planning.benchmark",

@@ -33,3 +33,13 @@ def test_benchmark_times_every_law_on_both_motions_and_checks_the_hqp_ticks(robo
     assert table[0].startswith("controller tick, jvrc1 (nv 38)")
     assert len(table) == 3 + len(runs) + 1 and table[-1].startswith("pattern generator")
     assert table[3].split()[:2] == ["normal", "projected"]
+
+
+def test_pink_contender_walks_the_same_ticks(robot):
+    from locoman.bench.contenders import pink_ticks
+
+    ours = control_tick_benchmark(robot, law="projected", steps=1, check=False)
+    theirs = pink_ticks(robot, motion="normal", steps=1)
+    assert theirs is not None, "pin-pink is a dev dependency"
+    assert theirs["ticks"] == ours.ticks and theirs["rows"] == ours.rows - 4
+    assert 0 < theirs["median_ms"] <= theirs["p99_ms"] <= theirs["max_ms"]
