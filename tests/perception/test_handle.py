@@ -8,9 +8,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from locoman.bench.stage import BallStage
 from locoman.errors import InvalidInput, RendererUnavailable
 from locoman.perception import BALL, CameraEstimator, TargetModel, TrackStatus, make_estimator
-from locoman.perception.stage import BallStage, camera_poses, gaze_posture
+from locoman.perception.gaze import camera_poses, gaze_posture
 from locoman.planning import FootstepPlanner
 from locoman.robots import Robot
 from locoman.scenarios.door import DoorScenario
@@ -25,13 +26,14 @@ to 2 m its largest error was 1.7 cm (mean 0.4 to 0.7 cm); straight ahead, as her
 OUT_OF_SIGHT = Ball(position=(-3.0, 0.0, 0.1))  # the stage's ball, behind the robot
 
 
-def _stage(door: Door, tmp_path_factory) -> BallStage:
+def _stage(door: Door, tmp_path_factory, without_renderer) -> BallStage:
     try:
         return BallStage(
             ball=OUT_OF_SIGHT, objects=[door], cache_dir=tmp_path_factory.mktemp("cache")
         )
     except RendererUnavailable as e:
-        pytest.skip(f"no headless OpenGL backend can start here: {e}")
+        without_renderer(e)
+        raise
 
 
 @pytest.fixture(scope="module")
@@ -40,8 +42,8 @@ def scenario() -> DoorScenario:
 
 
 @pytest.fixture(scope="module")
-def door_stage(scenario, tmp_path_factory):
-    stage = _stage(scenario.door, tmp_path_factory)
+def door_stage(scenario, tmp_path_factory, without_renderer):
+    stage = _stage(scenario.door, tmp_path_factory, without_renderer)
     yield stage
     stage.close()
 

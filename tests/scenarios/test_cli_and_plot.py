@@ -91,7 +91,7 @@ def test_bench_control_prints_the_table(monkeypatch, capsys, tmp_path):
         "walking": {"median_ms": 0.05, "p99_ms": 0.1, "max_ms": 0.2, "ticks": 10},
         "budget": {"control_ms": 0.2, "walking_ms": 0.02, "walking_ok": True},
     }  # fmt: skip
-    monkeypatch.setattr("locoman.control.benchmark.run_benchmark", lambda: canned)
+    monkeypatch.setattr("locoman.bench.control.run_benchmark", lambda: canned)
     monkeypatch.setattr("locoman.bench.contenders.pink_ticks", lambda robot, motion: None)
     out = tmp_path / "bench.json"
     assert cli.main(["bench", "control", "--json", str(out)]) == cli.EXIT_OK

@@ -1,6 +1,6 @@
 """``locoman bench control`` with contenders: other whole-body IK libraries on the same walk.
 
-`locoman.control.benchmark` times locoman's laws; this adds, in the same process and run,
+`locoman.bench.control` times locoman's laws; this adds, in the same process and run,
 pink (`pin-pink`, weighted tasks, one QP per tick through qpsolvers and DAQP) on the same
 closed kinematic loop, robot, pattern and motions: soles 6D, CoM, waist orientation, palm
 position, upper-body posture, joint position and velocity limits (pink's defaults). pink has
@@ -17,10 +17,10 @@ from typing import Any
 
 import numpy as np
 
+from locoman.bench import control
 from locoman.control import Gains, standing_configuration
-from locoman.control import benchmark as control
+from locoman.geometry import yaw_rotation
 from locoman.robots import Robot
-from locoman.tasks.sole import yaw_rotation
 from locoman.walking import Footstep, PatternGenerator, walk_footsteps
 
 

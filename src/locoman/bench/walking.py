@@ -1,10 +1,11 @@
 """``locoman bench walking``: the pattern generator planning a whole walk, and its online tick.
 
-A 6-step walk of 0.2 m strides on JVRC-1's stance (7 footsteps with the two starting feet), at
+A 6-step walk of 0.2 m strides on JVRC-1's stance (7 footsteps with the closing one), at
 z_c = 0.78 m, 0.7 s single + 0.1 s double support, 200 Hz: `PatternGenerator` built on the
 plan, then `generate_walk` (CoM, ZMP, supports and feet trajectories to the end of the final
 double support). The online tick and the cost of a footstep change come from
-`locoman.walking.tick_time_benchmark` (a 10-step walk, the last step moved at every landing).
+`locoman.bench.walking_tick.tick_time_benchmark` (a 10-step walk, the last step moved at
+every landing).
 """
 
 from __future__ import annotations
@@ -16,13 +17,8 @@ from typing import Any
 
 import numpy as np
 
-from locoman.walking import (
-    Footstep,
-    PatternGenerator,
-    generate_walk,
-    tick_time_benchmark,
-    walk_footsteps,
-)
+from locoman.bench.walking_tick import tick_time_benchmark
+from locoman.walking import Footstep, PatternGenerator, generate_walk, walk_footsteps
 
 BUDGET_WALK_MS = 5.0  # median, a 6-step walk planned
 BUDGET_TICK_MS = 0.02  # median online tick

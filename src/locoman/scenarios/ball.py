@@ -17,12 +17,12 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from locoman.checks import validate_point
 from locoman.errors import InvalidInput, UnknownChoice
 from locoman.robots import SIDES
 from locoman.scenarios.scenario import Scenario
 from locoman.sim.objects import Ball, ObjectState, SceneObject
 from locoman.tasks import DiscObstacle, Obstacle
-from locoman.tasks.hand import validate_point
 
 GRASPS = ("top", "side")
 DEFAULT_CENTER = (2.0, 0.0, 0.10)  # [m]
@@ -81,7 +81,8 @@ class BallScenario(Scenario):
     def footprint(self, position: np.ndarray) -> list[Obstacle]:
         """The disc the ball covers on the ground: a foot that steps on it kicks it away (seen
         in MuJoCo, a replanned last step's toe 4 cm into it)."""
-        return [DiscObstacle(float(position[0]), float(position[1]), self.radius)]
+        label = "the ball (--target)"
+        return [DiscObstacle(float(position[0]), float(position[1]), self.radius, label=label)]
 
     def grasp_point(self, state: ObjectState) -> np.ndarray:
         c = np.asarray(state.position, dtype=float)

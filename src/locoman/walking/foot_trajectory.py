@@ -16,7 +16,7 @@ from typing import TypeVar
 import numpy as np
 from numpy.typing import NDArray
 
-from locoman.walking.footsteps import Footstep
+from locoman.geometry import Footstep
 
 Floats = TypeVar("Floats", float, NDArray[np.float64])
 

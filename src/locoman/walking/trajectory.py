@@ -8,10 +8,10 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from locoman.checks import nonnegative
 from locoman.errors import InvalidInput
-from locoman.walking._checks import nonnegative
+from locoman.geometry import Footstep
 from locoman.walking.foot_trajectory import FootState, swing_arrays
-from locoman.walking.footsteps import Footstep
 from locoman.walking.generator import PatternGenerator, WalkSample
 from locoman.walking.schedule import Phase
 from locoman.walking.stretch import Stretch

@@ -2,7 +2,7 @@
 
 import math
 
-from locoman.control.benchmark import LAWS, MOTIONS, control_tick_benchmark, format_table
+from locoman.bench.control import LAWS, MOTIONS, control_tick_benchmark, format_table
 
 
 def test_benchmark_times_every_law_on_both_motions_and_checks_the_hqp_ticks(robot):

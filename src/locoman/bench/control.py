@@ -14,7 +14,7 @@ the default) and ``hqp-daqp`` (DAQP's hierarchical mode). For the HQP laws every
 problem is solved again by the general cascade (`locoman.hqp.solve_equalities`, untimed), and
 the largest level gap ``(v - v_ref) / max(v_ref, 1e-6)`` over the run is reported with the
 share of ticks the law certified optimal. ``locoman bench control`` prints `format_table`, with
-the pattern generator's tick beside it (`locoman.walking.tick_time_benchmark`).
+the pattern generator's tick beside it (`locoman.bench.walking_tick.tick_time_benchmark`).
 """
 
 from __future__ import annotations
@@ -26,12 +26,13 @@ from typing import Any
 
 import numpy as np
 
+from locoman.bench.walking_tick import tick_time_benchmark
 from locoman.control.controller import WholeBodyController
 from locoman.control.hqp_law import HqpLaw
 from locoman.control.standing import standing_configuration
 from locoman.hqp import solve_equalities
 from locoman.robots import Robot
-from locoman.walking import Footstep, PatternGenerator, tick_time_benchmark, walk_footsteps
+from locoman.walking import Footstep, PatternGenerator, walk_footsteps
 
 BUDGET_CONTROL_MS = 0.20  # median controller tick, full stack (issue 18)
 BUDGET_WALK_MS = 0.02  # median pattern-generator tick
