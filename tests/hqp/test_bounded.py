@@ -122,3 +122,24 @@ def test_the_certificate_accepts_the_optimum_and_rejects_the_other_order():
             assert not certify(A, b, ends, other.x, active, lb[index] == ub[index]).optimal
             return
     pytest.fail("no draw where the other order is worse")
+
+
+def test_when_the_cascade_fails_the_checked_daqp_answer_is_returned(monkeypatch):
+    """The last resort: the active set gives up and the cascade raises; the answer is DAQP's,
+    judged by the certificate (infinite bounds are never active, pinned ones are free)."""
+    from locoman.errors import HqpError
+    from locoman.hqp import bounded
+
+    def give_up(A, b, ends, lb, ub, *, work, x0, alternatives=()):
+        return bounded.BoundedResult(np.clip(np.zeros(A.shape[1]), lb, ub), work, 60, False)
+
+    def fail(*args, **kwargs):
+        raise HqpError("cascade: DAQP failed", backend="cascade")
+
+    monkeypatch.setattr(bounded, "active_set", give_up)
+    monkeypatch.setattr(bounded, "solve_cascade", fail)
+    for seed in range(10):
+        A, b, sizes, lb, ub = _draw(seed, pin=True)
+        sol, work = _solve(A, b, sizes, lb, ub)
+        assert sol.backend == "daqp" and sol.status in ("optimal", "uncertified")
+        assert np.isfinite(np.where(work.upper, ub[work.index], lb[work.index])).all()

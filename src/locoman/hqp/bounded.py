@@ -42,18 +42,22 @@ from numpy.typing import NDArray
 from scipy.optimize import nnls
 
 from locoman.errors import HqpError
-from locoman.hqp.cascade import _dormqr, _exact_step, _RowSpace, _tall_solve, solve_cascade
+from locoman.hqp.cascade import (
+    DUAL_TOL,
+    IntArray,
+    _dormqr,
+    _exact_step,
+    _margin,
+    _RowSpace,
+    _tall_solve,
+    solve_cascade,
+)
 from locoman.hqp.daqp_native import solve_daqp_equalities
-from locoman.hqp.level import equality_levels
+from locoman.hqp.level import FloatArray, equality_levels
 from locoman.hqp.solution import HqpSolution, LevelInfo, Status
 from locoman.hqp.validate import validate_problem
 
-FloatArray = NDArray[np.float64]
-IntArray = NDArray[np.intp]
-
-FEAS_TOL = 1e-9
 STATIONARITY_TOL = 1e-7
-DUAL_TOL = 1e-9
 EXACT_TOL = 1e-12
 MAX_ROUNDS = 60
 
@@ -339,11 +343,6 @@ def _finite(work: WorkingSet, lb: FloatArray, ub: FloatArray) -> WorkingSet:
     return WorkingSet(work.index[keep], work.upper[keep])
 
 
-def _margin(side: FloatArray) -> FloatArray:
-    """``FEAS_TOL * (1 + |side|)`` (n,)."""
-    return FEAS_TOL * (1.0 + np.abs(side))
-
-
 def solve_bounded(
     A: FloatArray,
     b: FloatArray,
@@ -377,7 +376,9 @@ def solve_bounded(
             x, backend = solve_cascade(validate_problem(levels, lb, ub), result.x).x, "cascade"
         except HqpError:
             x, backend = solve_daqp_equalities(A, b, sizes, names, lb, ub).x, "daqp"
-            if not certify(A, b, ends, x, _active(x, lb, ub), np.zeros(0, bool)).optimal:
+            active = _active(x, lb, ub)
+            pinned = lb[active.index] == ub[active.index]
+            if not certify(A, b, ends, x, active, pinned).optimal:
                 status = Status.UNCERTIFIED
     violations = np.add.reduceat((A @ x - b) ** 2, [0, *ends[:-1]]).tolist()
     solution = HqpSolution(
@@ -397,7 +398,8 @@ def solve_bounded(
 
 def _active(x: FloatArray, lb: FloatArray, ub: FloatArray) -> WorkingSet:
     """The bounds x (n,) sits on (within ``FEAS_TOL``), as a working set."""
-    at_up = ub - x <= FEAS_TOL * (1.0 + np.abs(ub))
-    at_lo = (x - lb <= FEAS_TOL * (1.0 + np.abs(lb))) & ~at_up
+    with np.errstate(invalid="ignore"):  # inf - inf: never active
+        at_up = np.isfinite(ub) & (ub - x <= _margin(ub))
+        at_lo = np.isfinite(lb) & (x - lb <= _margin(lb)) & ~at_up
     index = np.flatnonzero(at_up | at_lo)
     return WorkingSet(index, at_up[index])
