@@ -97,8 +97,17 @@ class HqpLaw:
         if self.backend != "cascade" or not (np.isfinite(J).all() and np.isfinite(rate).all()):
             self.solution = solve_equalities(J, rate, sizes, names, lb, ub, backend=self.backend)
             return self.solution.x
+        last = self.solution
         self.solution, work = solve_bounded(
-            J, rate, sizes, names, lb, ub, warm=self._warm, x0=self._x
+            J,
+            rate,
+            sizes,
+            names,
+            lb,
+            ub,
+            warm=self._warm,
+            x0=self._x,
+            daqp_first=last is not None and last.iterations > 1,  # the working set moves
         )
         self._warm = (work, *self._warm[:1])
         self._x = self.solution.x

@@ -35,6 +35,7 @@ from __future__ import annotations
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from functools import partial
 from itertools import accumulate
 
 import numpy as np
@@ -353,22 +354,26 @@ def solve_bounded(
     *,
     warm: tuple[WorkingSet, ...] = (),
     x0: FloatArray | None = None,
+    daqp_first: bool = False,
 ) -> tuple[HqpSolution, WorkingSet]:
     """The lexicographic optimum of consecutive equality levels of ``A x = b`` (level i the
     next ``sizes[i]`` rows, named ``names[i]``) under ``lb <= x <= ub``, by `active_set` from
-    ``warm`` (the last ticks' working sets, latest first: the first is the start, the second
-    the first alternative, the bounds active at DAQP's hierarchical answer the next one) and
-    ``x0`` (the last tick's x), else by the general cascade; DAQP's hierarchical
-    mode, checked by `certify`, if the cascade fails. Returns the solution and its working
-    set (the next warm start). Inputs must be well formed (finite, ``lb <= ub``)."""
+    the working sets ``warm`` (the last ticks', latest first) and the bounds active at DAQP's
+    hierarchical answer, tried in turn as starts (DAQP's first when ``daqp_first``: when the
+    working set changes from tick to tick it is most often right), with ``x0`` (the last
+    tick's x); else by the general cascade; DAQP's hierarchical mode, checked by `certify`, if
+    the cascade fails. Returns the solution and its working set (the next warm start). Inputs
+    must be well formed (finite, ``lb <= ub``)."""
     t0 = time.perf_counter()
     ends = list(accumulate(sizes))
-    start = warm[0] if warm else WorkingSet.empty()
-    proposals: list[Callable[[], WorkingSet | None]] = []
-    if len(warm) > 1:
-        proposals.append(lambda: warm[1])
-    proposals.append(lambda: _active(solve_daqp_equalities(A, b, sizes, names, lb, ub).x, lb, ub))
-    result = active_set(A, b, ends, lb, ub, work=start, x0=x0, alternatives=proposals)
+
+    def daqp() -> WorkingSet:
+        return _active(solve_daqp_equalities(A, b, sizes, names, lb, ub).x, lb, ub)
+
+    starts: list[Callable[[], WorkingSet | None]] = [partial(_given, w) for w in warm[:2]]
+    starts.insert(0 if daqp_first else len(starts), daqp)
+    first = starts[0]() or WorkingSet.empty()
+    result = active_set(A, b, ends, lb, ub, work=first, x0=x0, alternatives=starts[1:])
     x, status, backend = result.x, Status.OPTIMAL, "bounded"
     if not result.optimal:
         levels = equality_levels(A, b, sizes, names)
@@ -394,6 +399,11 @@ def solve_bounded(
         iterations=result.rounds,
     )
     return solution, (result.work if result.optimal else _active(x, lb, ub))
+
+
+def _given(work: WorkingSet) -> WorkingSet:
+    """``work`` (a start proposed as is)."""
+    return work
 
 
 def _active(x: FloatArray, lb: FloatArray, ub: FloatArray) -> WorkingSet:
