@@ -28,12 +28,13 @@ class Benchmark(NamedTuple):
 
 
 BENCHMARKS = {
-    "control": Benchmark("locoman.bench.control", None),
+    "control": Benchmark("locoman.bench.contenders", None),
     "hqp": Benchmark("locoman.bench.hqp", "repeats"),
     "perception": Benchmark("locoman.bench.perception", "trials"),
     "plan": Benchmark("locoman.bench.plan", "repeats"),
     "replan": Benchmark("locoman.bench.replan", "trials"),
     "scenarios": Benchmark("locoman.bench.scenarios", None),
+    "walking": Benchmark("locoman.bench.walking", "trials"),
 }
 
 
