@@ -295,6 +295,9 @@ def build_parser() -> argparse.ArgumentParser:
     _add_plan(sub)
     _add_run(sub)
     _add_bench(sub)
+    from locoman.viewer import command as view
+
+    view.add_parser(sub).set_defaults(handler=view.run)
     return parser
 
 

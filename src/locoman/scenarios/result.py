@@ -49,6 +49,10 @@ class Replan:
         }
 
 
+CONFIGURATION_RATE = 25.0
+"""[Hz] configurations per second of simulated time kept in a run's JSON (`Trace.configurations`)."""
+
+
 @dataclass
 class Trace:
     """Samples of a run, one per control period, all of the same length n.
@@ -71,6 +75,8 @@ class Trace:
         posture_error: (n,) norm of the posture task's error [rad].
         hand_active: (n,) whether the hand task was in the stack.
         joint_margin: (n,) smallest distance of a joint to its limits, negative outside [rad].
+        q: (n, nq) configuration of the simulated robot (Pinocchio's, free flyer first).
+        joint_names: the names of ``q``'s joints (Pinocchio order, free flyer first).
     """
 
     t: np.ndarray
@@ -87,19 +93,39 @@ class Trace:
     posture_error: np.ndarray
     hand_active: np.ndarray
     joint_margin: np.ndarray
+    q: np.ndarray
+    joint_names: list[str] = field(default_factory=list)
 
     def __len__(self) -> int:
         return int(self.t.size)
 
     def to_dict(self) -> dict[str, Any]:
-        """Plain lists; NaN and inf become None (JSON has neither)."""
+        """Plain lists; NaN and inf become None (JSON has neither); without the configurations
+        (`configurations`)."""
         out: dict[str, Any] = {}
         for name, value in vars(self).items():
+            if name in ("q", "joint_names"):
+                continue
             if isinstance(value, np.ndarray):
                 out[name] = _plain(value.tolist())
             else:
                 out[name] = list(value)
         return out
+
+
+    def configurations(self, *, rate: float = CONFIGURATION_RATE) -> dict[str, Any]:
+        """The configurations decimated to at most ``rate`` samples per second [Hz] (every
+        ``every``-th sample, the first included): ``{joint_names, every, t, q}``."""
+        n = len(self)
+        dt = float(self.t[1] - self.t[0]) if n > 1 else 1.0
+        every = max(1, math.ceil(1.0 / (rate * dt) - 1e-9))
+        picked = np.arange(0, n, every)
+        return {
+            "joint_names": list(self.joint_names),
+            "every": every,
+            "t": self.t[picked].tolist(),
+            "q": self.q[picked].tolist(),
+        }
 
 
 def _plain(value: Any) -> Any:
@@ -198,4 +224,5 @@ class RunResult:
             "grasped": self.grasped,
             "measured": {name: _plain(v) for name, v in self.measured.items()},
             "trace": self.trace.to_dict(),
+            "configurations": self.trace.configurations(),
         }

@@ -145,7 +145,9 @@ class _Recorder:
         self.robot = robot
         self.data = robot.model.createData()  # the controller owns robot.data
         self.soles = {side: robot.frame_id(robot.sole_frame(side)) for side in SIDES}
-        self.rows: dict[str, list] = {name: [] for name in Trace.__dataclass_fields__}
+        self.rows: dict[str, list] = {
+            name: [] for name in Trace.__dataclass_fields__ if name != "joint_names"
+        }
 
     def palm(self, q: np.ndarray, hand: str) -> np.ndarray:
         """(3,) world position of the ``hand``'s palm point at ``q`` (`palm_point`) [m]."""
@@ -194,6 +196,7 @@ class _Recorder:
         r["joint_margin"].append(
             float(min(np.min(joints - robot.lower_limits), np.min(robot.upper_limits - joints)))
         )
+        r["q"].append(np.array(q, dtype=float))
 
     def trace(self) -> Trace:
         r = self.rows
@@ -206,7 +209,8 @@ class _Recorder:
             arrays[name] = arrays[name].reshape(-1, width)
         for name in ("left_sole", "right_sole"):
             arrays[name] = arrays[name].reshape(-1, 3)
-        return Trace(support=list(r["support"]), **arrays)
+        arrays["q"] = arrays["q"].reshape(-1, self.robot.nq)
+        return Trace(support=list(r["support"]), joint_names=self.robot.joint_names, **arrays)
 
 
 def run(

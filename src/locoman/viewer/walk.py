@@ -1,0 +1,210 @@
+"""Walk: a scenario run (`locoman.scenarios.run`, the loop of ``locoman run``) played in the
+kinematic simulator at real time, in a thread of its own.
+
+The viewer acts as the world: the run is `run` itself, observed after every control period
+(its ``observer``). There the player moves the target object where the user put it (the run's
+perception sees it move and its replanner replans, the step in flight locked: Algorithm 2),
+paces simulated time to the wall clock times ``speed``, holds while paused (or lets ``step``
+seconds through), and hands a `WalkFrame` to ``on_frame`` at ``frame_rate``.
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from locoman.errors import LocomanError
+from locoman.robots import Robot
+from locoman.scenarios import RunResult, RunSettings, Scenario, make_simulator, run
+from locoman.sim.object_motion import set_object_state
+from locoman.sim.protocol import Simulator
+from locoman.walking import Footstep as WalkFootstep
+
+
+@dataclass(frozen=True)
+class WalkFrame:
+    """What the viewer draws of the walk at one instant.
+
+    Attributes:
+        t: simulated time [s].
+        q: (nq,) the simulated robot's configuration.
+        footprints: the feet's last footprints (left, right), then the steps not landed, the
+            first of them locked (the swing foot's).
+        com: (3,) centre of mass [m]. zmp: (2,) measured ZMP [m] (NaN where none).
+        real_time_factor: simulated over wall time since the last (re)start of the clock.
+    """
+
+    t: float
+    q: np.ndarray
+    footprints: tuple[WalkFootstep, ...]
+    com: np.ndarray
+    zmp: np.ndarray
+    real_time_factor: float
+
+
+class _Stop(Exception):
+    """Raised inside the run's observer to end a run the user reset."""
+
+
+class WalkPlayer:
+    """Plays runs of a scenario, one at a time.
+
+    Args:
+        robot: the robot.
+        on_frame: called from the run's thread with each `WalkFrame`.
+        on_end: called from the run's thread with the `RunResult` (None after a reset) and a
+            one-line reason ("" on success).
+        settings: how to run (`RunSettings()` when None).
+        frame_rate: frames handed to ``on_frame`` per second of wall time [Hz].
+    """
+
+    def __init__(
+        self,
+        robot: Robot,
+        *,
+        on_frame: Callable[[WalkFrame], None],
+        on_end: Callable[[RunResult | None, str], None],
+        settings: RunSettings | None = None,
+        frame_rate: float = 30.0,
+    ):
+        self.robot = robot
+        self.data = robot.model.createData()
+        self.on_frame = on_frame
+        self.on_end = on_end
+        self.settings = RunSettings() if settings is None else settings
+        self.frame_period = 1.0 / frame_rate
+        self.speed = 1.0
+        self.paused = False
+        self._cv = threading.Condition()
+        self._thread: threading.Thread | None = None
+        self._stop = False
+        self._until = 0.0  # while paused, simulated time may run up to here [s]
+        self._move: np.ndarray | None = None
+        self._sim: Simulator | None = None
+        self._scenario: Scenario | None = None
+        self._clock = (0.0, 0.0)  # (simulated, wall) time the pacing counts from [s]
+        self._last_frame = -np.inf
+
+    @property
+    def running(self) -> bool:
+        """Whether a run is playing (or paused)."""
+        return self._thread is not None and self._thread.is_alive()
+
+    def start(self, scenario: Scenario, *, replan: str) -> None:
+        """Play a run of ``scenario`` with the replanning strategy ``replan``."""
+        self.reset()
+        simulator = make_simulator("kinematic", self.robot, scenario)
+        self._sim, self._scenario = simulator, scenario
+        self._stop, self.paused, self._move = False, False, None
+        self._clock = (0.0, time.perf_counter())
+        self._last_frame = -np.inf
+
+        def play() -> None:
+            try:
+                result = run(
+                    scenario,
+                    simulator,
+                    sim_name="kinematic",
+                    replan=replan,
+                    settings=self.settings,
+                    observer=self._observe,
+                )
+            except _Stop:
+                self.on_end(None, "reset")
+            except LocomanError as e:
+                self.on_end(None, str(e))
+            else:
+                self.on_end(result, result.reason)
+
+        self._thread = threading.Thread(target=play, name="locoman-walk", daemon=True)
+        self._thread.start()
+
+    def move_target(self, position: Sequence[float] | np.ndarray) -> None:
+        """Put the target object at ``position`` (3,) [m] at the run's next control period."""
+        with self._cv:
+            self._move = np.array(position, dtype=float)
+
+    def pause(self) -> None:
+        """Hold the run at its current control period."""
+        with self._cv:
+            self.paused = True
+            self._until = self._sim.time if self._sim is not None else 0.0
+
+    def resume(self) -> None:
+        """Play on at ``speed``."""
+        with self._cv:
+            self.paused = False
+            self._restart_clock()
+            self._cv.notify_all()
+
+    def step(self, seconds: float = 0.1) -> None:
+        """While paused, let ``seconds`` [s] of simulated time through."""
+        with self._cv:
+            self._until += seconds
+            self._cv.notify_all()
+
+    def set_speed(self, speed: float) -> None:
+        """Play at ``speed`` times real time (> 0; inf: as fast as the loop runs)."""
+        if not speed > 0:
+            raise ValueError(f"speed must be > 0, got {speed}")
+        with self._cv:
+            self.speed = float(speed)
+            self._restart_clock()
+
+    def reset(self) -> None:
+        """End the current run (if any) and wait for its thread."""
+        thread = self._thread
+        if thread is None:
+            return
+        with self._cv:
+            self._stop = True
+            self._cv.notify_all()
+        thread.join()
+        self._thread = None
+
+    # -- inside the run's loop ---------------------------------------------------------------
+    def _restart_clock(self) -> None:
+        t = self._sim.time if self._sim is not None else 0.0
+        self._clock = (t, time.perf_counter())
+
+    def _observe(self, footprints: Sequence[WalkFootstep]) -> None:
+        sim, scenario = self._sim, self._scenario
+        assert sim is not None and scenario is not None  # set before the thread starts
+        with self._cv:
+            if self._move is not None:
+                set_object_state(sim, scenario.target_object, self._move)
+                self._move = None
+            while self.paused and sim.time >= self._until and not self._stop:
+                self._cv.wait(0.05)
+            if self._stop:
+                raise _Stop
+            t0, wall0 = self._clock
+            speed = self.speed
+        if np.isfinite(speed):
+            ahead = wall0 + (sim.time - t0) / speed - time.perf_counter()
+            if ahead > 0:
+                time.sleep(ahead)
+        now = time.perf_counter()
+        if now - self._last_frame >= self.frame_period:
+            self._last_frame = now
+            self.on_frame(self._frame(sim, tuple(footprints), now - wall0, sim.time - t0))
+
+    def _frame(
+        self, sim: Simulator, footprints: tuple[WalkFootstep, ...], wall: float, simulated: float
+    ) -> WalkFrame:
+        q = sim.q_measured()
+        com = np.array(pin.centerOfMass(self.robot.model, self.data, q, False))
+        zmp = sim.zmp()
+        return WalkFrame(
+            t=sim.time,
+            q=q,
+            footprints=footprints,
+            com=com,
+            zmp=np.full(2, np.nan) if zmp is None else np.asarray(zmp[:2], dtype=float),
+            real_time_factor=simulated / wall if wall > 0 else float("nan"),
+        )

@@ -1,0 +1,86 @@
+"""Helpers of the viewer's tests: a free port, waiting, screenshots' pixel statistics."""
+
+from __future__ import annotations
+
+import socket
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+
+SHOTS = Path(__file__).resolve().parents[2] / "docs" / "img"
+
+
+def free_port() -> int:
+    """A TCP port free on 127.0.0.1 right now."""
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return int(s.getsockname()[1])
+
+
+def wait_for(condition: Callable[[], bool], timeout: float = 30.0, what: str = "") -> None:
+    """Poll ``condition`` until it holds; fail after ``timeout`` [s]."""
+    end = time.monotonic() + timeout
+    while not condition():
+        if time.monotonic() > end:
+            raise AssertionError(f"timed out waiting for {what}")
+        time.sleep(0.05)
+
+
+def non_blank(path: Path) -> tuple[float, float]:
+    """(standard deviation of the grey levels [0-255], share of pixels off the background
+    colour) of a screenshot."""
+    from PIL import Image
+
+    grey = np.asarray(Image.open(path).convert("L"), dtype=float)
+    background = np.median(grey)
+    return float(grey.std()), float(np.mean(np.abs(grey - background) > 24))
+
+
+def decode_frame(frame: bytes) -> list[dict]:
+    """The messages of one websocket frame viser sent (two 8-byte sizes, zstd-compressed
+    msgpack, then raw buffers), as dicts with their ``type``."""
+    import msgspec
+    import zstandard
+
+    size = int.from_bytes(frame[:8], "little")
+    compressed = int.from_bytes(frame[8:16], "little")
+    inner = zstandard.ZstdDecompressor().decompress(frame[16 : 16 + compressed], size)
+    return list(msgspec.msgpack.decode(inner)["messages"])
+
+
+def scene_messages(frames: list[bytes]) -> list[dict]:
+    """Every message of ``frames``, in order."""
+    return [m for f in frames for m in decode_frame(f)]
+
+
+def scene_nodes(frames: list[bytes]) -> dict[str, dict]:
+    """The scene the browser holds after ``frames``: node name -> ``{type, position, wxyz}``
+    (nodes added, moved, turned and removed in order)."""
+    nodes: dict[str, dict] = {}
+    for m in scene_messages(frames):
+        kind, name = m.get("type", ""), m.get("name")
+        if name is None:
+            continue
+        if kind == "RemoveSceneNodeMessage":
+            nodes.pop(name, None)
+        elif kind == "SetPositionMessage" and name in nodes:
+            nodes[name]["position"] = m["position"]
+        elif kind == "SetOrientationMessage" and name in nodes:
+            nodes[name]["wxyz"] = m["wxyz"]
+        elif kind.endswith("Message") and "props" in m:
+            nodes[name] = {"type": kind, "position": [0.0, 0.0, 0.0], "wxyz": [1.0, 0, 0, 0]}
+    return nodes
+
+
+def footprints_in(nodes: dict[str, dict]) -> list[tuple[float, float, float]]:
+    """(x, y, yaw) of the footprint boxes ``/plan/footprints/J``, by J."""
+    found = {}
+    for name, node in nodes.items():
+        tail = name.removeprefix("/plan/footprints/")
+        if tail != name and tail.isdigit():
+            w, _, _, z = node["wxyz"]
+            x, y, _ = node["position"]
+            found[int(tail)] = (x, y, 2 * float(np.arctan2(z, w)))
+    return [found[j] for j in sorted(found)]

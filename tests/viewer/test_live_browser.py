@@ -1,0 +1,131 @@
+"""The live viewer in a real browser: the page connects, the meshes arrive, typed targets
+replan (the footprints are the planner's), a target out of reach is refused and the old plan
+stays, Walk moves the robot and ends with the hand on the moved target."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Iterator
+
+import numpy as np
+import pytest
+
+from locoman.planning import Replanner
+from locoman.robots import Robot
+from locoman.viewer.live import LiveViewer
+from locoman.viewer.server import start_server, stop_server, url
+from locoman.viewer.session import PlanSession
+
+from .helpers import SHOTS, footprints_in, free_port, non_blank, scene_nodes, wait_for
+
+
+@pytest.fixture(scope="module")
+def robot() -> Robot:
+    return Robot()
+
+
+@pytest.fixture(scope="module")
+def live(robot: Robot) -> Iterator[tuple[LiveViewer, list[str]]]:
+    lines: list[str] = []
+    server = start_server("127.0.0.1", free_port())
+    viewer = LiveViewer(server, PlanSession(robot, "ball"), out=lines.append)
+    yield viewer, lines
+    viewer.close()
+    stop_server(server)
+
+
+@pytest.fixture(scope="module")
+def page(browser, live):  # type: ignore[no-untyped-def]
+    viewer, _ = live
+    page = browser.new_page(viewport={"width": 1280, "height": 800})
+    frames: list[bytes] = []
+    page.on(
+        "websocket",
+        lambda ws: ws.on(
+            "framereceived", lambda f: frames.append(f if isinstance(f, bytes) else f.encode())
+        ),
+    )
+    page.goto(url(viewer.server))
+    page.get_by_text("Connected").wait_for(timeout=30_000)
+    page.frames_received = frames  # type: ignore[attr-defined]
+    yield page
+    page.close()
+
+
+def type_target(page, axis: str, value: float) -> None:  # type: ignore[no-untyped-def]
+    field = page.get_by_label(f"target {axis}")
+    field.fill(f"{value}")
+    field.press("Enter")
+
+
+def test_the_page_connects_and_receives_the_robot_meshes(page, live) -> None:  # type: ignore[no-untyped-def]
+    viewer, lines = live
+    names = viewer.robot.mesh_names
+    assert len(names) >= 20  # JVRC-1's links
+    wait_for(lambda: set(names) <= set(scene_nodes(page.frames_received)), what="the meshes")
+    nodes = scene_nodes(page.frames_received)
+    assert all(nodes[n]["type"] == "MeshMessage" for n in names)
+    assert lines and lines[0].startswith("plan: reached ")
+    time.sleep(2.0)  # the scene fades in
+    shot = SHOTS / "viewer_plan.png"
+    page.screenshot(path=str(shot))
+    std, share = non_blank(shot)
+    assert std > 8 and share > 0.03, (std, share)
+
+
+def test_typing_target_x_replans_with_the_planners_footprints(page, live, robot) -> None:  # type: ignore[no-untyped-def]
+    viewer, lines = live
+    session = PlanSession(robot, "ball")  # an independent state through the same targets
+    session.set_target(viewer.position)
+    before = len(lines)
+    type_target(page, "x", 2.4)
+    wait_for(lambda: viewer.position[0] == 2.4 and len(lines) > before, what="the replan")
+    expected = session.set_target(viewer.position)
+    assert expected.accepted and viewer.last_event is not None and viewer.last_event.accepted
+    assert expected.plan is not None
+    assert viewer.plan_view.footprints == expected.plan.footsteps
+    planned = [(f.x, f.y, f.yaw) for f in expected.plan.footsteps]
+
+    def in_browser() -> bool:
+        sent = footprints_in(scene_nodes(page.frames_received))
+        return len(sent) == len(planned) and np.allclose(
+            np.angle(np.exp(1j * (np.array(sent) - planned))), 0.0, atol=1e-5
+        )
+
+    wait_for(in_browser, timeout=10, what="the planner's footprints in the browser")
+    assert lines[-1] == expected.line().replace(f"{expected.ms:.1f}", lines[-1].split()[4])
+    last = expected.plan.footsteps[-1]
+    assert f"| {last.x:.3f} | {last.y:.3f} |" in viewer.controls.table.content
+
+
+def test_a_target_out_of_reach_is_refused_and_the_old_plan_stays(page, live) -> None:  # type: ignore[no-untyped-def]
+    viewer, lines = live
+    kept = list(viewer.plan_view.footprints)
+    before = len(lines)
+    type_target(page, "z", 3.0)
+    wait_for(lambda: len(lines) > before, what="the refusal")
+    assert lines[-1].startswith("plan: unreachable 0 steps")
+    assert viewer.plan_view.footprints == kept and not viewer.plan_view.safe
+    page.get_by_text("refused").wait_for(timeout=10_000)
+    type_target(page, "z", 0.1)  # back within reach: accepted again
+    wait_for(lambda: viewer.plan_view.safe, what="the plan back")
+
+
+def test_walk_moves_the_robot_and_replans_as_the_target_moves(page, live) -> None:  # type: ignore[no-untyped-def]
+    viewer, _ = live
+    assert isinstance(viewer.session.replanner, Replanner)
+    start = viewer.robot.q[:3].copy()
+    page.get_by_label("speed").last.fill("4")  # the slider's number field
+    page.get_by_label("speed").last.press("Enter")
+    page.get_by_role("button", name="Walk").click()
+    wait_for(lambda: viewer.walk.running, timeout=10, what="the walk")
+    wait_for(lambda: viewer.robot.q[0] > start[0] + 0.3, what="the robot walking")
+    type_target(page, "y", 0.2)  # the ball moves while the robot walks
+    wait_for(lambda: not viewer.walk.running, timeout=120, what="the walk's end")
+    page.get_by_text("walk success").wait_for(timeout=10_000)
+    shot = SHOTS / "viewer_walk.png"
+    page.screenshot(path=str(shot))
+    std, share = non_blank(shot)
+    assert std > 8 and share > 0.03, (std, share)
+    palm = viewer.session.grasp_point(np.array([2.4, 0.2, 0.1]))
+    assert abs(viewer.robot.q[1]) > 0.05 and np.linalg.norm(viewer.robot.q[:2] - palm[:2]) < 0.8
