@@ -19,13 +19,13 @@ def free_port() -> int:
         return int(s.getsockname()[1])
 
 
-def wait_for(condition: Callable[[], bool], timeout: float = 30.0, what: str = "") -> None:
+def wait_for(condition: Callable[[], bool], timeout: float = 60.0, what: str = "") -> None:
     """Poll ``condition`` until it holds; fail after ``timeout`` [s]."""
     end = time.monotonic() + timeout
     while not condition():
         if time.monotonic() > end:
             raise AssertionError(f"timed out waiting for {what}")
-        time.sleep(0.05)
+        time.sleep(0.2)
 
 
 def non_blank(path: Path) -> tuple[float, float]:

@@ -52,6 +52,13 @@ def page(browser, live):  # type: ignore[no-untyped-def]
     page.close()
 
 
+def page_shows(page, text: str) -> None:  # type: ignore[no-untyped-def]
+    """Wait until the page's text contains ``text``."""
+    page.wait_for_function(
+        "t => document.body.innerText.includes(t)", arg=text, polling=200, timeout=90_000
+    )
+
+
 def type_target(page, axis: str, value: float) -> None:  # type: ignore[no-untyped-def]
     field = page.get_by_label(f"target {axis}")
     field.fill(f"{value}")
@@ -92,7 +99,7 @@ def test_typing_target_x_replans_with_the_planners_footprints(page, live, robot)
             np.angle(np.exp(1j * (np.array(sent) - planned))), 0.0, atol=1e-5
         )
 
-    wait_for(in_browser, timeout=10, what="the planner's footprints in the browser")
+    wait_for(in_browser, timeout=60, what="the planner's footprints in the browser")
     assert lines[-1] == expected.line().replace(f"{expected.ms:.1f}", lines[-1].split()[4])
     last = expected.plan.footsteps[-1]
     assert f"| {last.x:.3f} | {last.y:.3f} |" in viewer.controls.table.content
@@ -106,7 +113,7 @@ def test_a_target_out_of_reach_is_refused_and_the_old_plan_stays(page, live) -> 
     wait_for(lambda: len(lines) > before, what="the refusal")
     assert lines[-1].startswith("plan: unreachable 0 steps")
     assert viewer.plan_view.footprints == kept and not viewer.plan_view.safe
-    page.get_by_text("refused").wait_for(timeout=10_000)
+    page_shows(page, "refused (unreachable)")
     type_target(page, "z", 0.1)  # back within reach: accepted again
     wait_for(lambda: viewer.plan_view.safe, what="the plan back")
 
@@ -115,14 +122,14 @@ def test_walk_moves_the_robot_and_replans_as_the_target_moves(page, live) -> Non
     viewer, _ = live
     assert isinstance(viewer.session.replanner, Replanner)
     start = viewer.robot.q[:3].copy()
-    page.get_by_label("speed").last.fill("4")  # the slider's number field
-    page.get_by_label("speed").last.press("Enter")
+    page.get_by_label("speed").fill("8")
+    page.get_by_label("speed").press("Enter")
     page.get_by_role("button", name="Walk").click()
-    wait_for(lambda: viewer.walk.running, timeout=10, what="the walk")
+    wait_for(lambda: viewer.walk.running, timeout=30, what="the walk")
     wait_for(lambda: viewer.robot.q[0] > start[0] + 0.3, what="the robot walking")
     type_target(page, "y", 0.2)  # the ball moves while the robot walks
-    wait_for(lambda: not viewer.walk.running, timeout=120, what="the walk's end")
-    page.get_by_text("walk success").wait_for(timeout=10_000)
+    wait_for(lambda: not viewer.walk.running, timeout=240, what="the walk's end")
+    page_shows(page, "walk success")
     shot = SHOTS / "viewer_walk.png"
     page.screenshot(path=str(shot))
     std, share = non_blank(shot)

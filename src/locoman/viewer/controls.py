@@ -22,7 +22,7 @@ if TYPE_CHECKING:
     from locoman.viewer.live import LiveViewer
 
 AXES = ("x", "y", "z")
-SPEEDS = (0.25, 4.0)  # slowest and fastest playback [x real time]
+SPEEDS = (0.25, 8.0)  # slowest and fastest playback [x real time]
 
 
 class LiveControls:
@@ -45,7 +45,9 @@ class LiveControls:
             self.pause = gui.add_button("Pause")
             self.step = gui.add_button("Step")
             self.reset = gui.add_button("Reset")
-            self.speed = gui.add_slider("speed", *SPEEDS, step=0.25, initial_value=1.0)
+            self.speed = gui.add_number(
+                "speed", 1.0, min=SPEEDS[0], max=SPEEDS[1], step=0.25, hint="x real time"
+            )
             self.clock = gui.add_markdown("t = 0.00 s")
         with gui.add_folder("Footprints", expand_by_default=False):
             self.table = gui.add_markdown("")

@@ -161,8 +161,8 @@ class LiveViewer:
         with self.server.atomic():
             self.robot.show(frame.q)
             self.plan_view.draw_footsteps(frame.footprints, locked=1)
-            self.com_trail.add(frame.com)
-            self.zmp_trail.add(np.array([*frame.zmp, 0.004]))
+            self.com_trail.set(frame.com)
+            self.zmp_trail.set(np.column_stack([frame.zmp, np.full(len(frame.zmp), 0.004)]))
         self.controls.show_walk(frame)
 
     def _on_end(self, result: RunResult | None, reason: str) -> None:

@@ -94,7 +94,9 @@ class PlanView:
         """Draw footsteps alone (the feet's, then the steps, the first ``locked`` marked) and
         their final support polygon, without a ghost: a walk's (whose final posture moves
         with every replan) or a run's executed steps."""
-        self._draw_footprints(footsteps, locked=locked, safe=True)
+        drawn = [Footstep(f.side, f.x, f.y, f.yaw) for f in footsteps]
+        if drawn != self.footprints or not self.safe:  # redraw only what changed
+            self._draw_footprints(drawn, locked=locked, safe=True)
         self.ghost.set_visible(False)
 
     def _draw_footprints(

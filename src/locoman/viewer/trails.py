@@ -1,4 +1,4 @@
-"""A trail in the viser scene: a polyline that grows by one point at a time (CoM, ZMP)."""
+"""A trail in the viser scene: a polyline through the points so far (CoM, ZMP)."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ import viser
 
 
 class Trail:
-    """A polyline named ``name`` of at most ``limit`` points, redrawn as it grows.
+    """A polyline named ``name`` through at most the last ``limit`` points.
 
     Args:
         scene: the viser scene.
@@ -34,18 +34,10 @@ class Trail:
         self.points: list[np.ndarray] = []
         self._node: viser.SceneNodeHandle | None = None
 
-    def add(self, point: np.ndarray) -> None:
-        """Append ``point`` (3,) [m] (ignored when not finite) and redraw."""
-        p = np.asarray(point, dtype=float)
-        if not np.all(np.isfinite(p)):
-            return
-        self.points = [*self.points[-(self.limit - 1) :], p]
-        self.set(np.array(self.points))
-
     def set(self, points: np.ndarray) -> None:
         """Draw the polyline through ``points`` (n, 3) [m] (rows not finite are skipped)."""
         p = np.asarray(points, dtype=float).reshape(-1, 3)
-        p = p[np.all(np.isfinite(p), axis=1)]
+        p = p[np.all(np.isfinite(p), axis=1)][-self.limit :]
         self.points = list(p)
         if self._node is not None:
             self._node.remove()

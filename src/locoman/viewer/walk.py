@@ -5,7 +5,8 @@ The viewer acts as the world: the run is `run` itself, observed after every cont
 (its ``observer``). There the player moves the target object where the user put it (the run's
 perception sees it move and its replanner replans, the step in flight locked: Algorithm 2),
 paces simulated time to the wall clock times ``speed``, holds while paused (or lets ``step``
-seconds through), and hands a `WalkFrame` to ``on_frame`` at ``frame_rate``.
+seconds through), and makes a `WalkFrame` at ``frame_rate``; a thread of the player hands
+the latest to ``on_frame`` (drawing never holds up the run's loop).
 """
 
 from __future__ import annotations
@@ -35,7 +36,8 @@ class WalkFrame:
         q: (nq,) the simulated robot's configuration.
         footprints: the feet's last footprints (left, right), then the steps not landed, the
             first of them locked (the swing foot's).
-        com: (3,) centre of mass [m]. zmp: (2,) measured ZMP [m] (NaN where none).
+        com: (k, 3) the CoM so far, one point per frame made [m].
+        zmp: (k, 2) the measured ZMP so far [m] (NaN where none).
         real_time_factor: simulated over wall time since the last (re)start of the clock.
     """
 
@@ -70,7 +72,7 @@ class WalkPlayer:
         on_frame: Callable[[WalkFrame], None],
         on_end: Callable[[RunResult | None, str], None],
         settings: RunSettings | None = None,
-        frame_rate: float = 30.0,
+        frame_rate: float = 20.0,
     ):
         self.robot = robot
         self.data = robot.model.createData()
@@ -82,6 +84,7 @@ class WalkPlayer:
         self.paused = False
         self._cv = threading.Condition()
         self._thread: threading.Thread | None = None
+        self._drawer: threading.Thread | None = None
         self._stop = False
         self._until = 0.0  # while paused, simulated time may run up to here [s]
         self._move: np.ndarray | None = None
@@ -89,6 +92,10 @@ class WalkPlayer:
         self._scenario: Scenario | None = None
         self._clock = (0.0, 0.0)  # (simulated, wall) time the pacing counts from [s]
         self._last_frame = -np.inf
+        self._latest: WalkFrame | None = None
+        self._fresh = threading.Event()
+        self._com: list[np.ndarray] = []
+        self._zmp: list[np.ndarray] = []
 
     @property
     def running(self) -> bool:
@@ -103,6 +110,7 @@ class WalkPlayer:
         self._stop, self.paused, self._move = False, False, None
         self._clock = (0.0, time.perf_counter())
         self._last_frame = -np.inf
+        self._com, self._zmp, self._latest = [], [], None
 
         def play() -> None:
             try:
@@ -115,14 +123,16 @@ class WalkPlayer:
                     observer=self._observe,
                 )
             except _Stop:
-                self.on_end(None, "reset")
+                self._end(None, "reset")
             except LocomanError as e:
-                self.on_end(None, str(e))
+                self._end(None, str(e))
             else:
-                self.on_end(result, result.reason)
+                self._end(result, result.reason)
 
         self._thread = threading.Thread(target=play, name="locoman-walk", daemon=True)
+        self._drawer = threading.Thread(target=self._draw, name="locoman-walk-draw", daemon=True)
         self._thread.start()
+        self._drawer.start()
 
     def move_target(self, position: Sequence[float] | np.ndarray) -> None:
         """Put the target object at ``position`` (3,) [m] at the run's next control period."""
@@ -165,7 +175,22 @@ class WalkPlayer:
             self._stop = True
             self._cv.notify_all()
         thread.join()
+        if self._drawer is not None:
+            self._drawer.join()
         self._thread = None
+
+    def _draw(self) -> None:
+        """Hand the latest frame to ``on_frame`` until the run ends."""
+        while self._thread is not None and self._thread.is_alive():
+            if self._fresh.wait(0.1):
+                self._fresh.clear()
+                frame = self._latest
+                if frame is not None:
+                    self.on_frame(frame)
+
+    def _end(self, result: RunResult | None, reason: str) -> None:
+        self._fresh.set()
+        self.on_end(result, reason)
 
     # -- inside the run's loop ---------------------------------------------------------------
     def _restart_clock(self) -> None:
@@ -174,7 +199,8 @@ class WalkPlayer:
 
     def _observe(self, footprints: Sequence[WalkFootstep]) -> None:
         sim, scenario = self._sim, self._scenario
-        assert sim is not None and scenario is not None  # set before the thread starts
+        if sim is None or scenario is None:  # set before the thread starts
+            return
         with self._cv:
             if self._move is not None:
                 set_object_state(sim, scenario.target_object, self._move)
@@ -192,19 +218,21 @@ class WalkPlayer:
         now = time.perf_counter()
         if now - self._last_frame >= self.frame_period:
             self._last_frame = now
-            self.on_frame(self._frame(sim, tuple(footprints), now - wall0, sim.time - t0))
+            self._latest = self._frame(sim, tuple(footprints), now - wall0, sim.time - t0)
+            self._fresh.set()
 
     def _frame(
         self, sim: Simulator, footprints: tuple[WalkFootstep, ...], wall: float, simulated: float
     ) -> WalkFrame:
         q = sim.q_measured()
-        com = np.array(pin.centerOfMass(self.robot.model, self.data, q, False))
+        self._com.append(np.array(pin.centerOfMass(self.robot.model, self.data, q, False)))
         zmp = sim.zmp()
+        self._zmp.append(np.full(2, np.nan) if zmp is None else np.asarray(zmp[:2], dtype=float))
         return WalkFrame(
             t=sim.time,
             q=q,
             footprints=footprints,
-            com=com,
-            zmp=np.full(2, np.nan) if zmp is None else np.asarray(zmp[:2], dtype=float),
+            com=np.array(self._com),
+            zmp=np.array(self._zmp),
             real_time_factor=simulated / wall if wall > 0 else float("nan"),
         )
