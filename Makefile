@@ -17,13 +17,15 @@ $(STAMP): pyproject.toml
 
 venv: $(STAMP)
 
-# Debian libraries for headless rendering (EGL through Mesa, OSMesa as fallback); needs root.
+# Debian libraries for headless rendering (EGL through Mesa, OSMesa as fallback) and the
+# chromium the viewer's browser tests drive (Playwright, no browser download); needs root.
+SYSTEM_PACKAGES := libegl1 libgles2 libgl1-mesa-dri libosmesa6 chromium
 system-deps:
 	@if command -v apt-get >/dev/null 2>&1 && [ "$$(id -u)" = "0" ]; then \
-	  (dpkg -s libegl1 libgl1-mesa-dri libosmesa6 >/dev/null 2>&1) || \
+	  (dpkg -s $(SYSTEM_PACKAGES) >/dev/null 2>&1) || \
 	  (apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq \
-	     libegl1 libgles2 libgl1-mesa-dri libosmesa6 >/dev/null); \
-	else echo "system-deps: not root or no apt-get; skipping (install libegl1 libgl1-mesa-dri libosmesa6)"; fi
+	     $(SYSTEM_PACKAGES) >/dev/null); \
+	else echo "system-deps: not root or no apt-get; skipping (install $(SYSTEM_PACKAGES))"; fi
 
 # The ball scenario end to end on the embedded defaults (MuJoCo): plan, then walk and grasp;
 # the plan, the run's JSON summary, its plot and its video go into out/.

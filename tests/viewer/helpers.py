@@ -84,3 +84,20 @@ def footprints_in(nodes: dict[str, dict]) -> list[tuple[float, float, float]]:
             x, y, _ = node["position"]
             found[int(tail)] = (x, y, 2 * float(np.arctan2(z, w)))
     return [found[j] for j in sorted(found)]
+
+
+def settled_screenshot(page, path: Path, *, tries: int = 10) -> tuple[float, float]:  # type: ignore[no-untyped-def]
+    """Screenshot ``page`` to ``path`` once the scene has faded in (the grey levels' spread
+    stops growing), the software-WebGL notice closed; returns `non_blank` of it."""
+    close = page.locator(".mantine-Notification-closeButton")
+    if close.count():
+        close.first.click()
+    last = (-1.0, 0.0)
+    for _ in range(tries):
+        page.wait_for_timeout(1500)
+        page.screenshot(path=str(path))
+        stats = non_blank(path)
+        if stats[0] < last[0] + 0.5:
+            return stats
+        last = stats
+    return last

@@ -4,7 +4,6 @@ stays, Walk moves the robot and ends with the hand on the moved target."""
 
 from __future__ import annotations
 
-import time
 from collections.abc import Iterator
 
 import numpy as np
@@ -16,7 +15,7 @@ from locoman.viewer.live import LiveViewer
 from locoman.viewer.server import start_server, stop_server, url
 from locoman.viewer.session import PlanSession
 
-from .helpers import SHOTS, footprints_in, free_port, non_blank, scene_nodes, wait_for
+from .helpers import SHOTS, footprints_in, free_port, scene_nodes, settled_screenshot, wait_for
 
 
 @pytest.fixture(scope="module")
@@ -38,6 +37,7 @@ def live(robot: Robot) -> Iterator[tuple[LiveViewer, list[str]]]:
 def page(browser, live):  # type: ignore[no-untyped-def]
     viewer, _ = live
     page = browser.new_page(viewport={"width": 1280, "height": 800})
+    page.set_default_timeout(120_000)  # software WebGL on a loaded machine is slow
     frames: list[bytes] = []
     page.on(
         "websocket",
@@ -73,10 +73,7 @@ def test_the_page_connects_and_receives_the_robot_meshes(page, live) -> None:  #
     nodes = scene_nodes(page.frames_received)
     assert all(nodes[n]["type"] == "MeshMessage" for n in names)
     assert lines and lines[0].startswith("plan: reached ")
-    time.sleep(2.0)  # the scene fades in
-    shot = SHOTS / "viewer_plan.png"
-    page.screenshot(path=str(shot))
-    std, share = non_blank(shot)
+    std, share = settled_screenshot(page, SHOTS / "viewer_plan.png")
     assert std > 8 and share > 0.03, (std, share)
 
 
@@ -130,9 +127,7 @@ def test_walk_moves_the_robot_and_replans_as_the_target_moves(page, live) -> Non
     type_target(page, "y", 0.2)  # the ball moves while the robot walks
     wait_for(lambda: not viewer.walk.running, timeout=240, what="the walk's end")
     page_shows(page, "walk success")
-    shot = SHOTS / "viewer_walk.png"
-    page.screenshot(path=str(shot))
-    std, share = non_blank(shot)
+    std, share = settled_screenshot(page, SHOTS / "viewer_walk.png")
     assert std > 8 and share > 0.03, (std, share)
     palm = viewer.session.grasp_point(np.array([2.4, 0.2, 0.1]))
     assert abs(viewer.robot.q[1]) > 0.05 and np.linalg.norm(viewer.robot.q[:2] - palm[:2]) < 0.8

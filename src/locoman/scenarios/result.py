@@ -50,7 +50,8 @@ class Replan:
 
 
 CONFIGURATION_RATE = 25.0
-"""[Hz] configurations per second of simulated time kept in a run's JSON (`Trace.configurations`)."""
+"""[Hz] configurations kept per second of simulated time in a run's JSON
+(`Trace.configurations`)."""
 
 
 @dataclass
@@ -111,7 +112,6 @@ class Trace:
             else:
                 out[name] = list(value)
         return out
-
 
     def configurations(self, *, rate: float = CONFIGURATION_RATE) -> dict[str, Any]:
         """The configurations decimated to at most ``rate`` samples per second [Hz] (every

@@ -7,7 +7,7 @@ that the viewer setting them (after a gizmo drag) does not replan again.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -52,7 +52,7 @@ class LiveControls:
         with gui.add_folder("Footprints", expand_by_default=False):
             self.table = gui.add_markdown("")
         for i, field in enumerate(self.fields):
-            field.on_update(lambda _, i=i: self._edited(i))
+            field.on_update(self._edit_of(i))
         self.hand.on_update(lambda _: viewer.set_hand(self.hand.value))
         self.strategy.on_update(lambda _: viewer.set_strategy(self.strategy.value))
         self.walk.on_click(lambda _: viewer.start_walk())
@@ -60,6 +60,10 @@ class LiveControls:
         self.step.on_click(lambda _: viewer.walk.step())
         self.reset.on_click(lambda _: viewer.reset_walk())
         self.speed.on_update(lambda _: viewer.walk.set_speed(self.speed.value))
+
+    def _edit_of(self, axis: int) -> Callable[[object], None]:
+        """The callback of the ``axis`` field."""
+        return lambda _: self._edited(axis)
 
     def _edited(self, axis: int) -> None:
         position = self.viewer.position.copy()
@@ -81,7 +85,7 @@ class LiveControls:
     def show_target(self, position: np.ndarray) -> None:
         """Show ``position`` (3,) [m] in the fields."""
         for field, value in zip(self.fields, position, strict=True):
-            field.value = float(value)
+            field.value = float(value)  # type: ignore[misc]  # viser's setter
 
     def show_status(self, text: str) -> None:
         """The status line."""

@@ -67,8 +67,9 @@ class LiveViewer:
             position=self.session.position,
         )
         self.controls = LiveControls(server.gui, self, self.session)
-        self.gizmo.on_update(lambda event: self.set_target(event.target.position))
+        self.gizmo.on_update(self._dragged)
         self.last_event: PlanEvent | None = None
+        self.last_result: RunResult | None = None
         self.status = ""
         self.set_target(self.session.position)
 
@@ -92,6 +93,9 @@ class LiveViewer:
             self._show_target(event.target)
             self._show(event)
             return event
+
+    def _dragged(self, event: viser.TransformControlsEvent) -> None:
+        self.set_target(event.target.position)
 
     def set_strategy(self, strategy: str) -> None:
         """Replan with ``strategy`` from now on (the next walk too)."""
@@ -166,6 +170,7 @@ class LiveViewer:
         self.controls.show_walk(frame)
 
     def _on_end(self, result: RunResult | None, reason: str) -> None:
+        self.last_result = result
         if result is None:
             self._set_status(f"walk ended: {reason}")
             return

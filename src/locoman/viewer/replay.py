@@ -155,7 +155,7 @@ class ReplayViewer:
         end = float(self.replay.t[-1])
         while self._playing.is_set():
             t = start_t + time.perf_counter() - start_wall
-            self.slider.value = min(t, end)
+            self.slider.value = min(t, end)  # type: ignore[misc]  # viser's setter
             if t >= end:
                 break
             time.sleep(1 / 30)

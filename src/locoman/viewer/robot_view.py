@@ -49,7 +49,8 @@ class RobotView:
         }
         self.meshes: list[viser.MeshHandle] = []
         for m in meshes:
-            rgb = color or tuple(int(round(255 * c)) for c in m.rgba[:3])
+            r, g, b = (round(255 * c) for c in m.rgba[:3])
+            rgb = (r, g, b) if color is None else color
             self.meshes.append(
                 scene.add_mesh_simple(
                     f"{root}/joint_{m.joint}/{_node_name(m.name)}",

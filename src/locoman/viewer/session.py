@@ -51,7 +51,8 @@ class PlanEvent:
     def line(self) -> str:
         """``plan: STATUS N steps T ms target X Y Z`` (the stdout line of ``locoman view``)."""
         x, y, z = (float(v) for v in self.target)
-        return f"plan: {self.status} {self.steps} steps {self.ms:.1f} ms target {x:.3f} {y:.3f} {z:.3f}"
+        where = f"target {x:.3f} {y:.3f} {z:.3f}"
+        return f"plan: {self.status} {self.steps} steps {self.ms:.1f} ms {where}"
 
 
 class PlanSession:

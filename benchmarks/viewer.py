@@ -1,0 +1,194 @@
+"""Benchmark of ``locoman view`` in headless Chromium (Debian's ``chromium``, Playwright).
+
+1. Edit -> footprints in the browser: the ``target x`` field gets a new value (typed, Enter)
+   ``--edits`` times with frozen replanning; each latency runs from the key press to the
+   websocket frame carrying the new footprint boxes, as received by the browser (Playwright's
+   event, so an upper bound: it includes Playwright's own relay). Beside it, the planner's time
+   and the server's (the field's callback to the scene messages queued).
+2. Walk while replanning: Walk at 1.0x with the ball moved every second; the real-time factor
+   is simulated over wall time during the walk (1.0 means it kept up), and the same at full
+   speed (how far above real time the loop runs while drawing and replanning).
+
+Prints a table and writes JSON (medians; the machine's load from ``uptime``).
+Usage: ``python benchmarks/viewer.py [--edits N] [--json FILE]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import socket
+import statistics
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from locoman.robots import Robot
+from locoman.viewer.live import LiveViewer
+from locoman.viewer.server import start_server, stop_server, url
+from locoman.viewer.session import PlanSession
+
+CHROMIUM = "/usr/bin/chromium"
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--edits", type=int, default=40, help="target edits timed (40)")
+    parser.add_argument("--json", metavar="FILE", help="write the measurements as JSON")
+    args = parser.parse_args(argv)
+    from playwright.sync_api import sync_playwright
+
+    result: dict[str, Any] = {"load_before": os.getloadavg()}
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    lines: list[str] = []
+    server = start_server("127.0.0.1", port)
+    viewer = LiveViewer(server, PlanSession(Robot(), "ball", strategy="frozen"), out=lines.append)
+    try:
+        with sync_playwright() as p:
+            browser = p.chromium.launch(executable_path=CHROMIUM)
+            page = browser.new_page(viewport={"width": 1280, "height": 800})
+            arrivals: list[tuple[float, bytes]] = []
+            page.on(
+                "websocket",
+                lambda ws: ws.on(
+                    "framereceived", lambda f: arrivals.append((time.perf_counter(), f))
+                ),
+            )
+            page.goto(url(server))
+            page.get_by_text("Connected").wait_for(timeout=60_000)
+            page.wait_for_timeout(2000)
+            result["edit"] = _edits(page, viewer, arrivals, args.edits)
+            result["walk"] = {
+                "paced": _walk(page, viewer, speed=1.0),
+                "full_speed": _walk(page, viewer, speed=8.0),
+            }
+            browser.close()
+    finally:
+        viewer.close()
+        stop_server(server)
+    result["load_after"] = os.getloadavg()
+    print(format_table(result))
+    if args.json:
+        Path(args.json).parent.mkdir(parents=True, exist_ok=True)
+        Path(args.json).write_text(json.dumps(result, indent=2) + "\n")
+    return 0
+
+
+def _edits(page: Any, viewer: LiveViewer, arrivals: list, edits: int) -> dict[str, Any]:
+    """Time ``edits`` typed targets from the key press to the footprints' frame."""
+    field = page.get_by_label("target x")
+    browser_ms, server_ms, planner_ms = [], [], []
+    original = viewer.set_target
+
+    def timed(position: Any) -> Any:
+        t0 = time.perf_counter()
+        event = original(position)
+        server_ms.append((time.perf_counter() - t0) * 1000)
+        return event
+
+    viewer.set_target = timed  # type: ignore[method-assign]
+    try:
+        for i in range(edits):
+            x = round(2.0 + 0.3 * ((i % 10) / 10), 3) + (0.001 if i % 2 else 0.0)
+            field.fill(f"{x}")
+            before = len(arrivals)
+            t0 = time.perf_counter()
+            field.press("Enter")
+            while not _footprints_after(arrivals, before):
+                page.wait_for_timeout(1)
+            browser_ms.append((_footprints_after(arrivals, before) - t0) * 1000)
+            if viewer.last_event is not None:
+                planner_ms.append(viewer.last_event.ms)
+    finally:
+        viewer.set_target = original  # type: ignore[method-assign]
+    return {
+        "edits": edits,
+        "browser_median_ms": statistics.median(browser_ms),
+        "browser_max_ms": max(browser_ms),
+        "server_median_ms": statistics.median(server_ms),
+        "planner_median_ms": statistics.median(planner_ms),
+        "browser_ms": browser_ms,
+    }
+
+
+def _footprints_after(arrivals: list, start: int) -> float:
+    """Arrival time [s] of the first frame after ``start`` that adds footprint boxes, or 0."""
+    for t, frame in arrivals[start:]:
+        if isinstance(frame, bytes) and b"/plan/footprints/" in _inner(frame):
+            return float(t)
+    return 0.0
+
+
+def _inner(frame: bytes) -> bytes:
+    """The decompressed msgpack of one viser frame."""
+    import zstandard
+
+    size = int.from_bytes(frame[:8], "little")
+    compressed = int.from_bytes(frame[8:16], "little")
+    return bytes(zstandard.ZstdDecompressor().decompress(frame[16 : 16 + compressed], size))
+
+
+def _walk(page: Any, viewer: LiveViewer, *, speed: float) -> dict[str, Any]:
+    """Walk at ``speed`` with the ball moved every second; the real-time factor."""
+    viewer.reset_walk()
+    viewer.set_target(np.array([2.0, 0.0, 0.1]))
+    page.get_by_label("speed").fill(f"{speed}")
+    page.get_by_label("speed").press("Enter")
+    page.wait_for_timeout(500)
+    wall0 = time.perf_counter()
+    page.get_by_role("button", name="Walk").click()
+    while not viewer.walk.running:
+        page.wait_for_timeout(10)
+    sim0 = time.perf_counter()
+    moves = 0
+    while viewer.walk.running:
+        page.wait_for_timeout(1000)
+        if viewer.walk.running and viewer.status.startswith("walking"):
+            viewer.set_target(np.array([2.0, 0.1 * (-1) ** moves, 0.1]))
+            moves += 1
+    wall = time.perf_counter() - sim0
+    result = viewer.last_result
+    sim_time = result.sim_time if result is not None else float("nan")
+    return {
+        "speed": speed,
+        "target_moves": moves,
+        "sim_time_s": sim_time,
+        "wall_time_s": wall,
+        "real_time_factor": sim_time / wall,
+        "success": bool(result is not None and result.success),
+        "replans": 0 if result is None else len(result.replans),
+        "startup_s": sim0 - wall0,
+    }
+
+
+def format_table(result: dict[str, Any]) -> str:
+    """The benchmark's table (Markdown)."""
+    e = result["edit"]
+    rows = [
+        "| measure | median | max |",
+        "|---|---|---|",
+        f"| edit -> footprints in the browser [ms] ({e['edits']} edits, frozen) | "
+        f"{e['browser_median_ms']:.1f} | {e['browser_max_ms']:.1f} |",
+        f"| of which the server: callback -> scene messages queued [ms] | "
+        f"{e['server_median_ms']:.1f} | |",
+        f"| of which the planner [ms] | {e['planner_median_ms']:.1f} | |",
+    ]
+    for name, w in result["walk"].items():
+        rows.append(
+            f"| walk {name} ({w['speed']:g}x asked, {w['target_moves']} target moves, "
+            f"{w['replans']} plans, {'success' if w['success'] else 'failure'}): "
+            f"real-time factor | {w['real_time_factor']:.2f} | |"
+        )
+    load = ", ".join(f"{v:.2f}" for v in result["load_before"])
+    rows.append(f"\nload average before: {load}")
+    return "\n".join(rows)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
