@@ -8,6 +8,7 @@ import signal
 import socket
 import subprocess
 import sys
+import urllib.request
 from pathlib import Path
 
 import pytest
@@ -40,8 +41,8 @@ def test_serves_prints_its_lines_and_exits_130_on_ctrl_c() -> None:
         assert second.startswith("plan: reached ") and second.endswith(
             " ms target 1.500 0.300 0.100"
         )
-        with socket.create_connection(("127.0.0.1", port), timeout=10):
-            pass  # it serves
+        with urllib.request.urlopen(f"http://127.0.0.1:{port}/", timeout=30) as page:
+            assert b"<html" in page.read(2000)  # it serves viser's client
         proc.send_signal(signal.SIGINT)
         out, err = proc.communicate(timeout=60)
     finally:
