@@ -89,7 +89,7 @@ def test_bench_control_prints_the_table(monkeypatch, capsys, tmp_path):
         "budget": {"control_ms": 1.0, "walking_ms": 0.1,
                    "control_ok": {"projected": True, "hqp": True}, "walking_ok": True},
     }  # fmt: skip
-    monkeypatch.setattr("locoman.control.benchmark.run_benchmark", lambda: canned)
+    monkeypatch.setattr("locoman.bench.control.run_benchmark", lambda: canned)
     out = tmp_path / "bench.json"
     assert cli.main(["bench", "control", "--json", str(out)]) == cli.EXIT_OK
     table = capsys.readouterr().out

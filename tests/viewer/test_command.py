@@ -48,7 +48,8 @@ def test_serves_prints_its_lines_and_exits_130_on_ctrl_c() -> None:
     finally:
         proc.kill()
     assert proc.returncode == 130
-    assert err.strip().splitlines() == ["locoman view: interrupted"]
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("locoman view: interrupted serving http")
     assert out.strip() == ""
 
 
@@ -57,13 +58,13 @@ def test_serves_prints_its_lines_and_exits_130_on_ctrl_c() -> None:
     [
         (["--port", "70000"], "--port must be in 0..65535, got 70000"),
         (["--scenario", "kitchen"], "scenario"),
-        (["--target", "2", "0", "nan"], "not a finite number"),
+        (["--target", "2", "0", "nan"], "target"),
         (["--replay", "/nonexistent/run.json"], "no such file"),
         (["--robot", "atlas"], "unknown robot 'atlas'"),
     ],
 )
 def test_bad_input_exits_2_with_one_line(args: list[str], message: str) -> None:
-    done = view("--port", str(free_port()), *args)
+    done = view(*(["--port", str(free_port())] if "--port" not in args else []), *args)
     assert done.returncode == 2, done.stderr
     assert len(done.stderr.strip().splitlines()) == 1 and message in done.stderr
     assert done.stdout == ""

@@ -1,4 +1,4 @@
-"""The result of footstep-and-posture planning, and its JSON form (DESIGN section 11)."""
+"""The result of footstep-and-posture planning, and its JSON form (docs/json.md)."""
 
 from __future__ import annotations
 
@@ -7,22 +7,9 @@ from typing import Any
 
 import numpy as np
 
+from locoman.geometry import Footstep
 from locoman.robots import Robot, StepLimits
 from locoman.tasks import Obstacle
-
-
-@dataclass(frozen=True)
-class Footstep:
-    """A footprint: the sole centre on the ground ``(x, y)`` [m] and its heading ``yaw`` [rad]."""
-
-    side: str
-    x: float
-    y: float
-    yaw: float
-
-    def to_dict(self) -> dict[str, Any]:
-        """JSON form ``{side, x, y, yaw}``."""
-        return {"side": self.side, "x": self.x, "y": self.y, "yaw": self.yaw}
 
 
 @dataclass(frozen=True)
@@ -120,7 +107,7 @@ class Plan:
         return len(self.footsteps) - 2
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON form of DESIGN section 11 (plain lists and numbers)."""
+        """JSON form of docs/json.md (plain lists and numbers)."""
         fr = self.frames
         orientation = self.orientation
         if isinstance(orientation, np.ndarray):

@@ -8,27 +8,38 @@ that the viewer setting them (after a gizmo drag) does not replan again.
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from typing import TYPE_CHECKING
+from typing import Protocol
 
 import numpy as np
 import viser
 
-from locoman.planning.plan import Footstep
+from locoman.geometry import Footstep
 from locoman.viewer import STRATEGIES
 from locoman.viewer.session import PlanSession
-from locoman.viewer.walk import WalkFrame
-
-if TYPE_CHECKING:
-    from locoman.viewer.live import LiveViewer
+from locoman.viewer.walk import WalkFrame, WalkPlayer
 
 AXES = ("x", "y", "z")
 SPEEDS = (0.25, 8.0)  # slowest and fastest playback [x real time]
 
 
-class LiveControls:
-    """The GUI of ``viewer`` (a `LiveViewer`) for ``session``."""
+class Actions(Protocol):
+    """What the panel asks of the viewer (`LiveViewer`)."""
 
-    def __init__(self, gui: viser.GuiApi, viewer: LiveViewer, session: PlanSession):
+    walk: WalkPlayer
+
+    @property
+    def position(self) -> np.ndarray: ...
+    def set_target(self, position: np.ndarray) -> object: ...
+    def set_hand(self, hand: str) -> None: ...
+    def set_strategy(self, strategy: str) -> None: ...
+    def start_walk(self) -> None: ...
+    def reset_walk(self) -> None: ...
+
+
+class LiveControls:
+    """The GUI of ``viewer`` for ``session``."""
+
+    def __init__(self, gui: viser.GuiApi, viewer: Actions, session: PlanSession):
         self.viewer = viewer
         with gui.add_folder("Target"):
             self.fields = [

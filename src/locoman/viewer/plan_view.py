@@ -15,17 +15,13 @@ import numpy as np
 import viser
 from scipy.spatial import ConvexHull
 
+from locoman.geometry import Footstep
 from locoman.planning import Plan
-from locoman.planning.plan import Footstep
 from locoman.robots import Robot
 from locoman.robots.description import SoleGeometry
 from locoman.sim.meshes import VisualMesh
 from locoman.tasks.footprint import sole_corners, world_corners
 from locoman.viewer.robot_view import RobotView
-from locoman.walking import Footstep as WalkFootstep
-
-AnyFootstep = Footstep | WalkFootstep
-"""A plan's footprint or the pattern generator's (the same fields)."""
 
 SIDE_COLOURS = {"left": (40, 110, 230), "right": (220, 50, 50)}
 STALE_COLOUR = (150, 150, 150)
@@ -90,22 +86,19 @@ class PlanView:
                 )
             )
 
-    def draw_footsteps(self, footsteps: Sequence[AnyFootstep], *, locked: int = 0) -> None:
+    def draw_footsteps(self, footsteps: Sequence[Footstep], *, locked: int = 0) -> None:
         """Draw footsteps alone (the feet's, then the steps, the first ``locked`` marked) and
         their final support polygon, without a ghost: a walk's (whose final posture moves
         with every replan) or a run's executed steps."""
-        drawn = [Footstep(f.side, f.x, f.y, f.yaw) for f in footsteps]
-        if drawn != self.footprints or not self.safe:  # redraw only what changed
-            self._draw_footprints(drawn, locked=locked, safe=True)
+        if list(footsteps) != self.footprints or not self.safe:  # redraw only what changed
+            self._draw_footprints(footsteps, locked=locked, safe=True)
         self.ghost.set_visible(False)
 
-    def _draw_footprints(
-        self, footsteps: Sequence[AnyFootstep], *, locked: int, safe: bool
-    ) -> None:
+    def _draw_footprints(self, footsteps: Sequence[Footstep], *, locked: int, safe: bool) -> None:
         for node in self._nodes:
             node.remove()
         self._nodes = []
-        self.footprints = [Footstep(f.side, f.x, f.y, f.yaw) for f in footsteps]
+        self.footprints = list(footsteps)
         self.safe = safe
         for j, f in enumerate(self.footprints):
             self._footprint(j, f, locked=2 <= j < 2 + locked, safe=safe)

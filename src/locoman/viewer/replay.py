@@ -17,7 +17,7 @@ import numpy as np
 import viser
 
 from locoman.errors import InvalidInput
-from locoman.planning.plan import Footstep
+from locoman.geometry import Footstep
 from locoman.robots import Robot
 from locoman.sim.meshes import visual_meshes
 from locoman.viewer.plan_view import PlanView

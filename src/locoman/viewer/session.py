@@ -12,13 +12,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from locoman.checks import validate_point
 from locoman.errors import UnknownChoice
 from locoman.planning import FootstepPlanner, Plan, Replanner
 from locoman.robots import SIDES, Robot
 from locoman.scenarios import RunSettings, Scenario, make_scenario, make_simulator
 from locoman.sim.objects import ObjectState, SceneObject
 from locoman.tasks import Obstacle
-from locoman.tasks.hand import validate_point
 from locoman.viewer import STRATEGIES
 
 

@@ -20,11 +20,11 @@ import numpy as np
 import pinocchio as pin
 
 from locoman.errors import LocomanError
+from locoman.geometry import Footstep
 from locoman.robots import Robot
 from locoman.scenarios import RunResult, RunSettings, Scenario, make_simulator, run
 from locoman.sim.object_motion import set_object_state
 from locoman.sim.protocol import Simulator
-from locoman.walking import Footstep as WalkFootstep
 
 
 @dataclass(frozen=True)
@@ -43,7 +43,7 @@ class WalkFrame:
 
     t: float
     q: np.ndarray
-    footprints: tuple[WalkFootstep, ...]
+    footprints: tuple[Footstep, ...]
     com: np.ndarray
     zmp: np.ndarray
     real_time_factor: float
@@ -197,7 +197,7 @@ class WalkPlayer:
         t = self._sim.time if self._sim is not None else 0.0
         self._clock = (t, time.perf_counter())
 
-    def _observe(self, footprints: Sequence[WalkFootstep]) -> None:
+    def _observe(self, footprints: Sequence[Footstep]) -> None:
         sim, scenario = self._sim, self._scenario
         if sim is None or scenario is None:  # set before the thread starts
             return
@@ -222,7 +222,7 @@ class WalkPlayer:
             self._fresh.set()
 
     def _frame(
-        self, sim: Simulator, footprints: tuple[WalkFootstep, ...], wall: float, simulated: float
+        self, sim: Simulator, footprints: tuple[Footstep, ...], wall: float, simulated: float
     ) -> WalkFrame:
         q = sim.q_measured()
         self._com.append(np.array(pin.centerOfMass(self.robot.model, self.data, q, False)))
