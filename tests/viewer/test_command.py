@@ -58,7 +58,7 @@ def test_serves_prints_its_lines_and_exits_130_on_ctrl_c() -> None:
     [
         (["--port", "70000"], "--port must be in 0..65535, got 70000"),
         (["--scenario", "kitchen"], "scenario"),
-        (["--target", "2", "0", "nan"], "target"),
+        (["--target", "2", "0", "nan"], "--target must be 3 finite numbers"),
         (["--replay", "/nonexistent/run.json"], "no such file"),
         (["--robot", "atlas"], "unknown robot 'atlas'"),
     ],

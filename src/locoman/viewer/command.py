@@ -50,6 +50,10 @@ def run(args: argparse.Namespace) -> int:
 
     if not 0 <= args.port <= 65535:
         raise InvalidInput(f"--port must be in 0..65535, got {args.port}")
+    if args.target is not None:
+        from locoman.checks import validate_point
+
+        validate_point(args.target, "--target")
     robot = _robot(args.robot)
     if args.replay:
         from locoman.viewer.replay import load_run
