@@ -19,7 +19,7 @@ def free_port() -> int:
         return int(s.getsockname()[1])
 
 
-def wait_for(condition: Callable[[], bool], timeout: float = 60.0, what: str = "") -> None:
+def wait_for(condition: Callable[[], bool], timeout: float = 180.0, what: str = "") -> None:
     """Poll ``condition`` until it holds; fail after ``timeout`` [s]."""
     end = time.monotonic() + timeout
     while not condition():

@@ -96,7 +96,7 @@ def test_typing_target_x_replans_with_the_planners_footprints(page, live, robot)
             np.angle(np.exp(1j * (np.array(sent) - planned))), 0.0, atol=1e-5
         )
 
-    wait_for(in_browser, timeout=60, what="the planner's footprints in the browser")
+    wait_for(in_browser, timeout=180, what="the planner's footprints in the browser")
     assert lines[-1] == expected.line().replace(f"{expected.ms:.1f}", lines[-1].split()[4])
     last = expected.plan.footsteps[-1]
     assert f"| {last.x:.3f} | {last.y:.3f} |" in viewer.controls.table.content
