@@ -17,9 +17,12 @@ from locoman.errors import UnknownChoice
 from locoman.planning import FootstepPlanner, Plan, Replanner
 from locoman.robots import SIDES, Robot
 from locoman.scenarios import RunSettings, Scenario, make_scenario, make_simulator
-from locoman.sim.objects import ObjectState, SceneObject
+from locoman.scenarios.goal import Goal
+from locoman.sim.objects import SceneObject
 from locoman.tasks import Obstacle
 from locoman.viewer import STRATEGIES
+
+EYE_HEIGHT = 1.5  # [m] where the viewer's goals take the cameras to be (the gaze is not drawn)
 
 
 @dataclass(frozen=True)
@@ -88,7 +91,9 @@ class PlanSession:
         self.scenario = scenario
         self.radius = float(getattr(_target_object(scenario), "radius", 0.05))
         self.planner = FootstepPlanner(
-            robot, com_margin=settings.com_margin, step_margin=settings.step_margin
+            robot,
+            com_margin=settings.planner.com_margin,
+            step_margin=settings.planner.step_margin,
         )
         self.strategy = _strategy(strategy)
         self.hand = scenario.hand
@@ -112,19 +117,25 @@ class PlanSession:
         scenario.hand = self.hand
         return scenario
 
+    def goal(self, position: np.ndarray) -> Goal:
+        """The run's `Goal` for the target object at ``position`` (3,) [m] (its grasp point,
+        the ground obstacles; the gaze as seen from the start's eye height)."""
+        eye = np.array([0.0, 0.0, EYE_HEIGHT])
+        return Goal.of(self.scenario, position, eye=eye, target=self.scenario.camera_target())
+
     def grasp_point(self, position: np.ndarray) -> np.ndarray:
         """(3,) the palm's target for the target object at ``position`` [m]."""
-        state = ObjectState(self.scenario.target_object, position, np.eye(3), np.zeros(3))
-        return self.scenario.grasp_point(state)
+        return self.goal(position).grasp_point
 
     def obstacles(self, position: np.ndarray) -> list[Obstacle]:
         """The scene's ground obstacles and the ground the object covers at ``position``."""
-        return [*self.scenario.obstacles(), *self.scenario.footprint(position)]
+        return self.goal(position).ground
 
     def set_target(self, position: Sequence[float] | np.ndarray) -> PlanEvent:
         """Move the target object to ``position`` (3,) [m] and replan."""
         self.position = validate_point(position, "target")
-        grasp, obstacles = self.grasp_point(self.position), self.obstacles(self.position)
+        goal = self.goal(self.position)
+        grasp, obstacles = goal.grasp_point, goal.ground
         if self.replanner is None:
             return self._from_scratch(grasp, obstacles)
         self.replanner.set_target(grasp, obstacles=obstacles)

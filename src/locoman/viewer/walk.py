@@ -2,11 +2,12 @@
 kinematic simulator at real time, in a thread of its own.
 
 The viewer acts as the world: the run is `run` itself, observed after every control period
-(its ``observer``). There the player moves the target object where the user put it (the run's
-perception sees it move and its replanner replans, the step in flight locked: Algorithm 2),
-paces simulated time to the wall clock times ``speed``, holds while paused (or lets ``step``
-seconds through), and makes a `WalkFrame` at ``frame_rate``; a thread of the player hands
-the latest to ``on_frame`` (drawing never holds up the run's loop).
+(the player is one of its `Observer`s, seeing each `Tick`). There the player moves the target
+object where the user put it (the run's perception sees it move and its replanner replans,
+the step in flight locked: Algorithm 2), paces simulated time to the wall clock times
+``speed``, holds while paused (or lets ``step`` seconds through), and makes a `WalkFrame` at
+``frame_rate``; a thread of the player hands the latest to ``on_frame`` (drawing never holds
+up the run's loop).
 """
 
 from __future__ import annotations
@@ -22,7 +23,7 @@ import pinocchio as pin
 from locoman.errors import LocomanError
 from locoman.geometry import Footstep
 from locoman.robots import Robot
-from locoman.scenarios import RunResult, RunSettings, Scenario, make_simulator, run
+from locoman.scenarios import RunResult, RunSettings, Scenario, Tick, make_simulator, run
 from locoman.sim.object_motion import set_object_state
 from locoman.sim.protocol import Simulator
 
@@ -120,7 +121,7 @@ class WalkPlayer:
                     sim_name="kinematic",
                     replan=replan,
                     settings=self.settings,
-                    observer=self._observe,
+                    observers=(self,),
                 )
             except _Stop:
                 self._end(None, "reset")
@@ -197,9 +198,11 @@ class WalkPlayer:
         t = self._sim.time if self._sim is not None else 0.0
         self._clock = (t, time.perf_counter())
 
-    def _observe(self, footprints: Sequence[Footstep]) -> None:
-        sim, scenario = self._sim, self._scenario
-        if sim is None or scenario is None:  # set before the thread starts
+    def on_tick(self, tick: Tick) -> None:
+        """After each control period of the run (`Observer`): move the target, pace, pause,
+        make a frame."""
+        sim, scenario = tick.simulator, self._scenario
+        if scenario is None:  # set before the thread starts
             return
         with self._cv:
             if self._move is not None:
@@ -218,7 +221,8 @@ class WalkPlayer:
         now = time.perf_counter()
         if now - self._last_frame >= self.frame_period:
             self._last_frame = now
-            self._latest = self._frame(sim, tuple(footprints), now - wall0, sim.time - t0)
+            footprints = tuple(tick.reference.footprints)
+            self._latest = self._frame(sim, footprints, now - wall0, sim.time - t0)
             self._fresh.set()
 
     def _frame(
