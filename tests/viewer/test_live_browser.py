@@ -116,8 +116,9 @@ def test_a_target_out_of_reach_is_refused_and_the_old_plan_stays(page, live) -> 
 
 
 def test_walk_moves_the_robot_and_replans_as_the_target_moves(page, live) -> None:  # type: ignore[no-untyped-def]
-    viewer, _ = live
+    viewer, lines = live
     assert isinstance(viewer.session.replanner, Replanner)
+    before = len(lines)
     start = viewer.robot.q[:3].copy()
     page.get_by_label("speed").fill("8")
     page.get_by_label("speed").press("Enter")
@@ -127,6 +128,9 @@ def test_walk_moves_the_robot_and_replans_as_the_target_moves(page, live) -> Non
     type_target(page, "y", 0.2)  # the ball moves while the robot walks
     wait_for(lambda: not viewer.walk.running, timeout=240, what="the walk's end")
     page_shows(page, "walk success")
+    walked = lines[before:]  # the run's plans: the initial one, then its replans
+    assert walked[0].startswith("plan: reached ") and walked[0].endswith("target 2.400 0.000 0.100")
+    assert any(line.endswith(" target 2.400 0.200 0.100") for line in walked[1:]), walked
     std, share = settled_screenshot(page, SHOTS / "viewer_walk.png")
     assert std > 8 and share > 0.03, (std, share)
     palm = viewer.session.grasp_point(np.array([2.4, 0.2, 0.1]))

@@ -89,6 +89,8 @@ class WalkPlayer:
         self._stop = False
         self._until = 0.0  # while paused, simulated time may run up to here [s]
         self._move: np.ndarray | None = None
+        self.moves: list[tuple[float, np.ndarray]] = []
+        """(simulated time [s], position (3,) [m]) of each target move of the current run."""
         self._sim: Simulator | None = None
         self._scenario: Scenario | None = None
         self._clock = (0.0, 0.0)  # (simulated, wall) time the pacing counts from [s]
@@ -109,6 +111,7 @@ class WalkPlayer:
         simulator = make_simulator("kinematic", self.robot, scenario)
         self._sim, self._scenario = simulator, scenario
         self._stop, self.paused, self._move = False, False, None
+        self.moves = []
         self._clock = (0.0, time.perf_counter())
         self._last_frame = -np.inf
         self._com, self._zmp, self._latest = [], [], None
@@ -207,6 +210,7 @@ class WalkPlayer:
         with self._cv:
             if self._move is not None:
                 set_object_state(sim, scenario.target_object, self._move)
+                self.moves.append((sim.time, self._move))
                 self._move = None
             while self.paused and sim.time >= self._until and not self._stop:
                 self._cv.wait(0.05)
