@@ -1,0 +1,95 @@
+"""``locoman view``: the browser viewer (argparse and handler)."""
+
+from __future__ import annotations
+
+import argparse
+import threading
+from typing import TYPE_CHECKING, Any
+
+from locoman.errors import InvalidInput
+from locoman.viewer import STRATEGIES
+
+if TYPE_CHECKING:
+    from locoman.robots import Robot
+
+
+def add_parser(sub: Any) -> None:
+    """Register ``view`` on the subparsers ``sub`` (of the ``locoman`` parser, whose parsers
+    take ``populate``: the arguments are added on first use). The viewer sits below the
+    ``cli`` package, so it checks its values itself (in `run` and `PlanSession`)."""
+    p = sub.add_parser(
+        "view",
+        help="open the browser viewer: drag the target, watch the plan follow, walk it",
+        description="Serve a browser viewer (viser) of the robot, its footprints and final "
+        "posture for a target you drag or type; Walk plays the run in the kinematic simulator "
+        "at real time, replanning as the target moves. With --replay, play a run's JSON.",
+        populate=_arguments,
+    )
+    p.set_defaults(handler=run)
+
+
+def _arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--robot", default="jvrc1", help="built-in robot name or profile")
+    p.add_argument("--scenario", default="ball", metavar="NAME", help="ball, balloon, door, wall")
+    p.add_argument(
+        "--target",
+        nargs=3,
+        type=float,
+        metavar=("X", "Y", "Z"),
+        help="the target object's position [m], as for `locoman run` (the scenario's default)",
+    )
+    p.add_argument("--replan", choices=STRATEGIES, default="frozen", help="replanning strategy")
+    p.add_argument("--host", default="127.0.0.1", help="address to serve on")
+    p.add_argument("--port", type=int, default=8080, help="port in 0..65535, 0: any free one")
+    p.add_argument("--replay", metavar="RUN.json", help="play a `locoman run --json` result")
+
+
+def run(args: argparse.Namespace) -> int:
+    """Serve until Ctrl-C; prints ``viewer at http://HOST:PORT`` first, then a line per plan."""
+    from locoman.viewer.server import start_server, stop_server, url
+
+    if not 0 <= args.port <= 65535:
+        raise InvalidInput(f"--port must be in 0..65535, got {args.port}")
+    if args.target is not None:
+        from locoman.checks import validate_point
+
+        validate_point(args.target, "--target")
+    robot = _robot(args.robot)
+    if args.replay:
+        from locoman.viewer.replay import load_run
+
+        replay = load_run(args.replay, robot)
+    else:
+        from locoman.viewer.session import PlanSession
+
+        session = PlanSession(robot, args.scenario, target=args.target, strategy=args.replan)
+    server = start_server(args.host, args.port)
+    viewer: Any = None
+    try:
+        print(f"viewer at {url(server)}", flush=True)
+        if args.replay:
+            from locoman.viewer.replay import ReplayViewer
+
+            viewer = ReplayViewer(server, robot, replay)
+        else:
+            from locoman.viewer.live import LiveViewer
+
+            viewer = LiveViewer(server, session, out=lambda line: print(line, flush=True))
+        activity = getattr(args, "activity", None)
+        if activity is not None:
+            activity.doing = f"serving {url(server)}"
+        threading.Event().wait()  # until Ctrl-C
+    finally:
+        if viewer is not None:
+            viewer.close()
+        stop_server(server)
+    return 0
+
+
+def _robot(name: str) -> Robot:
+    """The robot ``name`` (built in: ``jvrc1``)."""
+    from locoman.robots import Robot
+
+    if name != "jvrc1":
+        raise InvalidInput(f"unknown robot {name!r}: the viewer knows jvrc1")
+    return Robot()
