@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -107,6 +108,24 @@ ROWS = {
         ("(--target) X", "must be in [1.675, 2.575] m, got 20"),
         work=True,  # the scenario checks its range before its simulator starts
     ),
+    "run balloon --wind beyond any run": Row(
+        (
+            "run",
+            "balloon",
+            "--sim",
+            "kinematic",
+            "--wind",
+            "0.5",
+            "0",
+            "0.3",
+            "--wind",
+            "75",
+            "0",
+            "0",
+        ),
+        2,
+        ("--wind 75 s is too late", "60 s"),
+    ),
     "run ball --move-at beyond any run": Row(
         ("run", "ball", "--sim", "kinematic", "--move", "0", "0.3", "--move-at", "100"),
         2,
@@ -196,7 +215,7 @@ def test_a_move_after_the_runs_end_is_refused_and_writes_nothing(tmp_path, capsy
     argv = ["run", "ball", "--sim", "kinematic", "--move", "0", "0.3", "--move-at", "30"]
     code, _, err = _invoke([*argv, "--json", str(out)], capsys)
     assert code == 2 and err.count("\n") == 1
-    assert "--move-at 30 s is after the run's end at 11.40 s" in err
+    assert "--move-at 30 s is after the run's end at 11.40 s: it never happened" in err
     assert list(tmp_path.iterdir()) == []
 
 
@@ -305,7 +324,9 @@ def test_ctrl_c_during_a_run_exits_130_with_one_line_and_keeps_the_previous_set(
     out, err = run.communicate(timeout=120)
     assert run.returncode == 130, err
     assert out == "" and err.count("\n") == 1, err
-    assert err.startswith("locoman run: interrupted the ball run"), err
+    assert re.match(r"locoman run: interrupted the ball run at t = \d+\.\d\d s simulated;", err), (
+        err
+    )
     assert "no file written" in err and "b.json, b.png, b.mp4 left as they were" in err
     for name in names:
         assert (tmp_path / name).read_text() == OLD

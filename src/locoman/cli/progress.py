@@ -3,6 +3,7 @@ given; otherwise a command prints nothing but its final line."""
 
 from __future__ import annotations
 
+import math
 import sys
 import time
 from typing import Any, TextIO
@@ -82,7 +83,7 @@ class RunProgress:
         self.steps = 0
         self._footprints: Any = None
         self.expected_end: float | None = None  # [s] simulated
-        self._bar = Progress(desc, total=None, unit="s", quiet=quiet)
+        self._bar = Progress(f"{desc} [s simulated]", total=None, unit="s", quiet=quiet)
 
     def on_tick(self, tick: Any) -> None:
         """Follow the period that ``tick`` (`locoman.scenarios.Tick`) ends."""
@@ -98,7 +99,8 @@ class RunProgress:
             period = timing.single_support + timing.double_support
             left = len(generator.remaining_steps) * period + timing.final_double_support
             self.expected_end = tick.t + left + self.reach_duration
-        total = None if self.expected_end is None else round(max(self.expected_end, tick.t), 1)
+        end = None if self.expected_end is None else max(self.expected_end, tick.t)
+        total = None if end is None else math.ceil(end * 10.0) / 10.0  # [s], never below t
         self._bar.set(round(tick.t, 2), total=total, replans=self.updates, steps=self.steps)
 
     def close(self) -> None:

@@ -9,6 +9,7 @@ from typing import Any
 
 from locoman.cli.arguments import add_quiet, count, finite, report
 from locoman.cli.outputs import check_outputs, write_results
+from locoman.cli.progress import RunProgress
 from locoman.errors import InvalidInput
 from locoman.outputs import JSON_FORMATS, VIDEO_FORMATS, OutputSet, plot_formats
 
@@ -85,8 +86,8 @@ def _arguments(p: argparse.ArgumentParser) -> None:
         nargs=3,
         type=finite,
         metavar=("T", "VX", "VY"),
-        help="balloon: from time T [s] the wind is VX VY [m/s] (repeatable, times increasing; "
-        "default: 0.5 0 0.3, 3 0 -0.2, 4.5 0 0)",
+        help="balloon: from time T [s] the wind is VX VY [m/s] (repeatable, times increasing, "
+        "within the run; default: 0.5 0 0.3, 3 0 -0.2, 4.5 0 0)",
     )
     p.add_argument("--json", metavar="FILE", help="write the run as JSON (.json)")
     p.add_argument("--video", metavar="FILE", help="render the run (.mp4, MuJoCo only)")
@@ -103,16 +104,23 @@ def run(args: argparse.Namespace) -> int:
 
     settings = RunSettings(control=ControlSettings(law=args.law))
     max_time = settings.control.max_time
-    if args.move_at is not None and args.move_at >= max_time:
-        raise InvalidInput(
-            f"--move-at {args.move_at:g} s is too late: a run stops at {max_time:g} s at the latest"
-        )
+    for option, t in _scripted(args):
+        if t >= max_time:
+            raise InvalidInput(
+                f"{option} {t:g} s is too late: a run stops at {max_time:g} s at the latest"
+            )
     if args.video is not None and args.sim != "mujoco":
         raise InvalidInput(f"a video needs the mujoco simulator, not {args.sim}")
     paths = check_outputs(args, json=JSON_FORMATS, plot=plot_formats, video=VIDEO_FORMATS)
     args.activity.doing = f"the {args.scenario} run"
     with OutputSet(list(paths.values())) as outputs, ExitStack() as observing:
-        observers: list[Observer] = []
+        progress = RunProgress(
+            args.activity,
+            desc=f"{args.scenario} run",
+            reach_duration=settings.control.reach_duration,
+            quiet=args.quiet,
+        )
+        observers: list[Observer] = [observing.enter_context(progress)]
         if paths["video"] is not None:
             from locoman.viz.video import RunVideo
 
@@ -134,11 +142,12 @@ def run(args: argparse.Namespace) -> int:
             observers=observers,
         )
         observing.close()  # the video complete before the set is committed
-        if args.move_at is not None and args.move_at > result.sim_time:
-            raise InvalidInput(
-                f"--move-at {args.move_at:g} s is after the run's end at {result.sim_time:.2f} s:"
-                " the object never moved; give a time during the walk"
-            )
+        for option, t in _scripted(args):
+            if t > result.sim_time:
+                raise InvalidInput(
+                    f"{option} {t:g} s is after the run's end at {result.sim_time:.2f} s: it "
+                    "never happened; give a time during the run"
+                )
         write_results(
             outputs, paths, args.activity, payload=result.to_dict(), draw=partial(_plot, result)
         )
@@ -150,6 +159,13 @@ def run(args: argparse.Namespace) -> int:
         command="run",
         failure=None if result.success else result.reason,
     )
+
+
+def _scripted(args: argparse.Namespace) -> list[tuple[str, float]]:
+    """The scripted events asked for: (option, time [s]), the move's start and the wind's
+    changes."""
+    events = [] if args.move_at is None else [("--move-at", args.move_at)]
+    return events + [("--wind", t) for t, _, _ in args.wind or ()]
 
 
 def _plot(result: Any, path: Path) -> None:
