@@ -34,8 +34,28 @@ def test_the_roll_goes_straight_at_its_speed_then_stops():
     p, v = move.state(START, 10.0)
     np.testing.assert_allclose(p, START + np.array([0.0, 0.3, 0.0]))
     np.testing.assert_allclose(v, 0.0)
-    assert not move.active(2.99) and move.active(3.0) and move.active(3.6)
-    assert not move.active(3.61)
+    assert not move.active(2.99, 0.005) and move.active(3.0, 0.005) and move.active(3.6, 0.005)
+    assert move.active(3.605, 0.005) and not move.active(3.61, 0.005)
+
+
+@pytest.mark.parametrize("dt", [0.005, 0.002, 0.01])
+@pytest.mark.parametrize(
+    ("dx", "dy", "at"), [(0.25, -0.1, 3.0), (0.0, 0.3, 3.0), (-0.37, 0.61, 1.2345)]
+)
+def test_the_last_write_of_a_roll_leaves_the_object_at_rest_at_its_end(dx, dy, at, dt):
+    """On the control ticks (t = i dt, accumulated as the pattern generator's clock does), the
+    last state a move writes is its end at rest, whatever its duration in periods (a roll of
+    0.539 s left the ball rolling in MuJoCo)."""
+    move = ObjectMove(dx, dy, at=at)
+    t, written = 0.0, []
+    while t < at + move.duration + 1.0:
+        if move.active(t, dt):
+            written.append(move.state(START, t))
+        t += dt
+    p, v = written[-1]
+    np.testing.assert_allclose(p, START + np.array([dx, dy, 0.0]), atol=1e-12)
+    np.testing.assert_array_equal(v, 0.0)
+    assert np.linalg.norm(written[0][1]) > 0  # it rolls from its first write
 
 
 @pytest.mark.parametrize(

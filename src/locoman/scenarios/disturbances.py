@@ -53,9 +53,13 @@ class ObjectMove:
         """How long the roll lasts [s]."""
         return math.hypot(self.dx, self.dy) / self.speed
 
-    def active(self, t: float) -> bool:
-        """Whether the object is rolling (or arrives) during the period that starts at ``t``."""
-        return self.at <= t <= self.at + self.duration + 1e-9
+    def active(self, t: float, dt: float) -> bool:
+        """Whether the move writes the object's state in the control period ``[t, t + dt)``
+        [s]: from ``at`` until one whole period after the arrival, so that the last write
+        is the object at rest at its end, whatever the roll's duration in periods (a
+        simulator that integrates the object would keep the rolling velocity of the last
+        write otherwise)."""
+        return self.at <= t <= self.at + self.duration + dt + 1e-9
 
     def state(self, start: np.ndarray, t: float) -> tuple[np.ndarray, np.ndarray]:
         """Position [m] and velocity [m/s] at ``t`` of an object that was at ``start``."""

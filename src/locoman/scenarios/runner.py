@@ -509,7 +509,7 @@ def _walk_and_reach(
     start = time.perf_counter()
     while True:
         t = generator.time
-        if sensing.move is not None and sensing.move.active(t):
+        if sensing.move is not None and sensing.move.active(t, dt):
             set_object_state(simulator, scenario.target_object, *sensing.move.state(move_start, t))
         estimate = sensing.perception.update(t)
         if estimate is not None:
