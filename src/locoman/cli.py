@@ -295,6 +295,9 @@ def build_parser() -> argparse.ArgumentParser:
     _add_plan(sub)
     _add_run(sub)
     _add_bench(sub)
+    from locoman.sweep.command import add_parser as add_sweep
+
+    add_sweep(sub)
     return parser
 
 

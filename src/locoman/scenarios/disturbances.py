@@ -25,6 +25,9 @@ from locoman.walking import Footstep
 MAX_MOVE = 1.0
 """[m] the longest roll of an `ObjectMove`."""
 
+MAX_DRIFT = 0.05
+"""[m and rad] the largest landing error of a `StepDrift`."""
+
 
 @dataclass(frozen=True)
 class ObjectMove:
@@ -75,8 +78,8 @@ class StepDrift:
     """Seeded landing errors of ``scale`` [m and rad] (0: none)."""
 
     def __init__(self, scale: float, *, seed: int = 0):
-        if not (math.isfinite(scale) and 0.0 <= scale <= 0.05):
-            raise InvalidInput(f"--drift must be in [0, 0.05] m/rad, got {scale:g}")
+        if not (math.isfinite(scale) and 0.0 <= scale <= MAX_DRIFT):
+            raise InvalidInput(f"--drift must be in [0, {MAX_DRIFT:g}] m/rad, got {scale:g}")
         self.scale = float(scale)
         self.rng = np.random.default_rng(seed)
 

@@ -1,0 +1,20 @@
+"""Monte Carlo sweeps of a scenario over its envelope, on Ray (DESIGN section 2, issue 14).
+
+```python
+from locoman.sweep import Sweep, sweep
+
+summary = sweep(Sweep("ball", runs=8, sim="kinematic", seed=0), out="sweeps/ball")
+summary["success_rate"], summary["wilson_95"]
+```
+
+`envelope` draws the runs' configurations (reproducible from the sweep's seed and the run's
+index), `engine` runs each in a fresh Ray worker process, `store` streams ``runs.jsonl`` and
+resumes, `summary` and `plot` write ``summary.json``, ``summary.md`` and ``summary.png``.
+"""
+
+from __future__ import annotations
+
+from locoman.sweep.envelope import ENVELOPES, draw
+from locoman.sweep.run import Sweep, sweep
+
+__all__ = ["ENVELOPES", "Sweep", "draw", "sweep"]

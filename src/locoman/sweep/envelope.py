@@ -1,0 +1,118 @@
+"""The envelope of each scenario: the ranges a sweep draws its runs' configurations from.
+
+A configuration is the keyword arguments of `locoman.scenarios.run_scenario` beyond the
+sweep's own options (simulator, perception, replanning): ``placement`` (a seed of the
+scenario's `randomized` placement, within the ranges its page documents), ``seed`` (perception
+noise and landing drift), ``drift`` [m and rad], and per scenario:
+
+- ball: ``move`` (dx, dy) [m] and ``move_at`` [s]: three runs in four roll, in any direction,
+  up to `MAX_MOVE` (1 m) long, starting any time in [0, `MOVE_LATEST`] s (during the walk or
+  the reach); at the roll speed of `ObjectMove` (0.5 m/s);
+- balloon: ``wind``: still air, one gust (and its end), or several changes, each at most
+  `MAX_SWEEP_WIND` [m/s] in any horizontal direction, changing within the first
+  `WIND_LATEST` seconds.
+
+Run ``index`` of a sweep with seed ``seed`` draws from ``numpy.random.default_rng([seed,
+index])``: the same sweep draws the same runs, and a longer one extends a shorter one.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+from locoman.errors import UnknownChoice
+from locoman.scenarios.disturbances import MAX_DRIFT, MAX_MOVE
+
+MOVE_LATEST = 14.0
+"""[s] the latest start of the ball's roll a sweep draws (the reach ends by about 13 s)."""
+
+MAX_SWEEP_WIND = 1.0
+"""[m/s] the strongest wind of a balloon sweep."""
+
+WIND_LATEST = 6.0
+"""[s] the balloon's wind changes within this time (it lands by about 8 s)."""
+
+Config = dict[str, Any]
+
+
+def draw(scenario: str, seed: int, index: int) -> Config:
+    """The configuration of run ``index`` of a sweep of ``scenario`` seeded ``seed``."""
+    if scenario not in ENVELOPES:
+        raise UnknownChoice("scenario", scenario, sorted(ENVELOPES))
+    rng = np.random.default_rng([seed, index])
+    config: Config = {
+        "placement": int(rng.integers(2**31)),
+        "seed": int(rng.integers(2**31)),
+        "drift": _round(rng.uniform(0.0, MAX_DRIFT)),
+    }
+    config.update(ENVELOPES[scenario](rng))
+    return config
+
+
+def _ball(rng: np.random.Generator) -> Config:
+    """A roll in three runs of four: any direction, up to `MAX_MOVE`, from 0 to `MOVE_LATEST`."""
+    if rng.uniform() < 0.25:
+        return {}
+    heading, length = rng.uniform(-math.pi, math.pi), rng.uniform(0.0, MAX_MOVE)
+    return {
+        "move": [
+            _round(length * math.cos(heading), down=True),
+            _round(length * math.sin(heading), down=True),
+        ],
+        "move_at": _round(rng.uniform(0.0, MOVE_LATEST)),
+    }
+
+
+def _balloon(rng: np.random.Generator) -> Config:
+    """Still air, one gust (then calm again), or two to four changes."""
+    kind = int(rng.integers(3))
+    if kind == 0:
+        return {"wind": [[0.0, 0.0, 0.0]]}
+    count = 1 if kind == 1 else int(rng.integers(2, 5))
+    times = np.sort(rng.uniform(0.0, WIND_LATEST, count))
+    changes = [[_round(t), *_wind(rng)] for t in times]
+    if kind == 1:
+        changes.append([_round(times[0] + rng.uniform(0.5, 3.0)), 0.0, 0.0])
+    return {"wind": _increasing(changes)}
+
+
+def _wind(rng: np.random.Generator) -> list[float]:
+    heading, speed = rng.uniform(-math.pi, math.pi), rng.uniform(0.0, MAX_SWEEP_WIND)
+    return [
+        _round(speed * math.cos(heading), down=True),
+        _round(speed * math.sin(heading), down=True),
+    ]
+
+
+def _increasing(changes: list[list[float]]) -> list[list[float]]:
+    """``changes`` without those whose rounded time repeats the previous one."""
+    out: list[list[float]] = []
+    for change in changes:
+        if not out or change[0] > out[-1][0]:
+            out.append(change)
+    return out
+
+
+def _nothing(rng: np.random.Generator) -> Config:
+    del rng
+    return {}
+
+
+def _round(value: float, *, down: bool = False) -> float:
+    """``value`` to 4 decimals (toward zero with ``down``: a length stays within its maximum)."""
+    if down:
+        return float(math.trunc(float(value) * 1e4) / 1e4)
+    return round(float(value), 4)
+
+
+ENVELOPES: dict[str, Callable[[np.random.Generator], Config]] = {
+    "ball": _ball,
+    "balloon": _balloon,
+    "door": _nothing,
+    "wall": _nothing,
+}
+"""Scenario name -> its draws beyond the placement, the noise seed and the drift."""

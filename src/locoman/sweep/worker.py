@@ -1,0 +1,50 @@
+"""One run of a sweep, as a Ray worker runs it: the configuration in, one ``runs.jsonl`` row
+out."""
+
+from __future__ import annotations
+
+import time
+import traceback
+from typing import Any
+
+STATUSES = ("success", "failure", "fell", "crashed", "timeout")
+"""A run's ``status``: succeeded, ran but failed, fell (a detected fall), raised, overran."""
+
+
+def run_one(
+    scenario: str, index: int, config: dict[str, Any], options: dict[str, Any]
+) -> dict[str, Any]:
+    """Run ``scenario`` with the sweep's ``options`` (``sim``, ``perception``, ``replan``) and
+    the drawn ``config``; the run's JSON without ``trace``, plus ``index``, ``seed``,
+    ``config``, ``status``, ``reason`` and ``wall_time`` [s]. A run that raises is
+    ``crashed`` with the exception's last line as its reason."""
+    from threadpoolctl import threadpool_limits
+
+    start = time.perf_counter()
+    try:
+        with threadpool_limits(limits=1):
+            from locoman.scenarios import run_scenario
+
+            result = run_scenario(scenario, **options, **config)
+    except Exception as e:  # every failure of a run is recorded, and the sweep goes on
+        last = traceback.format_exception_only(type(e), e)[-1].strip()
+        return row(index, config, "crashed", last, time.perf_counter() - start)
+    out = result.to_dict()
+    del out["trace"]
+    status = "success" if result.success else "fell" if result.fell else "failure"
+    out.update(row(index, config, status, result.reason, time.perf_counter() - start))
+    return out
+
+
+def row(
+    index: int, config: dict[str, Any], status: str, reason: str, wall_time: float
+) -> dict[str, Any]:
+    """The sweep's own fields of a ``runs.jsonl`` row (all of a crashed or timed-out run's)."""
+    return {
+        "index": index,
+        "seed": config["seed"],
+        "config": config,
+        "status": status,
+        "reason": reason,
+        "wall_time": wall_time,
+    }
