@@ -78,6 +78,7 @@ def test_random_placements_stay_in_their_documented_ranges():
         ({"center": (1.2, 0.0, 5.0)}, r"balloon start z must be in \[1.5, 3.5\] m, got 5"),
         ({"catch_height": 2.0}, r"catch height must be in \[0.8, 1.2\] m, got 2"),
         ({"wind": [(1.0, 9.0, 0.0)]}, "wind speed 9 m/s at t = 1 s is above the maximum 5 m/s"),
+        ({"wind": [(1.0, 1.2, 0.0)]}, "1.2 m/s at t = 1 s is outside the balloon scenario's"),
     ],
 )
 def test_bad_options_are_refused(options, message):

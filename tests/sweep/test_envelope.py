@@ -11,7 +11,8 @@ import pytest
 from locoman.errors import UnknownChoice
 from locoman.scenarios import ObjectMove, StepDrift, make_scenario
 from locoman.scenarios.disturbances import MAX_DRIFT, MAX_MOVE
-from locoman.sweep.envelope import MAX_SWEEP_WIND, MOVE_LATEST, WIND_LATEST, draw
+from locoman.scenarios.balloon import MAX_SCENARIO_WIND
+from locoman.sweep.envelope import MOVE_LATEST, WIND_LATEST, draw
 
 
 def test_the_draws_are_reproducible_and_a_longer_sweep_extends_a_shorter_one():
@@ -47,7 +48,7 @@ def test_balloon_winds_are_still_single_gusts_or_several_changes():
     gusts = [w for w in winds if len(w) == 2 and w[-1][1:] == [0.0, 0.0]]
     assert len(still) > 60 and len(gusts) > 60 and any(len(w) >= 3 for w in winds)
     speeds = [math.hypot(vx, vy) for w in winds for _, vx, vy in w]
-    assert max(speeds) <= MAX_SWEEP_WIND and max(speeds) > 0.9 * MAX_SWEEP_WIND
+    assert max(speeds) <= MAX_SCENARIO_WIND and max(speeds) > 0.9 * MAX_SCENARIO_WIND
     assert max(t for w in winds for t, _, _ in w[:1]) <= WIND_LATEST
     for w in winds[:50]:
         make_scenario("balloon", wind=w)  # times increase, speeds within the limit

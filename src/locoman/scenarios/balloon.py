@@ -22,7 +22,7 @@ Ranges (checked, `InvalidInput` outside; `BalloonScenario.randomized` draws with
 | ``center`` x, y: where it is let go | 0.5 .. 3.0 m, -1.0 .. 1.0 m | 1.2, 0.0 |
 | ``center`` z | 1.5 .. 3.5 m | 2.5 |
 | ``catch_height``: the palms' midpoint height | 0.8 .. 1.2 m | 1.0 |
-| wind changes ``(t, vx, vy)`` | t >= 0 s, increasing; speed <= 5 m/s | `DEFAULT_WIND` |
+| wind changes ``(t, vx, vy)`` | t >= 0 s, increasing; speed <= 1 m/s (the envelope) | `DEFAULT_WIND` |
 
 The balloon's start is taken as known (`assumed_position`: where it is let go) until the
 cameras see it: at the start the head looks straight ahead and the balloon is above its view.
@@ -37,6 +37,7 @@ from dataclasses import replace
 import numpy as np
 import pinocchio as pin
 
+from locoman.errors import InvalidInput
 from locoman.robots import SIDES
 from locoman.scenarios.scenario import Scenario, Verdict, check_range
 from locoman.sim.balloon_flight import BalloonFlight, WindSchedule
@@ -63,6 +64,9 @@ RANGES = {"x": (0.5, 3.0), "y": (-1.0, 1.0), "z": (1.5, 3.5), "catch_height": (0
 """Accepted range of each parameter [m]."""
 RANDOM = {"x": (1.0, 1.5), "y": (-0.3, 0.3)}
 """Ranges [m] that `BalloonScenario.randomized` draws the release point from (z stays 2.5 m)."""
+MAX_SCENARIO_WIND = 1.0
+"""[m/s] the strongest wind of the scenario's envelope (`WindSchedule` flies up to `MAX_WIND`):
+the balloon drifts with the wind within about 3 s, and a walk of a few steps follows 1 m/s."""
 
 
 class BalloonScenario(Scenario):
@@ -95,6 +99,12 @@ class BalloonScenario(Scenario):
             check_range(f"balloon start {axis}", value, RANGES[axis])
         check_range("catch height", catch_height, RANGES["catch_height"])
         self.wind = WindSchedule(DEFAULT_WIND if wind is None else wind)
+        for t, vx, vy in self.wind.changes:
+            if math.hypot(vx, vy) > MAX_SCENARIO_WIND:
+                raise InvalidInput(
+                    f"wind speed {math.hypot(vx, vy):g} m/s at t = {t:g} s is outside the "
+                    f"balloon scenario's envelope: at most {MAX_SCENARIO_WIND:g} m/s"
+                )
         self.catch_height = float(catch_height)
         x, y, z = (float(v) for v in self.center)
         self.balloon = replace(BALLOON, position=(x, y, z))

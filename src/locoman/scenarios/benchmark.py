@@ -2,8 +2,9 @@
 on seeded random placements, one table (issue "scenarios": success, steps, replans, task error,
 wall time).
 
-Each run is a fresh process (`run_scenario` in a spawned worker): MuJoCo's rendering contexts
-and the BLAS thread limit start clean, and ``jobs`` runs go side by side. The acceptance
+Each run is a fresh process (`run_scenario` in a Ray worker of a local instance with ``jobs``
+CPUs, `locoman.sweep.engine`, the engine of ``locoman sweep``): MuJoCo's rendering contexts and
+the BLAS thread limit start clean, and ``jobs`` runs go side by side. The acceptance
 options of each scenario are `ACCEPTANCE`: the camera pipeline everywhere but for the wall,
 whose target is hidden behind the wall at first (``noisy``) and whose grid-path footsteps the
 ``frozen`` replanner corrects online (the issue's workflow); the ball rolls 0.3 m sideways from
@@ -13,8 +14,6 @@ whose target is hidden behind the wall at first (``noisy``) and whose grid-path 
 from __future__ import annotations
 
 import math
-from concurrent.futures import ProcessPoolExecutor
-from multiprocessing import get_context
 from typing import Any
 
 from locoman.errors import InvalidInput, UnknownChoice
@@ -48,11 +47,14 @@ def run_benchmark(
         raise InvalidInput(f"seeds must be a non-negative integer, got {seeds!r}")
     if not (isinstance(jobs, int) and jobs >= 1):
         raise InvalidInput(f"jobs must be a positive integer, got {jobs!r}")
+    from locoman.sweep import engine
+
     cases = [(name, placement) for name in names for placement in (None, *range(seeds))]
-    with ProcessPoolExecutor(
-        max_workers=jobs, mp_context=get_context("spawn"), max_tasks_per_child=1
-    ) as pool:
-        rows = list(pool.map(_one_run, cases, [sim] * len(cases)))
+    engine.connect(None, cpus=jobs)
+    try:
+        rows = engine.map_fresh(_one_run, [(case, sim) for case in cases])
+    finally:
+        engine.disconnect()
     return {"sim": sim, "rows": rows}
 
 

@@ -82,6 +82,15 @@ def disconnect() -> None:
     ray.shutdown()
 
 
+def map_fresh(function: Callable[..., Any], calls: Iterable[tuple[Any, ...]]) -> list[Any]:
+    """``[function(*args) for args in calls]``, each call in a fresh worker process of the
+    connected cluster (one CPU each), in order."""
+    import ray
+
+    remote = ray.remote(num_cpus=1, max_calls=1)(function)
+    return list(ray.get([remote.remote(*args) for args in calls]))
+
+
 def execute(
     scenario: str,
     tasks: Iterable[Task],

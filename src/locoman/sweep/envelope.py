@@ -9,7 +9,7 @@ noise and landing drift), ``drift`` [m and rad], and per scenario:
   up to `MAX_MOVE` (1 m) long, starting any time in [0, `MOVE_LATEST`] s (during the walk or
   the reach); at the roll speed of `ObjectMove` (0.5 m/s);
 - balloon: ``wind``: still air, one gust (and its end), or several changes, each at most
-  `MAX_SWEEP_WIND` [m/s] in any horizontal direction, changing within the first
+  `MAX_SCENARIO_WIND` [m/s] in any horizontal direction, changing within the first
   `WIND_LATEST` seconds.
 
 Run ``index`` of a sweep with seed ``seed`` draws from ``numpy.random.default_rng([seed,
@@ -25,13 +25,11 @@ from typing import Any
 import numpy as np
 
 from locoman.errors import UnknownChoice
+from locoman.scenarios.balloon import MAX_SCENARIO_WIND
 from locoman.scenarios.disturbances import MAX_DRIFT, MAX_MOVE
 
 MOVE_LATEST = 14.0
 """[s] the latest start of the ball's roll a sweep draws (the reach ends by about 13 s)."""
-
-MAX_SWEEP_WIND = 1.0
-"""[m/s] the strongest wind of a balloon sweep."""
 
 WIND_LATEST = 6.0
 """[s] the balloon's wind changes within this time (it lands by about 8 s)."""
@@ -81,7 +79,7 @@ def _balloon(rng: np.random.Generator) -> Config:
 
 
 def _wind(rng: np.random.Generator) -> list[float]:
-    heading, speed = rng.uniform(-math.pi, math.pi), rng.uniform(0.0, MAX_SWEEP_WIND)
+    heading, speed = rng.uniform(-math.pi, math.pi), rng.uniform(0.0, MAX_SCENARIO_WIND)
     return [
         _round(speed * math.cos(heading), down=True),
         _round(speed * math.sin(heading), down=True),
