@@ -10,8 +10,8 @@ import pytest
 
 from locoman.errors import UnknownChoice
 from locoman.scenarios import ObjectMove, StepDrift, make_scenario
-from locoman.scenarios.disturbances import MAX_DRIFT, MAX_MOVE
 from locoman.scenarios.balloon import MAX_SCENARIO_WIND
+from locoman.scenarios.disturbances import MAX_DRIFT, MAX_MOVE
 from locoman.sweep.envelope import MOVE_LATEST, WIND_LATEST, draw
 
 

@@ -22,7 +22,7 @@ Ranges (checked, `InvalidInput` outside; `BalloonScenario.randomized` draws with
 | ``center`` x, y: where it is let go | 0.5 .. 3.0 m, -1.0 .. 1.0 m | 1.2, 0.0 |
 | ``center`` z | 1.5 .. 3.5 m | 2.5 |
 | ``catch_height``: the palms' midpoint height | 0.8 .. 1.2 m | 1.0 |
-| wind changes ``(t, vx, vy)`` | t >= 0 s, increasing; speed <= 1 m/s (the envelope) | `DEFAULT_WIND` |
+| wind changes ``(t, vx, vy)`` | t >= 0 s, increasing; speed <= 1 m/s | `DEFAULT_WIND` |
 
 The balloon's start is taken as known (`assumed_position`: where it is let go) until the
 cameras see it: at the start the head looks straight ahead and the balloon is above its view.
