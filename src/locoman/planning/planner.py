@@ -146,6 +146,11 @@ class FootstepPlanner:
         obstacle_margin: smallest clearance of a footprint from an obstacle [m].
         step_margin: (distance [m], angle [rad]) the robot's step limits shrink by, so that
             a step executed with a little slip still keeps within them.
+        joint_margin: the joint limits of the final posture shrink by this much [rad], so that
+            the controller, whose posture reference keeps this far inside the limits, gets
+            the plan's posture itself as its reference and has room about it (a final posture
+            on a limit, its reference clipped off it, left the hand task singular in the
+            freedom the limits leave: the arm chattered at period 2, docs/reliability.md).
         max_walk_distance: targets farther than this from the current stance (horizontally)
             are unreachable at once [m].
         max_steps: most steps of a plan.
@@ -174,6 +179,7 @@ class FootstepPlanner:
         footprint_gap: float = 0.01,
         obstacle_margin: float = 0.02,
         step_margin: tuple[float, float] = (0.0, 0.0),
+        joint_margin: float = 0.0,
         max_walk_distance: float = 10.0,
         max_steps: int = 60,
         initial_guess: str = "auto",
@@ -208,6 +214,16 @@ class FootstepPlanner:
         self.sole = desc.sole
         self.obstacle_margin = float(obstacle_margin)
         self.joint_limits = JointLimitsTask(robot)
+        if not (np.isfinite(joint_margin) and joint_margin >= 0):
+            raise InvalidInput(f"joint_margin must be >= 0 rad, got {joint_margin}")
+        if joint_margin > 0:
+            q_half = robot.half_sitting()[7:]  # the start stays inside
+            self.joint_limits.set_target(
+                (
+                    np.minimum(robot.lower_limits + joint_margin, q_half),
+                    np.maximum(robot.upper_limits - joint_margin, q_half),
+                )
+            )
         self.step_limits = StepLimitsTask(desc.step_limits.shrunk(*step_margin))
         self.com = ComPolygonTask(desc.sole, margin=com_margin)
         self.self_collision = SelfCollisionTask(robot, d_min=self_collision_distance)

@@ -101,8 +101,8 @@ class RunSettings:
         posture_threshold: posture error below which the hand task enters [rad].
         com_margin: the planner's margin of the final CoM inside the support polygon [m]; the
             transfer's ZMP overshoots the final CoM by about ``z_c / g * c''``.
-        limit_margin: the posture reference is kept this far inside the joint limits [rad]
-            (the planner's final postures sit on some of them).
+        limit_margin: the planner's final postures, the controller's posture reference, keep
+            this far inside the joint limits [rad] (`FootstepPlanner` ``joint_margin``).
         stop_error: the run stops once the hand task's error is below this [m] ...
         stop_speed: ... and every joint and base speed below this [rad/s, m/s].
         max_time: the run stops at this simulated time at the latest [s].
@@ -303,7 +303,10 @@ def run(
         )
     target = _grasp_point(scenario, goal)
     planner = FootstepPlanner(
-        robot, com_margin=settings.com_margin, step_margin=settings.step_margin
+        robot,
+        com_margin=settings.com_margin,
+        step_margin=settings.step_margin,
+        joint_margin=settings.limit_margin,
     )
     plan = planner.plan(
         target,
