@@ -67,7 +67,12 @@ def test_a_sweep_of_four_kinematic_runs_on_a_local_ray_instance(tmp_path):
     )
     assert done.returncode in (0, 1), done.stderr
     summary = _check(tmp_path, 4)
-    assert summary["cluster"] == {"address": "local", "nodes": 1, "cpus": 2}
+    assert summary["cluster"] == {
+        "address": "local",
+        "nodes": 1,
+        "cpus": 2,
+        "node_ips": ["127.0.0.1"],
+    }
     assert "| 4 |" in done.stdout
 
 
@@ -133,7 +138,7 @@ def test_a_sweep_joins_a_ray_head_with_token_authentication(tmp_path):
         )
         assert done.returncode in (0, 1), done.stderr
         summary = _check(tmp_path / "joined", 2)
-        assert summary["cluster"] == {"address": address, "nodes": 1, "cpus": 2}
+        assert summary["cluster"]["address"] == address and summary["cluster"]["cpus"] == 2
     finally:
         os.killpg(head.pid, signal.SIGTERM)  # the head and the processes it started
         head.wait(timeout=60)

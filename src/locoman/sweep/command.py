@@ -7,6 +7,7 @@ Exit codes: 0 every run succeeded, 1 the sweep ran and some run did not succeed,
 from __future__ import annotations
 
 import argparse
+import signal
 import sys
 from typing import Any
 
@@ -74,6 +75,7 @@ def run(args: argparse.Namespace) -> int:
     out = args.out or (
         f"sweeps/{spec.scenario}-{spec.sim}-{spec.perception}-{spec.replan}-seed{spec.seed}"
     )
+    signal.signal(signal.SIGTERM, _interrupt)  # a kill also keeps what finished
     try:
         summary = sweep(
             spec,
@@ -91,6 +93,11 @@ def run(args: argparse.Namespace) -> int:
     print(markdown(summary), end="")
     print(f"written: {out}/runs.jsonl, summary.json, summary.md, summary.png")
     return EXIT_OK if summary["succeeded"] == summary["runs"] else EXIT_FAILED
+
+
+def _interrupt(signum: int, frame: object) -> None:
+    del signum, frame
+    raise KeyboardInterrupt
 
 
 def _positive_int(text: str) -> int:

@@ -6,10 +6,12 @@ one thread (`THREAD_VARS`, set in the workers' environment before they start). A
 run per CPU is in flight, so a run's clock (``timeout``) starts about when it does (a fresh
 worker takes a second or two to import locoman, counted in it).
 
-The local instance listens on the loopback interface where Ray lets it (``127.0.0.1`` as the
-node's address) with its dashboard off and usage statistics off (``RAY_USAGE_STATS_ENABLED=0``);
-Ray's GCS binds its port on every interface regardless, and Ray 2.61 authenticates every
-request with a token (``RAY_AUTH_MODE=token``, its default), generated for a local instance.
+The local instance takes the loopback address as its node's address (``ray.init`` turns
+``127.0.0.1`` into the machine's address unless ``RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER=0``, which
+is set before Ray is imported), so the raylet and the object store listen on loopback; its
+dashboard is off and usage statistics are off (``RAY_USAGE_STATS_ENABLED=0``). Ray's GCS binds
+its port on every interface regardless, and Ray 2.61 authenticates every request with a token
+(``RAY_AUTH_MODE=token``, its default), generated for a local instance.
 ``address`` joins an existing head (``ray start --head``): with token authentication, the
 token comes from ``RAY_AUTH_TOKEN``, ``RAY_AUTH_TOKEN_PATH`` or ``~/.ray/auth_token`` as Ray
 reads them.
@@ -45,17 +47,25 @@ class Cluster:
     address: str | None
     nodes: int
     cpus: int
+    node_ips: tuple[str, ...] = ()
 
     def to_dict(self) -> dict[str, Any]:
-        return {"address": self.address or "local", "nodes": self.nodes, "cpus": self.cpus}
+        return {
+            "address": self.address or "local",
+            "nodes": self.nodes,
+            "cpus": self.cpus,
+            "node_ips": list(self.node_ips),
+        }
 
 
 def connect(address: str | None, *, cpus: int | None = None) -> Cluster:
     """Start a local Ray instance with ``cpus`` CPUs (all when None), or join the head at
     ``address`` (HOST:PORT); `InvalidInput` with Ray's reason if it cannot."""
+    os.environ["RAY_USAGE_STATS_ENABLED"] = "0"
+    if address is None:
+        os.environ.setdefault("RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER", "0")  # loopback node
     import ray
 
-    os.environ["RAY_USAGE_STATS_ENABLED"] = "0"
     env = {**THREAD_VARS, **{k: os.environ[k] for k in PASSED_VARS if k in os.environ}}
     common: dict[str, Any] = {
         "runtime_env": {"env_vars": env},
@@ -71,8 +81,9 @@ def connect(address: str | None, *, cpus: int | None = None) -> Cluster:
         where = "a local Ray instance" if address is None else f"the Ray head at {address}"
         reason = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
         raise InvalidInput(f"cannot start or join {where}: {reason}") from e
-    nodes = sum(1 for node in ray.nodes() if node.get("Alive"))
-    return Cluster(address, nodes, int(ray.cluster_resources().get("CPU", 0)))
+    alive = [node for node in ray.nodes() if node.get("Alive")]
+    ips = tuple(sorted({str(node.get("NodeManagerAddress")) for node in alive}))
+    return Cluster(address, len(alive), int(ray.cluster_resources().get("CPU", 0)), ips)
 
 
 def disconnect() -> None:
