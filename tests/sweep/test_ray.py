@@ -62,7 +62,6 @@ def test_a_sweep_of_four_kinematic_runs_on_a_local_ray_instance(tmp_path):
         "2",
         "--out",
         str(tmp_path),
-        "--no-progress",
         env=_env(),
     )
     assert done.returncode in (0, 1), done.stderr
@@ -118,7 +117,6 @@ def test_a_sweep_joins_a_ray_head_with_token_authentication(tmp_path):
             address,
             "--out",
             str(tmp_path / "refused"),
-            "--no-progress",
             env=_env(RAY_AUTH_MODE="token", RAY_AUTH_TOKEN="wrong"),
             timeout=120,
         )
@@ -133,7 +131,6 @@ def test_a_sweep_joins_a_ray_head_with_token_authentication(tmp_path):
             address,
             "--out",
             str(tmp_path / "joined"),
-            "--no-progress",
             env=head_env,
         )
         assert done.returncode in (0, 1), done.stderr

@@ -24,6 +24,8 @@ from locoman.walking import Footstep
 
 MAX_MOVE = 1.0
 """[m] the longest roll of an `ObjectMove`."""
+MAX_DRIFT = 0.05
+"""[m and rad] the largest landing error of a `StepDrift`."""
 
 MAX_DRIFT = 0.05
 """[m and rad] the largest landing error of a `StepDrift`."""
