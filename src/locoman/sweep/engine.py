@@ -8,10 +8,10 @@ worker takes a second or two to import locoman, counted in it).
 
 The local instance takes the loopback address as its node's address (``ray.init`` turns
 ``127.0.0.1`` into the machine's address unless ``RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER=0``, which
-is set before Ray is imported), so the raylet and the object store listen on loopback; its
-dashboard is off and usage statistics are off (``RAY_USAGE_STATS_ENABLED=0``). Ray's GCS binds
-its port on every interface regardless, and Ray 2.61 authenticates every request with a token
-(``RAY_AUTH_MODE=token``, its default), generated for a local instance.
+is set before Ray is imported): measured with ``ss -ltnp``, every listening socket of the
+instance (GCS included) is then on 127.0.0.1 (docs/reliability.md). Its dashboard is off and
+usage statistics are off (``RAY_USAGE_STATS_ENABLED=0``); Ray 2.61 authenticates every request
+with a token (``RAY_AUTH_MODE=token``, its default), generated for a local instance.
 ``address`` joins an existing head (``ray start --head``): with token authentication, the
 token comes from ``RAY_AUTH_TOKEN``, ``RAY_AUTH_TOKEN_PATH`` or ``~/.ray/auth_token`` as Ray
 reads them.
