@@ -52,6 +52,10 @@ def summarize(
         "wilson_95": wilson_lower(ok, n),
         "failures_by_reason": dict(failures.most_common()),
         "failed_runs": sorted(r["index"] for r in rows if r["status"] != "success"),
+        "runs_with_step_violations": sorted(r["index"] for r in rows if r.get("step_violations")),
+        "runs_with_obstacle_overlaps": sorted(
+            r["index"] for r in rows if r.get("obstacle_overlaps")
+        ),
         "run_time_median": statistics.median(times) if times else None,
         "engine": "ray",
         "cluster": cluster,
@@ -73,6 +77,12 @@ def markdown(summary: dict[str, Any]) -> str:
         f"| {s['runs']} | {s['succeeded']} | {100 * s['success_rate']:.1f} % "
         f"| {100 * s['wilson_95']:.1f} % | {s['failed']} | {s['fell']} | {s['crashed']} "
         f"| {s['timed_out']} | {_seconds(s['run_time_median'])} | {s['wall_time']:.0f} |",
+    ]
+    steps, overlaps = s["runs_with_step_violations"], s["runs_with_obstacle_overlaps"]
+    lines += [
+        "",
+        f"Executed footsteps: a step outside the step limits in {len(steps)} run(s) "
+        f"{steps}; a footprint on an obstacle in {len(overlaps)} run(s) {overlaps}.",
     ]
     if s["failures_by_reason"]:
         lines += ["", "| failures | reason |", "|---|---|"]

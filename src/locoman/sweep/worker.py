@@ -16,21 +16,28 @@ def run_one(
 ) -> dict[str, Any]:
     """Run ``scenario`` with the sweep's ``options`` (``sim``, ``perception``, ``replan``) and
     the drawn ``config``; the run's JSON without ``trace``, plus ``index``, ``seed``,
-    ``config``, ``status``, ``reason`` and ``wall_time`` [s]. A run that raises is
-    ``crashed`` with the exception's last line as its reason."""
+    ``config``, ``status``, ``reason``, ``wall_time`` [s] and the checks of its executed
+    footsteps (`check_footsteps`). A run that raises is ``crashed`` with the exception's last
+    line as its reason."""
     from threadpoolctl import threadpool_limits
 
     start = time.perf_counter()
     try:
         with threadpool_limits(limits=1):
-            from locoman.scenarios import run_scenario
+            from locoman.robots import Robot
+            from locoman.scenarios import make_scenario, run_scenario
+            from locoman.sweep.footsteps import check_footsteps
 
-            result = run_scenario(scenario, **options, **config)
+            robot = Robot()
+            result = run_scenario(scenario, robot=robot, **options, **config)
+            out = result.to_dict()
+            scene = make_scenario(scenario, placement=config["placement"], wind=config.get("wind"))
+            checks = check_footsteps(out["footsteps_executed"], robot.description, scene)
     except Exception as e:  # every failure of a run is recorded, and the sweep goes on
         last = traceback.format_exception_only(type(e), e)[-1].strip()
         return row(index, config, "crashed", last, time.perf_counter() - start)
-    out = result.to_dict()
     del out["trace"]
+    out.update(checks)
     status = "success" if result.success else "fell" if result.fell else "failure"
     out.update(row(index, config, status, result.reason, time.perf_counter() - start))
     return out
