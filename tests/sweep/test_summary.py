@@ -65,3 +65,24 @@ def test_a_sweep_resumes_where_it_stopped_and_refuses_another_sweep_in_its_direc
         run.sweep(run.Sweep("ball", 5, seed=6), out=tmp_path, progress=False)
     with pytest.raises(InvalidInput, match="is a file"):
         Store(tmp_path / "runs.jsonl", {})
+
+
+def test_bad_input_is_one_line_and_exit_2_before_any_ray(tmp_path, capsys):
+    from locoman.cli import main
+
+    a_file = tmp_path / "f"
+    a_file.write_text("")
+    cases = [
+        (["sweep", "ball", "--runs", "2", "--out", str(a_file)], "is a file"),
+        (["sweep", "ball", "--runs", "0"], "--runs: 0 is not in [1, 100000]"),
+        (["sweep", "ball", "--runs", "2", "--timeout-per-run", "0"], "must be > 0 s"),
+        (["sweep", "kite", "--runs", "2"], "invalid choice: 'kite'"),
+    ]
+    for argv, words in cases:
+        try:
+            code = main(argv)
+        except SystemExit as e:  # argparse's errors exit
+            code = e.code
+        assert code == 2
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1 and words in err[0], err
