@@ -29,7 +29,7 @@ from locoman.cli.arguments import (
 from locoman.cli.interrupt import Activity, sigint_once
 from locoman.errors import InvalidInput, LocomanError
 
-COMMANDS = ("locoman.cli.plan", "locoman.cli.run", "locoman.cli.bench", "locoman.sweep.command")
+COMMANDS = ("locoman.cli.plan", "locoman.cli.run", "locoman.cli.bench", "locoman.cli.sweep")
 """The modules of the commands, in the order ``locoman --help`` lists them."""
 MUJOCO_GL_VALUES = "egl or osmesa (headless), glx or glfw (with a display), disable"
 

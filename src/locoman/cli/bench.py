@@ -27,12 +27,12 @@ class Benchmark(NamedTuple):
 
 
 BENCHMARKS = {
-    "control": Benchmark("locoman.control.benchmark", None),
-    "hqp": Benchmark("locoman.hqp.benchmark", "repeats"),
-    "perception": Benchmark("locoman.perception.benchmark", "trials"),
-    "plan": Benchmark("locoman.planning.benchmark", "repeats"),
-    "replan": Benchmark("locoman.planning.replan_benchmark", "trials"),
-    "scenarios": Benchmark("locoman.scenarios.benchmark", None),
+    "control": Benchmark("locoman.bench.control", None),
+    "hqp": Benchmark("locoman.bench.hqp", "repeats"),
+    "perception": Benchmark("locoman.bench.perception", "trials"),
+    "plan": Benchmark("locoman.bench.plan", "repeats"),
+    "replan": Benchmark("locoman.bench.replan", "trials"),
+    "scenarios": Benchmark("locoman.bench.scenarios", None),
 }
 
 

@@ -10,6 +10,5 @@ summary["success_rate"], summary["wilson_95"]
 `envelope` draws the runs' configurations (reproducible from the sweep's seed and the run's
 index), `engine` runs each in a fresh Ray worker process, `store` streams ``runs.jsonl`` and
 resumes, `summary` and `plot` write ``summary.json``, ``summary.md`` and ``summary.png``,
-`command` is ``locoman sweep``. Nothing is imported here: ``locoman --help`` imports the
-command module only.
+``locoman sweep`` is `locoman.cli.sweep`. Nothing is imported here.
 """

@@ -1,5 +1,5 @@
-"""``locoman sweep``: its arguments (`add_parser`) and its handler (`run`), registered in
-`locoman.cli.COMMANDS`.
+"""``locoman sweep``: its arguments (`add_parser`) and its handler (`run`); the sweep itself
+is `locoman.sweep`.
 
 Exit codes: 0 every run succeeded, 1 the sweep ran and some run did not succeed, 2 bad input,
 130 interrupted (Ctrl-C or SIGTERM: the runs finished so far are kept, and summarized; the same
