@@ -22,7 +22,10 @@ def initial_plan() -> np.ndarray:
     """(n, 3) footprints of the run's initial plan (the planner is deterministic)."""
     settings = RunSettings()
     planner = FootstepPlanner(
-        Robot(), com_margin=settings.planner.com_margin, step_margin=settings.planner.step_margin
+        Robot(),
+        com_margin=settings.planner.com_margin,
+        step_margin=settings.planner.step_margin,
+        joint_margin=settings.control.limit_margin,
     )
     plan = planner.plan(BALL_TOP)
     return np.array([[f.x, f.y, f.yaw] for f in plan.footsteps])

@@ -30,7 +30,7 @@ def _margin(robot: Robot, q: np.ndarray) -> float:
 
 
 def test_the_final_posture_keeps_the_runs_margin_inside_the_joint_limits(robot):
-    margin = RunSettings().limit_margin
+    margin = RunSettings().control.limit_margin
     on_limits = FootstepPlanner(robot).plan(GROUND_BALL_TOP)
     assert _margin(robot, on_limits.final_q) < 1e-9  # the bare limits: some joint on one
     plan = FootstepPlanner(robot, joint_margin=margin).plan(GROUND_BALL_TOP)
@@ -59,4 +59,4 @@ def test_the_wall_default_settles_in_mujoco_without_a_period_two_cycle(robot, mo
     v = np.array(speeds)
     alternating = (v[1:] * v[:-1] < 0) & (np.abs(v[1:]) > 0.05)  # sign flips tick to tick
     assert not alternating.any(), f"{alternating.any(axis=1).sum()} ticks alternate"
-    assert np.abs(v[-1]).max() < RunSettings().stop_speed  # it stopped because it is still
+    assert np.abs(v[-1]).max() < RunSettings().control.stop_speed  # it stopped because it is still
