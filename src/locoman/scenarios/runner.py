@@ -99,7 +99,10 @@ def run(
         return report.failed(sensing, recorder, why, start_feet, truth, [])
     # 3. plan
     planner = FootstepPlanner(
-        robot, com_margin=settings.planner.com_margin, step_margin=settings.planner.step_margin
+        robot,
+        com_margin=settings.planner.com_margin,
+        step_margin=settings.planner.step_margin,
+        joint_margin=settings.control.limit_margin,  # the posture reference is the plan's
     )
     plan = planner.plan(
         first.grasp_point,

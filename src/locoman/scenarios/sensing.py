@@ -100,7 +100,7 @@ class Sensing:
             return None
         self._last = t
         scenario, sim = self.scenario, self.perception.simulator
-        if self.move is not None and self.move.active(t):
+        if self.move is not None and self.move.active(t, sim.params.control_period):
             set_object_state(sim, scenario.target_object, *self.move.state(self.move_start, t))
         estimate = self.perception.update(t)
         if estimate is None:

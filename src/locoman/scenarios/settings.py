@@ -46,8 +46,8 @@ class ControlSettings:
         timing: step timing (`StepTiming()` when None: 0.7 s single, 0.1 s double support).
         reach_duration: time of the CoM transfer to the final posture's CoM [s].
         posture_threshold: posture error below which the hand task enters [rad].
-        limit_margin: the posture reference is kept this far inside the joint limits [rad]
-            (the planner's final postures sit on some of them).
+        limit_margin: the planner's final postures, the posture reference, keep this far
+            inside the joint limits [rad] (`FootstepPlanner` ``joint_margin``).
         stabilize: the `WalkingStabilizer` on the references whenever the simulator measures
             foot forces and the robot's state (MuJoCo), released for the reach (its
             corrections fade out over the transfer); False turns it off.
