@@ -10,7 +10,7 @@ import pytest
 
 from locoman.errors import ImageShapeError, InvalidInput
 from locoman.perception import CameraModel, world_to_camera
-from locoman.robots import jvrc1_description
+from locoman.robots import load_description
 
 
 def test_intrinsics_from_the_horizontal_field_of_view():
@@ -26,7 +26,7 @@ def test_intrinsics_from_the_horizontal_field_of_view():
     np.testing.assert_allclose(cam.K, [[cam.fx, 0, 159.5], [0, cam.fx, 119.5], [0, 0, 1]])
     double = CameraModel(width=640, height=480)
     assert double.fx == pytest.approx(2 * cam.fx)
-    assert CameraModel.from_description(jvrc1_description(), width=640).hfov == 1.0
+    assert CameraModel.from_description(load_description("jvrc1"), width=640).hfov == 1.0
 
 
 def test_projection_and_backprojection_round_trip():

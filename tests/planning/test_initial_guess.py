@@ -8,10 +8,10 @@ import pytest
 from locoman.planning.chain import FootstepChain, relative, wrap_angle
 from locoman.planning.grid_path import grid_path
 from locoman.planning.initial_guess import WalkGuess, foot_of, goal_stance, lookahead, stance_of
-from locoman.robots import jvrc1_description
+from locoman.robots import load_description
 from locoman.tasks import DiscObstacle, side_step_limits
 
-LIMITS = jvrc1_description().step_limits
+LIMITS = load_description("jvrc1").step_limits
 WIDTH = 0.192
 
 

@@ -4,8 +4,8 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from locoman.errors import FrameNotFound, JointNotFound, RobotDescriptionError, UnknownChoice
-from locoman.robots import Robot, description_from_dict, jvrc1_description
+from locoman.errors import FrameNotFound, JointNotFound, UnknownChoice
+from locoman.robots import Robot
 
 
 @pytest.fixture(scope="module")
@@ -132,20 +132,3 @@ def test_full_configuration_roundtrip(robot):
     pin.framesForwardKinematics(full, data, qf)
     M = data.oMf[full.getFrameId("R_ANKLE_P_S")]
     np.testing.assert_allclose(M.translation, robot.frame_placement("R_ANKLE_P_S", q).translation)
-
-
-def test_description_errors_are_clear():
-    raw = {
-        "name": "bad",
-        "urdf_path": "/nonexistent.urdf",
-        "frames": {},
-        "sole": {"length": 1, "width": 1},
-    }
-    with pytest.raises(RobotDescriptionError, match=r"lacks frames \['left_sole'"):
-        description_from_dict(raw)
-    with pytest.raises(
-        RobotDescriptionError, match="malformed robot description: missing or bad 'name'"
-    ):
-        description_from_dict({})
-    d = jvrc1_description()
-    assert d.step_limits.dy[0] > d.sole.width

@@ -14,7 +14,7 @@ import pinocchio as pin
 import pytest
 
 from locoman.errors import InvalidInput, SimulationError
-from locoman.robots import Robot, jvrc1_description
+from locoman.robots import Robot, load_description
 from locoman.sim import Ball, MujocoSim, ServoGains, SimParams, build_model
 from locoman.sim.model_cache import ModelCache
 from locoman.sim.robot_model import COLLISION_GROUP, VISUAL_GROUP
@@ -159,13 +159,15 @@ def test_bad_parameters_are_refused_where_they_enter():
 
 def _copied_robot(tmp_path: Path) -> tuple[Robot, Path]:
     """JVRC-1 from a copy of its URDF (the meshes linked), so that the URDF can be edited."""
-    original = jvrc1_description().resolve_urdf()
+    original = load_description("jvrc1").resolve_urdf()
     package = tmp_path / "jvrc_description"
     (package / "urdf").mkdir(parents=True)
     (package / "meshes").symlink_to(original.parent.parent / "meshes")
     urdf = package / "urdf" / "jvrc1.urdf"
     shutil.copy(original, urdf)
-    description = dataclasses.replace(jvrc1_description(), urdf_package=None, urdf_path=str(urdf))
+    description = dataclasses.replace(
+        load_description("jvrc1"), urdf_package=None, urdf_path=str(urdf)
+    )
     return Robot(description), urdf
 
 

@@ -39,6 +39,8 @@ class RobotFrames:
             one for both hands: the left mirrors it).
         hand_offset: palm point in that parent frame [m].
         step_limits: step limits of a left step (a right step mirrors dy and dyaw).
+        robot: the robot's name, the absolute path of the URDF loaded and the locked joints'
+            values [rad], enough to rebuild the model from the URDF alone.
     """
 
     joint_names: list[str]
@@ -49,6 +51,7 @@ class RobotFrames:
     hand_frame: str
     hand_offset: list[float]
     step_limits: StepLimits
+    robot: dict[str, Any] = field(default_factory=dict)
 
     @staticmethod
     def of(robot: Robot, hand: str) -> RobotFrames:
@@ -65,6 +68,11 @@ class RobotFrames:
             hand_frame=palm.parent,
             hand_offset=list(palm.translation),
             step_limits=robot.description.step_limits,
+            robot={
+                "name": robot.description.name,
+                "urdf": str(robot.description.resolve_urdf().resolve()),
+                "locked": robot.locked_values(),
+            },
         )
 
 
@@ -149,6 +157,7 @@ class Plan:
             "timing_ms": self.timing_ms,
             "iterations": self.iterations,
             "obstacles": [o.to_dict() for o in self.obstacles],
+            "robot": dict(fr.robot),
         }
 
     def __repr__(self) -> str:

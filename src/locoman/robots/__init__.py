@@ -1,23 +1,38 @@
-"""Robot descriptions and their Pinocchio models (JVRC-1 by default)."""
+"""Robot descriptions (profiles) and their Pinocchio models: JVRC-1 by default, Talos, G1, or
+any humanoid from its profile file."""
 
 from locoman.robots.description import (
     SIDES,
     FrameSpec,
     RobotDescription,
+    Servo,
     SoleGeometry,
     StepLimits,
-    description_from_dict,
+    WalkingParams,
 )
-from locoman.robots.jvrc1 import jvrc1_description
+from locoman.robots.profile import profile_from_dict, profile_to_toml, read_profile
+from locoman.robots.registry import (
+    BUILTIN,
+    add_robot_argument,
+    load_description,
+    load_robot,
+)
 from locoman.robots.robot import Robot
 
 __all__ = [
+    "BUILTIN",
     "SIDES",
     "FrameSpec",
     "Robot",
     "RobotDescription",
+    "Servo",
     "SoleGeometry",
     "StepLimits",
-    "description_from_dict",
-    "jvrc1_description",
+    "WalkingParams",
+    "add_robot_argument",
+    "load_description",
+    "load_robot",
+    "profile_from_dict",
+    "profile_to_toml",
+    "read_profile",
 ]

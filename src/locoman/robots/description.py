@@ -7,11 +7,9 @@ groups and step limits. Nothing outside ``locoman.robots`` names a joint of a pa
 
 from __future__ import annotations
 
-import tomllib
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
 
 from locoman.errors import InvalidInput, RobotDescriptionError
 
@@ -78,14 +76,47 @@ class StepLimits:
 
 
 @dataclass(frozen=True)
+class WalkingParams:
+    """How the robot walks.
+
+    Attributes:
+        com_height: CoM height while walking [m]; low enough that the knees stay bent on the
+            longest steps.
+        single_support: time on one foot in a step [s].
+        double_support: time on both feet between two steps [s].
+    """
+
+    com_height: float
+    single_support: float = 0.7
+    double_support: float = 0.1
+
+
+@dataclass(frozen=True)
+class Servo:
+    """A joint position servo of a group in MuJoCo: ``tau = kp (q_des - q) + kv (qd_des - qd)``.
+
+    Attributes:
+        kp: stiffness [N m/rad].
+        kv: damping [N m s/rad].
+        armature: reflected rotor inertia added to the joint [kg m^2].
+        damping: passive joint damping [N m s/rad].
+    """
+
+    kp: float
+    kv: float
+    armature: float = 0.0
+    damping: float = 0.0
+
+
+@dataclass(frozen=True)
 class RobotDescription:
-    """Everything locoman needs to know about one humanoid.
+    """Everything locoman needs to know about one humanoid (a robot profile, docs/robots.md).
 
     Attributes:
         name: short name, e.g. ``"jvrc1"``.
-        urdf_package: Python package holding the URDF (found through its ``__file__``), or None
-            when ``urdf_path`` is absolute.
-        urdf_path: URDF path, relative to the package folder when ``urdf_package`` is set.
+        urdf_package: Python package holding the URDF (found through its ``__file__``), or None.
+        urdf_path: URDF path, relative to the package folder when ``urdf_package`` is set, to
+            the root of ``urdf_distribution`` when that is set, else absolute.
         locked_joints: joints removed from the reduced model, locked at ``locked_values`` (or 0).
         frames: operational frames by locoman name; must include ``left_sole``, ``right_sole``,
             ``left_palm``, ``right_palm``, ``left_camera``, ``right_camera`` and ``gaze``.
@@ -95,6 +126,14 @@ class RobotDescription:
         step_limits: default limits of one step (a left step; right mirrors).
         camera_hfov: horizontal field of view of the cameras [rad] (URDF sensor `hfov`).
         camera_baseline: distance between the two camera centres [m].
+        urdf_distribution: installed distribution (PyPI name) whose files hold the URDF.
+        urdf_extra: the locoman extra that installs that distribution, named when it is missing.
+        package_paths: folders in which ``package://`` paths resolve, on the same base as
+            ``urdf_path``; empty: the folder three levels above the URDF.
+        walking: CoM height and step timing.
+        servos: MuJoCo servo of each joint group (``default`` for joints in none).
+        torque_limit_scale: servo torque limit as a multiple of the URDF effort limit.
+        source: the profile file it was read from, if any.
     """
 
     name: str
@@ -109,6 +148,13 @@ class RobotDescription:
     locked_values: Mapping[str, float] = field(default_factory=dict)
     camera_hfov: float = 1.0
     camera_baseline: float = 0.06
+    urdf_distribution: str | None = None
+    urdf_extra: str | None = None
+    package_paths: tuple[str, ...] = ()
+    walking: WalkingParams = field(default_factory=lambda: WalkingParams(com_height=0.78))
+    servos: Mapping[str, Servo] = field(default_factory=dict)
+    torque_limit_scale: float = 2.0
+    source: str | None = None
 
     REQUIRED_FRAMES = (
         "left_sole",
@@ -136,11 +182,9 @@ class RobotDescription:
                 f"{self.sole.width} m so that the feet never cross"
             )
 
-    def resolve_urdf(self) -> Path:
-        """Absolute path of the URDF file; raises if it does not exist."""
-        if self.urdf_package is None:
-            path = Path(self.urdf_path)
-        else:
+    def _base(self) -> Path:
+        """The folder that ``urdf_path`` and ``package_paths`` are relative to."""
+        if self.urdf_package is not None:
             import importlib
 
             try:
@@ -148,53 +192,46 @@ class RobotDescription:
             except ImportError as e:
                 raise RobotDescriptionError(
                     f"robot {self.name!r} needs the Python package {self.urdf_package!r}: "
-                    f"pip install {self.urdf_package.replace('_', '-')}"
+                    f"{self._install_hint(self.urdf_package.replace('_', '-'))}"
                 ) from e
-            path = Path(str(pkg.__file__)).parent / self.urdf_path
+            return Path(str(pkg.__file__)).parent
+        if self.urdf_distribution is not None:
+            from importlib import metadata
+
+            try:
+                dist = metadata.distribution(self.urdf_distribution)
+            except metadata.PackageNotFoundError as e:
+                raise RobotDescriptionError(
+                    f"robot {self.name!r} needs {self.urdf_distribution!r}: "
+                    f"{self._install_hint(self.urdf_distribution)}"
+                ) from e
+            return Path(str(dist.locate_file("")))
+        return Path("/")
+
+    def _install_hint(self, distribution: str) -> str:
+        if self.urdf_extra is not None:
+            return f"pip install 'locoman[{self.urdf_extra}]'"
+        return f"pip install {distribution}"
+
+    def resolve_urdf(self) -> Path:
+        """Absolute path of the URDF file; raises if it does not exist."""
+        path = self._base() / self.urdf_path
         if not path.is_file():
             raise RobotDescriptionError(f"URDF of robot {self.name!r} not found at {path}")
         return path
 
     def package_dirs(self) -> list[str]:
         """Folders in which ``package://`` mesh paths of the URDF are resolved."""
+        if self.package_paths:
+            base = self._base()
+            return [str(base / p) for p in self.package_paths]
         # package://<pkg>/meshes/... resolves against the folder that holds <pkg>/
         return [str(self.resolve_urdf().parent.parent.parent)]
 
     @staticmethod
     def from_toml(path: str | Path) -> RobotDescription:
-        """Load a description from a TOML file (same fields as the dataclass)."""
-        try:
-            raw = tomllib.loads(Path(path).read_text())
-        except (OSError, tomllib.TOMLDecodeError) as e:
-            raise RobotDescriptionError(f"cannot read robot description {path}: {e}") from e
-        return description_from_dict(raw)
+        """Load a robot profile (TOML, docs/robots.md); RobotDescriptionError naming the field
+        and the file when one is missing or wrong."""
+        from locoman.robots.profile import read_profile
 
-
-def _frame(raw: Mapping[str, Any]) -> FrameSpec:
-    return FrameSpec(
-        parent=str(raw["parent"]),
-        translation=tuple(float(v) for v in raw.get("translation", (0, 0, 0))),  # type: ignore[arg-type]
-        rpy=tuple(float(v) for v in raw.get("rpy", (0, 0, 0))),  # type: ignore[arg-type]
-    )
-
-
-def description_from_dict(raw: Mapping[str, Any]) -> RobotDescription:
-    """Build a description from plain data (a parsed TOML or JSON document)."""
-    try:
-        limits = raw.get("step_limits", {})
-        return RobotDescription(
-            name=str(raw["name"]),
-            urdf_package=raw.get("urdf_package"),
-            urdf_path=str(raw["urdf_path"]),
-            locked_joints=tuple(raw.get("locked_joints", ())),
-            locked_values=dict(raw.get("locked_values", {})),
-            frames={k: _frame(v) for k, v in raw["frames"].items()},
-            sole=SoleGeometry(float(raw["sole"]["length"]), float(raw["sole"]["width"])),
-            half_sitting={k: float(v) for k, v in raw.get("half_sitting", {}).items()},
-            groups={k: tuple(v) for k, v in raw.get("groups", {}).items()},
-            step_limits=StepLimits(**{k: (float(v[0]), float(v[1])) for k, v in limits.items()}),
-            camera_hfov=float(raw.get("camera_hfov", 1.0)),
-            camera_baseline=float(raw.get("camera_baseline", 0.06)),
-        )
-    except (KeyError, TypeError, IndexError) as e:
-        raise RobotDescriptionError(f"malformed robot description: missing or bad {e}") from e
+        return read_profile(path)

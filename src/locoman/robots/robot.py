@@ -8,6 +8,7 @@ quaternion], then one angle per unlocked joint [rad]; velocities ``v`` have 6 + 
 from __future__ import annotations
 
 from functools import cached_property
+from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
@@ -27,9 +28,9 @@ class Robot:
 
     def __init__(self, description: RobotDescription | None = None):
         if description is None:
-            from locoman.robots.jvrc1 import jvrc1_description
+            from locoman.robots.registry import load_description
 
-            description = jvrc1_description()
+            description = load_description()
         self.description = description
         urdf = str(description.resolve_urdf())
         try:
@@ -48,8 +49,8 @@ class Robot:
         for name, spec in description.frames.items():
             if not self.model.existFrame(spec.parent):
                 raise RobotDescriptionError(
-                    f"frame {name!r} of {description.name!r}: parent {spec.parent!r} is not in "
-                    "the URDF"
+                    f"{description.source or description.name}: field `frames.{name}.parent` "
+                    f"names {spec.parent!r}, not a frame of the URDF {urdf}"
                 )
             parent = self.model.getFrameId(spec.parent)
             pf = self.model.frames[parent]
@@ -60,7 +61,31 @@ class Robot:
                 )
             )
         self.data: pin.Data = self.model.createData()
+        self._check_joint_names()
         self.mass = float(sum(inertia.mass for inertia in self.model.inertias))
+
+    @staticmethod
+    def load(robot: str | Path = "jvrc1") -> Robot:
+        """A built-in robot by name (``jvrc1``, ``talos``, ``g1``) or a profile file
+        (``.toml``); InvalidInput naming what is wrong."""
+        from locoman.robots.registry import load_robot
+
+        return load_robot(robot)
+
+    def _check_joint_names(self) -> None:
+        """RobotDescriptionError naming the field when a group or the half-sitting posture
+        names a joint that the reduced model does not have."""
+        d = self.description
+        fields = [(f"groups.{g}", joints) for g, joints in d.groups.items()]
+        fields.append(("half_sitting", tuple(d.half_sitting)))
+        for field, joints in fields:
+            for joint in joints:
+                if not self.model.existJointName(joint):
+                    where = d.source or d.name
+                    raise RobotDescriptionError(
+                        f"{where}: field `{field}` names {joint!r}, not an unlocked joint of "
+                        f"the URDF; valid: {', '.join(self.actuated_joint_names)}"
+                    )
 
     # -- names and indices -------------------------------------------------------------------
     @staticmethod
@@ -192,6 +217,11 @@ class Robot:
     def difference(self, q0: np.ndarray, q1: np.ndarray) -> np.ndarray:
         """The velocity that takes ``q0`` to ``q1`` in unit time."""
         return np.asarray(pin.difference(self.model, q0, q1))
+
+    def locked_values(self) -> dict[str, float]:
+        """Each locked joint and the angle it is locked at [rad]."""
+        values = self.description.locked_values
+        return {name: float(values.get(name, 0.0)) for name in self.description.locked_joints}
 
     def full_configuration(self, q: np.ndarray) -> np.ndarray:
         """``q`` of the reduced model expanded to the full model, locked joints at their value."""

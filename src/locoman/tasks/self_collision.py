@@ -19,6 +19,7 @@ import numpy as np
 import pinocchio as pin
 
 from locoman.robots import Robot
+from locoman.robots.collision import collision_geometry, object_points
 from locoman.tasks.base import MinimumTask
 from locoman.tasks.capsules import fit_capsule, segment_distances
 from locoman.tasks.state import AugmentedState
@@ -28,17 +29,10 @@ def _joint_point_clouds(robot: Robot) -> dict[int, np.ndarray]:
     """Vertices of the URDF's collision meshes, gathered per joint of ``robot.model``, in the
     joint frame [m]."""
     desc = robot.description
-    geometry = pin.buildGeomFromUrdf(
-        robot.model,
-        str(desc.resolve_urdf()),
-        pin.GeometryType.COLLISION,
-        package_dirs=desc.package_dirs(),
-    )
+    geometry = collision_geometry(robot.model, str(desc.resolve_urdf()), desc.package_dirs())
     clouds: dict[int, list[np.ndarray]] = {}
     for obj in geometry.geometryObjects:
-        points = np.asarray(obj.geometry.vertices(), dtype=float) * np.asarray(obj.meshScale)
-        M = obj.placement
-        clouds.setdefault(int(obj.parentJoint), []).append(points @ M.rotation.T + M.translation)
+        clouds.setdefault(int(obj.parentJoint), []).append(object_points(obj))
     return {j: np.vstack(p) for j, p in sorted(clouds.items())}
 
 
