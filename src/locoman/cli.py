@@ -15,6 +15,8 @@ from pathlib import Path
 from typing import Any, NoReturn
 
 from locoman.errors import InvalidInput, LocomanError
+from locoman.robots.registry import DEFAULT as DEFAULT_ROBOT
+from locoman.robots.registry import add_robot_argument, load_robot
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
 
@@ -86,6 +88,7 @@ def _add_plan(sub: Any) -> None:
     p.add_argument("--palm-down", action="store_true", help="also ask for the palm facing down")
     p.add_argument("--json", metavar="FILE", help="write the plan as JSON")
     p.add_argument("--plot", metavar="FILE", help="draw footprints, support polygon, CoM, chain")
+    add_robot_argument(p)
     p.set_defaults(handler=_cmd_plan)
 
 
@@ -93,10 +96,9 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     import numpy as np
 
     from locoman.planning import DiscObstacle, FootstepPlanner
-    from locoman.robots import Robot
 
     obstacles = [DiscObstacle(x, y, r) for x, y, r in args.obstacle]
-    planner = FootstepPlanner(Robot())
+    planner = FootstepPlanner(load_robot(args.robot))
     plan = planner.plan(
         np.array(args.target),
         hand=args.hand,
@@ -187,6 +189,7 @@ def _add_run(sub: Any) -> None:
     p.add_argument("--json", metavar="FILE", help="write the run as JSON")
     p.add_argument("--video", metavar="FILE", help="render an MP4 of the run")
     p.add_argument("--plot", metavar="FILE", help="draw footprints, CoM and ZMP (PNG)")
+    add_robot_argument(p)
     p.set_defaults(handler=_cmd_run)
 
 
@@ -204,6 +207,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
         move_at=args.move_at,
         drift=args.drift,
         settings=RunSettings(law=args.law),
+        robot=load_robot(args.robot),
         video=args.video,
         placement=args.placement,
         wind=args.wind,
@@ -235,6 +239,8 @@ BENCHMARKS = {
     "scenarios": "locoman.scenarios.benchmark",
 }
 """Benchmark name -> module with ``run_benchmark(**options) -> dict`` and ``format_table``."""
+ROBOT_BENCHMARKS = ("plan",)
+"""Benchmarks whose ``run_benchmark`` takes ``robot``."""
 
 
 def _add_bench(sub: Any) -> None:
@@ -264,6 +270,7 @@ def _add_bench(sub: Any) -> None:
         help="simulator of `scenarios` (mujoco)",
     )
     p.add_argument("--json", metavar="FILE", help="write the measurements as JSON")
+    add_robot_argument(p)
     p.set_defaults(handler=_cmd_bench)
 
 
@@ -272,11 +279,18 @@ def _cmd_bench(args: argparse.Namespace) -> int:
 
     module = importlib.import_module(BENCHMARKS[args.what])
     options: dict[str, Any] = {}
+    if args.what in ROBOT_BENCHMARKS:
+        options["robot"] = load_robot(args.robot)
+    elif args.robot != DEFAULT_ROBOT:
+        raise InvalidInput(
+            f"`bench {args.what}` runs on the default robot only; --robot applies to "
+            f"{', '.join(ROBOT_BENCHMARKS)}"
+        )
     if args.what == "replan":
-        options = {"trials": args.trials}
+        options["trials"] = args.trials
     elif args.what == "scenarios":
         scenarios = None if args.scenario is None else tuple(args.scenario)
-        options = {"seeds": args.seeds, "jobs": args.jobs, "scenarios": scenarios, "sim": args.sim}
+        options |= {"seeds": args.seeds, "jobs": args.jobs, "scenarios": scenarios, "sim": args.sim}
     result = module.run_benchmark(**options)
     print(module.format_table(result))
     _write_json(args.json, result)
@@ -289,7 +303,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(
         prog="locoman",
         description="Humanoid locomotion and manipulation as one prioritized optimization, "
-        "with realtime footstep replanning (JVRC-1, MuJoCo).",
+        "with realtime footstep replanning (any humanoid from its profile, MuJoCo).",
     )
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     _add_plan(sub)

@@ -17,9 +17,12 @@ def test_benchmark_result_and_table(monkeypatch):
     monkeypatch.setattr(bench, "SWEEP_DISTANCES", (1.0,))
     monkeypatch.setattr(bench, "SWEEP_DIRECTIONS", 2)
     result = bench.run_benchmark(repeats=1, seed=0)
-    assert result["ball"]["status"] == "reached"
-    assert result["ball"]["min_ms"] <= result["ball"]["median_ms"] <= result["ball"]["max_ms"]
+    assert result["robot"] == "jvrc1"
+    assert [t["status"] for t in result["targets"]] == ["reached"] * 6
+    for t in result["targets"]:
+        assert t["min_ms"] <= t["median_ms"] <= t["max_ms"]
     assert len(result["sweep"]) == 2
-    table = bench.format_table(result)
-    assert table.startswith("planning from scratch, right palm -> ball at (2.00, 0.00, 0.10) m")
-    assert table.splitlines()[-1].endswith("2/2 reached")
+    table = bench.format_table(result).splitlines()
+    assert table[0] == "planning from scratch on jvrc1, right palm (median of repeats):"
+    assert table[2].startswith("  ground ball          (2.07, 0.00, 0.10)")
+    assert table[-1].endswith("2/2 reached")

@@ -1,4 +1,5 @@
-"""Benchmark of planning from scratch: the ground ball at 2 m, and a sweep of targets around.
+"""Benchmark of planning from scratch: six problems scaled to the robot (`reference_targets`),
+and a sweep of targets around.
 
 ``run_benchmark`` returns plain data (JSON-ready); ``format_table`` prints it. The planner and
 the robot are built once, outside the timings; each plan's time is its own wall time.
@@ -10,10 +11,12 @@ from typing import Any
 
 import numpy as np
 
-BALL = (2.0, 0.0, 0.10)
+from locoman.planning.reference_targets import as_arrays, reference_targets, standing_height
+from locoman.robots import Robot
+
 SWEEP_DISTANCES = (0.5, 1.0, 2.0, 3.0, 4.0)  # [m]
 SWEEP_DIRECTIONS = 8
-SWEEP_HEIGHT = 0.8  # [m]
+SWEEP_HEIGHT = 0.95  # [standing height, `standing_height`]
 
 
 def _summary(times: list[float]) -> dict[str, float]:
@@ -24,37 +27,45 @@ def _summary(times: list[float]) -> dict[str, float]:
     }
 
 
-def run_benchmark(*, repeats: int = 5, seed: int = 0) -> dict[str, Any]:
-    """Plan the ground ball at (2.0, 0, 0.10) ``repeats`` times with the right hand, then a
-    sweep of palm targets at 0.8 m height, 0.5 to 4 m away in 8 directions (jittered by up to
-    5 degrees with ``seed``).
+def run_benchmark(*, robot: Robot | None = None, repeats: int = 5, seed: int = 0) -> dict[str, Any]:
+    """Plan each of the robot's six `reference_targets` ``repeats`` times with the right hand,
+    then a sweep of palm targets at 0.95 of its standing height, 0.5 to 4 m away in 8
+    directions (jittered by up to 5 degrees with ``seed``); JVRC-1 when ``robot`` is None.
 
     Returns:
-        ``{"ball": {target, median_ms, min_ms, max_ms, iterations, steps, status},
-        "sweep": [{distance, direction_deg, target, ms, iterations, steps, status}, ...],
-        "sweep_summary": {median_ms, min_ms, max_ms, reached, total}}``.
+        ``{"robot", "targets": [{name, target, obstacles, median_ms, min_ms, max_ms,
+        iterations, steps, status}, ...], "sweep": [{distance, direction_deg, target, ms,
+        iterations, steps, status}, ...], "sweep_summary": {median_ms, min_ms, max_ms, reached,
+        total}}``.
     """
     from locoman.planning.planner import FootstepPlanner
-    from locoman.robots import Robot
 
-    planner = FootstepPlanner(Robot())
-    planner.plan(BALL)  # warm-up: imports and first-call costs stay out of the timings
-    ball = [planner.plan(BALL) for _ in range(repeats)]
-    result: dict[str, Any] = {
-        "ball": {
-            "target": list(BALL),
-            **_summary([p.timing_ms for p in ball]),
-            "iterations": int(np.median([p.iterations for p in ball])),
-            "steps": ball[-1].steps,
-            "status": ball[-1].status,
-        }
-    }
+    robot = Robot() if robot is None else robot
+    planner = FootstepPlanner(robot)
+    problems = reference_targets(robot)
+    planner.plan(problems[0].target)  # warm-up: imports and first-call costs stay out
+    result: dict[str, Any] = {"robot": robot.description.name, "targets": []}
+    for problem in problems:
+        target, obstacles = as_arrays(problem)
+        plans = [planner.plan(target, obstacles=obstacles) for _ in range(repeats)]
+        result["targets"].append(
+            {
+                "name": problem.name,
+                "target": list(problem.target),
+                "obstacles": [o.to_dict() for o in problem.obstacles],
+                **_summary([p.timing_ms for p in plans]),
+                "iterations": int(np.median([p.iterations for p in plans])),
+                "steps": plans[-1].steps,
+                "status": plans[-1].status,
+            }
+        )
+    height = SWEEP_HEIGHT * standing_height(robot)
     rng = np.random.default_rng(seed)
     sweep: list[dict[str, Any]] = []
     for distance in SWEEP_DISTANCES:
         for i in range(SWEEP_DIRECTIONS):
             angle = 2 * np.pi * i / SWEEP_DIRECTIONS + np.deg2rad(rng.uniform(-5, 5))
-            target = (distance * np.cos(angle), distance * np.sin(angle), SWEEP_HEIGHT)
+            target = (distance * np.cos(angle), distance * np.sin(angle), height)
             plan = planner.plan(target)
             sweep.append(
                 {
@@ -78,14 +89,21 @@ def run_benchmark(*, repeats: int = 5, seed: int = 0) -> dict[str, Any]:
 
 def format_table(result: dict[str, Any]) -> str:
     """Human-readable tables of a `run_benchmark` result."""
-    b = result["ball"]
     lines = [
-        "planning from scratch, right palm -> ball at "
-        f"({b['target'][0]:.2f}, {b['target'][1]:.2f}, {b['target'][2]:.2f}) m",
-        f"  median {b['median_ms']:.1f} ms  min {b['min_ms']:.1f} ms  max {b['max_ms']:.1f} ms  "
-        f"iterations {b['iterations']}  steps {b['steps']}  {b['status']}",
+        f"planning from scratch on {result['robot']}, right palm (median of repeats):",
+        f"  {'problem':<20} {'target [m]':<24} {'median':>7} {'min':>7} {'max':>7} {'iter':>5} "
+        f"{'steps':>5}  status",
+    ]
+    for t in result["targets"]:
+        target = "(" + ", ".join(f"{v:.2f}" for v in t["target"]) + ")"
+        lines.append(
+            f"  {t['name']:<20} {target:<24} {t['median_ms']:7.1f} {t['min_ms']:7.1f} "
+            f"{t['max_ms']:7.1f} {t['iterations']:5d} {t['steps']:5d}  {t['status']}"
+        )
+    z = result["sweep"][0]["target"][2]
+    lines += [
         "",
-        f"sweep at z = {SWEEP_HEIGHT} m (distance [m], direction [deg]):",
+        f"sweep at z = {z:.2f} m (distance [m], direction [deg]):",
         f"  {'dist':>5} {'dir':>6} {'ms':>8} {'iter':>5} {'steps':>5}  status",
     ]
     for s in result["sweep"]:
