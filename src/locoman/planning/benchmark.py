@@ -65,13 +65,13 @@ def run_benchmark(*, robot: Robot | None = None, repeats: int = 5, seed: int = 0
     for distance in SWEEP_DISTANCES:
         for i in range(SWEEP_DIRECTIONS):
             angle = 2 * np.pi * i / SWEEP_DIRECTIONS + np.deg2rad(rng.uniform(-5, 5))
-            target = (distance * np.cos(angle), distance * np.sin(angle), height)
-            plan = planner.plan(target)
+            point = (distance * np.cos(angle), distance * np.sin(angle), height)
+            plan = planner.plan(point)
             sweep.append(
                 {
                     "distance": distance,
                     "direction_deg": float(np.rad2deg(angle)),
-                    "target": [float(v) for v in target],
+                    "target": [float(v) for v in point],
                     "ms": plan.timing_ms,
                     "iterations": plan.iterations,
                     "steps": plan.steps,
