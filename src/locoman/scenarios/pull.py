@@ -67,7 +67,7 @@ class _Puller:
         self.measured: MeasuredRobot | None = None
         if settings.stabilize and isinstance(sim, MeasuredRobot):
             self.measured = sim
-        self.stabilizer = WalkingStabilizer(sim.robot, zc=settings.walk_height, dt=self.dt)
+        self.stabilizer = WalkingStabilizer(sim.robot, zc=settings.zc, dt=self.dt)
         self.footsteps: list[Footstep] = []
         self.hand_error = math.inf
         robot = sim.robot
@@ -165,7 +165,7 @@ def pull_open(
     up = ReachTransfer(
         replace(end, t=0.0),
         waist_start=phase.transfer.waist(phase.transfer.end_time)[0],
-        com=np.array([middle[0], middle[1], settings.walk_height]),
+        com=np.array([middle[0], middle[1], settings.zc]),
         waist=yaw_rotation(yaw),
         duration=settings.reach_duration,
     )
@@ -216,7 +216,7 @@ def pull_open(
         generator = PatternGenerator(
             walk_step(feet_now["left"]),
             walk_step(feet_now["right"]),
-            zc=settings.walk_height,
+            zc=settings.zc,
             steps=steps,
             timing=settings.timing,
             dt=puller.dt,

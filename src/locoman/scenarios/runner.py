@@ -52,7 +52,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 
 import numpy as np
 import pinocchio as pin
@@ -94,9 +94,9 @@ class RunSettings:
         law: the controller's resolution law, ``hqp`` (joint limits hold: the planner's final
             postures sit on some of them) or ``projected`` (the paper's, no limits).
         gains: task gains (`Gains()` when None).
-        walk_height: CoM height while walking [m]; low enough that the knees stay bent on the
-            longest steps (JVRC-1: 0.78 m for 0.3 m strides).
-        timing: step timing (`StepTiming()` when None: 0.7 s single, 0.1 s double support).
+        walk_height: CoM height while walking [m] (None: the robot profile's
+            ``walking.com_height``, low enough that the knees stay bent on the longest steps).
+        timing: step timing (None: the profile's single and double support times).
         reach_duration: time of the CoM transfer to the final posture's CoM [s].
         posture_threshold: posture error below which the hand task enters [rad].
         com_margin: the planner's margin of the final CoM inside the support polygon [m]; the
@@ -122,7 +122,7 @@ class RunSettings:
 
     law: str = "hqp"
     gains: Gains | None = None
-    walk_height: float = 0.78
+    walk_height: float | None = None
     timing: StepTiming | None = None
     reach_duration: float = 3.0
     posture_threshold: float = 0.05
@@ -136,6 +136,25 @@ class RunSettings:
     perception_rate: float = 10.0
     occluded: float = 0.3
     replan_budget_ms: float | None = None
+
+    @property
+    def zc(self) -> float:
+        """The walking CoM height [m], once `for_robot` has filled it."""
+        if self.walk_height is None:
+            raise InvalidInput("RunSettings.walk_height is unset: pass them through for_robot")
+        return self.walk_height
+
+
+def for_robot(settings: RunSettings, robot: Robot) -> RunSettings:
+    """``settings`` with the walking height and step timing left to the robot filled from
+    its profile."""
+    walking = robot.description.walking
+    return replace(
+        settings,
+        walk_height=walking.com_height if settings.walk_height is None else settings.walk_height,
+        timing=settings.timing
+        or StepTiming(single_support=walking.single_support, double_support=walking.double_support),
+    )
 
 
 class _Recorder:
@@ -236,9 +255,9 @@ def run(
         observer: called after every control period of the walk and reach with the
             footprints being walked (`Observer`; a video recorder, for instance).
     """
-    settings = RunSettings() if settings is None else settings
-    wall_start = time.perf_counter()
     robot = simulator.robot
+    settings = for_robot(RunSettings() if settings is None else settings, robot)
+    wall_start = time.perf_counter()
     recorder = _Recorder(robot)
     step_drift = StepDrift(drift, seed=seed)
     q0 = _ready(robot, recorder, settings)
@@ -410,10 +429,10 @@ def _ready(robot: Robot, recorder: _Recorder, settings: RunSettings) -> np.ndarr
     middle = np.mean([_xy(recorder.sole_pose(q_half, side)) for side in SIDES], axis=0)
     try:
         return standing_configuration(
-            robot, q_half, com=np.array([middle[0], middle[1], settings.walk_height])
+            robot, q_half, com=np.array([middle[0], middle[1], settings.zc])
         )
     except InvalidInput as e:
-        raise InvalidInput(f"walk_height {settings.walk_height} m: {e}") from e
+        raise InvalidInput(f"walk_height {settings.zc} m: {e}") from e
 
 
 def _xy(footstep: Footstep) -> np.ndarray:
@@ -481,7 +500,7 @@ def _walk_and_reach(
     generator = PatternGenerator(
         feet["left"],
         feet["right"],
-        zc=settings.walk_height,
+        zc=settings.zc,
         steps=[walk_step(f) for f in plan.footsteps[2:]],
         timing=settings.timing,
         dt=dt,
@@ -496,7 +515,7 @@ def _walk_and_reach(
         posture_threshold=settings.posture_threshold,
     )
     measured = simulator if settings.stabilize and isinstance(simulator, MeasuredRobot) else None
-    stabilizer = WalkingStabilizer(robot, zc=settings.walk_height, dt=dt)
+    stabilizer = WalkingStabilizer(robot, zc=settings.zc, dt=dt)
     q_ref = simulator.q_measured()  # the controller integrates its own configuration
     controller.set_posture(q_ref)  # walk with the upper body as it stands
     controller.set_gaze_target(_gaze(scenario, sensing))

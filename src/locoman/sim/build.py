@@ -113,7 +113,7 @@ def build_model(
     """The compiled model of ``robot`` in ``scene``, from the cache when its inputs (URDF and
     meshes, robot description, parameters, objects, locoman and MuJoCo versions, builder code)
     are unchanged. Raises `SimulationError` when it cannot be built."""
-    params = params or SimParams()
+    params = params or SimParams.for_robot(robot)
     found = scene_objects(scene)
     try:
         inputs = _input_files(robot)

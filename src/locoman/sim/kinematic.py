@@ -62,7 +62,7 @@ class KinematicSim:
         zmp_tolerance: float = 0.01,
     ):
         self.robot = robot
-        self.params = SimParams() if params is None else params
+        self.params = SimParams.for_robot(robot) if params is None else params
         self.dt = self.params.control_period
         self.contact_height = float(contact_height)
         self.zmp_tolerance = float(zmp_tolerance)

@@ -49,7 +49,7 @@ class MujocoSim:
         cache_dir: Path | None = None,
     ):
         self.robot = robot
-        self.params = params or SimParams()
+        self.params = params or SimParams.for_robot(robot)
         built = build_model(robot, objects, params=self.params, cache_dir=cache_dir)
         self.model: mujoco.MjModel = built.model
         self.objects = {o.name: o for o in built.objects}

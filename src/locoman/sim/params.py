@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 from types import MappingProxyType
 
 from locoman.errors import InvalidInput
+from locoman.robots import Robot
 
 
 @dataclass(frozen=True)
@@ -123,6 +124,19 @@ class SimParams:
             raise InvalidInput(f"fall_height must be a fraction in (0, 1), got {self.fall_height}")
         if self.torque_limit_scale is not None and not self.torque_limit_scale > 0.0:
             raise InvalidInput(f"torque_limit_scale must be > 0, got {self.torque_limit_scale}")
+
+    @staticmethod
+    def for_robot(robot: Robot) -> SimParams:
+        """The defaults with the servos and torque limit scale of the robot's profile (where
+        it gives servos; it must then give a ``default`` group)."""
+        d = robot.description
+        if not d.servos:
+            return SimParams(torque_limit_scale=d.torque_limit_scale)
+        servos = {
+            group: ServoGains(kp=s.kp, kv=s.kv, armature=s.armature, damping=s.damping)
+            for group, s in d.servos.items()
+        }
+        return SimParams(servos=MappingProxyType(servos), torque_limit_scale=d.torque_limit_scale)
 
     @property
     def substeps(self) -> int:
