@@ -1,4 +1,4 @@
-"""The ``locoman`` command: ``plan``, ``run`` and ``bench``.
+"""The ``locoman`` command: ``plan``, ``run``, ``bench`` and ``robot``.
 
 Exit codes: 0 success, 1 the job ran but failed (unreachable target, robot fell), 2 bad input,
 always with a one-line reason on stderr.
@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any, NoReturn
 
 from locoman.errors import InvalidInput, LocomanError
+from locoman.robots.command import add_robot_command
 from locoman.robots.registry import DEFAULT as DEFAULT_ROBOT
 from locoman.robots.registry import add_robot_argument, load_robot
 
@@ -309,6 +310,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_plan(sub)
     _add_run(sub)
     _add_bench(sub)
+    add_robot_command(sub)
     return parser
 
 

@@ -359,10 +359,18 @@ class FootstepPlanner:
             [self.separation, clearance],
             list(self.soles),
             [task],
-            [GazeTask(self.robot, target=target)],
+            *self._gaze(target),
             [self.posture, self.nominal_step],
         ]
         return _Run(AugmentedRobot(self.robot, chain), task, clearance, levels, locked=locked)
+
+    def _gaze(self, target: np.ndarray) -> list[list[Task]]:
+        """The gaze level, on a robot with a neck; none on one whose cameras sit on the
+        torso, which only bending the trunk would aim, the trunk the reach needs (G1: a
+        ground ball unreachable with it, reached in 13 iterations without)."""
+        if not self.robot.description.groups.get("head"):
+            return []
+        return [[GazeTask(self.robot, target=target)]]
 
     # -- input -------------------------------------------------------------------------------
     def _validate_start(self, q_start: np.ndarray | None) -> np.ndarray:
@@ -584,7 +592,8 @@ class FootstepPlanner:
             J = state.augment(np.zeros((6, state.nv)), state.footstep_jacobians[-2:].reshape(6, -1))
             levels.append(Level(J, -stance, stance, name="stance_trust"))
         polish = e < POLISH_BELOW * self.hand_tolerance
-        for tasks in run.levels[: -2 if polish else None]:
+        last = run.levels.index([run.hand]) + 1 if polish else None
+        for tasks in run.levels[:last]:
             rows = []
             for task in tasks:
                 if isinstance(task, BoundTask):

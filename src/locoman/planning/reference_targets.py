@@ -43,7 +43,7 @@ def reference_targets(robot: Robot) -> list[ReferenceTarget]:
 
     near = (float(palm[0]) + 0.1 * h, float(palm[1]), float(palm[2]) + 0.1 * h)
     return [
-        ReferenceTarget("ground ball", at(2.4, 0.0, 0.12)),
+        ReferenceTarget("ground ball", at(2.4, 0.0, 0.15)),
         ReferenceTarget("table to the side", at(0.5, -1.2, 0.9)),
         ReferenceTarget("behind", at(-1.4, 0.2, 0.9)),
         ReferenceTarget("in reach", tuple(round(v, 3) for v in near), no_step=True),  # type: ignore[arg-type]

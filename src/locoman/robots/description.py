@@ -11,6 +11,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import numpy as np
+
 from locoman.errors import InvalidInput, RobotDescriptionError
 
 SIDES = ("left", "right")
@@ -37,6 +39,12 @@ class SoleGeometry:
 
     length: float
     width: float
+
+    def corners(self) -> np.ndarray:
+        """(4, 2) corners of the rectangle in the sole frame, counter-clockwise from
+        front-left [m]."""
+        a, b = self.length / 2, self.width / 2
+        return np.array([[a, b], [-a, b], [-a, -b], [a, -b]])
 
 
 @dataclass(frozen=True)

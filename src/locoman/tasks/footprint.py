@@ -22,8 +22,7 @@ def rot2(yaw: float) -> np.ndarray:
 
 def sole_corners(sole: SoleGeometry) -> np.ndarray:
     """(4, 2) corners of the sole rectangle in its frame, counter-clockwise from front-left."""
-    a, b = sole.length / 2, sole.width / 2
-    return np.array([[a, b], [-a, b], [-a, -b], [a, -b]])
+    return sole.corners()
 
 
 def world_corners(pose: np.ndarray, corners: np.ndarray) -> np.ndarray:
