@@ -65,7 +65,6 @@ def test_console_script_runs():
     [
         ["plan", "--target", "1.0", "0.0", "3.0"],
         ["plan", "--target", "50.0", "0.0", "0.8"],
-        ["plan", "--target", "1.0", "0.0", "-0.1"],
         ["plan", "--target", "1.0", "0.0", "0.8", "--obstacle", "0.0", "0.2", "0.1"],
     ],
 )

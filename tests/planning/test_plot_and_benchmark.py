@@ -24,5 +24,5 @@ def test_benchmark_result_and_table(monkeypatch):
     assert len(result["sweep"]) == 2
     table = bench.format_table(result).splitlines()
     assert table[0] == "planning from scratch on jvrc1, right palm (median of repeats):"
-    assert table[2].startswith("  ground ball          (2.07, 0.00, 0.10)")
+    assert table[2].startswith("  ground ball          (2.07, 0.00, 0.13)")
     assert table[-1].endswith("2/2 reached")

@@ -1,5 +1,11 @@
 """Robot descriptions (profiles) and their Pinocchio models: JVRC-1 by default, Talos, G1, or
-any humanoid from its profile file."""
+any humanoid from its profile file.
+
+`Robot` (and Pinocchio with it) loads on first use, so that the command line's parsers, which
+only need `add_robot_argument`, stay fast.
+"""
+
+from typing import TYPE_CHECKING, Any
 
 from locoman.robots.description import (
     SIDES,
@@ -17,7 +23,18 @@ from locoman.robots.registry import (
     load_description,
     load_robot,
 )
-from locoman.robots.robot import Robot
+
+if TYPE_CHECKING:
+    from locoman.robots.robot import Robot
+
+
+def __getattr__(name: str) -> Any:
+    if name == "Robot":
+        from locoman.robots.robot import Robot
+
+        return Robot
+    raise AttributeError(f"module 'locoman.robots' has no attribute {name!r}")
+
 
 __all__ = [
     "BUILTIN",

@@ -1,7 +1,8 @@
 """The ``locoman robot`` command: ``init URDF`` drafts a profile, ``check FILE`` reviews one.
 
-Registered in the ``locoman`` parser by `add_robot_command`; errors are `InvalidInput` (exit 2)
-for bad arguments and files, `RobotDescriptionError` (exit 1) for a URDF that cannot be drafted.
+A command module of `locoman.cli` (``add_parser``, and a handler per subcommand); errors are
+`InvalidInput` (exit 2) for bad arguments and files, `RobotDescriptionError` (exit 1) for a
+URDF that cannot be drafted or a profile with problems.
 """
 
 from __future__ import annotations
@@ -18,8 +19,8 @@ PROFILE_COMMENTS = {
 }
 
 
-def add_robot_command(sub: Any) -> None:
-    """Add ``robot init`` and ``robot check`` to the subcommands ``sub`` of a parser."""
+def add_parser(sub: Any) -> None:
+    """Register ``robot init`` and ``robot check`` on the subparsers ``sub``."""
     p = sub.add_parser(
         "robot",
         help="draft a robot profile from a URDF, or check one",
