@@ -236,8 +236,8 @@ def _installed(urdf: Path) -> tuple[str, str, tuple[str, ...]] | None:
             continue
         relative = urdf.relative_to(root)
         if any(Path(str(f)) == relative for f in dist.files or ()):
-            parents = [str(p) for p in relative.parents if str(p) != "."]
-            return str(dist.metadata["Name"]), str(relative), tuple(parents[:5])
+            parents = [str(p) for p in relative.parents]  # "." (the root) last
+            return str(dist.metadata["Name"]), str(relative), tuple(parents[:-6:-1][::-1])
     return None
 
 

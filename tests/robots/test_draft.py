@@ -1,0 +1,135 @@
+"""`locoman robot init`: the limbs, soles, cameras and half-sitting drafted from a URDF alone,
+checked against the URDFs' own facts and against physics (soles flat, CoM over the feet)."""
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from locoman.robots import BUILTIN, Robot, load_description, profile_to_toml, read_profile
+from locoman.robots.check import problems
+from locoman.robots.draft import BASELINE, CAMERA_PITCH
+from locoman.robots.half_sitting import HIP_RATIO, leg_length
+from locoman.robots.tree import find_limbs
+
+
+def _urdf_model(name: str) -> pin.Model:
+    urdf = str(load_description(name).resolve_urdf())
+    return pin.buildModelFromUrdf(urdf, pin.JointModelFreeFlyer())
+
+
+def test_limbs_from_the_tree_match_the_hand_written_jvrc1_profile():
+    limbs = find_limbs(_urdf_model("jvrc1"))
+    d = load_description("jvrc1")
+    for side in ("left", "right"):
+        assert limbs.legs[side] == d.groups[f"{side}_leg"]
+        assert limbs.arms[side] == d.groups[f"{side}_arm"]
+    assert limbs.torso == d.groups["torso"]
+    assert limbs.head == d.groups["head"]
+    assert set(limbs.locked) == set(d.locked_joints)  # the fingers
+
+
+@pytest.mark.parametrize(("name", "torso", "head", "locked"), [("talos", 2, 2, 2), ("g1", 3, 0, 0)])
+def test_limbs_of_talos_and_g1(name, torso, head, locked):
+    limbs = find_limbs(_urdf_model(name))
+    assert [len(limbs.legs[s]) for s in ("left", "right")] == [6, 6]
+    assert [len(limbs.arms[s]) for s in ("left", "right")] == [7, 7]
+    assert (len(limbs.torso), len(limbs.head), len(limbs.locked)) == (torso, head, locked)
+    for side in ("left", "right"):
+        assert all(side in j for j in limbs.legs[side] + limbs.arms[side])
+
+
+@pytest.mark.parametrize("name", BUILTIN)
+def test_drafted_half_sitting_stands(drafts, name):
+    robot = Robot(drafts[name].description)
+    q = robot.half_sitting()
+    soles = [robot.frame_placement(robot.sole_frame(s), q) for s in ("left", "right")]
+    for M in soles:
+        assert abs(M.translation[2]) < 1e-6
+        np.testing.assert_allclose(M.rotation, np.eye(3), atol=1e-5)
+    middle = 0.5 * (soles[0].translation + soles[1].translation)
+    np.testing.assert_allclose(robot.com(q)[:2], middle[:2], atol=1e-4)
+    hip = robot.description.groups["left_leg"][0]
+    pin.forwardKinematics(robot.model, robot.data, q)
+    hip_z = robot.data.oMi[robot.joint_id(hip)].translation[2]
+    assert hip_z == pytest.approx(HIP_RATIO * leg_length(robot), abs=1e-4)
+    assert np.all(q[7:] >= robot.lower_limits) and np.all(q[7:] <= robot.upper_limits)
+    assert problems(robot) == []
+
+
+@pytest.mark.parametrize("name", BUILTIN)
+def test_drafted_sole_touches_the_lowest_collision_points(drafts, name):
+    """No collision point of the foot lies below the sole plane; some lie on it, and the
+    rectangle sits within the foot's footprint."""
+    from locoman.robots.collision import collision_geometry, object_points
+
+    robot = Robot(drafts[name].description)
+    q = pin.neutral(robot.model)
+    geometry = collision_geometry(
+        robot.model, str(robot.description.resolve_urdf()), robot.description.package_dirs()
+    )
+    robot.forward(q)
+    sole = robot.frame_placement("left_sole", q)
+    joint = robot.model.frames[robot.frame_id("left_sole")].parentJoint
+    points = np.vstack(
+        [object_points(o) for o in geometry.geometryObjects if o.parentJoint == joint]
+    )
+    world = points @ robot.data.oMi[joint].rotation.T + robot.data.oMi[joint].translation
+    um = 1e-6  # the profile is written to the micrometre
+    assert world[:, 2].min() == pytest.approx(sole.translation[2], abs=um)
+    half = np.array([robot.description.sole.length, robot.description.sole.width]) / 2
+    assert np.all(world[:, :2].min(axis=0) <= sole.translation[:2] - half + 1e-4)
+    assert np.all(world[:, :2].max(axis=0) >= sole.translation[:2] + half - 1e-4)
+
+
+def test_talos_sole_agrees_with_the_urdf_sole_link(drafts):
+    """Talos's URDF has its own sole link, 0.107 m below the ankle: the draft finds the same
+    plane from the ankle's collision mesh alone."""
+    robot = Robot(drafts["talos"].description)
+    q = robot.half_sitting()
+    ours = robot.frame_placement("left_sole", q).translation
+    theirs = robot.frame_placement("left_sole_link", q).translation
+    assert ours[2] == pytest.approx(theirs[2], abs=1e-3)
+
+
+def test_jvrc1_cameras_are_its_urdf_stereo_pair(drafts):
+    """JVRC-1 names its cameras: the draft puts its camera frames on them, unturned (they
+    already follow the OpenCV convention), 0.06 m apart, the gaze midway."""
+    robot = Robot(drafts["jvrc1"].description)
+    q = robot.half_sitting()
+    for side, urdf_frame in (("left", "lcamera"), ("right", "rcamera")):
+        ours, theirs = (
+            robot.frame_placement(f"{side}_camera", q),
+            robot.frame_placement(urdf_frame, q),
+        )
+        np.testing.assert_allclose(ours.homogeneous, theirs.homogeneous, atol=1e-6)
+    gaze, dcamera = robot.frame_placement("gaze", q), robot.frame_placement("dcamera", q)
+    np.testing.assert_allclose(gaze.translation, dcamera.translation, atol=1e-5)
+
+
+@pytest.mark.parametrize("name", ["talos", "g1"])
+def test_virtual_cameras_on_the_head_look_forward_and_down(drafts, name):
+    robot = Robot(drafts[name].description)
+    q = pin.neutral(robot.model)
+    left, right = (robot.frame_placement(f"{s}_camera", q) for s in ("left", "right"))
+    assert np.linalg.norm(left.translation - right.translation) == pytest.approx(BASELINE)
+    axis = left.rotation[:, 2]
+    np.testing.assert_allclose(axis, [np.cos(CAMERA_PITCH), 0.0, -np.sin(CAMERA_PITCH)], atol=1e-6)
+    np.testing.assert_allclose(left.rotation[:, 0], [0.0, -1.0, 0.0], atol=1e-6)  # x right
+
+
+@pytest.mark.parametrize("name", BUILTIN)
+def test_draft_round_trips_and_builtin_profiles_are_drafts(drafts, name, tmp_path):
+    path = tmp_path / f"{name}.toml"
+    path.write_text(profile_to_toml(drafts[name].description))
+    again = read_profile(path)
+    assert again.half_sitting == pytest.approx(
+        dict(drafts[name].description.half_sitting), abs=1e-6
+    )
+    if name != "jvrc1":  # talos and g1 are robot init's output plus the extra (hand edit)
+        builtin = load_description(name)
+        assert builtin.frames == again.frames
+        assert builtin.half_sitting == pytest.approx(dict(again.half_sitting), abs=1e-6)
+        assert builtin.step_limits == again.step_limits and builtin.sole == again.sole
+        assert builtin.urdf_extra == "robots" and again.urdf_extra is None
+    d = drafts[name].description
+    assert d.step_limits.dy[0] > d.sole.width
