@@ -137,7 +137,10 @@ def run(args: argparse.Namespace) -> int:
         if paths["plot"] is not None:
             from locoman.viz.run_plot import plot_run
 
-            plot_run(result, outputs.path(paths["plot"]))
+            sole = robot.description.sole
+            plot_run(
+                result, outputs.path(paths["plot"]), sole_length=sole.length, sole_width=sole.width
+            )
         args.activity.written = outputs.commit()
     steps = len(result.footsteps_executed) - 2
     print(

@@ -47,11 +47,15 @@ class ControlTimes:
 
 
 def control_tick_benchmark(
-    robot: Robot, *, law: str, steps: int = 8, stride: float = 0.2, zc: float = 0.78
+    robot: Robot, *, law: str, steps: int = 8, stride: float = 0.2, zc: float | None = None
 ) -> ControlTimes:
     """Time every tick of the full stack with ``law`` on a walk of ``steps`` of ``stride`` [m]
-    at CoM height ``zc`` [m]."""
-    left, right = Footstep("left", 0.0, 0.096), Footstep("right", 0.0, -0.096)
+    at CoM height ``zc`` [m] (the robot's walking height when None), from its half-sitting
+    feet."""
+    zc = robot.description.walking.com_height if zc is None else zc
+    q_half = robot.half_sitting()
+    y = robot.frame_placement(robot.sole_frame("left"), q_half).translation[1]
+    left, right = Footstep("left", 0.0, y), Footstep("right", 0.0, -y)
     q = standing_configuration(robot, robot.half_sitting(), com=np.array([0.0, 0.0, zc]))
     generator = PatternGenerator(
         left, right, zc=zc, steps=walk_footsteps(left, right, steps, dx=stride)

@@ -29,10 +29,16 @@ class Footprint(Protocol):
     def yaw(self) -> float: ...
 
 
-def sole_corners(footprints: Sequence[Footprint], *, length: float, width: float) -> list[Any]:
-    """(4, 2) corners of each sole rectangle (length x width [m]) in the world plane."""
-    half = np.array([[1, 1], [-1, 1], [-1, -1], [1, -1]]) * [length / 2, width / 2]
-    return [half @ rot2(f.yaw).T + [f.x, f.y] for f in footprints]
+def sole_corners(
+    footprints: Sequence[Footprint], *, length: float | None, width: float | None
+) -> list[Any]:
+    """(4, 2) corners of each sole rectangle (length x width [m], the default robot's sole
+    where None) in the world plane."""
+    from locoman.robots import SoleGeometry, load_description
+
+    default = load_description().sole
+    sole = SoleGeometry(length or default.length, width or default.width)
+    return [sole.corners() @ rot2(f.yaw).T + [f.x, f.y] for f in footprints]
 
 
 def plane_figure(points: np.ndarray, *, min_height: float) -> tuple[Figure, GridSpec, Axes]:

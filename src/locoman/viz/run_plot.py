@@ -29,12 +29,13 @@ def plot_run(
     result: RunResult,
     path: str | Path,
     *,
-    sole_length: float = 0.252,
-    sole_width: float = 0.10,
+    sole_length: float | None = None,
+    sole_width: float | None = None,
     obstacles: Sequence[Obstacle] | None = None,
 ) -> None:
     """Save a PNG of ``result`` to ``path``: above, the executed footprints (sole_length x
-    sole_width [m], JVRC-1's by default; the starting feet dashed, the steps numbered), the CoM
+    sole_width [m], the default robot's when None; the starting feet dashed, the steps
+    numbered), the CoM
     and ZMP curves in the plane and the grasp point; below, x and y over time (single support
     shaded in the stance foot's colour), and the ZMP margin inside the support polygon with the
     hand's error. The ground ``obstacles`` the planner kept the footprints off are shaded (by

@@ -24,12 +24,13 @@ def plot_walk(
     trajectory: WalkTrajectory,
     path: str | Path,
     *,
-    sole_length: float = 0.252,
-    sole_width: float = 0.10,
+    sole_length: float | None = None,
+    sole_width: float | None = None,
     title: str = "ZMP preview control walk",
 ) -> None:
     """Save a PNG of ``trajectory`` to ``path``: the footprints as sole rectangles (sole_length x
-    sole_width [m], JVRC-1's by default; the starting feet dashed, the steps numbered from 1),
+    sole_width [m], the default robot's when None; the starting feet dashed, the steps
+    numbered from 1),
     the CoM, ZMP reference and cart-table ZMP in the plane; below, x and y over time and the
     sole heights, single support shaded."""
     soles = sole_corners(trajectory.footprints, length=sole_length, width=sole_width)
