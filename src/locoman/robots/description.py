@@ -7,6 +7,7 @@ groups and step limits. Nothing outside ``locoman.robots`` names a joint of a pa
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -114,6 +115,24 @@ class Servo:
     kv: float
     armature: float = 0.0
     damping: float = 0.0
+
+    def __post_init__(self) -> None:
+        if not (math.isfinite(self.kp) and self.kp > 0.0):
+            raise InvalidInput(f"servo kp must be finite and > 0, got {self.kp}")
+        for name in ("kv", "armature", "damping"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value >= 0.0):
+                raise InvalidInput(f"servo {name} must be finite and >= 0, got {value}")
+
+
+DEFAULT_SERVOS = {  # stiff, HRP-class position control; armature of a harmonic drive (~100-160)
+    "legs": Servo(kp=30000.0, kv=300.0, armature=0.2, damping=1.0),
+    "torso": Servo(kp=6000.0, kv=60.0, armature=0.2, damping=1.0),
+    "arms": Servo(kp=1200.0, kv=12.0, armature=0.05, damping=0.5),
+    "head": Servo(kp=300.0, kv=3.0, armature=0.02, damping=0.2),
+    "default": Servo(kp=1000.0, kv=10.0, armature=0.05, damping=0.5),
+}
+"""Servos by joint group for a 60 kg humanoid (`REFERENCE_MASS` of `robot init`)."""
 
 
 @dataclass(frozen=True)

@@ -32,17 +32,17 @@ import pinocchio as pin
 from locoman.errors import RobotDescriptionError
 from locoman.robots.collision import collision_geometry, object_points
 from locoman.robots.description import (
+    DEFAULT_SERVOS,
     SIDES,
     FrameSpec,
     RobotDescription,
-    Servo,
     SoleGeometry,
     StepLimits,
     WalkingParams,
 )
 from locoman.robots.half_sitting import HIP_RATIO, leg_length, solve_half_sitting
 from locoman.robots.robot import Robot
-from locoman.robots.tree import Limbs, find_limbs
+from locoman.robots.tree import Limbs, find_limbs, subtree
 
 FACE_TOLERANCE = 0.003  # [m], points this close to the lowest one are on the sole
 CAMERA_WORDS = ("camera", "eye")
@@ -51,13 +51,6 @@ HEAD_BAND = 0.15  # of the leg length: the top of the head in which virtual eyes
 CAMERA_PITCH = math.radians(30.0)  # virtual cameras look this far down
 WALK_RATIO = 0.9  # walking CoM height over the half-sitting one
 REFERENCE_MASS = 60.0  # [kg], the mass the base servo gains are for
-BASE_SERVOS = {  # stiff, HRP-class position control; armature of a harmonic drive
-    "legs": Servo(kp=30000.0, kv=300.0, armature=0.2, damping=1.0),
-    "torso": Servo(kp=6000.0, kv=60.0, armature=0.2, damping=1.0),
-    "arms": Servo(kp=1200.0, kv=12.0, armature=0.05, damping=0.5),
-    "head": Servo(kp=300.0, kv=3.0, armature=0.02, damping=0.2),
-    "default": Servo(kp=1000.0, kv=10.0, armature=0.05, damping=0.5),
-}
 
 
 @dataclass
@@ -126,14 +119,6 @@ class _Model:
         )
 
 
-def _subtree(model: pin.Model, joint: int) -> list[int]:
-    out = [joint]
-    for j in range(joint + 1, model.njoints):
-        if int(model.parents[j]) in out:
-            out.append(j)
-    return out
-
-
 def _soles(m: _Model, limbs: Limbs, draft: Draft) -> tuple[dict[str, FrameSpec], SoleGeometry]:
     frames, sizes = {}, []
     for side in SIDES:
@@ -156,7 +141,7 @@ def _soles(m: _Model, limbs: Limbs, draft: Draft) -> tuple[dict[str, FrameSpec],
 def _palms(m: _Model, limbs: Limbs, draft: Draft) -> dict[str, FrameSpec]:
     frames = {}
     for side in SIDES:
-        hand = _subtree(m.model, m.jid(limbs.wrist[side]))
+        hand = subtree(m.model, m.jid(limbs.wrist[side]))
         points = m.world_points(hand, visual=True)
         if len(points) == 0:
             raise RobotDescriptionError(f"the {side} hand has no geometry")
@@ -305,7 +290,7 @@ def draft_profile(urdf: str | Path, *, name: str | None = None) -> Draft:
     scale = robot.mass / REFERENCE_MASS
     servos = {
         g: dataclasses.replace(s, kp=round(s.kp * scale, 1), kv=round(s.kv * scale, 2))
-        for g, s in BASE_SERVOS.items()
+        for g, s in DEFAULT_SERVOS.items()
     }
     installed = _installed(urdf)
     if installed is not None:

@@ -60,7 +60,7 @@ def _path(model: pin.Model, joint: int) -> list[int]:
     return path[::-1]
 
 
-def _subtree(model: pin.Model, joint: int) -> list[int]:
+def subtree(model: pin.Model, joint: int) -> list[int]:
     """``joint`` and every joint below it."""
     out = [joint]
     for j in range(joint + 1, model.njoints):
@@ -102,7 +102,7 @@ def find_limbs(model: pin.Model) -> Limbs:
     if min(len(a) for a in arms.values()) < 3:
         raise RobotDescriptionError("the arms found in the URDF tree have fewer than 3 joints")
     wrist = {s: a[-1] for s, a in arms.items()}
-    hand = {s: [j for j in _subtree(model, w) if j != w] for s, w in wrist.items()}
+    hand = {s: [j for j in subtree(model, w) if j != w] for s, w in wrist.items()}
     in_arms = {j for a in arms.values() for j in a} | {j for h in hand.values() for j in h}
     rest = [j for j in others if j not in in_arms and set(shared) & set(_path(model, j))]
     head: list[int] = []

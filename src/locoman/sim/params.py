@@ -12,45 +12,15 @@ from dataclasses import dataclass, field
 from types import MappingProxyType
 
 from locoman.errors import InvalidInput
-from locoman.robots import Robot
+from locoman.robots import Robot, Servo
+from locoman.robots.description import DEFAULT_SERVOS
 
-
-@dataclass(frozen=True)
-class ServoGains:
-    """A joint position servo: ``tau = kp (q_des - q) + kv (qd_des - qd)``, clipped.
-
-    Attributes:
-        kp: stiffness [N m/rad].
-        kv: damping [N m s/rad].
-        armature: reflected rotor inertia added to the joint [kg m^2].
-        damping: passive joint damping (friction of the gear) [N m s/rad].
-    """
-
-    kp: float
-    kv: float
-    armature: float
-    damping: float = 0.0
-
-    def __post_init__(self) -> None:
-        if not (math.isfinite(self.kp) and self.kp > 0.0):
-            raise InvalidInput(f"servo kp must be finite and > 0, got {self.kp}")
-        for name in ("kv", "armature", "damping"):
-            value = getattr(self, name)
-            if not (math.isfinite(value) and value >= 0.0):
-                raise InvalidInput(f"servo {name} must be finite and >= 0, got {value}")
+ServoGains = Servo
+"""A joint position servo (`locoman.robots.Servo`: kp, kv, armature, damping)."""
 
 
 def _default_servos() -> Mapping[str, ServoGains]:
-    # stiff, HRP-class position control; armature of a harmonic drive (ratio ~ 100-160)
-    return MappingProxyType(
-        {
-            "legs": ServoGains(kp=30000.0, kv=300.0, armature=0.2, damping=1.0),
-            "torso": ServoGains(kp=6000.0, kv=60.0, armature=0.2, damping=1.0),
-            "arms": ServoGains(kp=1200.0, kv=12.0, armature=0.05, damping=0.5),
-            "head": ServoGains(kp=300.0, kv=3.0, armature=0.02, damping=0.2),
-            "default": ServoGains(kp=1000.0, kv=10.0, armature=0.05, damping=0.5),
-        }
-    )
+    return MappingProxyType(dict(DEFAULT_SERVOS))
 
 
 @dataclass(frozen=True)
@@ -132,11 +102,8 @@ class SimParams:
         d = robot.description
         if not d.servos:
             return SimParams(torque_limit_scale=d.torque_limit_scale)
-        servos = {
-            group: ServoGains(kp=s.kp, kv=s.kv, armature=s.armature, damping=s.damping)
-            for group, s in d.servos.items()
-        }
-        return SimParams(servos=MappingProxyType(servos), torque_limit_scale=d.torque_limit_scale)
+        servos = MappingProxyType(dict(d.servos))
+        return SimParams(servos=servos, torque_limit_scale=d.torque_limit_scale)
 
     @property
     def substeps(self) -> int:
