@@ -35,44 +35,50 @@ def add_parser(sub: Any) -> None:
     init.set_defaults(handler=_cmd_init)
     check = what.add_parser("check", help="load a profile, report problems, draw the robot")
     check.add_argument("profile", metavar="NAME|FILE.toml", help="a built-in name or a profile")
-    check.add_argument("--png", metavar="FILE", help="drawing of the robot (default FILE.png)")
+    check.add_argument("--png", metavar="FILE", help="drawing of the robot (default NAME.png)")
     check.set_defaults(handler=_cmd_check)
 
 
 def _cmd_init(args: argparse.Namespace) -> int:
+    from locoman.cli.outputs import check_outputs
+    from locoman.outputs import OutputSet
     from locoman.robots.draft import draft_profile
     from locoman.robots.profile import profile_to_toml, read_profile
 
     urdf = Path(args.urdf)
     if not urdf.is_file():
-        raise InvalidInput(f"URDF {urdf} does not exist")
-    if args.out is not None and not args.out.endswith(".toml"):
-        raise InvalidInput(f"--out {args.out}: a profile file ends in .toml")
+        raise InvalidInput(f"URDF {urdf} does not exist; give the robot's .urdf file")
+    paths = check_outputs(args, out=(".toml",))
     draft = draft_profile(urdf, name=args.name)
     text = profile_to_toml(draft.description, comments=PROFILE_COMMENTS)
-    log = sys.stderr if args.out is None else sys.stdout
+    log = sys.stderr if paths["out"] is None else sys.stdout
     print(f"robot {draft.description.name}: {urdf}", file=log)
-    print("found:", file=log)
-    for line in draft.found:
-        print(f"  {line}", file=log)
-    print("check:", file=log)
-    for line in draft.check:
-        print(f"  {line}", file=log)
-    if args.out is None:
+    for title, lines in (("found", draft.found), ("check", draft.check)):
+        print(f"{title}:", file=log)
+        for line in lines:
+            print(f"  {line}", file=log)
+    out = paths["out"]
+    if out is None:
         print(text)
         return 0
-    out = Path(args.out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text(text)
-    read_profile(out)  # what was written reads back
+    with OutputSet([out]) as outputs:
+        staged = outputs.path(out)
+        staged.write_text(text)
+        read_profile(staged)  # what is written reads back
+        outputs.commit()
     print(f"wrote {out}", file=log)
     return 0
 
 
 def _cmd_check(args: argparse.Namespace) -> int:
+    from locoman.cli.outputs import check_outputs
+    from locoman.outputs import OutputSet, plot_formats
     from locoman.robots.check import draw, problems
     from locoman.robots.registry import load_robot
 
+    if args.png is None:
+        args.png = f"{Path(args.profile).with_suffix('').name}.png"
+    paths = check_outputs(args, png=plot_formats)
     robot = load_robot(args.profile)
     found = problems(robot)
     d = robot.description
@@ -83,8 +89,10 @@ def _cmd_check(args: argparse.Namespace) -> int:
     )
     for line in found:
         print(f"problem: {line}")
-    stem = Path(args.profile).with_suffix("").name
-    png = draw(robot, args.png or f"{stem}.png")
+    png = paths["png"] or Path(args.png)
+    with OutputSet([png]) as outputs:
+        draw(robot, outputs.path(png))
+        outputs.commit()
     print(f"drawing: {png}")
     if found:
         raise RobotDescriptionError(f"{len(found)} problem(s) in {args.profile}")
