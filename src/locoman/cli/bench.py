@@ -8,6 +8,7 @@ from typing import Any, NamedTuple
 
 from locoman.cli.arguments import EXIT_OK, add_quiet, bounded
 from locoman.cli.outputs import check_outputs
+from locoman.cli.progress import Progress
 from locoman.errors import InvalidInput
 from locoman.outputs import JSON_FORMATS, OutputSet
 from locoman.robots import add_robot_argument, load_robot
@@ -22,7 +23,8 @@ MAX_JOBS = 64
 class Benchmark(NamedTuple):
     """A module with ``run_benchmark(**options) -> dict`` and ``format_table(result) -> str``;
     ``trials``: the keyword of ``run_benchmark`` that ``--trials`` sets (None: it does not
-    repeat); ``robot``: whether ``run_benchmark`` takes ``robot`` (``--robot``)."""
+    repeat; one that repeats also takes ``progress``, `locoman.bench.progress.Report`);
+    ``robot``: whether ``run_benchmark`` takes ``robot`` (``--robot``)."""
 
     module: str
     trials: str | None
@@ -30,12 +32,13 @@ class Benchmark(NamedTuple):
 
 
 BENCHMARKS = {
-    "control": Benchmark("locoman.control.benchmark", None),
-    "hqp": Benchmark("locoman.hqp.benchmark", "repeats"),
-    "perception": Benchmark("locoman.perception.benchmark", "trials"),
-    "plan": Benchmark("locoman.planning.benchmark", "repeats", robot=True),
-    "replan": Benchmark("locoman.planning.replan_benchmark", "trials"),
-    "scenarios": Benchmark("locoman.scenarios.benchmark", None),
+    "control": Benchmark("locoman.bench.contenders", None),
+    "hqp": Benchmark("locoman.bench.hqp", "repeats"),
+    "perception": Benchmark("locoman.bench.perception", "trials"),
+    "plan": Benchmark("locoman.bench.plan", "repeats", robot=True),
+    "replan": Benchmark("locoman.bench.replan", "trials"),
+    "scenarios": Benchmark("locoman.bench.scenarios", None),
+    "walking": Benchmark("locoman.bench.walking", "trials"),
 }
 
 
@@ -109,7 +112,10 @@ def run(args: argparse.Namespace) -> int:
     paths = check_outputs(args, json=JSON_FORMATS)
     args.activity.doing = f"the {args.what} benchmark"
     module = importlib.import_module(bench.module)
-    result = module.run_benchmark(**options)
+    with Progress(f"bench {args.what}", total=None, unit="", quiet=args.quiet) as bar:
+        if bench.trials is not None:
+            options["progress"] = lambda done, total: bar.set(done, total=total)
+        result = module.run_benchmark(**options)
     print(module.format_table(result))
     with OutputSet(list(paths.values())) as outputs:
         if paths["json"] is not None:

@@ -3,11 +3,12 @@
 from __future__ import annotations
 
 import argparse
-import sys
+from functools import partial
+from pathlib import Path
 from typing import Any
 
-from locoman.cli.arguments import EXIT_FAILED, EXIT_OK, add_quiet, count, finite, one_line
-from locoman.cli.outputs import check_outputs
+from locoman.cli.arguments import add_quiet, count, finite, report
+from locoman.cli.outputs import check_outputs, write_results
 from locoman.errors import InvalidInput
 from locoman.outputs import JSON_FORMATS, VIDEO_FORMATS, OutputSet, plot_formats
 
@@ -29,12 +30,13 @@ def add_parser(sub: Any) -> None:
 def _arguments(p: argparse.ArgumentParser) -> None:
     from locoman.control.controller import LAWS
     from locoman.robots import add_robot_argument
-    from locoman.scenarios import PERCEPTIONS, REPLANS, SCENARIOS, SIMS, RunSettings
+    from locoman.scenarios import DEFAULT_SIM, PERCEPTIONS, REPLANS, SCENARIOS, SIMS
     from locoman.scenarios.disturbances import MAX_DRIFT, MAX_MOVE
+    from locoman.scenarios.settings import ControlSettings
 
     names = sorted(SCENARIOS)
     p.add_argument("scenario", choices=names, metavar="SCENARIO", help=", ".join(names))
-    p.add_argument("--sim", choices=SIMS, default="mujoco", help="simulator")
+    p.add_argument("--sim", choices=SIMS, default=DEFAULT_SIM, help="simulator")
     p.add_argument("--perception", choices=PERCEPTIONS, default="ideal", help="target estimate")
     p.add_argument("--replan", choices=REPLANS, default="full", help="replanning strategy")
     p.add_argument("--seed", type=count, default=0, help="seed of the perception noise, >= 0")
@@ -62,7 +64,7 @@ def _arguments(p: argparse.ArgumentParser) -> None:
         help=f"the object rolls by DX DY [m], at most {MAX_MOVE:g} m, during the walk "
         "(with --move-at)",
     )
-    max_time = RunSettings().max_time
+    max_time = ControlSettings().max_time
     p.add_argument(
         "--move-at",
         type=finite,
@@ -96,20 +98,30 @@ def _arguments(p: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run the scenario, write the outputs as a set, print one summary line."""
+    from contextlib import ExitStack
+
     from locoman import scenarios
     from locoman.robots import load_robot
+    from locoman.scenarios import ControlSettings, Observer, RunSettings
 
-    settings = scenarios.RunSettings(law=args.law)
-    if args.move_at is not None and args.move_at >= settings.max_time:
+    settings = RunSettings(control=ControlSettings(law=args.law))
+    max_time = settings.control.max_time
+    if args.move_at is not None and args.move_at >= max_time:
         raise InvalidInput(
-            f"--move-at {args.move_at:g} s is too late: a run stops at {settings.max_time:g} s "
-            "at the latest"
+            f"--move-at {args.move_at:g} s is too late: a run stops at {max_time:g} s at the latest"
         )
+    if args.video is not None and args.sim != "mujoco":
+        raise InvalidInput(f"a video needs the mujoco simulator, not {args.sim}")
     paths = check_outputs(args, json=JSON_FORMATS, plot=plot_formats, video=VIDEO_FORMATS)
     robot = load_robot(args.robot)
     args.activity.doing = f"the {args.scenario} run"
-    with OutputSet(list(paths.values())) as outputs:
-        video = paths["video"]
+    with OutputSet(list(paths.values())) as outputs, ExitStack() as observing:
+        observers: list[Observer] = []
+        if paths["video"] is not None:
+            from locoman.viz.video import RunVideo
+
+            video = RunVideo(outputs.path(paths["video"]))
+            observers.append(observing.enter_context(video))
         result = scenarios.run_scenario(
             args.scenario,
             sim=args.sim,
@@ -122,33 +134,34 @@ def run(args: argparse.Namespace) -> int:
             drift=args.drift,
             settings=settings,
             robot=robot,
-            video=None if video is None else outputs.path(video),
             placement=args.placement,
             wind=args.wind,
+            observers=observers,
         )
+        observing.close()  # the video complete before the set is committed
         if args.move_at is not None and args.move_at > result.sim_time:
             raise InvalidInput(
                 f"--move-at {args.move_at:g} s is after the run's end at {result.sim_time:.2f} s:"
                 " the object never moved; give a time during the walk"
             )
-        args.activity.doing = "writing the outputs"
-        if paths["json"] is not None:
-            outputs.write_json(paths["json"], result.to_dict())
-        if paths["plot"] is not None:
-            from locoman.viz.run_plot import plot_run
-
-            sole = robot.description.sole
-            plot_run(
-                result, outputs.path(paths["plot"]), sole_length=sole.length, sole_width=sole.width
-            )
-        args.activity.written = outputs.commit()
+        write_results(
+            outputs,
+            paths,
+            args.activity,
+            payload=result.to_dict(),
+            draw=partial(_plot, result, robot.description.sole),
+        )
     steps = len(result.footsteps_executed) - 2
-    print(
+    return report(
         f"run {args.scenario} ({args.sim}): {'success' if result.success else 'failure'}, "
         f"{steps} steps, hand {result.task_error * 1000:.1f} mm from the grasp point, "
-        f"{result.sim_time:.2f} s simulated in {result.wall_time:.1f} s"
+        f"{result.sim_time:.2f} s simulated in {result.wall_time:.1f} s",
+        command="run",
+        failure=None if result.success else result.reason,
     )
-    if not result.success:
-        print(one_line(f"locoman run: {result.reason}"), file=sys.stderr)
-        return EXIT_FAILED
-    return EXIT_OK
+
+
+def _plot(result: Any, sole: Any, path: Path) -> None:
+    from locoman.viz.run_plot import plot_run
+
+    plot_run(result, path, sole=sole)

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -39,8 +40,22 @@ def add_parser(sub: Any) -> None:
     check.set_defaults(handler=_cmd_check)
 
 
+def _checked(args: argparse.Namespace, option: str, formats: Sequence[str]) -> Path | None:
+    """The output file of ``--option`` checked before any work (None when not given), and
+    named to the command's activity (`locoman.cli`'s interrupted line)."""
+    from locoman.outputs import check_output
+
+    value = getattr(args, option)
+    if value is None:
+        return None
+    path = check_output(value, option=f"--{option}", formats=formats)
+    activity = getattr(args, "activity", None)
+    if activity is not None:
+        activity.outputs = [path]
+    return path
+
+
 def _cmd_init(args: argparse.Namespace) -> int:
-    from locoman.cli.outputs import check_outputs
     from locoman.outputs import OutputSet
     from locoman.robots.draft import draft_profile
     from locoman.robots.profile import profile_to_toml, read_profile
@@ -48,7 +63,7 @@ def _cmd_init(args: argparse.Namespace) -> int:
     urdf = Path(args.urdf)
     if not urdf.is_file():
         raise InvalidInput(f"URDF {urdf} does not exist; give the robot's .urdf file")
-    paths = check_outputs(args, out=(".toml",))
+    paths = {"out": _checked(args, "out", (".toml",))}
     draft = draft_profile(urdf, name=args.name)
     text = profile_to_toml(draft.description, comments=PROFILE_COMMENTS)
     log = sys.stderr if paths["out"] is None else sys.stdout
@@ -71,14 +86,13 @@ def _cmd_init(args: argparse.Namespace) -> int:
 
 
 def _cmd_check(args: argparse.Namespace) -> int:
-    from locoman.cli.outputs import check_outputs
     from locoman.outputs import OutputSet, plot_formats
     from locoman.robots.check import draw, problems
-    from locoman.robots.registry import load_robot
+    from locoman.robots.robot import load_robot
 
     if args.png is None:
         args.png = f"{Path(args.profile).with_suffix('').name}.png"
-    paths = check_outputs(args, png=plot_formats)
+    paths = {"png": _checked(args, "png", plot_formats())}
     robot = load_robot(args.profile)
     found = problems(robot)
     d = robot.description

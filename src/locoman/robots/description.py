@@ -254,11 +254,3 @@ class RobotDescription:
             return [str(base / p) for p in self.package_paths]
         # package://<pkg>/meshes/... resolves against the folder that holds <pkg>/
         return [str(self.resolve_urdf().parent.parent.parent)]
-
-    @staticmethod
-    def from_toml(path: str | Path) -> RobotDescription:
-        """Load a robot profile (TOML, docs/robots.md); RobotDescriptionError naming the field
-        and the file when one is missing or wrong."""
-        from locoman.robots.profile import read_profile
-
-        return read_profile(path)

@@ -9,14 +9,10 @@ from __future__ import annotations
 import argparse
 from functools import cache
 from pathlib import Path
-from typing import TYPE_CHECKING
 
-from locoman.errors import InvalidInput, RobotDescriptionError
+from locoman.errors import InvalidInput
 from locoman.robots.description import RobotDescription
 from locoman.robots.profile import read_profile
-
-if TYPE_CHECKING:
-    from locoman.robots.robot import Robot
 
 DATA = Path(__file__).parent / "data"
 BUILTIN = ("jvrc1", "talos", "g1")
@@ -48,20 +44,9 @@ def _builtin(name: str) -> RobotDescription:
     return read_profile(builtin_profile(name))
 
 
-def load_robot(robot: str | Path = DEFAULT) -> Robot:
-    """The robot of a built-in name or a profile file; InvalidInput (exit 2 on the command
-    line) when the name, the file or its fields are wrong, or a needed package is missing."""
-    from locoman.robots.robot import Robot
-
-    try:
-        return Robot(load_description(robot))
-    except RobotDescriptionError as e:
-        raise InvalidInput(str(e)) from e
-
-
 def add_robot_argument(parser: argparse.ArgumentParser) -> None:
     """Add ``--robot NAME|FILE.toml`` (default ``jvrc1``) to a command's parser; pass the
-    value to `load_robot`."""
+    value to `locoman.robots.load_robot`."""
     parser.add_argument(
         "--robot",
         default=DEFAULT,

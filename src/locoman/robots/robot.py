@@ -13,8 +13,10 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
-from locoman.errors import FrameNotFound, JointNotFound, RobotDescriptionError
+from locoman.errors import FrameNotFound, InvalidInput, JointNotFound, RobotDescriptionError
+from locoman.geometry import Footstep
 from locoman.robots.description import SIDES, RobotDescription
+from locoman.robots.registry import DEFAULT, load_description
 
 WORLD_ALIGNED = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
@@ -28,8 +30,6 @@ class Robot:
 
     def __init__(self, description: RobotDescription | None = None):
         if description is None:
-            from locoman.robots.registry import load_description
-
             description = load_description()
         self.description = description
         urdf = str(description.resolve_urdf())
@@ -65,11 +65,9 @@ class Robot:
         self.mass = float(sum(inertia.mass for inertia in self.model.inertias))
 
     @staticmethod
-    def load(robot: str | Path = "jvrc1") -> Robot:
+    def load(robot: str | Path = DEFAULT) -> Robot:
         """A built-in robot by name (``jvrc1``, ``talos``, ``g1``) or a profile file
         (``.toml``); InvalidInput naming what is wrong."""
-        from locoman.robots.registry import load_robot
-
         return load_robot(robot)
 
     def _check_joint_names(self) -> None:
@@ -176,6 +174,14 @@ class Robot:
         """The standing posture: soles flat at z = 0, centred on the origin, facing +x."""
         return self._half_sitting.copy()
 
+    def half_sitting_feet(self) -> tuple[Footstep, Footstep]:
+        """The left and right footprints of `half_sitting` (sole centres on the ground)."""
+        q = self.half_sitting()
+        left, right = (self.frame_placement(self.sole_frame(s), q).translation for s in SIDES)
+        return Footstep("left", float(left[0]), float(left[1]), 0.0), Footstep(
+            "right", float(right[0]), float(right[1]), 0.0
+        )
+
     def clip_to_limits(self, q: np.ndarray) -> np.ndarray:
         """``q`` with its joint angles clipped into the joint limits."""
         out = np.array(q, dtype=float)
@@ -237,6 +243,15 @@ class Robot:
             f"Robot({self.description.name!r}, nq={self.nq}, nv={self.nv}, "
             f"mass={self.mass:.1f} kg, locked={len(self.description.locked_joints)})"
         )
+
+
+def load_robot(robot: str | Path = DEFAULT) -> Robot:
+    """The robot of a built-in name or a profile file; InvalidInput (exit 2 on the command
+    line) when the name, the file or its fields are wrong, or a needed package is missing."""
+    try:
+        return Robot(load_description(robot))
+    except RobotDescriptionError as e:
+        raise InvalidInput(str(e)) from e
 
 
 def _check_side(side: str) -> str:

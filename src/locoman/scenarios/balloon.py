@@ -37,12 +37,12 @@ from dataclasses import replace
 import numpy as np
 import pinocchio as pin
 
+from locoman.checks import check_range, validate_point
 from locoman.robots import SIDES
-from locoman.scenarios.scenario import Scenario, Verdict, check_range
+from locoman.scenarios.scenario import Scenario, Verdict
 from locoman.sim.balloon_flight import BalloonFlight, WindSchedule
 from locoman.sim.objects import Balloon, ObjectState, SceneObject
 from locoman.sim.protocol import Simulator
-from locoman.tasks.hand import validate_point
 
 BALLOON = Balloon(
     name="balloon",
@@ -92,7 +92,9 @@ class BalloonScenario(Scenario):
     ):
         self.center = validate_point(center, "balloon start")
         for axis, value in zip("xyz", self.center, strict=True):
-            check_range(f"balloon start {axis}", value, RANGES[axis])
+            check_range(
+                f"balloon scenario: --target {axis.upper()} (its start)", value, RANGES[axis]
+            )
         check_range("catch height", catch_height, RANGES["catch_height"])
         self.wind = WindSchedule(DEFAULT_WIND if wind is None else wind)
         self.catch_height = float(catch_height)

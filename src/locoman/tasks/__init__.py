@@ -1,11 +1,11 @@
 """Tasks of the augmented robot (robot + virtual footstep chain): errors and Jacobians.
 
-Listed in the planner's priority order (DESIGN section 5): bounds (joint and step limits), CoM
+Listed in the planner's priority order (docs/planning.md): bounds (joint and step limits), CoM
 in the support polygon, self-collision, footprint separation and obstacle clearance, soles on
 the final footprints, the hand, the gaze, the posture (and the nominal step of the chain).
 """
 
-from locoman.tasks.base import BoundTask, MinimumTask, Rows, Task
+from locoman.tasks.base import BoundTask, MinimumTask, Task
 from locoman.tasks.com_polygon import ComPolygonTask
 from locoman.tasks.footprint_separation import FootprintSeparationTask
 from locoman.tasks.gaze import GazeTask
@@ -34,7 +34,6 @@ __all__ = [
     "ObstacleClearanceTask",
     "PolygonObstacle",
     "PostureTask",
-    "Rows",
     "SelfCollisionTask",
     "SoleTask",
     "StepLimitsTask",
