@@ -23,7 +23,8 @@ ALLOWED_NUMBERS = {
 
 def _dimensions() -> set[str]:
     """Distinctive numbers of the built-in profiles as they would be typed [m]: the walking
-    heights, and sole sizes and frame offsets with at least three decimals (0.252, not 0.03)."""
+    heights, and sole sizes and frame offsets of three decimals or more, from 0.02 m (0.252,
+    not 0.03 nor 0.008)."""
     numbers = set()
     for name in BUILTIN:
         d = load_description(name)
@@ -32,7 +33,7 @@ def _dimensions() -> set[str]:
         values += [v for f in d.frames.values() for v in f.translation]
         for v in values:
             text = repr(round(abs(v), 6))
-            if len(text.split(".")[-1]) >= 3:
+            if len(text.split(".")[-1]) >= 3 and abs(v) >= 0.02:
                 numbers.add(text)
     return numbers
 

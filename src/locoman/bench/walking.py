@@ -3,9 +3,9 @@
 A 6-step walk of 0.2 m strides on the default robot's stance (7 footsteps with the closing
 one), at its walking CoM height (JVRC-1: 0.78 m), 0.7 s single + 0.1 s double support,
 200 Hz: `PatternGenerator` built on the plan, then `generate_walk` (CoM, ZMP, supports and
-feet trajectories to the end of the final double support). The online tick and the cost of a footstep change come from
-`locoman.bench.walking_tick.tick_time_benchmark` (a 10-step walk, the last step moved at
-every landing).
+feet trajectories to the end of the final double support). The online tick and the cost of
+a footstep change come from `locoman.bench.walking_tick.tick_time_benchmark` (a 10-step
+walk, the last step moved at every landing).
 """
 
 from __future__ import annotations

@@ -4,13 +4,10 @@ from __future__ import annotations
 
 import argparse
 import threading
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 from locoman.errors import InvalidInput
 from locoman.viewer import STRATEGIES
-
-if TYPE_CHECKING:
-    from locoman.robots import Robot
 
 
 def add_parser(sub: Any) -> None:
@@ -29,7 +26,9 @@ def add_parser(sub: Any) -> None:
 
 
 def _arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--robot", default="jvrc1", help="built-in robot name or profile")
+    from locoman.robots import add_robot_argument
+
+    add_robot_argument(p)
     p.add_argument("--scenario", default="ball", metavar="NAME", help="ball, balloon, door, wall")
     p.add_argument(
         "--target",
@@ -54,7 +53,9 @@ def run(args: argparse.Namespace) -> int:
         from locoman.checks import validate_point
 
         validate_point(args.target, "--target")
-    robot = _robot(args.robot)
+    from locoman.robots import load_robot
+
+    robot = load_robot(args.robot)
     if args.replay:
         from locoman.viewer.replay import load_run
 
@@ -84,12 +85,3 @@ def run(args: argparse.Namespace) -> int:
             viewer.close()
         stop_server(server)
     return 0
-
-
-def _robot(name: str) -> Robot:
-    """The robot ``name`` (built in: ``jvrc1``)."""
-    from locoman.robots import Robot
-
-    if name != "jvrc1":
-        raise InvalidInput(f"unknown robot {name!r}: the viewer knows jvrc1")
-    return Robot()
