@@ -8,10 +8,13 @@ def test_benchmark_result_and_table(monkeypatch):
     monkeypatch.setattr(bench, "SWEEP_DIRECTIONS", 2)
     reports = []
     result = bench.run_benchmark(repeats=1, seed=0, progress=lambda *report: reports.append(report))
-    assert reports == [(1, 3), (2, 3), (3, 3)]  # the ball once, then two sweep targets
-    assert result["ball"]["status"] == "reached"
-    assert result["ball"]["min_ms"] <= result["ball"]["median_ms"] <= result["ball"]["max_ms"]
+    assert reports == [(i, 8) for i in range(1, 9)]  # six problems once, then two sweep targets
+    assert result["robot"] == "jvrc1"
+    assert [t["status"] for t in result["targets"]] == ["reached"] * 6
+    for t in result["targets"]:
+        assert t["min_ms"] <= t["median_ms"] <= t["max_ms"]
     assert len(result["sweep"]) == 2
-    table = bench.format_table(result)
-    assert table.startswith("planning from scratch, right palm -> ball at (2.00, 0.00, 0.10) m")
-    assert table.splitlines()[-1].endswith("2/2 reached")
+    table = bench.format_table(result).splitlines()
+    assert table[0] == "planning from scratch on jvrc1, right palm (median of repeats):"
+    assert table[2].startswith("  ground ball          (2.07, 0.00, 0.13)")
+    assert table[-1].endswith("2/2 reached")

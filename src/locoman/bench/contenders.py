@@ -21,11 +21,11 @@ from locoman.bench import control
 from locoman.control import Gains, standing_configuration
 from locoman.geometry import yaw_rotation
 from locoman.robots import Robot
-from locoman.walking import Footstep, PatternGenerator, walk_footsteps
+from locoman.walking import PatternGenerator, walk_footsteps
 
 
 def pink_ticks(
-    robot: Robot, *, motion: str, steps: int = 8, stride: float = 0.2, zc: float = 0.78
+    robot: Robot, *, motion: str, steps: int = 8, stride: float = 0.2, zc: float | None = None
 ) -> dict[str, Any] | None:
     """Tick times of pink on the walk of `control.control_tick_benchmark`; None without pink."""
     try:
@@ -35,7 +35,8 @@ def pink_ticks(
     except ImportError:
         return None
     dt, gains = 0.005, Gains()
-    left, right = Footstep("left", 0.0, 0.096), Footstep("right", 0.0, -0.096)
+    zc = robot.description.walking.com_height if zc is None else zc
+    left, right = robot.half_sitting_feet()
     q = standing_configuration(robot, robot.half_sitting(), com=np.array([0.0, 0.0, zc]))
     generator = PatternGenerator(
         left, right, zc=zc, steps=walk_footsteps(left, right, steps, dx=stride)

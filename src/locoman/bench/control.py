@@ -32,7 +32,7 @@ from locoman.control.hqp_law import HqpLaw
 from locoman.control.standing import standing_configuration
 from locoman.hqp import solve_equalities
 from locoman.robots import Robot
-from locoman.walking import Footstep, PatternGenerator, walk_footsteps
+from locoman.walking import PatternGenerator, walk_footsteps
 
 BUDGET_CONTROL_MS = 0.20  # median controller tick, full stack (issue 18)
 BUDGET_WALK_MS = 0.02  # median pattern-generator tick
@@ -82,13 +82,14 @@ def control_tick_benchmark(
     motion: str = "conflicting",
     steps: int = 8,
     stride: float = 0.2,
-    zc: float = 0.78,
+    zc: float | None = None,
     check: bool = True,
 ) -> ControlTimes:
     """Time every tick of the full stack with ``law`` (a `LAWS` name) on ``motion`` during a
     walk of ``steps`` of ``stride`` [m] at CoM height ``zc`` [m]; ``check``: compare each HQP
     tick with the general cascade (untimed)."""
-    left, right = Footstep("left", 0.0, 0.096), Footstep("right", 0.0, -0.096)
+    zc = robot.description.walking.com_height if zc is None else zc
+    left, right = robot.half_sitting_feet()
     q = standing_configuration(robot, robot.half_sitting(), com=np.array([0.0, 0.0, zc]))
     generator = PatternGenerator(
         left, right, zc=zc, steps=walk_footsteps(left, right, steps, dx=stride)

@@ -1,11 +1,11 @@
 """``locoman bench walking``: the pattern generator planning a whole walk, and its online tick.
 
-A 6-step walk of 0.2 m strides on JVRC-1's stance (7 footsteps with the closing one), at
-z_c = 0.78 m, 0.7 s single + 0.1 s double support, 200 Hz: `PatternGenerator` built on the
-plan, then `generate_walk` (CoM, ZMP, supports and feet trajectories to the end of the final
-double support). The online tick and the cost of a footstep change come from
-`locoman.bench.walking_tick.tick_time_benchmark` (a 10-step walk, the last step moved at
-every landing).
+A 6-step walk of 0.2 m strides on the default robot's stance (7 footsteps with the closing
+one), at its walking CoM height (JVRC-1: 0.78 m), 0.7 s single + 0.1 s double support,
+200 Hz: `PatternGenerator` built on the plan, then `generate_walk` (CoM, ZMP, supports and
+feet trajectories to the end of the final double support). The online tick and the cost of
+a footstep change come from `locoman.bench.walking_tick.tick_time_benchmark` (a 10-step
+walk, the last step moved at every landing).
 """
 
 from __future__ import annotations
@@ -18,20 +18,24 @@ from typing import Any
 import numpy as np
 
 from locoman.bench.walking_tick import tick_time_benchmark
-from locoman.walking import Footstep, PatternGenerator, generate_walk, walk_footsteps
+from locoman.walking import PatternGenerator, generate_walk, walk_footsteps
 
 BUDGET_WALK_MS = 5.0  # median, a 6-step walk planned
 BUDGET_TICK_MS = 0.02  # median online tick
-LEFT, RIGHT = Footstep("left", 0.0, 0.096), Footstep("right", 0.0, -0.096)
 
 
 def walk_plan_times(*, trials: int = 50, steps: int = 6, stride: float = 0.2) -> dict[str, Any]:
     """Wall times [ms] of planning a walk of ``steps`` of ``stride`` [m], ``trials`` times."""
-    footsteps = walk_footsteps(LEFT, RIGHT, steps, dx=stride)
+    from locoman.robots import Robot
+
+    robot = Robot.load()
+    left, right = robot.half_sitting_feet()
+    zc = robot.description.walking.com_height
+    footsteps = walk_footsteps(left, right, steps, dx=stride)
     ms, cpu = [], []
     for _ in range(trials):
         start, start_cpu = time.perf_counter(), time.thread_time()
-        walk = generate_walk(PatternGenerator(LEFT, RIGHT, zc=0.78, steps=footsteps))
+        walk = generate_walk(PatternGenerator(left, right, zc=zc, steps=footsteps))
         ms.append((time.perf_counter() - start) * 1e3)
         cpu.append((time.thread_time() - start_cpu) * 1e3)
     return {

@@ -34,6 +34,7 @@ COMMANDS = (
     "locoman.cli.run",
     "locoman.cli.bench",
     "locoman.cli.sweep",
+    "locoman.robots.command",
     "locoman.viewer.command",
 )
 """The modules of the commands, in the order ``locoman --help`` lists them."""
@@ -45,7 +46,8 @@ def build_parser() -> argparse.ArgumentParser:
     parser = Parser(
         prog="locoman",
         description="Humanoid locomotion and manipulation as one prioritized optimization, "
-        "with realtime footstep replanning (JVRC-1, MuJoCo). Exit codes: 0 done, 1 the job "
+        "with realtime footstep replanning (any humanoid from its profile, MuJoCo). Exit "
+        "codes: 0 done, 1 the job "
         "failed, 2 bad input, 130 interrupted.",
     )
     sub = parser.add_subparsers(dest="command", metavar="command", parser_class=Parser)

@@ -11,6 +11,8 @@ from locoman.cli.outputs import check_outputs
 from locoman.cli.progress import Progress
 from locoman.errors import InvalidInput
 from locoman.outputs import JSON_FORMATS, OutputSet
+from locoman.robots import add_robot_argument, load_robot
+from locoman.robots.registry import DEFAULT as DEFAULT_ROBOT
 
 MAX_TRIALS = 1000
 """The most ``--trials`` a benchmark repeats (and ``--seeds`` of ``scenarios``)."""
@@ -21,17 +23,19 @@ MAX_JOBS = 64
 class Benchmark(NamedTuple):
     """A module with ``run_benchmark(**options) -> dict`` and ``format_table(result) -> str``;
     ``trials``: the keyword of ``run_benchmark`` that ``--trials`` sets (None: it does not
-    repeat); one that repeats also takes ``progress`` (`locoman.bench.progress.Report`)."""
+    repeat; one that repeats also takes ``progress``, `locoman.bench.progress.Report`);
+    ``robot``: whether ``run_benchmark`` takes ``robot`` (``--robot``)."""
 
     module: str
     trials: str | None
+    robot: bool = False
 
 
 BENCHMARKS = {
     "control": Benchmark("locoman.bench.contenders", None),
     "hqp": Benchmark("locoman.bench.hqp", "repeats"),
     "perception": Benchmark("locoman.bench.perception", "trials"),
-    "plan": Benchmark("locoman.bench.plan", "repeats"),
+    "plan": Benchmark("locoman.bench.plan", "repeats", robot=True),
     "replan": Benchmark("locoman.bench.replan", "trials"),
     "scenarios": Benchmark("locoman.bench.scenarios", None),
     "walking": Benchmark("locoman.bench.walking", "trials"),
@@ -80,6 +84,7 @@ def add_parser(sub: Any) -> None:
         "--sim", choices=("mujoco", "kinematic"), default="mujoco", help="simulator of `scenarios`"
     )
     p.add_argument("--json", metavar="FILE", help="write the measurements as JSON (.json)")
+    add_robot_argument(p)
     add_quiet(p)
     p.set_defaults(handler=run)
 
@@ -99,6 +104,11 @@ def run(args: argparse.Namespace) -> int:
     if args.what == "scenarios":
         scenarios = None if args.scenario is None else tuple(args.scenario)
         options |= {"seeds": args.seeds, "jobs": args.jobs, "scenarios": scenarios, "sim": args.sim}
+    if bench.robot:
+        options["robot"] = load_robot(args.robot)
+    elif args.robot != DEFAULT_ROBOT:
+        taking = ", ".join(n for n, b in sorted(BENCHMARKS.items()) if b.robot)
+        raise InvalidInput(f"--robot does not apply to `bench {args.what}`; it applies to {taking}")
     paths = check_outputs(args, json=JSON_FORMATS)
     args.activity.doing = f"the {args.what} benchmark"
     module = importlib.import_module(bench.module)

@@ -51,7 +51,10 @@ def _arguments(p: argparse.ArgumentParser) -> None:
         metavar=("X", "Y", "R"),
         help="disc obstacle on the ground [m], R >= 0 (repeatable)",
     )
+    from locoman.robots import add_robot_argument
+
     p.add_argument("--palm-down", action="store_true", help="also ask for the palm facing down")
+    add_robot_argument(p)
     p.add_argument("--json", metavar="FILE", help="write the plan as JSON (.json)")
     p.add_argument(
         "--plot", metavar="FILE", help="draw footprints, support polygon, CoM, chain (.png, ...)"
@@ -66,15 +69,16 @@ def run(args: argparse.Namespace) -> int:
     import numpy as np
 
     from locoman.planning import DiscObstacle, FootstepPlanner
-    from locoman.robots import Robot
+    from locoman.robots import load_robot
 
     obstacles = [
         DiscObstacle(ox, oy, r, label=f"--obstacle {ox:g} {oy:g} {r:g}")
         for ox, oy, r in args.obstacle
     ]
     paths = check_outputs(args, json=JSON_FORMATS, plot=plot_formats)
+    robot = load_robot(args.robot)
     args.activity.doing = "planning"
-    planner = FootstepPlanner(Robot())
+    planner = FootstepPlanner(robot)
     plan = planner.plan(
         np.array([x, y, z]),
         hand=args.hand,

@@ -30,6 +30,7 @@ def add_parser(sub: Any) -> None:
 
 def _arguments(p: argparse.ArgumentParser) -> None:
     from locoman.control.controller import LAWS
+    from locoman.robots import add_robot_argument
     from locoman.scenarios import DEFAULT_SIM, PERCEPTIONS, REPLANS, SCENARIOS, SIMS
     from locoman.scenarios.disturbances import MAX_DRIFT, MAX_MOVE
     from locoman.scenarios.settings import ControlSettings
@@ -90,6 +91,7 @@ def _arguments(p: argparse.ArgumentParser) -> None:
         "within the run; default: 0.5 0 0.3, 3 0 -0.2, 4.5 0 0)",
     )
     p.add_argument("--json", metavar="FILE", help="write the run as JSON (.json)")
+    add_robot_argument(p)
     p.add_argument("--video", metavar="FILE", help="render the run (.mp4, MuJoCo only)")
     p.add_argument("--plot", metavar="FILE", help="draw footprints, CoM and ZMP (.png, ...)")
     add_quiet(p)
@@ -100,6 +102,7 @@ def run(args: argparse.Namespace) -> int:
     from contextlib import ExitStack
 
     from locoman import scenarios
+    from locoman.robots import load_robot
     from locoman.scenarios import ControlSettings, Observer, RunSettings
 
     settings = RunSettings(control=ControlSettings(law=args.law))
@@ -112,6 +115,7 @@ def run(args: argparse.Namespace) -> int:
     if args.video is not None and args.sim != "mujoco":
         raise InvalidInput(f"a video needs the mujoco simulator, not {args.sim}")
     paths = check_outputs(args, json=JSON_FORMATS, plot=plot_formats, video=VIDEO_FORMATS)
+    robot = load_robot(args.robot)
     args.activity.doing = f"the {args.scenario} run"
     with OutputSet(list(paths.values())) as outputs, ExitStack() as observing:
         progress = RunProgress(
@@ -137,6 +141,7 @@ def run(args: argparse.Namespace) -> int:
             move_at=args.move_at,
             drift=args.drift,
             settings=settings,
+            robot=robot,
             placement=args.placement,
             wind=args.wind,
             observers=observers,
@@ -149,7 +154,11 @@ def run(args: argparse.Namespace) -> int:
                     "never happened; give a time during the run"
                 )
         write_results(
-            outputs, paths, args.activity, payload=result.to_dict(), draw=partial(_plot, result)
+            outputs,
+            paths,
+            args.activity,
+            payload=result.to_dict(),
+            draw=partial(_plot, result, robot.description.sole),
         )
     steps = len(result.footsteps_executed) - 2
     return report(
@@ -168,7 +177,7 @@ def _scripted(args: argparse.Namespace) -> list[tuple[str, float]]:
     return events + [("--wind", t) for t, _, _ in args.wind or ()]
 
 
-def _plot(result: Any, path: Path) -> None:
+def _plot(result: Any, sole: Any, path: Path) -> None:
     from locoman.viz.run_plot import plot_run
 
-    plot_run(result, path)
+    plot_run(result, path, sole=sole)

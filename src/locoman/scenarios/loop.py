@@ -204,7 +204,7 @@ class ControlLoop:
 
     def _new_stabilizer(self) -> WalkingStabilizer:
         robot = self.simulator.robot
-        return WalkingStabilizer(robot, zc=self.settings.walk_height, dt=self.dt)
+        return WalkingStabilizer(robot, zc=self.settings.zc, dt=self.dt)
 
 
 class Phase(Protocol):

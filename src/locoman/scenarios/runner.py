@@ -81,13 +81,13 @@ def run(
         drift: scale of the landing errors [m, rad] (`StepDrift`).
         observers: called after every control period (`Observer`: a video, a progress bar).
     """
-    settings = RunSettings() if settings is None else settings
+    settings = (RunSettings() if settings is None else settings).for_robot(simulator.robot)
     law = settings.control.law
     report = _Report(scenario, sim_name, perception, replan, law, drift, move, time.perf_counter())
     robot = simulator.robot
     recorder = Recorder(robot)
     # 1. ready
-    q0 = ready(robot, settings.control.walk_height)
+    q0 = ready(robot, settings.control.zc)
     simulator.reset(q0)
     start_feet = [recorder.sole_pose(q0, side) for side in SIDES]
     # 2. perceive

@@ -12,9 +12,11 @@ soles. Both are the values the acceptance runs and the plan tests were measured 
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from locoman.control.gains import Gains
+from locoman.errors import InvalidInput
+from locoman.robots import Robot
 from locoman.walking import StepTiming
 
 
@@ -41,9 +43,10 @@ class ControlSettings:
         law: the controller's resolution law, ``hqp`` (joint limits hold: the planner's final
             postures sit on some of them) or ``projected`` (the paper's, no limits).
         gains: task gains (`Gains()` when None).
-        walk_height: CoM height while walking [m]; low enough that the knees stay bent on the
-            longest steps (JVRC-1: 0.78 m for 0.3 m strides).
-        timing: step timing (`StepTiming()` when None: 0.7 s single, 0.1 s double support).
+        walk_height: CoM height while walking [m] (None: the robot profile's
+            ``walking.com_height``, low enough that the knees stay bent on the longest steps;
+            `RunSettings.for_robot` fills it, `zc` reads it).
+        timing: step timing (None: the profile's single and double support times).
         reach_duration: time of the CoM transfer to the final posture's CoM [s].
         posture_threshold: posture error below which the hand task enters [rad].
         limit_margin: the planner's final postures, the posture reference, keep this far
@@ -58,7 +61,7 @@ class ControlSettings:
 
     law: str = "hqp"
     gains: Gains | None = None
-    walk_height: float = 0.78
+    walk_height: float | None = None
     timing: StepTiming | None = None
     reach_duration: float = 3.0
     posture_threshold: float = 0.05
@@ -67,6 +70,13 @@ class ControlSettings:
     stop_error: float = 0.001
     stop_speed: float = 0.01
     max_time: float = 60.0
+
+    @property
+    def zc(self) -> float:
+        """The walking CoM height [m], once `RunSettings.for_robot` has filled it."""
+        if self.walk_height is None:
+            raise InvalidInput("walk_height is unset: pass the settings through for_robot")
+        return self.walk_height
 
 
 @dataclass(frozen=True)
@@ -107,3 +117,18 @@ class RunSettings:
     control: ControlSettings = field(default_factory=ControlSettings)
     perception: PerceptionSettings = field(default_factory=PerceptionSettings)
     replanning: ReplanSettings = field(default_factory=ReplanSettings)
+
+    def for_robot(self, robot: Robot) -> RunSettings:
+        """These settings with the walking height and step timing left to the robot filled
+        from its profile."""
+        walking = robot.description.walking
+        c = self.control
+        control = replace(
+            c,
+            walk_height=walking.com_height if c.walk_height is None else c.walk_height,
+            timing=c.timing
+            or StepTiming(
+                single_support=walking.single_support, double_support=walking.double_support
+            ),
+        )
+        return replace(self, control=control)

@@ -14,8 +14,7 @@ from locoman.robots import SoleGeometry
 
 def sole_corners(sole: SoleGeometry) -> np.ndarray:
     """(4, 2) corners of the sole rectangle in its frame, counter-clockwise from front-left."""
-    a, b = sole.length / 2, sole.width / 2
-    return np.array([[a, b], [-a, b], [-a, -b], [a, -b]])
+    return sole.corners()
 
 
 def world_corners(pose: np.ndarray, corners: np.ndarray) -> np.ndarray:

@@ -11,7 +11,7 @@ import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.patches import Circle, Polygon
 
-from locoman.robots import SoleGeometry, jvrc1_description
+from locoman.robots import SoleGeometry, load_description
 from locoman.scenarios.result import RunResult
 from locoman.tasks import DiscObstacle, Obstacle
 from locoman.viz.footprints import SIDE_COLORS, draw_footprints, plane_figure, sole_corners
@@ -42,7 +42,7 @@ def plot_run(
     trace = result.trace
     if obstacles is None:
         obstacles = result.obstacles
-    sole = jvrc1_description().sole if sole is None else sole
+    sole = load_description().sole if sole is None else sole
     soles = sole_corners(result.footsteps_executed, length=sole.length, width=sole.width)
     points = np.vstack([*soles, result.grasp_point[None, :2]])
     figure, grid, plane = plane_figure(points, min_height=1.8)

@@ -9,7 +9,7 @@ from typing import Any
 import numpy as np
 from matplotlib.axes import Axes
 
-from locoman.robots import SoleGeometry, jvrc1_description
+from locoman.robots import SoleGeometry, load_description
 from locoman.viz.footprints import SIDE_COLORS, draw_footprints, plane_figure, sole_corners
 from locoman.walking import WalkTrajectory
 
@@ -32,7 +32,7 @@ def plot_walk(
     default robot's when None; the starting feet dashed, the steps numbered from 1),
     the CoM, ZMP reference and cart-table ZMP in the plane; below, x and y over time and the
     sole heights, single support shaded."""
-    sole = jvrc1_description().sole if sole is None else sole
+    sole = load_description().sole if sole is None else sole
     soles = sole_corners(trajectory.footprints, length=sole.length, width=sole.width)
     figure, grid, plane = plane_figure(np.vstack([*soles, trajectory.com[:, :2]]), min_height=1.6)
     draw_footprints(plane, trajectory.footprints, soles)

@@ -144,7 +144,7 @@ class PullPhase:
         up = ReachTransfer(
             replace(end, t=0.0),
             waist_start=waist[0],
-            com=np.array([middle[0], middle[1], settings.walk_height]),
+            com=np.array([middle[0], middle[1], settings.zc]),
             waist=yaw_rotation(yaw),
             duration=settings.reach_duration,
         )
@@ -195,7 +195,7 @@ class PullPhase:
             generator = PatternGenerator(
                 feet_now["left"],
                 feet_now["right"],
-                zc=settings.walk_height,
+                zc=settings.zc,
                 steps=steps,
                 timing=settings.timing,
                 dt=dt,

@@ -50,7 +50,7 @@ class WalkPhase:
         self.generator = PatternGenerator(
             feet["left"],
             feet["right"],
-            zc=settings.control.walk_height,
+            zc=settings.control.zc,
             steps=plan.footsteps[2:],
             timing=settings.control.timing,
             dt=loop.dt,
