@@ -23,7 +23,9 @@ def test_the_first_plan_and_the_replans_are_the_run_planners(robot: Robot) -> No
     event = session.set_target(session.position)
     settings = RunSettings()
     planner = FootstepPlanner(
-        robot, com_margin=settings.com_margin, step_margin=settings.step_margin
+        robot,
+        com_margin=settings.planner.com_margin,
+        step_margin=settings.planner.step_margin,
     )
     top = np.array([1.8, 0.2, 0.2])  # the ball's top, where the run's palm goes
     plan = planner.plan(top, hand="right", obstacles=session.obstacles(session.position))

@@ -16,7 +16,7 @@ import numpy as np
 import viser
 
 from locoman.errors import InvalidInput
-from locoman.scenarios import RunResult
+from locoman.scenarios import Replan, RunResult
 from locoman.sim.meshes import visual_meshes
 from locoman.viewer.controls import LiveControls
 from locoman.viewer.plan_view import PlanView
@@ -70,6 +70,7 @@ class LiveViewer:
         self.gizmo.on_update(self._dragged)
         self.last_event: PlanEvent | None = None
         self.last_result: RunResult | None = None
+        self._walk_start = self.session.position.copy()
         self.status = ""
         self.set_target(self.session.position)
 
@@ -120,6 +121,7 @@ class LiveViewer:
                 return
             self.com_trail.clear()
             self.zmp_trail.clear()
+            self._walk_start = self.position.copy()
             self.walk.start(scenario, replan=self.session.strategy)
             self._set_status("walking")
 
@@ -174,11 +176,24 @@ class LiveViewer:
         if result is None:
             self._set_status(f"walk ended: {reason}")
             return
+        for replan in result.replans:
+            self.out(self._replan_line(replan))
         outcome = "success" if result.success else f"failure: {reason}"
         self._set_status(
             f"walk {outcome}; hand {result.task_error * 1000:.1f} mm from the grasp point, "
             f"{len(result.replans)} plans, {result.sim_time:.2f} s"
         )
+
+    def _replan_line(self, replan: Replan) -> str:
+        """The ``plan:`` line of one of the walk's plans, with the target where the user had
+        put it when the plan was asked for."""
+        target = self._walk_start
+        for t, position in self.walk.moves:
+            if t <= replan.t:
+                target = position
+        status = "reached" if replan.accepted else "unreachable"
+        event = PlanEvent(status, replan.steps or 0, replan.ms, target, replan.detail, None)
+        return event.line()
 
 
 def _xyz(p: np.ndarray) -> str:
