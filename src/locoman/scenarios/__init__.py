@@ -18,6 +18,8 @@ from collections.abc import Sequence
 import numpy as np
 
 from locoman.errors import InvalidInput, UnknownChoice
+from locoman.perception import ESTIMATORS as PERCEPTIONS
+from locoman.planning.replanner import STRATEGIES as REPLANS
 from locoman.robots import Robot
 from locoman.scenarios.ball import BallScenario
 from locoman.scenarios.balloon import BalloonScenario
@@ -41,8 +43,6 @@ from locoman.sim.protocol import Simulator
 SIMS = ("mujoco", "kinematic")
 DEFAULT_SIM = "mujoco"
 """The simulator of `run_scenario` and ``locoman run`` when none is named."""
-PERCEPTIONS = ("ideal", "noisy", "camera")
-REPLANS = ("full", "frozen", "timeout", "stop-and-go")
 
 SCENARIOS: dict[str, type[Scenario]] = {
     "ball": BallScenario,

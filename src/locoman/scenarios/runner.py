@@ -42,8 +42,7 @@ from locoman.errors import InvalidInput
 from locoman.planning import Footstep, FootstepPlanner, Replanner
 from locoman.robots import SIDES, Robot
 from locoman.scenarios.disturbances import ObjectMove, StepDrift
-from locoman.scenarios.handover import AfterGrasp
-from locoman.scenarios.loop import ControlLoop, Observer
+from locoman.scenarios.loop import AfterGrasp, ControlLoop, Observer
 from locoman.scenarios.perceive import Perception
 from locoman.scenarios.phases.reach import ReachPhase
 from locoman.scenarios.phases.walk import WalkPhase
