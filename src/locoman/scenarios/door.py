@@ -32,9 +32,10 @@ from locoman.checks import check_range, validate_point
 from locoman.geometry import rot2
 from locoman.perception import HANDLE_HUE, BarShape, ColorModel, TargetModel
 from locoman.perception.synthetic import SyntheticScene, handle_on_leaf
-from locoman.scenarios.phase import AfterGrasp, PhaseOutcome
-from locoman.scenarios.pull import pull_open
+from locoman.scenarios.phases import AfterGrasp, Done, Judged, Phase
+from locoman.scenarios.phases.pull import PullPhase
 from locoman.scenarios.scenario import Scenario
+from locoman.scenarios.verdict import Verdict
 from locoman.sim.objects import Door, ObjectState, SceneObject
 from locoman.tasks import Obstacle, PolygonObstacle
 
@@ -73,9 +74,9 @@ class DoorScenario(Scenario):
         self, *, center: Sequence[float] | np.ndarray = (1.5, -0.35, 1.0), open_to: float = 60.0
     ):
         c = validate_point(center, "door centre")
-        for key, value in (("x", c[0]), ("y", c[1]), ("z", c[2]), ("open_to", open_to)):
-            unit = "deg" if key == "open_to" else "m"
-            check_range(f"door scenario: {key}", value, RANGES[key], unit)
+        for key, value in zip("xyz", c, strict=True):  # the user's --target X Y Z
+            check_range(f"door scenario: --target {key.upper()}", value, RANGES[key])
+        check_range("door scenario: open_to", open_to, RANGES["open_to"], "deg")
         self.center = c
         self.open_to = float(open_to)
         width = Door.width
@@ -138,12 +139,12 @@ class DoorScenario(Scenario):
         """(k, 2) points of the door's frame with the leaf at ``angle`` [rad], in the world."""
         return local @ rot2(self.door.yaw + angle).T + np.asarray(self.door.hinge_position)
 
-    def after_grasp(self, phase: AfterGrasp) -> PhaseOutcome:
-        """Pull the door open to ``open_to`` (`pull_open`); success from the world's hinge."""
-        if not phase.grasped:
-            return PhaseOutcome(reason="the hand did not close on the door's handle")
-        outcome = pull_open(
-            phase,
+    def after_grasp(self, start: AfterGrasp) -> Phase:
+        """Pull the door open to ``open_to`` (`PullPhase`); success from the world's hinge."""
+        if not start.grasped:
+            return Done(Verdict("the hand did not close on the door's handle"))
+        pull = PullPhase(
+            start,
             hand=self.hand,
             door=self.target_object,
             handle=self.door.handle,
@@ -151,13 +152,15 @@ class DoorScenario(Scenario):
             goal=math.radians(self.open_to),
             segment=math.radians(OPEN_STEP),
         )
-        angle = math.degrees(phase.simulator.object_state(self.target_object).angle or 0.0)
-        outcome.extra["door_angle_deg"] = angle
-        if not outcome.reason and angle < SUCCESS_ANGLE:
-            outcome.reason = (
-                f"the door opened {angle:.1f} deg only (success from {SUCCESS_ANGLE:g})"
-            )
-        return outcome
+
+        def judge(verdict: Verdict) -> Verdict:
+            angle = math.degrees(pull.angle())
+            reason = verdict.reason
+            if not reason and angle < SUCCESS_ANGLE:
+                reason = f"the door opened {angle:.1f} deg only (success from {SUCCESS_ANGLE:g})"
+            return Verdict(reason, verdict.task_error, {**verdict.extra, "door_angle_deg": angle})
+
+        return Judged(pull, judge)
 
     def __repr__(self) -> str:
         return (

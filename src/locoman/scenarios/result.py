@@ -11,6 +11,7 @@ import numpy as np
 from locoman.control.activation import Activation
 from locoman.planning import Footstep
 from locoman.scenarios.perceive import PerceptionUpdate
+from locoman.tasks import Obstacle
 
 
 @dataclass(frozen=True)
@@ -49,6 +50,11 @@ class Replan:
         }
 
 
+CONFIGURATION_RATE = 25.0
+"""[Hz] configurations kept per second of simulated time in a run's JSON
+(`Trace.configurations`)."""
+
+
 @dataclass
 class Trace:
     """Samples of a run, one per control period, all of the same length n.
@@ -71,6 +77,8 @@ class Trace:
         posture_error: (n,) norm of the posture task's error [rad].
         hand_active: (n,) whether the hand task was in the stack.
         joint_margin: (n,) smallest distance of a joint to its limits, negative outside [rad].
+        q: (n, nq) configuration of the simulated robot (Pinocchio's, free flyer first).
+        joint_names: the names of ``q``'s joints (Pinocchio order, free flyer first).
     """
 
     t: np.ndarray
@@ -87,19 +95,38 @@ class Trace:
     posture_error: np.ndarray
     hand_active: np.ndarray
     joint_margin: np.ndarray
+    q: np.ndarray
+    joint_names: list[str] = field(default_factory=list)
 
     def __len__(self) -> int:
         return int(self.t.size)
 
     def to_dict(self) -> dict[str, Any]:
-        """Plain lists; NaN and inf become None (JSON has neither)."""
+        """Plain lists; NaN and inf become None (JSON has neither); without the configurations
+        (`configurations`)."""
         out: dict[str, Any] = {}
         for name, value in vars(self).items():
+            if name in ("q", "joint_names"):
+                continue
             if isinstance(value, np.ndarray):
                 out[name] = _plain(value.tolist())
             else:
                 out[name] = list(value)
         return out
+
+    def configurations(self, *, rate: float = CONFIGURATION_RATE) -> dict[str, Any]:
+        """The configurations decimated to at most ``rate`` samples per second [Hz] (every
+        ``every``-th sample, the first included): ``{joint_names, every, t, q}``."""
+        n = len(self)
+        dt = float(self.t[1] - self.t[0]) if n > 1 else 1.0
+        every = max(1, math.ceil(1.0 / (rate * dt) - 1e-9))
+        picked = np.arange(0, n, every)
+        return {
+            "joint_names": list(self.joint_names),
+            "every": every,
+            "t": self.t[picked].tolist(),
+            "q": self.q[picked].tolist(),
+        }
 
 
 def _plain(value: Any) -> Any:
@@ -141,6 +168,8 @@ class RunResult:
         trace: the samples.
         measured: what the scenario measured in the world after the grasp (e.g. the door's
             ``door_angle_deg``), by name.
+        obstacles: the ground obstacles the footprints were kept off (the scene's and the
+            ground the target object covered, at its latest estimate), as in `Plan`.
     """
 
     scenario: str
@@ -167,6 +196,7 @@ class RunResult:
     grasped: bool
     trace: Trace = field(repr=False)
     measured: dict[str, float] = field(default_factory=dict)
+    obstacles: tuple[Obstacle, ...] = ()
 
     def to_dict(self) -> dict[str, Any]:
         """JSON form of docs/json.md (``run``), plus the extra fields above."""
@@ -197,5 +227,7 @@ class RunResult:
             else {"t": activation.time, "posture_error": activation.posture_error},
             "grasped": self.grasped,
             "measured": {name: _plain(v) for name, v in self.measured.items()},
+            "obstacles": [o.to_dict() for o in self.obstacles],
             "trace": self.trace.to_dict(),
+            "configurations": self.trace.configurations(),
         }
