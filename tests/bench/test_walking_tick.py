@@ -23,3 +23,19 @@ def test_walking_bench_plans_the_six_step_walk_and_prints_its_rows():
     table = format_table(result)
     for row in ("walk planned (6 steps", "online tick", "footstep change"):
         assert row in table
+
+
+def test_bench_walking_runs_from_the_command_line_with_trials(monkeypatch, tmp_path, capsys):
+    """``--trials`` reaches the walks planned, and the bar's ``progress`` is taken."""
+    import json
+
+    from locoman import cli
+    from locoman.bench import walking
+    from locoman.bench.walking_tick import TickTimes
+
+    ticks = TickTimes(0.01, 0.02, 0.03, 10, 1.0, 2)
+    monkeypatch.setattr(walking, "tick_time_benchmark", lambda: ticks)
+    out = tmp_path / "walking.json"
+    assert cli.main(["bench", "walking", "--trials", "2", "--json", str(out)]) == 0
+    assert "walk planned (6 steps" in capsys.readouterr().out
+    assert json.loads(out.read_text())["walk"]["trials"] == 2
