@@ -9,15 +9,19 @@ final stance is bounded by a row level of its own, first (the links add up along
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+import time
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from locoman.geometry import Footstep
 from locoman.hqp import Level
 from locoman.planning.augmented import AugmentedRobot
+from locoman.planning.plan import Plan, RobotFrames
 from locoman.tasks import (
     AugmentedState,
     BoundTask,
+    ComPolygonTask,
     HandTask,
     MinimumTask,
     ObstacleClearanceTask,
@@ -102,6 +106,7 @@ class Hierarchy:
         aug: the augmented robot (robot and footstep chain).
         hand: the manipulation task. obstacles: the footprints' obstacle clearance.
         soles: the two sole tasks (judged apart: a plan's soles are on their footprints).
+        com: the CoM in the final support polygon (a plan reports its margin).
         levels: task lists, highest priority first; `BoundTask`s enter as variable bounds.
         tolerances: what a reached plan may leave unmet.
         locked: the first links, held fixed (footprints the feet are moving to).
@@ -112,6 +117,7 @@ class Hierarchy:
     hand: HandTask | BothHandsTask
     obstacles: ObstacleClearanceTask
     soles: list[SoleTask]
+    com: ComPolygonTask
     levels: list[list[Task]]
     tolerances: Tolerances
     locked: int = 0
@@ -156,6 +162,35 @@ class Hierarchy:
             if rows:
                 levels.append(_stacked(rows, name="+".join(t.name for t in tasks)))
         return levels, lb, np.maximum(ub, lb)
+
+    def plan(self, state: AugmentedState, iterations: int, t0: float) -> Plan:
+        """The reached plan at ``state`` after ``iterations``, planning since ``t0``
+        (`time.perf_counter` [s])."""
+        return Plan(
+            status="reached",
+            reason="",
+            target=self.hand.target.copy(),
+            hand=self.hand.side,
+            orientation=self.hand.orientation,
+            footsteps=[
+                Footstep.at(side, pose)
+                for side, pose in zip(state.sides, state.footsteps, strict=True)
+            ],
+            final_q=state.q.copy(),
+            hand_error=self.hand.position_error(state),
+            com_margin=self.com.com_margin(state),
+            com=state.p_world_com.copy(),
+            iterations=iterations,
+            timing_ms=(time.perf_counter() - t0) * 1000,
+            frames=RobotFrames.of(self.aug.robot, self.hand.side),
+            history=self.history,
+            obstacles=self.obstacles.obstacles,
+        )
+
+    def unreachable(self, reason: str, q0: np.ndarray, iterations: int, t0: float) -> Plan:
+        """The unreachable plan: the current feet and ``q0``, with its one-line ``reason``."""
+        plan = self.plan(self.aug.state(q0, np.zeros(0)), iterations, t0)
+        return replace(plan, status="unreachable", reason=reason)
 
     def unmet(self, state: AugmentedState, values: Values) -> list[str]:
         """What keeps the state from being a reached plan (empty when it is one)."""

@@ -23,7 +23,7 @@ import numpy as np
 
 from locoman.checks import validate_point
 from locoman.errors import HqpError, InvalidInput, UnknownChoice
-from locoman.geometry import Footstep, other_side, relative, stance_midpoint
+from locoman.geometry import other_side, relative, stance_midpoint
 from locoman.hqp import solve
 from locoman.planning.approach import Approach
 from locoman.planning.augmented import AugmentedRobot
@@ -32,7 +32,7 @@ from locoman.planning.entry import default_support, out_of_range, sole_poses, va
 from locoman.planning.hierarchy import Hierarchy, Tolerances, TrustRegion, Values
 from locoman.planning.initial_guess import WalkGuess
 from locoman.planning.lock import LockedLinksTask
-from locoman.planning.plan import Plan, RobotFrames
+from locoman.planning.plan import Plan
 from locoman.planning.reach import reach_height
 from locoman.planning.starts import Starts
 from locoman.planning.step_bound import fewest_steps
@@ -256,7 +256,7 @@ class FootstepPlanner:
         ground = run.obstacles.obstacles
         reason = self._out_of_range(p_target, hand, stance, ground, feet)
         if reason:
-            return self._unreachable(run, reason, q0, 0, t0)
+            return run.unreachable(reason, q0, 0, t0)
         failed: list[Plan] = []
         done = 0
         for q, links in self.starts(run.aug.chain, q0, stance, p_target, hand, ground):
@@ -302,7 +302,7 @@ class FootstepPlanner:
         stance = stance_midpoint(feet["left"], feet["right"])
         reason = self._out_of_range(p_target, hand, stance, run.obstacles.obstacles, feet)
         if reason:
-            return self._unreachable(run, reason, q, 0, t0)
+            return run.unreachable(reason, q, 0, t0)
         return self._iterate(run, q, np.asarray(links, dtype=float), q, t0, 0, deadline)
 
     def _run(
@@ -335,7 +335,9 @@ class FootstepPlanner:
             [self.posture, self.nominal_step],
         ]
         aug = AugmentedRobot(self.robot, chain)
-        return Hierarchy(aug, task, clearance, self.soles, levels, self.tolerances, locked=locked)
+        return Hierarchy(
+            aug, task, clearance, self.soles, self.com, levels, self.tolerances, locked=locked
+        )
 
     def _gaze(self, target: np.ndarray) -> list[list[Task]]:
         """The gaze level, on a robot with a neck; none on one whose cameras sit on the
@@ -401,19 +403,18 @@ class FootstepPlanner:
                     p.removals, p.removed_at = p.removals + 1, iteration
                     links, p.e_previous = links[:-3], np.inf
                     continue
-                return self._reached(run, state, iteration, t0)
+                return run.plan(state, iteration, t0)
             stalled = e > (1.0 - self.stall_ratio) * p.e_previous and e > self.hand_tolerance
             if p.best is not None:  # trying one step less: back to the last plan if it fails
                 if stalled or iteration - p.removed_at > REMOVAL_ITERATIONS:
-                    return self._reached(run, aug.state(*p.best), iteration, t0)
+                    return run.plan(aug.state(*p.best), iteration, t0)
             elif stalled:
                 no_gain = bool(p.insertions) and e > p.insertions[-1] - INSERTION_GAIN
                 p.useless = p.useless + 1 if no_gain else 0
                 k = state.n_links
                 if p.useless >= USELESS_INSERTIONS or k >= self.max_steps:
                     why = "adding steps stopped helping" if p.useless else "the most steps allowed"
-                    return self._unreachable(
-                        run,
+                    return run.unreachable(
                         f"{why}: the {run.hand.side} palm stays {e:.3f} m from the target "
                         f"with {k} steps",
                         q0,
@@ -426,7 +427,7 @@ class FootstepPlanner:
             try:
                 dx = self._step(run, state, values)
             except HqpError as err:
-                return self._unreachable(run, f"the QP solver failed: {err}", q0, iteration, t0)
+                return run.unreachable(f"the QP solver failed: {err}", q0, iteration, t0)
             stuck = float(np.max(np.abs(dx), initial=0.0)) < FIXED_POINT_STEP
             if stuck:  # every later iteration would repeat this one
                 break
@@ -436,7 +437,7 @@ class FootstepPlanner:
         if stuck and deadline < np.inf:
             return self._late(run, p, q0, iteration, t0)
         if p.best is not None:
-            return self._reached(run, aug.state(*p.best), iteration, t0)
+            return run.plan(aug.state(*p.best), iteration, t0)
         state = aug.state(q, links)
         unmet = run.unmet(state, run.values(state))
         why = (
@@ -444,7 +445,7 @@ class FootstepPlanner:
             if stuck
             else f"no convergence within {self.max_iterations} iterations"
         )
-        return self._unreachable(run, f"{why} ({'; '.join(unmet)})", q0, iteration, t0)
+        return run.unreachable(f"{why} ({'; '.join(unmet)})", q0, iteration, t0)
 
     def _removable(self, state: AugmentedState, locked: int) -> bool:
         """True when a reached plan should try one step less: its last step is a step in
@@ -470,48 +471,20 @@ class FootstepPlanner:
             return np.asarray(solve(levels, lb=lb, ub=ub, backend=self.fallback_backend).x)
 
     # -- results ---------------------------------------------------------------------------------
-    def _reached(self, run: Hierarchy, state: AugmentedState, iterations: int, t0: float) -> Plan:
-        return Plan(
-            status="reached",
-            reason="",
-            target=run.hand.target.copy(),
-            hand=run.hand.side,
-            orientation=run.hand.orientation,
-            footsteps=[
-                Footstep.at(side, pose)
-                for side, pose in zip(state.sides, state.footsteps, strict=True)
-            ],
-            final_q=state.q.copy(),
-            hand_error=run.hand.position_error(state),
-            com_margin=self.com.com_margin(state),
-            com=state.p_world_com.copy(),
-            iterations=iterations,
-            timing_ms=(time.perf_counter() - t0) * 1000,
-            frames=RobotFrames.of(self.robot, run.hand.side),
-            history=run.history,
-            obstacles=run.obstacles.obstacles,
-        )
-
     def _late(
         self, run: Hierarchy, p: _Progress, q0: np.ndarray, iterations: int, t0: float
     ) -> Plan:
         """The plan at the deadline: the last reached point, else the last iterate past the
         start that violated no constraint (``status == "timeout"``), else unreachable."""
         if p.best is not None:
-            return self._reached(run, run.aug.state(*p.best), iterations, t0)
+            return run.plan(run.aug.state(*p.best), iterations, t0)
         if p.safe is None:
             why = f"out of time after {iterations} iterations, with no iterate within constraints"
-            return self._unreachable(run, why, q0, iterations, t0)
+            return run.unreachable(why, q0, iterations, t0)
         state = run.aug.state(*p.safe)
         e = run.hand.position_error(state)
         why = f"out of time after {iterations} iterations, the palm {e * 1000:.1f} mm away"
-        return replace(self._reached(run, state, iterations, t0), status="timeout", reason=why)
-
-    def _unreachable(
-        self, run: Hierarchy, reason: str, q0: np.ndarray, iterations: int, t0: float
-    ) -> Plan:
-        plan = self._reached(run, run.aug.state(q0, np.zeros(0)), iterations, t0)
-        return replace(plan, status="unreachable", reason=reason)
+        return replace(run.plan(state, iterations, t0), status="timeout", reason=why)
 
     def __repr__(self) -> str:
         return (
