@@ -6,8 +6,8 @@ reason on stderr of at most 200 characters. Outputs are checked before any work 
 atomically, as a set.
 
 A command is a module with ``add_parser(subparsers)`` (registering its parser, with
-``set_defaults(handler=run)``) and ``run(args) -> int``; its module imports only what argparse
-needs, the rest inside ``run``, so that ``locoman --help`` stays fast. List it in `COMMANDS`.
+``set_defaults(handler=run)``) and ``run(args) -> int``, listed in `COMMANDS` with its summary;
+the module is imported only when its command is used, so that ``locoman --help`` stays fast.
 """
 
 from __future__ import annotations
@@ -17,6 +17,8 @@ import importlib
 import os
 import sys
 from collections.abc import Sequence
+from functools import partial
+from typing import Any
 
 from locoman.cli.arguments import (
     EXIT_BAD_INPUT,
@@ -29,15 +31,19 @@ from locoman.cli.arguments import (
 from locoman.cli.interrupt import Activity, sigint_once
 from locoman.errors import InvalidInput, LocomanError
 
-COMMANDS = (
-    "locoman.cli.plan",
-    "locoman.cli.run",
-    "locoman.cli.bench",
-    "locoman.cli.sweep",
-    "locoman.robots.command",
-    "locoman.viewer.command",
-)
-"""The modules of the commands, in the order ``locoman --help`` lists them."""
+COMMANDS = {
+    "plan": ("locoman.cli.plan", "plan footsteps and the final posture for a hand target"),
+    "run": ("locoman.cli.run", "run a scenario end to end (plan, walk, control, simulate)"),
+    "bench": ("locoman.cli.bench", "run a benchmark and print its table"),
+    "sweep": ("locoman.cli.sweep", "run a scenario many times over its envelope, on Ray"),
+    "robot": ("locoman.robots.command", "draft a robot profile from a URDF, or check one"),
+    "view": (
+        "locoman.viewer.command",
+        "open the browser viewer: drag the target, watch the plan follow, walk it",
+    ),
+}
+"""Command name -> (its module, its line in ``locoman --help``), in the order listed. The
+module is imported only when the command is used (its package may be slow to import)."""
 MUJOCO_GL_VALUES = "egl or osmesa (headless), glx or glfw (with a display), disable"
 
 
@@ -51,9 +57,32 @@ def build_parser() -> argparse.ArgumentParser:
         "failed, 2 bad input, 130 interrupted.",
     )
     sub = parser.add_subparsers(dest="command", metavar="command", parser_class=Parser)
-    for name in COMMANDS:
-        importlib.import_module(name).add_parser(sub)
+    for name, (module, summary) in COMMANDS.items():
+        sub.add_parser(name, help=summary, populate=partial(_command, name, module))
     return parser
+
+
+def _command(name: str, module: str, parser: argparse.ArgumentParser) -> None:
+    """Fill ``parser`` with the command ``name`` of ``module`` (its ``add_parser``)."""
+    importlib.import_module(module).add_parser(_Into(name, parser))
+
+
+class _Into:
+    """What a command's ``add_parser(subparsers)`` sees: ``add_parser(name, **options)`` fills
+    the parser already listed (its description; ``populate``, run at once) and returns it."""
+
+    def __init__(self, name: str, parser: argparse.ArgumentParser):
+        self.name = name
+        self.parser = parser
+
+    def add_parser(self, name: str, **options: Any) -> argparse.ArgumentParser:
+        if name != self.name:
+            raise ValueError(f"command module registers {name!r}, listed as {self.name!r}")
+        self.parser.description = options.get("description", self.parser.description)
+        populate = options.get("populate")
+        if populate is not None:
+            populate(self.parser)
+        return self.parser
 
 
 def main(argv: Sequence[str] | None = None) -> int:

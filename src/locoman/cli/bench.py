@@ -46,7 +46,6 @@ def add_parser(sub: Any) -> None:
     """Register ``bench`` on the subparsers ``sub``."""
     p = sub.add_parser(
         "bench",
-        help="run a benchmark and print its table",
         description="Measure HQP solve, plan, replan and control times, perception error "
         "against distance, or run every scenario on its acceptance options; print a table "
         "and optionally write JSON.",

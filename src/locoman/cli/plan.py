@@ -17,7 +17,6 @@ def add_parser(sub: Any) -> None:
     """Register ``plan`` on the subparsers ``sub``."""
     p = sub.add_parser(
         "plan",
-        help="plan footsteps and the final posture for a hand target",
         description="Plan footsteps and the final whole-body posture (Algorithm 1) so that the "
         "palm point of one hand reaches TARGET, starting from half-sitting at the origin.",
         populate=_arguments,

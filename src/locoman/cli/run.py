@@ -18,7 +18,6 @@ def add_parser(sub: Any) -> None:
     """Register ``run`` on the subparsers ``sub``."""
     p = sub.add_parser(
         "run",
-        help="run a scenario end to end (plan, walk, control, simulate)",
         description="Run SCENARIO: plan the footsteps and final posture, walk them with the "
         "pattern generator and the stack-of-tasks controller in the simulator, reach, and report "
         "whether the hand got to its grasp point. Needs MuJoCo (MUJOCO_GL=egl or osmesa "

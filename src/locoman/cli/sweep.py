@@ -32,7 +32,6 @@ def add_parser(sub: Any) -> None:
     """Register ``sweep`` on the subparsers ``sub``."""
     p = sub.add_parser(
         "sweep",
-        help="run a scenario many times over its envelope, on Ray",
         description="Draw RUNS configurations of SCENARIO from its documented envelope "
         "(reproducibly from --seed), run each in a fresh Ray worker process, stream "
         "DIR/runs.jsonl and write DIR/summary.json, summary.md and summary.png. The same "

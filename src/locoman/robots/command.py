@@ -24,7 +24,6 @@ def add_parser(sub: Any) -> None:
     """Register ``robot init`` and ``robot check`` on the subparsers ``sub``."""
     p = sub.add_parser(
         "robot",
-        help="draft a robot profile from a URDF, or check one",
         description="Draft a robot profile (TOML, docs/robots.md) from a URDF alone, or load a "
         "profile, report its problems and draw the robot at half-sitting.",
     )

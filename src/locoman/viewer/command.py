@@ -16,7 +16,6 @@ def add_parser(sub: Any) -> None:
     ``cli`` package, so it checks its values itself (in `run` and `PlanSession`)."""
     p = sub.add_parser(
         "view",
-        help="open the browser viewer: drag the target, watch the plan follow, walk it",
         description="Serve a browser viewer (viser) of the robot, its footprints and final "
         "posture for a target you drag or type; Walk plays the run in the kinematic simulator "
         "at real time, replanning as the target moves. With --replay, play a run's JSON.",
