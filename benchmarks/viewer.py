@@ -1,10 +1,12 @@
 """Benchmark of ``locoman view`` in headless Chromium (Debian's ``chromium``, Playwright).
 
-1. Edit -> footprints in the browser: the ``target x`` field gets a new value (typed, Enter)
-   ``--edits`` times with frozen replanning; each latency runs from the key press to the
-   websocket frame carrying the new footprint boxes, as received by the browser (Playwright's
-   event, so an upper bound: it includes Playwright's own relay). Beside it, the planner's time
-   and the server's (the field's callback to the scene messages queued).
+1. Edit -> footprints sent: the ``target x`` field gets a new value ``--edits`` times with
+   frozen replanning. (a) From a websocket client speaking viser's protocol, as the page does:
+   from sending the field's update to receiving the frame carrying the new footprint boxes.
+   (b) In headless Chromium: typed, Enter, to that frame as received by the browser
+   (Playwright's event: an upper bound, it includes Playwright's relay and the page's own
+   software-WebGL rendering, which on a loaded 2-core machine delays the key press itself).
+   Beside them, the planner's time and the server's (the callback to the messages queued).
 2. Walk while replanning: Walk at 1.0x with the ball moved every second; the real-time factor
    is simulated over wall time during the walk (1.0 means it kept up), and the same at full
    speed (how far above real time the loop runs while drawing and replanning).
@@ -52,7 +54,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         with sync_playwright() as p:
             browser = p.chromium.launch(executable_path=CHROMIUM)
-            page = browser.new_page(viewport={"width": 1280, "height": 800})
+            page = browser.new_page(viewport={"width": 640, "height": 480})
             arrivals: list[tuple[float, bytes]] = []
             page.on(
                 "websocket",
@@ -60,8 +62,10 @@ def main(argv: list[str] | None = None) -> int:
                     "framereceived", lambda f: arrivals.append((time.perf_counter(), f))
                 ),
             )
+            result["edit_websocket"] = _socket_edits(viewer, args.edits)
+            page.set_default_timeout(180_000)
             page.goto(url(server))
-            page.get_by_text("Connected").wait_for(timeout=60_000)
+            page.get_by_text("Connected").wait_for()
             page.wait_for_timeout(2000)
             result["edit"] = _edits(page, viewer, arrivals, args.edits)
             result["walk"] = {
@@ -95,7 +99,7 @@ def _edits(page: Any, viewer: LiveViewer, arrivals: list, edits: int) -> dict[st
     viewer.set_target = timed  # type: ignore[method-assign]
     try:
         for i in range(edits):
-            x = round(2.0 + 0.3 * ((i % 10) / 10), 3) + (0.001 if i % 2 else 0.0)
+            x = _edit_value(i)
             field.fill(f"{x}")
             before = len(arrivals)
             t0 = time.perf_counter()
@@ -115,6 +119,73 @@ def _edits(page: Any, viewer: LiveViewer, arrivals: list, edits: int) -> dict[st
         "planner_median_ms": statistics.median(planner_ms),
         "browser_ms": browser_ms,
     }
+
+
+def _socket_edits(viewer: LiveViewer, edits: int) -> dict[str, Any]:
+    """Time ``edits`` updates of ``target x`` sent by a websocket client, as the page sends
+    them, to the frame with the new footprints."""
+    import threading
+
+    import msgspec
+    import viser
+    from websockets.sync.client import connect
+
+    ws_url = url(viewer.server).replace("http", "ws", 1)
+    field = viewer.controls.fields[0]
+    uuid = field._impl.uuid  # viser's id of the field, which the page sends back
+    arrivals: list[tuple[float, bytes]] = []
+    with connect(ws_url, subprotocols=[f"viser-v{viser.__version__}"]) as ws:  # type: ignore[list-item]
+
+        def receive() -> None:
+            try:
+                for frame in ws:
+                    if isinstance(frame, bytes):
+                        arrivals.append((time.perf_counter(), frame))
+            except Exception:
+                return
+
+        threading.Thread(target=receive, daemon=True).start()
+        camera = {  # viser registers a client at its first camera message, as a page sends
+            "type": "ViewerCameraMessage",
+            "wxyz": [1.0, 0.0, 0.0, 0.0],
+            "position": [-1.6, -2.6, 1.9],
+            "fov": 1.3,
+            "near": 0.01,
+            "far": 1000.0,
+            "image_height": 480,
+            "image_width": 640,
+            "look_at": [1.2, 0.0, 0.5],
+            "up_direction": [0.0, 0.0, 1.0],
+        }
+        ws.send(msgspec.msgpack.encode(camera))
+        time.sleep(2.0)  # the scene's backlog
+        latencies = []
+        for i in range(edits):
+            x = _edit_value(i)
+            before = len(arrivals)
+            t0 = time.perf_counter()
+            ws.send(
+                msgspec.msgpack.encode(
+                    {"type": "GuiUpdateMessage", "uuid": uuid, "updates": {"value": x}}
+                )
+            )
+            while not _footprints_after(arrivals, before):
+                if time.perf_counter() - t0 > 60:
+                    raise RuntimeError(f"no footprints 60 s after edit {i}")
+                time.sleep(0.0005)
+            latencies.append((_footprints_after(arrivals, before) - t0) * 1000)
+    return {
+        "edits": edits,
+        "median_ms": statistics.median(latencies),
+        "max_ms": max(latencies),
+        "ms": latencies,
+    }
+
+
+def _edit_value(i: int) -> float:
+    """The ``i``-th value typed into ``target x`` [m]: never the previous one (an unchanged
+    value does not replan)."""
+    return round(2.01 + 0.03 * (i % 10) + 0.001 * (i % 2), 3)
 
 
 def _footprints_after(arrivals: list, start: int) -> float:
@@ -169,11 +240,13 @@ def _walk(page: Any, viewer: LiveViewer, *, speed: float) -> dict[str, Any]:
 
 def format_table(result: dict[str, Any]) -> str:
     """The benchmark's table (Markdown)."""
-    e = result["edit"]
+    e, s = result["edit"], result["edit_websocket"]
     rows = [
         "| measure | median | max |",
         "|---|---|---|",
-        f"| edit -> footprints in the browser [ms] ({e['edits']} edits, frozen) | "
+        f"| edit -> footprints received, websocket client [ms] ({s['edits']} edits, frozen) | "
+        f"{s['median_ms']:.1f} | {s['max_ms']:.1f} |",
+        f"| edit -> footprints in headless Chromium [ms] ({e['edits']} edits, frozen) | "
         f"{e['browser_median_ms']:.1f} | {e['browser_max_ms']:.1f} |",
         f"| of which the server: callback -> scene messages queued [ms] | "
         f"{e['server_median_ms']:.1f} | |",
