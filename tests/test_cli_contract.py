@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -25,7 +26,8 @@ OLD = "a previous run's file\n"
 class Row:
     """``argv`` (``{tmp}`` is the test's directory) exits ``code`` with one stderr line holding
     every string of ``says``; ``work``: whether the command may start its work; ``absent``:
-    files (under ``tmp``) that must not exist afterwards."""
+    files (under ``tmp``) that must not exist afterwards; ``extra``: files made beforehand (name
+    to text)."""
 
     argv: tuple[str, ...]
     code: int
@@ -52,10 +54,26 @@ ROWS = {
         ("--json /proc/x.json", "cannot write"),
     ),
     "plan --plot of an unknown format, --json not left behind": Row(
-        ("plan", "--target", "2", "0", "0.1", "--json", "{tmp}/p.json", "--plot", "{tmp}/p.xyz"),
+        (
+            "plan",
+            "--target",
+            "2",
+            "0",
+            "0.1",
+            "--json",
+            "{tmp}/new/p.json",
+            "--plot",
+            "{tmp}/p.xyz",
+        ),
         2,
         ("--plot", "'.xyz' is not a supported format", ".png", ".pdf", ".svg"),
-        absent=("p.json", "p.xyz"),
+        absent=("new", "p.xyz"),  # not even the directory of --json
+    ),
+    "--json under a file": Row(
+        ("plan", "--target", "2", "0", "0.1", "--json", "{tmp}/afile/p.json"),
+        2,
+        ("afile is a file, not a directory",),
+        extra={"afile": ""},
     ),
     "run --plot of an unknown format": Row(
         ("run", "ball", "--sim", "kinematic", "--plot", "{tmp}/b.xyz"),
@@ -89,6 +107,24 @@ ROWS = {
         2,
         ("(--target) X", "must be in [1.675, 2.575] m, got 20"),
         work=True,  # the scenario checks its range before its simulator starts
+    ),
+    "run balloon --wind beyond any run": Row(
+        (
+            "run",
+            "balloon",
+            "--sim",
+            "kinematic",
+            "--wind",
+            "0.5",
+            "0",
+            "0.3",
+            "--wind",
+            "75",
+            "0",
+            "0",
+        ),
+        2,
+        ("--wind 75 s is too late", "60 s"),
     ),
     "run ball --move-at beyond any run": Row(
         ("run", "ball", "--sim", "kinematic", "--move", "0", "0.3", "--move-at", "100"),
@@ -133,6 +169,8 @@ def test_row(name, tmp_path, capsys, request):
     if not row.work:
         request.getfixturevalue("no_work")
     argv = [a.replace("{tmp}", str(tmp_path)) for a in row.argv]
+    for name, text in row.extra.items():
+        (tmp_path / name).write_text(text)
     code, _, err = _invoke(argv, capsys)
     assert code == row.code, err
     assert err.count("\n") == 1 and len(err.rstrip("\n")) <= 200, err
@@ -177,7 +215,7 @@ def test_a_move_after_the_runs_end_is_refused_and_writes_nothing(tmp_path, capsy
     argv = ["run", "ball", "--sim", "kinematic", "--move", "0", "0.3", "--move-at", "30"]
     code, _, err = _invoke([*argv, "--json", str(out)], capsys)
     assert code == 2 and err.count("\n") == 1
-    assert "--move-at 30 s is after the run's end at 11.40 s" in err
+    assert "--move-at 30 s is after the run's end at 11.40 s: it never happened" in err
     assert list(tmp_path.iterdir()) == []
 
 
@@ -187,7 +225,8 @@ def test_bench_trials_reach_the_benchmark(monkeypatch, capsys):
     monkeypatch.setattr(f"{bench.module}.run_benchmark", lambda **o: seen.update(o) or {})
     monkeypatch.setattr(f"{bench.module}.format_table", lambda result: "table")
     code, out, _ = _invoke(["bench", "hqp", "--trials", "5"], capsys)
-    assert code == 0 and out == "table\n" and seen == {bench.trials: 5}
+    assert code == 0 and out == "table\n"
+    assert set(seen) == {bench.trials, "progress"} and seen[bench.trials] == 5
 
 
 def test_locoman_alone_prints_the_usage_and_the_commands(capsys):
@@ -285,7 +324,9 @@ def test_ctrl_c_during_a_run_exits_130_with_one_line_and_keeps_the_previous_set(
     out, err = run.communicate(timeout=120)
     assert run.returncode == 130, err
     assert out == "" and err.count("\n") == 1, err
-    assert err.startswith("locoman run: interrupted the ball run"), err
+    assert re.match(r"locoman run: interrupted the ball run at t = \d+\.\d\d s simulated;", err), (
+        err
+    )
     assert "no file written" in err and "b.json, b.png, b.mp4 left as they were" in err
     for name in names:
         assert (tmp_path / name).read_text() == OLD

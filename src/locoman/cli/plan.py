@@ -3,11 +3,12 @@
 from __future__ import annotations
 
 import argparse
-import sys
+from functools import partial
+from pathlib import Path
 from typing import Any
 
-from locoman.cli.arguments import EXIT_FAILED, EXIT_OK, finite, one_line
-from locoman.cli.outputs import check_outputs
+from locoman.cli.arguments import finite, report
+from locoman.cli.outputs import check_outputs, write_results
 from locoman.errors import InvalidInput
 from locoman.outputs import JSON_FORMATS, OutputSet, plot_formats
 
@@ -50,7 +51,10 @@ def _arguments(p: argparse.ArgumentParser) -> None:
         metavar=("X", "Y", "R"),
         help="disc obstacle on the ground [m], R >= 0 (repeatable)",
     )
+    from locoman.robots import add_robot_argument
+
     p.add_argument("--palm-down", action="store_true", help="also ask for the palm facing down")
+    add_robot_argument(p)
     p.add_argument("--json", metavar="FILE", help="write the plan as JSON (.json)")
     p.add_argument(
         "--plot", metavar="FILE", help="draw footprints, support polygon, CoM, chain (.png, ...)"
@@ -65,37 +69,37 @@ def run(args: argparse.Namespace) -> int:
     import numpy as np
 
     from locoman.planning import DiscObstacle, FootstepPlanner
-    from locoman.robots import Robot
+    from locoman.robots import load_robot
 
     obstacles = [
         DiscObstacle(ox, oy, r, label=f"--obstacle {ox:g} {oy:g} {r:g}")
         for ox, oy, r in args.obstacle
     ]
     paths = check_outputs(args, json=JSON_FORMATS, plot=plot_formats)
+    robot = load_robot(args.robot)
     args.activity.doing = "planning"
-    planner = FootstepPlanner(Robot())
+    planner = FootstepPlanner(robot)
     plan = planner.plan(
         np.array([x, y, z]),
         hand=args.hand,
         obstacles=obstacles,
         orientation="palm_down" if args.palm_down else None,
     )
-    args.activity.doing = "writing the outputs"
     with OutputSet(list(paths.values())) as outputs:
-        if paths["json"] is not None:
-            outputs.write_json(paths["json"], plan.to_dict())
-        if paths["plot"] is not None:
-            from locoman.viz import plot_plan
-
-            plot_plan(plan, outputs.path(paths["plot"]))
-        args.activity.written = outputs.commit()
+        write_results(
+            outputs, paths, args.activity, payload=plan.to_dict(), draw=partial(_plot, plan)
+        )
     steps = len(plan.footsteps) - 2
-    print(
+    return report(
         f"plan {plan.status}: {steps} steps, hand error {plan.hand_error * 1000:.2f} mm, "
         f"CoM margin {plan.com_margin * 100:.1f} cm, {plan.iterations} iterations, "
-        f"{plan.timing_ms:.0f} ms"
+        f"{plan.timing_ms:.0f} ms",
+        command="plan",
+        failure=None if plan.status == "reached" else plan.reason,
     )
-    if plan.status != "reached":
-        print(one_line(f"locoman plan: {plan.reason}"), file=sys.stderr)
-        return EXIT_FAILED
-    return EXIT_OK
+
+
+def _plot(plan: Any, path: Path) -> None:
+    from locoman.viz import plot_plan
+
+    plot_plan(plan, path)

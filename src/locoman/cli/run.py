@@ -3,11 +3,13 @@
 from __future__ import annotations
 
 import argparse
-import sys
+from functools import partial
+from pathlib import Path
 from typing import Any
 
-from locoman.cli.arguments import EXIT_FAILED, EXIT_OK, add_quiet, count, finite, one_line
-from locoman.cli.outputs import check_outputs
+from locoman.cli.arguments import add_quiet, count, finite, report
+from locoman.cli.outputs import check_outputs, write_results
+from locoman.cli.progress import RunProgress
 from locoman.errors import InvalidInput
 from locoman.outputs import JSON_FORMATS, VIDEO_FORMATS, OutputSet, plot_formats
 
@@ -28,6 +30,7 @@ def add_parser(sub: Any) -> None:
 
 def _arguments(p: argparse.ArgumentParser) -> None:
     from locoman.control.controller import LAWS
+    from locoman.robots import add_robot_argument
     from locoman.scenarios import DEFAULT_SIM, PERCEPTIONS, REPLANS, SCENARIOS, SIMS
     from locoman.scenarios.disturbances import MAX_DRIFT, MAX_MOVE
     from locoman.scenarios.settings import ControlSettings
@@ -84,10 +87,11 @@ def _arguments(p: argparse.ArgumentParser) -> None:
         nargs=3,
         type=finite,
         metavar=("T", "VX", "VY"),
-        help="balloon: from time T [s] the wind is VX VY [m/s] (repeatable, times increasing; "
-        "default: 0.5 0 0.3, 3 0 -0.2, 4.5 0 0)",
+        help="balloon: from time T [s] the wind is VX VY [m/s] (repeatable, times increasing, "
+        "within the run; default: 0.5 0 0.3, 3 0 -0.2, 4.5 0 0)",
     )
     p.add_argument("--json", metavar="FILE", help="write the run as JSON (.json)")
+    add_robot_argument(p)
     p.add_argument("--video", metavar="FILE", help="render the run (.mp4, MuJoCo only)")
     p.add_argument("--plot", metavar="FILE", help="draw footprints, CoM and ZMP (.png, ...)")
     add_quiet(p)
@@ -98,20 +102,29 @@ def run(args: argparse.Namespace) -> int:
     from contextlib import ExitStack
 
     from locoman import scenarios
+    from locoman.robots import load_robot
     from locoman.scenarios import ControlSettings, Observer, RunSettings
 
     settings = RunSettings(control=ControlSettings(law=args.law))
     max_time = settings.control.max_time
-    if args.move_at is not None and args.move_at >= max_time:
-        raise InvalidInput(
-            f"--move-at {args.move_at:g} s is too late: a run stops at {max_time:g} s at the latest"
-        )
+    for option, t in _scripted(args):
+        if t >= max_time:
+            raise InvalidInput(
+                f"{option} {t:g} s is too late: a run stops at {max_time:g} s at the latest"
+            )
     if args.video is not None and args.sim != "mujoco":
         raise InvalidInput(f"a video needs the mujoco simulator, not {args.sim}")
     paths = check_outputs(args, json=JSON_FORMATS, plot=plot_formats, video=VIDEO_FORMATS)
+    robot = load_robot(args.robot)
     args.activity.doing = f"the {args.scenario} run"
     with OutputSet(list(paths.values())) as outputs, ExitStack() as observing:
-        observers: list[Observer] = []
+        progress = RunProgress(
+            args.activity,
+            desc=f"{args.scenario} run",
+            reach_duration=settings.control.reach_duration,
+            quiet=args.quiet,
+        )
+        observers: list[Observer] = [observing.enter_context(progress)]
         if paths["video"] is not None:
             from locoman.viz.video import RunVideo
 
@@ -128,31 +141,43 @@ def run(args: argparse.Namespace) -> int:
             move_at=args.move_at,
             drift=args.drift,
             settings=settings,
+            robot=robot,
             placement=args.placement,
             wind=args.wind,
             observers=observers,
         )
         observing.close()  # the video complete before the set is committed
-        if args.move_at is not None and args.move_at > result.sim_time:
-            raise InvalidInput(
-                f"--move-at {args.move_at:g} s is after the run's end at {result.sim_time:.2f} s:"
-                " the object never moved; give a time during the walk"
-            )
-        args.activity.doing = "writing the outputs"
-        if paths["json"] is not None:
-            outputs.write_json(paths["json"], result.to_dict())
-        if paths["plot"] is not None:
-            from locoman.viz.run_plot import plot_run
-
-            plot_run(result, outputs.path(paths["plot"]))
-        args.activity.written = outputs.commit()
+        for option, t in _scripted(args):
+            if t > result.sim_time:
+                raise InvalidInput(
+                    f"{option} {t:g} s is after the run's end at {result.sim_time:.2f} s: it "
+                    "never happened; give a time during the run"
+                )
+        write_results(
+            outputs,
+            paths,
+            args.activity,
+            payload=result.to_dict(),
+            draw=partial(_plot, result, robot.description.sole),
+        )
     steps = len(result.footsteps_executed) - 2
-    print(
+    return report(
         f"run {args.scenario} ({args.sim}): {'success' if result.success else 'failure'}, "
         f"{steps} steps, hand {result.task_error * 1000:.1f} mm from the grasp point, "
-        f"{result.sim_time:.2f} s simulated in {result.wall_time:.1f} s"
+        f"{result.sim_time:.2f} s simulated in {result.wall_time:.1f} s",
+        command="run",
+        failure=None if result.success else result.reason,
     )
-    if not result.success:
-        print(one_line(f"locoman run: {result.reason}"), file=sys.stderr)
-        return EXIT_FAILED
-    return EXIT_OK
+
+
+def _scripted(args: argparse.Namespace) -> list[tuple[str, float]]:
+    """The scripted events asked for: (option, time [s]), the move's start and the wind's
+    changes."""
+    events = [] if args.move_at is None else [("--move-at", args.move_at)]
+    return events + [("--wind", t) for t, _, _ in args.wind or ()]
+
+
+def _plot(result: Any, sole: Any, path: Path) -> None:
+    from locoman.viz.run_plot import plot_run
+
+    plot_run(result, path, sole=sole)

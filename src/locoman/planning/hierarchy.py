@@ -140,7 +140,8 @@ class Hierarchy:
             J = state.augment(np.zeros((6, state.nv)), state.footstep_jacobians[-2:].reshape(6, -1))
             levels.append(Level(J, -stance, stance, name="stance_trust"))
         polish = e < POLISH_BELOW * self.tolerances.hand
-        for tasks in self.levels[: -2 if polish else None]:
+        last = self.levels.index([self.hand]) + 1 if polish else None
+        for tasks in self.levels[:last]:
             rows = []
             for task in tasks:
                 if isinstance(task, BoundTask):

@@ -331,11 +331,19 @@ class FootstepPlanner:
             [self.separation, clearance],
             list(self.soles),
             [task],
-            [GazeTask(self.robot, target=target)],
+            *self._gaze(target),
             [self.posture, self.nominal_step],
         ]
         aug = AugmentedRobot(self.robot, chain)
         return Hierarchy(aug, task, clearance, self.soles, levels, self.tolerances, locked=locked)
+
+    def _gaze(self, target: np.ndarray) -> list[list[Task]]:
+        """The gaze level, on a robot with a neck; none on one whose cameras sit on the
+        torso, which only bending the trunk would aim, the trunk the reach needs (G1: a
+        ground ball unreachable with it, reached in 13 iterations without)."""
+        if not self.robot.description.groups.get("head"):
+            return []
+        return [[GazeTask(self.robot, target=target)]]
 
     def _out_of_range(
         self,

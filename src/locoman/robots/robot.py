@@ -8,12 +8,15 @@ quaternion], then one angle per unlocked joint [rad]; velocities ``v`` have 6 + 
 from __future__ import annotations
 
 from functools import cached_property
+from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
 
-from locoman.errors import FrameNotFound, JointNotFound, RobotDescriptionError
+from locoman.errors import FrameNotFound, InvalidInput, JointNotFound, RobotDescriptionError
+from locoman.geometry import Footstep
 from locoman.robots.description import SIDES, RobotDescription
+from locoman.robots.registry import DEFAULT, load_description
 
 WORLD_ALIGNED = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
@@ -27,9 +30,7 @@ class Robot:
 
     def __init__(self, description: RobotDescription | None = None):
         if description is None:
-            from locoman.robots.jvrc1 import jvrc1_description
-
-            description = jvrc1_description()
+            description = load_description()
         self.description = description
         urdf = str(description.resolve_urdf())
         try:
@@ -48,8 +49,8 @@ class Robot:
         for name, spec in description.frames.items():
             if not self.model.existFrame(spec.parent):
                 raise RobotDescriptionError(
-                    f"frame {name!r} of {description.name!r}: parent {spec.parent!r} is not in "
-                    "the URDF"
+                    f"{description.source or description.name}: field `frames.{name}.parent` "
+                    f"names {spec.parent!r}, not a frame of the URDF {urdf}"
                 )
             parent = self.model.getFrameId(spec.parent)
             pf = self.model.frames[parent]
@@ -60,7 +61,29 @@ class Robot:
                 )
             )
         self.data: pin.Data = self.model.createData()
+        self._check_joint_names()
         self.mass = float(sum(inertia.mass for inertia in self.model.inertias))
+
+    @staticmethod
+    def load(robot: str | Path = DEFAULT) -> Robot:
+        """A built-in robot by name (``jvrc1``, ``talos``, ``g1``) or a profile file
+        (``.toml``); InvalidInput naming what is wrong."""
+        return load_robot(robot)
+
+    def _check_joint_names(self) -> None:
+        """RobotDescriptionError naming the field when a group or the half-sitting posture
+        names a joint that the reduced model does not have."""
+        d = self.description
+        fields = [(f"groups.{g}", joints) for g, joints in d.groups.items()]
+        fields.append(("half_sitting", tuple(d.half_sitting)))
+        for field, joints in fields:
+            for joint in joints:
+                if not self.model.existJointName(joint):
+                    where = d.source or d.name
+                    raise RobotDescriptionError(
+                        f"{where}: field `{field}` names {joint!r}, not an unlocked joint of "
+                        f"the URDF; valid: {', '.join(self.actuated_joint_names)}"
+                    )
 
     # -- names and indices -------------------------------------------------------------------
     @staticmethod
@@ -151,6 +174,14 @@ class Robot:
         """The standing posture: soles flat at z = 0, centred on the origin, facing +x."""
         return self._half_sitting.copy()
 
+    def half_sitting_feet(self) -> tuple[Footstep, Footstep]:
+        """The left and right footprints of `half_sitting` (sole centres on the ground)."""
+        q = self.half_sitting()
+        left, right = (self.frame_placement(self.sole_frame(s), q).translation for s in SIDES)
+        return Footstep("left", float(left[0]), float(left[1]), 0.0), Footstep(
+            "right", float(right[0]), float(right[1]), 0.0
+        )
+
     def clip_to_limits(self, q: np.ndarray) -> np.ndarray:
         """``q`` with its joint angles clipped into the joint limits."""
         out = np.array(q, dtype=float)
@@ -193,6 +224,11 @@ class Robot:
         """The velocity that takes ``q0`` to ``q1`` in unit time."""
         return np.asarray(pin.difference(self.model, q0, q1))
 
+    def locked_values(self) -> dict[str, float]:
+        """Each locked joint and the angle it is locked at [rad]."""
+        values = self.description.locked_values
+        return {name: float(values.get(name, 0.0)) for name in self.description.locked_joints}
+
     def full_configuration(self, q: np.ndarray) -> np.ndarray:
         """``q`` of the reduced model expanded to the full model, locked joints at their value."""
         out = self.q_locked_reference.copy()
@@ -207,6 +243,15 @@ class Robot:
             f"Robot({self.description.name!r}, nq={self.nq}, nv={self.nv}, "
             f"mass={self.mass:.1f} kg, locked={len(self.description.locked_joints)})"
         )
+
+
+def load_robot(robot: str | Path = DEFAULT) -> Robot:
+    """The robot of a built-in name or a profile file; InvalidInput (exit 2 on the command
+    line) when the name, the file or its fields are wrong, or a needed package is missing."""
+    try:
+        return Robot(load_description(robot))
+    except RobotDescriptionError as e:
+        raise InvalidInput(str(e)) from e
 
 
 def _check_side(side: str) -> str:

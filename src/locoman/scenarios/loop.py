@@ -10,7 +10,8 @@ balloon's) and the observers (a video, a progress bar: `Observer`) see the `Tick
 
 The phases of a run (`locoman.scenarios.phases`) decide the reference and when they are done;
 ``loop.run(phase)`` ticks a phase until its `Verdict`; from outside (a viewer), call
-``phase.tick(loop.t)`` once per frame instead.
+``phase.tick(loop.t)`` once per frame instead. `AfterGrasp` is what a scenario's phase after
+the grasp starts from (`Scenario.after_grasp`).
 """
 
 from __future__ import annotations
@@ -203,7 +204,7 @@ class ControlLoop:
 
     def _new_stabilizer(self) -> WalkingStabilizer:
         robot = self.simulator.robot
-        return WalkingStabilizer(robot, zc=self.settings.walk_height, dt=self.dt)
+        return WalkingStabilizer(robot, zc=self.settings.zc, dt=self.dt)
 
 
 class Phase(Protocol):
@@ -213,3 +214,19 @@ class Phase(Protocol):
         """At the loop's time ``t`` [s]: at most one `ControlLoop.tick`; a `Verdict` ends the
         phase (reason "" when done as planned; one given before the period leaves the period
         to the next phase), None goes on."""
+
+
+@dataclass(frozen=True)
+class AfterGrasp:
+    """The run when the hand has closed on the target (or failed to): what a scenario's phase
+    after the grasp starts from (`Scenario.after_grasp`).
+
+    Attributes:
+        loop: the run's control loop, the hand task in the stack at the grasp point.
+        held: the reach's reference at its end (the feet, the CoM and the waist it holds).
+        grasped: whether the simulator's grasp engaged (the phase judges a run without it).
+    """
+
+    loop: ControlLoop
+    held: Reference
+    grasped: bool = True

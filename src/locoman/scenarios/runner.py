@@ -42,8 +42,7 @@ from locoman.errors import InvalidInput
 from locoman.planning import Footstep, FootstepPlanner, Replanner
 from locoman.robots import SIDES, Robot
 from locoman.scenarios.disturbances import ObjectMove, StepDrift
-from locoman.scenarios.handover import AfterGrasp
-from locoman.scenarios.loop import ControlLoop, Observer
+from locoman.scenarios.loop import AfterGrasp, ControlLoop, Observer
 from locoman.scenarios.perceive import Perception
 from locoman.scenarios.phases.reach import ReachPhase
 from locoman.scenarios.phases.walk import WalkPhase
@@ -82,13 +81,13 @@ def run(
         drift: scale of the landing errors [m, rad] (`StepDrift`).
         observers: called after every control period (`Observer`: a video, a progress bar).
     """
-    settings = RunSettings() if settings is None else settings
+    settings = (RunSettings() if settings is None else settings).for_robot(simulator.robot)
     law = settings.control.law
     report = _Report(scenario, sim_name, perception, replan, law, drift, move, time.perf_counter())
     robot = simulator.robot
     recorder = Recorder(robot)
     # 1. ready
-    q0 = ready(robot, settings.control.walk_height)
+    q0 = ready(robot, settings.control.zc)
     simulator.reset(q0)
     start_feet = [recorder.sole_pose(q0, side) for side in SIDES]
     # 2. perceive

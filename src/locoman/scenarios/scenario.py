@@ -14,8 +14,7 @@ from locoman.tasks import Obstacle
 from locoman.tasks.hand import Orientation
 
 if TYPE_CHECKING:
-    from locoman.scenarios.handover import AfterGrasp
-    from locoman.scenarios.loop import Phase
+    from locoman.scenarios.loop import AfterGrasp, Phase
     from locoman.sim.protocol import Simulator
 
 

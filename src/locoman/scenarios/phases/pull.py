@@ -36,8 +36,7 @@ from locoman.control.reach_transfer import ReachTransfer
 from locoman.geometry import rot2, stance_midpoint, yaw_rotation
 from locoman.planning import Footstep
 from locoman.robots import SIDES
-from locoman.scenarios.handover import AfterGrasp
-from locoman.scenarios.loop import Reference
+from locoman.scenarios.loop import AfterGrasp, Reference
 from locoman.scenarios.result import Replan
 from locoman.scenarios.verdict import Verdict
 from locoman.tasks import Obstacle
@@ -145,7 +144,7 @@ class PullPhase:
         up = ReachTransfer(
             replace(end, t=0.0),
             waist_start=waist[0],
-            com=np.array([middle[0], middle[1], settings.walk_height]),
+            com=np.array([middle[0], middle[1], settings.zc]),
             waist=yaw_rotation(yaw),
             duration=settings.reach_duration,
         )
@@ -196,7 +195,7 @@ class PullPhase:
             generator = PatternGenerator(
                 feet_now["left"],
                 feet_now["right"],
-                zc=settings.walk_height,
+                zc=settings.zc,
                 steps=steps,
                 timing=settings.timing,
                 dt=dt,
