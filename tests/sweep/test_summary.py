@@ -77,6 +77,7 @@ def test_bad_input_is_one_line_and_exit_2_before_any_ray(tmp_path, capsys):
         (["sweep", "ball", "--runs", "0"], "--runs: 0 is not in [1, 100000]"),
         (["sweep", "ball", "--runs", "2", "--timeout-per-run", "0"], "must be > 0 s"),
         (["sweep", "kite", "--runs", "2"], "invalid choice: 'kite'"),
+        (["sweep", "ball", "--runs", "2", "--robot", "kite"], "kite"),
     ]
     for argv, words in cases:
         try:

@@ -73,7 +73,9 @@ def _arguments(p: argparse.ArgumentParser) -> None:
         metavar="S",
         help="a run taking longer [s] is cancelled and recorded as timeout",
     )
-    p.add_argument("--robot", choices=("jvrc1",), default="jvrc1", help="robot")
+    from locoman.robots import add_robot_argument
+
+    add_robot_argument(p)
     add_quiet(p)
 
 
@@ -90,6 +92,7 @@ def run(args: argparse.Namespace) -> int:
         perception=args.perception,
         replan=args.replan,
         seed=args.seed,
+        robot=str(args.robot),
     )
     out = args.out or (
         f"sweeps/{spec.scenario}-{spec.sim}-{spec.perception}-{spec.replan}-seed{spec.seed}"

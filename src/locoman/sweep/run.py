@@ -21,7 +21,8 @@ from locoman.sweep.summary import markdown, summarize
 @dataclass(frozen=True)
 class Sweep:
     """What a sweep runs: ``runs`` draws of ``scenario``'s envelope from ``seed``, each with
-    the simulator ``sim``, the perception and the replanning strategy given."""
+    the simulator ``sim``, the perception and the replanning strategy given, on ``robot`` (a
+    built-in name or a profile file, which must exist where the workers run)."""
 
     scenario: str
     runs: int
@@ -29,6 +30,7 @@ class Sweep:
     perception: str = "ideal"
     replan: str = "full"
     seed: int = 0
+    robot: str = "jvrc1"
 
     def __post_init__(self) -> None:
         from locoman.scenarios import PERCEPTIONS, REPLANS, SIMS
@@ -54,8 +56,13 @@ class Sweep:
         return out
 
     def options(self) -> dict[str, Any]:
-        """`run_scenario` options of every run."""
-        return {"sim": self.sim, "perception": self.perception, "replan": self.replan}
+        """`run_one` options of every run (`run_scenario`'s, and the robot)."""
+        return {
+            "sim": self.sim,
+            "perception": self.perception,
+            "replan": self.replan,
+            "robot": self.robot,
+        }
 
 
 def sweep(
@@ -80,6 +87,9 @@ def sweep(
     """
     if timeout is not None and not timeout > 0:
         raise InvalidInput(f"--timeout-per-run must be > 0 s, got {timeout:g}")
+    from locoman.robots import load_robot
+
+    load_robot(spec.robot)  # a bad name or profile is refused before any work
     store = Store(out, spec.manifest())
     configs = [draw(spec.scenario, spec.seed, i) for i in range(spec.runs)]
     kept = [r for r in store.finished() if _same(r, configs)]

@@ -14,8 +14,8 @@ STATUSES = ("success", "failure", "fell", "crashed", "timeout")
 def run_one(
     scenario: str, index: int, config: dict[str, Any], options: dict[str, Any]
 ) -> dict[str, Any]:
-    """Run ``scenario`` with the sweep's ``options`` (``sim``, ``perception``, ``replan``) and
-    the drawn ``config``; the run's JSON without ``trace``, plus ``index``, ``seed``,
+    """Run ``scenario`` with the sweep's ``options`` (``sim``, ``perception``, ``replan``,
+    ``robot``) and the drawn ``config``; the run's JSON without ``trace``, plus ``index``, ``seed``,
     ``config``, ``status``, ``reason``, ``wall_time`` [s] and the checks of its executed
     footsteps (`check_footsteps`). A run that raises is ``crashed`` with the exception's last
     line as its reason."""
@@ -24,12 +24,13 @@ def run_one(
     start = time.perf_counter()
     try:
         with threadpool_limits(limits=1):
-            from locoman.robots import Robot
+            from locoman.robots import load_robot
             from locoman.scenarios import make_scenario, run_scenario
             from locoman.sweep.footsteps import check_footsteps
 
-            robot = Robot()
-            result = run_scenario(scenario, robot=robot, **options, **config)
+            run_options = dict(options)
+            robot = load_robot(run_options.pop("robot", "jvrc1"))
+            result = run_scenario(scenario, robot=robot, **run_options, **config)
             out = result.to_dict()
             scene = make_scenario(scenario, placement=config["placement"], wind=config.get("wind"))
             checks = check_footsteps(out["footsteps_executed"], robot.description, scene)
