@@ -155,10 +155,12 @@ class Hierarchy:
                     lb[idx] = np.maximum(lb[idx], lo)
                     ub[idx] = np.minimum(ub[idx], hi)
                     continue
-                gain, limit = GAINS.get(task.name, (1.0, np.inf))
-                level = task.rows(state, *values[task])
-                if level.n_rows:
-                    rows.append(_scaled(level, gain, limit) if task.equality else level)
+                f, J = values[task]
+                lower, upper = task.step_sides(state, f)
+                if lower.size and task.equality:
+                    lower = upper = _scaled(lower, *GAINS.get(task.name, (1.0, np.inf)))
+                if lower.size:
+                    rows.append((J, lower, upper))
             if rows:
                 levels.append(_stacked(rows, name="+".join(t.name for t in tasks)))
         return levels, lb, np.maximum(ub, lb)
@@ -223,21 +225,27 @@ class Hierarchy:
         return unmet
 
 
-def _scaled(level: Level, gain: float, limit: float) -> Level:
-    """Equality rows ``A dx = -e`` as ``A dx = -gain e``, that target's norm clamped to
+def _scaled(target: np.ndarray, gain: float, limit: float) -> np.ndarray:
+    """The target ``-e`` of equality rows ``A dx = -e`` as ``-gain e``, its norm clamped to
     ``limit`` (a bounded task step per iteration)."""
-    target = gain * level.lower
+    target = gain * target
     norm = float(np.linalg.norm(target))
     if norm > limit:
         target *= limit / norm
-    return Level(level.A, target, target, name=level.name)
+    return target
 
 
-def _stacked(levels: list[Level], *, name: str) -> Level:
-    """The rows of ``levels`` (tasks of one priority) as one level."""
+Rows = tuple[np.ndarray, np.ndarray, np.ndarray]
+"""A task's step rows ``(A, lower, upper)``."""
+
+
+def _stacked(rows: list[Rows], *, name: str) -> Level:
+    """The ``rows`` of the tasks of one priority as one level (validated once)."""
+    if len(rows) == 1:
+        return Level(*rows[0], name=name)
     return Level(
-        np.vstack([level.A for level in levels]),
-        np.concatenate([level.lower for level in levels]),
-        np.concatenate([level.upper for level in levels]),
+        np.vstack([A for A, _, _ in rows]),
+        np.concatenate([lower for _, lower, _ in rows]),
+        np.concatenate([upper for _, _, upper in rows]),
         name=name,
     )

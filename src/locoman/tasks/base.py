@@ -50,14 +50,18 @@ class Task(ABC):
         """``(error, jacobian)`` together (tasks override it to share work between the two)."""
         return self.error(state), self.jacobian(state)
 
+    def step_sides(self, state: AugmentedState, f: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``(lower, upper)`` of the step rows ``lower <= J dx <= upper`` from the value ``f``
+        at the state: ``-f`` on both sides (equality) or ``limits - f``."""
+        if self.equality:
+            return -f, -f
+        lower, upper = self.limits(state, f.size)
+        return lower - f, upper - f
+
     def rows(self, state: AugmentedState, f: np.ndarray, J: np.ndarray) -> Level:
         """The HQP level (named after the task) of the step ``dx`` from the value ``f`` and
-        Jacobian ``J`` at the state: ``J dx = -f`` (equality) or ``lower - f <= J dx <=
-        upper - f``."""
-        if self.equality:
-            return Level(J, -f, -f, name=self.name)
-        lower, upper = self.limits(state, f.size)
-        return Level(J, lower - f, upper - f, name=self.name)
+        Jacobian ``J`` at the state (`step_sides`)."""
+        return Level(J, *self.step_sides(state, f), name=self.name)
 
     def linearize(self, state: AugmentedState) -> Level:
         """The level of the step ``dx`` at the state (`evaluate`, then `rows`)."""
