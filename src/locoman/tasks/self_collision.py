@@ -70,6 +70,7 @@ class SelfCollisionTask(MinimumTask):
         self.activation = float(activation)
         clouds = _joint_point_clouds(robot)
         self.joints = np.array(list(clouds), dtype=int)
+        self._joint_ids = [int(j) for j in self.joints]
         self.shapes = [_convex_hull(p) for p in clouds.values()]
         capsules = [fit_capsule(p) for p in clouds.values()]
         self.capsule_a = np.array([c[0] for c in capsules])
@@ -97,29 +98,21 @@ class SelfCollisionTask(MinimumTask):
 
     def _distance(self, a: int, b: int) -> tuple[float, np.ndarray, np.ndarray, np.ndarray]:
         """Distance between bodies a and b [m], witness points p1 on a and p2 on b in the
-        world, unit normal from a to b; from the joint placements in ``robot.data``."""
+        world, unit normal from a to b; from the joint placements in ``robot.data``. The
+        arrays are the result's own: copy them before the next call."""
         a, b = int(a), int(b)
-        oMi = self.robot.data.oMi
+        oMi, joints = self.robot.data.oMi, self._joint_ids
         self.result.clear()
         d = coal.distance(
-            self.shapes[a],
-            oMi[int(self.joints[a])],
-            self.shapes[b],
-            oMi[int(self.joints[b])],
-            self.request,
-            self.result,
+            self.shapes[a], oMi[joints[a]], self.shapes[b], oMi[joints[b]], self.request, self.result
         )
-        return (
-            float(d),
-            np.array(self.result.getNearestPoint1()),
-            np.array(self.result.getNearestPoint2()),
-            np.array(self.result.normal),
-        )
+        result = self.result
+        return float(d), result.getNearestPoint1(), result.getNearestPoint2(), result.normal
 
     def _placements(self) -> tuple[np.ndarray, np.ndarray]:
         """Rotations (b, 3, 3) and translations (b, 3) of the bodies' joints in ``robot.data``."""
         oMi = self.robot.data.oMi
-        frames = [oMi[int(j)] for j in self.joints]
+        frames = [oMi[j] for j in self._joint_ids]
         return np.array([M.rotation for M in frames]), np.array([M.translation for M in frames])
 
     def active_pairs(self) -> np.ndarray:
@@ -142,7 +135,7 @@ class SelfCollisionTask(MinimumTask):
         pairs = self.active_pairs()
         m = len(pairs)
         values, points, normals = np.empty(m), np.empty((m, 2, 3)), np.empty((m, 3))
-        for r, (a, b) in enumerate(pairs):
+        for r, (a, b) in enumerate(pairs.tolist()):
             values[r], points[r, 0], points[r, 1], normals[r] = self._distance(a, b)
         J = np.zeros((m, state.nv))
         if m:
@@ -155,11 +148,8 @@ class SelfCollisionTask(MinimumTask):
             for side, sign in ((0, -1.0), (1, 1.0)):
                 Jb = J_bodies[inverse[:, side]]  # (m, 6, nv)
                 arm = points[:, side] - origins[inverse[:, side]]
-                lever = np.cross(arm, normals)
-                J += sign * (
-                    np.einsum("mi,min->mn", normals, Jb[:, :3])
-                    + np.einsum("mi,min->mn", lever, Jb[:, 3:])
-                )
+                weights = np.concatenate([normals, _cross(arm, normals)], axis=1)  # (m, 6)
+                J += sign * np.matmul(weights[:, None, :], Jb)[:, 0]
         return values, J, pairs
 
     def distances(self, state: AugmentedState) -> dict[tuple[str, str], float]:
@@ -174,3 +164,9 @@ class SelfCollisionTask(MinimumTask):
 
     def _describe(self) -> str:
         return f"{len(self.pairs)} pairs of {len(self.joints)} bodies, {super()._describe()}"
+
+
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Row-wise cross products of (m, 3) arrays (`np.cross` without its generic overhead)."""
+    i, j = [1, 2, 0], [2, 0, 1]
+    return a[:, i] * b[:, j] - a[:, j] * b[:, i]
