@@ -15,6 +15,8 @@ from locoman.errors import InvalidInput
 
 def finite(name: str, value: object, unit: str) -> float:
     """Return ``value`` as a float, or raise if it is not a finite real number."""
+    if type(value) is float and math.isfinite(value):  # the common case, no ABC check
+        return value
     if isinstance(value, bool) or not isinstance(value, Real) or not math.isfinite(value):
         raise InvalidInput(f"{name} must be a finite number {unit}, got {value!r}")
     return float(value)
