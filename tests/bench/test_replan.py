@@ -15,6 +15,8 @@ def test_benchmark_rows_and_table():
         for r in rows:
             assert r["trials"] == 1 and 0.0 <= r["converged"] <= 1.0
             assert r["min_ms"] <= r["avg_ms"] <= r["max_ms"]
+            assert r["cpu_avg_ms"] > 0
+    assert result["load"] >= 0
     assert set(result["mid_walk"]) == {"1", "3", "5"}
     table = format_table(result)
     assert "Table I" in table and "Table II" in table and "595.1" in table

@@ -7,6 +7,8 @@ the robot are built once, outside the timings; each plan's time is its own wall 
 
 from __future__ import annotations
 
+import os
+import time
 from typing import Any
 
 import numpy as np
@@ -40,10 +42,11 @@ def run_benchmark(
     directions (jittered by up to 5 degrees with ``seed``); JVRC-1 when ``robot`` is None.
 
     Returns:
-        ``{"robot", "targets": [{name, target, obstacles, median_ms, min_ms, max_ms,
-        iterations, steps, status}, ...], "sweep": [{distance, direction_deg, target, ms,
-        iterations, steps, status}, ...], "sweep_summary": {median_ms, min_ms, max_ms, reached,
-        total}}``; ``progress`` hears of every plan timed.
+        ``{"robot", "load", "targets": [{name, target, obstacles, median_ms, min_ms, max_ms,
+        cpu_median_ms, iterations, steps, status}, ...], "sweep": [{distance, direction_deg,
+        target, ms, iterations, steps, status}, ...], "sweep_summary": {median_ms, min_ms,
+        max_ms, reached, total}}`` (load: the 1-minute load average at the start);
+        ``progress`` hears of every plan timed.
     """
     from locoman.planning.planner import FootstepPlanner
 
@@ -52,12 +55,15 @@ def run_benchmark(
     problems = reference_targets(robot)
     planner.plan(problems[0].target)  # warm-up: imports and first-call costs stay out
     count = Counter(len(problems) * repeats + len(SWEEP_DISTANCES) * SWEEP_DIRECTIONS, progress)
-    result: dict[str, Any] = {"robot": robot.description.name, "targets": []}
+    load = os.getloadavg()[0]  # 1-minute load average at the start
+    result: dict[str, Any] = {"robot": robot.description.name, "load": load, "targets": []}
     for problem in problems:
         target, obstacles = as_arrays(problem)
-        plans = []
+        plans, cpu = [], []
         for _ in range(repeats):
+            c0 = time.process_time()
             plans.append(planner.plan(target, obstacles=obstacles))
+            cpu.append((time.process_time() - c0) * 1000)
             count()
         result["targets"].append(
             {
@@ -65,6 +71,7 @@ def run_benchmark(
                 "target": list(problem.target),
                 "obstacles": [o.to_dict() for o in problem.obstacles],
                 **_summary([p.timing_ms for p in plans]),
+                "cpu_median_ms": float(np.median(cpu)),
                 "iterations": int(np.median([p.iterations for p in plans])),
                 "steps": plans[-1].steps,
                 "status": plans[-1].status,
@@ -102,15 +109,17 @@ def run_benchmark(
 def format_table(result: dict[str, Any]) -> str:
     """Human-readable tables of a `run_benchmark` result."""
     lines = [
-        f"planning from scratch on {result['robot']}, right palm (median of repeats):",
-        f"  {'problem':<20} {'target [m]':<24} {'median':>7} {'min':>7} {'max':>7} {'iter':>5} "
-        f"{'steps':>5}  status",
+        f"planning from scratch on {result['robot']}, right palm (median of repeats, wall "
+        f"and CPU [ms], load {result['load']:.1f}):",
+        f"  {'problem':<20} {'target [m]':<24} {'median':>7} {'min':>7} {'max':>7} {'cpu':>7} "
+        f"{'iter':>5} {'steps':>5}  status",
     ]
     for t in result["targets"]:
         target = "(" + ", ".join(f"{v:.2f}" for v in t["target"]) + ")"
         lines.append(
             f"  {t['name']:<20} {target:<24} {t['median_ms']:7.1f} {t['min_ms']:7.1f} "
-            f"{t['max_ms']:7.1f} {t['iterations']:5d} {t['steps']:5d}  {t['status']}"
+            f"{t['max_ms']:7.1f} {t['cpu_median_ms']:7.1f} {t['iterations']:5d} "
+            f"{t['steps']:5d}  {t['status']}"
         )
     z = result["sweep"][0]["target"][2]
     lines += [

@@ -8,6 +8,8 @@ re-converges. Each row: wall time (min, max, average) [ms], iterations, converge
 
 from __future__ import annotations
 
+import os
+import time
 from typing import Any
 
 import numpy as np
@@ -40,10 +42,12 @@ PAPER = {
 def run_benchmark(
     *, trials: int = 20, seed: int = 0, progress: Report | None = None
 ) -> dict[str, Any]:
-    """``{"full": rows, "frozen": rows, "mid_walk": {steps: {"full": rows, "frozen": rows}}}``,
-    one row per goal change: ``goal_change_m``, ``trials``, ``min_ms``, ``max_ms``,
-    ``avg_ms``, ``iterations_avg``, ``converged`` (a fraction); ``progress`` hears of every
-    replan timed."""
+    """``{"full": rows, "frozen": rows, "mid_walk": {steps: {"full": rows, "frozen": rows}},
+    "load"}`` (the 1-minute load average at the start), one row per goal change:
+    ``goal_change_m``, ``trials``, ``min_ms``, ``max_ms``, ``avg_ms``, ``cpu_avg_ms`` (process
+    time), ``iterations_avg``, ``converged`` (a fraction); ``progress`` hears of every replan
+    timed."""
+    load = os.getloadavg()[0]
     planner = FootstepPlanner(Robot())
     plan = planner.plan(BALL, hand="right")
     if not plan.reached:
@@ -52,6 +56,7 @@ def run_benchmark(
     mid_walk = [steps for steps in MID_WALK_STEPS if steps < plan.steps]
     count = Counter((1 + len(mid_walk)) * len(STRATEGIES) * len(GOAL_CHANGES) * trials, progress)
     result: dict[str, Any] = {s: _rows(planner, plan, s, 0, trials, rng, count) for s in STRATEGIES}
+    result["load"] = load
     result["mid_walk"] = {
         str(steps): {s: _rows(planner, plan, s, steps, trials, rng, count) for s in STRATEGIES}
         for steps in mid_walk
@@ -80,11 +85,13 @@ def _rows(
     counted by ``count``)."""
     rows = []
     for change in GOAL_CHANGES:
-        ms, iterations, converged = [], [], 0
+        ms, cpu, iterations, converged = [], [], [], 0
         for angle in rng.uniform(0.0, 2 * np.pi, trials):
             replanner = _walked(planner, plan, strategy, steps)
             replanner.set_target(BALL + change * np.array([np.cos(angle), np.sin(angle), 0.0]))
+            c0 = time.process_time()
             result = replanner.replan()
+            cpu.append((time.process_time() - c0) * 1000)
             ms.append(result.ms)
             iterations.append(result.iterations)
             converged += result.status == "reached"
@@ -96,6 +103,7 @@ def _rows(
                 "min_ms": float(np.min(ms)),
                 "max_ms": float(np.max(ms)),
                 "avg_ms": float(np.mean(ms)),
+                "cpu_avg_ms": float(np.mean(cpu)),
                 "iterations_avg": float(np.mean(iterations)),
                 "converged": converged / trials,
             }
@@ -111,8 +119,9 @@ def format_table(result: dict[str, Any]) -> str:
     for strategy in STRATEGIES:
         paper = PAPER[strategy]
         lines += [
-            f"{titles[strategy]} [ms] (ours vs the paper)",
-            f"{'change m':>8} {'min':>13} {'max':>13} {'avg':>15} {'ratio':>7} "
+            f"{titles[strategy]} [ms] (ours vs the paper; cpu: our average process time; "
+            f"load {result['load']:.1f})",
+            f"{'change m':>8} {'min':>13} {'max':>13} {'avg':>15} {'ratio':>7} {'cpu':>6} "
             f"{'iter':>5} {'conv':>5}",
         ]
         for i, row in enumerate(result[strategy]):
@@ -122,6 +131,7 @@ def format_table(result: dict[str, Any]) -> str:
                 f"{row['max_ms']:>6.1f}/{paper['max_ms'][i]:<6} "
                 f"{row['avg_ms']:>7.2f}/{paper['avg_ms'][i]:<7} "
                 f"{paper['avg_ms'][i] / row['avg_ms']:>6.0f}x "
+                f"{row['cpu_avg_ms']:>6.2f} "
                 f"{row['iterations_avg']:>5.1f} {row['converged']:>5.0%}"
             )
         lines.append("")

@@ -103,10 +103,10 @@ class SelfCollisionTask(MinimumTask):
         a, b = int(a), int(b)
         oMi, joints = self.robot.data.oMi, self._joint_ids
         self.result.clear()
-        d = coal.distance(
-            self.shapes[a], oMi[joints[a]], self.shapes[b], oMi[joints[b]], self.request, self.result
-        )
         result = self.result
+        d = coal.distance(
+            self.shapes[a], oMi[joints[a]], self.shapes[b], oMi[joints[b]], self.request, result
+        )
         return float(d), result.getNearestPoint1(), result.getNearestPoint2(), result.normal
 
     def _placements(self) -> tuple[np.ndarray, np.ndarray]:
