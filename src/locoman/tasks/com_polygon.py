@@ -9,6 +9,7 @@ move, so the rows depend on both.
 from __future__ import annotations
 
 import numpy as np
+from scipy.spatial import ConvexHull
 
 from locoman.robots import SoleGeometry
 from locoman.tasks.base import MinimumTask
@@ -28,37 +29,13 @@ def support_corners(state: AugmentedState, sole: SoleGeometry) -> tuple[np.ndarr
     return np.vstack(points), np.concatenate(jacobians)
 
 
-COLLINEAR = 1e-12  # [m^2], a hull corner turning by less (cross product) is on an edge
-
-
-def convex_hull(points: np.ndarray) -> np.ndarray:
-    """Indices of the convex hull's corners of ``points`` (m, 2), counter-clockwise from the
-    lowest x (then y); points on an edge are left out. Andrew's monotone chain: for the 8
-    corners of a stance, a fifth of the time of qhull's setup."""
-    xy = points.tolist()
-    order = sorted(range(len(xy)), key=lambda i: (xy[i][0], xy[i][1]))
-
-    def chain(indices: list[int]) -> list[int]:
-        out: list[int] = []
-        for i in indices:
-            while len(out) >= 2:
-                (ax, ay), (bx, by) = xy[out[-2]], xy[out[-1]]
-                if (bx - ax) * (xy[i][1] - ay) - (by - ay) * (xy[i][0] - ax) > COLLINEAR:
-                    break
-                out.pop()
-            out.append(i)
-        return out[:-1]
-
-    return np.array(chain(order) + chain(order[::-1]))
-
-
 def edge_distances(points: np.ndarray, p: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Signed distances of ``p`` (2,) to the hull edges of ``points`` (positive inside) [m].
 
     Returns ``(f, ia, ib)``: (m,) distances and the indices of each edge's start and end points
     (counter-clockwise).
     """
-    ia = convex_hull(points)
+    ia = ConvexHull(points).vertices
     ib = np.roll(ia, -1)
     e = points[ib] - points[ia]
     w = p - points[ia]
