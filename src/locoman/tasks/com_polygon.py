@@ -36,10 +36,15 @@ def edge_distances(points: np.ndarray, p: np.ndarray) -> tuple[np.ndarray, np.nd
     (counter-clockwise).
     """
     ia = ConvexHull(points).vertices
-    ib = np.roll(ia, -1)
+    ib = np.concatenate((ia[1:], ia[:1]))  # each edge's end: the next corner
     e = points[ib] - points[ia]
     w = p - points[ia]
-    return (e[:, 0] * w[:, 1] - e[:, 1] * w[:, 0]) / np.linalg.norm(e, axis=1), ia, ib
+    return (e[:, 0] * w[:, 1] - e[:, 1] * w[:, 0]) / _lengths(e), ia, ib
+
+
+def _lengths(e: np.ndarray) -> np.ndarray:
+    """(m,) norms of the rows of ``e`` (m, 2) [m] (`np.linalg.norm` without its overhead)."""
+    return np.sqrt(np.add.reduce(e * e, axis=1))
 
 
 class ComPolygonTask(MinimumTask):
@@ -68,7 +73,7 @@ class ComPolygonTask(MinimumTask):
         f, ia, ib = edge_distances(points, c)
         e = points[ib] - points[ia]
         w = c - points[ia]
-        length = np.linalg.norm(e, axis=1)[:, None]
+        length = _lengths(e)[:, None]
         df_dw = np.column_stack([-e[:, 1], e[:, 0]]) / length
         df_de = np.column_stack([w[:, 1], -w[:, 0]]) / length - f[:, None] * e / length**2
         J_robot = df_dw @ state.J_com[:2]
