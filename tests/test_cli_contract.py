@@ -4,6 +4,8 @@ written as a set, Ctrl-C on a real ``locoman run``."""
 
 from __future__ import annotations
 
+import importlib
+import inspect
 import json
 import os
 import re
@@ -227,6 +229,13 @@ def test_bench_trials_reach_the_benchmark(monkeypatch, capsys):
     code, out, _ = _invoke(["bench", "hqp", "--trials", "5"], capsys)
     assert code == 0 and out == "table\n"
     assert set(seen) == {bench.trials, "progress"} and seen[bench.trials] == 5
+
+
+@pytest.mark.parametrize("name", [n for n, b in BENCHMARKS.items() if b.trials])
+def test_every_repeating_benchmark_takes_trials_and_progress(name):
+    bench = BENCHMARKS[name]
+    options = inspect.signature(importlib.import_module(bench.module).run_benchmark).parameters
+    assert {bench.trials, "progress"} <= set(options)
 
 
 def test_locoman_alone_prints_the_usage_and_the_commands(capsys):

@@ -17,6 +17,7 @@ from typing import Any
 
 import numpy as np
 
+from locoman.bench.progress import Counter, Report
 from locoman.bench.walking_tick import tick_time_benchmark
 from locoman.walking import PatternGenerator, generate_walk, walk_footsteps
 
@@ -24,8 +25,11 @@ BUDGET_WALK_MS = 5.0  # median, a 6-step walk planned
 BUDGET_TICK_MS = 0.02  # median online tick
 
 
-def walk_plan_times(*, trials: int = 50, steps: int = 6, stride: float = 0.2) -> dict[str, Any]:
-    """Wall times [ms] of planning a walk of ``steps`` of ``stride`` [m], ``trials`` times."""
+def walk_plan_times(
+    *, trials: int = 50, steps: int = 6, stride: float = 0.2, progress: Report | None = None
+) -> dict[str, Any]:
+    """Wall times [ms] of planning a walk of ``steps`` of ``stride`` [m], ``trials`` times
+    (each reported to ``progress``)."""
     from locoman.robots import Robot
 
     robot = Robot.load()
@@ -33,11 +37,13 @@ def walk_plan_times(*, trials: int = 50, steps: int = 6, stride: float = 0.2) ->
     zc = robot.description.walking.com_height
     footsteps = walk_footsteps(left, right, steps, dx=stride)
     ms, cpu = [], []
+    count = Counter(trials, progress)
     for _ in range(trials):
         start, start_cpu = time.perf_counter(), time.thread_time()
         walk = generate_walk(PatternGenerator(left, right, zc=zc, steps=footsteps))
         ms.append((time.perf_counter() - start) * 1e3)
         cpu.append((time.thread_time() - start_cpu) * 1e3)
+        count()
     return {
         "steps": steps,
         "samples": len(walk.t),
@@ -48,10 +54,11 @@ def walk_plan_times(*, trials: int = 50, steps: int = 6, stride: float = 0.2) ->
     }
 
 
-def run_benchmark(*, trials: int = 50) -> dict[str, Any]:
-    """The walk planned, the online tick, the budgets and the load."""
+def run_benchmark(*, trials: int = 50, progress: Report | None = None) -> dict[str, Any]:
+    """The walk planned, the online tick, the budgets and the load; ``progress`` hears of every
+    walk planned."""
     load = os.getloadavg()[0]
-    walk = walk_plan_times(trials=trials)
+    walk = walk_plan_times(trials=trials, progress=progress)
     tick = asdict(tick_time_benchmark())
     return {
         "load": load,
