@@ -28,8 +28,8 @@ BUDGET_TICK_MS = 0.02  # median online tick
 def walk_plan_times(
     *, trials: int = 50, steps: int = 6, stride: float = 0.2, progress: Report | None = None
 ) -> dict[str, Any]:
-    """Wall times [ms] of planning a walk of ``steps`` of ``stride`` [m], ``trials`` times
-    (each reported to ``progress``)."""
+    """Wall and CPU times [ms] of planning a walk of ``steps`` of ``stride`` [m], ``trials``
+    times (``progress`` hears of each)."""
     from locoman.robots import Robot
 
     robot = Robot.load()
@@ -55,8 +55,8 @@ def walk_plan_times(
 
 
 def run_benchmark(*, trials: int = 50, progress: Report | None = None) -> dict[str, Any]:
-    """The walk planned, the online tick, the budgets and the load; ``progress`` hears of every
-    walk planned."""
+    """The walk planned (``trials`` times, reported to ``progress``), the online tick, the
+    budgets and the load."""
     load = os.getloadavg()[0]
     walk = walk_plan_times(trials=trials, progress=progress)
     tick = asdict(tick_time_benchmark())
