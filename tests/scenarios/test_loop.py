@@ -11,7 +11,7 @@ import pytest
 
 from locoman.control.controller import WholeBodyController
 from locoman.robots import SIDES, Robot
-from locoman.scenarios import BallScenario, ControlSettings
+from locoman.scenarios import BallScenario, RunSettings
 from locoman.scenarios.loop import ControlLoop, Reference, Tick
 from locoman.scenarios.perceive import Perception
 from locoman.scenarios.phases import Done
@@ -42,8 +42,8 @@ def robot() -> Robot:
 
 def _loop(robot: Robot, observers=()) -> ControlLoop:
     sim = KinematicSim(robot, [])
-    control = ControlSettings()
-    sim.reset(ready(robot, control.walk_height))
+    control = RunSettings().for_robot(robot).control  # the profile's walking height
+    sim.reset(ready(robot, control.zc))
     controller = WholeBodyController(robot, dt=sim.params.control_period)
     loop = ControlLoop(
         sim, controller, settings=control, recorder=Recorder(robot), observers=observers
@@ -58,7 +58,7 @@ def test_a_loop_ticked_from_outside_walks_and_records_each_landing(robot):
     feet = {side: loop.recorder.sole_pose(loop.q_ref, side) for side in SIDES}
     steps = walk_footsteps(feet["left"], feet["right"], 2, dx=STEP, dy=0.0)
     generator = PatternGenerator(
-        feet["left"], feet["right"], zc=loop.settings.walk_height, steps=steps, dt=loop.dt
+        feet["left"], feet["right"], zc=loop.settings.zc, steps=steps, dt=loop.dt
     )
     while not generator.finished:
         t = loop.t
@@ -115,7 +115,7 @@ class CountingBall(BallScenario):
 def test_the_goal_asks_the_scenario_once_per_perception_update(robot):
     scenario = CountingBall()
     sim = KinematicSim(robot, scenario.objects())
-    sim.reset(ready(robot, ControlSettings().walk_height))
+    sim.reset(ready(robot, RunSettings().for_robot(robot).control.zc))
     perception = Perception("ideal", sim, scenario.target_object, radius=0.1, rate=10.0)
     sensing = Sensing(scenario, perception, Recorder(robot), occluded=0.3)
     first = sensing.start()
@@ -156,7 +156,7 @@ def test_every_watch_sees_every_period_and_the_first_verdict_ends_it(robot):
     loop.watches.extend([first, second])
     feet = {side: loop.recorder.sole_pose(loop.q_ref, side) for side in SIDES}
     standing = PatternGenerator(
-        feet["left"], feet["right"], zc=loop.settings.walk_height, steps=[], dt=loop.dt
+        feet["left"], feet["right"], zc=loop.settings.zc, steps=[], dt=loop.dt
     )
     verdicts = [
         loop.tick(Reference(standing.sample(), generator=standing)).verdict for _ in range(3)
