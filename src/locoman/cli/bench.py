@@ -11,7 +11,7 @@ from locoman.cli.outputs import check_outputs
 from locoman.cli.progress import Progress
 from locoman.errors import InvalidInput
 from locoman.outputs import JSON_FORMATS, OutputSet
-from locoman.robots import add_robot_argument, load_robot
+from locoman.robots import add_robot_argument
 from locoman.robots.registry import DEFAULT as DEFAULT_ROBOT
 
 MAX_TRIALS = 1000
@@ -105,6 +105,8 @@ def run(args: argparse.Namespace) -> int:
         scenarios = None if args.scenario is None else tuple(args.scenario)
         options |= {"seeds": args.seeds, "jobs": args.jobs, "scenarios": scenarios, "sim": args.sim}
     if bench.robot:
+        from locoman.robots import load_robot
+
         options["robot"] = load_robot(args.robot)
     elif args.robot != DEFAULT_ROBOT:
         taking = ", ".join(n for n, b in sorted(BENCHMARKS.items()) if b.robot)
