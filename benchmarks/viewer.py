@@ -39,7 +39,10 @@ CHROMIUM = "/usr/bin/chromium"
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--edits", type=int, default=40, help="target edits timed (40)")
+    parser.add_argument("--edits", type=int, default=40, help="edits timed by the client (40)")
+    parser.add_argument(
+        "--browser-edits", type=int, default=10, help="edits timed in Chromium (10)"
+    )
     parser.add_argument("--json", metavar="FILE", help="write the measurements as JSON")
     args = parser.parse_args(argv)
     from playwright.sync_api import sync_playwright
@@ -63,15 +66,16 @@ def main(argv: list[str] | None = None) -> int:
                 ),
             )
             result["edit_websocket"] = _socket_edits(viewer, args.edits)
+            print(f"websocket client: {result['edit_websocket']['median_ms']:.1f} ms median")
             page.set_default_timeout(180_000)
             page.goto(url(server))
             page.get_by_text("Connected").wait_for()
             page.wait_for_timeout(2000)
-            result["edit"] = _edits(page, viewer, arrivals, args.edits)
-            result["walk"] = {
-                "paced": _walk(page, viewer, speed=1.0),
-                "full_speed": _walk(page, viewer, speed=8.0),
-            }
+            result["walk"] = {"paced": _walk(page, viewer, speed=1.0)}
+            print(f"walk paced: {result['walk']['paced']['real_time_factor']:.2f}x")
+            result["walk"]["full_speed"] = _walk(page, viewer, speed=8.0)
+            print(f"walk at full speed: {result['walk']['full_speed']['real_time_factor']:.2f}x")
+            result["edit"] = _edits(page, viewer, arrivals, args.browser_edits)
             browser.close()
     finally:
         viewer.close()
