@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from locoman.errors import HqpError
-from locoman.hqp import Level, cascade, daqp_native, solve
+from locoman.hqp import Level, cascade_state, daqp_native, solve
 
 
 def _iteration_limit(*args, **kwargs):
@@ -12,7 +12,7 @@ def _iteration_limit(*args, **kwargs):
 
 
 def test_a_failing_level_qp_raises_with_the_level_and_the_flag(monkeypatch):
-    monkeypatch.setattr(cascade.daqp, "solve", _iteration_limit)
+    monkeypatch.setattr(cascade_state.daqp, "solve", _iteration_limit)
     levels = [Level.inequality(np.array([[1.0]]), lower=1.0, name="reach")]  # violated at x = 0
     with pytest.raises(HqpError) as info:
         solve(levels)
@@ -38,7 +38,7 @@ def test_a_failing_hierarchical_solve_raises(monkeypatch):
 def test_an_infeasible_report_is_retried_loosened(monkeypatch):
     """Round-off can make what the levels above fixed look infeasible: one loosened retry."""
     calls = []
-    real = cascade.daqp.solve
+    real = cascade_state.daqp.solve
 
     def infeasible_once(H, f, A, bupper, blower, *args, **kwargs):
         calls.append(blower.copy())
@@ -46,7 +46,7 @@ def test_an_infeasible_report_is_retried_loosened(monkeypatch):
             return np.zeros(H.shape[0]), 0.0, -1, {"iterations": 1}
         return real(H, f, A, bupper, blower, *args, **kwargs)
 
-    monkeypatch.setattr(cascade.daqp, "solve", infeasible_once)
+    monkeypatch.setattr(cascade_state.daqp, "solve", infeasible_once)
     sol = solve([Level.inequality(np.array([[1.0]]), lower=1.0)], lb=[-2.0], ub=[2.0])
     np.testing.assert_allclose(sol.x, [1.0])
     first, retry = calls[0], calls[1]  # rows: the bound, then the level's slack row

@@ -43,7 +43,8 @@ from numpy.typing import NDArray
 from scipy.optimize import nnls
 
 from locoman.errors import HqpError
-from locoman.hqp.cascade import (
+from locoman.hqp.cascade import solve_cascade
+from locoman.hqp.cascade_algebra import (
     DUAL_TOL,
     IntArray,
     _dormqr,
@@ -51,7 +52,6 @@ from locoman.hqp.cascade import (
     _margin,
     _RowSpace,
     _tall_solve,
-    solve_cascade,
 )
 from locoman.hqp.daqp_native import solve_daqp_equalities
 from locoman.hqp.level import FloatArray, equality_levels

@@ -28,7 +28,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from locoman.errors import HqpError
-from locoman.hqp.cascade import DAQP_EXIT, DAQP_INF
+from locoman.hqp.cascade_algebra import DAQP_EXIT, DAQP_INF
 from locoman.hqp.level import FloatArray
 from locoman.hqp.solution import HqpSolution, LevelInfo, Status
 from locoman.hqp.validate import Problem

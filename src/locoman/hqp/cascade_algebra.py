@@ -1,0 +1,178 @@
+"""The numerical pieces of Kanoun's cascade (`locoman.hqp.cascade`): tolerances, DAQP's
+options, rank-revealing QR and least-squares helpers, the stacked hard constraints.
+
+Tolerances (in the unit of the rows, or of x):
+
+* ``RANK_TOL`` 1e-10: a pivot ``|R_jj|`` of a QR below ``1e-10 * max(1, |R_00|)`` (pivoted)
+  or ``1e-10 * max(1, max |R_jj|)`` (unpivoted) marks a row dependent on the rows before it
+  (redundant, or already fixed above).
+* ``FEAS_TOL`` 1e-9: a constraint counts as met, or as active, within ``1e-9 * (1 + |side|)``
+  (an inequality level as met within ``1e-9 * (1 + max |A x|)``).
+* ``DUAL_TOL`` 1e-9: an active constraint whose multiplier has the wrong sign beyond
+  ``1e-9 * max(1, max |multiplier|)`` is released.
+* ``VIOLATED_TOL`` 1e-6: an inequality row whose achieved violation exceeds it is fixed as an
+  equality; below it the row stays an inequality widened to its achieved value, which is exact
+  too (only larger): the threshold changes the speed, never the answer.
+* ``NORMAL_EQ_RATIO`` 1e-3: a level that takes all the freedom left is solved by its normal
+  equations when the pivots of their Cholesky factor are within this ratio (condition number
+  of M at most about 1e3, relative error near 1e-10 at worst), else by a QR of M.
+* DAQP: ``primal_tol`` 1e-8. Semi-definite QPs (free directions carry no cost) use DAQP's
+  proximal iterations, which are exact (``eps_prox`` 1e-2, stationarity ``eta_prox`` 1e-10);
+  a QP regularized by ``POLISH_REG`` 1e-8 (relative) only proposes a working set. A QP reported
+  infeasible is solved once more with the hard constraints loosened by ``FEAS_TOL`` (round-off
+  in what the levels above fixed).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.linalg import lapack
+
+from locoman.hqp.level import FloatArray
+
+BoolArray = NDArray[np.bool_]
+IntArray = NDArray[np.intp]
+
+RANK_TOL = 1e-10
+FEAS_TOL = 1e-9
+DUAL_TOL = 1e-9
+VIOLATED_TOL = 1e-6
+POLISH_REG = 1e-8
+NORMAL_EQ_RATIO = 1e-3
+CLAMP_ROUNDS = 4
+DAQP_INF = 1e30
+DAQP_CONVEX = {"primal_tol": 1e-8, "eps_prox": 0.0, "iter_limit": 20_000}
+DAQP_PROX = {"primal_tol": 1e-8, "eta_prox": 1e-10, "eps_prox": 1e-2, "iter_limit": 20_000}
+DAQP_EXIT = {
+    -1: "infeasible",
+    -2: "cycling",
+    -3: "unbounded",
+    -4: "iteration limit",
+    -5: "nonconvex",
+    -6: "overdetermined initial active set",
+    -7: "time limit",
+}
+
+_dgeqp3, _dgeqrf, _dormqr = lapack.dgeqp3, lapack.dgeqrf, lapack.dormqr
+_dtrtrs, _dgels, _dpotrf, _dpotrs = lapack.dtrtrs, lapack.dgels, lapack.dpotrf, lapack.dpotrs
+
+
+def _margin(v: FloatArray) -> FloatArray:
+    """``FEAS_TOL * (1 + |v|)`` (m,): the tolerance band of sides v (inf for infinite sides)."""
+    return FEAS_TOL * (1.0 + np.abs(v))
+
+
+def _rank(pivots: list[float]) -> int:
+    """Leading pivots above ``RANK_TOL * max(1, |first|)`` (pivots of a pivoted QR)."""
+    if not pivots:
+        return 0
+    tol = RANK_TOL * max(1.0, abs(pivots[0]))
+    for j, p in enumerate(pivots):
+        if abs(p) <= tol:
+            return j
+    return len(pivots)
+
+
+class _RowSpace:
+    """Rank-revealing QR of ``M'`` (k, m): ``M'[:, perm] = Q R``, with ``rank`` independent rows.
+
+    ``Q`` (k, k) is kept as Householder reflectors: its first ``rank`` columns span the row
+    space of M, the others its null space.
+    """
+
+    __slots__ = ("k", "perm", "qr", "rank", "reflectors", "tau")
+
+    def __init__(self, M: FloatArray):
+        m, k = M.shape
+        self.k = k
+        if m == 0 or k == 0:  # no row, or no freedom left
+            self.qr = self.reflectors = np.zeros((k, m))
+            self.tau, self.perm, self.rank = np.zeros(0), np.arange(m), 0
+            return
+        qr, jpvt, tau, _, _ = _dgeqp3(M.T)
+        self.qr, self.tau, self.perm = qr, tau, jpvt - 1
+        self.rank = _rank(qr.diagonal().tolist())
+        self.reflectors = qr if m <= k else qr[:, :k]  # dormqr: one column per reflector
+
+    def coefficients(self, r: FloatArray) -> FloatArray:
+        """y (rank,) such that ``Q[:, :rank] y`` is the min-norm least-squares ``M dz = r``."""
+        rank = self.rank
+        rp = r[self.perm]
+        if rank == rp.shape[0]:
+            return _dtrtrs(self.qr, rp, lower=0, trans=1)[0]  # the leading (rank, rank) block
+        L = np.triu(self.qr[:rank]).T  # (m, rank), full column rank: P'M Q1
+        return _dgels(L, rp)[1][:rank]
+
+    def apply(self, v: FloatArray, *, transpose: bool = False) -> FloatArray:
+        """``Q v`` (or ``Q' v``) for v (k,)."""
+        if self.rank == 0:
+            return v
+        out = _dormqr(
+            "L", "T" if transpose else "N", self.reflectors, self.tau, v[:, None], 64 * self.k + 64
+        )[0]
+        return out[:, 0]
+
+    def rotate(self, Z: FloatArray) -> FloatArray:
+        """``Z Q`` for Z (n, k) (Fortran order)."""
+        if self.rank == 0:
+            return Z
+        return _dormqr("R", "N", self.reflectors, self.tau, Z, 64 * Z.shape[0] + 64)[0]
+
+
+def _independent(qr: FloatArray) -> bool:
+    """True when an unpivoted QR has no pivot below ``RANK_TOL * max(1, max |R_jj|)``."""
+    pivots = [abs(p) for p in qr.diagonal().tolist()]
+    return min(pivots) > RANK_TOL * max(1.0, max(pivots))
+
+
+def _tall_solve(M: FloatArray, r: FloatArray) -> FloatArray | None:
+    """Least squares ``M dz = r`` (M (m, k), m >= k) when M has full column rank; None when it
+    has not. Normal equations when their Cholesky factor is well conditioned (pivot ratio
+    above ``NORMAL_EQ_RATIO``, so a relative error near 1e-10 at worst), else QR of M."""
+    chol, info = _dpotrf(M.T @ M)
+    if info == 0:
+        pivots = chol.diagonal().tolist()
+        if min(pivots) > NORMAL_EQ_RATIO * max(pivots):
+            return _dpotrs(chol, M.T @ r)[0]
+    qr, tau, _, _ = _dgeqrf(M)
+    if not _independent(qr):
+        return None
+    k = M.shape[1]
+    c = _dormqr("L", "T", qr, tau, r[:, None], 64 * k + 64)[0]
+    return _dtrtrs(qr, c[:k, 0])[0]  # the leading (k, k) block
+
+
+def _exact_step(S: FloatArray, t: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray] | None:
+    """Min-norm dz (k,) with ``S dz = t`` for S (m, k), m <= k, of full row rank (QR of S');
+    returns (dz, reflectors, tau), or None when S is not of full row rank."""
+    qr, tau, _, _ = _dgeqrf(S.T)
+    if not _independent(qr):
+        return None
+    m, k = S.shape
+    y = np.zeros(k)
+    y[:m] = _dtrtrs(qr, t, lower=0, trans=1)[0]  # R' y = t, R the leading (m, m) block
+    return _dormqr("L", "N", qr, tau, y[:, None], 64 * k + 64)[0][:, 0], qr, tau
+
+
+class _Hard:
+    """Stacked hard constraints ``lo <= C x <= up`` (C (p, n)) with their tolerance bands: a
+    value is met above ``lo_tol``, and (``activity``) active at its lower side below
+    ``lo + margin``."""
+
+    __slots__ = ("C", "lo", "lo_tol", "up", "up_tol")
+
+    def __init__(self, C: FloatArray, lo: FloatArray, up: FloatArray):
+        self.C, self.lo, self.up = C, lo, up
+        self.lo_tol, self.up_tol = lo - _margin(lo), up + _margin(up)
+
+    def met(self, x: FloatArray) -> bool:
+        """True when x (n,) meets every constraint within its tolerance band."""
+        v = self.C @ x
+        return bool(np.maximum(self.lo_tol - v, v - self.up_tol).max() <= 0.0)
+
+    def activity(self, cx: FloatArray) -> tuple[BoolArray, BoolArray]:
+        """Masks (p,) of the constraints active at their lower / upper side at ``C x = cx``."""
+        lo, up = self.lo, self.up
+        with np.errstate(invalid="ignore"):  # -inf + inf on free sides: nan, never active
+            return lo + _margin(lo) >= cx, up - _margin(up) <= cx

@@ -1,0 +1,427 @@
+"""The state of Kanoun's cascade between levels, and how each level moves it
+(`locoman.hqp.cascade` documents the algorithm)."""
+
+from __future__ import annotations
+
+import daqp
+import numpy as np
+
+from locoman.errors import HqpError
+from locoman.hqp.cascade_algebra import (
+    CLAMP_ROUNDS,
+    DAQP_CONVEX,
+    DAQP_EXIT,
+    DAQP_INF,
+    DAQP_PROX,
+    DUAL_TOL,
+    FEAS_TOL,
+    POLISH_REG,
+    VIOLATED_TOL,
+    IntArray,
+    _dormqr,
+    _dtrtrs,
+    _exact_step,
+    _Hard,
+    _RowSpace,
+    _tall_solve,
+)
+from locoman.hqp.level import FloatArray, Level
+from locoman.hqp.validate import Problem
+
+
+class _Cascade:
+    """The cascade's state between levels (see the module docstring)."""
+
+    def __init__(self, problem: Problem, x0: FloatArray | None):
+        n = problem.n
+        self.n = n
+        self.x: FloatArray = np.minimum(np.maximum(0.0, problem.lb), problem.ub)
+        self.Z: FloatArray | None = None  # None: the identity (nothing fixed yet)
+        self.x0 = x0
+        self.blocks: list[tuple[FloatArray, FloatArray, FloatArray]] = []
+        b = problem.bounded
+        if b.shape[0] == n:
+            self.blocks.append((np.eye(n), problem.lb, problem.ub))
+        elif b.shape[0]:
+            self.blocks.append((np.eye(n)[b], problem.lb[b], problem.ub[b]))
+        self._hard: _Hard | None = None
+        self.iterations = 0
+        self.qp_active: IntArray = np.zeros(0, dtype=int)  # hard constraints active in the last QP
+
+    @property
+    def k(self) -> int:
+        """Number of free directions left."""
+        return self.n if self.Z is None else int(self.Z.shape[1])
+
+    def _basis(self) -> FloatArray:
+        """Z (n, k) in Fortran order (the identity before anything is fixed)."""
+        return np.eye(self.n, order="F") if self.Z is None else self.Z
+
+    def _move(self, dz: FloatArray) -> FloatArray:
+        """The point ``x + Z dz`` (n,)."""
+        return self.x + (dz if self.Z is None else self.Z @ dz)
+
+    # -- hard constraints -------------------------------------------------------------------
+    def hard(self) -> _Hard | None:
+        """All hard constraints (bounds first, then the kept rows), or None if there is none."""
+        if self._hard is None and self.blocks:
+            if len(self.blocks) == 1:
+                self._hard = _Hard(*self.blocks[0])
+            else:
+                self._hard = _Hard(
+                    np.vstack([blk[0] for blk in self.blocks]),
+                    np.concatenate([blk[1] for blk in self.blocks]),
+                    np.concatenate([blk[2] for blk in self.blocks]),
+                )
+        return self._hard
+
+    def _keep(self, A: FloatArray, lo: FloatArray, up: FloatArray) -> None:
+        self.blocks.append((A, lo, up))
+        self._hard = None
+
+    def _broken(self, x: FloatArray) -> _Hard | None:
+        """The hard constraints if x (n,) breaks one of them, else None."""
+        hard = self.hard()
+        return None if hard is None or hard.met(x) else hard
+
+    # -- constrained least squares ----------------------------------------------------------
+    def _least_squares(
+        self, E: FloatArray, f: FloatArray, hard: _Hard, where: str, *, full_rank: bool
+    ) -> FloatArray:
+        """``min ||E dz - f||^2`` (E (q, k), f (q,)) under the hard constraints; returns dz (k,).
+
+        E of full column rank: one strictly convex QP (DAQP). Otherwise one step of the
+        active-set method on the constraints active at x (the optimum when the working set of
+        the levels above still holds); else a DAQP QP regularized by ``POLISH_REG`` proposes a
+        working set that the active-set method polishes to the exact optimum; DAQP's proximal
+        mode, exact but slow, if that fails too."""
+        H, g = E.T @ E, -(E.T @ f)
+        if full_rank:
+            return self._qp(H, g, None, where, convex=True)
+        dz = self._active_set(E, f, hard, None, max_iter=1)
+        if dz is not None:
+            return dz
+        reg = POLISH_REG * max(1.0, float(H.diagonal().max()))
+        start = self._qp(H + reg * np.eye(self.k), g, None, where, convex=True)
+        dz = self._active_set(
+            E, f, hard, start, max_iter=2 * hard.C.shape[0] + 10, active=self.qp_active
+        )
+        if dz is not None:
+            return dz
+        return self._qp(H, g, None, where, convex=False)
+
+    def _active_set(
+        self,
+        E: FloatArray,
+        f: FloatArray,
+        hard: _Hard,
+        start: FloatArray | None,
+        *,
+        max_iter: int,
+        active: IntArray | None = None,
+    ) -> FloatArray | None:
+        """Primal active-set method for ``min ||E dz - f||^2`` under ``lo <= C (x + Z dz) <= up``.
+
+        Starts at ``start`` (dz = 0 if None; feasible within the tolerances) with the
+        constraints active there as working set, or with ``active`` (indices of hard
+        constraints, e.g. those with a multiplier in the QP that gave ``start``), each at the
+        side it is nearer. Each iteration takes the min-norm step to the
+        least-squares optimum on the working set, stops at the first constraint that blocks it
+        (which joins the set), or releases the constraint whose multiplier has the wrong sign.
+        Returns None when the working set degenerates (dependent constraints) or after
+        ``max_iter`` iterations.
+        """
+        C, lo, up = hard.C, hard.lo, hard.up
+        Z = self._basis()
+        k = Z.shape[1]
+        dz = np.zeros(k) if start is None else start
+        cx = C @ self._move(dz)  # C (x + Z dz), kept up to date
+        if active is None:
+            at_lo, at_up = hard.activity(cx)
+            work = np.flatnonzero(at_lo | at_up).tolist()
+        else:
+            with np.errstate(invalid="ignore"):  # inf - inf on free sides
+                at_up = np.abs(up - cx) < np.abs(cx - lo)
+            work = active.tolist()
+        upper = {i: bool(at_up[i]) for i in work}  # side of each working constraint
+        pinned = {i: bool(lo[i] == up[i]) for i in work}
+        first = True
+        for _ in range(max_iter):
+            self.iterations += 1
+            residual = f - E @ dz
+            w = len(work)
+            if w:
+                space = _RowSpace(C[work] @ Z)
+                if space.rank < w:
+                    if not first:
+                        return None
+                    work = [work[j] for j in space.perm[: space.rank].tolist()]
+                    w = len(work)
+                    space = _RowSpace(C[work] @ Z)
+            first = False
+            coef = np.zeros(k)
+            if w:
+                sides = np.array([up[i] if upper[i] else lo[i] for i in work])
+                coef[:w] = space.coefficients(sides - cx[work])
+                EQ = space.rotate(np.asfortranarray(E))
+                inner = _RowSpace(EQ[:, w:])
+                tail = np.zeros(k - w)
+                if inner.rank:
+                    tail[: inner.rank] = inner.coefficients(residual - EQ[:, :w] @ coef[:w])
+                coef[w:] = inner.apply(tail)
+                step = space.apply(coef)
+            else:
+                space = _RowSpace(E)
+                if space.rank:
+                    coef[: space.rank] = space.coefficients(residual)
+                step = space.apply(coef)
+            Cp = C @ (step if self.Z is None else Z @ step)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                # the step length at which each constraint meets the side it moves toward
+                ratios = np.fmax((up - cx) / Cp, (lo - cx) / Cp)
+            ratios[work] = np.inf
+            ratios[np.abs(Cp) <= 1e-13 * max(1.0, float(np.abs(step).max()))] = np.inf  # parallel
+            block = int(np.argmin(ratios))
+            alpha = max(0.0, float(ratios[block]))
+            if alpha >= 1.0:
+                alpha, block = 1.0, -1
+            block_up = block >= 0 and Cp[block] > 0.0
+            dz = dz + alpha * step
+            cx = cx + alpha * Cp
+            if block >= 0:
+                work.append(block)
+                upper[block] = block_up
+                pinned[block] = bool(lo[block] == up[block])
+                continue
+            if not w:
+                return dz
+            gradient = E.T @ (E @ dz - f)
+            mu_perm = _dtrtrs(space.qr, -space.apply(gradient, transpose=True)[:w])[0]
+            mu = np.empty(w)
+            mu[space.perm] = mu_perm
+            # an upper side needs mu >= 0, a lower one mu <= 0; a pinned row (lo == up) is free
+            wrong = [
+                0.0 if pinned[i] else (-v if upper[i] else v)
+                for i, v in zip(work, mu.tolist(), strict=True)
+            ]
+            worst = max(range(w), key=wrong.__getitem__)
+            if wrong[worst] <= DUAL_TOL * max(1.0, float(np.abs(mu).max())):
+                return dz
+            del work[worst]
+        return None
+
+    # -- the dense QP (DAQP) ----------------------------------------------------------------
+    def _qp(
+        self,
+        Hz: FloatArray,
+        fz: FloatArray,
+        slack: tuple[FloatArray, FloatArray, FloatArray] | None,
+        where: str,
+        *,
+        convex: bool = False,
+    ) -> FloatArray:
+        """``min 1/2 dz'Hz dz + fz'dz + 1/2 ||s||^2`` s.t. ``lo <= Ms dz + s <= up`` (slack rows)
+        and the hard constraints; returns dz (k,).
+
+        ``convex``: Hz is positive definite, tried first without proximal iterations. When DAQP
+        fails, the QP is tried again in proximal mode (an ill-conditioned Hz), then with the
+        hard constraints loosened by ``FEAS_TOL`` (round-off in what the levels above fixed)."""
+        attempts = [(DAQP_PROX, False), (DAQP_PROX, True)]
+        if convex:
+            attempts.insert(0, (DAQP_CONVEX, False))
+        for options, loosen in attempts[:-1]:
+            try:
+                return self._qp_once(Hz, fz, slack, where, options, loosen=loosen)
+            except HqpError:
+                pass
+        return self._qp_once(Hz, fz, slack, where, attempts[-1][0], loosen=True)
+
+    def _qp_once(
+        self,
+        Hz: FloatArray,
+        fz: FloatArray,
+        slack: tuple[FloatArray, FloatArray, FloatArray] | None,
+        where: str,
+        options: dict[str, float],
+        *,
+        loosen: bool,
+    ) -> FloatArray:
+        k = self.k
+        ms = 0 if slack is None else slack[0].shape[0]
+        nv = k + ms
+        H = np.zeros((nv, nv))
+        H[:k, :k] = Hz
+        H[np.arange(k, nv), np.arange(k, nv)] = 1.0
+        f = np.zeros(nv)
+        f[:k] = fz
+        rows: list[FloatArray] = []
+        los: list[FloatArray] = []
+        ups: list[FloatArray] = []
+        hard = self.hard()
+        if hard is not None:
+            cx = hard.C @ self.x
+            rows.append(np.hstack([hard.C @ self._basis(), np.zeros((hard.C.shape[0], ms))]))
+            los.append((hard.lo_tol if loosen else hard.lo) - cx)
+            ups.append((hard.up_tol if loosen else hard.up) - cx)
+        if slack is not None:
+            rows.append(np.hstack([slack[0], np.eye(ms)]))
+            los.append(slack[1])
+            ups.append(slack[2])
+        A = np.vstack(rows) if rows else np.zeros((0, nv))
+        bl = np.maximum(np.concatenate(los), -DAQP_INF) if los else np.zeros(0)
+        bu = np.minimum(np.concatenate(ups), DAQP_INF) if ups else np.zeros(0)
+        start = np.zeros(nv)  # x itself: DAQP starts from the constraints active there
+        if self.x0 is not None:
+            shift = self.x0 - self.x
+            start[:k] = shift if self.Z is None else self.Z.T @ shift
+        if slack is not None:
+            v = slack[0] @ start[:k]
+            start[k:] = np.minimum(np.maximum(v, slack[1]), slack[2]) - v
+        sense = np.zeros(bu.shape[0], dtype=np.intc)
+        y, _, flag, info = daqp.solve(H, f, A, bu, bl, sense, primal_start=start, **options)
+        if flag < 1:
+            raise HqpError(
+                f"cascade: DAQP failed on {where}: exit flag {flag} "
+                f"({DAQP_EXIT.get(flag, 'unknown')})",
+                backend="cascade",
+                problem={"H": H, "f": f, "A": A, "bupper": bu, "blower": bl},
+            )
+        self.iterations += int(info["iterations"])
+        p = 0 if hard is None else hard.C.shape[0]
+        self.qp_active = np.flatnonzero(np.asarray(info["lam"])[:p] != 0.0)
+        return np.asarray(y[:k])
+
+    # -- levels -----------------------------------------------------------------------------
+    def equality_block(self, levels: list[Level]) -> bool | None:
+        """Meet consecutive equality levels exactly, at once, when their rows (m in all) are
+        independent in the freedom left (m <= k). The step is the min-norm solution of the
+        stacked rows (what the level-by-level cascade gives); when it breaks hard constraints,
+        these are clamped (held at the side they break, then solved again, for at most
+        ``CLAMP_ROUNDS`` rounds). Every level is then met exactly, hence optimal. Returns
+        whether constraints were clamped, or None (nothing changed) when the block fails.
+        """
+        A = np.concatenate([lv.A for lv in levels]) if len(levels) > 1 else levels[0].A
+        Z = self.Z
+        M = A if Z is None else A @ Z
+        m, k = M.shape
+        if m > k:
+            return None
+        r = np.concatenate([lv.lower for lv in levels]) - A @ self.x
+        exact = _exact_step(M, r)
+        if exact is None:
+            return None
+        dz, qr, tau = exact
+        x_exact = self._move(dz)
+        hard = self._broken(x_exact)
+        x_new = x_exact if hard is None else self._clamp(M, r, x_exact, hard)
+        if x_new is None:
+            return None
+        self.x = x_new
+        if Z is None:  # the null space: Q's last k - m columns
+            self.Z = _dormqr("L", "N", qr, tau, np.eye(k, k - m, -m, order="F"), 64 * k + 64)[0]
+        else:
+            self.Z = _dormqr("R", "N", qr, tau, Z, 64 * self.n + 64)[0][:, m:]
+        return hard is not None
+
+    def _clamp(
+        self, M: FloatArray, r: FloatArray, x_new: FloatArray, hard: _Hard
+    ) -> FloatArray | None:
+        """A point meeting ``M dz = r`` (M (m, k)) and the hard constraints, found by holding
+        the constraints that ``x_new`` breaks at their side, then those the next try breaks;
+        None when that fails within ``CLAMP_ROUNDS`` rounds."""
+        C, Z = hard.C, self.Z
+        cx = C @ self.x
+        hold_lo = np.zeros(C.shape[0], dtype=bool)
+        hold_up = np.zeros(C.shape[0], dtype=bool)
+        for _ in range(CLAMP_ROUNDS):
+            v = C @ x_new
+            below, above = v < hard.lo_tol, v > hard.up_tol
+            if not (below.any() or above.any()):
+                return x_new
+            hold_lo |= below
+            hold_up |= above
+            held = hold_lo | hold_up
+            CW = C[held]
+            S = np.concatenate([CW if Z is None else CW @ Z, M])
+            if S.shape[0] > S.shape[1]:
+                return None
+            side = np.where(hold_up[held], hard.up[held], hard.lo[held])
+            exact = _exact_step(S, np.concatenate([side - cx[held], r]))
+            if exact is None:
+                return None
+            x_new = self._move(exact[0])
+        return x_new if hard.met(x_new) else None
+
+    def equality(self, level: Level, where: str) -> tuple[int, bool]:
+        """Optimize an equality level; returns (rank fixed, needed more than least squares)."""
+        A, Z = level.A, self.Z
+        M = A if Z is None else A @ Z
+        r = level.lower - A @ self.x
+        m, k = M.shape
+        if m >= k:  # e.g. a posture task, which takes all the freedom left
+            dz = _tall_solve(M, r)
+            if dz is not None:
+                x_ls = self._move(dz)
+                hard = self._broken(x_ls)
+                if hard is not None:
+                    x_ls = self._move(self._least_squares(M, r, hard, where, full_rank=True))
+                self.x = x_ls
+                self.Z = np.zeros((self.n, 0), order="F")
+                return k, hard is not None
+        space = _RowSpace(M)
+        if space.rank == 0:
+            return 0, False
+        ZQ = space.rotate(self._basis())
+        x_ls = self.x + ZQ[:, : space.rank] @ space.coefficients(r)
+        hard = self._broken(x_ls)
+        if hard is not None:
+            dz = self._least_squares(M, r, hard, where, full_rank=space.rank == k)
+            x_ls = self._move(dz)
+        self.x = x_ls
+        self.Z = ZQ[:, space.rank :]
+        return space.rank, hard is not None
+
+    def inequality(self, level: Level, where: str) -> tuple[int, bool]:
+        """Optimize an inequality level; returns (rank fixed, needed a QP)."""
+        A, lo, up = level.A, level.lower, level.upper
+        ax = A @ self.x
+        gap = ax - ax.clip(lo, up)  # violation of each row
+        needs_qp = float(np.abs(gap).max()) > FEAS_TOL * (1.0 + float(np.abs(ax).max()))
+        M = A if self.Z is None else A @ self.Z
+        equal = level.pinned
+        if needs_qp:
+            Me = M[equal]
+            ineq = ~equal
+            slack = (M[ineq], lo[ineq] - ax[ineq], up[ineq] - ax[ineq]) if ineq.any() else None
+            self.x = self._move(
+                self._qp(Me.T @ Me, -(Me.T @ (lo[equal] - ax[equal])), slack, where)
+            )
+            ax = A @ self.x
+            violated = np.maximum(lo - ax, ax - up) > VIOLATED_TOL
+            held = equal | violated
+        else:
+            held = equal
+        if not held.any():
+            self._keep(A, np.minimum(lo, ax), np.maximum(up, ax))
+            return 0, needs_qp
+        kept = ~held
+        if kept.any():
+            self._keep(A[kept], np.minimum(lo[kept], ax[kept]), np.maximum(up[kept], ax[kept]))
+        space = _RowSpace(M[held])
+        self.Z = space.rotate(self._basis())[:, space.rank :]
+        return space.rank, needs_qp
+
+    def minimum_norm(self) -> None:
+        """Move to the minimum-norm point of what is left: ``min ||x + Z dz||``."""
+        if self.k == 0:
+            return
+        Z = self.Z
+        target = -self.x if Z is None else -(Z.T @ self.x)
+        x_mn = self._move(target)
+        hard = self._broken(x_mn)
+        if hard is not None:
+            identity = np.eye(self.k)
+            x_mn = self._move(
+                self._least_squares(identity, target, hard, "the minimum norm", full_rank=True)
+            )
+        self.x = x_mn
