@@ -1,4 +1,4 @@
-"""Monte Carlo sweeps of a scenario over its envelope, on Ray (DESIGN section 2, issue 14).
+"""Monte Carlo sweeps of a scenario over its envelope, on Ray (docs/reliability.md).
 
 ```python
 from locoman.sweep.run import Sweep, sweep
