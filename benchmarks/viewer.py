@@ -35,6 +35,7 @@ from locoman.viewer.server import start_server, stop_server, url
 from locoman.viewer.session import PlanSession
 
 CHROMIUM = "/usr/bin/chromium"
+MOVING = 4.0  # [s] of simulated time during which the ball moves every second
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -210,7 +211,9 @@ def _inner(frame: bytes) -> bytes:
 
 
 def _walk(page: Any, viewer: LiveViewer, *, speed: float) -> dict[str, Any]:
-    """Walk at ``speed`` with the ball moved every second; the real-time factor."""
+    """Walk at ``speed`` with the ball moved every second of wall time during the first
+    `MOVING` seconds of simulated time (the walk; then it stays for the reach); the real-time
+    factor."""
     viewer.reset_walk()
     viewer.set_target(np.array([2.0, 0.0, 0.1]))
     page.get_by_label("speed").fill(f"{speed}")
@@ -224,7 +227,7 @@ def _walk(page: Any, viewer: LiveViewer, *, speed: float) -> dict[str, Any]:
     moves = 0
     while viewer.walk.running:
         page.wait_for_timeout(1000)
-        if viewer.walk.running and viewer.status.startswith("walking"):
+        if viewer.walk.running and viewer.walk.sim_time < MOVING:
             viewer.set_target(np.array([2.0, 0.1 * (-1) ** moves, 0.1]))
             moves += 1
     wall = time.perf_counter() - sim0

@@ -101,6 +101,11 @@ class WalkPlayer:
         self._zmp: list[np.ndarray] = []
 
     @property
+    def sim_time(self) -> float:
+        """The run's simulated time [s] (0 before a run)."""
+        return 0.0 if self._sim is None else float(self._sim.time)
+
+    @property
     def running(self) -> bool:
         """Whether a run is playing (or paused)."""
         return self._thread is not None and self._thread.is_alive()
