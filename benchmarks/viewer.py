@@ -35,11 +35,15 @@ from locoman.viewer.server import start_server, stop_server, url
 from locoman.viewer.session import PlanSession
 
 CHROMIUM = "/usr/bin/chromium"
+MOVING = 4.0  # [s] of simulated time during which the ball moves every second
 
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--edits", type=int, default=40, help="target edits timed (40)")
+    parser.add_argument("--edits", type=int, default=40, help="edits timed by the client (40)")
+    parser.add_argument(
+        "--browser-edits", type=int, default=10, help="edits timed in Chromium (10)"
+    )
     parser.add_argument("--json", metavar="FILE", help="write the measurements as JSON")
     args = parser.parse_args(argv)
     from playwright.sync_api import sync_playwright
@@ -63,15 +67,16 @@ def main(argv: list[str] | None = None) -> int:
                 ),
             )
             result["edit_websocket"] = _socket_edits(viewer, args.edits)
+            print(f"websocket client: {result['edit_websocket']['median_ms']:.1f} ms median")
             page.set_default_timeout(180_000)
             page.goto(url(server))
             page.get_by_text("Connected").wait_for()
             page.wait_for_timeout(2000)
-            result["edit"] = _edits(page, viewer, arrivals, args.edits)
-            result["walk"] = {
-                "paced": _walk(page, viewer, speed=1.0),
-                "full_speed": _walk(page, viewer, speed=8.0),
-            }
+            result["walk"] = {"paced": _walk(page, viewer, speed=1.0)}
+            print(f"walk paced: {result['walk']['paced']['real_time_factor']:.2f}x")
+            result["walk"]["full_speed"] = _walk(page, viewer, speed=8.0)
+            print(f"walk at full speed: {result['walk']['full_speed']['real_time_factor']:.2f}x")
+            result["edit"] = _edits(page, viewer, arrivals, args.browser_edits)
             browser.close()
     finally:
         viewer.close()
@@ -206,7 +211,9 @@ def _inner(frame: bytes) -> bytes:
 
 
 def _walk(page: Any, viewer: LiveViewer, *, speed: float) -> dict[str, Any]:
-    """Walk at ``speed`` with the ball moved every second; the real-time factor."""
+    """Walk at ``speed`` with the ball moved every second of wall time during the first
+    `MOVING` seconds of simulated time (the walk; then it stays for the reach); the real-time
+    factor."""
     viewer.reset_walk()
     viewer.set_target(np.array([2.0, 0.0, 0.1]))
     page.get_by_label("speed").fill(f"{speed}")
@@ -220,7 +227,7 @@ def _walk(page: Any, viewer: LiveViewer, *, speed: float) -> dict[str, Any]:
     moves = 0
     while viewer.walk.running:
         page.wait_for_timeout(1000)
-        if viewer.walk.running and viewer.status.startswith("walking"):
+        if viewer.walk.running and viewer.walk.sim_time < MOVING:
             viewer.set_target(np.array([2.0, 0.1 * (-1) ** moves, 0.1]))
             moves += 1
     wall = time.perf_counter() - sim0
