@@ -11,6 +11,7 @@ from pathlib import Path
 from typing import Any
 
 from locoman.errors import InvalidInput, UnknownChoice
+from locoman.robots.registry import DEFAULT as DEFAULT_ROBOT
 from locoman.sweep import engine
 from locoman.sweep.envelope import ENVELOPES, draw
 from locoman.sweep.plot import plot_summary
@@ -30,7 +31,7 @@ class Sweep:
     perception: str = "ideal"
     replan: str = "full"
     seed: int = 0
-    robot: str = "jvrc1"
+    robot: str = DEFAULT_ROBOT
 
     def __post_init__(self) -> None:
         from locoman.scenarios import PERCEPTIONS, REPLANS, SIMS

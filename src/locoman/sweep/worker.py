@@ -25,11 +25,12 @@ def run_one(
     try:
         with threadpool_limits(limits=1):
             from locoman.robots import load_robot
+            from locoman.robots.registry import DEFAULT
             from locoman.scenarios import make_scenario, run_scenario
             from locoman.sweep.footsteps import check_footsteps
 
             run_options = dict(options)
-            robot = load_robot(run_options.pop("robot", "jvrc1"))
+            robot = load_robot(run_options.pop("robot", DEFAULT))
             result = run_scenario(scenario, robot=robot, **run_options, **config)
             out = result.to_dict()
             scene = make_scenario(scenario, placement=config["placement"], wind=config.get("wind"))
