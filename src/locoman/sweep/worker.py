@@ -38,7 +38,7 @@ def run_one(
     except Exception as e:  # every failure of a run is recorded, and the sweep goes on
         last = traceback.format_exception_only(type(e), e)[-1].strip()
         return row(index, config, "crashed", last, time.perf_counter() - start)
-    del out["trace"]
+    del out["trace"], out["configurations"]  # the samples: a run's JSON has them
     out.update(checks)
     status = "success" if result.success else "fell" if result.fell else "failure"
     out.update(row(index, config, status, result.reason, time.perf_counter() - start))
