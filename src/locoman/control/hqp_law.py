@@ -9,6 +9,11 @@ velocity damper: an exponential approach that never crosses the limit while
     max(-vmax, k (q_min - q)) <= v_j <= min(vmax, k (q_max - q)),   k = limit_rate.
 
 The free flyer is unbounded.
+
+Each level is asked its reachable rate (`locoman.control.reachable`): the part of its rate a
+damped least-squares step in the freedom left above it delivers inside the bounds, with
+``damping`` [row units per rad/s]. Without it a level that cannot close its error chatters at
+period 2 (docs/control.md).
 """
 
 from __future__ import annotations
@@ -17,12 +22,16 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from locoman.control.reachable import reachable_rates
 from locoman.control.stack import LevelRows
 from locoman.errors import InvalidInput
 from locoman.hqp import HqpSolution, solve_equalities
 from locoman.hqp.bounded import WorkingSet, solve_bounded
 from locoman.robots import Robot
 from locoman.tasks.limits import JointLimitsTask
+
+DAMPING = 0.2
+"""Default damping of the reachable rates [m/rad for the palm rows, rad/rad for the posture]."""
 
 
 class HqpLaw:
@@ -41,6 +50,10 @@ class HqpLaw:
             other `locoman.hqp` backend by name, e.g. ``"daqp"`` (DAQP's hierarchical mode:
             faster, but its answers are not always the lexicographic optimum, see
             docs/control.md).
+        damping: damping of the levels' reachable rates (`reachable_rates`) [row units per
+            rad/s], >= 0 (0: the rates as the tasks ask them).
+        keep: the first ``keep`` levels (the controller's feet and CoM, waist, momentum: the
+            balance) are asked their rates as they are.
     """
 
     name = "hqp"
@@ -53,6 +66,8 @@ class HqpLaw:
         limit_rate: float = 5.0,
         velocity_scale: float = 1.0,
         backend: str = "cascade",
+        damping: float = DAMPING,
+        keep: int = 3,
     ):
         if not (np.isfinite(dt) and dt > 0):
             raise InvalidInput(f"dt must be a positive number of seconds, got {dt}")
@@ -62,12 +77,17 @@ class HqpLaw:
             )
         if not (np.isfinite(velocity_scale) and velocity_scale > 0):
             raise InvalidInput(f"velocity_scale must be a positive number, got {velocity_scale}")
+        if not (np.isfinite(damping) and damping >= 0):
+            raise InvalidInput(f"damping must be a non-negative number, got {damping}")
+        self.damping = float(damping)
+        self.keep = int(keep)
         self.robot = robot
         self.dt = float(dt)
         self.limit_rate = float(limit_rate)
         self.backend = backend
         self.limits = JointLimitsTask(robot)
         self.velocity_limit = velocity_scale * np.asarray(robot.model.velocityLimit[6:], float)
+        self._speed = np.r_[np.full(6, np.inf), self.velocity_limit]
         self._free = np.full(robot.nv, -np.inf)  # lower bounds before the joints' are set
         self._warm: tuple[WorkingSet, ...] = ()  # the last two ticks' working sets
         self._x: np.ndarray | None = None
@@ -90,9 +110,14 @@ class HqpLaw:
         if not active:
             raise InvalidInput("the stack has no level")
         J = np.concatenate([lv.J for lv in active]) if len(active) > 1 else active[0].J
-        rate = np.concatenate([lv.rate for lv in active])
-        sizes, names = [lv.size for lv in active], [lv.name for lv in active]
         lb, ub = self.bounds(q)
+        rates = [lv.rate for lv in active]
+        if self.damping > 0:
+            rates = reachable_rates(
+                [lv.J for lv in active], rates, lb, ub, self._speed, self.damping, keep=self.keep
+            )
+        rate = np.concatenate(rates)
+        sizes, names = [lv.size for lv in active], [lv.name for lv in active]
         self.problem = (J, rate, sizes, names, lb, ub)
         if self.backend != "cascade" or not (np.isfinite(J).all() and np.isfinite(rate).all()):
             self.solution = solve_equalities(J, rate, sizes, names, lb, ub, backend=self.backend)

@@ -1,0 +1,100 @@
+"""Reachable rates: each level asked only what a damped step in its freedom can deliver.
+
+A level whose error cannot be closed (a palm target out of reach, a posture the hand rows
+forbid) asks ``J v = r`` along directions where its Jacobian, in the freedom the levels above
+leave, has a small singular value ``s``, and for more than the speed limits allow. Its exact
+least-squares answer then moves ``r / s`` there, clipped by the limits: a vertex of the box of
+speeds that turns with ``q`` as fast as that freedom does. Integrated at the period ``dt``,
+the loop ``q <- q + dt v(q)`` settles into a period-2 cycle (joints flipping between their
+speed limits every tick, docs/control.md).
+
+The fix asks each level only what one damped step in its freedom delivers inside the bounds.
+With ``U diag(s) V'`` the SVD of the level's Jacobian ``J`` in the freedom ``Z`` left above it
+and ``c = U' (r - J v)`` its demand beyond what the levels above already do (``v``), the damped
+least-squares step ``dv = Z V diag(s / (s^2 + damping^2)) c`` moves at most ``|c| / (2
+damping)`` where ``s -> 0`` and varies smoothly with ``q``. The first variable whose bound it
+crosses is held (taken out of ``Z``: at its joint limit's damper if that bound is one, else
+where the levels above put it) and the step solved again, up to ``MAX_HOLDS`` times; the step
+is then scaled down, direction kept, to end inside the bounds: a demand beyond the speed limits
+asks for the largest fraction of itself they allow, not for a vertex of the box. The level is
+asked ``r' = r - U diag(1 - alpha s^2 / (s^2 + damping^2)) c`` (``alpha`` the scale): what
+the step delivers, plus the part of ``r`` outside its reach, unchanged; where the demand is
+reachable (``s >> damping``, inside the bounds) ``r'`` is ``r``. The strict-priority law then
+solves the levels with these rates exactly (and certifies it).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+RANK_TOL = 1e-9  # singular values below this times the largest (at least 1) count as zero
+MAX_HOLDS = 6  # variables a level's step may hold before it is scaled down
+
+
+def reachable_rates(
+    jacobians: Sequence[np.ndarray],
+    rates: Sequence[np.ndarray],
+    lb: np.ndarray,
+    ub: np.ndarray,
+    speed: np.ndarray,
+    damping: float,
+    keep: int = 1,
+) -> list[np.ndarray]:
+    """The rates (one (m_i,) array per level, highest first) each level is asked.
+
+    Args:
+        jacobians: (m_i, nv) Jacobian of each level.
+        rates: (m_i,) desired ``J_i v`` of each level.
+        lb, ub: (nv,) bounds on v.
+        speed: (nv,) the speed limits within them (inf: none) [rad/s].
+        damping: of the damped least squares [units of the rows per unit of v].
+        keep: the first ``keep`` levels (the contacts) are asked their rates as they are.
+    """
+    Z = np.eye(lb.size)  # orthonormal basis of the freedom left
+    v = np.zeros(lb.size)
+    out = []
+    d2 = damping * damping
+    for i, (J, r) in enumerate(zip(jacobians, rates, strict=True)):
+        if i < keep:  # its exact step; the freedom it leaves
+            U, s, Vt = np.linalg.svd(J @ Z, full_matrices=True)
+            rank = int(np.count_nonzero(s > RANK_TOL * max(float(s[0]), 1.0)))
+            c = U[:, :rank].T @ (r - J @ v)
+            v = v + Z @ (Vt[:rank].T @ (c / s[:rank]))
+            Z = Z @ Vt[rank:].T
+            out.append(r)
+            continue
+        if Z.shape[1] == 0 or J.shape[0] == 0:
+            out.append(r)
+            continue
+        for holds in range(MAX_HOLDS + 1):
+            U, s, Vt = np.linalg.svd(J @ Z, full_matrices=True)
+            k = s.size
+            c = U[:, :k].T @ (r - J @ v)
+            step = Z @ (Vt[:k].T @ (s / (s * s + d2) * c))
+            alpha, blocking, bound = _inside(v, step, lb, ub)
+            if alpha >= 1.0 or holds == MAX_HOLDS or Z.shape[1] <= 1:
+                break
+            if abs(bound) < speed[blocking]:  # a joint limit's damper: go up to it
+                v = v + alpha * step
+            Z = Z @ np.linalg.svd(Z[blocking : blocking + 1], full_matrices=True)[2][1:].T
+        out.append(r - U[:, :k] @ ((1.0 - alpha * s * s / (s * s + d2)) * c))
+        v = v + alpha * step
+        rank = int(np.count_nonzero(s > RANK_TOL * max(float(s[0]), 1.0)))
+        Z = Z @ Vt[rank:].T
+    return out
+
+
+def _inside(
+    v: np.ndarray, step: np.ndarray, lb: np.ndarray, ub: np.ndarray
+) -> tuple[float, int, float]:
+    """The largest ``alpha`` in [0, 1] with ``v + alpha step`` inside the bounds (a bound that
+    ``v`` already violates only forbids going further), the variable that limits it and that
+    bound [rad/s]."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        room = np.where(step > 0, ub - v, np.where(step < 0, lb - v, np.inf)) / step
+    room = np.where(np.isnan(room), np.inf, room)
+    j = int(np.argmin(room))
+    bound = float(ub[j] if step[j] > 0 else lb[j])
+    return float(np.clip(min(room[j], 1.0), 0.0, 1.0)), j, bound
