@@ -6,6 +6,7 @@ import socket
 import time
 from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -19,13 +20,20 @@ def free_port() -> int:
         return int(s.getsockname()[1])
 
 
-def wait_for(condition: Callable[[], bool], timeout: float = 180.0, what: str = "") -> None:
-    """Poll ``condition`` until it holds; fail after ``timeout`` [s]."""
+def wait_for(
+    condition: Callable[[], bool], timeout: float = 180.0, what: str = "", page: Any = None
+) -> None:
+    """Poll ``condition`` until it holds; fail after ``timeout`` [s]. With ``page``, wait through
+    Playwright (``page.wait_for_timeout``): its sync API delivers a page's events (websocket
+    frames) only while a Playwright call runs, so a plain sleep would never see later frames."""
     end = time.monotonic() + timeout
     while not condition():
         if time.monotonic() > end:
             raise AssertionError(f"timed out waiting for {what}")
-        time.sleep(0.2)
+        if page is None:
+            time.sleep(0.2)
+        else:
+            page.wait_for_timeout(200)
 
 
 def non_blank(path: Path) -> tuple[float, float]:

@@ -69,7 +69,9 @@ def test_the_page_connects_and_receives_the_robot_meshes(page, live) -> None:  #
     viewer, lines = live
     names = viewer.robot.mesh_names
     assert len(names) >= 20  # JVRC-1's links
-    wait_for(lambda: set(names) <= set(scene_nodes(page.frames_received)), what="the meshes")
+    wait_for(
+        lambda: set(names) <= set(scene_nodes(page.frames_received)), what="the meshes", page=page
+    )
     nodes = scene_nodes(page.frames_received)
     assert all(nodes[n]["type"] == "MeshMessage" for n in names)
     assert lines and lines[0].startswith("plan: reached ")
@@ -96,7 +98,7 @@ def test_typing_target_x_replans_with_the_planners_footprints(page, live, robot)
             np.angle(np.exp(1j * (np.array(sent) - planned))), 0.0, atol=1e-5
         )
 
-    wait_for(in_browser, timeout=180, what="the planner's footprints in the browser")
+    wait_for(in_browser, timeout=180, what="the planner's footprints in the browser", page=page)
     assert lines[-1] == expected.line().replace(f"{expected.ms:.1f}", lines[-1].split()[4])
     last = expected.plan.footsteps[-1]
     assert f"| {last.x:.3f} | {last.y:.3f} |" in viewer.controls.table.content
@@ -117,6 +119,11 @@ def test_a_target_out_of_reach_is_refused_and_the_old_plan_stays(page, live) -> 
 
 def test_walk_moves_the_robot_and_replans_as_the_target_moves(page, live) -> None:  # type: ignore[no-untyped-def]
     viewer, lines = live
+    for axis, value in (("x", 2.4), ("y", 0.0), ("z", 0.1)):  # whichever tests ran before
+        if viewer.position["xyz".index(axis)] != value:
+            type_target(page, axis, value)
+    wait_for(lambda: list(viewer.position) == [2.4, 0.0, 0.1], what="the walk's target")
+    wait_for(lambda: viewer.plan_view.safe, what="a plan to walk")
     assert isinstance(viewer.session.replanner, Replanner)
     before = len(lines)
     start = viewer.robot.q[:3].copy()

@@ -87,7 +87,7 @@ def test_the_slider_moves_the_robot(browser, replay: ReplayViewer, run) -> None:
         node = scene_nodes(frames).get("/robot/joint_1")
         return node is not None and abs(node["position"][0] - replay.robot.q[0]) < 1e-6
 
-    wait_for(base_in_browser, what="the robot's new pose in the browser")
+    wait_for(base_in_browser, what="the robot's new pose in the browser", page=page)
     std, share = settled_screenshot(page, SHOTS / "viewer_replay.png")
     assert std > 8 and share > 0.03, (std, share)
     page.close()

@@ -98,6 +98,8 @@ class WholeBodyController:
         ramp: duration of the smooth insertion of a task [s] (the posture and the gaze when
             they get a target, the hand at its activation, the momentum when switched on).
         backend: HQP backend of the ``hqp`` law (see `HqpLaw`).
+        reachable_damping: damping of the ``hqp`` law's reachable rates (`HqpLaw` ``damping``;
+            0, the default: the rates as the tasks ask them).
     """
 
     def __init__(
@@ -113,6 +115,7 @@ class WholeBodyController:
         gaze_speed: float = 0.3,
         ramp: float = 1.0,
         backend: str = "cascade",
+        reachable_damping: float = 0.0,
     ):
         if hand not in HANDS:
             raise UnknownChoice("hand", hand, HANDS)
@@ -123,7 +126,9 @@ class WholeBodyController:
         self.dt = float(dt)
         self.gains = Gains() if gains is None else gains
         self.gains.check(self.dt)
-        self.law = self._make_law(law, damping=damping, backend=backend)
+        self.law = self._make_law(
+            law, damping=damping, backend=backend, reachable=reachable_damping
+        )
         self.activation = HandActivation(threshold=posture_threshold, ramp=ramp)
         g = self.gains
         self.feet = {side: FramePoseTask(robot, robot.sole_frame(side)) for side in SIDES}
@@ -156,13 +161,15 @@ class WholeBodyController:
         self._k = 0
         self._v = np.zeros(robot.nv)
 
-    def _make_law(self, law: str, *, damping: float, backend: str) -> ResolutionLaw:
+    def _make_law(
+        self, law: str, *, damping: float, backend: str, reachable: float
+    ) -> ResolutionLaw:
         if law == "projected":
             return ProjectedLaw(damping=damping)
         if law == "hqp":
             from locoman.control.hqp_law import HqpLaw
 
-            return HqpLaw(self.robot, dt=self.dt, backend=backend)
+            return HqpLaw(self.robot, dt=self.dt, backend=backend, damping=reachable)
         raise UnknownChoice("control law", law, LAWS)
 
     # -- targets ---------------------------------------------------------------------------------
