@@ -13,6 +13,7 @@ from locoman.errors import InvalidInput
 from locoman.outputs import JSON_FORMATS, OutputSet
 from locoman.robots import add_robot_argument
 from locoman.robots.registry import DEFAULT as DEFAULT_ROBOT
+from locoman.simulators import DEFAULT_SIM, SIMS
 
 MAX_TRIALS = 1000
 """The most ``--trials`` a benchmark repeats (and ``--seeds`` of ``scenarios``)."""
@@ -79,9 +80,7 @@ def add_parser(sub: Any) -> None:
         metavar="N",
         help=f"runs side by side in `scenarios`, in [1, {MAX_JOBS}]",
     )
-    p.add_argument(
-        "--sim", choices=("mujoco", "kinematic"), default="mujoco", help="simulator of `scenarios`"
-    )
+    p.add_argument("--sim", choices=SIMS, default=DEFAULT_SIM, help="simulator of `scenarios`")
     p.add_argument("--json", metavar="FILE", help="write the measurements as JSON (.json)")
     add_robot_argument(p)
     add_quiet(p)

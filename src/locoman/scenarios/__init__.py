@@ -39,10 +39,7 @@ from locoman.scenarios.settings import (
 from locoman.scenarios.verdict import Verdict
 from locoman.scenarios.wall import WallScenario
 from locoman.sim.protocol import Simulator
-
-SIMS = ("mujoco", "kinematic")
-DEFAULT_SIM = "mujoco"
-"""The simulator of `run_scenario` and ``locoman run`` when none is named."""
+from locoman.simulators import DEFAULT_SIM, SIMS
 
 SCENARIOS: dict[str, type[Scenario]] = {
     "ball": BallScenario,
