@@ -12,11 +12,6 @@ from locoman.planning import FootstepPlanner
 from locoman.planning.reference_targets import as_arrays, reference_targets
 from locoman.robots import BUILTIN, Robot
 
-KNOWN_FAILURES = {
-    ("g1", "ground ball"): "G1's palm stops 7 cm above a point 0.10 m off the ground (it reaches "
-    "0.13 m): the planner folds the waist to its 0.52 rad limit instead of squatting",
-}
-
 
 @cache
 def _planner(name: str) -> FootstepPlanner:
@@ -27,13 +22,9 @@ CASES = [(name, i) for name in BUILTIN for i in range(6)]
 
 
 @pytest.mark.parametrize(("name", "index"), CASES)
-def test_reference_problem_passes_the_independent_checker(name, index, request):
+def test_reference_problem_passes_the_independent_checker(name, index):
     planner = _planner(name)
     problem = reference_targets(planner.robot)[index]
-    if (name, problem.name) in KNOWN_FAILURES:
-        request.applymarker(
-            pytest.mark.xfail(reason=KNOWN_FAILURES[name, problem.name], strict=True)
-        )
     target, obstacles = as_arrays(problem)
     plan = planner.plan(target, obstacles=obstacles)
     payload = json.loads(json.dumps(plan.to_dict()))

@@ -57,6 +57,24 @@ def test_drafted_half_sitting_stands(drafts, name):
 
 
 @pytest.mark.parametrize("name", BUILTIN)
+def test_drafted_stance_keeps_the_legs_vertical(drafts, name):
+    """The soles stand as far apart as at the neutral configuration (straight legs): the
+    sideways part of each leg's slant is zero, so the ankle's roll range is left whole for the
+    CoM's sway over each foot (G1's stance under its hip pitch joints slanted the legs by 0.09
+    rad of its 0.26 rad ankle roll range)."""
+    robot = Robot(drafts[name].description)
+    neutral = pin.neutral(robot.model)
+    for side in ("left", "right"):
+        leg = robot.description.groups[f"{side}_leg"]
+        for q in (robot.half_sitting(), neutral):
+            pin.forwardKinematics(robot.model, robot.data, q)
+            base = robot.data.oMi[1]  # the third hip joint (below the hip's offsets) over the ankle
+            hip, ankle = (base.actInv(robot.data.oMi[robot.joint_id(j)]) for j in (leg[2], leg[-1]))
+            offset = hip.translation - ankle.translation
+            assert abs(np.arctan2(offset[1], offset[2])) < 0.01, side
+
+
+@pytest.mark.parametrize("name", BUILTIN)
 def test_drafted_sole_touches_the_lowest_collision_points(drafts, name):
     """No collision point of the foot lies below the sole plane; some lie on it, and the
     rectangle sits within the foot's footprint."""

@@ -1,8 +1,8 @@
 """A half-sitting posture found by the hierarchical QP, for a robot without one.
 
-Priorities, highest first: both soles flat on the ground under the first joints of the legs
-(the hips; a wider stance would sway the CoM beyond what the ankles' roll allows), centred
-on the origin; the base upright and facing +x; the CoM above the
+Priorities, highest first: both soles flat on the ground as far apart as at the neutral
+configuration (the legs straight, as URDFs draw them: the leg then stands vertical under the
+hip's roll joint and the ankle's roll starts at zero), centred on the origin; the base upright and facing +x; the CoM above the
 midpoint of the soles; each hip (the first joint of a leg) at `HIP_RATIO` of the leg length
 above the ground, which bends the knees; the joints but the legs' at a rest posture (zero,
 except the arms: elbows bent forward by `ELBOW` and shoulders rolled out by `SHOULDER_ROLL`,
@@ -105,12 +105,10 @@ def solve_half_sitting(robot: Robot) -> dict[str, float]:
     middle = 0.5 * (soles["left"] + soles["right"])
     q[:3] -= middle  # soles on the ground, centred on the origin
     rest[:3] = q[:3]
-    hip_y = {
-        s: robot.data.oMi[robot.joint_id(robot.description.groups[f"{s}_leg"][0])].translation[1]
-        for s in SIDES
-    }
-    centre = 0.5 * (hip_y["left"] + hip_y["right"])
-    targets = {s: pin.SE3(np.eye(3), np.array([0.0, y - centre, 0.0])) for s, y in hip_y.items()}
+    neutral = pin.neutral(model)
+    sole_y = {s: robot.frame_placement(robot.sole_frame(s), neutral).translation[1] for s in SIDES}
+    centre = 0.5 * (sole_y["left"] + sole_y["right"])
+    targets = {s: pin.SE3(np.eye(3), np.array([0.0, y - centre, 0.0])) for s, y in sole_y.items()}
     upper_body = np.setdiff1d(np.arange(6, robot.nv), robot.group_v_indices("legs"))
     hips = [robot.joint_id(robot.description.groups[f"{s}_leg"][0]) for s in SIDES]
     lower = np.concatenate([np.full(6, -MAX_STEP), -np.full(robot.nv - 6, MAX_STEP)])
