@@ -2,12 +2,13 @@
 
 Priorities, highest first: both soles flat on the ground as far apart as at the neutral
 configuration (the legs straight, as URDFs draw them: the leg then stands vertical under the
-hip's roll joint and the ankle's roll starts at zero), centred on the origin; the base upright and facing +x; the CoM above the
-midpoint of the soles; each hip (the first joint of a leg) at `HIP_RATIO` of the leg length
-above the ground, which bends the knees; the joints but the legs' at a rest posture (zero,
-except the arms: elbows bent forward by `ELBOW` and shoulders rolled out by `SHOULDER_ROLL`,
-signs found from how each joint moves the palm). Joint limits are hard bounds. Gauss-Newton on
-these levels, from the knees bent by `KNEE_START` (a straight knee is singular).
+hip's roll joint and the ankle's roll starts at zero), centred on the origin; the base upright
+and facing +x; the CoM above the midpoint of the soles; each hip (the first joint of a leg) at
+`HIP_RATIO` of the leg length above the ground, which bends the knees; the joints but the legs'
+at a rest posture (zero, except the arms: elbows bent forward by `ELBOW` and shoulders rolled
+out by `SHOULDER_ROLL`, signs found from how each joint moves the palm). Joint limits are hard
+bounds. Gauss-Newton on these levels, from the knees bent by `KNEE_START` (a straight knee is
+singular).
 """
 
 from __future__ import annotations
