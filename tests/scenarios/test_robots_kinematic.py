@@ -8,10 +8,12 @@ from locoman.robots import Robot
 from locoman.scenarios import run_scenario
 
 NOT_YET = {
-    "talos": "the multibody ZMP leaves the support polygon by 3 cm at t = 5.4 s, as the last "
-    "step lands and the replanned reach starts (the pattern's ZMP stays inside)",
-    "g1": "the stance ankle rolls to its 0.26 rad limit while the CoM moves over the foot "
-    "(the hip roll joints sit 5 cm outside the soles) and the ZMP jumps out at t = 1.6 s",
+    "talos": "the multibody ZMP leaves the support polygon by 3 cm at t = 5.4 s, at the end of "
+    "the double support after the fifth step (the longest, 0.28 m), as the rear foot lifts "
+    "(the pattern's ZMP stays inside)",
+    "g1": "at t = 1.55 s, in the first swing: the CoM sways 0.10 m toward the stance sole "
+    "(0.12 m out), the pelvis 1.5 times that (the legs are 43 % of the mass) and both legs "
+    "slant to the 0.26 rad ankle roll limit; the joints brake and the ZMP jumps out",
 }
 
 
