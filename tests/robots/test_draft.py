@@ -151,3 +151,13 @@ def test_draft_round_trips_and_builtin_profiles_are_drafts(drafts, name, tmp_pat
         assert builtin.urdf_extra == "robots" and again.urdf_extra is None
     d = drafts[name].description
     assert d.step_limits.dy[0] > d.sole.width
+
+
+@pytest.mark.parametrize("name", BUILTIN)
+def test_the_stance_is_a_step_the_limits_allow(name):
+    """A step back into the half-sitting stance is within the profile's dy range (Talos's
+    drafted lower bound, w + 0.08 L = 0.189 m, was wider than its 0.17 m stance)."""
+    robot = Robot.load(name)
+    left, right = robot.half_sitting_feet()
+    lo, hi = robot.description.step_limits.dy
+    assert lo <= abs(left.y - right.y) <= hi

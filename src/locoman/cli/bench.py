@@ -25,20 +25,23 @@ class Benchmark(NamedTuple):
     """A module with ``run_benchmark(**options) -> dict`` and ``format_table(result) -> str``;
     ``trials``: the keyword of ``run_benchmark`` that ``--trials`` sets (None: it does not
     repeat; one that repeats also takes ``progress``, `locoman.bench.progress.Report`);
-    ``robot``: whether ``run_benchmark`` takes ``robot`` (``--robot``)."""
+    ``robot``: whether ``run_benchmark`` takes ``robot`` (``--robot``); ``sim``: whether it
+    takes ``sim`` (``--sim``)."""
 
     module: str
     trials: str | None
     robot: bool = False
+    sim: bool = False
 
 
 BENCHMARKS = {
+    "balance": Benchmark("locoman.bench.balance", None, robot=True, sim=True),
     "control": Benchmark("locoman.bench.contenders", None),
     "hqp": Benchmark("locoman.bench.hqp", "repeats"),
     "perception": Benchmark("locoman.bench.perception", "trials"),
     "plan": Benchmark("locoman.bench.plan", "repeats", robot=True),
     "replan": Benchmark("locoman.bench.replan", "trials"),
-    "scenarios": Benchmark("locoman.bench.scenarios", None),
+    "scenarios": Benchmark("locoman.bench.scenarios", None, sim=True),
     "walking": Benchmark("locoman.bench.walking", "trials"),
 }
 
@@ -80,7 +83,9 @@ def add_parser(sub: Any) -> None:
         metavar="N",
         help=f"runs side by side in `scenarios`, in [1, {MAX_JOBS}]",
     )
-    p.add_argument("--sim", choices=SIMS, default=DEFAULT_SIM, help="simulator of `scenarios`")
+    p.add_argument(
+        "--sim", choices=SIMS, default=DEFAULT_SIM, help="simulator of `scenarios` and `balance`"
+    )
     p.add_argument("--json", metavar="FILE", help="write the measurements as JSON (.json)")
     add_robot_argument(p)
     add_quiet(p)
@@ -101,7 +106,9 @@ def run(args: argparse.Namespace) -> int:
         options[bench.trials] = args.trials
     if args.what == "scenarios":
         scenarios = None if args.scenario is None else tuple(args.scenario)
-        options |= {"seeds": args.seeds, "jobs": args.jobs, "scenarios": scenarios, "sim": args.sim}
+        options |= {"seeds": args.seeds, "jobs": args.jobs, "scenarios": scenarios}
+    if bench.sim:
+        options["sim"] = args.sim
     if bench.robot:
         from locoman.robots import load_robot
 

@@ -14,8 +14,9 @@ The limbs come from the kinematic tree (`find_limbs`). At the neutral configurat
   frame midway;
 - **half-sitting**: `solve_half_sitting` (knees bent to `HIP_RATIO` of the leg length);
 - **step limits** scaled from the leg length L, the sole width w and the half-sitting stance
-  width s (between the sole centres): dx in [-0.23 L, 0.35 L], dy in [w + 0.08 L, s + 0.15 L],
-  dyaw in [-0.10, 0.45] rad (JVRC-1's limits for its L = 0.85 m, s = 0.19 m);
+  width s (between the sole centres): dx in [-0.23 L, 0.35 L], dy in [min(w + 0.08 L,
+  s cos 0.45), s + 0.15 L] (the largest turn from the stance stays allowed), dyaw in
+  [-0.10, 0.45] rad (JVRC-1's limits for its L = 0.85 m, s = 0.19 m);
 - **walking**: CoM height `WALK_RATIO` of the half-sitting one (knees bent on long steps);
 - **servos**: stiff position servos scaled by the robot's mass over `REFERENCE_MASS`.
 """
@@ -283,11 +284,12 @@ def draft_profile(urdf: str | Path, *, name: str | None = None) -> Draft:
     robot = Robot(dataclasses.replace(robot.description, half_sitting=half_sitting))
     left, right = robot.half_sitting_feet()
     stance = math.hypot(left.x - right.x, left.y - right.y)
-    w = sole.width
+    w, dyaw = sole.width, (-0.10, 0.45)
+    narrowest = min(w + 0.08 * length, stance * math.cos(dyaw[1]))  # turning from the stance
     limits = StepLimits(
         dx=(round(-0.23 * length, 3), round(0.35 * length, 3)),
-        dy=(round(w + 0.08 * length, 3), round(stance + 0.15 * length, 3)),
-        dyaw=(-0.10, 0.45),
+        dy=(round(narrowest, 3), round(stance + 0.15 * length, 3)),
+        dyaw=dyaw,
     )
     com_height = float(robot.com(robot.half_sitting())[2])
     scale = robot.mass / REFERENCE_MASS
