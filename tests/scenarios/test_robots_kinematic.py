@@ -8,9 +8,9 @@ from locoman.robots import Robot
 from locoman.scenarios import run_scenario
 
 NOT_YET = {
-    "talos": "the multibody ZMP leaves the support polygon by 3 cm at t = 5.4 s, at the end of "
-    "the double support after the fifth step (the longest, 0.28 m), as the rear foot lifts "
-    "(the pattern's ZMP stays inside)",
+    "talos": "at t = 5.36 s, in the double support after the fifth step (0.28 m, at its "
+    "limit): the multibody ZMP swings 5 to 10 cm from one tick to the next about the shifting "
+    "reference and leaves the soles by 1.1 cm",
     "g1": "at t = 1.55 s, in the first swing: the CoM sways 0.10 m toward the stance sole "
     "(0.12 m out), the pelvis 1.5 times that (the legs are 43 % of the mass) and both legs "
     "slant to the 0.26 rad ankle roll limit; the joints brake and the ZMP jumps out",
