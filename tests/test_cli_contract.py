@@ -39,6 +39,7 @@ class Row:
     extra: dict = field(default_factory=dict)
 
 
+SPEED = ("--move-speed", "2")
 ROWS = {
     "plan --json into /proc": Row(
         ("plan", "--target", "2", "0", "0.1", "--json", "/proc/x.json"),
@@ -132,6 +133,18 @@ ROWS = {
         ("run", "ball", "--sim", "kinematic", "--move", "0", "0.3", "--move-at", "100"),
         2,
         ("--move-at 100 s is too late", "60 s"),
+    ),
+    "run ball --move-speed beyond the envelope": Row(
+        ("run", "ball", "--sim", "kinematic", "--move", "0", "0.3", "--move-at", "3", *SPEED),
+        2,
+        ("--move-speed must be in [0.1, 1] m/s, got 2",),
+        work=True,  # the move is checked before the simulator starts
+    ),
+    "run ball --move-speed without a move": Row(
+        ("run", "ball", "--sim", "kinematic", "--move-speed", "0.3"),
+        2,
+        ("--move-speed needs a move",),
+        work=True,
     ),
     "10000 stray arguments": Row(
         ("plan", "--target", "1", "0", "0.5", *(str(i) for i in range(1, 10001))),

@@ -64,6 +64,9 @@ def test_the_last_write_of_a_roll_leaves_the_object_at_rest_at_its_end(dx, dy, a
         ((0.0, 0.3, -1.0), "--move-at must be >= 0 s"),
         ((0.0, np.inf, 1.0), "finite numbers"),
         ((0.9, 0.9, 1.0), "too long: at most 1 m"),
+        ((0.0, 0.3, 1.0, 0.05), r"--move-speed must be in \[0.1, 1\] m/s, got 0.05"),
+        ((0.0, 0.3, 1.0, 1.5), r"--move-speed must be in \[0.1, 1\] m/s, got 1.5"),
+        ((0.0, 0.3, 1.0, 0.0), r"--move-speed must be in \[0.1, 1\] m/s, got 0"),
     ],
 )
 def test_a_bad_move_is_refused(args, message):

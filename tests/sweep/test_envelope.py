@@ -11,7 +11,7 @@ import pytest
 from locoman.errors import UnknownChoice
 from locoman.scenarios import ObjectMove, StepDrift, make_scenario
 from locoman.scenarios.balloon import MAX_SCENARIO_WIND
-from locoman.scenarios.disturbances import MAX_DRIFT, MAX_MOVE
+from locoman.scenarios.disturbances import MAX_DRIFT, MAX_MOVE, MOVE_SPEEDS
 from locoman.sweep.envelope import MOVE_LATEST, WIND_LATEST, draw
 
 
@@ -24,7 +24,7 @@ def test_the_draws_are_reproducible_and_a_longer_sweep_extends_a_shorter_one():
         draw("kite", 0, 0)
 
 
-def test_ball_rolls_go_every_way_up_to_the_maximum_at_any_time():
+def test_ball_rolls_go_every_way_up_to_the_maximum_at_any_time_and_speed():
     configs = [draw("ball", 0, i) for i in range(400)]
     moves = [c for c in configs if "move" in c]
     assert 0.65 < len(moves) / len(configs) < 0.85  # three in four roll
@@ -34,9 +34,13 @@ def test_ball_rolls_go_every_way_up_to_the_maximum_at_any_time():
     assert lengths.max() <= MAX_MOVE and lengths.max() > 0.95 * MAX_MOVE
     assert np.histogram(headings, bins=8, range=(-math.pi, math.pi))[0].min() > 10
     assert starts.min() >= 0 and starts.max() <= MOVE_LATEST and starts.max() > 13
+    speeds = np.array([c["move_speed"] for c in moves])
+    low, high = MOVE_SPEEDS
+    assert speeds.min() >= low and speeds.max() <= high
+    assert np.histogram(speeds, bins=6, range=MOVE_SPEEDS)[0].min() > 20  # the whole range
     for c in configs[:50]:  # everything drawn is accepted where a run takes it
         if "move" in c:
-            ObjectMove(c["move"][0], c["move"][1], c["move_at"])
+            ObjectMove(c["move"][0], c["move"][1], c["move_at"], c["move_speed"])
         StepDrift(c["drift"])
         assert 0.0 <= c["drift"] <= MAX_DRIFT
         make_scenario("ball", placement=c["placement"])

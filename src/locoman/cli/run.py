@@ -31,7 +31,12 @@ def _arguments(p: argparse.ArgumentParser) -> None:
     from locoman.control.controller import LAWS
     from locoman.robots import add_robot_argument
     from locoman.scenarios import DEFAULT_SIM, PERCEPTIONS, REPLANS, SCENARIOS, SIMS
-    from locoman.scenarios.disturbances import MAX_DRIFT, MAX_MOVE
+    from locoman.scenarios.disturbances import (
+        DEFAULT_MOVE_SPEED,
+        MAX_DRIFT,
+        MAX_MOVE,
+        MOVE_SPEEDS,
+    )
     from locoman.scenarios.settings import ControlSettings
 
     names = sorted(SCENARIOS)
@@ -71,6 +76,13 @@ def _arguments(p: argparse.ArgumentParser) -> None:
         metavar="T",
         help=f"when the object starts rolling [s], in [0, {max_time:g}); a move after the run "
         "has ended is refused (exit 2, no file written)",
+    )
+    p.add_argument(
+        "--move-speed",
+        type=finite,
+        metavar="V",
+        help=f"the roll's speed [m/s], in [{MOVE_SPEEDS[0]:g}, {MOVE_SPEEDS[1]:g}] (default "
+        f"{DEFAULT_MOVE_SPEED:g}; with --move)",
     )
     p.add_argument(
         "--drift",
@@ -138,6 +150,7 @@ def run(args: argparse.Namespace) -> int:
             target=args.target,
             move=args.move,
             move_at=args.move_at,
+            move_speed=args.move_speed,
             drift=args.drift,
             settings=settings,
             robot=robot,

@@ -23,7 +23,7 @@ from locoman.planning.replanner import STRATEGIES as REPLANS
 from locoman.robots import Robot
 from locoman.scenarios.ball import BallScenario
 from locoman.scenarios.balloon import BalloonScenario
-from locoman.scenarios.disturbances import ObjectMove, StepDrift
+from locoman.scenarios.disturbances import DEFAULT_MOVE_SPEED, ObjectMove, StepDrift
 from locoman.scenarios.door import DoorScenario
 from locoman.scenarios.loop import ControlLoop, Observer, Tick
 from locoman.scenarios.result import Replan, RunResult, Trace
@@ -100,6 +100,7 @@ def run_scenario(
     target: Sequence[float] | np.ndarray | None = None,
     move: Sequence[float] | None = None,
     move_at: float | None = None,
+    move_speed: float | None = None,
     drift: float = 0.0,
     settings: RunSettings | None = None,
     robot: Robot | None = None,
@@ -118,7 +119,8 @@ def run_scenario(
         seed: seed of the perception noise and of the landing drift.
         target: the object's position, e.g. the ball's centre [m] (the scenario's default when
             None).
-        move: (dx, dy) [m]: the object rolls that far during the walk, from ``move_at`` [s].
+        move: (dx, dy) [m]: the object rolls that far, from ``move_at`` [s] (during the walk
+            or the reach), at ``move_speed`` [m/s] (`MOVE_SPEEDS`; 0.5 when None).
         drift: each step lands off its footprint by a seeded error up to ``drift`` [m, rad].
         settings: how to run (`RunSettings()` when None).
         robot: the robot (JVRC-1 when None).
@@ -142,7 +144,10 @@ def run_scenario(
     if move is not None and move_at is not None:
         if len(move) != 2:
             raise InvalidInput(f"--move needs 2 numbers (DX DY) [m], got {len(move)}")
-        object_move = ObjectMove(float(move[0]), float(move[1]), float(move_at))
+        speed = DEFAULT_MOVE_SPEED if move_speed is None else float(move_speed)
+        object_move = ObjectMove(float(move[0]), float(move[1]), float(move_at), speed)
+    elif move_speed is not None:
+        raise InvalidInput("--move-speed needs a move (--move DX DY --move-at T)")
     step_drift = StepDrift(drift, seed=seed)  # validates drift
     scenario = make_scenario(name, target=target, placement=placement, wind=wind)
     robot = Robot() if robot is None else robot

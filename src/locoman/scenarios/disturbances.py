@@ -1,8 +1,8 @@
 """Scripted disturbances of a run: the target object moved during the walk, landing drift.
 
 `ObjectMove`: from time ``at`` the object rolls in a straight line by ``(dx, dy)`` at a constant
-``speed``, then stays (``locoman run ball --move DX DY --move-at T``); at most ``MAX_MOVE`` (the
-paper's goal changes reach 0.5 m).
+``speed``, then stays (``locoman run ball --move DX DY --move-at T --move-speed V``); at most
+``MAX_MOVE`` (the paper's goal changes reach 0.5 m), at a speed in ``MOVE_SPEEDS``.
 
 `StepDrift`: each step lands away from its planned footprint by a seeded random error, uniform
 in [-scale, scale] in x [m], y [m] and yaw [rad] (``--drift S``). The error is given to the
@@ -24,9 +24,10 @@ from locoman.walking import Footstep
 
 MAX_MOVE = 1.0
 """[m] the longest roll of an `ObjectMove`."""
-MAX_DRIFT = 0.05
-"""[m and rad] the largest landing error of a `StepDrift`."""
-
+MOVE_SPEEDS = (0.1, 1.0)
+"""[m/s] the range of an `ObjectMove`'s roll speed (a slow push to a kick)."""
+DEFAULT_MOVE_SPEED = 0.5
+"""[m/s] the roll speed when none is given."""
 MAX_DRIFT = 0.05
 """[m and rad] the largest landing error of a `StepDrift`."""
 
@@ -38,7 +39,7 @@ class ObjectMove:
     dx: float
     dy: float
     at: float
-    speed: float = 0.5
+    speed: float = DEFAULT_MOVE_SPEED
 
     def __post_init__(self) -> None:
         values = (self.dx, self.dy, self.at, self.speed)
@@ -46,8 +47,11 @@ class ObjectMove:
             raise InvalidInput(f"a move needs finite numbers, got {values}")
         if self.at < 0:
             raise InvalidInput(f"--move-at must be >= 0 s, got {self.at:g}")
-        if self.speed <= 0:
-            raise InvalidInput(f"the roll speed must be > 0 m/s, got {self.speed:g}")
+        low, high = MOVE_SPEEDS
+        if not low <= self.speed <= high:
+            raise InvalidInput(
+                f"--move-speed must be in [{low:g}, {high:g}] m/s, got {self.speed:g}"
+            )
         if math.hypot(self.dx, self.dy) > MAX_MOVE:
             raise InvalidInput(
                 f"--move of {math.hypot(self.dx, self.dy):g} m is too long: at most {MAX_MOVE:g} m"

@@ -7,7 +7,7 @@ noise and landing drift), ``drift`` [m and rad], and per scenario:
 
 - ball: ``move`` (dx, dy) [m] and ``move_at`` [s]: three runs in four roll, in any direction,
   up to `MAX_MOVE` (1 m) long, starting any time in [0, `MOVE_LATEST`] s (during the walk or
-  the reach); at the roll speed of `ObjectMove` (0.5 m/s);
+  the reach), at ``move_speed`` uniform in `MOVE_SPEEDS` (0.1 to 1 m/s);
 - balloon: ``wind``: still air, one gust (and its end), or several changes, each at most
   `MAX_SCENARIO_WIND` [m/s] in any horizontal direction, changing within the first
   `WIND_LATEST` seconds.
@@ -26,7 +26,7 @@ import numpy as np
 
 from locoman.errors import UnknownChoice
 from locoman.scenarios.balloon import MAX_SCENARIO_WIND
-from locoman.scenarios.disturbances import MAX_DRIFT, MAX_MOVE
+from locoman.scenarios.disturbances import MAX_DRIFT, MAX_MOVE, MOVE_SPEEDS
 
 MOVE_LATEST = 14.0
 """[s] the latest start of the ball's roll a sweep draws (the reach ends by about 13 s)."""
@@ -52,7 +52,8 @@ def draw(scenario: str, seed: int, index: int) -> Config:
 
 
 def _ball(rng: np.random.Generator) -> Config:
-    """A roll in three runs of four: any direction, up to `MAX_MOVE`, from 0 to `MOVE_LATEST`."""
+    """A roll in three runs of four: any direction, up to `MAX_MOVE`, from 0 to `MOVE_LATEST`,
+    at a speed in `MOVE_SPEEDS`."""
     if rng.uniform() < 0.25:
         return {}
     heading, length = rng.uniform(-math.pi, math.pi), rng.uniform(0.0, MAX_MOVE)
@@ -62,6 +63,7 @@ def _ball(rng: np.random.Generator) -> Config:
             _round(length * math.sin(heading), down=True),
         ],
         "move_at": _round(rng.uniform(0.0, MOVE_LATEST)),
+        "move_speed": _round(rng.uniform(*MOVE_SPEEDS), down=True),
     }
 
 
