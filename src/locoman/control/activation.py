@@ -101,6 +101,12 @@ class HandActivation:
         self.event = None
         self.ramp = Ramp(0.0, duration=self.ramp.duration)
 
+    def release(self, t: float) -> None:
+        """Ramp the hand task out from time ``t`` [s]; it enters again (a new event) once
+        armed with the posture error below the threshold."""
+        self.event = None
+        self.ramp.set(0.0, t)
+
     def update(self, t: float, *, posture_error: float, armed: bool) -> float:
         """The hand task's activation in [0, 1] at time ``t`` [s]; it switches on the first time
         the hand is ``armed`` (has a target) with ``posture_error`` below the threshold."""

@@ -193,6 +193,12 @@ class WholeBodyController:
         self.hand.set_target(point, orientation=orientation)
         self._hand_armed = True
 
+    def release_hand(self) -> None:
+        """Disarm the hand task: it ramps out of the stack (a walk after a reach) and enters
+        again once a new target arms it (`set_hand_target`)."""
+        self._hand_armed = False
+        self.activation.release(self.time)
+
     def set_gaze_target(self, point: np.ndarray | None) -> None:
         """Point to keep near the image centre, in the world [m]: ramps the gaze task in; None
         takes it out at once (do it while the tasks below it move slowly: the freedom it leaves
@@ -259,7 +265,7 @@ class WholeBodyController:
         self._hand.activation = self.activation.update(
             t, posture_error=_norm(self._posture.error), armed=self._hand_armed
         )
-        self._hand.enabled = self.activation.event is not None
+        self._hand.enabled = self.activation.event is not None or self._hand.activation > 0.0
         rows = [level.rows(state, v_prev) for level in self.levels[:-1]]
         v = self.law.solve([*rows, posture], q)
         self._v = v

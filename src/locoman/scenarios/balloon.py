@@ -86,6 +86,7 @@ class BalloonScenario(Scenario):
     options = ("wind",)
     ends_when_settled = False
     hand_hides_target = False
+    plans_from_stance = False
 
     def __init__(
         self,

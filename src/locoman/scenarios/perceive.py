@@ -69,6 +69,7 @@ class Perception:
         rate: float = 10.0,
         seed: int = 0,
     ):
+        self.name = name
         self.simulator = simulator
         self.target_object = target_object
         self.radius = radius

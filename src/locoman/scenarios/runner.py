@@ -9,8 +9,9 @@
 3. Plan footsteps and the final posture for the goal's grasp point (Algorithm 1,
    `FootstepPlanner`); the initial plan is the first entry of ``replans``.
 4. Phases on one `ControlLoop` (`locoman.scenarios.phases`): the walk, replanning online
-   (`WalkPhase`), then the reach (`ReachPhase`), the scenario's watch judged after every
-   period of both (`Watch`: a caught balloon); then the hand closes (one hand only) and the
+   (`WalkPhase`), then the reach (`ReachPhase`), again from the stance when the goal leaves
+   its reach (`Approach`), the scenario's watch judged after every period (`Watch`: a caught
+   balloon); then the hand closes (one hand only) and the
    scenario's phase after the grasp, if any, runs on the same loop (`Scenario.after_grasp`:
    the door's pull).
 5. The result, measured in the simulated world (`RunResult`).
@@ -39,13 +40,12 @@ import numpy as np
 from locoman.control.controller import WholeBodyController
 from locoman.control.standing import standing_configuration
 from locoman.errors import InvalidInput
-from locoman.planning import Footstep, FootstepPlanner, Replanner
+from locoman.planning import Footstep, FootstepPlanner
 from locoman.robots import SIDES, Robot
 from locoman.scenarios.disturbances import ObjectMove, StepDrift
 from locoman.scenarios.loop import AfterGrasp, ControlLoop, Observer
 from locoman.scenarios.perceive import Perception
-from locoman.scenarios.phases.reach import ReachPhase
-from locoman.scenarios.phases.walk import WalkPhase
+from locoman.scenarios.phases.approach import Approach
 from locoman.scenarios.phases.watch import Watch
 from locoman.scenarios.recorder import Recorder
 from locoman.scenarios.result import Replan, RunResult
@@ -77,7 +77,7 @@ def run(
         replan: the replanning strategy (`locoman.planning.replanner.STRATEGIES`).
         settings: how to run (`RunSettings()` when None).
         seed: seed of the perception noise and of the landing drift.
-        move: the target object's scripted roll during the walk, if any.
+        move: the target object's scripted roll, if any.
         drift: scale of the landing errors [m, rad] (`StepDrift`).
         observers: called after every control period (`Observer`: a video, a progress bar).
     """
@@ -130,15 +130,19 @@ def run(
     )
     loop.replans.append(initial)
     loop.watches.append(Watch(scenario, simulator))
-    replanner = Replanner(planner, plan, strategy=replan, locked=min(1, plan.steps))
-    walk = WalkPhase(loop, sensing, replanner, settings=settings, drift=StepDrift(drift, seed=seed))
+    approach = Approach(
+        loop,
+        sensing,
+        planner,
+        plan,
+        settings=settings,
+        strategy=replan,
+        drift=StepDrift(drift, seed=seed),
+        standing=q0,
+    )
     loop_start = time.perf_counter()
-    verdict = loop.run(walk)
-    reach = None
-    if walk.done:
-        sample, footprints = walk.generator.sample(), walk.generator.footprints
-        reach = ReachPhase(loop, sensing, walk.plan, sample, footprints)
-        verdict = loop.run(reach)
+    verdict = loop.run(approach)
+    reach = approach.reach
     loop_time = time.perf_counter() - loop_start
     loop.watches.clear()
     task_error, grasp_point = _task_error(scenario, simulator, recorder)

@@ -33,6 +33,10 @@ class Scenario(ABC):
             a `watch` verdict, a fall or the time limit).
         hand_hides_target: the palm near the grasp point hides the object from the cameras
             (`PerceptionSettings.occluded`).
+        plans_from_stance: the robot stands up and plans again from its stance when the goal
+            leaves the reach or the walk ends off its final posture's stance (`Approach`);
+            False: the reach goes on from whatever stance (the balloon comes down onto the
+            hands, and a new stance would be too late).
     """
 
     name: str
@@ -43,6 +47,7 @@ class Scenario(ABC):
     options: tuple[str, ...] = ()
     ends_when_settled: bool = True
     hand_hides_target: bool = True
+    plans_from_stance: bool = True
 
     @classmethod
     @abstractmethod

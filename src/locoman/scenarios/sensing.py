@@ -4,8 +4,11 @@ moved enough to replan.
 At each perception update the scene's scripted move (`ObjectMove`) has put the object where it
 is; the estimate becomes the new `Goal` if the scene leaves the object in sight of the cameras
 (`Scenario.visible`) and the hand does not hide it (`Scenario.hand_hides_target`: the palm of
-the controller's configuration within ``occluded`` of the grasp point); the `ReplanTrigger`
-says whether its grasp point moved enough to replan.
+the controller's configuration within ``occluded`` of the estimate's grasp point, for a
+perception that models the cameras; ``ideal`` perception is the ground truth, never hidden);
+the `ReplanTrigger` says whether its grasp point moved enough to replan. The occlusion is
+judged at the estimate, not at the latest goal: a ball that rolls away from the hand comes out
+from under it (judged at the latest goal, the goal stayed frozen where the ball had been).
 """
 
 from __future__ import annotations
@@ -106,15 +109,23 @@ class Sensing:
         if estimate is None:
             return None
         palm = self.recorder.palm(q_ref, scenario.hand)
-        near = float(np.linalg.norm(palm - self.goal.grasp_point)) < self.occluded
-        hidden = scenario.hand_hides_target and near
         eye = None if estimate.position is None else self.perception.eye()
         seen = None if eye is None else self._sighted(estimate, eye)
-        if seen is None or hidden or eye is None:
+        if seen is None or eye is None:
             return Sighting(False, False, palm)
-        self.latest = self._make(seen, eye)
-        moved = self.trigger.update(t, self.latest.grasp_point, estimate.covariance)
+        goal = self._make(seen, eye)
+        if self._hidden(palm, goal):
+            return Sighting(False, False, palm)
+        self.latest = goal
+        moved = self.trigger.update(t, goal.grasp_point, estimate.covariance)
         return Sighting(True, moved, palm)
+
+    def _hidden(self, palm: np.ndarray, goal: Goal) -> bool:
+        """Whether the palm at ``palm`` (3,) [m] hides the object estimated as ``goal`` from
+        cameras (see the module)."""
+        if not self.scenario.hand_hides_target or self.perception.name == "ideal":
+            return False
+        return float(np.linalg.norm(palm - goal.grasp_point)) < self.occluded
 
     def _sighted(self, estimate: Estimate | None, eye: np.ndarray) -> np.ndarray | None:
         """The estimated position [m] if there is one and the scene leaves the object in

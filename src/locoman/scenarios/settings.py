@@ -49,6 +49,12 @@ class ControlSettings:
         timing: step timing (None: the profile's single and double support times).
         reach_duration: time of the CoM transfer to the final posture's CoM [s].
         posture_threshold: posture error below which the hand task enters [rad].
+        reach_follow: the hand follows a goal up to this far from the grasp point the
+            reach's final posture was planned for [m]; once the goal is farther (on two
+            updates in a row), the robot stands up and plans again from its stance.
+        stance_tolerance: a walk that ends with the soles of its plan's final posture farther
+            than this from the feet [m, and rad in heading] is planned again from the stance
+            before the reach (`Approach`).
         limit_margin: the planner's final postures, the posture reference, keep this far
             inside the joint limits [rad] (`FootstepPlanner` ``joint_margin``).
         stabilize: the `WalkingStabilizer` on the references whenever the simulator measures
@@ -65,6 +71,8 @@ class ControlSettings:
     timing: StepTiming | None = None
     reach_duration: float = 3.0
     posture_threshold: float = 0.05
+    reach_follow: float = 0.05
+    stance_tolerance: float = 0.01
     limit_margin: float = 0.05
     stabilize: bool = True
     stop_error: float = 0.001
@@ -85,9 +93,10 @@ class PerceptionSettings:
 
     Attributes:
         rate: perception updates per second of simulated time [Hz].
-        occluded: once the palm is this close to the grasp point [m], the hand hides the
-            object from the cameras (seen in MuJoCo: the estimate sinks by 2 to 4 cm as the
-            palm covers the top of the ball): perception no longer moves the goal.
+        occluded: with the palm this close to an estimate's grasp point [m], the hand hides
+            the object from the cameras (seen in MuJoCo: the estimate sinks by 2 to 4 cm as the
+            palm covers the top of the ball): that estimate does not move the goal (not for
+            ``ideal`` perception, the ground truth).
     """
 
     rate: float = 10.0

@@ -11,6 +11,13 @@ the latest goal's grasp point, less the offset of the measured palm from the con
 the servos leave off: none in the kinematic simulator). Done when the CoM has arrived, the hand
 task is in and its error below ``stop_error`` and the robot has stopped (unless the scenario
 ends itself: `Scenario.ends_when_settled`); or at a fall, a watch's verdict or the time limit.
+
+The final posture is the plan's for one grasp point: the hand follows a goal that moves up to
+``reach_follow`` from it. Once the CoM has arrived and the goal is farther on two updates in a
+row (one is not enough: noise), the phase ends with ``left`` set: the object has left the
+stance's reach, the run stands up and plans again from the stance (`Approach`; not for a
+scenario without `Scenario.plans_from_stance`: the hands follow). Before, the
+hand chased a ball rolling away from a stance that takes no step, and the robot fell over it.
 """
 
 from __future__ import annotations
@@ -41,6 +48,7 @@ class ReachPhase:
         final: the plan walked, whose final posture and CoM the reach goes to.
         start: the walk's last reference (the transfer starts from it, at the loop's time).
         footprints: the footprints the walk ended on (for the observers).
+        planned_for: (3,) the grasp point ``final`` was planned for [m].
     """
 
     def __init__(
@@ -50,6 +58,7 @@ class ReachPhase:
         final: Plan,
         start: WalkSample,
         footprints: Sequence[Footstep],
+        planned_for: np.ndarray,
     ):
         self.loop = loop
         self.sensing = sensing
@@ -69,6 +78,9 @@ class ReachPhase:
         ctl.regulate_momentum(False)  # the reach is slow
         loop.stabilizer.release(loop.t, settings.reach_duration)  # it stabilizes the walk
         self.armed = False
+        self.left = False  # the goal left the stance's reach: stand up and plan again
+        self.planned_for = np.array(planned_for, dtype=float)
+        self.away = 0  # consecutive updates with the goal beyond `reach_follow`
 
     def held(self) -> Reference:
         """The reference the reach holds at its end (feet, CoM, waist)."""
@@ -80,12 +92,18 @@ class ReachPhase:
         loop, ctl, scenario = self.loop, self.loop.controller, self.sensing.scenario
         sighting = self.sensing.update(t, loop.q_ref)
         goal = self.sensing.goal
+        sample = self.transfer.sample(t)
+        arrived = sample.t >= self.transfer.end_time
+        if sighting is not None and sighting.new_goal:
+            far = float(np.linalg.norm(goal.grasp_point - self.planned_for))
+            self.away = self.away + 1 if far > loop.settings.reach_follow else 0
+        if arrived and self.away >= 2 and scenario.plans_from_stance:
+            self.left = True
+            return Verdict("")
         if sighting is not None and self.armed:  # the goal, less what the servos leave off
             palm = loop.recorder.palm(loop.simulator.q_measured(), scenario.hand)
             target = goal.grasp_point - (palm - sighting.palm)
             ctl.set_hand_target(target, orientation=scenario.orientation)
-        sample = self.transfer.sample(t)
-        arrived = sample.t >= self.transfer.end_time
         if arrived and not self.armed:
             ctl.set_hand_target(goal.grasp_point, orientation=scenario.orientation)
             self.armed = True

@@ -7,10 +7,14 @@ replanner at the sole's pose in the controller's configuration and asks for a re
 `ReplanTrigger` asks for one when the goal's grasp point has moved enough; a new plan reaches
 the pattern generator once its compute time has passed in simulated time. The phase is done
 when the generator has walked every step (before that period: the reach takes it), or at a
-fall, a watch's verdict or the time limit.
+fall, a watch's verdict or the time limit. A walk may start later than the run (after a reach
+whose goal left, `StandPhase`): its generator's clock starts at 0, its samples are shifted to
+the loop's time.
 """
 
 from __future__ import annotations
+
+from dataclasses import replace
 
 from locoman.planning import Plan, Replanner
 from locoman.scenarios.disturbances import StepDrift
@@ -20,7 +24,7 @@ from locoman.scenarios.phases.base import out_of_time
 from locoman.scenarios.sensing import Sensing
 from locoman.scenarios.settings import RunSettings
 from locoman.scenarios.verdict import Verdict
-from locoman.walking import PatternGenerator
+from locoman.walking import PatternGenerator, WalkSample
 
 
 class WalkPhase:
@@ -63,6 +67,7 @@ class WalkPhase:
             records=loop.replans,
         )
         self.done = False  # every step walked: the reach follows
+        self.t0 = loop.t  # the loop's time at the generator's 0 [s]
         loop.controller.set_posture(loop.q_ref)  # walk with the upper body as it stands
         loop.controller.set_gaze_target(sensing.goal.gaze_point)
 
@@ -70,6 +75,11 @@ class WalkPhase:
     def plan(self) -> Plan:
         """The plan walked (the latest one the generator got, re-rooted at every landing)."""
         return self.online.plan
+
+    def sample(self) -> WalkSample:
+        """The generator's current sample, at the loop's time."""
+        sample = self.generator.sample()
+        return replace(sample, t=sample.t + self.t0)
 
     def tick(self, t: float) -> Verdict | None:
         """Perceive, replan when asked and due, and walk one period at ``t`` [s]."""
@@ -84,9 +94,7 @@ class WalkPhase:
         if generator.finished:
             self.done = True
             return Verdict("")
-        reference = Reference(
-            generator.sample(), footprints=generator.footprints, generator=generator
-        )
+        reference = Reference(self.sample(), footprints=generator.footprints, generator=generator)
         tick = loop.tick(reference)
         landing = tick.landing
         if landing is not None:

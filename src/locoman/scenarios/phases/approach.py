@@ -1,0 +1,147 @@
+"""The approach: walk to the goal (`WalkPhase`) and reach it (`ReachPhase`), and again from the
+stance whenever the goal leaves the stance's reach during the reach.
+
+When the reach ends with ``left`` (the object moved beyond ``reach_follow`` of the grasp point
+its final posture was planned for), or the walk ends on a stance its plan's final posture does
+not stand on (its soles more than ``stance_tolerance`` off the feet: the last landings' drift
+was never replanned, as a replan due after the walk's end is dropped; the reach then bent the
+legs toward a posture for other feet, and the robot fell), the robot stands up (`StandPhase`),
+plans afresh from its
+stance for the latest goal (`FootstepPlanner.plan` from the controller's configuration: the
+plan may have no step, a new posture only), holds the standing posture for the plan's compute
+time (in simulated time, as a replan during the walk), then walks it and reaches again. A goal
+that no plan from the stance reaches ends the run. Not for a scenario without
+`Scenario.plans_from_stance` (the balloon).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from locoman.planning import FootstepPlanner, Plan, Replanner
+from locoman.robots import SIDES
+from locoman.scenarios.disturbances import StepDrift
+from locoman.scenarios.loop import ControlLoop, Reference
+from locoman.scenarios.phases.reach import ReachPhase
+from locoman.scenarios.phases.stand import StandPhase
+from locoman.scenarios.phases.walk import WalkPhase
+from locoman.scenarios.result import Replan
+from locoman.scenarios.sensing import Sensing
+from locoman.scenarios.settings import RunSettings
+from locoman.scenarios.verdict import Verdict
+
+
+class Approach:
+    """Walk ``plan`` and reach, on ``loop``, again from the stance as needed (see the module).
+
+    Args:
+        loop: the run's control loop.
+        sensing: the target's estimate and the latest goal.
+        planner: the planner of ``plan`` (it plans from the stance).
+        plan: the initial plan.
+        settings: the run's settings.
+        strategy: the replanning strategy (`Replanner`).
+        drift: the landing errors of the steps (`StepDrift`).
+        standing: (nq,) the standing configuration (the posture of a stand-up).
+    """
+
+    def __init__(
+        self,
+        loop: ControlLoop,
+        sensing: Sensing,
+        planner: FootstepPlanner,
+        plan: Plan,
+        *,
+        settings: RunSettings,
+        strategy: str,
+        drift: StepDrift,
+        standing: np.ndarray,
+    ):
+        self.loop = loop
+        self.sensing = sensing
+        self.planner = planner
+        self.settings = settings
+        self.strategy = strategy
+        self.drift = drift
+        self.standing = standing
+        self.phase: WalkPhase | ReachPhase | StandPhase = self._walk(plan)
+        self.reach: ReachPhase | None = None  # the reach under way, if any
+        self.planned: Plan | None = None  # a plan from the stance, while its time passes
+
+    def tick(self, t: float) -> Verdict | None:
+        """One period of the current phase at ``t`` [s], or the move to the next one."""
+        phase = self.phase
+        verdict = phase.tick(t)
+        if verdict is None or verdict.reason:
+            return verdict
+        loop, sensing = self.loop, self.sensing
+        if isinstance(phase, WalkPhase):
+            generator = phase.generator
+            off = self.stance_error(phase.plan) > loop.settings.stance_tolerance
+            if off and sensing.scenario.plans_from_stance:
+                held = Reference(phase.sample(), footprints=generator.footprints)
+                why = "stance off the final posture"
+                self.phase = StandPhase(
+                    loop, sensing, held, self.standing, reason=why, restart=False
+                )
+                return None
+            self.reach = ReachPhase(
+                loop, sensing, phase.plan, phase.sample(), generator.footprints, phase.online.target
+            )
+            self.phase = self.reach
+        elif isinstance(phase, ReachPhase):
+            if not phase.left:
+                return verdict
+            held, why = phase.held(), "goal left the reach"
+            self.phase = StandPhase(loop, sensing, held, self.standing, reason=why, restart=True)
+            self.reach = None
+        elif self.planned is None:  # stood up: plan from the stance, then hold for its time
+            goal = sensing.goal
+            scenario = sensing.scenario
+            plan = self.planner.plan(
+                goal.grasp_point,
+                hand=scenario.hand,
+                orientation=scenario.orientation,
+                obstacles=goal.ground,
+                q_start=loop.q_ref,
+            )
+            due = t + plan.timing_ms / 1000.0
+            reason, detail = phase.reason, "" if plan.reached else plan.reason
+            loop.replans.append(
+                Replan(
+                    t,
+                    plan.timing_ms,
+                    reason,
+                    accepted=plan.reached,
+                    steps=plan.steps if plan.reached else None,
+                    applied_at=due if plan.reached else None,
+                    detail=detail,
+                )
+            )
+            if not plan.reached:
+                return Verdict(f"no plan from the stance at t = {t:.2f} s: {plan.reason}")
+            self.planned = plan
+            phase.hold_until = due
+        else:
+            sensing.trigger.reset(t, self.planned.target)
+            self.phase, self.planned = self._walk(self.planned), None
+        return None
+
+    def stance_error(self, plan: Plan) -> float:
+        """How far [m, rad] the soles of ``plan``'s final posture are from the feet of the
+        controller's configuration: the largest of their distances and heading differences."""
+        recorder, q = self.loop.recorder, self.loop.q_ref
+        worst = 0.0
+        for side in SIDES:
+            a, b = recorder.sole_pose(plan.final_q, side), recorder.sole_pose(q, side)
+            turn = abs(math.remainder(a.yaw - b.yaw, math.tau))
+            worst = max(worst, math.hypot(a.x - b.x, a.y - b.y), turn)
+        return worst
+
+    def _walk(self, plan: Plan) -> WalkPhase:
+        replanner = Replanner(self.planner, plan, strategy=self.strategy, locked=min(1, plan.steps))
+        return WalkPhase(
+            self.loop, self.sensing, replanner, settings=self.settings, drift=self.drift
+        )

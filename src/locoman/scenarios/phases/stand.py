@@ -1,0 +1,87 @@
+"""Standing up before a plan from the stance: from a reach whose goal left the stance's reach
+(`ReachPhase.left`), or from a walk that ended on a stance its final posture was not planned
+for (`Approach`).
+
+The feet stay; the CoM moves back over the midpoint of the feet at the walking height and the
+waist upright with the feet's mean heading (`ReachTransfer`, from the reach's CoM at rest),
+where a pattern generator starts a walk; the hand task ramps out, the posture task turns to the
+standing posture, the gaze comes back on the latest goal and the angular momentum is regulated
+again (the walk's tasks); after a reach the stabilizer starts afresh (the reach released it;
+after a walk it goes on). Perception goes
+on (the object's scripted move too). Done when the CoM has arrived and ``hold_until`` has
+passed (the standing reference is held meanwhile: while a plan is computed); or at a fall, a
+watch's verdict or the time limit.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+
+from locoman.control.reach_transfer import ReachTransfer
+from locoman.geometry import yaw_rotation
+from locoman.scenarios.loop import ControlLoop, Reference
+from locoman.scenarios.phases.base import out_of_time
+from locoman.scenarios.sensing import Sensing
+from locoman.scenarios.verdict import Verdict
+
+
+class StandPhase:
+    """Stand up from the reach holding ``held`` (see the module).
+
+    Args:
+        loop: the run's control loop.
+        sensing: the target's estimate and the latest goal.
+        held: the reach's reference where it stopped (its CoM at rest, its waist).
+        posture: (nq,) the standing configuration whose upper body the posture task takes.
+        reason: why the robot stands up (the replan's reason).
+        restart: start the stabilizer afresh (it was released for a reach).
+    """
+
+    def __init__(
+        self,
+        loop: ControlLoop,
+        sensing: Sensing,
+        held: Reference,
+        posture: np.ndarray,
+        *,
+        reason: str,
+        restart: bool,
+    ):
+        self.loop = loop
+        self.reason = reason
+        self.sensing = sensing
+        self.footprints = held.footprints
+        settings, ctl = loop.settings, loop.controller
+        end = held.sample
+        feet = (end.left, end.right)
+        middle = np.mean([f.position for f in feet], axis=0)
+        heading = float(np.mean([f.yaw for f in feet]))
+        waist = held.waist[0] if held.waist is not None else yaw_rotation(heading)
+        self.transfer = ReachTransfer(
+            replace(end, t=loop.t),
+            waist_start=waist,
+            com=np.array([middle[0], middle[1], settings.zc]),
+            waist=yaw_rotation(heading),
+            duration=settings.reach_duration,
+        )
+        ctl.release_hand()
+        ctl.set_posture(posture)
+        ctl.set_gaze_target(sensing.goal.gaze_point)
+        ctl.regulate_momentum(True)
+        if restart:
+            loop.restart_stabilizer()
+        self.hold_until = 0.0  # [s] hold the standing reference until then
+
+    def tick(self, t: float) -> Verdict | None:
+        """Perceive and track the transfer one period at ``t`` [s]."""
+        loop = self.loop
+        sighting = self.sensing.update(t, loop.q_ref)
+        if sighting is not None and sighting.new_goal:
+            loop.controller.set_gaze_target(self.sensing.goal.gaze_point)
+        if t >= max(self.transfer.end_time, self.hold_until) - 1e-9:
+            return Verdict("")
+        reference = Reference(self.transfer.sample(t), self.transfer.waist(t), self.footprints)
+        tick = loop.tick(reference)
+        return tick.verdict or out_of_time(loop)
