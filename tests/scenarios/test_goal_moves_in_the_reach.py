@@ -109,3 +109,15 @@ def test_a_ball_rolling_out_of_reach_during_the_reach_is_reached_from_a_new_stan
     assert not result.fell
     np.testing.assert_allclose(result.grasp_point, [2.0 + move[0], move[1], 0.2], atol=1e-9)
     assert "goal left the reach" in _replan_reasons(result)
+
+
+def test_a_walk_that_ends_off_its_final_posture_is_replanned_from_the_stance():
+    """Sweep ball seed 5, run 9 (static ball): the drifted last landings were never replanned
+    (the last replan failed: the drifted right foot on the ball's disc), the reach bent the
+    legs toward a posture for other feet and the left knee's rate jumped to 9.5 rad/s: a fall
+    at 10.46 s, ZMP 81 cm out. Now it reaches from a plan for the stance it stands on."""
+    result = run_scenario(
+        "ball", sim="kinematic", placement=1963785770, seed=1428313226, drift=0.0384
+    )
+    assert result.success, result.reason
+    assert "stance off the final posture" in _replan_reasons(result)

@@ -83,8 +83,9 @@ class Approach:
             if off and sensing.scenario.plans_from_stance:
                 held = Reference(phase.sample(), footprints=generator.footprints)
                 why = "stance off the final posture"
+                settle = generator.timing.double_support  # the walk ends standing
                 self.phase = StandPhase(
-                    loop, sensing, held, self.standing, reason=why, restart=False
+                    loop, sensing, held, self.standing, reason=why, restart=False, duration=settle
                 )
                 return None
             self.reach = ReachPhase(
@@ -95,7 +96,15 @@ class Approach:
             if not phase.left:
                 return verdict
             held, why = phase.held(), "goal left the reach"
-            self.phase = StandPhase(loop, sensing, held, self.standing, reason=why, restart=True)
+            self.phase = StandPhase(
+                loop,
+                sensing,
+                held,
+                self.standing,
+                reason=why,
+                restart=True,
+                duration=loop.settings.reach_duration,
+            )
             self.reach = None
         elif self.planned is None:  # stood up: plan from the stance, then hold for its time
             goal = sensing.goal

@@ -37,6 +37,7 @@ class StandPhase:
         posture: (nq,) the standing configuration whose upper body the posture task takes.
         reason: why the robot stands up (the replan's reason).
         restart: start the stabilizer afresh (it was released for a reach).
+        duration: time of the transfer [s].
     """
 
     def __init__(
@@ -48,6 +49,7 @@ class StandPhase:
         *,
         reason: str,
         restart: bool,
+        duration: float,
     ):
         self.loop = loop
         self.reason = reason
@@ -64,7 +66,7 @@ class StandPhase:
             waist_start=waist,
             com=np.array([middle[0], middle[1], settings.zc]),
             waist=yaw_rotation(heading),
-            duration=settings.reach_duration,
+            duration=duration,
         )
         ctl.release_hand()
         ctl.set_posture(posture)
