@@ -3,7 +3,8 @@
 (``tick(t) -> Verdict | None``).
 
 Only the protocol and the after-grasp hand-over are imported here (`Scenario` uses them); the
-phases themselves are in their modules (``walk``, ``reach``, ``pull``, ``watch``).
+phases themselves are in their modules (``walk``, ``reach``, ``stand``, ``approach``, ``pull``,
+``watch``).
 """
 
 from locoman.scenarios.loop import AfterGrasp, Phase
