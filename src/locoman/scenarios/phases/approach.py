@@ -88,9 +88,7 @@ class Approach:
                     loop, sensing, held, self.standing, reason=why, restart=False, duration=settle
                 )
                 return None
-            self.reach = ReachPhase(
-                loop, sensing, phase.plan, phase.sample(), generator.footprints, phase.online.target
-            )
+            self.reach = ReachPhase(loop, sensing, phase.plan, phase.sample(), generator.footprints)
             self.phase = self.reach
         elif isinstance(phase, ReachPhase):
             if not phase.left:

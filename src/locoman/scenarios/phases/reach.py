@@ -48,7 +48,6 @@ class ReachPhase:
         final: the plan walked, whose final posture and CoM the reach goes to.
         start: the walk's last reference (the transfer starts from it, at the loop's time).
         footprints: the footprints the walk ended on (for the observers).
-        planned_for: (3,) the grasp point ``final`` was planned for [m].
     """
 
     def __init__(
@@ -58,7 +57,6 @@ class ReachPhase:
         final: Plan,
         start: WalkSample,
         footprints: Sequence[Footstep],
-        planned_for: np.ndarray,
     ):
         self.loop = loop
         self.sensing = sensing
@@ -79,7 +77,7 @@ class ReachPhase:
         loop.stabilizer.release(loop.t, settings.reach_duration)  # it stabilizes the walk
         self.armed = False
         self.left = False  # the goal left the stance's reach: stand up and plan again
-        self.planned_for = np.array(planned_for, dtype=float)
+        self.planned_for = np.array(final.target, dtype=float)  # the posture's grasp point
         self.away = 0  # consecutive updates with the goal beyond `reach_follow`
 
     def held(self) -> Reference:
