@@ -9,7 +9,8 @@ legs toward a posture for other feet, and the robot fell), the robot stands up (
 plans afresh from its
 stance for the latest goal (`FootstepPlanner.plan` from the controller's configuration: the
 plan may have no step, a new posture only), holds the standing posture for the plan's compute
-time (in simulated time, as a replan during the walk), then walks it and reaches again. A goal
+time (in simulated time, as a replan during the walk), then walks it and reaches again; an
+obstacle a sole already stands on is left out of that plan (`off_stance`). A goal
 that no plan from the stance reaches ends the run. Not for a scenario without
 `Scenario.plans_from_stance` (the balloon).
 """
@@ -17,10 +18,12 @@ that no plan from the stance reaches ends the run. Not for a scenario without
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
 
 from locoman.planning import FootstepPlanner, Plan, Replanner
+from locoman.planning.entry import sole_poses
 from locoman.robots import SIDES
 from locoman.scenarios.disturbances import StepDrift
 from locoman.scenarios.loop import ControlLoop, Reference
@@ -31,6 +34,7 @@ from locoman.scenarios.result import Replan
 from locoman.scenarios.sensing import Sensing
 from locoman.scenarios.settings import RunSettings
 from locoman.scenarios.verdict import Verdict
+from locoman.tasks import Obstacle
 
 
 class Approach:
@@ -111,7 +115,7 @@ class Approach:
                 goal.grasp_point,
                 hand=scenario.hand,
                 orientation=scenario.orientation,
-                obstacles=goal.ground,
+                obstacles=self.off_stance(goal.ground),
                 q_start=loop.q_ref,
             )
             due = t + plan.timing_ms / 1000.0
@@ -146,6 +150,14 @@ class Approach:
             turn = abs(math.remainder(a.yaw - b.yaw, math.tau))
             worst = max(worst, math.hypot(a.x - b.x, a.y - b.y), turn)
         return worst
+
+    def off_stance(self, obstacles: Sequence[Obstacle]) -> list[Obstacle]:
+        """``obstacles`` without those a sole of the controller's configuration stands on:
+        the stance cannot keep off them (the ball's disc under a drifted foot), and the planner
+        refuses a start on an obstacle."""
+        feet = sole_poses(self.loop.simulator.robot, self.loop.q_ref).values()
+        sole = self.planner.sole
+        return [o for o in obstacles if all(o.clearance(pose, sole)[0] >= 0 for pose in feet)]
 
     def _walk(self, plan: Plan) -> WalkPhase:
         replanner = Replanner(self.planner, plan, strategy=self.strategy, locked=min(1, plan.steps))
