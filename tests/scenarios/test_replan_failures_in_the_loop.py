@@ -35,20 +35,31 @@ def executed(result) -> np.ndarray:
     return np.array([[f.x, f.y, f.yaw] for f in result.footsteps_executed])
 
 
+def walked(result, initial_plan: np.ndarray) -> np.ndarray:
+    """The executed footprints of the first walk (those of the initial plan's length)."""
+    return executed(result)[: len(initial_plan)]
+
+
+def from_the_walk(result) -> list:
+    """The replans of the walk (not those from the stance once the goal left the reach)."""
+    return [r for r in result.replans[1:] if r.reason != "goal left the reach"]
+
+
 def test_failed_replans_leave_the_initial_plan_walking(monkeypatch, initial_plan):
     def failing(self, *, budget_ms=None):
         return ReplanResult("failed", self.plan, "forced failure", False, 5.0, 0, self.strategy)
 
     monkeypatch.setattr(Replanner, "replan", failing)
     result = run_scenario("ball", sim="kinematic", move=(0.0, 0.3), move_at=3.0)
-    later = result.replans[1:]
+    later = from_the_walk(result)
     assert {r.reason for r in later} >= {"landed step", "target moved"}
     for r in later:
         assert not r.accepted and r.detail == "forced failure"
         assert r.applied_at is None and r.steps is None
-    np.testing.assert_allclose(executed(result), initial_plan, atol=MEASURED)
-    # the palm went to the ball's new place, which the initial plan does not reach
+    np.testing.assert_allclose(walked(result, initial_plan), initial_plan, atol=MEASURED)
+    # the ball's new place is out of the initial plan's reach: a plan from the stance
     np.testing.assert_allclose(result.grasp_point, [2.0, 0.3, 0.2], atol=1e-9)
+    assert any(r.reason == "goal left the reach" and r.accepted for r in result.replans)
 
 
 def test_late_replans_are_dropped_and_the_initial_plan_goes_on(monkeypatch, initial_plan):
@@ -61,13 +72,13 @@ def test_late_replans_are_dropped_and_the_initial_plan_goes_on(monkeypatch, init
 
     monkeypatch.setattr(Replanner, "replan", slow)
     result = run_scenario("ball", sim="kinematic", move=(0.0, 0.3), move_at=3.0)
-    later = result.replans[1:]
+    later = from_the_walk(result)
     late = [r for r in later if r.detail.startswith("late")]
     assert late and any("target moved" in r.reason for r in late)
     assert any("retry" in r.reason for r in later)  # a dropped plan is asked for again
     for r in later:
         assert not r.accepted and r.applied_at is None
-    np.testing.assert_allclose(executed(result), initial_plan, atol=MEASURED)
+    np.testing.assert_allclose(walked(result, initial_plan), initial_plan, atol=MEASURED)
 
 
 def test_stop_and_go_steps_in_place_while_a_replan_is_late(monkeypatch):
