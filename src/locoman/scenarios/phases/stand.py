@@ -5,9 +5,10 @@ for (`Approach`).
 The feet stay; the CoM moves back over the midpoint of the feet at the walking height and the
 waist upright with the feet's mean heading (`ReachTransfer`, from the reach's CoM at rest),
 where a pattern generator starts a walk; the hand task ramps out, the posture task turns to the
-standing posture and the gaze comes back on the latest goal. The angular momentum is not
-regulated (as in the reach: held at zero, it kept the arm out at the ball, 2.1 rad off the
-standing posture after 3 s; `WalkPhase` turns it on). After a reach the stabilizer starts
+standing posture, the gaze comes back on the latest goal and the angular momentum is regulated
+again (left off, as in the reach, the hand's and the posture's ramps made the ZMP jump 2.4 m
+out, a fall, in `tests/scenarios/test_goal_moves_in_the_reach.py`; on, it holds the arm out
+toward the ball, 2.1 rad off the standing posture after 3 s). After a reach the stabilizer starts
 afresh (the reach released it; after a walk it goes on). Perception goes on (the object's
 scripted move too). Done when the CoM has arrived and ``hold_until`` has passed (the standing
 reference is held meanwhile: while a plan is computed); or at a fall, a watch's verdict or the
@@ -72,6 +73,7 @@ class StandPhase:
         ctl.release_hand()
         ctl.set_posture(posture)
         ctl.set_gaze_target(sensing.goal.gaze_point)
+        ctl.regulate_momentum(True)
         if restart:
             loop.restart_stabilizer()
         self.hold_until = 0.0  # [s] hold the standing reference until then

@@ -69,7 +69,6 @@ class WalkPhase:
         self.done = False  # every step walked: the reach follows
         self.t0 = loop.t  # the loop's time at the generator's 0 [s]
         loop.controller.set_posture(loop.q_ref)  # walk with the upper body as it stands
-        loop.controller.regulate_momentum(True)  # on from the start; off after a reach
         loop.controller.set_gaze_target(sensing.goal.gaze_point)
 
     @property
