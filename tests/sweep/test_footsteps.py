@@ -42,3 +42,21 @@ def test_a_footprint_on_the_wall_is_an_overlap(description):
     on_it = _feet(("right", 0.3, -0.096, 0.0), ("left", 1.0, 0.096, 0.0))
     overlaps = check_footsteps(on_it, description, wall)["obstacle_overlaps"]
     assert [o["index"] for o in overlaps] == [3] and overlaps[0]["clearance"] < 0
+
+
+def test_a_step_is_its_commanded_target_from_where_the_stance_foot_landed(description):
+    # the right foot landed 4 cm out (drift): the left step commanded from it is inside the
+    # limits (dy 0.26), though the left sole then landed 4 cm further out again (dy 0.34)
+    landed = _feet(("right", 0.25, -0.136, 0.0), ("left", 0.5, 0.204, 0.0))
+    commanded = _feet(("right", 0.25, -0.096, 0.0), ("left", 0.5, 0.124, 0.0))
+    checks = check_footsteps(landed, description, BallScenario(), commanded=commanded)
+    assert checks["step_violations"] == []
+    (bad,) = check_footsteps(landed, description, BallScenario())["step_violations"]  # landed
+    assert bad["index"] == 3 and bad["step"][1] == pytest.approx(0.34)
+    # a step commanded beyond the limits from the landed stance foot is one
+    planned_from_the_plan = _feet(("right", 0.25, -0.096, 0.0), ("left", 0.5, 0.2, 0.0))
+    checks = check_footsteps(landed, description, BallScenario(), commanded=planned_from_the_plan)
+    (bad,) = checks["step_violations"]
+    assert bad["index"] == 3 and bad["step"][1] == pytest.approx(0.336)
+    with pytest.raises(ValueError, match="commanded"):
+        check_footsteps(landed, description, BallScenario(), commanded=commanded[:3])

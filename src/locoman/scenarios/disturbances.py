@@ -4,12 +4,13 @@
 ``speed``, then stays (``locoman run ball --move DX DY --move-at T``); at most ``MAX_MOVE`` (the
 paper's goal changes reach 0.5 m).
 
-`StepDrift`: each step lands away from its planned footprint by a seeded random error, uniform
+`StepDrift`: each step lands away from its commanded footprint by a seeded random error, uniform
 in [-scale, scale] in x [m], y [m] and yaw [rad] (``--drift S``). The error is given to the
 pattern generator as the step's footprint just before its lift-off (the step is then locked),
 so the foot really lands there in either simulator, the CoM reference follows it, and nothing
 tells the planner: it learns the drift from the measured sole pose at touchdown, where the
-replanner re-roots its chain.
+replanner re-roots its chain. The commanded footprint (`OnlinePlan`) is within the step limits
+from where the stance foot really is; the error is the disturbance the walk absorbs.
 """
 
 from __future__ import annotations
@@ -24,9 +25,6 @@ from locoman.walking import Footstep
 
 MAX_MOVE = 1.0
 """[m] the longest roll of an `ObjectMove`."""
-MAX_DRIFT = 0.05
-"""[m and rad] the largest landing error of a `StepDrift`."""
-
 MAX_DRIFT = 0.05
 """[m and rad] the largest landing error of a `StepDrift`."""
 
@@ -85,12 +83,22 @@ class StepDrift:
         self.scale = float(scale)
         self.rng = np.random.default_rng(seed)
 
+    def error(self) -> np.ndarray:
+        """A fresh random error (3,): world x, y [m] and yaw [rad] (zeros at scale 0)."""
+        if self.scale == 0.0:
+            return np.zeros(3)
+        return self.rng.uniform(-self.scale, self.scale, 3)
+
     def displace(self, step: Footstep) -> Footstep:
         """``step`` moved by a fresh random error."""
         if self.scale == 0.0:
             return step
-        ex, ey, eyaw = self.rng.uniform(-self.scale, self.scale, 3)
-        return Footstep(step.side, step.x + ex, step.y + ey, step.yaw + eyaw)
+        return moved(step, self.error())
 
     def __repr__(self) -> str:
         return f"StepDrift(scale={self.scale:g})"
+
+
+def moved(step: Footstep, error: np.ndarray) -> Footstep:
+    """``step`` moved by ``error`` (world x, y [m] and yaw [rad])."""
+    return Footstep(step.side, step.x + error[0], step.y + error[1], step.yaw + error[2])

@@ -16,7 +16,7 @@ the grasp starts from (`Scenario.after_grasp`).
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Protocol
 
@@ -45,12 +45,15 @@ class Reference:
         footprints: the footprints being walked, for the observers (e.g. drawn in a video).
         generator: the pattern generator ``sample`` comes from: it moves on after the period
             and its landings are recorded; None for a reference of its own (a transfer).
+        commanded: the target each of the generator's steps was commanded to, by its index,
+            before its landing error (`OnlinePlan`); None: the generator's own steps.
     """
 
     sample: WalkSample
     waist: tuple[np.ndarray, np.ndarray] | None = None
     footprints: Sequence[Footstep] = ()
     generator: PatternGenerator | None = None
+    commanded: Mapping[int, Footstep] | None = None
 
 
 @dataclass(frozen=True)
@@ -137,6 +140,7 @@ class ControlLoop:
         )
         self.stabilizer = self._new_stabilizer()
         self.footsteps: list[Footstep] = []  # where the simulated soles landed, step by step
+        self.commanded: list[Footstep] = []  # the targets those steps were commanded to
         self.replans: list[Replan] = []  # every (re)planning of the run, in order
         self.periods = 0
 
@@ -170,7 +174,7 @@ class ControlLoop:
             hand_active=out.hand_active,
         )
         self.periods += 1
-        landing = self._advance(reference.generator)
+        landing = self._advance(reference)
         verdict = None
         for watch in self.watches:  # every watch sees every period (it may move the scene)
             judged = watch.tick(self.t)
@@ -189,8 +193,10 @@ class ControlLoop:
             pass
         return verdict
 
-    def _advance(self, generator: PatternGenerator | None) -> Landing | None:
-        """Move the pattern generator on one period; the step that landed, if one did."""
+    def _advance(self, reference: Reference) -> Landing | None:
+        """Move the reference's pattern generator on one period; the step that landed, if one
+        did."""
+        generator = reference.generator
         if generator is None:
             return None
         in_flight = generator.step_in_flight
@@ -200,6 +206,8 @@ class ControlLoop:
         side = generator.plan[in_flight].side
         measured = self.recorder.sole_pose(self.simulator.q_measured(), side)
         self.footsteps.append(measured)
+        commanded = reference.commanded or {}
+        self.commanded.append(commanded.get(in_flight, generator.plan[in_flight]))
         return Landing(in_flight, side, self.recorder.sole_pose(self.q_ref, side), measured)
 
     def _new_stabilizer(self) -> WalkingStabilizer:

@@ -14,6 +14,14 @@ Landings re-root the replanner at the landed sole pose (`Replanner.on_step_lande
 state of the queued plan and in that of the executing one alike, so that dropping a queued plan
 returns to the executing one with every landing applied. Only steps not yet started change in
 the generator (`PatternGenerator.replace_steps` from `PatternGenerator.first_modifiable`).
+
+Each step is *commanded* when the step before it lands (the first one at the start): its target
+is the executing plan's next footprint, re-rooted at the landed sole (so planned from where the
+stance foot really is), moved into the step limits from that sole (`within_step_limits`: a
+plan's own steps are inside already; the guard covers steps in place and plans made before a
+landing), and the step's landing error (`StepDrift`) is added to it in the generator. A plan
+applied before its first step lifts off re-commands that step (with the same landing error).
+`commanded` keeps every step's commanded target: the run's ``footsteps_commanded``.
 """
 
 from __future__ import annotations
@@ -27,9 +35,10 @@ import numpy as np
 
 from locoman.planning import Footstep, Plan, Replanner
 from locoman.planning.replanner import ReplanResult
-from locoman.scenarios.disturbances import StepDrift
+from locoman.scenarios.disturbances import StepDrift, moved
 from locoman.scenarios.result import Replan
 from locoman.tasks import Obstacle
+from locoman.tasks.limits import within_step_limits
 from locoman.walking import PatternGenerator
 
 
@@ -82,9 +91,12 @@ class OnlinePlan:
         self.queued: _Queued | None = None
         self.requests: list[str] = []
         self.records: list[Replan] = [] if records is None else records
+        self.limits = replanner.planner.step_limits.limits_left
+        self.commanded: dict[int, Footstep] = {}  # by the generator's index of the step
+        self._errors: dict[int, np.ndarray] = {}  # the landing errors, by the same index
         self._in_place: set[int] = set()
-        self._drifted: dict[int, Footstep] = {}
-        self._drift_step(self.next)
+        self._stance = replanner.plan.footsteps[1]  # the sole the next step is taken from
+        self._command(self.next, replanner.plan.footsteps[2] if replanner.plan.steps else None)
 
     @property
     def plan(self) -> Plan:
@@ -114,13 +126,14 @@ class OnlinePlan:
         ``pose`` (x, y, yaw) [m, m, rad]. A step of the plans re-roots the replanner and asks
         for a replan if one can correct the drift without adding steps
         (`Replanner.adjustable`): the hand task of the final reach takes up what is left,
-        where a frozen posture would add steps in place at every landing."""
+        where a frozen posture would add steps in place at every landing. The next step is
+        commanded from ``pose``."""
+        self._stance = Footstep.at(side, np.asarray(pose, dtype=float))
         if index not in self._in_place:
             states = [self.replanner] + ([self.queued.fallback] if self.queued else [])
             for state in states:
                 state.on_step_landed(side, pose)
             self.landed += 1
-            self._drift_step(self.next)
             if self.replanner.adjustable:
                 self.request("landed step")
         queued, g = self.queued, self.generator
@@ -131,6 +144,12 @@ class OnlinePlan:
             and queued.due > t + g.timing.double_support
         ):
             self._step_in_place(queued)
+        following = index + 1
+        if following in self._in_place:
+            self._command(following, g.plan[following])
+        else:
+            fs = self.plan.footsteps
+            self._command(following, fs[2] if len(fs) > 2 else None)
 
     def tick(self, t: float) -> None:
         """At time ``t`` [s]: hand a due plan to the generator (or drop it), then replan if
@@ -164,8 +183,9 @@ class OnlinePlan:
         self.queued = None
         first = max(g.first_modifiable, self.next)
         planned = self.replanner.plan.footsteps[2 + first - self.next :]
-        steps = [self._drifted.get(first + i, f) for i, f in enumerate(planned)]
-        g.replace_steps(first, steps)
+        g.replace_steps(first, planned)
+        if first == self.next:  # its first step has not lifted off: commanded anew
+            self._command(first, planned[0] if planned else None)
         detail = queued.result.reason
         if queued.in_place:
             detail = f"{detail}; " if detail else ""
@@ -206,14 +226,21 @@ class OnlinePlan:
         first, second = (left, right) if g.plan[k].side == "left" else (right, left)
         g.replace_steps(k, (first, second, *g.plan[k:]))
         self._in_place = {i + 2 if i >= k else i for i in self._in_place} | {k, k + 1}
-        self._drifted = {i + 2 if i >= k else i: f for i, f in self._drifted.items()}
+        self._errors = {i + 2 if i >= k else i: e for i, e in self._errors.items()}
+        self.commanded = {i + 2 if i >= k else i: f for i, f in self.commanded.items()}
         self.inserted += 2
         queued.in_place += 2
 
-    def _drift_step(self, index: int) -> None:
-        """Give the generator's step ``index`` (not started) its landing error."""
+    def _command(self, index: int, target: Footstep | None) -> None:
+        """Command the generator's step ``index`` (not started) to ``target`` within the step
+        limits from the stance sole, plus its landing error (drawn once per step; none for a
+        step in place); None: no step there."""
         g = self.generator
-        if self.drift is None or self.drift.scale == 0.0 or index >= len(g.plan):
+        if target is None or index >= len(g.plan):
             return
-        self._drifted[index] = self.drift.displace(g.plan[index])
-        g.set_step(index, self._drifted[index])
+        commanded = within_step_limits(self._stance, target, self.limits)
+        self.commanded[index] = commanded
+        if index not in self._errors:
+            drift = None if index in self._in_place else self.drift
+            self._errors[index] = np.zeros(3) if drift is None else drift.error()
+        g.set_step(index, moved(commanded, self._errors[index]))

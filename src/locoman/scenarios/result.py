@@ -156,6 +156,10 @@ class RunResult:
             generator, controller and simulator).
         footsteps_executed: the two feet at start (the other foot, then the support foot),
             then each step where the simulated sole landed.
+        footsteps_commanded: the same steps where they were commanded to (the target given
+            at lift-off, before the landing drift), the two feet at start first; a step is
+            within the step limits when its commanded target is, from where the stance foot
+            landed (`locoman.sweep.footsteps`).
         replans: every (re)planning, the initial plan first.
         perception_updates: every perception update (estimate, truth, error, in view).
         in_view: share of the perception updates with the target inside both camera images
@@ -197,6 +201,7 @@ class RunResult:
     trace: Trace = field(repr=False)
     measured: dict[str, float] = field(default_factory=dict)
     obstacles: tuple[Obstacle, ...] = ()
+    footsteps_commanded: list[Footstep] = field(default_factory=list)
 
     def to_dict(self) -> dict[str, Any]:
         """JSON form of docs/json.md (``run``), plus the extra fields above."""
@@ -216,6 +221,7 @@ class RunResult:
             "wall_time": self.wall_time,
             "real_time_factor": self.real_time_factor,
             "footsteps_executed": [f.to_dict() for f in self.footsteps_executed],
+            "footsteps_commanded": [f.to_dict() for f in self.footsteps_commanded],
             "replans": [r.to_dict() for r in self.replans],
             "perception_updates": [u.to_dict() for u in self.perception_updates],
             "in_view": _plain(self.in_view),

@@ -34,7 +34,12 @@ def run_one(
             result = run_scenario(scenario, robot=robot, **run_options, **config)
             out = result.to_dict()
             scene = make_scenario(scenario, placement=config["placement"], wind=config.get("wind"))
-            checks = check_footsteps(out["footsteps_executed"], robot.description, scene)
+            checks = check_footsteps(
+                out["footsteps_executed"],
+                robot.description,
+                scene,
+                commanded=out["footsteps_commanded"],
+            )
     except Exception as e:  # every failure of a run is recorded, and the sweep goes on
         last = traceback.format_exception_only(type(e), e)[-1].strip()
         return row(index, config, "crashed", last, time.perf_counter() - start)

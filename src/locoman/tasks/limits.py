@@ -16,6 +16,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from locoman.errors import InvalidInput, RobotDescriptionError
+from locoman.geometry import Footstep, compose, relative
 from locoman.robots import Robot, StepLimits
 from locoman.tasks.base import BoundTask
 from locoman.tasks.state import AugmentedState
@@ -61,6 +62,18 @@ def side_step_limits(limits: StepLimits, side: str) -> np.ndarray:
     if side == "right":
         box[1:] = -box[1:, ::-1]
     return box
+
+
+def within_step_limits(stance: Footstep, step: Footstep, limits: StepLimits) -> Footstep:
+    """``step`` moved into the step limits of its side from the ``stance`` (other) foot: its
+    relative pose (dx, dy, dyaw) [m, m, rad] in the stance's frame clipped to the box, so a
+    step already inside is returned as it is."""
+    box = side_step_limits(limits, step.side)
+    d = relative(stance.pose, step.pose)
+    clipped = np.clip(d, box[:, 0], box[:, 1])
+    if np.array_equal(clipped, d):
+        return step
+    return Footstep.at(step.side, compose(stance.pose, clipped))
 
 
 class StepLimitsTask(BoundTask):

@@ -85,7 +85,10 @@ class WalkPhase:
             self.done = True
             return Verdict("")
         reference = Reference(
-            generator.sample(), footprints=generator.footprints, generator=generator
+            generator.sample(),
+            footprints=generator.footprints,
+            generator=generator,
+            commanded=online.commanded,
         )
         tick = loop.tick(reference)
         landing = tick.landing

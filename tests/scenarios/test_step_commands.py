@@ -1,0 +1,115 @@
+"""Steps under landing drift: each step is commanded within the step limits from where the
+stance foot really landed (`OnlinePlan`), the drift added on top (docs/reliability.md, class 8).
+
+The walk runs on the pattern generator alone (no controller, no simulator): each step lands
+where the generator puts it, its commanded target plus its landing error, as in the kinematic
+simulator."""
+
+import numpy as np
+import pytest
+
+from locoman.geometry import Footstep, relative
+from locoman.planning import FootstepPlanner, Replanner
+from locoman.robots import Robot
+from locoman.scenarios import StepDrift
+from locoman.scenarios.online import OnlinePlan
+from locoman.scenarios.phases.pull import stance_steps
+from locoman.tasks.limits import side_step_limits
+from locoman.walking import PatternGenerator, StepTiming
+
+BALL = np.array([2.0, 0.4, 0.10])
+DRIFT = 0.05  # MAX_DRIFT: the envelope's largest landing error [m, rad]
+
+
+@pytest.fixture(scope="module")
+def robot():
+    return Robot()
+
+
+@pytest.fixture(scope="module")
+def planner(robot):
+    return FootstepPlanner(robot, step_margin=(0.005, 0.01))  # the runner's planner
+
+
+@pytest.fixture(scope="module")
+def plan(planner):
+    plan = planner.plan(BALL, hand="right")
+    assert plan.reached and plan.steps >= 6
+    return plan
+
+
+def walk(planner, plan, strategy, seed):
+    """Walk ``plan`` with drift ``DRIFT``: the landed footprints (the two start feet first) and
+    the `OnlinePlan`."""
+    replanner = Replanner(planner, plan, strategy=strategy, locked=1)
+    feet = {f.side: f for f in plan.footsteps[:2]}
+    g = PatternGenerator(
+        feet["left"],
+        feet["right"],
+        zc=0.78,
+        steps=plan.footsteps[2:],
+        timing=StepTiming(),
+        dt=0.005,
+    )
+    online = OnlinePlan(replanner, g, drift=StepDrift(DRIFT, seed=seed))
+    landed = list(plan.footsteps[:2])
+    while not g.finished:
+        online.tick(g.time)
+        in_flight = g.step_in_flight
+        g.tick()
+        if in_flight is not None and g.step_in_flight != in_flight:
+            foot = g.plan[in_flight]  # where the generator put it: landing error included
+            landed.append(foot)
+            online.on_landed(g.time, in_flight, foot.side, foot.pose)
+    return landed, online
+
+
+@pytest.mark.parametrize("strategy", ["full", "frozen"])
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_each_step_is_commanded_within_the_limits_from_the_landed_stance_foot(
+    robot, planner, plan, strategy, seed
+):
+    landed, _ = walk(planner, plan, strategy, seed)
+    errors = StepDrift(DRIFT, seed=seed)  # the same landing errors, step by step
+    assert len(landed) - 2 >= plan.steps - 2  # it walked
+    tol = 1e-9
+    for j in range(2, len(landed)):
+        error = errors.displace(Footstep(landed[j].side, 0.0, 0.0, 0.0)).pose
+        commanded = landed[j].pose - error  # the target before its landing error
+        step = relative(landed[j - 1].pose, commanded)
+        box = side_step_limits(robot.description.step_limits, landed[j].side)
+        assert np.all(step >= box[:, 0] - tol) and np.all(step <= box[:, 1] + tol), (j, step)
+
+
+def test_the_commanded_targets_are_recorded_and_the_drift_is_on_top(planner, plan):
+    landed, online = walk(planner, plan, "full", 4)
+    commanded = [online.commanded[i] for i in range(len(landed) - 2)]
+    off = np.array([f.pose - c.pose for f, c in zip(landed[2:], commanded, strict=True)])
+    assert np.abs(off).max() <= DRIFT + 1e-12  # the landing errors, within the drift
+    assert np.abs(off).max() > 0.5 * DRIFT  # and there are some
+    # the landed steps alone leave the limits: the drift is the disturbance absorbed
+    limits = planner.robot.description.step_limits
+    outside = 0
+    for j in range(3, len(landed)):
+        step = relative(landed[j - 1].pose, landed[j].pose)
+        box = side_step_limits(limits, landed[j].side)
+        outside += bool(np.any(step < box[:, 0]) or np.any(step > box[:, 1]))
+    assert outside > 0
+
+
+@pytest.mark.parametrize("spacing", [0.14, 0.40])  # |dy| below 0.17 and above 0.32
+def test_the_pull_steps_from_feet_a_drift_left_outside_the_limits_are_within_them(robot, spacing):
+    limits = robot.description.step_limits
+    feet = {
+        "left": Footstep("left", 0.03, spacing / 2, 0.06),
+        "right": Footstep("right", 0.0, -spacing / 2, 0.0),
+    }
+    steps = stance_steps(feet, np.array([-0.3, 0.05]), (0.10, 0.05), limits)
+    latest = dict(feet)
+    for step in steps:
+        d = relative(latest["right" if step.side == "left" else "left"].pose, step.pose)
+        box = side_step_limits(limits, step.side)
+        assert np.all(d >= box[:, 0] - 1e-9) and np.all(d <= box[:, 1] + 1e-9), (step, d)
+        latest[step.side] = step
+    middle = (latest["left"].position + latest["right"].position)[:2] / 2
+    assert np.linalg.norm(middle - [-0.3, 0.05]) < 0.1  # it still walks to its goal
