@@ -41,6 +41,8 @@ def test_run_writes_the_json_and_the_plot(ball_run, tmp_path, monkeypatch, capsy
         (["--move", "0", "0.3", "--move-at", "-1"], "--move-at must be >= 0 s, got -1"),
         (["--drift", "-0.01"], "--drift must be in [0, 0.05] m/rad, got -0.01"),
         (["--drift", "0.2"], "--drift must be in [0, 0.05] m/rad, got 0.2"),
+        (["--planner-slowdown", "0.5"], "--planner-slowdown must be in [1, 10], got 0.5"),
+        (["--planner-slowdown", "10.5"], "--planner-slowdown must be in [1, 10], got 10.5"),
     ],
 )
 def test_run_refuses_what_it_cannot_do(argv, message, capsys):
@@ -58,8 +60,10 @@ def test_run_passes_the_replanning_options(ball_run, monkeypatch):
 
     monkeypatch.setattr("locoman.scenarios.run_scenario", fake_run)
     argv = ["run", "ball", "--sim", "kinematic", "--perception", "noisy", "--replan", "frozen",
-            "--move", "0", "0.3", "--move-at", "3", "--drift", "0.01", "--seed", "4"]  # fmt: skip
+            "--move", "0", "0.3", "--move-at", "3", "--drift", "0.01", "--seed", "4",
+            "--planner-slowdown", "4"]  # fmt: skip
     assert cli.main(argv) == cli.EXIT_OK
+    assert calls["planner_slowdown"] == 4.0
     assert (calls["perception"], calls["replan"], calls["seed"]) == ("noisy", "frozen", 4)
     assert (list(calls["move"]), calls["move_at"], calls["drift"]) == ([0.0, 0.3], 3.0, 0.01)
 

@@ -38,9 +38,9 @@ def plan(planner):
     return plan
 
 
-def walk(planner, plan, strategy, seed):
-    """Walk ``plan`` with drift ``DRIFT``: the landed footprints (the two start feet first) and
-    the `OnlinePlan`."""
+def walk(planner, plan, strategy, seed, slowdown=1.0):
+    """Walk ``plan`` with drift ``DRIFT`` and the planner ``slowdown``: the landed footprints
+    (the two start feet first) and the `OnlinePlan`."""
     replanner = Replanner(planner, plan, strategy=strategy, locked=1)
     feet = {f.side: f for f in plan.footsteps[:2]}
     g = PatternGenerator(
@@ -51,7 +51,7 @@ def walk(planner, plan, strategy, seed):
         timing=StepTiming(),
         dt=0.005,
     )
-    online = OnlinePlan(replanner, g, drift=StepDrift(DRIFT, seed=seed))
+    online = OnlinePlan(replanner, g, drift=StepDrift(DRIFT, seed=seed), slowdown=slowdown)
     landed = list(plan.footsteps[:2])
     while not g.finished:
         online.tick(g.time)
@@ -64,12 +64,13 @@ def walk(planner, plan, strategy, seed):
     return landed, online
 
 
+@pytest.mark.parametrize("slowdown", [1.0, 10.0])
 @pytest.mark.parametrize("strategy", ["full", "frozen"])
 @pytest.mark.parametrize("seed", [1, 2, 3])
 def test_each_step_is_commanded_within_the_limits_from_the_landed_stance_foot(
-    robot, planner, plan, strategy, seed
+    robot, planner, plan, strategy, seed, slowdown
 ):
-    landed, _ = walk(planner, plan, strategy, seed)
+    landed, _ = walk(planner, plan, strategy, seed, slowdown)
     errors = StepDrift(DRIFT, seed=seed)  # the same landing errors, step by step
     assert len(landed) - 2 >= plan.steps - 2  # it walked
     tol = 1e-9
@@ -113,3 +114,18 @@ def test_the_pull_steps_from_feet_a_drift_left_outside_the_limits_are_within_the
         latest[step.side] = step
     middle = (latest["left"].position + latest["right"].position)[:2] / 2
     assert np.linalg.norm(middle - [-0.3, 0.05]) < 0.1  # it still walks to its goal
+
+
+@pytest.mark.parametrize("strategy", ["full", "frozen"])
+def test_a_plan_reaches_the_generator_after_the_slowdown_times_its_compute_time(
+    planner, plan, strategy
+):
+    dt = 0.005
+    _, online = walk(planner, plan, strategy, 5, slowdown=10.0)
+    applied = [r for r in online.records if r.applied_at is not None]
+    assert applied
+    for r in applied:
+        due = r.t + 10.0 * r.ms / 1000
+        assert due - 1e-9 <= r.applied_at < due + dt + 1e-9
+    late = [r for r in online.records if r.detail.startswith("late")]
+    assert all(r.applied_at is None and not r.accepted for r in late)

@@ -12,6 +12,7 @@ from locoman.errors import UnknownChoice
 from locoman.scenarios import ObjectMove, StepDrift, make_scenario
 from locoman.scenarios.balloon import MAX_SCENARIO_WIND
 from locoman.scenarios.disturbances import MAX_DRIFT, MAX_MOVE
+from locoman.scenarios.settings import MAX_PLANNER_SLOWDOWN, ReplanSettings
 from locoman.sweep.envelope import MOVE_LATEST, WIND_LATEST, draw
 
 
@@ -52,3 +53,13 @@ def test_balloon_winds_are_still_single_gusts_or_several_changes():
     assert max(t for w in winds for t, _, _ in w[:1]) <= WIND_LATEST
     for w in winds[:50]:
         make_scenario("balloon", wind=w)  # times increase, speeds within the limit
+
+
+@pytest.mark.parametrize("scenario", ["ball", "balloon", "door", "wall"])
+def test_the_planner_slowdown_spans_one_to_ten(scenario):
+    configs = [draw(scenario, 2, i) for i in range(300)]
+    slowdowns = np.array([c["planner_slowdown"] for c in configs])
+    assert slowdowns.min() >= 1.0 and slowdowns.max() <= MAX_PLANNER_SLOWDOWN
+    assert np.histogram(slowdowns, bins=9, range=(1.0, 10.0))[0].min() > 15  # all of it
+    for c in configs[:20]:
+        ReplanSettings(slowdown=c["planner_slowdown"])  # accepted where a run takes it

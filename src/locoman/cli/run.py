@@ -32,7 +32,7 @@ def _arguments(p: argparse.ArgumentParser) -> None:
     from locoman.robots import add_robot_argument
     from locoman.scenarios import DEFAULT_SIM, PERCEPTIONS, REPLANS, SCENARIOS, SIMS
     from locoman.scenarios.disturbances import MAX_DRIFT, MAX_MOVE
-    from locoman.scenarios.settings import ControlSettings
+    from locoman.scenarios.settings import MAX_PLANNER_SLOWDOWN, ControlSettings
 
     names = sorted(SCENARIOS)
     p.add_argument("scenario", choices=names, metavar="SCENARIO", help=", ".join(names))
@@ -79,6 +79,14 @@ def _arguments(p: argparse.ArgumentParser) -> None:
         metavar="S",
         help=f"each step lands off its footprint by a seeded error up to S [m and rad], in "
         f"[0, {MAX_DRIFT:g}]",
+    )
+    p.add_argument(
+        "--planner-slowdown",
+        type=finite,
+        default=1.0,
+        metavar="F",
+        help=f"a replan reaches the pattern generator after F times its measured compute time "
+        f"(a machine F times slower), in [1, {MAX_PLANNER_SLOWDOWN:g}]",
     )
     p.add_argument(
         "--wind",
@@ -139,6 +147,7 @@ def run(args: argparse.Namespace) -> int:
             move=args.move,
             move_at=args.move_at,
             drift=args.drift,
+            planner_slowdown=args.planner_slowdown,
             settings=settings,
             robot=robot,
             placement=args.placement,

@@ -14,6 +14,7 @@ A run is a pipeline (`run`: ready, perceive, plan, phases, result) whose phases 
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import replace
 
 import numpy as np
 
@@ -101,6 +102,7 @@ def run_scenario(
     move: Sequence[float] | None = None,
     move_at: float | None = None,
     drift: float = 0.0,
+    planner_slowdown: float | None = None,
     settings: RunSettings | None = None,
     robot: Robot | None = None,
     placement: int | None = None,
@@ -120,6 +122,9 @@ def run_scenario(
             None).
         move: (dx, dy) [m]: the object rolls that far during the walk, from ``move_at`` [s].
         drift: each step lands off its footprint by a seeded error up to ``drift`` [m, rad].
+        planner_slowdown: a replan reaches the pattern generator after this times its
+            measured compute time, in [1, 10] (`ReplanSettings.slowdown`; None: the
+            settings').
         settings: how to run (`RunSettings()` when None).
         robot: the robot (JVRC-1 when None).
         placement: a seed placing the object at random within the scenario's documented
@@ -144,6 +149,10 @@ def run_scenario(
             raise InvalidInput(f"--move needs 2 numbers (DX DY) [m], got {len(move)}")
         object_move = ObjectMove(float(move[0]), float(move[1]), float(move_at))
     step_drift = StepDrift(drift, seed=seed)  # validates drift
+    if planner_slowdown is not None:
+        settings = RunSettings() if settings is None else settings
+        replanning = replace(settings.replanning, slowdown=planner_slowdown)  # validates it
+        settings = replace(settings, replanning=replanning)
     scenario = make_scenario(name, target=target, placement=placement, wind=wind)
     robot = Robot() if robot is None else robot
     simulator = make_simulator(sim, robot, scenario)

@@ -1,7 +1,9 @@
 """Replanning in the loop: the replanner's plans reach the pattern generator in simulated time.
 
 The replanner (`Replanner`) runs synchronously, but a plan it makes reaches the pattern
-generator only once its measured compute time has passed in simulated time: the result waits
+generator only once its measured compute time, times the planner slowdown factor (``slowdown``:
+a machine that many times slower), has passed in simulated time (a wall-time budget is divided
+by the factor, so that it holds on the slower machine): the result waits
 in a queue with its due time, the generator walking the previous plan meanwhile (the planner is
 busy: requests made then wait for the next replan). The footprint the next (or the current)
 swing heads to is locked in every replan, so a plan stays valid as long as no step it was free
@@ -34,7 +36,7 @@ from typing import cast
 import numpy as np
 
 from locoman.planning import Footstep, Plan, Replanner
-from locoman.planning.replanner import ReplanResult
+from locoman.planning.replanner import STEP_PERIOD, ReplanResult
 from locoman.scenarios.disturbances import StepDrift, moved
 from locoman.scenarios.result import Replan
 from locoman.tasks import Obstacle
@@ -69,6 +71,8 @@ class OnlinePlan:
         generator: the pattern generator.
         drift: landing errors given to each step just before its lift-off (`StepDrift`).
         budget_ms: wall-time budget of each replan [ms] (the strategy's default when None).
+        slowdown: the planner slowdown factor (>= 1): a plan is due after this times its
+            measured compute time.
         records: the list the replans are recorded into (a new one when None).
     """
 
@@ -79,12 +83,16 @@ class OnlinePlan:
         *,
         drift: StepDrift | None = None,
         budget_ms: float | None = None,
+        slowdown: float = 1.0,
         records: list[Replan] | None = None,
     ):
         self.replanner = replanner
         self.generator = generator
         self.drift = drift
-        self.budget_ms = budget_ms
+        if budget_ms is None and replanner.strategy == "timeout":
+            budget_ms = STEP_PERIOD * 1000  # the strategy's default, on the slower machine
+        self.budget_ms = None if budget_ms is None else budget_ms / slowdown
+        self.slowdown = slowdown
         self.target = replanner.target.copy()
         self.landed = 0  # steps of the plans landed
         self.inserted = 0  # steps in place inserted, all before the generator's step `next`
@@ -175,7 +183,7 @@ class OnlinePlan:
         if not result.accepted:
             self.records.append(Replan(t, result.ms, reason, accepted=False, detail=result.reason))
             return
-        due = t + result.ms / 1000.0
+        due = t + self.slowdown * result.ms / 1000.0
         self.queued = _Queued(t, reason, result, due, self.landed, fallback)
 
     def _apply(self, t: float) -> None:

@@ -165,6 +165,7 @@ class RunResult:
         in_view: share of the perception updates with the target inside both camera images
             (nan without updates).
         drift: scale of the landing errors [m, rad] (0: none).
+        planner_slowdown: the planner slowdown factor (`ReplanSettings.slowdown`).
         move: the scripted move of the target object, ``{dx, dy, at, speed}``, or None.
         grasp_point: (3,) where the palm point had to go, measured at the end [m].
         hand_activation: when the hand task entered the stack (None if it never did).
@@ -202,6 +203,7 @@ class RunResult:
     measured: dict[str, float] = field(default_factory=dict)
     obstacles: tuple[Obstacle, ...] = ()
     footsteps_commanded: list[Footstep] = field(default_factory=list)
+    planner_slowdown: float = 1.0
 
     def to_dict(self) -> dict[str, Any]:
         """JSON form of docs/json.md (``run``), plus the extra fields above."""
@@ -226,6 +228,7 @@ class RunResult:
             "perception_updates": [u.to_dict() for u in self.perception_updates],
             "in_view": _plain(self.in_view),
             "drift": self.drift,
+            "planner_slowdown": self.planner_slowdown,
             "move": self.move,
             "grasp_point": [float(v) for v in self.grasp_point],
             "hand_activation": None

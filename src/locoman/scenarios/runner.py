@@ -32,7 +32,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Sequence
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 
 import numpy as np
 
@@ -84,6 +84,7 @@ def run(
     settings = (RunSettings() if settings is None else settings).for_robot(simulator.robot)
     law = settings.control.law
     report = _Report(scenario, sim_name, perception, replan, law, drift, move, time.perf_counter())
+    report = replace(report, slowdown=settings.replanning.slowdown)
     robot = simulator.robot
     recorder = Recorder(robot)
     # 1. ready
@@ -199,6 +200,7 @@ class _Report:
     drift: float
     move: ObjectMove | None
     wall_start: float  # `time.perf_counter` at the start [s]
+    slowdown: float = 1.0  # the planner slowdown factor
 
     def result(self, sensing: Sensing, recorder: Recorder, **outcome: object) -> RunResult:
         """The run's result; frees the perception's rendering context."""
@@ -215,6 +217,7 @@ class _Report:
             perception_updates=perception.updates,
             in_view=perception.in_view_fraction(),
             drift=self.drift,
+            planner_slowdown=self.slowdown,
             move=None if self.move is None else asdict(self.move),
             obstacles=tuple(obstacles),
             trace=recorder.trace(),

@@ -94,6 +94,10 @@ class PerceptionSettings:
     occluded: float = 0.3
 
 
+MAX_PLANNER_SLOWDOWN = 10.0
+"""The largest planner slowdown factor of `ReplanSettings` (and of the sweeps' envelope)."""
+
+
 @dataclass(frozen=True)
 class ReplanSettings:
     """Replanning in the loop (`OnlinePlan`).
@@ -101,9 +105,20 @@ class ReplanSettings:
     Attributes:
         budget_ms: wall-time budget of each replan [ms] (None: the strategy's default, a
             stepping period for ``timeout``, none for the others).
+        slowdown: the planner slowdown factor, in [1, `MAX_PLANNER_SLOWDOWN`]: a replan's
+            result reaches the pattern generator after this times its measured compute time
+            (simulated time), as on a machine that many times slower (or loaded).
     """
 
     budget_ms: float | None = None
+    slowdown: float = 1.0
+
+    def __post_init__(self) -> None:
+        s = self.slowdown
+        if isinstance(s, bool) or not (isinstance(s, int | float) and 1 <= s <= MAX_PLANNER_SLOWDOWN):
+            raise InvalidInput(
+                f"--planner-slowdown must be in [1, {MAX_PLANNER_SLOWDOWN:g}], got {s!r}"
+            )
 
 
 @dataclass(frozen=True)

@@ -3,7 +3,9 @@
 A configuration is the keyword arguments of `locoman.scenarios.run_scenario` beyond the
 sweep's own options (simulator, perception, replanning): ``placement`` (a seed of the
 scenario's `randomized` placement, within the ranges its page documents), ``seed`` (perception
-noise and landing drift), ``drift`` [m and rad], and per scenario:
+noise and landing drift), ``drift`` [m and rad], ``planner_slowdown`` (uniform in [1,
+`MAX_PLANNER_SLOWDOWN`]: a replan reaches the pattern generator after that many times its
+measured compute time, a slower or loaded machine), and per scenario:
 
 - ball: ``move`` (dx, dy) [m] and ``move_at`` [s]: three runs in four roll, in any direction,
   up to `MAX_MOVE` (1 m) long, starting any time in [0, `MOVE_LATEST`] s (during the walk or
@@ -27,6 +29,7 @@ import numpy as np
 from locoman.errors import UnknownChoice
 from locoman.scenarios.balloon import MAX_SCENARIO_WIND
 from locoman.scenarios.disturbances import MAX_DRIFT, MAX_MOVE
+from locoman.scenarios.settings import MAX_PLANNER_SLOWDOWN
 
 MOVE_LATEST = 14.0
 """[s] the latest start of the ball's roll a sweep draws (the reach ends by about 13 s)."""
@@ -48,6 +51,7 @@ def draw(scenario: str, seed: int, index: int) -> Config:
         "drift": _round(rng.uniform(0.0, MAX_DRIFT)),
     }
     config.update(ENVELOPES[scenario](rng))
+    config["planner_slowdown"] = _round(rng.uniform(1.0, MAX_PLANNER_SLOWDOWN))  # drawn last
     return config
 
 

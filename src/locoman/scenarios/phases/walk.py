@@ -60,6 +60,7 @@ class WalkPhase:
             self.generator,
             drift=drift,
             budget_ms=settings.replanning.budget_ms,
+            slowdown=settings.replanning.slowdown,
             records=loop.replans,
         )
         self.done = False  # every step walked: the reach follows
