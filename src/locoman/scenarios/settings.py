@@ -115,7 +115,8 @@ class ReplanSettings:
 
     def __post_init__(self) -> None:
         s = self.slowdown
-        if isinstance(s, bool) or not (isinstance(s, int | float) and 1 <= s <= MAX_PLANNER_SLOWDOWN):
+        number = isinstance(s, int | float) and not isinstance(s, bool)
+        if not (number and 1 <= s <= MAX_PLANNER_SLOWDOWN):
             raise InvalidInput(
                 f"--planner-slowdown must be in [1, {MAX_PLANNER_SLOWDOWN:g}], got {s!r}"
             )
