@@ -5,6 +5,8 @@ The walk runs on the pattern generator alone (no controller, no simulator): each
 where the generator puts it, its commanded target plus its landing error, as in the kinematic
 simulator."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -38,9 +40,10 @@ def plan(planner):
     return plan
 
 
-def walk(planner, plan, strategy, seed, slowdown=1.0):
-    """Walk ``plan`` with drift ``DRIFT`` and the planner ``slowdown``: the landed footprints
-    (the two start feet first) and the `OnlinePlan`."""
+def walk(planner, plan, strategy, seed, slowdown=1.0, moved=None):
+    """Walk ``plan`` with drift ``DRIFT`` and the planner ``slowdown``, the target moved to
+    ``moved`` at the first landing if given: the landed footprints (the two start feet first)
+    and the `OnlinePlan`."""
     replanner = Replanner(planner, plan, strategy=strategy, locked=1)
     feet = {f.side: f for f in plan.footsteps[:2]}
     g = PatternGenerator(
@@ -53,7 +56,9 @@ def walk(planner, plan, strategy, seed, slowdown=1.0):
     )
     online = OnlinePlan(replanner, g, drift=StepDrift(DRIFT, seed=seed), slowdown=slowdown)
     landed = list(plan.footsteps[:2])
+    limit = 3 * plan.steps + 10  # no endless walk
     while not g.finished:
+        assert len(landed) < limit, "an endless walk"
         online.tick(g.time)
         in_flight = g.step_in_flight
         g.tick()
@@ -61,6 +66,8 @@ def walk(planner, plan, strategy, seed, slowdown=1.0):
             foot = g.plan[in_flight]  # where the generator put it: landing error included
             landed.append(foot)
             online.on_landed(g.time, in_flight, foot.side, foot.pose)
+            if moved is not None and len(landed) == 3:
+                online.set_target(moved)
     return landed, online
 
 
@@ -118,9 +125,15 @@ def test_the_pull_steps_from_feet_a_drift_left_outside_the_limits_are_within_the
 
 @pytest.mark.parametrize("strategy", ["full", "frozen"])
 def test_a_plan_reaches_the_generator_after_the_slowdown_times_its_compute_time(
-    planner, plan, strategy
+    planner, plan, strategy, monkeypatch
 ):
     dt = 0.005
+    real = Replanner.replan
+
+    def timed(self, *, budget_ms=None):  # 50 ms each, whatever the machine's load
+        return dataclasses.replace(real(self, budget_ms=budget_ms), ms=50.0)
+
+    monkeypatch.setattr(Replanner, "replan", timed)
     _, online = walk(planner, plan, strategy, 5, slowdown=10.0)
     applied = [r for r in online.records if r.applied_at is not None]
     assert applied
@@ -129,3 +142,31 @@ def test_a_plan_reaches_the_generator_after_the_slowdown_times_its_compute_time(
         assert due - 1e-9 <= r.applied_at < due + dt + 1e-9
     late = [r for r in online.records if r.detail.startswith("late")]
     assert all(r.applied_at is None and not r.accepted for r in late)
+
+
+@pytest.mark.parametrize("ms", [100.0, 300.0])
+def test_a_slow_planner_locks_the_steps_that_lift_off_before_its_plan_and_the_walk_follows(
+    robot, planner, plan, ms, monkeypatch
+):
+    """Each replan takes ``ms`` of wall time, at 10 times: 1 to 3 s, one to four stepping
+    periods. Locking the next footprint alone, every plan came after the step it was free to
+    move had lifted off and was dropped: the walk went on to the old target. Planned from the
+    footprints the walk will have taken when it arrives, it is applied, and the walk ends
+    where the moved target is in reach."""
+    real = Replanner.replan
+
+    def slow(self, *, budget_ms=None):
+        return dataclasses.replace(real(self, budget_ms=budget_ms), ms=ms)
+
+    monkeypatch.setattr(Replanner, "replan", slow)
+    moved = BALL + np.array([0.3, -0.4, 0.0])
+    landed, online = walk(planner, plan, "full", 6, slowdown=10.0, moved=moved)
+    applied = [r for r in online.records if r.applied_at is not None]
+    assert applied  # (the first replan, with no delay measured yet, comes late)
+    final = online.plan  # the plan walked to its end, re-rooted at every landing
+    np.testing.assert_allclose(final.target, moved)
+    assert final.hand_error < 0.1  # within the reach's correction of the last landing drifts
+    last = {f.side: f for f in landed}
+    stance = {f.side: f for f in final.footsteps[-2:]}
+    for side in ("left", "right"):  # and the feet are where that plan put them
+        assert np.abs(last[side].pose - stance[side].pose).max() <= DRIFT + 1e-9

@@ -6,9 +6,14 @@ a machine that many times slower), has passed in simulated time (a wall-time bud
 by the factor, so that it holds on the slower machine): the result waits
 in a queue with its due time, the generator walking the previous plan meanwhile (the planner is
 busy: requests made then wait for the next replan). The footprint the next (or the current)
-swing heads to is locked in every replan, so a plan stays valid as long as no step it was free
-to move has lifted off before it is due; a plan that is late in that sense, or due after the
-walk has ended, is dropped, and so is a failed one: the previous plan goes on. Every replan is
+swing heads to is locked in every replan, and so is every later footprint whose step lifts off
+before the plan is expected (the last replan's delay, times `AHEAD`; not with ``stop-and-go``,
+whose walk waits): a plan planned from where the walk will be when it arrives. A plan stays
+valid as long as no step it was free to move has lifted off before it is due; a plan that is
+late in that sense, or due after the walk has ended, is dropped, and so is a failed one: the
+previous plan goes on. (Locking the next footprint alone, a planner slower than a stepping
+period was never heard: at 10 times the compute time every replan of the wall and the ball
+came late, and the walk went on the initial plan to the old target.) Every replan is
 recorded (`Replan`): when it was asked for and why, its compute time, whether the generator
 got it, when, and its steps.
 
@@ -43,6 +48,10 @@ from locoman.tasks import Obstacle
 from locoman.tasks.limits import within_step_limits
 from locoman.walking import PatternGenerator
 
+AHEAD = 1.5
+"""A replan locks the footprints whose steps lift off within this times the last replan's delay
+(simulated time): a margin for a compute time that varies."""
+
 
 @dataclass
 class _Queued:
@@ -53,6 +62,7 @@ class _Queued:
     result: ReplanResult
     due: float
     landed: int  # steps of the plans landed when it was computed
+    locked: int  # footprints it kept from the previous plan, from the generator's next step
     fallback: Replanner = field(repr=False)
     in_place: int = 0  # steps in place made while it was late (`stop-and-go`)
 
@@ -93,6 +103,7 @@ class OnlinePlan:
             budget_ms = STEP_PERIOD * 1000  # the strategy's default, on the slower machine
         self.budget_ms = None if budget_ms is None else budget_ms / slowdown
         self.slowdown = slowdown
+        self.delay = 0.0  # the last replan's delay: slowdown times its compute time [s]
         self.target = replanner.target.copy()
         self.landed = 0  # steps of the plans landed
         self.inserted = 0  # steps in place inserted, all before the generator's step `next`
@@ -138,6 +149,8 @@ class OnlinePlan:
         commanded from ``pose``."""
         self._stance = Footstep.at(side, np.asarray(pose, dtype=float))
         if index not in self._in_place:
+            if self.queued is not None and len(self.replanner.plan.footsteps) < 3:
+                self._drop("late: the walk passed the plan's last step")
             states = [self.replanner] + ([self.queued.fallback] if self.queued else [])
             for state in states:
                 state.on_step_landed(side, pose)
@@ -165,8 +178,9 @@ class OnlinePlan:
         queued, g = self.queued, self.generator
         if queued is not None:
             started = max(g.first_modifiable - self.inserted, self.landed)  # of the plans
-            if started > queued.landed + 1:  # a step it was free to move has lifted off
-                self._drop(f"late: step {queued.landed + 1} lifted off before the plan was due")
+            free = queued.landed + queued.locked  # the first step it was free to move
+            if started > free:  # has lifted off
+                self._drop(f"late: step {free} lifted off before the plan was due")
             elif t >= queued.due - 1e-9:
                 if g.finished:
                     self._drop("late: the walk had ended")
@@ -179,12 +193,30 @@ class OnlinePlan:
         reason = ", ".join(dict.fromkeys(self.requests))
         self.requests.clear()
         fallback = copy.copy(self.replanner)
+        locked = self.replanner.locked
+        if self.replanner.strategy != "stop-and-go":
+            ahead = self._lifting_off(t + AHEAD * self.delay)
+            self.replanner.locked = max(locked, ahead)
+            if not self.replanner.adjustable:  # `frozen` with every free link locked: it
+                self.replanner.locked = locked  # would only add steps; it may be in time
+            locked = self.replanner.locked
         result = self.replanner.replan(budget_ms=self.budget_ms)
+        self.delay = self.slowdown * result.ms / 1000.0
         if not result.accepted:
             self.records.append(Replan(t, result.ms, reason, accepted=False, detail=result.reason))
             return
-        due = t + self.slowdown * result.ms / 1000.0
-        self.queued = _Queued(t, reason, result, due, self.landed, fallback)
+        due = t + self.delay
+        self.queued = _Queued(t, reason, result, due, self.landed, locked, fallback)
+
+    def _lifting_off(self, t: float) -> int:
+        """How many of the plan's footprints, from the generator's next step, are to keep: the
+        next one and those whose steps lift off by ``t`` [s] (at most the plan's steps)."""
+        g, first = self.generator, self.next
+        steps = self.replanner.links.size // 3
+        later = sum(
+            g.lift_off_time(j) <= t for j in range(first + 1, min(len(g.plan), first + steps))
+        )
+        return min(1 + later, steps)
 
     def _apply(self, t: float) -> None:
         queued, g = cast(_Queued, self.queued), self.generator

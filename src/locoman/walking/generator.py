@@ -241,6 +241,14 @@ class PatternGenerator:
         phase = self._phases[self._p]
         return phase.step if phase.target is not None else None
 
+    def lift_off_time(self, index: int) -> float:
+        """When step ``index`` lifts off on the current schedule [s] (a step that started:
+        when it did)."""
+        if not _is_index(index) or not 0 <= index < len(self._plan):
+            raise InvalidInput(f"step index must be in [0, {len(self._plan)}), got {index}")
+        start = next(p.start for p in self._phases if p.step == index and p.target is not None)
+        return start * self._dt
+
     @property
     def first_modifiable(self) -> int:
         """Index of the first step that may still change (the number of steps started)."""
