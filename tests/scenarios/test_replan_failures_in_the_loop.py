@@ -8,6 +8,7 @@ import dataclasses
 import numpy as np
 import pytest
 
+from locoman.geometry import relative
 from locoman.planning import FootstepPlanner, Replanner
 from locoman.planning.replanner import ReplanResult
 from locoman.robots import Robot
@@ -35,6 +36,11 @@ def executed(result) -> np.ndarray:
     return np.array([[f.x, f.y, f.yaw] for f in result.footsteps_executed])
 
 
+def links(poses: np.ndarray) -> np.ndarray:
+    """(n - 2, 3) each footprint in the frame of the one before (from footprint 2 on)."""
+    return np.array([relative(poses[j - 1], poses[j]) for j in range(2, len(poses))])
+
+
 def test_failed_replans_leave_the_initial_plan_walking(monkeypatch, initial_plan):
     def failing(self, *, budget_ms=None):
         return ReplanResult("failed", self.plan, "forced failure", False, 5.0, 0, self.strategy)
@@ -46,14 +52,22 @@ def test_failed_replans_leave_the_initial_plan_walking(monkeypatch, initial_plan
     for r in later:
         assert not r.accepted and r.detail == "forced failure"
         assert r.applied_at is None and r.steps is None
-    np.testing.assert_allclose(executed(result), initial_plan, atol=MEASURED)
+    # each step commanded from where the stance foot landed: the initial plan's steps
+    feet = executed(result)
+    np.testing.assert_allclose(feet[:2], initial_plan[:2], atol=MEASURED)
+    np.testing.assert_allclose(links(feet), links(initial_plan), atol=MEASURED)
     # the palm went to the ball's new place, which the initial plan does not reach
     np.testing.assert_allclose(result.grasp_point, [2.0, 0.3, 0.2], atol=1e-9)
 
 
-def test_late_replans_are_dropped_and_the_initial_plan_goes_on(monkeypatch, initial_plan):
-    """Every replan takes 2 s: a stepping period later, the step after the locked one has
-    lifted off with the previous plan's footprint, so the new plan is dropped."""
+def test_a_late_replan_is_dropped_and_the_next_ones_plan_from_where_the_walk_will_be(
+    monkeypatch,
+):
+    """Every replan takes 2 s, more than two stepping periods. The first (no delay measured
+    yet) locks the next footprint alone: the step after it lifts off with the previous plan's
+    footprint, so the new plan is dropped. The next ones lock the footprints whose steps lift
+    off within 1.5 times that delay (`AHEAD`): they are applied, and the palm reaches the ball
+    where it rolled."""
     real = Replanner.replan
 
     def slow(self, *, budget_ms=None):
@@ -61,13 +75,14 @@ def test_late_replans_are_dropped_and_the_initial_plan_goes_on(monkeypatch, init
 
     monkeypatch.setattr(Replanner, "replan", slow)
     result = run_scenario("ball", sim="kinematic", move=(0.0, 0.3), move_at=3.0)
-    later = result.replans[1:]
-    late = [r for r in later if r.detail.startswith("late")]
-    assert late and any("target moved" in r.reason for r in late)
-    assert any("retry" in r.reason for r in later)  # a dropped plan is asked for again
-    for r in later:
-        assert not r.accepted and r.applied_at is None
-    np.testing.assert_allclose(executed(result), initial_plan, atol=MEASURED)
+    assert result.success, result.reason
+    first, *rest = result.replans[1:]
+    assert not first.accepted and first.detail.startswith("late") and first.applied_at is None
+    assert any("retry" in r.reason for r in rest)  # a dropped plan is asked for again
+    applied = [r for r in rest if r.applied_at is not None]
+    assert applied
+    for r in applied:
+        assert r.applied_at >= r.t + 2.0 - 1e-9
 
 
 def test_stop_and_go_steps_in_place_while_a_replan_is_late(monkeypatch):
