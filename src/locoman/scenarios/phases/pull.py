@@ -38,6 +38,7 @@ from locoman.planning import Footstep
 from locoman.robots import SIDES, StepLimits
 from locoman.scenarios.loop import AfterGrasp, Reference
 from locoman.scenarios.result import Replan
+from locoman.scenarios.settings import PlannerSettings
 from locoman.scenarios.verdict import Verdict
 from locoman.tasks import Obstacle
 from locoman.tasks.limits import within_step_limits
@@ -97,7 +98,9 @@ class PullPhase:
         self.max_step = max_step
         self.max_segments = max_segments
         robot = loop.simulator.robot
-        self.step_limits = robot.description.step_limits
+        # the planner's margin inside the limits: the soles land within a tracking error of
+        # the footprints (docs/reliability.md class 8: steps clipped onto the very edge)
+        self.step_limits = robot.description.step_limits.shrunk(*PlannerSettings().step_margin)
         self.palm_rotation = robot.frame_placement(robot.palm_frame(hand), loop.q_ref).rotation
         self.hand_error = math.inf
         self._script = self._pull(start.held)
