@@ -68,6 +68,7 @@ def walk(planner, plan, strategy, seed, slowdown=1.0, moved=None):
             online.on_landed(g.time, in_flight, foot.side, foot.pose)
             if moved is not None and len(landed) == 3:
                 online.set_target(moved)
+    online.tick(g.time)  # the walk phase's last tick, as it sees the walk has ended
     return landed, online
 
 
@@ -170,3 +171,17 @@ def test_a_slow_planner_locks_the_steps_that_lift_off_before_its_plan_and_the_wa
     stance = {f.side: f for f in final.footsteps[-2:]}
     for side in ("left", "right"):  # and the feet are where that plan put them
         assert np.abs(last[side].pose - stance[side].pose).max() <= DRIFT + 1e-9
+
+
+def test_a_plan_still_pending_when_the_walk_ends_is_recorded_as_dropped(planner, plan, monkeypatch):
+    real, calls = Replanner.replan, []
+
+    def slowest(self, *, budget_ms=None):  # 5 s each, 50 s at 10x: after the walk
+        calls.append(self.locked)
+        return dataclasses.replace(real(self, budget_ms=budget_ms), ms=5000.0)
+
+    monkeypatch.setattr(Replanner, "replan", slowest)
+    _, online = walk(planner, plan, "full", 7, slowdown=10.0)
+    assert len(online.records) == len(calls) >= 2  # every replan made is recorded
+    assert online.records[-1].detail == "late: the walk had ended"
+    assert calls[-1] > 1  # the later ones planned ahead: they lost no step to lift-off

@@ -181,11 +181,10 @@ class OnlinePlan:
             free = queued.landed + queued.locked  # the first step it was free to move
             if started > free:  # has lifted off
                 self._drop(f"late: step {free} lifted off before the plan was due")
+            elif g.finished:  # recorded, though not due yet: the walk will not see it
+                self._drop("late: the walk had ended")
             elif t >= queued.due - 1e-9:
-                if g.finished:
-                    self._drop("late: the walk had ended")
-                else:
-                    self._apply(t)
+                self._apply(t)
         if self.requests and self.queued is None and not g.finished:
             self._replan(t)
 
