@@ -15,7 +15,6 @@ from locoman.planning import FootstepPlanner, Replanner
 from locoman.robots import Robot
 from locoman.scenarios import StepDrift
 from locoman.scenarios.online import OnlinePlan
-from locoman.scenarios.phases.pull import stance_steps
 from locoman.tasks.limits import side_step_limits
 from locoman.walking import PatternGenerator, StepTiming
 
@@ -104,24 +103,6 @@ def test_the_commanded_targets_are_recorded_and_the_drift_is_on_top(planner, pla
         box = side_step_limits(limits, landed[j].side)
         outside += bool(np.any(step < box[:, 0]) or np.any(step > box[:, 1]))
     assert outside > 0
-
-
-@pytest.mark.parametrize("spacing", [0.14, 0.40])  # |dy| below 0.17 and above 0.32
-def test_the_pull_steps_from_feet_a_drift_left_outside_the_limits_are_within_them(robot, spacing):
-    limits = robot.description.step_limits
-    feet = {
-        "left": Footstep("left", 0.03, spacing / 2, 0.06),
-        "right": Footstep("right", 0.0, -spacing / 2, 0.0),
-    }
-    steps = stance_steps(feet, np.array([-0.3, 0.05]), (0.10, 0.05), limits)
-    latest = dict(feet)
-    for step in steps:
-        d = relative(latest["right" if step.side == "left" else "left"].pose, step.pose)
-        box = side_step_limits(limits, step.side)
-        assert np.all(d >= box[:, 0] - 1e-9) and np.all(d <= box[:, 1] + 1e-9), (step, d)
-        latest[step.side] = step
-    middle = (latest["left"].position + latest["right"].position)[:2] / 2
-    assert np.linalg.norm(middle - [-0.3, 0.05]) < 0.1  # it still walks to its goal
 
 
 @pytest.mark.parametrize("strategy", ["full", "frozen"])

@@ -33,15 +33,13 @@ import numpy as np
 
 from locoman.control.controller import walking_waist
 from locoman.control.reach_transfer import ReachTransfer
-from locoman.geometry import other_side, rot2, stance_midpoint, yaw_rotation
+from locoman.geometry import rot2, stance_midpoint, yaw_rotation
 from locoman.planning import Footstep
-from locoman.robots import SIDES, StepLimits
+from locoman.robots import SIDES
 from locoman.scenarios.loop import AfterGrasp, Reference
 from locoman.scenarios.result import Replan
-from locoman.scenarios.settings import PlannerSettings
 from locoman.scenarios.verdict import Verdict
 from locoman.tasks import Obstacle
-from locoman.tasks.limits import within_step_limits
 from locoman.walking import PatternGenerator, walk_footsteps
 
 MAX_STEP = (0.10, 0.05)
@@ -98,9 +96,6 @@ class PullPhase:
         self.max_step = max_step
         self.max_segments = max_segments
         robot = loop.simulator.robot
-        # the planner's margin inside the limits: the soles land within a tracking error of
-        # the footprints (docs/reliability.md class 8: steps clipped onto the very edge)
-        self.step_limits = robot.description.step_limits.shrunk(*PlannerSettings().step_margin)
         self.palm_rotation = robot.frame_placement(robot.palm_frame(hand), loop.q_ref).rotation
         self.hand_error = math.inf
         self._script = self._pull(start.held)
@@ -174,9 +169,7 @@ class PullPhase:
             aim = min(start + self.segment, self.goal)
             t0 = loop.t
             feet_now = self._feet()
-            steps = stance_steps(
-                feet_now, handle(aim)[:2] + offset, self.max_step, self.step_limits
-            )
+            steps = stance_steps(feet_now, handle(aim)[:2] + offset, self.max_step)
             poses = np.array([[f.x, f.y, f.yaw] for f in steps]).reshape(-1, 3)
             hit = [
                 o
@@ -235,23 +228,12 @@ class PullPhase:
 
 
 def stance_steps(
-    feet: dict[str, Footstep],
-    goal: np.ndarray,
-    max_step: tuple[float, float],
-    limits: StepLimits,
+    feet: dict[str, Footstep], goal: np.ndarray, max_step: tuple[float, float]
 ) -> tuple[Footstep, ...]:
     """The steps that move the stance of ``feet`` (its midpoint) to ``goal`` (2,) [m] at the
     same heading, each at most ``max_step`` (along, across the heading) [m]: a regular walk
-    (`walk_footsteps`), the feet side by side at the end; each step moved into the step
-    ``limits`` from the foot it is taken from (`within_step_limits`: the walk keeps the feet's
-    spacing as they stand, which a landing drift may have put outside the limits)."""
+    (`walk_footsteps`), the feet side by side at the end."""
     x, y, yaw = stance_midpoint(feet["left"].pose, feet["right"].pose)
     dx, dy = rot2(yaw).T @ (np.asarray(goal, dtype=float) - [x, y])
     n = max(2, math.ceil(abs(dx) / max_step[0]), math.ceil(abs(dy) / max_step[1]))
-    latest = dict(feet)
-    steps = []
-    for step in walk_footsteps(feet["left"], feet["right"], n, dx=dx / n, dy=dy / n):
-        step = within_step_limits(latest[other_side(step.side)], step, limits)
-        latest[step.side] = step
-        steps.append(step)
-    return tuple(steps)
+    return walk_footsteps(feet["left"], feet["right"], n, dx=dx / n, dy=dy / n)
