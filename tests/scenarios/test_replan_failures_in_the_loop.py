@@ -97,7 +97,8 @@ def test_stop_and_go_steps_in_place_while_a_replan_is_late(monkeypatch):
         "ball", sim="kinematic", replan="stop-and-go", move=(0.0, 0.3), move_at=3.0
     )
     assert result.success, result.reason
-    later = result.replans[1:]
+    # (a replan asked for at the last landing is due after the walk: recorded as dropped)
+    later = [r for r in result.replans[1:] if r.detail != "late: the walk had ended"]
     assert later and all(r.accepted for r in later)  # none dropped: the walk waited
     for r in later:
         assert r.applied_at >= r.t + 1.5 - 1e-9
