@@ -37,7 +37,7 @@ def _arguments(p: argparse.ArgumentParser) -> None:
         MAX_MOVE,
         MOVE_SPEEDS,
     )
-    from locoman.scenarios.settings import ControlSettings
+    from locoman.scenarios.settings import MAX_PLANNER_SLOWDOWN, ControlSettings
 
     names = sorted(SCENARIOS)
     p.add_argument("scenario", choices=names, metavar="SCENARIO", help=", ".join(names))
@@ -91,6 +91,14 @@ def _arguments(p: argparse.ArgumentParser) -> None:
         metavar="S",
         help=f"each step lands off its footprint by a seeded error up to S [m and rad], in "
         f"[0, {MAX_DRIFT:g}]",
+    )
+    p.add_argument(
+        "--planner-slowdown",
+        type=finite,
+        default=1.0,
+        metavar="F",
+        help=f"a replan reaches the pattern generator after F times its measured compute time "
+        f"(a machine F times slower), in [1, {MAX_PLANNER_SLOWDOWN:g}]",
     )
     p.add_argument(
         "--wind",
@@ -152,6 +160,7 @@ def run(args: argparse.Namespace) -> int:
             move_at=args.move_at,
             move_speed=args.move_speed,
             drift=args.drift,
+            planner_slowdown=args.planner_slowdown,
             settings=settings,
             robot=robot,
             placement=args.placement,

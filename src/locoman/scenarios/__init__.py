@@ -14,6 +14,7 @@ A run is a pipeline (`run`: ready, perceive, plan, phases, result) whose phases 
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import replace
 
 import numpy as np
 
@@ -102,6 +103,7 @@ def run_scenario(
     move_at: float | None = None,
     move_speed: float | None = None,
     drift: float = 0.0,
+    planner_slowdown: float | None = None,
     settings: RunSettings | None = None,
     robot: Robot | None = None,
     placement: int | None = None,
@@ -122,6 +124,9 @@ def run_scenario(
         move: (dx, dy) [m]: the object rolls that far, from ``move_at`` [s] (during the walk
             or the reach), at ``move_speed`` [m/s] (`MOVE_SPEEDS`; 0.5 when None).
         drift: each step lands off its footprint by a seeded error up to ``drift`` [m, rad].
+        planner_slowdown: a replan reaches the pattern generator after this times its
+            measured compute time, in [1, 10] (`ReplanSettings.slowdown`; None: the
+            settings').
         settings: how to run (`RunSettings()` when None).
         robot: the robot (JVRC-1 when None).
         placement: a seed placing the object at random within the scenario's documented
@@ -149,6 +154,10 @@ def run_scenario(
     elif move_speed is not None:
         raise InvalidInput("--move-speed needs a move (--move DX DY --move-at T)")
     step_drift = StepDrift(drift, seed=seed)  # validates drift
+    if planner_slowdown is not None:
+        settings = RunSettings() if settings is None else settings
+        replanning = replace(settings.replanning, slowdown=planner_slowdown)  # validates it
+        settings = replace(settings, replanning=replanning)
     scenario = make_scenario(name, target=target, placement=placement, wind=wind)
     robot = Robot() if robot is None else robot
     simulator = make_simulator(sim, robot, scenario)

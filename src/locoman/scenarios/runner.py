@@ -33,7 +33,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Sequence
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 
 import numpy as np
 
@@ -84,6 +84,7 @@ def run(
     settings = (RunSettings() if settings is None else settings).for_robot(simulator.robot)
     law = settings.control.law
     report = _Report(scenario, sim_name, perception, replan, law, drift, move, time.perf_counter())
+    report = replace(report, slowdown=settings.replanning.slowdown)
     robot = simulator.robot
     recorder = Recorder(robot)
     # 1. ready
@@ -182,6 +183,7 @@ def run(
         sim_time=simulator.time,
         real_time_factor=simulator.time / loop_time if loop_time > 0 else 0.0,
         footsteps_executed=[*plan.footsteps[:2], *loop.footsteps],
+        footsteps_commanded=[*plan.footsteps[:2], *loop.commanded],
         replans=loop.replans,
         grasp_point=grasp_point,
         hand_activation=controller.hand_activation,
@@ -202,6 +204,7 @@ class _Report:
     drift: float
     move: ObjectMove | None
     wall_start: float  # `time.perf_counter` at the start [s]
+    slowdown: float = 1.0  # the planner slowdown factor
 
     def result(self, sensing: Sensing, recorder: Recorder, **outcome: object) -> RunResult:
         """The run's result; frees the perception's rendering context."""
@@ -218,6 +221,7 @@ class _Report:
             perception_updates=perception.updates,
             in_view=perception.in_view_fraction(),
             drift=self.drift,
+            planner_slowdown=self.slowdown,
             move=None if self.move is None else asdict(self.move),
             obstacles=tuple(obstacles),
             trace=recorder.trace(),
@@ -246,6 +250,7 @@ class _Report:
             sim_time=0.0,
             real_time_factor=0.0,
             footsteps_executed=footsteps,
+            footsteps_commanded=footsteps,
             replans=replans,
             grasp_point=target,
             hand_activation=None,

@@ -64,6 +64,7 @@ class WalkPhase:
             self.generator,
             drift=drift,
             budget_ms=settings.replanning.budget_ms,
+            slowdown=settings.replanning.slowdown,
             records=loop.replans,
         )
         self.done = False  # every step walked: the reach follows
@@ -94,7 +95,12 @@ class WalkPhase:
         if generator.finished:
             self.done = True
             return Verdict("")
-        reference = Reference(self.sample(), footprints=generator.footprints, generator=generator)
+        reference = Reference(
+            self.sample(),
+            footprints=generator.footprints,
+            generator=generator,
+            commanded=online.commanded,
+        )
         tick = loop.tick(reference)
         landing = tick.landing
         if landing is not None:
