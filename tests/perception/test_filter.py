@@ -169,3 +169,44 @@ def test_bad_filter_input():
         ReplanTrigger(threshold=0.0)
     with pytest.raises(InvalidInput, match=r"^filter max_rejections must be >= 1, got 0$"):
         FilterParams(max_rejections=0)
+
+
+def test_a_target_at_rest_is_not_carried_off_by_the_drift_of_its_last_measurements():
+    """At rest, measured with 3 mm of noise, then unseen for 2 s, then three measurements
+    rising 3 mm apart (within their noise: the MuJoCo ball of placement 4, seen by the reaching
+    robot) and unseen again: the velocity those three give is not significant, so the target
+    is held where they put it, not extrapolated for `coast` (which put it 7 mm further)."""
+    R = 0.003**2 * np.eye(3)
+    p = np.array([2.0, 0.0, 0.1])
+    rng = np.random.default_rng(4)
+    kf = TargetFilter()
+    for k in range(30):
+        kf.update(k * DT, p + rng.normal(0.0, 0.003, 3), R)
+    for k in range(1, 21):
+        kf.predict(2.9 + k * DT)
+    for k, rise in enumerate((0.0, 0.003, 0.006)):
+        assert kf.update(5.0 + k * DT, p + np.array([0.0, 0.0, rise]), R)
+    last = kf.position.copy()
+    assert not kf.moving
+    for k in range(1, 6):
+        held = kf.predict(5.2 + k * DT)
+    np.testing.assert_allclose(held, last, atol=1e-12)
+    assert held[2] - p[2] <= 0.006 + 0.003  # not beyond the last one by more than its noise
+
+
+def test_a_kicked_target_lost_at_once_coasts_at_the_speed_of_its_run():
+    """Restarted by a run of three rejections at 0.5 m/s (`FilterParams.max_rejections`) and
+    unseen at once: the run's velocity is known to its measurements' precision, significant,
+    so the target coasts along it."""
+    params = FilterParams(max_rejections=3, coast=0.3)
+    kf = TargetFilter(params=params)
+    R = 0.002**2 * np.eye(3)
+    p = np.array([2.0, 0.0, 0.1])
+    v = np.array([0.0, 0.5, 0.0])
+    for k in range(10):
+        kf.update(k * DT, p, R)
+    for k in range(3):
+        kf.update(1.0 + k * DT, p + v * (k + 1) * DT, R)
+    assert kf.moving
+    coasted = kf.predict(1.2 + 0.2)
+    np.testing.assert_allclose(coasted, p + v * (3 * DT + 0.2), atol=1e-3)

@@ -7,8 +7,9 @@ rejections that agree with each other (a constant-velocity motion) means the tar
 jumped or was kicked, and the filter restarts there at the run's velocity; a run of scattered
 outliers (a target cut differently at each frame by the robot's own arm) does not restart it.
 While the target is not seen, its last velocity is extrapolated for a short horizon only
-(`FilterParams.coast`): after that the filter holds the target where it was last predicted, its
-covariance still growing.
+(`FilterParams.coast`), and only if it is significant (beyond ``gate`` under its covariance: a
+target at rest whose last few noisy measurements drift is not carried off by that drift); after
+that the filter holds the target where it was last predicted, its covariance still growing.
 
 `ReplanTrigger` decides when the filtered goal has moved enough since the last replan.
 """
@@ -39,7 +40,8 @@ class FilterParams:
             latest one, if they agree with a constant velocity: from 3 on, each one but the
             first and the last within ``gate`` of where its neighbours put it at its time.
         coast: how long after the last accepted measurement the filter's velocity still moves
-            its prediction [s]; later the target is held where it was last predicted.
+            its prediction [s], if that velocity is significant (``gate``); later the target is
+            held where it was last predicted.
     """
 
     accel_sigma: float = 0.1
@@ -99,12 +101,29 @@ class TargetFilter:
         """Covariance (3, 3) of `position` [m^2]; None before the first measurement."""
         return self._P[:3, :3].copy() if self.initialized else None
 
+    @property
+    def moving(self) -> bool:
+        """Whether the filtered velocity is significantly non-zero: its squared Mahalanobis
+        norm under its covariance beyond ``gate`` (False before the first measurement)."""
+        if not self.initialized:
+            return False
+        v, P = self._x[3:], self._P[3:, 3:]
+        return float(v @ np.linalg.solve(P, v)) > self.params.gate
+
     def predict(self, t: float) -> np.ndarray | None:
         """Advance the state to time ``t`` [s] without a measurement; the predicted position.
 
         The velocity moves the position only until ``coast`` [s] after the last accepted
-        measurement; from then on it is zero (the target is held), and the covariance grows
-        with the process noise alone."""
+        measurement, and only if it was significant then (`moving` at the first prediction
+        after it). Once the coast has ended the velocity is zero (the target is held), and the
+        covariance grows with the process noise alone."""
+        if self._t is not None and t > self._t == self._t_seen and not self.moving:
+            self._t_seen = self._t - self.params.coast  # nothing to coast on
+        return self._propagate(t)
+
+    def _propagate(self, t: float) -> np.ndarray | None:
+        """The constant-velocity prediction to ``t`` [s], the velocity held to zero from
+        ``coast`` after the last accepted measurement."""
         if self._t is None:
             return None
         dt = t - self._t
@@ -136,14 +155,14 @@ class TargetFilter:
         if self._t is None:
             self._start(t, z, R)
             return True
-        self.predict(t)
+        self._propagate(t)
         innovation = z - self._x[:3]
         S = self._P[:3, :3] + R
         if float(innovation @ np.linalg.solve(S, innovation)) > self.params.gate:
             self._rejected.append((t, z, R))
-            velocity = self._jump_velocity()
-            if velocity is not None:
-                self._start(t, z, R, velocity)
+            jump = self._jump()
+            if jump is not None:
+                self._start(t, z, R, jump)
                 return True
             return False
         self._rejected = []
@@ -156,20 +175,33 @@ class TargetFilter:
         return True
 
     def _start(
-        self, t: float, z: np.ndarray, R: np.ndarray, velocity: np.ndarray | None = None
+        self,
+        t: float,
+        z: np.ndarray,
+        R: np.ndarray,
+        jump: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None,
     ) -> None:
-        self._x = np.concatenate([z, np.zeros(3) if velocity is None else velocity])
+        """Restart at ``z`` (covariance ``R``), at rest with the prior speed, or at a jump's
+        (velocity, its covariance, its cross-covariance with ``z``) (`_jump`)."""
         self._P = np.zeros((6, 6))
         self._P[:3, :3] = R
-        self._P[3:, 3:] = self.params.initial_speed_sigma**2 * np.eye(3)
+        if jump is None:
+            self._x = np.concatenate([z, np.zeros(3)])
+            self._P[3:, 3:] = self.params.initial_speed_sigma**2 * np.eye(3)
+        else:
+            velocity, self._P[3:, 3:], cross = jump
+            self._x = np.concatenate([z, velocity])
+            self._P[:3, 3:], self._P[3:, :3] = cross, cross.T
         self._t = t
         self._t_seen = t
         self._rejected = []
 
-    def _jump_velocity(self) -> np.ndarray | None:
-        """The velocity [m/s] of the run of the last ``max_rejections`` rejected measurements if
-        they agree with a constant velocity (each inner one within ``gate`` of the interpolation
-        of its neighbours, under the covariance of that difference), else None."""
+    def _jump(self) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+        """The run of the last ``max_rejections`` rejected measurements, if they agree with a
+        constant velocity (each inner one within ``gate`` of the interpolation of its
+        neighbours, under the covariance of that difference): its velocity [m/s] from the
+        first and last, that velocity's covariance [m^2/s^2] and its cross-covariance with the
+        last measurement [m^2/s]; else None."""
         run = self._rejected[-self.params.max_rejections :]
         if len(run) < self.params.max_rejections:
             return None
@@ -179,8 +211,11 @@ class TargetFilter:
             S = R1 + (1 - a) ** 2 * R0 + a**2 * R2
             if float(d @ np.linalg.solve(S, d)) > self.params.gate:
                 return None
-        (t_first, z_first, _), (t_last, z_last, _) = run[0], run[-1]
-        return (z_last - z_first) / (t_last - t_first) if t_last > t_first else np.zeros(3)
+        (t_first, z_first, R_first), (t_last, z_last, R_last) = run[0], run[-1]
+        if t_last <= t_first:
+            return np.zeros(3), self.params.initial_speed_sigma**2 * np.eye(3), np.zeros((3, 3))
+        span = t_last - t_first
+        return (z_last - z_first) / span, (R_first + R_last) / span**2, R_last / span
 
     def __repr__(self) -> str:
         where = (
