@@ -84,6 +84,11 @@ class BallScenario(Scenario):
         label = "the ball (--target)"
         return [DiscObstacle(float(position[0]), float(position[1]), self.radius, label=label)]
 
+    def resting_height(self) -> float | None:
+        """The radius, for a ball on the ground (its centre one radius up, as every
+        randomized placement); None for one set higher (``--target X Y Z``)."""
+        return self.radius if abs(self.center[2] - self.radius) < 1e-9 else None
+
     def grasp_point(self, state: ObjectState) -> np.ndarray:
         c = np.asarray(state.position, dtype=float)
         if self.grasp == "top":

@@ -79,6 +79,12 @@ class Scenario(ABC):
         del eye, point
         return True
 
+    def resting_height(self) -> float | None:
+        """The height [m] of the target object's position when it rests where the scene puts
+        it (a ball on the ground: its radius), which the estimates are conditioned on
+        (`locoman.perception.support.at_height`); None (the default): not known."""
+        return None
+
     def camera_target(self) -> TargetModel:
         """What the camera pipeline looks for to find the target object (`TargetModel`; the
         default: the orange ball, `BALL`)."""

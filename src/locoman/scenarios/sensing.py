@@ -4,8 +4,9 @@ moved enough to replan.
 At each perception update the scene's scripted move (`ObjectMove`) has put the object where it
 is; the estimate becomes the new `Goal` if the scene leaves the object in sight of the cameras
 (`Scenario.visible`) and the hand does not hide it (`Scenario.hand_hides_target`: the palm of
-the controller's configuration within ``occluded`` of the grasp point); the `ReplanTrigger`
-says whether its grasp point moved enough to replan.
+the controller's configuration within ``occluded`` of the grasp point), conditioned on the
+object's height when the scene fixes it (`Scenario.resting_height`: a ball on the ground); the
+`ReplanTrigger` says whether its grasp point moved enough to replan.
 """
 
 from __future__ import annotations
@@ -17,6 +18,7 @@ import numpy as np
 from locoman.errors import LocomanError
 from locoman.perception.filter import ReplanTrigger
 from locoman.perception.pipeline import Estimate
+from locoman.perception.support import at_height
 from locoman.scenarios.disturbances import ObjectMove
 from locoman.scenarios.goal import Goal
 from locoman.scenarios.perceive import Perception
@@ -86,7 +88,7 @@ class Sensing:
         eye = self.perception.eye()
         seen = self._sighted(estimate, eye)
         if seen is not None and estimate is not None:
-            self.latest = self._make(seen, eye)
+            self.latest = self._make(seen, eye, estimate.covariance)
             self.trigger.update(0.0, self.latest.grasp_point, estimate.covariance)
             return self.latest
         assumed = self.scenario.assumed_position()  # hidden: head for where it should be
@@ -112,7 +114,7 @@ class Sensing:
         seen = None if eye is None else self._sighted(estimate, eye)
         if seen is None or hidden or eye is None:
             return Sighting(False, False, palm)
-        self.latest = self._make(seen, eye)
+        self.latest = self._make(seen, eye, estimate.covariance)
         moved = self.trigger.update(t, self.latest.grasp_point, estimate.covariance)
         return Sighting(True, moved, palm)
 
@@ -126,5 +128,12 @@ class Sensing:
         truth = np.asarray(sim.object_state(self.scenario.target_object).position, dtype=float)
         return position if self.scenario.visible(eye, truth) else None
 
-    def _make(self, position: np.ndarray, eye: np.ndarray) -> Goal:
+    def _make(
+        self, position: np.ndarray, eye: np.ndarray, covariance: np.ndarray | None = None
+    ) -> Goal:
+        """The goal of the object estimated at ``position`` (3,) [m] with ``covariance`` (3, 3)
+        [m^2] (if known), given its known height (`Scenario.resting_height`)."""
+        height = self.scenario.resting_height()
+        if height is not None and covariance is not None:
+            position = at_height(position, covariance, height)
         return Goal.of(self.scenario, position, eye=eye, target=self.perception.target)
