@@ -32,6 +32,12 @@ def _arguments(p: argparse.ArgumentParser) -> None:
     from locoman.robots import add_robot_argument
     from locoman.scenarios import DEFAULT_SIM, PERCEPTIONS, REPLANS, SCENARIOS, SIMS
     from locoman.scenarios.disturbances import MAX_DRIFT, MAX_MOVE
+    from locoman.scenarios.scenery import (
+        DISTRACTOR_CLEARANCE,
+        DISTRACTOR_REACH,
+        ELEVATION,
+        INTENSITY,
+    )
     from locoman.scenarios.settings import ControlSettings
 
     names = sorted(SCENARIOS)
@@ -89,6 +95,24 @@ def _arguments(p: argparse.ArgumentParser) -> None:
         help="balloon: from time T [s] the wind is VX VY [m/s] (repeatable, times increasing, "
         "within the run; default: 0.5 0 0.3, 3 0 -0.2, 4.5 0 0)",
     )
+    lo, hi = INTENSITY
+    p.add_argument(
+        "--light",
+        nargs=3,
+        type=finite,
+        metavar=("INTENSITY", "AZIMUTH", "ELEVATION"),
+        help=f"camera scene: all lights times INTENSITY in [{lo:g}, {hi:g}], the sun from "
+        f"AZIMUTH [deg] and ELEVATION in [{ELEVATION[0]:g}, {ELEVATION[1]:g}] deg",
+    )
+    p.add_argument(
+        "--distractor",
+        nargs=2,
+        type=finite,
+        metavar=("X", "Y"),
+        help=f"camera scene: a smaller ball of the target's colour on the floor at X Y [m], "
+        f"within {DISTRACTOR_REACH:g} m of the start and {DISTRACTOR_CLEARANCE:g} m from the "
+        "target",
+    )
     p.add_argument("--json", metavar="FILE", help="write the run as JSON (.json)")
     add_robot_argument(p)
     p.add_argument("--video", metavar="FILE", help="render the run (.mp4, MuJoCo only)")
@@ -144,6 +168,8 @@ def run(args: argparse.Namespace) -> int:
             placement=args.placement,
             wind=args.wind,
             observers=observers,
+            light=args.light,
+            distractor=args.distractor,
         )
         observing.close()  # the video complete before the set is committed
         for option, t in _scripted(args):

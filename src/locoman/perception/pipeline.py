@@ -20,6 +20,7 @@ Perception runs at `Estimator.rate` [Hz] of simulated time (10 Hz by default); t
 
 from __future__ import annotations
 
+import itertools
 import math
 from abc import ABC, abstractmethod
 from collections.abc import Sequence
@@ -293,6 +294,7 @@ class CameraEstimator(Estimator):
         self.max_reprojection = max_reprojection
         self.last_tracks: tuple[TrackResult, TrackResult] | None = None
         self.last_triangulation: Triangulation | None = None
+        self.last_rejected: list[_Match] = []
 
     def reset(self) -> None:
         """Forget the target, in the trackers too."""
@@ -307,18 +309,36 @@ class CameraEstimator(Estimator):
         poses: tuple[Pose, Pose] | None,
         occluders: tuple[np.ndarray, np.ndarray] | None = None,
     ) -> Measurement:
-        left_image, right_image = _pair(_require(images, "camera", "images"), "images")
+        pair = _pair(_require(images, "camera", "images"), "images")
+        frames = tuple(
+            self.camera.check_image(image, name=f"{side} image")
+            for image, side in zip(pair, ("left", "right"), strict=True)
+        )
         left, right = _require(poses, "camera", "camera_poses")
         masks = (None, None) if occluders is None else occluders
         tracks = (
-            self.trackers[0].update(
-                self.camera.check_image(left_image, name="left image"), masks[0]
-            ),
-            self.trackers[1].update(
-                self.camera.check_image(right_image, name="right image"), masks[1]
-            ),
+            self.trackers[0].update(frames[0], masks[0]),
+            self.trackers[1].update(frames[1], masks[1]),
         )
-        self.last_tracks, self.last_triangulation = tracks, None
+        self.last_tracks, self.last_triangulation, self.last_rejected = tracks, None, []
+        match = self._match(tracks, left, right)
+        first = self.filter is None or self.filter.position is None
+        if first or match is None or not self.target.fits(match.size):
+            match = self._search(frames, masks, left, right)
+        if match is None:
+            return None
+        self.last_tracks, self.last_triangulation = match.tracks, match.triangulation
+        sigma = math.hypot(self.noise.sigma_disparity, match.mismatch)
+        noise = replace(self.noise, sigma_disparity=sigma)
+        model = _noise_model(self.camera, noise, left, right)
+        p_world = match.triangulation.p_world
+        return p_world - self.target.offset, model.covariance(p_world, rig_pose(left, right))
+
+    def _match(
+        self, tracks: tuple[TrackResult, TrackResult], left: Pose, right: Pose
+    ) -> _Match | None:
+        """The stereo match of a blob in each image, if both are whole, triangulate and agree
+        on the target's size (`size_mismatch`); None otherwise."""
         if not all(track.found for track in tracks):
             return None
         uv_left, uv_right = (self._image_point(track) for track in tracks)
@@ -331,11 +351,45 @@ class CameraEstimator(Estimator):
         mismatch = self.size_mismatch(tracks, result.p_world, left, right)
         if mismatch > self.target.max_size_mismatch:
             return None
-        sigma = math.hypot(self.noise.sigma_disparity, mismatch)
-        noise = replace(self.noise, sigma_disparity=sigma)
-        model = _noise_model(self.camera, noise, left, right)
-        covariance = model.covariance(result.p_world, rig_pose(left, right))
-        return result.p_world - self.target.offset, covariance
+        distance = float(np.linalg.norm(result.p_world - pose_rt(left)[1]))
+        uv = np.asarray(tracks[0].uv, dtype=float)
+        size = self.target.shape.size(self.camera, uv, tracks[0].radius, distance)
+        return _Match(tracks, result, mismatch, size)
+
+    def _search(
+        self,
+        frames: Sequence[np.ndarray],
+        masks: Sequence[np.ndarray | None],
+        left: Pose,
+        right: Pose,
+    ) -> _Match | None:
+        """The target among every stereo match of the blobs of its colour and shape: those of
+        its size (`TargetModel.fits`); of several, the nearest to the filter's estimate, or none
+        while there is no estimate (ambiguous). The trackers lock on the match taken; the
+        matches refused are kept in ``last_rejected``."""
+        found = [
+            [c for c in tracker.candidates(frame, mask)[:_CANDIDATES] if c.found]
+            for tracker, frame, mask in zip(self.trackers, frames, masks, strict=True)
+        ]
+        matches = [
+            match
+            for pair in itertools.product(found[0], found[1])
+            if (match := self._match(pair, left, right)) is not None
+        ]
+        fitting = [m for m in matches if self.target.fits(m.size)]
+        self.last_rejected = [m for m in matches if not self.target.fits(m.size)]
+        estimate = None if self.filter is None else self.filter.position
+        if not fitting or (estimate is None and len(fitting) > 1):
+            self.last_rejected += fitting
+            return None
+        if estimate is not None:
+            fitting.sort(
+                key=lambda m: float(np.linalg.norm(m.object_position(self.target) - estimate))
+            )
+        match, self.last_rejected = fitting[0], self.last_rejected + fitting[1:]
+        for tracker, track in zip(self.trackers, match.tracks, strict=True):
+            tracker.lock(track)
+        return match
 
     def size_mismatch(
         self, tracks: tuple[TrackResult, TrackResult], p_world: np.ndarray, left: Pose, right: Pose
@@ -355,6 +409,25 @@ class CameraEstimator(Estimator):
     def _image_point(self, track: TrackResult) -> np.ndarray:
         uv = np.asarray(track.uv, dtype=float)
         return self.target.shape.image_point(self.camera, uv, track.radius)
+
+
+@dataclass(frozen=True, eq=False)
+class _Match:
+    """A stereo match of one blob in each image: the tracks, their triangulation, how
+    differently large they see it [px] and the target size it implies [m]."""
+
+    tracks: tuple[TrackResult, TrackResult]
+    triangulation: Triangulation
+    mismatch: float
+    size: float
+
+    def object_position(self, target: TargetModel) -> np.ndarray:
+        """(3,) the object's position [m] if this match is ``target``."""
+        return self.triangulation.p_world - target.offset
+
+
+_CANDIDATES = 4
+"""Blobs per image, largest first, that a search pairs (16 triangulations at most)."""
 
 
 def make_estimator(

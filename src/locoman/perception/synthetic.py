@@ -20,8 +20,8 @@ from locoman.perception.camera import CameraModel, Pose, pose_rt
 
 Vec3 = tuple[float, float, float]
 
-BALL_RGB: Vec3 = (0.95, 0.40, 0.08)
-"""The orange of the test ball (hue 22 degrees, OpenCV hue 11)."""
+BALL_RGB: Vec3 = (1.0, 0.3, 0.0)
+"""The orange of the scenarios' ball (`locoman.sim.Ball`; hue 18 degrees, OpenCV hue 9)."""
 
 CLUTTER_PALETTE: tuple[Vec3, ...] = (
     (0.50, 0.50, 0.50),
@@ -77,7 +77,8 @@ class SyntheticScene:
         planes: the textured background.
         light: direction towards the light, world frame (normalized when used).
         ambient: share of the light that does not depend on orientation, in [0, 1].
-        sky_rgb: colour of rays that hit nothing.
+        sky_rgb: colour of rays that hit nothing (not lit).
+        intensity: scale of all the light (1: the default; shades clip at white).
     """
 
     spheres: tuple[Sphere, ...] = ()
@@ -85,6 +86,7 @@ class SyntheticScene:
     light: Vec3 = (-0.3, 0.2, 1.0)
     ambient: float = 0.35
     sky_rgb: Vec3 = (0.62, 0.70, 0.82)
+    intensity: float = 1.0
 
     def render(
         self,
@@ -143,7 +145,7 @@ class SyntheticScene:
             p = origin + t[hit, None] * d[hit]
             facing = np.where(denom[hit, None] < 0, normal, -normal)
             shade = self.ambient + (1 - self.ambient) * np.clip(facing @ light, 0, 1)
-            rgb[hit] = _tile_colours(plane, p) * shade[:, None]
+            rgb[hit] = _tile_colours(plane, p) * (self.intensity * shade)[:, None]
             depth[hit] = t[hit]
             ids[hit] = k
         for k, sphere in enumerate(self.spheres, start=len(self.planes)):
@@ -157,8 +159,8 @@ class SyntheticScene:
             lambert = np.clip(normal @ light, 0, 1)
             mirrored = d[hit] - 2 * np.einsum("ij,ij->i", d[hit], normal)[:, None] * normal
             specular = 0.25 * np.clip(mirrored @ light, 0, 1) ** 32
-            shade = self.ambient + (1 - self.ambient) * lambert
-            rgb[hit] = np.asarray(sphere.rgb) * shade[:, None] + specular[:, None]
+            shade = self.intensity * (self.ambient + (1 - self.ambient) * lambert)
+            rgb[hit] = np.asarray(sphere.rgb) * shade[:, None] + self.intensity * specular[:, None]
             depth[hit] = t[hit]
             ids[hit] = k
         return np.clip(rgb, 0.0, 1.0), ids

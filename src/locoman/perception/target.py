@@ -39,6 +39,8 @@ class TargetModel:
             that the two images imply at the same distance (`CameraEstimator.size_mismatch`).
         scene: the synthetic scene (`SyntheticScene`) of the object at a position [m], for a
             simulator that renders nothing (None: a ball on a tiled floor, `ball_on_ground`).
+        size: (lo, hi) the sizes [m] (`TargetShape.size`) the target may image at; a stereo
+            pair of blobs implying another is something else of its colour (None: any size).
     """
 
     color: ColorModel
@@ -46,8 +48,11 @@ class TargetModel:
     offset: np.ndarray = field(default_factory=lambda: np.zeros(3))
     max_size_mismatch: float = 0.1
     scene: Callable[[np.ndarray], SyntheticScene] | None = None
+    size: tuple[float, float] | None = None
 
     def __post_init__(self) -> None:
+        if self.size is not None and not 0 < self.size[0] <= self.size[1]:
+            raise InvalidInput(f"target size range must be 0 < lo <= hi [m], got {self.size}")
         offset = np.asarray(self.offset, dtype=float)
         if offset.shape != (3,) or not np.all(np.isfinite(offset)):
             raise InvalidInput(f"target offset must be 3 finite numbers [m], got {offset.shape}")
@@ -61,6 +66,22 @@ class TargetModel:
         """(3,) the point the pipeline triangulates for the object at ``position`` [m]."""
         return np.asarray(position, dtype=float) + self.offset
 
+    def fits(self, size: float) -> bool:
+        """Whether a blob pair implying a target of ``size`` [m] may be this target."""
+        return self.size is None or self.size[0] <= size <= self.size[1]
+
 
 BALL = TargetModel(ColorModel.from_hsv_range(BALL_HUE))
-"""The orange ball of the scenarios: round, its centre measured."""
+"""The orange ball of the scenarios: round, its centre measured, of any size."""
+
+BALL_SIZE_TOLERANCE = 0.2
+"""Relative error of a whole ball's radius measured by stereo (`RoundShape.size`): within 3 %
+on MuJoCo renders and synthetic images from 0.5 to 3 m, dim or bright (tests/perception)."""
+
+
+def ball(radius: float) -> TargetModel:
+    """The orange ball `BALL` of ``radius`` [m], sizes beyond `BALL_SIZE_TOLERANCE` refused."""
+    if not radius > 0:
+        raise InvalidInput(f"ball radius must be > 0 m, got {radius}")
+    lo, hi = (1.0 - BALL_SIZE_TOLERANCE) * radius, (1.0 + BALL_SIZE_TOLERANCE) * radius
+    return TargetModel(BALL.color, size=(lo, hi))

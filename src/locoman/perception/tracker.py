@@ -148,19 +148,7 @@ class CamShiftTracker:
     def update(self, image_rgb: np.ndarray, occluder: np.ndarray | None = None) -> TrackResult:
         """Track the target in the next RGB image (H, W, 3) uint8; ``occluder`` (H, W) bool
         marks the pixels of known occluders (None: there are none)."""
-        image = np.asarray(image_rgb)
-        if image.ndim != 3 or image.shape[2] != 3:
-            raise InvalidInput(f"tracker image must be RGB (H, W, 3), got shape {image.shape}")
-        prob = self.color.back_project(image)
-        near: np.ndarray | None = None
-        if occluder is not None:
-            mask = np.asarray(occluder, dtype=bool)
-            if mask.shape != image.shape[:2]:
-                raise InvalidInput(
-                    f"occluder mask must be {image.shape[:2]} like its image, got {mask.shape}"
-                )
-            prob[mask] = 0
-            near = cv2.dilate(mask.astype(np.uint8), _SQUARE, iterations=2) > 0
+        image, prob, near = self._likelihood(image_rgb, occluder)
         result = LOST
         if self._window is not None:
             result = self._track(image, prob, self._window, near)
@@ -170,6 +158,38 @@ class CamShiftTracker:
                 result = self._track(image, prob, window, near)
         self._window = result.window
         return result
+
+    def candidates(
+        self, image_rgb: np.ndarray, occluder: np.ndarray | None = None
+    ) -> list[TrackResult]:
+        """Every plausible blob of the target's colour and shape in the image, largest first,
+        as the track result it would give (the window is left as it is; `lock` takes one)."""
+        image, prob, near = self._likelihood(image_rgb, occluder)
+        blobs = sorted(self._blobs(prob, (0, 0)), key=lambda b: -b.area)
+        return [self._result(image, prob, blob, near) for blob in blobs]
+
+    def lock(self, result: TrackResult) -> None:
+        """Follow the blob of ``result`` (one of `candidates`) from the next frame on."""
+        self._window = result.window
+
+    def _likelihood(
+        self, image_rgb: np.ndarray, occluder: np.ndarray | None
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+        """The checked image, its target likelihood with the occluders' pixels at 0, and the
+        pixels within 2 px of an occluder (None: no occluder mask)."""
+        image = np.asarray(image_rgb)
+        if image.ndim != 3 or image.shape[2] != 3:
+            raise InvalidInput(f"tracker image must be RGB (H, W, 3), got shape {image.shape}")
+        prob = self.color.back_project(image)
+        if occluder is None:
+            return image, prob, None
+        mask = np.asarray(occluder, dtype=bool)
+        if mask.shape != image.shape[:2]:
+            raise InvalidInput(
+                f"occluder mask must be {image.shape[:2]} like its image, got {mask.shape}"
+            )
+        prob[mask] = 0
+        return image, prob, cv2.dilate(mask.astype(np.uint8), _SQUARE, iterations=2) > 0
 
     def _track(
         self, image: np.ndarray, prob: np.ndarray, window: Window, near: np.ndarray | None

@@ -29,6 +29,7 @@ from locoman.scenarios.loop import ControlLoop, Observer, Tick
 from locoman.scenarios.result import Replan, RunResult, Trace
 from locoman.scenarios.runner import run
 from locoman.scenarios.scenario import Scenario
+from locoman.scenarios.scenery import Scenery
 from locoman.scenarios.settings import (
     ControlSettings,
     PerceptionSettings,
@@ -77,8 +78,12 @@ def make_scenario(
     return cls(center=target, **given)  # type: ignore[call-arg]
 
 
-def make_simulator(name: str, robot: Robot, scenario: Scenario) -> Simulator:
-    """A simulator ``name`` (``kinematic`` or ``mujoco``) of the scenario's scene."""
+def make_simulator(
+    name: str, robot: Robot, scenario: Scenario, scenery: Scenery | None = None
+) -> Simulator:
+    """A simulator ``name`` (``kinematic`` or ``mujoco``) of the scenario's scene; MuJoCo's
+    with the ``scenery``'s light and distractor (the kinematic one renders nothing: `Perception`
+    shades its synthetic images)."""
     if name == "kinematic":
         from locoman.sim.kinematic import KinematicSim
 
@@ -86,7 +91,8 @@ def make_simulator(name: str, robot: Robot, scenario: Scenario) -> Simulator:
     if name == "mujoco":
         from locoman.sim import MujocoSim
 
-        return MujocoSim(robot, scenario.objects())
+        extra = [] if scenery is None else scenery.objects(scenario.camera_target())
+        return MujocoSim(robot, [*scenario.objects(), *extra])
     raise UnknownChoice("simulator", name, SIMS)
 
 
@@ -106,6 +112,8 @@ def run_scenario(
     placement: int | None = None,
     wind: Sequence[Sequence[float]] | None = None,
     observers: Sequence[Observer] = (),
+    light: Sequence[float] | None = None,
+    distractor: Sequence[float] | None = None,
 ) -> RunResult:
     """Run scenario ``name`` end to end and return its `RunResult`.
 
@@ -128,6 +136,9 @@ def run_scenario(
             scenario's default).
         observers: called after every control period with its `Tick` (`Observer`; e.g.
             ``locoman.viz.video.RunVideo``, which ``locoman run --video`` passes).
+        light: (intensity, azimuth [deg], elevation [deg]) of the camera scene's light (None:
+            the default scene's; ranges in `locoman.scenarios.scenery`).
+        distractor: (x, y) [m] of a ball of the target's colour on the floor (None: none).
 
     Raises:
         InvalidInput: an unknown or not yet available option, a bad target, move or drift.
@@ -144,9 +155,11 @@ def run_scenario(
             raise InvalidInput(f"--move needs 2 numbers (DX DY) [m], got {len(move)}")
         object_move = ObjectMove(float(move[0]), float(move[1]), float(move_at))
     step_drift = StepDrift(drift, seed=seed)  # validates drift
+    scenery = Scenery.of(light, distractor)
     scenario = make_scenario(name, target=target, placement=placement, wind=wind)
+    scenery.check(scenario.center)
     robot = Robot() if robot is None else robot
-    simulator = make_simulator(sim, robot, scenario)
+    simulator = make_simulator(sim, robot, scenario, scenery)
     return run(
         scenario,
         simulator,
@@ -158,6 +171,7 @@ def run_scenario(
         move=object_move,
         drift=step_drift.scale,
         observers=observers,
+        scenery=scenery,
     )
 
 

@@ -8,7 +8,8 @@ default the ball on a tiled floor, `ball_on_ground`), and the estimate is record
 ground truth, its error, and whether the true target was inside both images. The camera
 pipeline looks for the scenario's `TargetModel` (the orange ball, a door's green handle bar);
 the point it sees, whose view is recorded, is the object's position plus the target's offset
-(`TargetModel.seen_point`). MuJoCo also renders where the robot sees its own body (its feet as
+(`TargetModel.seen_point`). A run's `Scenery` (light, distractor) shades the synthetic images;
+MuJoCo has it in its model. MuJoCo also renders where the robot sees its own body (its feet as
 it walks, its arm and hand as it reaches): the estimator takes those pixels as occluders
 (`CamShiftTracker`).
 """
@@ -26,6 +27,7 @@ from locoman.perception.gaze import camera_poses
 from locoman.perception.pipeline import Estimate, make_estimator
 from locoman.perception.synthetic import ball_on_ground
 from locoman.robots import Robot
+from locoman.scenarios.scenery import Scenery
 from locoman.sim.cameras import StereoCameras
 from locoman.sim.mujoco_sim import MujocoSim
 from locoman.sim.protocol import Simulator
@@ -56,6 +58,8 @@ class Perception:
             (a target without its own `TargetModel.scene`) [m].
         rate: perception updates per second of simulated time [Hz].
         seed: seed of the perception noise (and of the synthetic images' pixel noise).
+        scenery: the light and the distractor of the synthetic images (`Scenery`; MuJoCo has
+            them in its model).
     """
 
     def __init__(
@@ -68,8 +72,10 @@ class Perception:
         radius: float,
         rate: float = 10.0,
         seed: int = 0,
+        scenery: Scenery | None = None,
     ):
         self.simulator = simulator
+        self.scenery = scenery if scenery is not None else Scenery()
         self.target_object = target_object
         self.radius = radius
         self.robot: Robot = simulator.robot
@@ -126,6 +132,7 @@ class Perception:
             scene = self.target.scene(truth)
         else:
             scene = ball_on_ground(self.target.seen_point(truth), radius=self.radius)
+        scene = self.scenery.synthetic(scene, self.target)
         return [scene.render(self.camera, T, rng=self.rng) for T in poses], None
 
     def close(self) -> None:

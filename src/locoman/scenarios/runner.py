@@ -50,6 +50,7 @@ from locoman.scenarios.phases.watch import Watch
 from locoman.scenarios.recorder import Recorder
 from locoman.scenarios.result import Replan, RunResult
 from locoman.scenarios.scenario import Scenario
+from locoman.scenarios.scenery import Scenery
 from locoman.scenarios.sensing import Sensing
 from locoman.scenarios.settings import RunSettings
 from locoman.sim.protocol import Simulator
@@ -67,6 +68,7 @@ def run(
     move: ObjectMove | None = None,
     drift: float = 0.0,
     observers: Sequence[Observer] = (),
+    scenery: Scenery | None = None,
 ) -> RunResult:
     """Run ``scenario`` on ``simulator`` (built with the scenario's objects), from half-sitting
     at the origin (see the module).
@@ -80,6 +82,8 @@ def run(
         move: the target object's scripted roll during the walk, if any.
         drift: scale of the landing errors [m, rad] (`StepDrift`).
         observers: called after every control period (`Observer`: a video, a progress bar).
+        scenery: the light and distractor of the camera images (`Scenery`; the simulator's
+            model must already hold them, `make_simulator`).
     """
     settings = (RunSettings() if settings is None else settings).for_robot(simulator.robot)
     law = settings.control.law
@@ -91,7 +95,9 @@ def run(
     simulator.reset(q0)
     start_feet = [recorder.sole_pose(q0, side) for side in SIDES]
     # 2. perceive
-    sensing = _sensing(scenario, simulator, recorder, perception, settings, seed=seed, move=move)
+    sensing = _sensing(
+        scenario, simulator, recorder, perception, settings, seed=seed, move=move, scenery=scenery
+    )
     first = sensing.start()
     if first is None:
         truth = scenario.grasp_point(simulator.object_state(scenario.target_object))
@@ -258,6 +264,7 @@ def _sensing(
     *,
     seed: int,
     move: ObjectMove | None,
+    scenery: Scenery | None = None,
 ) -> Sensing:
     """The run's perception ``perception`` of the scenario's target object, at the perception
     settings' rate, seeded by ``seed``, the object moved by ``move``."""
@@ -270,6 +277,7 @@ def _sensing(
         radius=float(getattr(target_object, "radius", 0.1)),
         rate=settings.perception.rate,
         seed=seed,
+        scenery=scenery,
     )
     return Sensing(scenario, eyes, recorder, occluded=settings.perception.occluded, move=move)
 

@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from locoman.perception.target import BALL, TargetModel
+from locoman.perception.target import TargetModel, ball
 from locoman.scenarios.verdict import Verdict
 from locoman.sim.objects import ObjectState, SceneObject
 from locoman.tasks import Obstacle
@@ -25,6 +25,7 @@ class Scenario(ABC):
         name: the scenario's name (``locoman run NAME``).
         hand: ``left``, ``right`` or ``both`` (the palms' midpoint goes to the grasp point).
         target_object: name of the scene object the hand goes to.
+        center: (3,) where the object is placed [m] (set by each scenario's constructor).
         orientation: palm orientation at the grasp (see `HandTask`).
         tolerance: largest final distance of the palm point to the grasp point of a success [m].
         options: names of the scenario's own keyword options (``locoman run`` options such as
@@ -38,6 +39,7 @@ class Scenario(ABC):
     name: str
     hand: str
     target_object: str
+    center: np.ndarray
     orientation: Orientation = None
     tolerance: float = 0.01
     options: tuple[str, ...] = ()
@@ -81,8 +83,9 @@ class Scenario(ABC):
 
     def camera_target(self) -> TargetModel:
         """What the camera pipeline looks for to find the target object (`TargetModel`; the
-        default: the orange ball, `BALL`)."""
-        return BALL
+        default: the orange ball `BALL` of the target object's radius, `ball`)."""
+        target = next(o for o in self.objects() if o.name == self.target_object)
+        return ball(float(getattr(target, "radius", 0.1)))
 
     def gaze_point(self, eye: np.ndarray, point: np.ndarray) -> np.ndarray:
         """Where a camera at ``eye`` (3,) looks while walking to the object estimated at

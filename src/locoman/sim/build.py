@@ -12,14 +12,14 @@ import mujoco
 import locoman
 from locoman.errors import RobotDescriptionError, SimulationError
 from locoman.robots import SIDES, Robot
-from locoman.sim import _spec, meshes, objects, params, robot_model
+from locoman.sim import _spec, meshes, objects, params, robot_model, scenery
 from locoman.sim.model_cache import ModelCache, cache_key, default_cache_dir
 from locoman.sim.objects import Ground, SceneObject
 from locoman.sim.params import SimParams
 from locoman.sim.robot_model import add_robot, robot_names
 
 OFFSCREEN_SIZE = (1280, 720)  # [px] largest image the renderers can make
-_BUILDER_MODULES = (_spec, meshes, objects, params, robot_model)
+_BUILDER_MODULES = (_spec, meshes, objects, params, robot_model, scenery)
 _MESH_FILE = re.compile(r'filename\s*=\s*"([^"]+)"')
 
 

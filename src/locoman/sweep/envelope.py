@@ -12,6 +12,12 @@ noise and landing drift), ``drift`` [m and rad], and per scenario:
   `MAX_SCENARIO_WIND` [m/s] in any horizontal direction, changing within the first
   `WIND_LATEST` seconds.
 
+Camera sweeps (``--perception camera``) also draw the scene's look (`locoman.scenarios.scenery`):
+``light`` (intensity uniform in `INTENSITY`, any azimuth, elevation uniform in `ELEVATION`) and,
+in half the runs, a ``distractor`` ball of the target's colour on the floor beside the target,
+`DISTRACTOR_SIDE` to one side of the line of sight and `DISTRACTOR_DEPTH` along it (in front of
+a door), from their own generator (``default_rng([seed, index, 1])``: the other draws stay).
+
 Run ``index`` of a sweep with seed ``seed`` draws from ``numpy.random.default_rng([seed,
 index])``: the same sweep draws the same runs, and a longer one extends a shorter one.
 """
@@ -27,6 +33,7 @@ import numpy as np
 from locoman.errors import UnknownChoice
 from locoman.scenarios.balloon import MAX_SCENARIO_WIND
 from locoman.scenarios.disturbances import MAX_DRIFT, MAX_MOVE
+from locoman.scenarios.scenery import ELEVATION, INTENSITY
 
 MOVE_LATEST = 14.0
 """[s] the latest start of the ball's roll a sweep draws (the reach ends by about 13 s)."""
@@ -34,11 +41,19 @@ MOVE_LATEST = 14.0
 WIND_LATEST = 6.0
 """[s] the balloon's wind changes within this time (it lands by about 8 s)."""
 
+DISTRACTOR_SIDE = (0.5, 0.9)
+"""[m] how far to the side of the robot's line of sight to the target the distractor lies."""
+
+DISTRACTOR_DEPTH = {"door": (-0.8, -0.4)}
+"""[m] along the line of sight, beyond the target (negative: before it); (-0.3, 0.6) unless
+the scenario is listed (a door's leaf would hide a ball beyond it)."""
+
 Config = dict[str, Any]
 
 
-def draw(scenario: str, seed: int, index: int) -> Config:
-    """The configuration of run ``index`` of a sweep of ``scenario`` seeded ``seed``."""
+def draw(scenario: str, seed: int, index: int, perception: str = "ideal") -> Config:
+    """The configuration of run ``index`` of a sweep of ``scenario`` seeded ``seed``, with
+    the scene's look when ``perception`` is ``camera``."""
     if scenario not in ENVELOPES:
         raise UnknownChoice("scenario", scenario, sorted(ENVELOPES))
     rng = np.random.default_rng([seed, index])
@@ -48,7 +63,25 @@ def draw(scenario: str, seed: int, index: int) -> Config:
         "drift": _round(rng.uniform(0.0, MAX_DRIFT)),
     }
     config.update(ENVELOPES[scenario](rng))
+    if perception == "camera":
+        config.update(_look(scenario, config["placement"], np.random.default_rng([seed, index, 1])))
     return config
+
+
+def _look(scenario: str, placement: int, rng: np.random.Generator) -> Config:
+    """The light, and in half the runs a distractor beside the target of ``placement``."""
+    light = [_round(rng.uniform(*INTENSITY)), _round(rng.uniform(-180.0, 180.0))]
+    look: Config = {"light": [*light, _round(rng.uniform(*ELEVATION))]}
+    if rng.uniform() < 0.5:
+        from locoman.scenarios import make_scenario
+
+        center = np.asarray(make_scenario(scenario, placement=placement).center[:2], dtype=float)
+        ahead = center / max(float(np.linalg.norm(center)), 1e-9)
+        side = np.array([-ahead[1], ahead[0]]) * rng.choice([-1.0, 1.0])
+        depth = rng.uniform(*DISTRACTOR_DEPTH.get(scenario, (-0.3, 0.6)))
+        at = center + rng.uniform(*DISTRACTOR_SIDE) * side + depth * ahead
+        look["distractor"] = [_round(at[0]), _round(at[1])]
+    return look
 
 
 def _ball(rng: np.random.Generator) -> Config:

@@ -92,7 +92,7 @@ def sweep(
 
     load_robot(spec.robot)  # a bad name or profile is refused before any work
     store = Store(out, spec.manifest())
-    configs = [draw(spec.scenario, spec.seed, i) for i in range(spec.runs)]
+    configs = [draw(spec.scenario, spec.seed, i, spec.perception) for i in range(spec.runs)]
     kept = [r for r in store.finished() if _same(r, configs)]
     store.rewrite(kept)  # rows of other draws (never the same sweep) or beyond --runs go
     done = {r["index"] for r in kept}
