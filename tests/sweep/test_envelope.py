@@ -12,6 +12,7 @@ from locoman.errors import UnknownChoice
 from locoman.scenarios import ObjectMove, StepDrift, make_scenario
 from locoman.scenarios.balloon import MAX_SCENARIO_WIND
 from locoman.scenarios.disturbances import MAX_DRIFT, MAX_MOVE
+from locoman.scenarios.scenery import DISTRACTOR_CLEARANCE, DISTRACTOR_REACH, ELEVATION, INTENSITY
 from locoman.sweep.envelope import MOVE_LATEST, WIND_LATEST, draw
 
 
@@ -52,3 +53,25 @@ def test_balloon_winds_are_still_single_gusts_or_several_changes():
     assert max(t for w in winds for t, _, _ in w[:1]) <= WIND_LATEST
     for w in winds[:50]:
         make_scenario("balloon", wind=w)  # times increase, speeds within the limit
+
+
+def test_camera_sweeps_draw_the_light_and_a_distractor_beside_the_target():
+    """Camera sweeps add the light (over all of its ranges) and, in about half the runs, a
+    distractor clear of the target within reach, and leave the other draws as they are."""
+    for scenario in ("ball", "door"):
+        configs = [draw(scenario, 0, i, "camera") for i in range(60)]
+        for i, config in enumerate(configs):
+            plain = draw(scenario, 0, i)
+            assert {k: config[k] for k in plain} == plain
+        lights = np.array([c["light"] for c in configs])
+        assert INTENSITY[0] <= lights[:, 0].min() and lights[:, 0].max() <= INTENSITY[1]
+        assert np.ptp(lights[:, 0]) > 0.6 * (INTENSITY[1] - INTENSITY[0])
+        assert np.ptp(lights[:, 1]) > 300.0
+        assert ELEVATION[0] <= lights[:, 2].min() and lights[:, 2].max() <= ELEVATION[1]
+        placed = [c for c in configs if "distractor" in c]
+        assert 15 <= len(placed) <= 45
+        for config in placed:
+            center = make_scenario(scenario, placement=config["placement"]).center
+            at = np.asarray(config["distractor"])
+            assert np.linalg.norm(at - center[:2]) >= DISTRACTOR_CLEARANCE
+            assert np.linalg.norm(at) <= DISTRACTOR_REACH

@@ -58,6 +58,12 @@ on top of its own footprint margin, and the pull's); less than the handle's reac
 as the planner refuses a palm target inside an obstacle."""
 
 
+HANDLE_SIZE = (0.5 * Door.HANDLE_RADIUS, 2.5 * Door.HANDLE_RADIUS)
+"""Sizes [m] (`BarShape.size`: the radius of the disc of the blob's area) the handle images at:
+end-on a disc of the bar's radius r, from the side a 2r by (reach + 2r) rectangle (1.9 r);
+1.38 r on the synthetic images of 12 random doors. A distractor ball of 0.06 m (4 r) is not it."""
+
+
 class DoorScenario(Scenario):
     """A door across the robot's path, pulled open with the right hand.
 
@@ -104,9 +110,10 @@ class DoorScenario(Scenario):
         return replace(self.door, hinge_position=hinge).handle(angle)
 
     def camera_target(self) -> TargetModel:
-        """The handle's green bar (`HANDLE_HUE`, elongated); the pipeline measures the middle
-        of its visible part (`Door.handle_centre`), which is the hinge origin (what the door
-        reports as its position) plus a fixed offset while the door is closed."""
+        """The handle's green bar (`HANDLE_HUE`, elongated, of `HANDLE_SIZE`); the pipeline
+        measures the middle of its visible part (`Door.handle_centre`), which is the hinge
+        origin (what the door reports as its position) plus a fixed offset while the door is
+        closed."""
         x, y = self.door.hinge_position
         return TargetModel(
             ColorModel.from_hsv_range(HANDLE_HUE),
@@ -114,6 +121,7 @@ class DoorScenario(Scenario):
             offset=self.door.handle_centre(0.0) - np.array([x, y, 0.0]),
             max_size_mismatch=HANDLE_SIZE_MISMATCH,
             scene=self._synthetic_scene,
+            size=HANDLE_SIZE,
         )
 
     def _synthetic_scene(self, position: np.ndarray) -> SyntheticScene:
