@@ -27,7 +27,7 @@ BALL_HUE = (4, 12)
 ball (RGB 1.0, 0.3, 0.0) at hues 7-12 whatever its shading, the table top and JVRC-1's orange
 links at 14-17: a wider interval (up to 20) merges the ball with the robot's hand or the table it
 lies on, and the blob is then refused as not round (the ball is lost although in view). The
-synthetic test ball (`synthetic.BALL_RGB`) is at hue 11."""
+synthetic ball (`synthetic.BALL_RGB`, the scenarios' orange) is at hue 9."""
 
 HANDLE_HUE = (60, 75)
 """OpenCV hue interval of the door's green handle bar (120 to 150 degrees). MuJoCo renders the

@@ -267,6 +267,11 @@ class CameraEstimator(Estimator):
     on MuJoCo renders differ by at most 0.07 px. Below it, the mismatch m counts as a disparity
     error of the same size: the measurement's covariance is the noise model's with
     sigma_disparity^2 + m^2.
+
+    Other things of the target's colour (a distractor): on the first detection and whenever
+    the trackers' pair fails a check, every stereo match of the largest blobs is formed and
+    those not of the target's size (`TargetModel.fits`) refused; of several, the nearest to
+    the filter's estimate is taken, none while there is no estimate (`_search`).
     """
 
     name = "camera"
