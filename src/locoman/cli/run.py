@@ -31,14 +31,19 @@ def _arguments(p: argparse.ArgumentParser) -> None:
     from locoman.control.controller import LAWS
     from locoman.robots import add_robot_argument
     from locoman.scenarios import DEFAULT_SIM, PERCEPTIONS, REPLANS, SCENARIOS, SIMS
-    from locoman.scenarios.disturbances import MAX_DRIFT, MAX_MOVE
+    from locoman.scenarios.disturbances import (
+        DEFAULT_MOVE_SPEED,
+        MAX_DRIFT,
+        MAX_MOVE,
+        MOVE_SPEEDS,
+    )
     from locoman.scenarios.scenery import (
         DISTRACTOR_CLEARANCE,
         DISTRACTOR_REACH,
         ELEVATION,
         INTENSITY,
     )
-    from locoman.scenarios.settings import ControlSettings
+    from locoman.scenarios.settings import MAX_PLANNER_SLOWDOWN, ControlSettings
 
     names = sorted(SCENARIOS)
     p.add_argument("scenario", choices=names, metavar="SCENARIO", help=", ".join(names))
@@ -79,12 +84,27 @@ def _arguments(p: argparse.ArgumentParser) -> None:
         "has ended is refused (exit 2, no file written)",
     )
     p.add_argument(
+        "--move-speed",
+        type=finite,
+        metavar="V",
+        help=f"the roll's speed [m/s], in [{MOVE_SPEEDS[0]:g}, {MOVE_SPEEDS[1]:g}] (default "
+        f"{DEFAULT_MOVE_SPEED:g}; with --move)",
+    )
+    p.add_argument(
         "--drift",
         type=finite,
         default=0.0,
         metavar="S",
         help=f"each step lands off its footprint by a seeded error up to S [m and rad], in "
         f"[0, {MAX_DRIFT:g}]",
+    )
+    p.add_argument(
+        "--planner-slowdown",
+        type=finite,
+        default=1.0,
+        metavar="F",
+        help=f"a replan reaches the pattern generator after F times its measured compute time "
+        f"(a machine F times slower), in [1, {MAX_PLANNER_SLOWDOWN:g}]",
     )
     p.add_argument(
         "--wind",
@@ -162,7 +182,9 @@ def run(args: argparse.Namespace) -> int:
             target=args.target,
             move=args.move,
             move_at=args.move_at,
+            move_speed=args.move_speed,
             drift=args.drift,
+            planner_slowdown=args.planner_slowdown,
             settings=settings,
             robot=robot,
             placement=args.placement,

@@ -1,12 +1,19 @@
 """Replanning in the loop: the replanner's plans reach the pattern generator in simulated time.
 
 The replanner (`Replanner`) runs synchronously, but a plan it makes reaches the pattern
-generator only once its measured compute time has passed in simulated time: the result waits
+generator only once its measured compute time, times the planner slowdown factor (``slowdown``:
+a machine that many times slower), has passed in simulated time (a wall-time budget is divided
+by the factor, so that it holds on the slower machine): the result waits
 in a queue with its due time, the generator walking the previous plan meanwhile (the planner is
 busy: requests made then wait for the next replan). The footprint the next (or the current)
-swing heads to is locked in every replan, so a plan stays valid as long as no step it was free
-to move has lifted off before it is due; a plan that is late in that sense, or due after the
-walk has ended, is dropped, and so is a failed one: the previous plan goes on. Every replan is
+swing heads to is locked in every replan, and so is every later footprint whose step lifts off
+before the plan is expected (the last replan's delay, times `AHEAD`; not with ``stop-and-go``,
+whose walk waits): a plan planned from where the walk will be when it arrives. A plan stays
+valid as long as no step it was free to move has lifted off before it is due; a plan that is
+late in that sense, or due after the walk has ended, is dropped, and so is a failed one: the
+previous plan goes on. (Locking the next footprint alone, a planner slower than a stepping
+period was never heard: at 10 times the compute time every replan of the wall and the ball
+came late, and the walk went on the initial plan to the old target.) Every replan is
 recorded (`Replan`): when it was asked for and why, its compute time, whether the generator
 got it, when, and its steps.
 
@@ -14,6 +21,14 @@ Landings re-root the replanner at the landed sole pose (`Replanner.on_step_lande
 state of the queued plan and in that of the executing one alike, so that dropping a queued plan
 returns to the executing one with every landing applied. Only steps not yet started change in
 the generator (`PatternGenerator.replace_steps` from `PatternGenerator.first_modifiable`).
+
+Each step is *commanded* when the step before it lands (the first one at the start): its target
+is the executing plan's next footprint, re-rooted at the landed sole (so planned from where the
+stance foot really is), moved into the step limits from that sole (`within_step_limits`: a
+plan's own steps are inside already; the guard covers steps in place and plans made before a
+landing), and the step's landing error (`StepDrift`) is added to it in the generator. A plan
+applied before its first step lifts off re-commands that step (with the same landing error).
+`commanded` keeps every step's commanded target: the run's ``footsteps_commanded``.
 """
 
 from __future__ import annotations
@@ -26,11 +41,16 @@ from typing import cast
 import numpy as np
 
 from locoman.planning import Footstep, Plan, Replanner
-from locoman.planning.replanner import ReplanResult
-from locoman.scenarios.disturbances import StepDrift
+from locoman.planning.replanner import STEP_PERIOD, ReplanResult
+from locoman.scenarios.disturbances import StepDrift, moved
 from locoman.scenarios.result import Replan
 from locoman.tasks import Obstacle
+from locoman.tasks.limits import within_step_limits
 from locoman.walking import PatternGenerator
+
+AHEAD = 1.5
+"""A replan locks the footprints whose steps lift off within this times the last replan's delay
+(simulated time): a margin for a compute time that varies."""
 
 
 @dataclass
@@ -42,6 +62,7 @@ class _Queued:
     result: ReplanResult
     due: float
     landed: int  # steps of the plans landed when it was computed
+    locked: int  # footprints it kept from the previous plan, from the generator's next step
     fallback: Replanner = field(repr=False)
     in_place: int = 0  # steps in place made while it was late (`stop-and-go`)
 
@@ -60,6 +81,8 @@ class OnlinePlan:
         generator: the pattern generator.
         drift: landing errors given to each step just before its lift-off (`StepDrift`).
         budget_ms: wall-time budget of each replan [ms] (the strategy's default when None).
+        slowdown: the planner slowdown factor (>= 1): a plan is due after this times its
+            measured compute time.
         records: the list the replans are recorded into (a new one when None).
     """
 
@@ -70,21 +93,29 @@ class OnlinePlan:
         *,
         drift: StepDrift | None = None,
         budget_ms: float | None = None,
+        slowdown: float = 1.0,
         records: list[Replan] | None = None,
     ):
         self.replanner = replanner
         self.generator = generator
         self.drift = drift
-        self.budget_ms = budget_ms
+        if budget_ms is None and replanner.strategy == "timeout":
+            budget_ms = STEP_PERIOD * 1000  # the strategy's default, on the slower machine
+        self.budget_ms = None if budget_ms is None else budget_ms / slowdown
+        self.slowdown = slowdown
+        self.delay = 0.0  # the last replan's delay: slowdown times its compute time [s]
         self.target = replanner.target.copy()
         self.landed = 0  # steps of the plans landed
         self.inserted = 0  # steps in place inserted, all before the generator's step `next`
         self.queued: _Queued | None = None
         self.requests: list[str] = []
         self.records: list[Replan] = [] if records is None else records
+        self.limits = replanner.planner.step_limits.limits_left
+        self.commanded: dict[int, Footstep] = {}  # by the generator's index of the step
+        self._errors: dict[int, np.ndarray] = {}  # the landing errors, by the same index
         self._in_place: set[int] = set()
-        self._drifted: dict[int, Footstep] = {}
-        self._drift_step(self.next)
+        self._stance = replanner.plan.footsteps[1]  # the sole the next step is taken from
+        self._command(self.next, replanner.plan.footsteps[2] if replanner.plan.steps else None)
 
     @property
     def plan(self) -> Plan:
@@ -114,13 +145,16 @@ class OnlinePlan:
         ``pose`` (x, y, yaw) [m, m, rad]. A step of the plans re-roots the replanner and asks
         for a replan if one can correct the drift without adding steps
         (`Replanner.adjustable`): the hand task of the final reach takes up what is left,
-        where a frozen posture would add steps in place at every landing."""
+        where a frozen posture would add steps in place at every landing. The next step is
+        commanded from ``pose``."""
+        self._stance = Footstep.at(side, np.asarray(pose, dtype=float))
         if index not in self._in_place:
+            if self.queued is not None and len(self.replanner.plan.footsteps) < 3:
+                self._drop("late: the walk passed the plan's last step")
             states = [self.replanner] + ([self.queued.fallback] if self.queued else [])
             for state in states:
                 state.on_step_landed(side, pose)
             self.landed += 1
-            self._drift_step(self.next)
             if self.replanner.adjustable:
                 self.request("landed step")
         queued, g = self.queued, self.generator
@@ -131,6 +165,12 @@ class OnlinePlan:
             and queued.due > t + g.timing.double_support
         ):
             self._step_in_place(queued)
+        following = index + 1
+        if following in self._in_place:
+            self._command(following, g.plan[following])
+        else:
+            fs = self.plan.footsteps
+            self._command(following, fs[2] if len(fs) > 2 else None)
 
     def tick(self, t: float) -> None:
         """At time ``t`` [s]: hand a due plan to the generator (or drop it), then replan if
@@ -138,13 +178,13 @@ class OnlinePlan:
         queued, g = self.queued, self.generator
         if queued is not None:
             started = max(g.first_modifiable - self.inserted, self.landed)  # of the plans
-            if started > queued.landed + 1:  # a step it was free to move has lifted off
-                self._drop(f"late: step {queued.landed + 1} lifted off before the plan was due")
+            free = queued.landed + queued.locked  # the first step it was free to move
+            if started > free:  # has lifted off
+                self._drop(f"late: step {free} lifted off before the plan was due")
+            elif g.finished:  # recorded, though not due yet: the walk will not see it
+                self._drop("late: the walk had ended")
             elif t >= queued.due - 1e-9:
-                if g.finished:
-                    self._drop("late: the walk had ended")
-                else:
-                    self._apply(t)
+                self._apply(t)
         if self.requests and self.queued is None and not g.finished:
             self._replan(t)
 
@@ -152,20 +192,39 @@ class OnlinePlan:
         reason = ", ".join(dict.fromkeys(self.requests))
         self.requests.clear()
         fallback = copy.copy(self.replanner)
+        locked = self.replanner.locked
+        if self.replanner.strategy != "stop-and-go":
+            ahead = self._lifting_off(t + AHEAD * self.delay)
+            self.replanner.locked = max(locked, ahead)
+            if not self.replanner.adjustable:  # `frozen` with every free link locked: it
+                self.replanner.locked = locked  # would only add steps; it may be in time
+            locked = self.replanner.locked
         result = self.replanner.replan(budget_ms=self.budget_ms)
+        self.delay = self.slowdown * result.ms / 1000.0
         if not result.accepted:
             self.records.append(Replan(t, result.ms, reason, accepted=False, detail=result.reason))
             return
-        due = t + result.ms / 1000.0
-        self.queued = _Queued(t, reason, result, due, self.landed, fallback)
+        due = t + self.delay
+        self.queued = _Queued(t, reason, result, due, self.landed, locked, fallback)
+
+    def _lifting_off(self, t: float) -> int:
+        """How many of the plan's footprints, from the generator's next step, are to keep: the
+        next one and those whose steps lift off by ``t`` [s] (at most the plan's steps)."""
+        g, first = self.generator, self.next
+        steps = self.replanner.links.size // 3
+        later = sum(
+            g.lift_off_time(j) <= t for j in range(first + 1, min(len(g.plan), first + steps))
+        )
+        return min(1 + later, steps)
 
     def _apply(self, t: float) -> None:
         queued, g = cast(_Queued, self.queued), self.generator
         self.queued = None
         first = max(g.first_modifiable, self.next)
         planned = self.replanner.plan.footsteps[2 + first - self.next :]
-        steps = [self._drifted.get(first + i, f) for i, f in enumerate(planned)]
-        g.replace_steps(first, steps)
+        g.replace_steps(first, planned)
+        if first == self.next:  # its first step has not lifted off: commanded anew
+            self._command(first, planned[0] if planned else None)
         detail = queued.result.reason
         if queued.in_place:
             detail = f"{detail}; " if detail else ""
@@ -206,14 +265,21 @@ class OnlinePlan:
         first, second = (left, right) if g.plan[k].side == "left" else (right, left)
         g.replace_steps(k, (first, second, *g.plan[k:]))
         self._in_place = {i + 2 if i >= k else i for i in self._in_place} | {k, k + 1}
-        self._drifted = {i + 2 if i >= k else i: f for i, f in self._drifted.items()}
+        self._errors = {i + 2 if i >= k else i: e for i, e in self._errors.items()}
+        self.commanded = {i + 2 if i >= k else i: f for i, f in self.commanded.items()}
         self.inserted += 2
         queued.in_place += 2
 
-    def _drift_step(self, index: int) -> None:
-        """Give the generator's step ``index`` (not started) its landing error."""
+    def _command(self, index: int, target: Footstep | None) -> None:
+        """Command the generator's step ``index`` (not started) to ``target`` within the step
+        limits from the stance sole, plus its landing error (drawn once per step; none for a
+        step in place); None: no step there."""
         g = self.generator
-        if self.drift is None or self.drift.scale == 0.0 or index >= len(g.plan):
+        if target is None or index >= len(g.plan):
             return
-        self._drifted[index] = self.drift.displace(g.plan[index])
-        g.set_step(index, self._drifted[index])
+        commanded = within_step_limits(self._stance, target, self.limits)
+        self.commanded[index] = commanded
+        if index not in self._errors:
+            drift = None if index in self._in_place else self.drift
+            self._errors[index] = np.zeros(3) if drift is None else drift.error()
+        g.set_step(index, moved(commanded, self._errors[index]))

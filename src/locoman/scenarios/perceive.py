@@ -74,6 +74,7 @@ class Perception:
         seed: int = 0,
         scenery: Scenery | None = None,
     ):
+        self.name = name
         self.simulator = simulator
         self.scenery = scenery if scenery is not None else Scenery()
         self.target_object = target_object

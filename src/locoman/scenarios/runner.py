@@ -9,8 +9,9 @@
 3. Plan footsteps and the final posture for the goal's grasp point (Algorithm 1,
    `FootstepPlanner`); the initial plan is the first entry of ``replans``.
 4. Phases on one `ControlLoop` (`locoman.scenarios.phases`): the walk, replanning online
-   (`WalkPhase`), then the reach (`ReachPhase`), the scenario's watch judged after every
-   period of both (`Watch`: a caught balloon); then the hand closes (one hand only) and the
+   (`WalkPhase`), then the reach (`ReachPhase`), again from the stance when the goal leaves
+   its reach (`Approach`), the scenario's watch judged after every period (`Watch`: a caught
+   balloon); then the hand closes (one hand only) and the
    scenario's phase after the grasp, if any, runs on the same loop (`Scenario.after_grasp`:
    the door's pull).
 5. The result, measured in the simulated world (`RunResult`).
@@ -32,20 +33,19 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Sequence
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 
 import numpy as np
 
 from locoman.control.controller import WholeBodyController
 from locoman.control.standing import standing_configuration
 from locoman.errors import InvalidInput
-from locoman.planning import Footstep, FootstepPlanner, Replanner
+from locoman.planning import Footstep, FootstepPlanner
 from locoman.robots import SIDES, Robot
 from locoman.scenarios.disturbances import ObjectMove, StepDrift
 from locoman.scenarios.loop import AfterGrasp, ControlLoop, Observer
 from locoman.scenarios.perceive import Perception
-from locoman.scenarios.phases.reach import ReachPhase
-from locoman.scenarios.phases.walk import WalkPhase
+from locoman.scenarios.phases.approach import Approach
 from locoman.scenarios.phases.watch import Watch
 from locoman.scenarios.recorder import Recorder
 from locoman.scenarios.result import Replan, RunResult
@@ -79,7 +79,7 @@ def run(
         replan: the replanning strategy (`locoman.planning.replanner.STRATEGIES`).
         settings: how to run (`RunSettings()` when None).
         seed: seed of the perception noise and of the landing drift.
-        move: the target object's scripted roll during the walk, if any.
+        move: the target object's scripted roll, if any.
         drift: scale of the landing errors [m, rad] (`StepDrift`).
         observers: called after every control period (`Observer`: a video, a progress bar).
         scenery: the light and distractor of the camera images (`Scenery`; the simulator's
@@ -88,6 +88,7 @@ def run(
     settings = (RunSettings() if settings is None else settings).for_robot(simulator.robot)
     law = settings.control.law
     report = _Report(scenario, sim_name, perception, replan, law, drift, move, time.perf_counter())
+    report = replace(report, slowdown=settings.replanning.slowdown)
     robot = simulator.robot
     recorder = Recorder(robot)
     # 1. ready
@@ -136,15 +137,19 @@ def run(
     )
     loop.replans.append(initial)
     loop.watches.append(Watch(scenario, simulator))
-    replanner = Replanner(planner, plan, strategy=replan, locked=min(1, plan.steps))
-    walk = WalkPhase(loop, sensing, replanner, settings=settings, drift=StepDrift(drift, seed=seed))
+    approach = Approach(
+        loop,
+        sensing,
+        planner,
+        plan,
+        settings=settings,
+        strategy=replan,
+        drift=StepDrift(drift, seed=seed),
+        standing=q0,
+    )
     loop_start = time.perf_counter()
-    verdict = loop.run(walk)
-    reach = None
-    if walk.done:
-        sample, footprints = walk.generator.sample(), walk.generator.footprints
-        reach = ReachPhase(loop, sensing, walk.plan, sample, footprints)
-        verdict = loop.run(reach)
+    verdict = loop.run(approach)
+    reach = approach.reach
     loop_time = time.perf_counter() - loop_start
     loop.watches.clear()
     task_error, grasp_point = _task_error(scenario, simulator, recorder)
@@ -184,6 +189,7 @@ def run(
         sim_time=simulator.time,
         real_time_factor=simulator.time / loop_time if loop_time > 0 else 0.0,
         footsteps_executed=[*plan.footsteps[:2], *loop.footsteps],
+        footsteps_commanded=[*plan.footsteps[:2], *loop.commanded],
         replans=loop.replans,
         grasp_point=grasp_point,
         hand_activation=controller.hand_activation,
@@ -204,6 +210,7 @@ class _Report:
     drift: float
     move: ObjectMove | None
     wall_start: float  # `time.perf_counter` at the start [s]
+    slowdown: float = 1.0  # the planner slowdown factor
 
     def result(self, sensing: Sensing, recorder: Recorder, **outcome: object) -> RunResult:
         """The run's result; frees the perception's rendering context."""
@@ -220,6 +227,7 @@ class _Report:
             perception_updates=perception.updates,
             in_view=perception.in_view_fraction(),
             drift=self.drift,
+            planner_slowdown=self.slowdown,
             move=None if self.move is None else asdict(self.move),
             obstacles=tuple(obstacles),
             trace=recorder.trace(),
@@ -248,6 +256,7 @@ class _Report:
             sim_time=0.0,
             real_time_factor=0.0,
             footsteps_executed=footsteps,
+            footsteps_commanded=footsteps,
             replans=replans,
             grasp_point=target,
             hand_activation=None,

@@ -49,6 +49,12 @@ class ControlSettings:
         timing: step timing (None: the profile's single and double support times).
         reach_duration: time of the CoM transfer to the final posture's CoM [s].
         posture_threshold: posture error below which the hand task enters [rad].
+        reach_follow: the hand follows a goal up to this far from the grasp point the
+            reach's final posture was planned for [m]; once the goal is farther (on two
+            updates in a row), the robot stands up and plans again from its stance.
+        stance_tolerance: a walk that ends with the soles of its plan's final posture farther
+            than this from the feet [m, and rad in heading] is planned again from the stance
+            before the reach (`Approach`).
         limit_margin: the planner's final postures, the posture reference, keep this far
             inside the joint limits [rad] (`FootstepPlanner` ``joint_margin``).
         stabilize: the `WalkingStabilizer` on the references whenever the simulator measures
@@ -65,6 +71,8 @@ class ControlSettings:
     timing: StepTiming | None = None
     reach_duration: float = 3.0
     posture_threshold: float = 0.05
+    reach_follow: float = 0.05
+    stance_tolerance: float = 0.01
     limit_margin: float = 0.05
     stabilize: bool = True
     stop_error: float = 0.001
@@ -85,13 +93,18 @@ class PerceptionSettings:
 
     Attributes:
         rate: perception updates per second of simulated time [Hz].
-        occluded: once the palm is this close to the grasp point [m], the hand hides the
-            object from the cameras (seen in MuJoCo: the estimate sinks by 2 to 4 cm as the
-            palm covers the top of the ball): perception no longer moves the goal.
+        occluded: with the palm this close to an estimate's grasp point [m], the hand hides
+            the object from the cameras (seen in MuJoCo: the estimate sinks by 2 to 4 cm as the
+            palm covers the top of the ball): that estimate does not move the goal (not for
+            ``ideal`` perception, the ground truth).
     """
 
     rate: float = 10.0
     occluded: float = 0.3
+
+
+MAX_PLANNER_SLOWDOWN = 10.0
+"""The largest planner slowdown factor of `ReplanSettings` (and of the sweeps' envelope)."""
 
 
 @dataclass(frozen=True)
@@ -101,9 +114,21 @@ class ReplanSettings:
     Attributes:
         budget_ms: wall-time budget of each replan [ms] (None: the strategy's default, a
             stepping period for ``timeout``, none for the others).
+        slowdown: the planner slowdown factor, in [1, `MAX_PLANNER_SLOWDOWN`]: a replan's
+            result reaches the pattern generator after this times its measured compute time
+            (simulated time), as on a machine that many times slower (or loaded).
     """
 
     budget_ms: float | None = None
+    slowdown: float = 1.0
+
+    def __post_init__(self) -> None:
+        s = self.slowdown
+        number = isinstance(s, int | float) and not isinstance(s, bool)
+        if not (number and 1 <= s <= MAX_PLANNER_SLOWDOWN):
+            raise InvalidInput(
+                f"--planner-slowdown must be in [1, {MAX_PLANNER_SLOWDOWN:g}], got {s!r}"
+            )
 
 
 @dataclass(frozen=True)
