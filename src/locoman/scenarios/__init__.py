@@ -30,6 +30,7 @@ from locoman.scenarios.loop import ControlLoop, Observer, Tick
 from locoman.scenarios.result import Replan, RunResult, Trace
 from locoman.scenarios.runner import run
 from locoman.scenarios.scenario import Scenario
+from locoman.scenarios.scenery import Scenery
 from locoman.scenarios.settings import (
     ControlSettings,
     PerceptionSettings,
@@ -78,8 +79,12 @@ def make_scenario(
     return cls(center=target, **given)  # type: ignore[call-arg]
 
 
-def make_simulator(name: str, robot: Robot, scenario: Scenario) -> Simulator:
-    """A simulator ``name`` (``kinematic`` or ``mujoco``) of the scenario's scene."""
+def make_simulator(
+    name: str, robot: Robot, scenario: Scenario, scenery: Scenery | None = None
+) -> Simulator:
+    """A simulator ``name`` (``kinematic`` or ``mujoco``) of the scenario's scene; MuJoCo's
+    with the ``scenery``'s light and distractor (the kinematic one renders nothing: `Perception`
+    shades its synthetic images)."""
     if name == "kinematic":
         from locoman.sim.kinematic import KinematicSim
 
@@ -87,7 +92,8 @@ def make_simulator(name: str, robot: Robot, scenario: Scenario) -> Simulator:
     if name == "mujoco":
         from locoman.sim import MujocoSim
 
-        return MujocoSim(robot, scenario.objects())
+        extra = [] if scenery is None else scenery.objects(scenario.camera_target())
+        return MujocoSim(robot, [*scenario.objects(), *extra])
     raise UnknownChoice("simulator", name, SIMS)
 
 
@@ -109,6 +115,8 @@ def run_scenario(
     placement: int | None = None,
     wind: Sequence[Sequence[float]] | None = None,
     observers: Sequence[Observer] = (),
+    light: Sequence[float] | None = None,
+    distractor: Sequence[float] | None = None,
 ) -> RunResult:
     """Run scenario ``name`` end to end and return its `RunResult`.
 
@@ -135,6 +143,9 @@ def run_scenario(
             scenario's default).
         observers: called after every control period with its `Tick` (`Observer`; e.g.
             ``locoman.viz.video.RunVideo``, which ``locoman run --video`` passes).
+        light: (intensity, azimuth [deg], elevation [deg]) of the camera scene's light (None:
+            the default scene's; ranges in `locoman.scenarios.scenery`).
+        distractor: (x, y) [m] of a ball of the target's colour on the floor (None: none).
 
     Raises:
         InvalidInput: an unknown or not yet available option, a bad target, move or drift.
@@ -154,13 +165,15 @@ def run_scenario(
     elif move_speed is not None:
         raise InvalidInput("--move-speed needs a move (--move DX DY --move-at T)")
     step_drift = StepDrift(drift, seed=seed)  # validates drift
+    scenery = Scenery.of(light, distractor)
     if planner_slowdown is not None:
         settings = RunSettings() if settings is None else settings
         replanning = replace(settings.replanning, slowdown=planner_slowdown)  # validates it
         settings = replace(settings, replanning=replanning)
     scenario = make_scenario(name, target=target, placement=placement, wind=wind)
+    scenery.check(scenario.center)
     robot = Robot() if robot is None else robot
-    simulator = make_simulator(sim, robot, scenario)
+    simulator = make_simulator(sim, robot, scenario, scenery)
     return run(
         scenario,
         simulator,
@@ -172,6 +185,7 @@ def run_scenario(
         move=object_move,
         drift=step_drift.scale,
         observers=observers,
+        scenery=scenery,
     )
 
 
