@@ -35,6 +35,13 @@ THREAD_VARS = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THR
 PASSED_VARS = ("PYTHONPATH", "MUJOCO_GL", "PYOPENGL_PLATFORM")
 """The driver's variables the workers get too (where locoman is, how MuJoCo renders)."""
 
+START_ATTEMPTS = 3
+"""Starts of a local instance tried before giving up: Ray waits a fixed 30 s for its node to
+register, which a loaded machine (load 60 on 2 cores, measured) can exceed."""
+
+STARTUP_TIMEOUT = "timed out during startup"
+"""What Ray's error says when the node did not register in time."""
+
 Task = tuple[int, dict[str, Any]]
 """A run to do: its index and its configuration."""
 
@@ -72,15 +79,26 @@ def connect(address: str | None, *, cpus: int | None = None) -> Cluster:
         "logging_level": "ERROR",
         "log_to_driver": False,
     }
-    try:
-        if address is None:
-            ray.init(num_cpus=cpus, include_dashboard=False, _node_ip_address="127.0.0.1", **common)
-        else:
-            ray.init(address=address, **common)
-    except (ConnectionError, RuntimeError, ValueError) as e:
-        where = "a local Ray instance" if address is None else f"the Ray head at {address}"
-        reason = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
-        raise InvalidInput(f"cannot start or join {where}: {reason}") from e
+    where = "a local Ray instance" if address is None else f"the Ray head at {address}"
+    for attempt in range(1, START_ATTEMPTS + 1):
+        try:
+            if address is None:
+                ray.init(
+                    num_cpus=cpus, include_dashboard=False, _node_ip_address="127.0.0.1", **common
+                )
+            else:
+                ray.init(address=address, **common)
+            break
+        except Exception as e:  # Ray raises a bare Exception when its node is slow to start
+            startup = address is None and STARTUP_TIMEOUT in str(e)
+            if not (startup or isinstance(e, ConnectionError | RuntimeError | ValueError)):
+                raise
+            ray.shutdown()
+            if startup and attempt < START_ATTEMPTS:
+                continue
+            reason = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
+            tries = f" ({attempt} attempts)" if attempt > 1 else ""
+            raise InvalidInput(f"cannot start or join {where}{tries}: {reason}") from e
     alive = [node for node in ray.nodes() if node.get("Alive")]
     ips = tuple(sorted({str(node.get("NodeManagerAddress")) for node in alive}))
     return Cluster(address, len(alive), int(ray.cluster_resources().get("CPU", 0)), ips)
