@@ -41,6 +41,10 @@ def test_run_writes_the_json_and_the_plot(ball_run, tmp_path, monkeypatch, capsy
         (["--move", "0", "0.3", "--move-at", "-1"], "--move-at must be >= 0 s, got -1"),
         (["--drift", "-0.01"], "--drift must be in [0, 0.05] m/rad, got -0.01"),
         (["--drift", "0.2"], "--drift must be in [0, 0.05] m/rad, got 0.2"),
+        (["--start-yaw", "3.2"], "start yaw must be in [-pi, pi] rad"),
+        (["--start-yaw", "-4"], "start yaw must be in [-pi, pi] rad"),
+        (["--target", "0.5", "0.5", "0.1"], "horizontal distance from the robot's start"),
+        (["--target", "-2.5", "2.5", "0.1"], "must be in [1.0, 3.0] m, got 3.53553"),
     ],
 )
 def test_run_refuses_what_it_cannot_do(argv, message, capsys):

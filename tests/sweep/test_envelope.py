@@ -10,9 +10,11 @@ import pytest
 
 from locoman.errors import UnknownChoice
 from locoman.scenarios import ObjectMove, StepDrift, make_scenario
+from locoman.scenarios.ball import DISTANCE
 from locoman.scenarios.balloon import MAX_SCENARIO_WIND
 from locoman.scenarios.disturbances import MAX_DRIFT, MAX_MOVE
-from locoman.sweep.envelope import MOVE_LATEST, WIND_LATEST, draw
+from locoman.scenarios.runner import check_start_yaw
+from locoman.sweep.envelope import MOVE_LATEST, START_YAWS, WIND_LATEST, draw
 
 
 def test_the_draws_are_reproducible_and_a_longer_sweep_extends_a_shorter_one():
@@ -39,7 +41,32 @@ def test_ball_rolls_go_every_way_up_to_the_maximum_at_any_time():
             ObjectMove(c["move"][0], c["move"][1], c["move_at"])
         StepDrift(c["drift"])
         assert 0.0 <= c["drift"] <= MAX_DRIFT
-        make_scenario("ball", placement=c["placement"])
+        make_scenario("ball", target=c["target"])
+
+
+def test_ball_targets_and_start_yaws_go_all_around_the_robot():
+    configs = [draw("ball", 0, i) for i in range(400)]
+    targets = np.array([c["target"] for c in configs])
+    distances = np.hypot(targets[:, 0], targets[:, 1])
+    bearings = np.arctan2(targets[:, 1], targets[:, 0])
+    yaws = np.array([c["start_yaw"] for c in configs])
+    assert DISTANCE[0] <= distances.min() < DISTANCE[0] + 0.05
+    assert DISTANCE[1] - 0.05 < distances.max() <= DISTANCE[1]
+    relative = np.angle(np.exp(1j * (bearings - yaws)))  # the target's bearing from the robot
+    for angles in (bearings, yaws, relative):
+        assert np.histogram(angles, bins=8, range=(-math.pi, math.pi))[0].min() > 25
+    assert np.all(np.abs(yaws) <= START_YAWS["ball"])
+    assert np.mean(np.abs(relative) > 1.6) > 0.4  # out of the cameras' view at the start
+    for c in configs[:50]:
+        make_scenario("ball", target=c["target"])
+        check_start_yaw(c["start_yaw"])
+
+
+def test_the_other_scenarios_draw_their_start_yaw_within_their_range():
+    for name in ("door", "wall"):
+        yaws = [draw(name, 0, i)["start_yaw"] for i in range(100)]
+        assert max(map(abs, yaws)) <= START_YAWS[name] and max(map(abs, yaws)) > 0.9 * 0.5
+    assert "start_yaw" not in draw("balloon", 0, 0)
 
 
 def test_balloon_winds_are_still_single_gusts_or_several_changes():

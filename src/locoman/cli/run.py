@@ -89,6 +89,14 @@ def _arguments(p: argparse.ArgumentParser) -> None:
         help="balloon: from time T [s] the wind is VX VY [m/s] (repeatable, times increasing, "
         "within the run; default: 0.5 0 0.3, 3 0 -0.2, 4.5 0 0)",
     )
+    p.add_argument(
+        "--start-yaw",
+        type=finite,
+        default=0.0,
+        metavar="RAD",
+        help="the robot's heading at the start [rad], in [-pi, pi] (default 0: facing +x); a "
+        "target out of the cameras' view is searched for (docs/scenarios/README.md)",
+    )
     p.add_argument("--json", metavar="FILE", help="write the run as JSON (.json)")
     add_robot_argument(p)
     p.add_argument("--video", metavar="FILE", help="render the run (.mp4, MuJoCo only)")
@@ -144,6 +152,7 @@ def run(args: argparse.Namespace) -> int:
             placement=args.placement,
             wind=args.wind,
             observers=observers,
+            start_yaw=args.start_yaw,
         )
         observing.close()  # the video complete before the set is committed
         for option, t in _scripted(args):

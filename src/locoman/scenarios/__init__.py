@@ -27,7 +27,7 @@ from locoman.scenarios.disturbances import ObjectMove, StepDrift
 from locoman.scenarios.door import DoorScenario
 from locoman.scenarios.loop import ControlLoop, Observer, Tick
 from locoman.scenarios.result import Replan, RunResult, Trace
-from locoman.scenarios.runner import run
+from locoman.scenarios.runner import START_YAW, check_start_yaw, run
 from locoman.scenarios.scenario import Scenario
 from locoman.scenarios.settings import (
     ControlSettings,
@@ -106,6 +106,7 @@ def run_scenario(
     placement: int | None = None,
     wind: Sequence[Sequence[float]] | None = None,
     observers: Sequence[Observer] = (),
+    start_yaw: float = 0.0,
 ) -> RunResult:
     """Run scenario ``name`` end to end and return its `RunResult`.
 
@@ -128,6 +129,7 @@ def run_scenario(
             scenario's default).
         observers: called after every control period with its `Tick` (`Observer`; e.g.
             ``locoman.viz.video.RunVideo``, which ``locoman run --video`` passes).
+        start_yaw: the robot's heading at the start [rad], in [-pi, pi] (`START_YAW`).
 
     Raises:
         InvalidInput: an unknown or not yet available option, a bad target, move or drift.
@@ -144,6 +146,7 @@ def run_scenario(
             raise InvalidInput(f"--move needs 2 numbers (DX DY) [m], got {len(move)}")
         object_move = ObjectMove(float(move[0]), float(move[1]), float(move_at))
     step_drift = StepDrift(drift, seed=seed)  # validates drift
+    check_start_yaw(start_yaw)
     scenario = make_scenario(name, target=target, placement=placement, wind=wind)
     robot = Robot() if robot is None else robot
     simulator = make_simulator(sim, robot, scenario)
@@ -158,6 +161,7 @@ def run_scenario(
         move=object_move,
         drift=step_drift.scale,
         observers=observers,
+        start_yaw=start_yaw,
     )
 
 
@@ -167,6 +171,7 @@ __all__ = [
     "REPLANS",
     "SCENARIOS",
     "SIMS",
+    "START_YAW",
     "BallScenario",
     "BalloonScenario",
     "ControlLoop",

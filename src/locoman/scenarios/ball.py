@@ -8,16 +8,20 @@ fold JVRC-1 over straight knees at their limit, a posture the walk cannot blend 
 robot's start (the origin).
 
 Randomized placement (`BallScenario.randomized`): the centre's x and y drawn uniformly from
-``RANDOM`` (1.6 to 2.4 m ahead, 0.4 m to either side), on the ground.
+``RANDOM`` (1.6 to 2.4 m ahead, 0.4 m to either side), on the ground (the acceptance runs'
+placements). A ball given by its centre may be anywhere on the ground at a horizontal distance
+from the robot's start (the origin) within ``DISTANCE`` (1 to 3 m), in any direction
+(`around`: a sweep's draw); the robot searches for one out of view (`LookPhase`).
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 
 import numpy as np
 
-from locoman.checks import validate_point
+from locoman.checks import check_range, validate_point
 from locoman.errors import InvalidInput, UnknownChoice
 from locoman.robots import SIDES
 from locoman.scenarios.scenario import Scenario
@@ -28,6 +32,14 @@ GRASPS = ("top", "side")
 DEFAULT_CENTER = (2.0, 0.0, 0.10)  # [m]
 DEFAULT_RADIUS = 0.10  # [m]
 RANDOM = {"x": (1.6, 2.4), "y": (-0.4, 0.4)}  # [m], the ball's centre of a randomized scene
+DISTANCE = (1.0, 3.0)
+"""[m] the ball's horizontal distance from the robot's start (the origin), any bearing."""
+
+
+def around(distance: float, bearing: float, radius: float = DEFAULT_RADIUS) -> tuple[float, ...]:
+    """(3,) the centre of a ball on the ground at ``distance`` [m] and ``bearing`` [rad] from
+    the origin (bearing 0: +x)."""
+    return (distance * math.cos(bearing), distance * math.sin(bearing), radius)
 
 
 class BallScenario(Scenario):
@@ -43,6 +55,8 @@ class BallScenario(Scenario):
 
     name = "ball"
     target_object = "ball"
+    distance_range: tuple[float, float] | None = DISTANCE
+    """[m] the centre's horizontal distance from the origin it may have (None: unchecked)."""
 
     def __init__(
         self,
@@ -59,6 +73,14 @@ class BallScenario(Scenario):
             raise InvalidInput(
                 f"ball centre z = {self.center[2]:g} m is below its radius {radius:g} m: the ball "
                 "would be in the ground"
+            )
+        if self.distance_range is not None:
+            lo, hi = self.distance_range
+            check_range(
+                f"{self.name} scenario: the ball centre's horizontal distance from the robot's "
+                "start (--target X Y)",
+                round(float(np.hypot(*self.center[:2])), 6),
+                (lo, hi),
             )
         if hand not in SIDES:
             raise UnknownChoice("hand", hand, SIDES)

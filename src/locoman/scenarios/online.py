@@ -61,6 +61,7 @@ class OnlinePlan:
         drift: landing errors given to each step just before its lift-off (`StepDrift`).
         budget_ms: wall-time budget of each replan [ms] (the strategy's default when None).
         records: the list the replans are recorded into (a new one when None).
+        walked: steps of the generator before the plan's (the look's turn, all landed).
     """
 
     def __init__(
@@ -71,6 +72,7 @@ class OnlinePlan:
         drift: StepDrift | None = None,
         budget_ms: float | None = None,
         records: list[Replan] | None = None,
+        walked: int = 0,
     ):
         self.replanner = replanner
         self.generator = generator
@@ -78,7 +80,7 @@ class OnlinePlan:
         self.budget_ms = budget_ms
         self.target = replanner.target.copy()
         self.landed = 0  # steps of the plans landed
-        self.inserted = 0  # steps in place inserted, all before the generator's step `next`
+        self.inserted = walked  # steps not of the plans, all before the generator's `next`
         self.queued: _Queued | None = None
         self.requests: list[str] = []
         self.records: list[Replan] = [] if records is None else records

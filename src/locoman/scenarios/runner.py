@@ -35,6 +35,7 @@ from collections.abc import Sequence
 from dataclasses import asdict, dataclass
 
 import numpy as np
+import pinocchio as pin
 
 from locoman.control.controller import WholeBodyController
 from locoman.control.standing import standing_configuration
@@ -44,6 +45,7 @@ from locoman.robots import SIDES, Robot
 from locoman.scenarios.disturbances import ObjectMove, StepDrift
 from locoman.scenarios.loop import AfterGrasp, ControlLoop, Observer
 from locoman.scenarios.perceive import Perception
+from locoman.scenarios.phases.look import LookPhase
 from locoman.scenarios.phases.reach import ReachPhase
 from locoman.scenarios.phases.walk import WalkPhase
 from locoman.scenarios.phases.watch import Watch
@@ -53,6 +55,7 @@ from locoman.scenarios.scenario import Scenario
 from locoman.scenarios.sensing import Sensing
 from locoman.scenarios.settings import RunSettings
 from locoman.sim.protocol import Simulator
+from locoman.walking import PatternGenerator
 
 
 def run(
@@ -67,6 +70,7 @@ def run(
     move: ObjectMove | None = None,
     drift: float = 0.0,
     observers: Sequence[Observer] = (),
+    start_yaw: float = 0.0,
 ) -> RunResult:
     """Run ``scenario`` on ``simulator`` (built with the scenario's objects), from half-sitting
     at the origin (see the module).
@@ -80,6 +84,8 @@ def run(
         move: the target object's scripted roll during the walk, if any.
         drift: scale of the landing errors [m, rad] (`StepDrift`).
         observers: called after every control period (`Observer`: a video, a progress bar).
+        start_yaw: the robot's heading at the start [rad], in [-pi, pi] (`START_YAW`): the
+            ready posture turned about the vertical through the origin.
     """
     settings = (RunSettings() if settings is None else settings).for_robot(simulator.robot)
     law = settings.control.law
@@ -87,35 +93,9 @@ def run(
     robot = simulator.robot
     recorder = Recorder(robot)
     # 1. ready
-    q0 = ready(robot, settings.control.zc)
+    q0 = turned(ready(robot, settings.control.zc), check_start_yaw(start_yaw))
     simulator.reset(q0)
     start_feet = [recorder.sole_pose(q0, side) for side in SIDES]
-    # 2. perceive
-    sensing = _sensing(scenario, simulator, recorder, perception, settings, seed=seed, move=move)
-    first = sensing.start()
-    if first is None:
-        truth = scenario.grasp_point(simulator.object_state(scenario.target_object))
-        why = f"{perception} perception did not find the target at start"
-        return report.failed(sensing, recorder, why, start_feet, truth, [])
-    # 3. plan
-    planner = FootstepPlanner(
-        robot,
-        com_margin=settings.planner.com_margin,
-        step_margin=settings.planner.step_margin,
-        joint_margin=settings.control.limit_margin,  # the posture reference is the plan's
-    )
-    plan = planner.plan(
-        first.grasp_point,
-        hand=scenario.hand,
-        orientation=scenario.orientation,
-        obstacles=first.ground,
-    )
-    initial = Replan(0.0, plan.timing_ms, "initial", steps=plan.steps, applied_at=0.0)
-    if not plan.reached:
-        why = f"plan {plan.status}: {plan.reason}"
-        feet = list(plan.footsteps[:2])
-        return report.failed(sensing, recorder, why, feet, first.grasp_point, [initial])
-    # 4. phases
     control = settings.control
     controller = WholeBodyController(
         robot,
@@ -128,10 +108,52 @@ def run(
     loop = ControlLoop(
         simulator, controller, settings=control, recorder=recorder, observers=observers
     )
-    loop.replans.append(initial)
     loop.watches.append(Watch(scenario, simulator))
+    # 2. perceive: look, and search until seen (`LookPhase`)
+    sensing = _sensing(scenario, simulator, recorder, perception, settings, seed=seed, move=move)
+    standing = PatternGenerator(
+        *start_feet, zc=control.zc, timing=control.timing, dt=simulator.params.control_period
+    )
+    look = LookPhase(loop, sensing, standing)
+    looked = loop.run(look)
+    first = look.goal
+    if first is None or looked.reason:
+        truth = scenario.grasp_point(simulator.object_state(scenario.target_object))
+        feet = [*start_feet, *loop.footsteps]
+        return report.failed(sensing, recorder, looked.reason, feet, truth, [], simulator.time)
+    # 3. plan, from where the look left the robot (half-sitting at the origin if it did not move)
+    planner = FootstepPlanner(
+        robot,
+        com_margin=settings.planner.com_margin,
+        step_margin=settings.planner.step_margin,
+        joint_margin=settings.control.limit_margin,  # the posture reference is the plan's
+    )
+    moved = loop.periods > 0 or start_yaw != 0.0
+    plan = planner.plan(
+        first.grasp_point,
+        hand=scenario.hand,
+        orientation=scenario.orientation,
+        obstacles=first.ground,
+        q_start=loop.q_ref if moved else None,
+    )
+    initial = Replan(loop.t, plan.timing_ms, "initial", steps=plan.steps, applied_at=loop.t)
+    origin = [*start_feet, *loop.footsteps] if loop.periods > 0 else list(plan.footsteps[:2])
+    if not plan.reached:
+        why = f"plan {plan.status}: {plan.reason}"
+        return report.failed(
+            sensing, recorder, why, origin, first.grasp_point, [initial], simulator.time
+        )
+    # 4. phases
+    loop.replans.append(initial)
     replanner = Replanner(planner, plan, strategy=replan, locked=min(1, plan.steps))
-    walk = WalkPhase(loop, sensing, replanner, settings=settings, drift=StepDrift(drift, seed=seed))
+    walk = WalkPhase(
+        loop,
+        sensing,
+        replanner,
+        settings=settings,
+        drift=StepDrift(drift, seed=seed),
+        generator=standing if loop.periods > 0 else None,
+    )
     loop_start = time.perf_counter()
     verdict = loop.run(walk)
     reach = None
@@ -177,7 +199,7 @@ def run(
         task_error=task_error,
         sim_time=simulator.time,
         real_time_factor=simulator.time / loop_time if loop_time > 0 else 0.0,
-        footsteps_executed=[*plan.footsteps[:2], *loop.footsteps],
+        footsteps_executed=[*origin, *loop.footsteps[len(origin) - 2 :]],
         replans=loop.replans,
         grasp_point=grasp_point,
         hand_activation=controller.hand_activation,
@@ -229,8 +251,10 @@ class _Report:
         footsteps: list[Footstep],
         target: np.ndarray,
         replans: list[Replan],
+        sim_time: float,
     ) -> RunResult:
-        """The result of a run that failed before walking."""
+        """The result of a run that failed before walking (after ``sim_time`` [s] of
+        looking)."""
         return self.result(
             sensing,
             recorder,
@@ -239,7 +263,7 @@ class _Report:
             fall_reason=None,
             reason=reason,
             task_error=math.inf,
-            sim_time=0.0,
+            sim_time=sim_time,
             real_time_factor=0.0,
             footsteps_executed=footsteps,
             replans=replans,
@@ -272,6 +296,32 @@ def _sensing(
         seed=seed,
     )
     return Sensing(scenario, eyes, recorder, occluded=settings.perception.occluded, move=move)
+
+
+START_YAW = (-math.pi, math.pi)
+"""[rad] the range of the robot's start heading (`run`'s ``start_yaw``)."""
+
+
+def check_start_yaw(start_yaw: float) -> float:
+    """``start_yaw`` [rad] as a float; InvalidInput outside `START_YAW`."""
+    lo, hi = START_YAW
+    value = float(start_yaw)
+    if not lo <= value <= hi:
+        raise InvalidInput(
+            f"start yaw must be in [-pi, pi] rad ([{lo:.4f}, {hi:.4f}]), got {start_yaw!r}"
+        )
+    return value
+
+
+def turned(q: np.ndarray, yaw: float) -> np.ndarray:
+    """(nq,) ``q`` with its floating base turned by ``yaw`` [rad] about the world's z axis."""
+    if yaw == 0.0:
+        return q
+    out = np.array(q, dtype=float)
+    R = pin.rpy.rpyToMatrix(0.0, 0.0, yaw)
+    base = pin.XYZQUATToSE3(out[:7])
+    out[:7] = pin.SE3ToXYZQUAT(pin.SE3(R, np.zeros(3)) * base)
+    return out
 
 
 def ready(robot: Robot, walk_height: float) -> np.ndarray:

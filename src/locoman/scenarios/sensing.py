@@ -80,31 +80,36 @@ class Sensing:
 
     def start(self) -> Goal | None:
         """The goal at time 0: the estimate if the target is in sight, else where the scenario
-        assumes it (`Scenario.assumed_position`); None when there is neither."""
-        estimate = self.perception.update(0.0)
-        self._last = 0.0
+        assumes it (`Scenario.assumed_position`); None when there is neither (`look` goes on)."""
+        seen = self.look(0.0)
+        if seen is not None:
+            return seen
+        assumed = self.scenario.assumed_position()  # hidden: head for where it should be
+        eye = self.perception.eye()
+        self.latest = None if assumed is None else self._make(assumed, eye)
+        return self.latest
+
+    def look(self, t: float) -> Goal | None:
+        """Move the scripted object and update perception at time ``t`` [s] before any goal is
+        known: the goal if this update sees the target, else None (none due, or not seen)."""
+        estimate = self._perceive(t)
+        if estimate is None:
+            return None
         eye = self.perception.eye()
         seen = self._sighted(estimate, eye)
-        if seen is not None and estimate is not None:
-            self.latest = self._make(seen, eye)
-            self.trigger.update(0.0, self.latest.grasp_point, estimate.covariance)
-            return self.latest
-        assumed = self.scenario.assumed_position()  # hidden: head for where it should be
-        self.latest = None if assumed is None else self._make(assumed, eye)
+        if seen is None:
+            return None
+        self.latest = self._make(seen, eye)
+        self.trigger.update(t, self.latest.grasp_point, estimate.covariance)
         return self.latest
 
     def update(self, t: float, q_ref: np.ndarray) -> Sighting | None:
         """Move the scripted object and update perception at time ``t`` [s], the controller
         at ``q_ref`` (nq,); None when no update is due (or one was made at ``t`` already)."""
-        if self._last is not None and t == self._last:
-            return None
-        self._last = t
-        scenario, sim = self.scenario, self.perception.simulator
-        if self.move is not None and self.move.active(t, sim.params.control_period):
-            set_object_state(sim, scenario.target_object, *self.move.state(self.move_start, t))
-        estimate = self.perception.update(t)
+        estimate = self._perceive(t)
         if estimate is None:
             return None
+        scenario = self.scenario
         palm = self.recorder.palm(q_ref, scenario.hand)
         near = float(np.linalg.norm(palm - self.goal.grasp_point)) < self.occluded
         hidden = scenario.hand_hides_target and near
@@ -115,6 +120,17 @@ class Sensing:
         self.latest = self._make(seen, eye)
         moved = self.trigger.update(t, self.latest.grasp_point, estimate.covariance)
         return Sighting(True, moved, palm)
+
+    def _perceive(self, t: float) -> Estimate | None:
+        """The scripted move at ``t`` [s], then the perception update due then (None when none
+        is due, or one was made at ``t`` already)."""
+        if self._last is not None and t == self._last:
+            return None
+        self._last = t
+        scenario, sim = self.scenario, self.perception.simulator
+        if self.move is not None and self.move.active(t, sim.params.control_period):
+            set_object_state(sim, scenario.target_object, *self.move.state(self.move_start, t))
+        return self.perception.update(t)
 
     def _sighted(self, estimate: Estimate | None, eye: np.ndarray) -> np.ndarray | None:
         """The estimated position [m] if there is one and the scene leaves the object in

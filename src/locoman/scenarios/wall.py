@@ -68,6 +68,7 @@ class WallScenario(BallScenario):
     """
 
     name = "wall"
+    distance_range = None  # the wall's own ranges (``RANGES``) place its ball
 
     def __init__(
         self,

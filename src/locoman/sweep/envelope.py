@@ -12,6 +12,14 @@ noise and landing drift), ``drift`` [m and rad], and per scenario:
   `MAX_SCENARIO_WIND` [m/s] in any horizontal direction, changing within the first
   `WIND_LATEST` seconds.
 
+Then, drawn last (so that a run's seed, drift, roll and wind are those of the sweeps before
+them, session 4): the robot's ``start_yaw`` [rad], uniform within `START_YAWS` of the scenario
+(none drawn where it is 0), and for the ball a ``target`` all around the robot: its centre at a
+distance uniform in `DISTANCE` (1 to 3 m) and a bearing uniform in [-pi, pi] (often out of the
+cameras' view at the start: the look searches for it), in place of the ``placement`` seed
+(which drew the centre from 1.6 to 2.4 m ahead and within 0.4 m to either side, the acceptance
+runs' placements).
+
 Run ``index`` of a sweep with seed ``seed`` draws from ``numpy.random.default_rng([seed,
 index])``: the same sweep draws the same runs, and a longer one extends a shorter one.
 """
@@ -25,6 +33,7 @@ from typing import Any
 import numpy as np
 
 from locoman.errors import UnknownChoice
+from locoman.scenarios.ball import DISTANCE, around
 from locoman.scenarios.balloon import MAX_SCENARIO_WIND
 from locoman.scenarios.disturbances import MAX_DRIFT, MAX_MOVE
 
@@ -48,6 +57,13 @@ def draw(scenario: str, seed: int, index: int) -> Config:
         "drift": _round(rng.uniform(0.0, MAX_DRIFT)),
     }
     config.update(ENVELOPES[scenario](rng))
+    if START_YAWS[scenario] > 0.0:
+        config["start_yaw"] = _round(rng.uniform(-1.0, 1.0) * START_YAWS[scenario], down=True)
+    if scenario == "ball":
+        del config["placement"]
+        lo, hi = DISTANCE  # inside by 1 mm: the rounded centre stays within
+        distance, bearing = rng.uniform(lo + 1e-3, hi - 1e-3), rng.uniform(-math.pi, math.pi)
+        config["target"] = [_round(v) for v in around(distance, bearing)]
     return config
 
 
@@ -114,3 +130,6 @@ ENVELOPES: dict[str, Callable[[np.random.Generator], Config]] = {
     "wall": _nothing,
 }
 """Scenario name -> its draws beyond the placement, the noise seed and the drift."""
+
+START_YAWS: dict[str, float] = {"ball": math.pi, "balloon": 0.0, "door": 0.5, "wall": 0.5}
+"""[rad] scenario name -> the largest start yaw a sweep draws (either way; 0: none)."""

@@ -33,7 +33,12 @@ def run_one(
             robot = load_robot(run_options.pop("robot", DEFAULT))
             result = run_scenario(scenario, robot=robot, **run_options, **config)
             out = result.to_dict()
-            scene = make_scenario(scenario, placement=config["placement"], wind=config.get("wind"))
+            scene = make_scenario(
+                scenario,
+                target=config.get("target"),
+                placement=config.get("placement"),
+                wind=config.get("wind"),
+            )
             checks = check_footsteps(out["footsteps_executed"], robot.description, scene)
     except Exception as e:  # every failure of a run is recorded, and the sweep goes on
         last = traceback.format_exception_only(type(e), e)[-1].strip()

@@ -32,6 +32,9 @@ class WalkPhase:
         replanner: the warm planning state of the initial plan.
         settings: the run's settings (walking height, timing, replan budget).
         drift: the landing errors of the steps (`StepDrift`).
+        generator: the look's pattern generator, standing where the plan starts, to walk on
+            (its clock is the loop's: `LookPhase`); None: a new one at the plan's first two
+            footprints (the loop at its start).
     """
 
     def __init__(
@@ -42,25 +45,32 @@ class WalkPhase:
         *,
         settings: RunSettings,
         drift: StepDrift,
+        generator: PatternGenerator | None = None,
     ):
         self.loop = loop
         self.sensing = sensing
         plan = replanner.plan
-        feet = {f.side: f for f in plan.footsteps[:2]}
-        self.generator = PatternGenerator(
-            feet["left"],
-            feet["right"],
-            zc=settings.control.zc,
-            steps=plan.footsteps[2:],
-            timing=settings.control.timing,
-            dt=loop.dt,
-        )
+        walked = 0 if generator is None else len(generator.plan)
+        if generator is None:
+            feet = {f.side: f for f in plan.footsteps[:2]}
+            generator = PatternGenerator(
+                feet["left"],
+                feet["right"],
+                zc=settings.control.zc,
+                steps=plan.footsteps[2:],
+                timing=settings.control.timing,
+                dt=loop.dt,
+            )
+        else:
+            generator.append_steps(plan.footsteps[2:])
+        self.generator = generator
         self.online = OnlinePlan(
             replanner,
             self.generator,
             drift=drift,
             budget_ms=settings.replanning.budget_ms,
             records=loop.replans,
+            walked=walked,
         )
         self.done = False  # every step walked: the reach follows
         loop.controller.set_posture(loop.q_ref)  # walk with the upper body as it stands

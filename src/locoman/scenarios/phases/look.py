@@ -1,0 +1,205 @@
+"""The look at the start of a run: the robot stands, balanced, and perceives until it sees the
+target, searching for it by its gaze and then by turning in place (`SearchPattern`).
+
+1. **Look**: the first ``updates`` perception updates with the head as it stands (one update
+   that sees the target ends the phase; a target in view at the start is found by the update
+   at t = 0, before any control period).
+2. **Gaze search**: the gaze (neck and waist, within their limits: the controller's gaze task)
+   turns to points of the floor ``distance`` ahead of the stance at each bearing of
+   ``bearings`` relative to the feet's heading in turn; each is held until the gaze is on it
+   (error below ``settled``) and ``dwell`` more, at most ``hold`` (the gaze turns at the
+   controller's ``gaze_speed``, 0.3 rad/s by default). Consecutive bearings (from 0) are less
+   than pi/2 apart: the gaze task's error (the sines of the angles off the optical axis) also
+   vanishes for a point behind the cameras, and a jump of 2.4 rad turned the head up and back
+   to look away from its point.
+3. **Turn in place**: steps turning the stance by ``turn`` [rad] (left), ``turn_step`` per pair
+   of steps (`walk_footsteps`), walked by the pattern generator, the gaze held at the last
+   bearing (ahead of the turn). A sighting during the turn ends it at the end of the pair of
+   steps (the feet side by side).
+4. Then "not found": the phase's verdict names the search.
+
+With the defaults the gaze sees bearings within about 1.6 rad of the start heading (the
+cameras' half field of view, 0.5 rad, beyond the 1.2 rad bearings), and the turn, led by the
+gaze, the rest: the whole circle at the distances the floor points show (about 1 to 3.5 m).
+Worst case (not found): 0.5 s of looking, about 11 s of gaze search and 16 steps of turning
+(about 13 s): 24 s (measured: the gaze on its three points at 3.5, 6 and 9.5 s, the turn
+from 11 to 24 s).
+
+The phase ticks the run's `ControlLoop` with one `PatternGenerator` (standing, then turning),
+which the walk goes on with (`WalkPhase`): its clock is the loop's.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from locoman.errors import InvalidInput
+from locoman.geometry import Footstep, stance_midpoint
+from locoman.scenarios.goal import Goal
+from locoman.scenarios.loop import ControlLoop, Reference
+from locoman.scenarios.sensing import Sensing
+from locoman.scenarios.verdict import Verdict
+from locoman.walking import PatternGenerator, walk_footsteps
+
+
+@dataclass(frozen=True)
+class SearchPattern:
+    """How the look searches for a target it does not see (see the module).
+
+    Attributes:
+        updates: perception updates with the head as it stands, before the gaze search.
+        bearings: gaze bearings relative to the stance's heading, in turn [rad].
+        distance: the gaze points' distance from the stance midpoint, on the floor [m].
+        settled: the gaze is on its point below this gaze error (sine of the angle off axis).
+        dwell: a gaze point is held this long once the gaze is on it [s] ...
+        hold: ... and at most this long in all [s].
+        turn: the turn in place after the gaze search [rad] (positive: to the left).
+        turn_step: the turn of each pair of steps [rad] (within the step limits' dyaw).
+    """
+
+    updates: int = 5
+    bearings: tuple[float, ...] = (-1.2, 0.0, 1.2)
+    distance: float = 1.8
+    settled: float = 0.05
+    dwell: float = 0.3
+    hold: float = 9.0
+    turn: float = math.pi
+    turn_step: float = 0.4
+
+    def __post_init__(self) -> None:
+        if self.updates < 1 or not self.bearings:
+            raise InvalidInput("a search pattern needs at least one update and one bearing")
+        jumps = np.abs(np.diff([0.0, *self.bearings]))
+        if np.any(jumps >= math.pi / 2):
+            raise InvalidInput(
+                f"search bearings must be less than pi/2 apart in turn (from 0), got "
+                f"{list(self.bearings)} rad"
+            )
+        if not (0.0 < self.turn_step <= abs(self.turn) or self.turn == 0.0):
+            raise InvalidInput(f"search turn_step must be in (0, |turn|], got {self.turn_step} rad")
+
+    def turning_steps(self, generator: PatternGenerator) -> tuple[Footstep, ...]:
+        """The steps that turn the generator's current stance by ``turn`` (pairs)."""
+        left, right = generator.footprints[:2]
+        pairs = math.ceil(abs(self.turn) / self.turn_step - 1e-9)
+        dyaw = math.copysign(abs(self.turn) / pairs / 2.0, self.turn)
+        return walk_footsteps(left, right, 2 * pairs, dyaw=dyaw)
+
+
+class LookPhase:
+    """Stand, perceive and search until the target is seen (see the module).
+
+    Args:
+        loop: the run's control loop (the robot standing, balanced).
+        sensing: the target's perception (no goal yet).
+        generator: the pattern generator standing at the loop's feet, its clock the loop's.
+        pattern: the search (`SearchPattern()` when None).
+
+    Its verdict: "" with ``goal`` set once seen (at the end of a pair of turning steps), else
+    why not (not found after the search, a fall).
+    """
+
+    def __init__(
+        self,
+        loop: ControlLoop,
+        sensing: Sensing,
+        generator: PatternGenerator,
+        pattern: SearchPattern | None = None,
+    ):
+        self.loop = loop
+        self.sensing = sensing
+        self.generator = generator
+        self.pattern = SearchPattern() if pattern is None else pattern
+        self.goal: Goal | None = None
+        self.stage = "look"  # look, gaze, turn, done
+        self.looks = 0  # perception updates made
+        self._bearing = -1  # index into the pattern's bearings
+        self._since = 0.0  # when the current gaze point was set [s]
+        self._on = math.inf  # when the gaze got on it [s]
+        self._turn_start = 0  # the generator's index of the first turning step
+        self._gaze_error = math.inf  # the gaze task's error at the last period
+        loop.controller.set_posture(loop.q_ref)  # stand as it stands
+
+    def tick(self, t: float) -> Verdict | None:
+        """Perceive at ``t`` [s]; found and standing: done; else search one period on."""
+        if self.goal is None:
+            before = len(self.sensing.perception.updates)
+            self.goal = self.sensing.start() if t == 0.0 else self.sensing.look(t)
+            self.looks += len(self.sensing.perception.updates) - before
+            if self.goal is not None and self.stage == "turn":
+                self._stop_turning()
+        if self.goal is not None and self.generator.finished:
+            return Verdict("")
+        if self.goal is None and not self._search(t):
+            return Verdict(self._not_found())
+        reference = Reference(
+            self.generator.sample(),
+            footprints=self.generator.footprints,
+            generator=self.generator,
+        )
+        tick = self.loop.tick(reference)
+        self._gaze_error = tick.output.errors.get("gaze", math.inf)
+        return tick.verdict
+
+    @property
+    def turned(self) -> bool:
+        """Whether the robot stepped (its feet are not where they started)."""
+        return self.generator.first_modifiable > 0
+
+    def _search(self, t: float) -> bool:
+        """Move the search on at ``t`` [s]; False once it is over."""
+        p, ctl = self.pattern, self.loop.controller
+        if self.stage == "look" and self.looks >= p.updates:
+            self.stage = "gaze"
+        if self.stage == "gaze" and self._next_gaze(t):
+            self._bearing += 1
+            if self._bearing < len(p.bearings):
+                ctl.set_gaze_target(self._floor_point(p.bearings[self._bearing]))
+                self._since, self._on = t, math.inf
+            elif p.turn != 0.0:
+                self.stage = "turn"
+                self._turn_start = len(self.generator.plan)
+                self.generator.append_steps(p.turning_steps(self.generator))
+            else:
+                self.stage = "done"
+        if self.stage == "turn":
+            if self.generator.finished:
+                self.stage = "done"
+            else:  # the gaze ahead of the turn, at the last bearing from the feet's heading
+                ctl.set_gaze_target(self._floor_point(p.bearings[-1]))
+        return self.stage != "done"
+
+    def _next_gaze(self, t: float) -> bool:
+        """Whether the gaze is done with its point at ``t`` [s] (or has none yet)."""
+        if self._bearing < 0:
+            return True
+        p = self.pattern
+        if self._on == math.inf and self._gaze_error < p.settled:
+            self._on = t
+        return t >= self._on + p.dwell or t >= self._since + p.hold
+
+    def _floor_point(self, bearing: float) -> np.ndarray:
+        """(3,) the floor point at ``bearing`` [rad] from the current stance [m]."""
+        left, right = self.generator.footprints[:2]
+        x, y, heading = stance_midpoint(left.pose, right.pose)
+        d, a = self.pattern.distance, heading + bearing
+        return np.array([x + d * math.cos(a), y + d * math.sin(a), 0.0])
+
+    def _stop_turning(self) -> None:
+        """End the turn at the end of the pair of steps under way."""
+        g = self.generator
+        started = g.first_modifiable - self._turn_start
+        keep = self._turn_start + started + started % 2
+        g.remove_steps(len(g.plan) - keep)
+
+    def _not_found(self) -> str:
+        p = self.pattern
+        bearings = ", ".join(f"{b:+.1f}" for b in p.bearings)
+        return (
+            f"{self.sensing.perception.estimator.name} perception did not find the target: "
+            f"{self.looks} updates over {self.loop.t:.1f} s, looking ahead, then the gaze at "
+            f"bearings {bearings} rad, then turning {p.turn:.2f} rad in place"
+        )
