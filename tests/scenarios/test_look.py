@@ -135,3 +135,13 @@ def test_a_ball_in_view_is_planned_for_at_once():
 def test_a_start_yaw_outside_minus_pi_to_pi_is_refused(yaw):
     with pytest.raises(InvalidInput, match=r"start yaw must be in \[-pi, pi\]"):
         run_scenario("ball", sim="kinematic", start_yaw=yaw)
+
+
+def test_a_robot_started_facing_away_finds_the_ball_and_reaches_it():
+    # noisy perception measures only a target inside both images: out of view at the start
+    result = run_scenario("ball", sim="kinematic", perception="noisy", start_yaw=2.5)
+    assert result.success, result.reason
+    start = result.footsteps_executed[:2]
+    assert all(abs(f.yaw - 2.5) < 1e-3 for f in start)  # the feet turned with the robot
+    assert not result.perception_updates[0].in_view
+    assert result.replans[0].t > 1.0  # planned after the search found it

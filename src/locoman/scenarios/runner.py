@@ -1,13 +1,16 @@
 """The scenario runner: the pipeline of a run, from standing to the result.
 
 1. Ready: the CoM over the midpoint of the feet at the walking height, where the pattern
-   generator starts (`standing_configuration`).
-2. Perceive the target object (`Perception`: ``ideal``, ``noisy`` or ``camera``, at the
-   perception settings' ``rate`` of simulated time) into the run's `Goal` (`Sensing`). A target
-   the scene hides from the cameras (`Scenario.visible`) is taken to be at
-   `Scenario.assumed_position` until first seen; that sighting asks for a replan.
+   generator starts (`standing_configuration`), turned by ``start_yaw`` about the origin.
+2. Look: perceive the target object (`Perception`: ``ideal``, ``noisy`` or ``camera``, at the
+   perception settings' ``rate`` of simulated time) into the run's `Goal` (`Sensing`) on the
+   control loop, standing, searching for it by the gaze and by turning in place until seen
+   (`LookPhase`; "not found" after the whole search). A target the scene hides from the
+   cameras (`Scenario.visible`) is taken to be at `Scenario.assumed_position` until first
+   seen; that sighting asks for a replan.
 3. Plan footsteps and the final posture for the goal's grasp point (Algorithm 1,
-   `FootstepPlanner`); the initial plan is the first entry of ``replans``.
+   `FootstepPlanner`, from where the look left the robot); the initial plan is the first entry
+   of ``replans``.
 4. Phases on one `ControlLoop` (`locoman.scenarios.phases`): the walk, replanning online
    (`WalkPhase`), then the reach (`ReachPhase`), the scenario's watch judged after every
    period of both (`Watch`: a caught balloon); then the hand closes (one hand only) and the
@@ -73,7 +76,7 @@ def run(
     start_yaw: float = 0.0,
 ) -> RunResult:
     """Run ``scenario`` on ``simulator`` (built with the scenario's objects), from half-sitting
-    at the origin (see the module).
+    at the origin, turned by ``start_yaw`` (see the module).
 
     Args:
         scenario, simulator: what runs where; ``sim_name`` is recorded in the result.
@@ -120,7 +123,7 @@ def run(
     if first is None or looked.reason:
         truth = scenario.grasp_point(simulator.object_state(scenario.target_object))
         feet = [*start_feet, *loop.footsteps]
-        return report.failed(sensing, recorder, looked.reason, feet, truth, [], simulator.time)
+        return report.failed(sensing, recorder, looked.reason, feet, truth, [], simulator)
     # 3. plan, from where the look left the robot (half-sitting at the origin if it did not move)
     planner = FootstepPlanner(
         robot,
@@ -141,7 +144,7 @@ def run(
     if not plan.reached:
         why = f"plan {plan.status}: {plan.reason}"
         return report.failed(
-            sensing, recorder, why, origin, first.grasp_point, [initial], simulator.time
+            sensing, recorder, why, origin, first.grasp_point, [initial], simulator
         )
     # 4. phases
     loop.replans.append(initial)
@@ -251,19 +254,20 @@ class _Report:
         footsteps: list[Footstep],
         target: np.ndarray,
         replans: list[Replan],
-        sim_time: float,
+        simulator: Simulator,
     ) -> RunResult:
-        """The result of a run that failed before walking (after ``sim_time`` [s] of
-        looking)."""
+        """The result of a run that failed before walking (after the look on ``simulator``:
+        its time and whether it fell)."""
+        status = simulator.status
         return self.result(
             sensing,
             recorder,
             success=False,
-            fell=False,
-            fall_reason=None,
+            fell=status.fallen,
+            fall_reason=status.fall_reason,
             reason=reason,
             task_error=math.inf,
-            sim_time=sim_time,
+            sim_time=simulator.time,
             real_time_factor=0.0,
             footsteps_executed=footsteps,
             replans=replans,
