@@ -63,10 +63,9 @@ def test_ball_targets_and_start_yaws_go_all_around_the_robot():
 
 
 def test_the_other_scenarios_draw_their_start_yaw_within_their_range():
-    for name in ("door", "wall"):
-        yaws = [draw(name, 0, i)["start_yaw"] for i in range(100)]
-        assert max(map(abs, yaws)) <= START_YAWS[name] and max(map(abs, yaws)) > 0.9 * 0.5
-    assert "start_yaw" not in draw("balloon", 0, 0)
+    yaws = [draw("wall", 0, i)["start_yaw"] for i in range(100)]
+    assert max(map(abs, yaws)) <= START_YAWS["wall"] and max(map(abs, yaws)) > 0.45
+    assert "start_yaw" not in draw("balloon", 0, 0) and "start_yaw" not in draw("door", 0, 0)
 
 
 def test_balloon_winds_are_still_single_gusts_or_several_changes():

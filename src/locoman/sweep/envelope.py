@@ -131,5 +131,7 @@ ENVELOPES: dict[str, Callable[[np.random.Generator], Config]] = {
 }
 """Scenario name -> its draws beyond the placement, the noise seed and the drift."""
 
-START_YAWS: dict[str, float] = {"ball": math.pi, "balloon": 0.0, "door": 0.5, "wall": 0.5}
-"""[rad] scenario name -> the largest start yaw a sweep draws (either way; 0: none)."""
+START_YAWS: dict[str, float] = {"ball": math.pi, "balloon": 0.0, "door": 0.0, "wall": 0.5}
+"""[rad] scenario name -> the largest start yaw a sweep draws (either way; 0: none drawn yet,
+`locoman run --start-yaw` takes any in [-pi, pi]): the wall's 0.5 rad measured (one kinematic
+run, 19 steps, 0.1 mm), the door's and the balloon's not yet."""
