@@ -108,6 +108,7 @@ def test_a_target_that_is_nowhere_is_not_found_after_the_documented_search(robot
     assert result.sim_time > 10.0 and result.perception_updates[-1].estimate.t > 10.0
 
 
+@pytest.mark.slow  # a 34 s run rendering both cameras at 10 Hz
 def test_a_ball_behind_the_robot_is_found_by_the_search_and_reached_with_the_cameras():
     result = run_scenario("ball", sim="kinematic", perception="camera", target=(-2.0, 0.3, 0.1))
     assert result.success, result.reason
