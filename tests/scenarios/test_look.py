@@ -146,3 +146,19 @@ def test_a_robot_started_facing_away_finds_the_ball_and_reaches_it():
     assert all(abs(f.yaw - 2.5) < 1e-3 for f in start)  # the feet turned with the robot
     assert not result.perception_updates[0].in_view
     assert result.replans[0].t > 1.0  # planned after the search found it
+
+
+def test_a_sighting_during_the_turn_ends_it_standing():
+    # ball sweep seed 3, run 12: seen during the turn, which then ended at the end of the pair
+    # under way: the ZMP left the support polygon by 1.3 cm 0.03 s after the sighting
+    result = run_scenario(
+        "ball",
+        sim="kinematic",
+        perception="noisy",
+        target=(2.0496, 1.3704, 0.1),
+        start_yaw=-1.6816,
+        seed=446340596,
+        drift=0.0324,
+    )
+    assert not result.fell, result.reason
+    assert result.success, result.reason

@@ -14,8 +14,8 @@ target, searching for it by its gaze and then by turning in place (`SearchPatter
    to look away from its point.
 3. **Turn in place**: steps turning the stance by ``turn`` [rad] (left), ``turn_step`` per pair
    of steps (`walk_footsteps`), walked by the pattern generator, the gaze held at the last
-   bearing (ahead of the turn). A sighting during the turn ends it at the end of the pair of
-   steps (the feet side by side).
+   bearing (ahead of the turn). A sighting during the turn ends it at the end of the pair
+   after the next two steps (`TURN_AHEAD`; the feet side by side).
 4. Then "not found": the phase's verdict names the search.
 
 With the defaults the gaze sees bearings within about 1.6 rad of the start heading (the
@@ -43,6 +43,13 @@ from locoman.scenarios.loop import ControlLoop, Reference
 from locoman.scenarios.sensing import Sensing
 from locoman.scenarios.verdict import Verdict
 from locoman.walking import PatternGenerator, walk_footsteps
+
+TURN_AHEAD = 2
+"""Steps of the turn still walked after a sighting, before the end of their pair: the steps
+within the pattern generator's preview (1.6 s, two steps of 0.8 s) stay as they were. Ending
+the turn at the end of the pair under way changed the ZMP reference inside the preview and
+the ZMP left the support polygon by 1.3 cm, 0.03 s after the sighting (ball sweep seed 3,
+run 12, noisy perception)."""
 
 
 @dataclass(frozen=True)
@@ -189,10 +196,10 @@ class LookPhase:
         return np.array([x + d * math.cos(a), y + d * math.sin(a), 0.0])
 
     def _stop_turning(self) -> None:
-        """End the turn at the end of the pair of steps under way."""
+        """End the turn at the end of the pair of steps after the next ``TURN_AHEAD`` steps."""
         g = self.generator
-        started = g.first_modifiable - self._turn_start
-        keep = self._turn_start + started + started % 2
+        ahead = g.first_modifiable - self._turn_start + TURN_AHEAD
+        keep = min(self._turn_start + ahead + ahead % 2, len(g.plan))
         g.remove_steps(len(g.plan) - keep)
 
     def _not_found(self) -> str:
