@@ -10,11 +10,13 @@ import pytest
 
 from locoman.errors import UnknownChoice
 from locoman.scenarios import ObjectMove, StepDrift, make_scenario
+from locoman.scenarios.ball import DISTANCE
 from locoman.scenarios.balloon import MAX_SCENARIO_WIND
 from locoman.scenarios.disturbances import MAX_DRIFT, MAX_MOVE, MOVE_SPEEDS
+from locoman.scenarios.runner import check_start_yaw
 from locoman.scenarios.scenery import DISTRACTOR_CLEARANCE, DISTRACTOR_REACH, ELEVATION, INTENSITY
 from locoman.scenarios.settings import MAX_PLANNER_SLOWDOWN, ReplanSettings
-from locoman.sweep.envelope import MOVE_LATEST, WIND_LATEST, draw
+from locoman.sweep.envelope import MOVE_LATEST, START_YAWS, WIND_LATEST, draw
 
 
 def test_the_draws_are_reproducible_and_a_longer_sweep_extends_a_shorter_one():
@@ -45,7 +47,31 @@ def test_ball_rolls_go_every_way_up_to_the_maximum_at_any_time_and_speed():
             ObjectMove(c["move"][0], c["move"][1], c["move_at"], c["move_speed"])
         StepDrift(c["drift"])
         assert 0.0 <= c["drift"] <= MAX_DRIFT
-        make_scenario("ball", placement=c["placement"])
+        make_scenario("ball", target=c["target"])
+
+
+def test_ball_targets_and_start_yaws_go_all_around_the_robot():
+    configs = [draw("ball", 0, i) for i in range(400)]
+    targets = np.array([c["target"] for c in configs])
+    distances = np.hypot(targets[:, 0], targets[:, 1])
+    bearings = np.arctan2(targets[:, 1], targets[:, 0])
+    yaws = np.array([c["start_yaw"] for c in configs])
+    assert DISTANCE[0] <= distances.min() < DISTANCE[0] + 0.05
+    assert DISTANCE[1] - 0.05 < distances.max() <= DISTANCE[1]
+    relative = np.angle(np.exp(1j * (bearings - yaws)))  # the target's bearing from the robot
+    for angles in (bearings, yaws, relative):
+        assert np.histogram(angles, bins=8, range=(-math.pi, math.pi))[0].min() > 25
+    assert np.all(np.abs(yaws) <= START_YAWS["ball"])
+    assert np.mean(np.abs(relative) > 1.6) > 0.4  # out of the cameras' view at the start
+    for c in configs[:50]:
+        make_scenario("ball", target=c["target"])
+        check_start_yaw(c["start_yaw"])
+
+
+def test_the_other_scenarios_draw_their_start_yaw_within_their_range():
+    yaws = [draw("wall", 0, i)["start_yaw"] for i in range(100)]
+    assert max(map(abs, yaws)) <= START_YAWS["wall"] and max(map(abs, yaws)) > 0.45
+    assert "start_yaw" not in draw("balloon", 0, 0) and "start_yaw" not in draw("door", 0, 0)
 
 
 def test_balloon_winds_are_still_single_gusts_or_several_changes():
@@ -76,7 +102,10 @@ def test_camera_sweeps_draw_the_light_and_a_distractor_beside_the_target():
         placed = [c for c in configs if "distractor" in c]
         assert 15 <= len(placed) <= 45
         for config in placed:
-            center = make_scenario(scenario, placement=config["placement"]).center
+            scene = make_scenario(
+                scenario, target=config.get("target"), placement=config.get("placement")
+            )
+            center = scene.center
             at = np.asarray(config["distractor"])
             assert np.linalg.norm(at - center[:2]) >= DISTRACTOR_CLEARANCE
             assert np.linalg.norm(at) <= DISTRACTOR_REACH

@@ -133,6 +133,14 @@ def _arguments(p: argparse.ArgumentParser) -> None:
         f"within {DISTRACTOR_REACH:g} m of the start and {DISTRACTOR_CLEARANCE:g} m from the "
         "target",
     )
+    p.add_argument(
+        "--start-yaw",
+        type=finite,
+        default=0.0,
+        metavar="RAD",
+        help="the robot's heading at the start [rad], in [-pi, pi] (default 0: facing +x); a "
+        "target out of the cameras' view is searched for (docs/scenarios/README.md)",
+    )
     p.add_argument("--json", metavar="FILE", help="write the run as JSON (.json)")
     add_robot_argument(p)
     p.add_argument("--video", metavar="FILE", help="render the run (.mp4, MuJoCo only)")
@@ -192,6 +200,7 @@ def run(args: argparse.Namespace) -> int:
             observers=observers,
             light=args.light,
             distractor=args.distractor,
+            start_yaw=args.start_yaw,
         )
         observing.close()  # the video complete before the set is committed
         for option, t in _scripted(args):

@@ -28,7 +28,7 @@ from locoman.scenarios.disturbances import DEFAULT_MOVE_SPEED, ObjectMove, StepD
 from locoman.scenarios.door import DoorScenario
 from locoman.scenarios.loop import ControlLoop, Observer, Tick
 from locoman.scenarios.result import Replan, RunResult, Trace
-from locoman.scenarios.runner import run
+from locoman.scenarios.runner import START_YAW, check_start_yaw, run
 from locoman.scenarios.scenario import Scenario
 from locoman.scenarios.scenery import Scenery
 from locoman.scenarios.settings import (
@@ -117,6 +117,7 @@ def run_scenario(
     observers: Sequence[Observer] = (),
     light: Sequence[float] | None = None,
     distractor: Sequence[float] | None = None,
+    start_yaw: float = 0.0,
 ) -> RunResult:
     """Run scenario ``name`` end to end and return its `RunResult`.
 
@@ -146,6 +147,7 @@ def run_scenario(
         light: (intensity, azimuth [deg], elevation [deg]) of the camera scene's light (None:
             the default scene's; ranges in `locoman.scenarios.scenery`).
         distractor: (x, y) [m] of a ball of the target's colour on the floor (None: none).
+        start_yaw: the robot's heading at the start [rad], in [-pi, pi] (`START_YAW`).
 
     Raises:
         InvalidInput: an unknown or not yet available option, a bad target, move or drift.
@@ -170,6 +172,7 @@ def run_scenario(
         settings = RunSettings() if settings is None else settings
         replanning = replace(settings.replanning, slowdown=planner_slowdown)  # validates it
         settings = replace(settings, replanning=replanning)
+    check_start_yaw(start_yaw)
     scenario = make_scenario(name, target=target, placement=placement, wind=wind)
     scenery.check(scenario.center)
     robot = Robot() if robot is None else robot
@@ -186,6 +189,7 @@ def run_scenario(
         drift=step_drift.scale,
         observers=observers,
         scenery=scenery,
+        start_yaw=start_yaw,
     )
 
 
@@ -195,6 +199,7 @@ __all__ = [
     "REPLANS",
     "SCENARIOS",
     "SIMS",
+    "START_YAW",
     "BallScenario",
     "BalloonScenario",
     "ControlLoop",

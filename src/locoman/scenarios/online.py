@@ -84,6 +84,7 @@ class OnlinePlan:
         slowdown: the planner slowdown factor (>= 1): a plan is due after this times its
             measured compute time.
         records: the list the replans are recorded into (a new one when None).
+        walked: steps of the generator before the plan's (the look's turn, all landed).
     """
 
     def __init__(
@@ -95,6 +96,7 @@ class OnlinePlan:
         budget_ms: float | None = None,
         slowdown: float = 1.0,
         records: list[Replan] | None = None,
+        walked: int = 0,
     ):
         self.replanner = replanner
         self.generator = generator
@@ -106,7 +108,7 @@ class OnlinePlan:
         self.delay = 0.0  # the last replan's delay: slowdown times its compute time [s]
         self.target = replanner.target.copy()
         self.landed = 0  # steps of the plans landed
-        self.inserted = 0  # steps in place inserted, all before the generator's step `next`
+        self.inserted = walked  # steps not of the plans, all before the generator's `next`
         self.queued: _Queued | None = None
         self.requests: list[str] = []
         self.records: list[Replan] = [] if records is None else records
@@ -194,7 +196,7 @@ class OnlinePlan:
         fallback = copy.copy(self.replanner)
         locked = self.replanner.locked
         if self.replanner.strategy != "stop-and-go":
-            ahead = self._lifting_off(t + AHEAD * self.delay)
+            ahead = self._lifting_off(self.generator.time + AHEAD * self.delay)
             self.replanner.locked = max(locked, ahead)
             if not self.replanner.adjustable:  # `frozen` with every free link locked: it
                 self.replanner.locked = locked  # would only add steps; it may be in time
@@ -209,7 +211,8 @@ class OnlinePlan:
 
     def _lifting_off(self, t: float) -> int:
         """How many of the plan's footprints, from the generator's next step, are to keep: the
-        next one and those whose steps lift off by ``t`` [s] (at most the plan's steps)."""
+        next one and those whose steps lift off by ``t`` [s] on the generator's clock (a walk
+        after a stand-up starts its clock at 0) (at most the plan's steps)."""
         g, first = self.generator, self.next
         steps = self.replanner.links.size // 3
         later = sum(

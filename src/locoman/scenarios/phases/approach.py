@@ -35,6 +35,7 @@ from locoman.scenarios.sensing import Sensing
 from locoman.scenarios.settings import RunSettings
 from locoman.scenarios.verdict import Verdict
 from locoman.tasks import Obstacle
+from locoman.walking import PatternGenerator
 
 
 class Approach:
@@ -49,6 +50,8 @@ class Approach:
         strategy: the replanning strategy (`Replanner`).
         drift: the landing errors of the steps (`StepDrift`).
         standing: (nq,) the standing configuration (the posture of a stand-up).
+        generator: the look's pattern generator to walk the initial plan on (`WalkPhase`);
+            None: a new one.
     """
 
     def __init__(
@@ -62,6 +65,7 @@ class Approach:
         strategy: str,
         drift: StepDrift,
         standing: np.ndarray,
+        generator: PatternGenerator | None = None,
     ):
         self.loop = loop
         self.sensing = sensing
@@ -70,7 +74,7 @@ class Approach:
         self.strategy = strategy
         self.drift = drift
         self.standing = standing
-        self.phase: WalkPhase | ReachPhase | StandPhase = self._walk(plan)
+        self.phase: WalkPhase | ReachPhase | StandPhase = self._walk(plan, generator)
         self.reach: ReachPhase | None = None  # the reach under way, if any
         self.planned: Plan | None = None  # a plan from the stance, while its time passes
 
@@ -159,8 +163,13 @@ class Approach:
         sole = self.planner.sole
         return [o for o in obstacles if all(o.clearance(pose, sole)[0] >= 0 for pose in feet)]
 
-    def _walk(self, plan: Plan) -> WalkPhase:
+    def _walk(self, plan: Plan, generator: PatternGenerator | None = None) -> WalkPhase:
         replanner = Replanner(self.planner, plan, strategy=self.strategy, locked=min(1, plan.steps))
         return WalkPhase(
-            self.loop, self.sensing, replanner, settings=self.settings, drift=self.drift
+            self.loop,
+            self.sensing,
+            replanner,
+            settings=self.settings,
+            drift=self.drift,
+            generator=generator,
         )
