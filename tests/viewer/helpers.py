@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import socket
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
@@ -67,19 +67,29 @@ def scene_nodes(frames: list[bytes]) -> dict[str, dict]:
     """The scene the browser holds after ``frames``: node name -> ``{type, position, wxyz}``
     (nodes added, moved, turned and removed in order)."""
     nodes: dict[str, dict] = {}
-    for m in scene_messages(frames):
-        kind, name = m.get("type", ""), m.get("name")
-        if name is None:
-            continue
-        if kind == "RemoveSceneNodeMessage":
-            nodes.pop(name, None)
-        elif kind == "SetPositionMessage" and name in nodes:
-            nodes[name]["position"] = m["position"]
-        elif kind == "SetOrientationMessage" and name in nodes:
-            nodes[name]["wxyz"] = m["wxyz"]
-        elif kind.endswith("Message") and "props" in m:
-            nodes[name] = {"type": kind, "position": [0.0, 0.0, 0.0], "wxyz": [1.0, 0, 0, 0]}
+    for _ in scenes(frames, nodes):
+        pass
     return nodes
+
+
+def scenes(frames: list[bytes], nodes: dict[str, dict] | None = None) -> Iterator[dict]:
+    """The scene the browser holds after each of ``frames`` in turn (one dict, updated in
+    place: see `scene_nodes`)."""
+    nodes = {} if nodes is None else nodes
+    for frame in frames:
+        for m in decode_frame(frame):
+            kind, name = m.get("type", ""), m.get("name")
+            if name is None:
+                continue
+            if kind == "RemoveSceneNodeMessage":
+                nodes.pop(name, None)
+            elif kind == "SetPositionMessage" and name in nodes:
+                nodes[name]["position"] = m["position"]
+            elif kind == "SetOrientationMessage" and name in nodes:
+                nodes[name]["wxyz"] = m["wxyz"]
+            elif kind.endswith("Message") and "props" in m:
+                nodes[name] = {"type": kind, "position": [0.0, 0.0, 0.0], "wxyz": [1.0, 0, 0, 0]}
+        yield nodes
 
 
 def footprints_in(nodes: dict[str, dict]) -> list[tuple[float, float, float]]:

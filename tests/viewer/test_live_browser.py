@@ -1,6 +1,7 @@
 """The live viewer in a real browser: the page connects, the meshes arrive, typed targets
 replan (the footprints are the planner's), a target out of reach is refused and the old plan
-stays, Walk moves the robot and ends with the hand on the moved target."""
+stays, Walk moves the robot, the target moved while it walks replans live (the new footprints in
+the browser are the replanner's) and the walk ends with the hand on the moved target."""
 
 from __future__ import annotations
 
@@ -15,7 +16,15 @@ from locoman.viewer.live import LiveViewer
 from locoman.viewer.server import start_server, stop_server, url
 from locoman.viewer.session import PlanSession
 
-from .helpers import SHOTS, footprints_in, free_port, scene_nodes, settled_screenshot, wait_for
+from .helpers import (
+    SHOTS,
+    footprints_in,
+    free_port,
+    scene_nodes,
+    scenes,
+    settled_screenshot,
+    wait_for,
+)
 
 
 @pytest.fixture(scope="module")
@@ -127,18 +136,38 @@ def test_walk_moves_the_robot_and_replans_as_the_target_moves(page, live) -> Non
     assert isinstance(viewer.session.replanner, Replanner)
     before = len(lines)
     start = viewer.robot.q[:3].copy()
-    page.get_by_label("speed").fill("8")
+    page.get_by_label("speed").fill("2")
     page.get_by_label("speed").press("Enter")
     page.get_by_role("button", name="Walk").click()
     wait_for(lambda: viewer.walk.running, timeout=30, what="the walk")
-    wait_for(lambda: viewer.robot.q[0] > start[0] + 0.3, what="the robot walking")
+    wait_for(lambda: viewer.robot.q[0] > start[0] + 0.3, what="the robot walking", page=page)
+    sent = len(page.frames_received)
     type_target(page, "y", 0.2)  # the ball moves while the robot walks
-    wait_for(lambda: not viewer.walk.running, timeout=240, what="the walk's end")
-    page_shows(page, "walk success")
+    moved = " target 2.400 0.200 0.100"
+    wait_for(lambda: any(x.endswith(moved) for x in lines[before:]), what="the replan", page=page)
+    assert viewer.walk.running  # printed live, not at the end of the walk
     walked = lines[before:]  # the run's plans: the initial one, then its replans
     assert walked[0].startswith("plan: reached ") and walked[0].endswith("target 2.400 0.000 0.100")
-    assert any(line.endswith(" target 2.400 0.200 0.100") for line in walked[1:]), walked
+    replans = [e for e in viewer.walk_replans if "target moved" in e.replan.reason]
+    plan = next(e.plan for e in replans if e.plan is not None)
+    planned = np.array([(f.x, f.y, f.yaw) for f in plan.footsteps[2:]])
+    assert np.max(np.abs(planned[:, 1])) > 0.1  # steps toward the ball's new y
+
+    def replanned_in_browser() -> bool:
+        for nodes in scenes(page.frames_received[sent:]):
+            steps = footprints_in(nodes)[2:]
+            if len(steps) == len(planned) and np.allclose(steps, planned, atol=1e-5):
+                return True
+        return False
+
+    wait_for(replanned_in_browser, what="the replanned footprints in the browser", page=page)
+    wait_for(lambda: not viewer.walk.running, timeout=240, what="the walk's end", page=page)
+    page_shows(page, "walk success")
+    page_shows(page, "replans")
     std, share = settled_screenshot(page, SHOTS / "viewer_walk.png")
     assert std > 8 and share > 0.03, (std, share)
+    result = viewer.last_result
+    assert result is not None and result.success, result
     palm = viewer.session.grasp_point(np.array([2.4, 0.2, 0.1]))
-    assert abs(viewer.robot.q[1]) > 0.05 and np.linalg.norm(viewer.robot.q[:2] - palm[:2]) < 0.8
+    np.testing.assert_allclose(result.grasp_point, palm, atol=1e-3)
+    assert result.task_error < 0.01 and abs(viewer.robot.q[1]) > 0.05

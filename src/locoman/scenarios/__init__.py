@@ -26,7 +26,7 @@ from locoman.scenarios.balloon import BalloonScenario
 from locoman.scenarios.disturbances import ObjectMove, StepDrift
 from locoman.scenarios.door import DoorScenario
 from locoman.scenarios.loop import ControlLoop, Observer, Tick
-from locoman.scenarios.result import Replan, RunResult, Trace
+from locoman.scenarios.result import Replan, ReplanEvent, RunResult, Trace
 from locoman.scenarios.runner import run
 from locoman.scenarios.scenario import Scenario
 from locoman.scenarios.settings import (
@@ -177,6 +177,7 @@ __all__ = [
     "PerceptionSettings",
     "PlannerSettings",
     "Replan",
+    "ReplanEvent",
     "ReplanSettings",
     "RunResult",
     "RunSettings",

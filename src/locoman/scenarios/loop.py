@@ -6,7 +6,9 @@ A tick tracks a `Reference` (the pattern generator's sample, a CoM transfer's, .
 of tasks runs on it, as on HRP-2), the simulator's servos follow, the `Recorder` takes the
 sample, the reference's pattern generator (if any) moves on and a step that landed is recorded
 where the simulated sole is; then the watches (`Phase`s judged after every period, e.g. the
-balloon's) and the observers (a video, a progress bar: `Observer`) see the `Tick`.
+balloon's) and the observers (a video, a progress bar: `Observer`) see the `Tick`, with the
+(re)plannings the phase recorded since the previous period (`ControlLoop.record`:
+`ReplanEvent`s, each with the plan the pattern generator got).
 
 The phases of a run (`locoman.scenarios.phases`) decide the reference and when they are done;
 ``loop.run(phase)`` ticks a phase until its `Verdict`; from outside (a viewer), call
@@ -26,7 +28,7 @@ from locoman.control.controller import ControlStep, WholeBodyController
 from locoman.control.walking_stabilizer import MeasuredRobot, WalkingStabilizer
 from locoman.planning import Footstep
 from locoman.scenarios.recorder import Recorder
-from locoman.scenarios.result import Replan
+from locoman.scenarios.result import Replan, ReplanEvent
 from locoman.scenarios.settings import ControlSettings
 from locoman.scenarios.verdict import Verdict
 from locoman.sim.monitor import SimStatus
@@ -83,6 +85,7 @@ class Tick:
         landing: the step that landed in the period, if any.
         verdict: why the run ends here (a fall, a watch's verdict), else None.
         simulator: the simulated world.
+        replans: the (re)plannings recorded since the previous period, in order.
     """
 
     t: float
@@ -92,6 +95,7 @@ class Tick:
     landing: Landing | None
     verdict: Verdict | None
     simulator: Simulator = field(repr=False)
+    replans: tuple[ReplanEvent, ...] = ()
 
 
 class Observer(Protocol):
@@ -138,12 +142,18 @@ class ControlLoop:
         self.stabilizer = self._new_stabilizer()
         self.footsteps: list[Footstep] = []  # where the simulated soles landed, step by step
         self.replans: list[Replan] = []  # every (re)planning of the run, in order
+        self._unseen: list[ReplanEvent] = []  # recorded since the last period
         self.periods = 0
 
     @property
     def t(self) -> float:
         """The loop's clock: the time of the next period's reference [s]."""
         return self.periods * self.dt
+
+    def record(self, event: ReplanEvent) -> None:
+        """Record a (re)planning: into ``replans``, and for the observers at the next tick."""
+        self.replans.append(event.replan)
+        self._unseen.append(event)
 
     def restart_stabilizer(self) -> None:
         """A fresh stabilizer (its filters at rest, not released): a walk after the reach."""
@@ -178,7 +188,8 @@ class ControlLoop:
         if status.fallen:
             reason = f"the robot fell at t = {status.fall_time:.2f} s: {status.fall_reason}"
             verdict = Verdict(reason)
-        tick = Tick(t, reference, out, status, landing, verdict, sim)
+        tick = Tick(t, reference, out, status, landing, verdict, sim, tuple(self._unseen))
+        self._unseen.clear()
         for observer in self.observers:
             observer.on_tick(tick)
         return tick

@@ -19,7 +19,7 @@ the generator (`PatternGenerator.replace_steps` from `PatternGenerator.first_mod
 from __future__ import annotations
 
 import copy
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import cast
 
@@ -28,7 +28,7 @@ import numpy as np
 from locoman.planning import Footstep, Plan, Replanner
 from locoman.planning.replanner import ReplanResult
 from locoman.scenarios.disturbances import StepDrift
-from locoman.scenarios.result import Replan
+from locoman.scenarios.result import Replan, ReplanEvent
 from locoman.tasks import Obstacle
 from locoman.walking import PatternGenerator
 
@@ -60,7 +60,9 @@ class OnlinePlan:
         generator: the pattern generator.
         drift: landing errors given to each step just before its lift-off (`StepDrift`).
         budget_ms: wall-time budget of each replan [ms] (the strategy's default when None).
-        records: the list the replans are recorded into (a new one when None).
+        record: called with each replan (`ReplanEvent`: its record, and the plan the
+            generator got when it got one), e.g. `ControlLoop.record`; ``records`` keeps them
+            too.
     """
 
     def __init__(
@@ -70,7 +72,7 @@ class OnlinePlan:
         *,
         drift: StepDrift | None = None,
         budget_ms: float | None = None,
-        records: list[Replan] | None = None,
+        record: Callable[[ReplanEvent], None] | None = None,
     ):
         self.replanner = replanner
         self.generator = generator
@@ -81,7 +83,8 @@ class OnlinePlan:
         self.inserted = 0  # steps in place inserted, all before the generator's step `next`
         self.queued: _Queued | None = None
         self.requests: list[str] = []
-        self.records: list[Replan] = [] if records is None else records
+        self.records: list[Replan] = []
+        self._record = record
         self._in_place: set[int] = set()
         self._drifted: dict[int, Footstep] = {}
         self._drift_step(self.next)
@@ -154,7 +157,7 @@ class OnlinePlan:
         fallback = copy.copy(self.replanner)
         result = self.replanner.replan(budget_ms=self.budget_ms)
         if not result.accepted:
-            self.records.append(Replan(t, result.ms, reason, accepted=False, detail=result.reason))
+            self._log(Replan(t, result.ms, reason, accepted=False, detail=result.reason))
             return
         due = t + result.ms / 1000.0
         self.queued = _Queued(t, reason, result, due, self.landed, fallback)
@@ -170,23 +173,22 @@ class OnlinePlan:
         if queued.in_place:
             detail = f"{detail}; " if detail else ""
             detail += f"{queued.in_place} steps in place while it was late"
-        self.records.append(
-            Replan(
-                queued.t,
-                queued.result.ms,
-                queued.reason,
-                steps=queued.result.plan.steps,
-                applied_at=t,
-                detail=detail,
-            )
+        record = Replan(
+            queued.t,
+            queued.result.ms,
+            queued.reason,
+            steps=queued.result.plan.steps,
+            applied_at=t,
+            detail=detail,
         )
+        self._log(record, self.replanner.plan)
 
     def _drop(self, why: str) -> None:
         queued = cast(_Queued, self.queued)
         self.queued = None
         self.replanner = queued.fallback
         self.replanner.set_target(self.target)  # the newest target stays
-        self.records.append(
+        self._log(
             Replan(
                 queued.t,
                 queued.result.ms,
@@ -197,6 +199,12 @@ class OnlinePlan:
             )
         )
         self.request("retry")
+
+    def _log(self, replan: Replan, plan: Plan | None = None) -> None:
+        """Keep ``replan`` and hand it out (the ``plan`` the generator got, if it got one)."""
+        self.records.append(replan)
+        if self._record is not None:
+            self._record(ReplanEvent(replan, plan))
 
     def _step_in_place(self, queued: _Queued) -> None:
         """Insert two steps in place before the generator's next step (which has not started):

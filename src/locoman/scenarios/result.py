@@ -9,7 +9,7 @@ from typing import Any
 import numpy as np
 
 from locoman.control.activation import Activation
-from locoman.planning import Footstep
+from locoman.planning import Footstep, Plan
 from locoman.scenarios.perceive import PerceptionUpdate
 from locoman.tasks import Obstacle
 
@@ -48,6 +48,20 @@ class Replan:
             "applied_at": self.applied_at,
             "detail": self.detail,
         }
+
+
+@dataclass(frozen=True)
+class ReplanEvent:
+    """A (re)planning as the run's observers see it (`Tick.replans`).
+
+    Attributes:
+        replan: its record (the same one the run's ``replans`` get).
+        plan: the plan the pattern generator got (its first two footprints the feet it was
+            rooted at, then the steps not landed; its final posture), None when not accepted.
+    """
+
+    replan: Replan
+    plan: Plan | None = None
 
 
 CONFIGURATION_RATE = 25.0

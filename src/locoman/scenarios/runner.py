@@ -48,7 +48,7 @@ from locoman.scenarios.phases.reach import ReachPhase
 from locoman.scenarios.phases.walk import WalkPhase
 from locoman.scenarios.phases.watch import Watch
 from locoman.scenarios.recorder import Recorder
-from locoman.scenarios.result import Replan, RunResult
+from locoman.scenarios.result import Replan, ReplanEvent, RunResult
 from locoman.scenarios.scenario import Scenario
 from locoman.scenarios.sensing import Sensing
 from locoman.scenarios.settings import RunSettings
@@ -128,7 +128,7 @@ def run(
     loop = ControlLoop(
         simulator, controller, settings=control, recorder=recorder, observers=observers
     )
-    loop.replans.append(initial)
+    loop.record(ReplanEvent(initial, plan))
     loop.watches.append(Watch(scenario, simulator))
     replanner = Replanner(planner, plan, strategy=replan, locked=min(1, plan.steps))
     walk = WalkPhase(loop, sensing, replanner, settings=settings, drift=StepDrift(drift, seed=seed))

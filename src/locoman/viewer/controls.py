@@ -14,6 +14,7 @@ import numpy as np
 import viser
 
 from locoman.geometry import Footstep
+from locoman.scenarios import ReplanEvent
 from locoman.viewer import STRATEGIES
 from locoman.viewer.session import PlanSession
 from locoman.viewer.walk import WalkFrame, WalkPlayer
@@ -60,6 +61,7 @@ class LiveControls:
                 "speed", 1.0, min=SPEEDS[0], max=SPEEDS[1], step=0.25, hint="x real time"
             )
             self.clock = gui.add_markdown("t = 0.00 s")
+            self.replans = gui.add_markdown("")
         with gui.add_folder("Footprints", expand_by_default=False):
             self.table = gui.add_markdown("")
         for i, field in enumerate(self.fields):
@@ -108,6 +110,17 @@ class LiveControls:
             f"t = {frame.t:.2f} s, {frame.real_time_factor:.2f}x real time, "
             f"{len(frame.footprints) - 2} steps to go"
         )
+
+    def show_replans(self, events: Sequence[ReplanEvent], *, last: int = 6) -> None:
+        """The walk's (re)plannings so far: their count, then the ``last`` ones (time, why,
+        outcome)."""
+        rows = [
+            f"- t = {e.replan.t:.2f} s, {e.replan.reason}: "
+            + (f"{e.replan.steps} steps" if e.replan.accepted else f"refused ({e.replan.detail})")
+            + f", {e.replan.ms:.1f} ms"
+            for e in events[-last:]
+        ]
+        self.replans.content = "\n".join([f"**replans**: {len(events)}", *rows]) if events else ""
 
     def show_footprints(self, footprints: Sequence[Footstep]) -> None:
         """The footprints as a table (side, x, y, yaw), the two current feet first."""

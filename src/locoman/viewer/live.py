@@ -4,7 +4,8 @@ the run at real time, replanning as the target moves.
 Every change of the target goes through `LiveViewer.set_target`: standing, the `PlanSession`
 replans (Algorithm 1 first, then Algorithm 2 with the chosen strategy) and the plan is drawn,
 its line printed; walking, the object moves in the run's world and the run's own replanner
-takes it from there (`WalkPlayer`).
+takes it from there (`WalkPlayer`), and each of its replans is drawn (footprints and ghost)
+and printed as it comes.
 """
 
 from __future__ import annotations
@@ -16,7 +17,7 @@ import numpy as np
 import viser
 
 from locoman.errors import InvalidInput
-from locoman.scenarios import Replan, RunResult
+from locoman.scenarios import ReplanEvent, RunResult
 from locoman.sim.meshes import visual_meshes
 from locoman.viewer.controls import LiveControls
 from locoman.viewer.plan_view import PlanView
@@ -58,7 +59,9 @@ class LiveViewer:
         self.world = WorldView(scene, radius=self.session.radius)
         self.com_trail = Trail(scene, "/trails/com", COM_TRAIL)
         self.zmp_trail = Trail(scene, "/trails/zmp", ZMP_TRAIL)
-        self.walk = WalkPlayer(robot, on_frame=self._on_frame, on_end=self._on_end)
+        self.walk = WalkPlayer(
+            robot, on_frame=self._on_frame, on_replan=self._on_replan, on_end=self._on_end
+        )
         self.gizmo = scene.add_transform_controls(
             "/target_gizmo",
             scale=0.35,
@@ -70,6 +73,7 @@ class LiveViewer:
         self.gizmo.on_update(self._dragged)
         self.last_event: PlanEvent | None = None
         self.last_result: RunResult | None = None
+        self.walk_replans: list[ReplanEvent] = []  # the current walk's, as drawn
         self._walk_start = self.session.position.copy()
         self.status = ""
         self.set_target(self.session.position)
@@ -121,6 +125,8 @@ class LiveViewer:
                 return
             self.com_trail.clear()
             self.zmp_trail.clear()
+            self.walk_replans = []
+            self.controls.show_replans([])
             self._walk_start = self.position.copy()
             self.walk.start(scenario, replan=self.session.strategy)
             self._set_status("walking")
@@ -176,24 +182,29 @@ class LiveViewer:
         if result is None:
             self._set_status(f"walk ended: {reason}")
             return
-        for replan in result.replans:
-            self.out(self._replan_line(replan))
         outcome = "success" if result.success else f"failure: {reason}"
         self._set_status(
             f"walk {outcome}; hand {result.task_error * 1000:.1f} mm from the grasp point, "
             f"{len(result.replans)} plans, {result.sim_time:.2f} s"
         )
 
-    def _replan_line(self, replan: Replan) -> str:
-        """The ``plan:`` line of one of the walk's plans, with the target where the user had
-        put it when the plan was asked for."""
-        target = self._walk_start
+    def _on_replan(self, event: ReplanEvent) -> None:
+        """A (re)planning of the walk: its ``plan:`` line, its footprints and ghost at once
+        (the plan the pattern generator got; a refused one leaves the walked plan drawn)."""
+        replan = event.replan
+        target = self._walk_start  # where the user had put the object when it was asked for
         for t, position in self.walk.moves:
             if t <= replan.t:
                 target = position
         status = "reached" if replan.accepted else "unreachable"
-        event = PlanEvent(status, replan.steps or 0, replan.ms, target, replan.detail, None)
-        return event.line()
+        line = PlanEvent(status, replan.steps or 0, replan.ms, target, replan.detail, None)
+        self.out(line.line())
+        with self._lock:
+            self.walk_replans.append(event)
+            if event.plan is not None:
+                self.plan_view.draw(event.plan, locked=1)
+                self.controls.show_footprints(self.plan_view.footprints)
+            self.controls.show_replans(self.walk_replans)
 
 
 def _xyz(p: np.ndarray) -> str:

@@ -88,11 +88,10 @@ class PlanView:
 
     def draw_footsteps(self, footsteps: Sequence[Footstep], *, locked: int = 0) -> None:
         """Draw footsteps alone (the feet's, then the steps, the first ``locked`` marked) and
-        their final support polygon, without a ghost: a walk's (whose final posture moves
-        with every replan) or a run's executed steps."""
+        their final support polygon, the ghost left as it is: a walk's between its replans
+        (its steps landing) or a run's executed steps."""
         if list(footsteps) != self.footprints or not self.safe:  # redraw only what changed
             self._draw_footprints(footsteps, locked=locked, safe=True)
-        self.ghost.set_visible(False)
 
     def _draw_footprints(self, footsteps: Sequence[Footstep], *, locked: int, safe: bool) -> None:
         for node in self._nodes:

@@ -7,7 +7,8 @@ object where the user put it (the run's perception sees it move and its replanne
 the step in flight locked: Algorithm 2), paces simulated time to the wall clock times
 ``speed``, holds while paused (or lets ``step`` seconds through), and makes a `WalkFrame` at
 ``frame_rate``; a thread of the player hands the latest to ``on_frame`` (drawing never holds
-up the run's loop).
+up the run's loop). The run's replans (`Tick.replans`) go to ``on_replan`` as they come, each
+before the frame of its period (a frame is made at every period that brings one).
 """
 
 from __future__ import annotations
@@ -23,7 +24,15 @@ import pinocchio as pin
 from locoman.errors import LocomanError
 from locoman.geometry import Footstep
 from locoman.robots import Robot
-from locoman.scenarios import RunResult, RunSettings, Scenario, Tick, make_simulator, run
+from locoman.scenarios import (
+    ReplanEvent,
+    RunResult,
+    RunSettings,
+    Scenario,
+    Tick,
+    make_simulator,
+    run,
+)
 from locoman.sim.object_motion import set_object_state
 from locoman.sim.protocol import Simulator
 
@@ -59,7 +68,8 @@ class WalkPlayer:
 
     Args:
         robot: the robot.
-        on_frame: called from the run's thread with each `WalkFrame`.
+        on_frame: called from the player's drawing thread with each `WalkFrame`.
+        on_replan: called from that thread with each (re)planning of the run, in order.
         on_end: called from the run's thread with the `RunResult` (None after a reset) and a
             one-line reason ("" on success).
         settings: how to run (`RunSettings()` when None).
@@ -71,6 +81,7 @@ class WalkPlayer:
         robot: Robot,
         *,
         on_frame: Callable[[WalkFrame], None],
+        on_replan: Callable[[ReplanEvent], None],
         on_end: Callable[[RunResult | None, str], None],
         settings: RunSettings | None = None,
         frame_rate: float = 20.0,
@@ -78,6 +89,7 @@ class WalkPlayer:
         self.robot = robot
         self.data = robot.model.createData()
         self.on_frame = on_frame
+        self.on_replan = on_replan
         self.on_end = on_end
         self.settings = RunSettings() if settings is None else settings
         self.frame_period = 1.0 / frame_rate
@@ -97,6 +109,7 @@ class WalkPlayer:
         self._last_frame = -np.inf
         self._latest: WalkFrame | None = None
         self._fresh = threading.Event()
+        self._replans: list[ReplanEvent] = []  # not yet handed to on_replan
         self._com: list[np.ndarray] = []
         self._zmp: list[np.ndarray] = []
 
@@ -120,6 +133,7 @@ class WalkPlayer:
         self._clock = (0.0, time.perf_counter())
         self._last_frame = -np.inf
         self._com, self._zmp, self._latest = [], [], None
+        self._replans = []
 
         def play() -> None:
             try:
@@ -193,6 +207,10 @@ class WalkPlayer:
         while self._thread is not None and self._thread.is_alive():
             if self._fresh.wait(0.1):
                 self._fresh.clear()
+                with self._cv:
+                    replans, self._replans = self._replans, []
+                for event in replans:
+                    self.on_replan(event)
                 frame = self._latest
                 if frame is not None:
                     self.on_frame(frame)
@@ -208,7 +226,7 @@ class WalkPlayer:
 
     def on_tick(self, tick: Tick) -> None:
         """After each control period of the run (`Observer`): move the target, pace, pause,
-        make a frame."""
+        make a frame (at once when the period brings replans, which it queues)."""
         sim, scenario = tick.simulator, self._scenario
         if scenario is None:  # set before the thread starts
             return
@@ -223,12 +241,13 @@ class WalkPlayer:
                 raise _Stop
             t0, wall0 = self._clock
             speed = self.speed
+            self._replans.extend(tick.replans)
         if np.isfinite(speed):
             ahead = wall0 + (sim.time - t0) / speed - time.perf_counter()
             if ahead > 0:
                 time.sleep(ahead)
         now = time.perf_counter()
-        if now - self._last_frame >= self.frame_period:
+        if tick.replans or now - self._last_frame >= self.frame_period:
             self._last_frame = now
             footprints = tuple(tick.reference.footprints)
             self._latest = self._frame(sim, footprints, now - wall0, sim.time - t0)

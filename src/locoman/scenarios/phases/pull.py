@@ -37,7 +37,7 @@ from locoman.geometry import rot2, stance_midpoint, yaw_rotation
 from locoman.planning import Footstep
 from locoman.robots import SIDES
 from locoman.scenarios.loop import AfterGrasp, Reference
-from locoman.scenarios.result import Replan
+from locoman.scenarios.result import Replan, ReplanEvent
 from locoman.scenarios.verdict import Verdict
 from locoman.tasks import Obstacle
 from locoman.walking import PatternGenerator, walk_footsteps
@@ -71,7 +71,7 @@ class PullPhase:
         max_segments: at most this many segments.
 
     Its verdict: "" unless it fell or a footprint would land on the leaf (the scenario judges
-    the final angle); each segment is recorded as a `Replan` in the loop's ``replans``.
+    the final angle); each segment is recorded as a `Replan` (`ControlLoop.record`).
     """
 
     def __init__(
@@ -176,17 +176,16 @@ class PullPhase:
                 for o in self.obstacles(aim)
                 if poses.size and float(np.min(o.clearances(poses, sole)[0])) < 0.0
             ]
-            loop.replans.append(
-                Replan(
-                    t0,
-                    0.0,
-                    "door turned",
-                    accepted=not hit,
-                    steps=len(steps),
-                    applied_at=None if hit else t0,
-                    detail="a footprint overlaps the leaf" if hit else "",
-                )
+            record = Replan(
+                t0,
+                0.0,
+                "door turned",
+                accepted=not hit,
+                steps=len(steps),
+                applied_at=None if hit else t0,
+                detail="a footprint overlaps the leaf" if hit else "",
             )
+            loop.record(ReplanEvent(record))
             if hit:
                 return Verdict(
                     f"the steps to pull the door from {math.degrees(start):.1f} to "

@@ -60,7 +60,7 @@ class WalkPhase:
             self.generator,
             drift=drift,
             budget_ms=settings.replanning.budget_ms,
-            records=loop.replans,
+            record=loop.record,
         )
         self.done = False  # every step walked: the reach follows
         loop.controller.set_posture(loop.q_ref)  # walk with the upper body as it stands
