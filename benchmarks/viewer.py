@@ -7,9 +7,16 @@
    (Playwright's event: an upper bound, it includes Playwright's relay and the page's own
    software-WebGL rendering, which on a loaded 2-core machine delays the key press itself).
    Beside them, the planner's time and the server's (the callback to the messages queued).
-2. Walk while replanning: Walk at 1.0x with the ball moved every second; the real-time factor
-   is simulated over wall time during the walk (1.0 means it kept up), and the same at full
-   speed (how far above real time the loop runs while drawing and replanning).
+2. Walk while replanning: Walk with the ball moved every ``--move-every`` seconds of simulated
+   time during the walk (`MOVING`), the browser connected and drawing. The real-time factor is
+   simulated time over the wall time of the run's thread: each `WalkFrame` carries its
+   simulated time and the thread's clock when made; the factor of each second of simulated
+   time is interpolated from them, and the median and minimum over the run are reported.
+   Pacing off (speed inf: how fast the loop runs while replanning and drawing; >= 1.0 means
+   it can play at real time), then paced at 1.0x (the factor it then plays at). Beside them,
+   the same run without the viewer (``locoman run ball --sim kinematic --replan frozen --move
+   0 0.1 --move-at 1``: its ``real_time_factor``, simulated over the loop's wall time), measured
+   just before: the load on a shared machine moves both alike, their ratio is the viewer's cost.
 
 Prints a table and writes JSON (medians; the machine's load from ``uptime``).
 Usage: ``python benchmarks/viewer.py [--edits N] [--json FILE]``.
@@ -35,7 +42,7 @@ from locoman.viewer.server import start_server, stop_server, url
 from locoman.viewer.session import PlanSession
 
 CHROMIUM = "/usr/bin/chromium"
-MOVING = 4.0  # [s] of simulated time during which the ball moves every second
+MOVING = 4.0  # [s] of simulated time during which the ball moves (the walk; then the reach)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -44,11 +51,14 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument(
         "--browser-edits", type=int, default=10, help="edits timed in Chromium (10)"
     )
+    parser.add_argument(
+        "--move-every", type=float, default=1.0, help="[s] simulated, between ball moves (1.0)"
+    )
     parser.add_argument("--json", metavar="FILE", help="write the measurements as JSON")
     args = parser.parse_args(argv)
     from playwright.sync_api import sync_playwright
 
-    result: dict[str, Any] = {"load_before": os.getloadavg()}
+    result: dict[str, Any] = {"load_before": os.getloadavg(), "uptime": _uptime()}
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         port = s.getsockname()[1]
@@ -72,10 +82,12 @@ def main(argv: list[str] | None = None) -> int:
             page.goto(url(server))
             page.get_by_text("Connected").wait_for()
             page.wait_for_timeout(2000)
-            result["walk"] = {"paced": _walk(page, viewer, speed=1.0)}
-            print(f"walk paced: {result['walk']['paced']['real_time_factor']:.2f}x")
-            result["walk"]["full_speed"] = _walk(page, viewer, speed=8.0)
-            print(f"walk at full speed: {result['walk']['full_speed']['real_time_factor']:.2f}x")
+            result["walk"] = {}
+            result["run_alone"] = _run_alone()
+            print(f"the run alone: {result['run_alone']['real_time_factor']:.2f}x")
+            for name, speed in (("pacing off", float("inf")), ("paced 1.0x", 1.0)):
+                result["walk"][name] = w = _walk(page, viewer, speed=speed, every=args.move_every)
+                print(f"walk {name}: {w['median_factor']:.2f}x median ({w['min_factor']:.2f} min)")
             result["edit"] = _edits(page, viewer, arrivals, args.browser_edits)
             browser.close()
     finally:
@@ -210,46 +222,74 @@ def _inner(frame: bytes) -> bytes:
     return bytes(zstandard.ZstdDecompressor().decompress(frame[16 : 16 + compressed], size))
 
 
-def _walk(page: Any, viewer: LiveViewer, *, speed: float) -> dict[str, Any]:
-    """Walk at ``speed`` with the ball moved every second of wall time during the first
-    `MOVING` seconds of simulated time (the walk; then it stays for the reach); the real-time
-    factor."""
+def _walk(page: Any, viewer: LiveViewer, *, speed: float, every: float) -> dict[str, Any]:
+    """Walk at ``speed`` (inf: pacing off) with the ball moved every ``every`` seconds of
+    simulated time during the first `MOVING` (then it stays for the reach); the real-time
+    factor per second of simulated time, from the frames' clocks (see the module)."""
     viewer.reset_walk()
     viewer.set_target(np.array([2.0, 0.0, 0.1]))
-    page.get_by_label("speed").fill(f"{speed}")
-    page.get_by_label("speed").press("Enter")
+    viewer.walk.set_speed(speed)
+    clocks: list[tuple[float, float]] = []  # (simulated, the run thread's wall) [s]
+    drawn = viewer.walk.on_frame
+
+    def on_frame(frame: Any) -> None:
+        clocks.append((frame.t, frame.wall))
+        drawn(frame)
+
+    viewer.walk.on_frame = on_frame
+    viewer.last_result = None
     page.wait_for_timeout(500)
-    wall0 = time.perf_counter()
     page.get_by_role("button", name="Walk").click()
-    while not viewer.walk.running:
-        page.wait_for_timeout(10)
-    sim0 = time.perf_counter()
     moves = 0
-    while viewer.walk.running:
-        page.wait_for_timeout(1000)
-        if viewer.walk.running and viewer.walk.sim_time < MOVING:
-            viewer.set_target(np.array([2.0, 0.1 * (-1) ** moves, 0.1]))
-            moves += 1
-    wall = time.perf_counter() - sim0
+    try:
+        while not viewer.walk.running and viewer.last_result is None:
+            page.wait_for_timeout(10)
+        while viewer.walk.running:
+            page.wait_for_timeout(10)
+            t = viewer.walk.sim_time
+            if t < MOVING and t >= every * (moves + 1):
+                viewer.set_target(np.array([2.0, 0.1 * (-1) ** moves, 0.1]))
+                moves += 1
+    finally:
+        viewer.walk.on_frame = drawn
     result = viewer.last_result
-    sim_time = result.sim_time if result is not None else float("nan")
+    t, wall = np.array(clocks).T
+    grid = np.arange(np.ceil(t[0]), t[-1], 1.0)  # whole seconds of simulated time
+    factors = 1.0 / np.diff(np.interp(grid, t, wall))
     return {
         "speed": speed,
         "target_moves": moves,
-        "sim_time_s": sim_time,
-        "wall_time_s": wall,
-        "real_time_factor": sim_time / wall,
+        "sim_time_s": float(t[-1] - t[0]),
+        "wall_time_s": float(wall[-1] - wall[0]),
+        "median_factor": float(np.median(factors)),
+        "min_factor": float(np.min(factors)),
+        "factors": factors.tolist(),
         "success": bool(result is not None and result.success),
         "replans": 0 if result is None else len(result.replans),
-        "startup_s": sim0 - wall0,
+        "walk_replans_drawn": len(viewer.walk_replans),
     }
+
+
+def _run_alone() -> dict[str, Any]:
+    """The kinematic ball run, the ball rolled during the walk, without the viewer."""
+    from locoman.scenarios import run_scenario
+
+    r = run_scenario("ball", sim="kinematic", replan="frozen", move=(0.0, 0.1), move_at=1.0)
+    return {"real_time_factor": r.real_time_factor, "success": r.success, "sim_time_s": r.sim_time}
+
+
+def _uptime() -> str:
+    """The ``uptime`` line (the machine's load)."""
+    import subprocess
+
+    return subprocess.run(["uptime"], capture_output=True, text=True, check=False).stdout.strip()
 
 
 def format_table(result: dict[str, Any]) -> str:
     """The benchmark's table (Markdown)."""
     e, s = result["edit"], result["edit_websocket"]
     rows = [
-        "| measure | median | max |",
+        "| measure | median | max (walk: min) |",
         "|---|---|---|",
         f"| edit -> footprints received, websocket client [ms] ({s['edits']} edits, frozen) | "
         f"{s['median_ms']:.1f} | {s['max_ms']:.1f} |",
@@ -261,12 +301,18 @@ def format_table(result: dict[str, Any]) -> str:
     ]
     for name, w in result["walk"].items():
         rows.append(
-            f"| walk {name} ({w['speed']:g}x asked, {w['target_moves']} target moves, "
-            f"{w['replans']} plans, {'success' if w['success'] else 'failure'}): "
-            f"real-time factor | {w['real_time_factor']:.2f} | |"
+            f"| walk, {name} ({w['target_moves']} target moves, {w['replans']} plans, "
+            f"{'success' if w['success'] else 'failure'}): real-time factor per simulated "
+            f"second | {w['median_factor']:.2f} | {w['min_factor']:.2f} |"
         )
+    alone = result["run_alone"]
+    rows.append(
+        "| the same kinematic run without the viewer (ball rolled during the walk): "
+        f"real-time factor of the whole run | {alone['real_time_factor']:.2f} | |"
+    )
     load = ", ".join(f"{v:.2f}" for v in result["load_before"])
-    rows.append(f"\nload average before: {load}")
+    after = ", ".join(f"{v:.2f}" for v in result["load_after"])
+    rows.append(f"\nload average before: {load}; after: {after}")
     return "\n".join(rows)
 
 

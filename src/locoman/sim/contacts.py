@@ -14,6 +14,7 @@ from functools import cached_property
 import mujoco
 import numpy as np
 
+from locoman.geometry import convex_hull
 from locoman.robots import SIDES
 
 MIN_NORMAL_FORCE = 1.0  # [N] below this total, the feet carry nothing and there is no ZMP
@@ -50,28 +51,6 @@ class ContactSnapshot:
     def in_contact(self, side: str, *, threshold: float = MIN_NORMAL_FORCE) -> bool:
         """Whether the ``side`` foot carries more than ``threshold`` newtons."""
         return bool(self.foot_forces[side][2] > threshold)
-
-
-def convex_hull(points: np.ndarray) -> np.ndarray:
-    """(k, 2) convex hull of 2D ``points`` (n, 2), counter-clockwise (Andrew's monotone chain);
-    collinear points are dropped."""
-    pts = sorted({(float(x), float(y)) for x, y in np.asarray(points, dtype=float).reshape(-1, 2)})
-    if len(pts) < 3:
-        return np.array(pts, dtype=float).reshape(-1, 2)
-
-    def half(seq: list[tuple[float, float]]) -> list[tuple[float, float]]:
-        out: list[tuple[float, float]] = []
-        for p in seq:
-            while len(out) >= 2:
-                (ax, ay), (bx, by) = out[-2], out[-1]
-                if (bx - ax) * (p[1] - ay) - (by - ay) * (p[0] - ax) > 1e-12:
-                    break
-                out.pop()
-            out.append(p)
-        return out
-
-    lower, upper = half(pts), half(pts[::-1])
-    return np.array(lower[:-1] + upper[:-1], dtype=float)
 
 
 class ContactReader:

@@ -27,10 +27,10 @@ from collections.abc import Sequence
 
 import numpy as np
 import pinocchio as pin
-from scipy.spatial import ConvexHull
 
 from locoman.constants import GRAVITY
 from locoman.errors import InvalidInput, UnknownChoice
+from locoman.geometry import convex_hull
 from locoman.robots import SIDES, Robot
 from locoman.sim.kinematic_door import KinematicDoor
 from locoman.sim.monitor import SimStatus, tilt
@@ -186,8 +186,7 @@ class KinematicSim:
                 touching.append(corners[:, :2])
         if not touching:
             return np.zeros((0, 2))
-        points = np.vstack(touching)
-        return np.asarray(points[ConvexHull(points).vertices])  # counter-clockwise
+        return convex_hull(np.vstack(touching))  # counter-clockwise (Qhull costs 5x more)
 
     def _update_status(self) -> None:
         if self._status.fallen:

@@ -49,6 +49,7 @@ class WalkFrame:
         com: (k, 3) the CoM so far, one point per frame made [m].
         zmp: (k, 2) the measured ZMP so far [m] (NaN where none).
         real_time_factor: simulated over wall time since the last (re)start of the clock.
+        wall: `time.perf_counter` in the run's thread when the frame was made [s].
     """
 
     t: float
@@ -57,6 +58,7 @@ class WalkFrame:
     com: np.ndarray
     zmp: np.ndarray
     real_time_factor: float
+    wall: float
 
 
 class _Stop(Exception):
@@ -250,11 +252,11 @@ class WalkPlayer:
         if tick.replans or now - self._last_frame >= self.frame_period:
             self._last_frame = now
             footprints = tuple(tick.reference.footprints)
-            self._latest = self._frame(sim, footprints, now - wall0, sim.time - t0)
+            self._latest = self._frame(sim, footprints, now, wall0, t0)
             self._fresh.set()
 
     def _frame(
-        self, sim: Simulator, footprints: tuple[Footstep, ...], wall: float, simulated: float
+        self, sim: Simulator, footprints: tuple[Footstep, ...], now: float, wall0: float, t0: float
     ) -> WalkFrame:
         q = sim.q_measured()
         self._com.append(np.array(pin.centerOfMass(self.robot.model, self.data, q, False)))
@@ -266,5 +268,6 @@ class WalkPlayer:
             footprints=footprints,
             com=np.array(self._com),
             zmp=np.array(self._zmp),
-            real_time_factor=simulated / wall if wall > 0 else float("nan"),
+            real_time_factor=(sim.time - t0) / (now - wall0) if now > wall0 else float("nan"),
+            wall=now,
         )

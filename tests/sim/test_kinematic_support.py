@@ -1,0 +1,34 @@
+"""The kinematic simulator's support polygon: the hull of the corners of the soles on the ground,
+counter-clockwise (as Qhull finds it), after a step of the robot standing."""
+
+import numpy as np
+import pinocchio as pin
+from scipy.spatial import ConvexHull
+
+from locoman.robots import SIDES, Robot
+from locoman.scenarios import RunSettings
+from locoman.scenarios.runner import ready
+from locoman.sim.kinematic import KinematicSim
+from locoman.tasks.footprint import sole_corners
+
+
+def test_standing_the_support_polygon_is_the_hull_of_both_soles_corners():
+    robot = Robot()
+    sim = KinematicSim(robot, [])
+    q = ready(robot, RunSettings().for_robot(robot).control.zc)
+    sim.reset(q)
+    sim.step(q)
+    polygon = sim.support_polygon()
+    data = robot.model.createData()
+    pin.framesForwardKinematics(robot.model, data, q)
+    local = sole_corners(robot.description.sole)
+    corners = []
+    for side in SIDES:
+        M = data.oMf[robot.frame_id(robot.sole_frame(side))]
+        corners.append((np.column_stack([local, np.zeros(len(local))]) @ M.rotation.T)[:, :2])
+        corners[-1] += M.translation[:2]
+    points = np.vstack(corners)
+    expected = points[ConvexHull(points).vertices]
+    assert len(polygon) == len(expected) == 4  # two soles side by side, aligned: a rectangle
+    start = int(np.argmin(np.linalg.norm(expected - polygon[0], axis=1)))
+    np.testing.assert_allclose(polygon, np.roll(expected, -start, axis=0), atol=1e-9)
