@@ -20,6 +20,7 @@ from .helpers import (
     SHOTS,
     footprints_in,
     free_port,
+    non_blank,
     scene_nodes,
     scenes,
     settled_screenshot,
@@ -161,6 +162,9 @@ def test_walk_moves_the_robot_and_replans_as_the_target_moves(page, live) -> Non
         return False
 
     wait_for(replanned_in_browser, what="the replanned footprints in the browser", page=page)
+    page.screenshot(path=str(SHOTS / "viewer_walk_replan.png"))  # mid-walk, as it is
+    std, share = non_blank(SHOTS / "viewer_walk_replan.png")
+    assert std > 8 and share > 0.03, (std, share)
     wait_for(lambda: not viewer.walk.running, timeout=240, what="the walk's end", page=page)
     page_shows(page, "walk success")
     page_shows(page, "replans")
