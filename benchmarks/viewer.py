@@ -70,12 +70,11 @@ def main(argv: list[str] | None = None) -> int:
             browser = p.chromium.launch(executable_path=CHROMIUM)
             page = browser.new_page(viewport={"width": 640, "height": 480})
             arrivals: list[tuple[float, bytes]] = []
-            page.on(
-                "websocket",
-                lambda ws: ws.on(
-                    "framereceived", lambda f: arrivals.append((time.perf_counter(), f))
-                ),
-            )
+
+            def listen(ws: Any) -> None:
+                ws.on("framereceived", lambda f: arrivals.append((time.perf_counter(), f)))
+
+            page.on("websocket", listen)
             result["edit_websocket"] = _socket_edits(viewer, args.edits)
             print(f"websocket client: {result['edit_websocket']['median_ms']:.1f} ms median")
             page.set_default_timeout(180_000)
