@@ -141,3 +141,13 @@ def convex_hull(points: np.ndarray) -> np.ndarray:
 
     lower, upper = half(pts), half(pts[::-1])
     return np.array(lower[:-1] + upper[:-1], dtype=float)
+
+
+def polygon_margin(polygon: np.ndarray, p: np.ndarray) -> float:
+    """Signed distance [m] of ``p`` (2,) to the nearest edge line of the convex ``polygon``
+    (k >= 3, 2), counter-clockwise (`convex_hull`'s): positive inside."""
+    a = np.asarray(polygon, dtype=float)
+    e = np.roll(a, -1, axis=0) - a
+    w = np.asarray(p, dtype=float)[:2] - a
+    cross = e[:, 0] * w[:, 1] - e[:, 1] * w[:, 0]
+    return float(np.min(cross / np.sqrt(e[:, 0] ** 2 + e[:, 1] ** 2)))

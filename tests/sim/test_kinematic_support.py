@@ -1,14 +1,18 @@
 """The kinematic simulator's support polygon: the hull of the corners of the soles on the ground,
-counter-clockwise (as Qhull finds it), after a step of the robot standing."""
+counter-clockwise (as Qhull finds it), after a step of the robot standing; the ZMP's margin
+in it (`polygon_margin`) as `edge_distances` gives it."""
 
 import numpy as np
 import pinocchio as pin
+import pytest
 from scipy.spatial import ConvexHull
 
+from locoman.geometry import convex_hull, polygon_margin
 from locoman.robots import SIDES, Robot
 from locoman.scenarios import RunSettings
 from locoman.scenarios.runner import ready
 from locoman.sim.kinematic import KinematicSim
+from locoman.tasks.com_polygon import edge_distances
 from locoman.tasks.footprint import sole_corners
 
 
@@ -32,3 +36,12 @@ def test_standing_the_support_polygon_is_the_hull_of_both_soles_corners():
     assert len(polygon) == len(expected) == 4  # two soles side by side, aligned: a rectangle
     start = int(np.argmin(np.linalg.norm(expected - polygon[0], axis=1)))
     np.testing.assert_allclose(polygon, np.roll(expected, -start, axis=0), atol=1e-9)
+
+
+def test_the_polygon_margin_is_the_nearest_hull_edge_distance():
+    rng = np.random.default_rng(5)
+    for _ in range(200):
+        points = rng.normal(size=(8, 2))
+        p = rng.normal(size=2)
+        expected = float(np.min(edge_distances(points, p)[0]))  # Qhull's hull, then distances
+        assert polygon_margin(convex_hull(points), p) == pytest.approx(expected, abs=1e-12)

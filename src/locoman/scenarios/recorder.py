@@ -7,12 +7,12 @@ import math
 import numpy as np
 import pinocchio as pin
 
+from locoman.geometry import polygon_margin
 from locoman.planning import Footstep
 from locoman.robots import SIDES, Robot
 from locoman.scenarios.result import Trace
 from locoman.sim.protocol import Simulator
 from locoman.tasks.both_hands import palm_point
-from locoman.tasks.com_polygon import edge_distances
 from locoman.walking import WalkSample
 
 
@@ -60,7 +60,7 @@ class Recorder:
         zmp, polygon = sim.zmp(), sim.support_polygon()
         margin = math.nan
         if zmp is not None and len(polygon) >= 3:
-            margin = float(np.min(edge_distances(polygon, zmp[:2])[0]))
+            margin = polygon_margin(polygon, zmp[:2])  # a simulator's polygon is a hull
         joints = q[7:]
         r = self.rows
         r["t"].append(sample.t)

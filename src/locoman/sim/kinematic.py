@@ -30,13 +30,12 @@ import pinocchio as pin
 
 from locoman.constants import GRAVITY
 from locoman.errors import InvalidInput, UnknownChoice
-from locoman.geometry import convex_hull
+from locoman.geometry import convex_hull, polygon_margin
 from locoman.robots import SIDES, Robot
 from locoman.sim.kinematic_door import KinematicDoor
 from locoman.sim.monitor import SimStatus, tilt
 from locoman.sim.objects import Door, ObjectState, SceneObject
 from locoman.sim.params import SimParams
-from locoman.tasks.com_polygon import edge_distances
 from locoman.tasks.footprint import sole_corners
 
 
@@ -204,7 +203,7 @@ class KinematicSim:
             return "no sole on the ground"
         if self._zmp is None:
             return "the feet carry no weight"
-        margin = float(np.min(edge_distances(self._polygon, self._zmp[:2])[0]))
+        margin = polygon_margin(self._polygon, self._zmp[:2])
         if margin < -self.zmp_tolerance:
             return f"ZMP {-margin * 100:.1f} cm outside the support polygon"
         return None
