@@ -56,7 +56,7 @@ def page(browser, live):  # type: ignore[no-untyped-def]
         ),
     )
     page.goto(url(viewer.server))
-    page.get_by_text("Connected").wait_for(timeout=30_000)
+    page.get_by_text("Connected").wait_for()  # the default timeout: a loaded machine is slow
     page.frames_received = frames  # type: ignore[attr-defined]
     yield page
     page.close()
@@ -123,6 +123,9 @@ def test_a_target_out_of_reach_is_refused_and_the_old_plan_stays(page, live) -> 
     assert lines[-1].startswith("plan: unreachable 0 steps")
     assert viewer.plan_view.footprints == kept and not viewer.plan_view.safe
     page_shows(page, "refused (unreachable)")
+    page.screenshot(path=str(SHOTS / "viewer_refused.png"))
+    std, share = non_blank(SHOTS / "viewer_refused.png")
+    assert std > 8 and share > 0.03, (std, share)
     type_target(page, "z", 0.1)  # back within reach: accepted again
     wait_for(lambda: viewer.plan_view.safe, what="the plan back")
 
