@@ -6,7 +6,7 @@
    (b) In headless Chromium: typed, Enter, to that frame as received by the browser
    (Playwright's event: an upper bound, it includes Playwright's relay and the page's own
    software-WebGL rendering, which on a loaded 2-core machine delays the key press itself).
-   Beside them, the planner's time and the server's (the callback to the messages queued).
+   Beside them, the planner's time and the server's whole callback (replan, scene and panel).
 2. Walk while replanning: Walk with the ball moved every ``--move-every`` seconds of simulated
    time during the walk (`MOVING`), the browser connected and drawing. The real-time factor is
    simulated time over the wall time of the run's thread: each `WalkFrame` carries its
@@ -294,9 +294,9 @@ def format_table(result: dict[str, Any]) -> str:
         f"{s['median_ms']:.1f} | {s['max_ms']:.1f} |",
         f"| edit -> footprints in headless Chromium [ms] ({e['edits']} edits, frozen) | "
         f"{e['browser_median_ms']:.1f} | {e['browser_max_ms']:.1f} |",
-        f"| of which the server: callback -> scene messages queued [ms] | "
+        f"| the server's whole callback (replan, scene and panel updates) [ms] | "
         f"{e['server_median_ms']:.1f} | |",
-        f"| of which the planner [ms] | {e['planner_median_ms']:.1f} | |",
+        f"| the planner's time [ms] | {e['planner_median_ms']:.1f} | |",
     ]
     for name, w in result["walk"].items():
         rows.append(
