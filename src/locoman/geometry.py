@@ -122,9 +122,12 @@ class Footstep:
 
 
 def convex_hull(points: np.ndarray) -> np.ndarray:
-    """(k, 2) convex hull of 2D ``points`` (n, 2), counter-clockwise (Andrew's monotone chain);
-    collinear points are dropped."""
-    pts = sorted({(float(x), float(y)) for x, y in np.asarray(points, dtype=float).reshape(-1, 2)})
+    """(k, 2) convex hull of 2D ``points`` (n, 2) [m], counter-clockwise (Andrew's monotone
+    chain); collinear points are dropped. Sorted by x rounded to 1e-9 m, then y: points on
+    one vertical line but for rounding errors (two soles side by side) are taken in y order,
+    as on the line, so that the chain drops those between its ends."""
+    unique = {(float(x), float(y)) for x, y in np.asarray(points, dtype=float).reshape(-1, 2)}
+    pts = sorted(unique, key=lambda p: (round(p[0], 9), p[1]))
     if len(pts) < 3:
         return np.array(pts, dtype=float).reshape(-1, 2)
 

@@ -45,3 +45,14 @@ def test_the_polygon_margin_is_the_nearest_hull_edge_distance():
         p = rng.normal(size=2)
         expected = float(np.min(edge_distances(points, p)[0]))  # Qhull's hull, then distances
         assert polygon_margin(convex_hull(points), p) == pytest.approx(expected, abs=1e-12)
+
+
+def test_soles_side_by_side_with_rounding_errors_make_a_rectangle():
+    rng = np.random.default_rng(2)
+    left = np.array([[0.126, 0.146], [-0.126, 0.146], [-0.126, 0.046], [0.126, 0.046]])
+    right = left - [0.0, 0.192]
+    for _ in range(50):
+        points = np.vstack([left, right]) + rng.uniform(-1e-12, 1e-12, size=(8, 2))
+        hull = convex_hull(points)
+        assert len(hull) == 4  # (Qhull may keep a fifth, 1e-12 m off an edge)
+        np.testing.assert_allclose(np.ptp(hull, axis=0), [0.252, 0.292], atol=1e-9)
