@@ -27,7 +27,7 @@ from locoman.scenarios.balloon import BalloonScenario
 from locoman.scenarios.disturbances import DEFAULT_MOVE_SPEED, ObjectMove, StepDrift
 from locoman.scenarios.door import DoorScenario
 from locoman.scenarios.loop import ControlLoop, Observer, Tick
-from locoman.scenarios.result import Replan, RunResult, Trace
+from locoman.scenarios.result import Replan, ReplanEvent, RunResult, Trace
 from locoman.scenarios.runner import START_YAW, check_start_yaw, run
 from locoman.scenarios.scenario import Scenario
 from locoman.scenarios.scenery import Scenery
@@ -210,6 +210,7 @@ __all__ = [
     "PerceptionSettings",
     "PlannerSettings",
     "Replan",
+    "ReplanEvent",
     "ReplanSettings",
     "RunResult",
     "RunSettings",

@@ -53,7 +53,7 @@ from locoman.scenarios.phases.approach import Approach
 from locoman.scenarios.phases.look import LookPhase
 from locoman.scenarios.phases.watch import Watch
 from locoman.scenarios.recorder import Recorder
-from locoman.scenarios.result import Replan, RunResult
+from locoman.scenarios.result import Replan, ReplanEvent, RunResult
 from locoman.scenarios.scenario import Scenario
 from locoman.scenarios.scenery import Scenery
 from locoman.scenarios.sensing import Sensing
@@ -155,7 +155,7 @@ def run(
             sensing, recorder, why, origin, first.grasp_point, [initial], simulator
         )
     # 4. phases
-    loop.replans.append(initial)
+    loop.record(ReplanEvent(initial, plan))
     approach = Approach(
         loop,
         sensing,

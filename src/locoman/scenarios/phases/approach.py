@@ -30,7 +30,7 @@ from locoman.scenarios.loop import ControlLoop, Reference
 from locoman.scenarios.phases.reach import ReachPhase
 from locoman.scenarios.phases.stand import StandPhase
 from locoman.scenarios.phases.walk import WalkPhase
-from locoman.scenarios.result import Replan
+from locoman.scenarios.result import Replan, ReplanEvent
 from locoman.scenarios.sensing import Sensing
 from locoman.scenarios.settings import RunSettings
 from locoman.scenarios.verdict import Verdict
@@ -124,17 +124,16 @@ class Approach:
             )
             due = t + plan.timing_ms / 1000.0
             reason, detail = phase.reason, "" if plan.reached else plan.reason
-            loop.replans.append(
-                Replan(
-                    t,
-                    plan.timing_ms,
-                    reason,
-                    accepted=plan.reached,
-                    steps=plan.steps if plan.reached else None,
-                    applied_at=due if plan.reached else None,
-                    detail=detail,
-                )
+            record = Replan(
+                t,
+                plan.timing_ms,
+                reason,
+                accepted=plan.reached,
+                steps=plan.steps if plan.reached else None,
+                applied_at=due if plan.reached else None,
+                detail=detail,
             )
+            loop.record(ReplanEvent(record, plan if plan.reached else None))
             if not plan.reached:
                 return Verdict(f"no plan from the stance at t = {t:.2f} s: {plan.reason}")
             self.planned = plan

@@ -74,7 +74,7 @@ class WalkPhase:
             drift=drift,
             budget_ms=settings.replanning.budget_ms,
             slowdown=settings.replanning.slowdown,
-            records=loop.replans,
+            record=loop.record,
             walked=walked,
         )
         self.done = False  # every step walked: the reach follows
