@@ -48,6 +48,10 @@ class ControlSettings:
             `RunSettings.for_robot` fills it, `zc` reads it).
         timing: step timing (None: the profile's single and double support times).
         reach_duration: time of the CoM transfer to the final posture's CoM [s].
+        reach_follow: in the reach, the hand target follows the goal at most this far (x, y)
+            from the plan's palm target [m]: the stance was planned for that target, and a
+            goal drifting farther (a balloon in the wind) is missed standing, not chased by
+            the arms until the robot falls.
         posture_threshold: posture error below which the hand task enters [rad].
         limit_margin: the planner's final postures, the posture reference, keep this far
             inside the joint limits [rad] (`FootstepPlanner` ``joint_margin``).
@@ -64,6 +68,7 @@ class ControlSettings:
     walk_height: float | None = None
     timing: StepTiming | None = None
     reach_duration: float = 3.0
+    reach_follow: float = 0.1
     posture_threshold: float = 0.05
     limit_margin: float = 0.05
     stabilize: bool = True

@@ -8,9 +8,12 @@ the robot crept about its stance foot).
 Once the CoM and the waist have arrived the hand is armed on the goal's grasp point; it enters
 once the posture error is below its threshold. At each perception update the hand target is
 the latest goal's grasp point, less the offset of the measured palm from the controller's (what
-the servos leave off: none in the kinematic simulator). Done when the CoM has arrived, the hand
-task is in and its error below ``stop_error`` and the robot has stopped (unless the scenario
-ends itself: `Scenario.ends_when_settled`); or at a fall, a watch's verdict or the time limit.
+the servos leave off: none in the kinematic simulator), the goal taken at most ``reach_follow``
+(x, y) from the plan's palm target: the stance was planned for that target, and arms chasing
+a goal that left it (a balloon drifting in the wind) toppled the robot. Done when the CoM has
+arrived, the hand task is in and its error below ``stop_error`` and the robot has stopped
+(unless the scenario ends itself: `Scenario.ends_when_settled`); or at a fall, a watch's
+verdict or the time limit.
 """
 
 from __future__ import annotations
@@ -30,6 +33,8 @@ from locoman.scenarios.phases.base import out_of_time
 from locoman.scenarios.sensing import Sensing
 from locoman.scenarios.verdict import Verdict
 from locoman.walking import WalkSample
+
+_NONE = np.zeros(3)
 
 
 class ReachPhase:
@@ -69,6 +74,13 @@ class ReachPhase:
         ctl.regulate_momentum(False)  # the reach is slow
         loop.stabilizer.release(loop.t, settings.reach_duration)  # it stabilizes the walk
         self.armed = False
+        self.planned = final.target
+
+    def _aim(self, goal: np.ndarray, correction: np.ndarray = _NONE) -> None:
+        """Aim the hand at the goal point ``goal`` [m], moved within ``reach_follow`` of the
+        plan's target, less ``correction`` (the measured palm's offset from the controller's)."""
+        target = within(goal, self.planned, self.loop.settings.reach_follow) - correction
+        self.loop.controller.set_hand_target(target, orientation=self.sensing.scenario.orientation)
 
     def held(self) -> Reference:
         """The reference the reach holds at its end (feet, CoM, waist)."""
@@ -82,12 +94,11 @@ class ReachPhase:
         goal = self.sensing.goal
         if sighting is not None and self.armed:  # the goal, less what the servos leave off
             palm = loop.recorder.palm(loop.simulator.q_measured(), scenario.hand)
-            target = goal.grasp_point - (palm - sighting.palm)
-            ctl.set_hand_target(target, orientation=scenario.orientation)
+            self._aim(goal.grasp_point, palm - sighting.palm)
         sample = self.transfer.sample(t)
         arrived = sample.t >= self.transfer.end_time
         if arrived and not self.armed:
-            ctl.set_hand_target(goal.grasp_point, orientation=scenario.orientation)
+            self._aim(goal.grasp_point)
             self.armed = True
         reference = Reference(sample, self.transfer.waist(sample.t), self.footprints)
         tick = loop.tick(reference)
@@ -109,4 +120,14 @@ def inside_limits(robot: Robot, q: np.ndarray, margin: float) -> np.ndarray:
     """``q`` with its joint angles at least ``margin`` [rad] inside the joint limits."""
     out = np.array(q, dtype=float)
     out[7:] = np.clip(out[7:], robot.lower_limits + margin, robot.upper_limits - margin)
+    return out
+
+
+def within(point: np.ndarray, centre: np.ndarray, radius: float) -> np.ndarray:
+    """``point`` (3,) [m] with its horizontal offset from ``centre`` cut to ``radius`` [m]."""
+    out = np.array(point, dtype=float)
+    offset = out[:2] - centre[:2]
+    norm = float(np.hypot(*offset))
+    if norm > radius:
+        out[:2] = centre[:2] + offset * (radius / norm)
     return out
