@@ -121,29 +121,44 @@ class Footstep:
         return {"side": self.side, "x": self.x, "y": self.y, "yaw": self.yaw}
 
 
+HULL_TOLERANCE = 1e-9
+"""[m] a hull point nearer than this to the line through its neighbours is dropped."""
+
+
 def convex_hull(points: np.ndarray) -> np.ndarray:
-    """(k, 2) convex hull of 2D ``points`` (n, 2) [m], counter-clockwise (Andrew's monotone
-    chain); collinear points are dropped. Sorted by x rounded to 1e-9 m, then y: points on
-    one vertical line but for rounding errors (two soles side by side) are taken in y order,
-    as on the line, so that the chain drops those between its ends."""
+    """(k, 2) convex hull of 2D ``points`` (n, 2) [m], counter-clockwise: Andrew's monotone
+    chain on the points sorted by x, then y, then each vertex nearer than `HULL_TOLERANCE` to
+    the line through its neighbours dropped (two soles side by side: their corners on one line
+    but for rounding errors)."""
     unique = {(float(x), float(y)) for x, y in np.asarray(points, dtype=float).reshape(-1, 2)}
-    pts = sorted(unique, key=lambda p: (round(p[0], 9), p[1]))
+    pts = sorted(unique)
     if len(pts) < 3:
         return np.array(pts, dtype=float).reshape(-1, 2)
 
     def half(seq: list[tuple[float, float]]) -> list[tuple[float, float]]:
         out: list[tuple[float, float]] = []
         for p in seq:
-            while len(out) >= 2:
-                (ax, ay), (bx, by) = out[-2], out[-1]
-                if (bx - ax) * (p[1] - ay) - (by - ay) * (p[0] - ax) > 1e-12:
-                    break
+            while len(out) >= 2 and _cross(out[-2], out[-1], p) <= 0.0:
                 out.pop()
             out.append(p)
         return out
 
-    lower, upper = half(pts), half(pts[::-1])
-    return np.array(lower[:-1] + upper[:-1], dtype=float)
+    hull = half(pts)[:-1] + half(pts[::-1])[:-1]
+    dropped = True
+    while dropped and len(hull) > 3:  # a vertex (nearly) on its neighbours' line
+        dropped = False
+        for i in range(len(hull)):
+            a, b, c = hull[i - 1], hull[i], hull[(i + 1) % len(hull)]
+            if _cross(a, b, c) <= HULL_TOLERANCE * math.hypot(c[0] - a[0], c[1] - a[1]):
+                del hull[i]
+                dropped = True
+                break
+    return np.array(hull, dtype=float)
+
+
+def _cross(a: tuple[float, float], b: tuple[float, float], c: tuple[float, float]) -> float:
+    """z of (b - a) x (c - a): positive when a, b, c turn left."""
+    return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
 
 
 def polygon_margin(polygon: np.ndarray, p: np.ndarray) -> float:

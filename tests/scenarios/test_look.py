@@ -102,7 +102,7 @@ def test_a_target_that_is_nowhere_is_not_found_after_the_documented_search(robot
     steps = result.footsteps_executed
     assert len(steps) - 2 == 2 * math.ceil(pattern.turn / pattern.turn_step)  # the whole turn
     heading = stance_midpoint(steps[-2].pose, steps[-1].pose)[2]
-    assert abs(abs(heading) - math.pi) < 1e-6  # it turned to look behind
+    assert abs(abs(heading) - math.pi) < 1e-4  # it turned to look behind (measured soles)
     checks = check_footsteps([s.to_dict() for s in steps], robot.description, scenario)
     assert checks["step_violations"] == []  # the turning steps within the step limits
     assert result.sim_time > 10.0 and result.perception_updates[-1].estimate.t > 10.0

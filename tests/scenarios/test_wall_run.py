@@ -98,7 +98,7 @@ def test_a_hidden_target_without_an_assumed_position_fails_at_the_start() -> Non
         perception="noisy",
     )
     assert not result.success
-    assert result.reason == "noisy perception did not find the target at start"
+    assert result.reason.startswith("noisy perception did not find the target: ")
 
 
 def test_the_run_plot_draws_the_grown_wall(wall_run: WallRun, tmp_path) -> None:

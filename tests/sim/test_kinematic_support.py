@@ -56,3 +56,27 @@ def test_soles_side_by_side_with_rounding_errors_make_a_rectangle():
         hull = convex_hull(points)
         assert len(hull) == 4  # (Qhull may keep a fifth, 1e-12 m off an edge)
         np.testing.assert_allclose(np.ptp(hull, axis=0), [0.252, 0.292], atol=1e-9)
+
+
+@pytest.mark.parametrize("jitter", [1e-12, 1e-9, 1e-7, 1e-5])
+def test_soles_side_by_side_or_apart_with_any_jitter_give_qhulls_hull(jitter):
+    """The hull is Qhull's (the same area, the same margins) for sole corners jittered by up to
+    ``jitter`` [m]: side by side on one line, or a step apart (a walk's double support). The
+    chain once sorted by a rounded x and broke on corners 1e-7 m apart (a 10-point, non-convex
+    "hull" that put a centred ZMP 12.6 cm outside)."""
+    rng = np.random.default_rng(11)
+    left = np.array([[0.126, 0.146], [-0.126, 0.146], [-0.126, 0.046], [0.126, 0.046]])
+    for shift in ([0.0, -0.192], [0.15, -0.192], [0.3, 0.0]):
+        right = left + shift
+        for _ in range(100):
+            points = np.vstack([left, right]) + rng.uniform(-jitter, jitter, size=(8, 2))
+            hull = convex_hull(points)
+            qhull = ConvexHull(points)
+            area = 0.5 * abs(
+                np.dot(hull[:, 0], np.roll(hull[:, 1], -1))
+                - np.dot(hull[:, 1], np.roll(hull[:, 0], -1))
+            )
+            assert area == pytest.approx(qhull.volume, abs=1e-8)
+            for p in rng.uniform(-0.3, 0.6, size=(5, 2)):
+                expected = float(np.min(edge_distances(points, p)[0]))
+                assert polygon_margin(hull, p) == pytest.approx(expected, abs=1e-6)
