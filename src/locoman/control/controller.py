@@ -194,10 +194,14 @@ class WholeBodyController:
         self._hand_armed = True
 
     def release_hand(self) -> None:
-        """Disarm the hand task: it ramps out of the stack (a walk after a reach) and enters
-        again once a new target arms it (`set_hand_target`)."""
+        """Disarm the hand task and take it out of the stack at once (do it while the robot is
+        still: the posture task takes the arm on from where it is); a new target arms it again
+        (`set_hand_target`). Ramped out, it pulled toward its last target (a ball that had
+        rolled on) or, held where the palm was, it kept the arm from standing up with the body,
+        and the posture error it left made the arm's rates jump when it was gone."""
         self._hand_armed = False
         self.activation.release(self.time)
+        self.activation.ramp.finish()
 
     def set_gaze_target(self, point: np.ndarray | None) -> None:
         """Point to keep near the image centre, in the world [m]: ramps the gaze task in; None
@@ -230,6 +234,11 @@ class WholeBodyController:
         ramp.set(0.0, self.time)
         ramp.finish()
         ramp.set(1.0, self.time)
+
+    def move_posture(self, q_ref: np.ndarray, rate: np.ndarray) -> None:
+        """Move the posture reference (nq,) along a path, its joints at ``rate`` (nv - 6,)
+        [rad/s], the task staying as active as it is (its error stays continuous: no ramp)."""
+        self.posture.set_target(q_ref, rate=rate)
 
     # -- running ---------------------------------------------------------------------------------
     @property

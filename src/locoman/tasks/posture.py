@@ -6,12 +6,13 @@ import numpy as np
 
 from locoman.errors import InvalidInput
 from locoman.robots import Robot
-from locoman.tasks.base import Task
 from locoman.tasks.state import AugmentedState
+from locoman.tasks.tracking import TrackingTask
 
 
-class PostureTask(Task):
-    """Equality task ``e = w (q_joints - q_ref_joints)`` [rad] on every actuated joint.
+class PostureTask(TrackingTask):
+    """Equality task ``e = w (q_joints - q_ref_joints)`` [rad] on every actuated joint; the
+    reference may move (`set_target` with a rate: its feedforward is ``-w rate``).
 
     Args:
         robot: the robot.
@@ -27,17 +28,29 @@ class PostureTask(Task):
         self.weight = float(weight)
         self._jacobian, self._jacobian_weight = np.zeros((0, 0)), self.weight
         self.reference = robot.half_sitting()
+        self.rate = np.zeros(robot.nv - 6)  # [rad/s] of the reference's joints
         if reference is not None:
             self.set_target(reference)
 
-    def set_target(self, target: np.ndarray) -> None:
-        """Aim at another reference configuration (nq,)."""
+    def set_target(self, target: np.ndarray, *, rate: np.ndarray | None = None) -> None:
+        """Aim at another reference configuration (nq,), moving at ``rate`` (nv - 6,) [rad/s]
+        (None: still)."""
         ref = np.asarray(target, dtype=float)
         if ref.shape != (self.robot.nq,) or not np.all(np.isfinite(ref)):
             raise InvalidInput(
                 f"posture reference must be {self.robot.nq} finite numbers, got shape {ref.shape}"
             )
-        self.reference = ref.copy()
+        moving = np.zeros(self.robot.nv - 6) if rate is None else np.asarray(rate, dtype=float)
+        if moving.shape != (self.robot.nv - 6,) or not np.all(np.isfinite(moving)):
+            raise InvalidInput(
+                f"posture rate must be {self.robot.nv - 6} finite numbers [rad/s], "
+                f"got shape {moving.shape}"
+            )
+        self.reference, self.rate = ref.copy(), moving.copy()
+
+    def target_rate(self, state: AugmentedState) -> np.ndarray:
+        """``-w rate``: the error's change due to the reference's motion [rad/s]."""
+        return -self.weight * self.rate
 
     def error(self, state: AugmentedState) -> np.ndarray:
         return self.weight * self.robot.difference(self.reference, state.q)[6:]

@@ -88,8 +88,8 @@ class Approach:
                 held = Reference(phase.sample(), footprints=generator.footprints)
                 why = "stance off the final posture"
                 settle = generator.timing.double_support  # the walk ends standing
-                self.phase = StandPhase(
-                    loop, sensing, held, self.standing, reason=why, restart=False, duration=settle
+                self.phase = StandPhase(  # the upper body stays as it walked
+                    loop, sensing, held, None, reason=why, restart=False, duration=settle
                 )
                 return None
             self.reach = ReachPhase(loop, sensing, phase.plan, phase.sample(), generator.footprints)

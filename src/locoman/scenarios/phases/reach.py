@@ -98,7 +98,8 @@ class ReachPhase:
         if arrived and self.away >= 2 and scenario.plans_from_stance:
             self.left = True
             return Verdict("")
-        if sighting is not None and self.armed:  # the goal, less what the servos leave off
+        follows = self.away == 0 or not scenario.plans_from_stance  # a goal beyond: not chased
+        if sighting is not None and self.armed and follows:  # less what the servos leave off
             palm = loop.recorder.palm(loop.simulator.q_measured(), scenario.hand)
             target = goal.grasp_point - (palm - sighting.palm)
             ctl.set_hand_target(target, orientation=scenario.orientation)

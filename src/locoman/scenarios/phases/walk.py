@@ -70,6 +70,7 @@ class WalkPhase:
         self.t0 = loop.t  # the loop's time at the generator's 0 [s]
         loop.controller.set_posture(loop.q_ref)  # walk with the upper body as it stands
         loop.controller.set_gaze_target(sensing.goal.gaze_point)
+        loop.controller.regulate_momentum(True)  # off in a stand-up before this walk
 
     @property
     def plan(self) -> Plan:
