@@ -17,6 +17,8 @@ import pytest
 from locoman.control.activation import HandActivation
 from locoman.perception.pipeline import Estimate
 from locoman.perception.target import BALL
+from locoman.planning import Replanner
+from locoman.planning.replanner import ReplanResult
 from locoman.scenarios import BallScenario, run_scenario
 from locoman.scenarios.sensing import Sensing
 from locoman.sim.objects import ObjectState
@@ -111,14 +113,27 @@ def test_a_ball_rolling_out_of_reach_during_the_reach_is_reached_from_a_new_stan
     assert "goal left the reach" in _replan_reasons(result)
 
 
-def test_a_walk_that_ends_off_its_final_posture_is_replanned_from_the_stance():
+def test_sweep_seed_5_run_9_reaches_without_falling():
     """Sweep ball seed 5, run 9 (static ball): the drifted last landings were never replanned
     (the last replan failed: the drifted right foot on the ball's disc), the reach bent the
     legs toward a posture for other feet and the left knee's rate jumped to 9.5 rad/s: a fall
-    at 10.46 s, ZMP 81 cm out. Now it reaches from a plan for the stance it stands on."""
+    at 10.46 s, ZMP 81 cm out."""
     result = run_scenario(
         "ball", sim="kinematic", placement=1963785770, seed=1428313226, drift=0.0384
     )
+    assert result.success, result.reason
+
+
+def test_a_walk_that_ends_off_its_final_posture_is_replanned_from_the_stance(monkeypatch):
+    """Every replan of the walk fails, so the landings' drift is never replanned: the walk
+    ends on feet the final posture was not planned for, and the reach is planned again from
+    the stance it stands on."""
+
+    def failing(self, *, budget_ms=None):
+        return ReplanResult("failed", self.plan, "forced failure", False, 5.0, 0, self.strategy)
+
+    monkeypatch.setattr(Replanner, "replan", failing)
+    result = run_scenario("ball", sim="kinematic", seed=3, drift=0.04)
     assert result.success, result.reason
     assert "stance off the final posture" in _replan_reasons(result)
 

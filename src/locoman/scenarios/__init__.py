@@ -14,6 +14,7 @@ A run is a pipeline (`run`: ready, perceive, plan, phases, result) whose phases 
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import replace
 
 import numpy as np
 
@@ -26,9 +27,10 @@ from locoman.scenarios.balloon import BalloonScenario
 from locoman.scenarios.disturbances import DEFAULT_MOVE_SPEED, ObjectMove, StepDrift
 from locoman.scenarios.door import DoorScenario
 from locoman.scenarios.loop import ControlLoop, Observer, Tick
-from locoman.scenarios.result import Replan, RunResult, Trace
-from locoman.scenarios.runner import run
+from locoman.scenarios.result import Replan, ReplanEvent, RunResult, Trace
+from locoman.scenarios.runner import START_YAW, check_start_yaw, run
 from locoman.scenarios.scenario import Scenario
+from locoman.scenarios.scenery import Scenery
 from locoman.scenarios.settings import (
     ControlSettings,
     PerceptionSettings,
@@ -77,8 +79,12 @@ def make_scenario(
     return cls(center=target, **given)  # type: ignore[call-arg]
 
 
-def make_simulator(name: str, robot: Robot, scenario: Scenario) -> Simulator:
-    """A simulator ``name`` (``kinematic`` or ``mujoco``) of the scenario's scene."""
+def make_simulator(
+    name: str, robot: Robot, scenario: Scenario, scenery: Scenery | None = None
+) -> Simulator:
+    """A simulator ``name`` (``kinematic`` or ``mujoco``) of the scenario's scene; MuJoCo's
+    with the ``scenery``'s light and distractor (the kinematic one renders nothing: `Perception`
+    shades its synthetic images)."""
     if name == "kinematic":
         from locoman.sim.kinematic import KinematicSim
 
@@ -86,7 +92,8 @@ def make_simulator(name: str, robot: Robot, scenario: Scenario) -> Simulator:
     if name == "mujoco":
         from locoman.sim import MujocoSim
 
-        return MujocoSim(robot, scenario.objects())
+        extra = [] if scenery is None else scenery.objects(scenario.camera_target())
+        return MujocoSim(robot, [*scenario.objects(), *extra])
     raise UnknownChoice("simulator", name, SIMS)
 
 
@@ -102,11 +109,15 @@ def run_scenario(
     move_at: float | None = None,
     move_speed: float | None = None,
     drift: float = 0.0,
+    planner_slowdown: float | None = None,
     settings: RunSettings | None = None,
     robot: Robot | None = None,
     placement: int | None = None,
     wind: Sequence[Sequence[float]] | None = None,
     observers: Sequence[Observer] = (),
+    light: Sequence[float] | None = None,
+    distractor: Sequence[float] | None = None,
+    start_yaw: float = 0.0,
 ) -> RunResult:
     """Run scenario ``name`` end to end and return its `RunResult`.
 
@@ -122,6 +133,9 @@ def run_scenario(
         move: (dx, dy) [m]: the object rolls that far, from ``move_at`` [s] (during the walk
             or the reach), at ``move_speed`` [m/s] (`MOVE_SPEEDS`; 0.5 when None).
         drift: each step lands off its footprint by a seeded error up to ``drift`` [m, rad].
+        planner_slowdown: a replan reaches the pattern generator after this times its
+            measured compute time, in [1, 10] (`ReplanSettings.slowdown`; None: the
+            settings').
         settings: how to run (`RunSettings()` when None).
         robot: the robot (JVRC-1 when None).
         placement: a seed placing the object at random within the scenario's documented
@@ -130,6 +144,10 @@ def run_scenario(
             scenario's default).
         observers: called after every control period with its `Tick` (`Observer`; e.g.
             ``locoman.viz.video.RunVideo``, which ``locoman run --video`` passes).
+        light: (intensity, azimuth [deg], elevation [deg]) of the camera scene's light (None:
+            the default scene's; ranges in `locoman.scenarios.scenery`).
+        distractor: (x, y) [m] of a ball of the target's colour on the floor (None: none).
+        start_yaw: the robot's heading at the start [rad], in [-pi, pi] (`START_YAW`).
 
     Raises:
         InvalidInput: an unknown or not yet available option, a bad target, move or drift.
@@ -149,9 +167,16 @@ def run_scenario(
     elif move_speed is not None:
         raise InvalidInput("--move-speed needs a move (--move DX DY --move-at T)")
     step_drift = StepDrift(drift, seed=seed)  # validates drift
+    scenery = Scenery.of(light, distractor)
+    if planner_slowdown is not None:
+        settings = RunSettings() if settings is None else settings
+        replanning = replace(settings.replanning, slowdown=planner_slowdown)  # validates it
+        settings = replace(settings, replanning=replanning)
+    check_start_yaw(start_yaw)
     scenario = make_scenario(name, target=target, placement=placement, wind=wind)
+    scenery.check(scenario.center)
     robot = Robot() if robot is None else robot
-    simulator = make_simulator(sim, robot, scenario)
+    simulator = make_simulator(sim, robot, scenario, scenery)
     return run(
         scenario,
         simulator,
@@ -163,6 +188,8 @@ def run_scenario(
         move=object_move,
         drift=step_drift.scale,
         observers=observers,
+        scenery=scenery,
+        start_yaw=start_yaw,
     )
 
 
@@ -172,6 +199,7 @@ __all__ = [
     "REPLANS",
     "SCENARIOS",
     "SIMS",
+    "START_YAW",
     "BallScenario",
     "BalloonScenario",
     "ControlLoop",
@@ -182,6 +210,7 @@ __all__ = [
     "PerceptionSettings",
     "PlannerSettings",
     "Replan",
+    "ReplanEvent",
     "ReplanSettings",
     "RunResult",
     "RunSettings",

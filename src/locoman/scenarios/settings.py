@@ -48,6 +48,11 @@ class ControlSettings:
             `RunSettings.for_robot` fills it, `zc` reads it).
         timing: step timing (None: the profile's single and double support times).
         reach_duration: time of the CoM transfer to the final posture's CoM [s].
+        reach_bound: in the reach, the hand target is the goal moved at most this far (x, y)
+            from the plan's palm target [m]: the stance was planned for that target, and a
+            goal drifting farther (a balloon in the wind, in a scenario that does not plan
+            again from the stance) is missed standing, not chased by the arms until the robot
+            falls.
         posture_threshold: posture error below which the hand task enters [rad].
         reach_follow: the hand follows a goal up to this far from the grasp point the
             reach's final posture was planned for [m]; once the goal is farther (on two
@@ -70,6 +75,7 @@ class ControlSettings:
     walk_height: float | None = None
     timing: StepTiming | None = None
     reach_duration: float = 3.0
+    reach_bound: float = 0.1
     posture_threshold: float = 0.05
     reach_follow: float = 0.05
     stance_tolerance: float = 0.01
@@ -103,6 +109,10 @@ class PerceptionSettings:
     occluded: float = 0.3
 
 
+MAX_PLANNER_SLOWDOWN = 10.0
+"""The largest planner slowdown factor of `ReplanSettings` (and of the sweeps' envelope)."""
+
+
 @dataclass(frozen=True)
 class ReplanSettings:
     """Replanning in the loop (`OnlinePlan`).
@@ -110,9 +120,21 @@ class ReplanSettings:
     Attributes:
         budget_ms: wall-time budget of each replan [ms] (None: the strategy's default, a
             stepping period for ``timeout``, none for the others).
+        slowdown: the planner slowdown factor, in [1, `MAX_PLANNER_SLOWDOWN`]: a replan's
+            result reaches the pattern generator after this times its measured compute time
+            (simulated time), as on a machine that many times slower (or loaded).
     """
 
     budget_ms: float | None = None
+    slowdown: float = 1.0
+
+    def __post_init__(self) -> None:
+        s = self.slowdown
+        number = isinstance(s, int | float) and not isinstance(s, bool)
+        if not (number and 1 <= s <= MAX_PLANNER_SLOWDOWN):
+            raise InvalidInput(
+                f"--planner-slowdown must be in [1, {MAX_PLANNER_SLOWDOWN:g}], got {s!r}"
+            )
 
 
 @dataclass(frozen=True)

@@ -27,16 +27,15 @@ from collections.abc import Sequence
 
 import numpy as np
 import pinocchio as pin
-from scipy.spatial import ConvexHull
 
 from locoman.constants import GRAVITY
 from locoman.errors import InvalidInput, UnknownChoice
+from locoman.geometry import convex_hull, polygon_margin
 from locoman.robots import SIDES, Robot
 from locoman.sim.kinematic_door import KinematicDoor
 from locoman.sim.monitor import SimStatus, tilt
 from locoman.sim.objects import Door, ObjectState, SceneObject
 from locoman.sim.params import SimParams
-from locoman.tasks.com_polygon import edge_distances
 from locoman.tasks.footprint import sole_corners
 
 
@@ -186,8 +185,7 @@ class KinematicSim:
                 touching.append(corners[:, :2])
         if not touching:
             return np.zeros((0, 2))
-        points = np.vstack(touching)
-        return np.asarray(points[ConvexHull(points).vertices])  # counter-clockwise
+        return convex_hull(np.vstack(touching))  # counter-clockwise (Qhull costs 5x more)
 
     def _update_status(self) -> None:
         if self._status.fallen:
@@ -205,7 +203,7 @@ class KinematicSim:
             return "no sole on the ground"
         if self._zmp is None:
             return "the feet carry no weight"
-        margin = float(np.min(edge_distances(self._polygon, self._zmp[:2])[0]))
+        margin = polygon_margin(self._polygon, self._zmp[:2])
         if margin < -self.zmp_tolerance:
             return f"ZMP {-margin * 100:.1f} cm outside the support polygon"
         return None

@@ -4,8 +4,8 @@ for (`Approach`).
 
 The feet stay; the CoM moves back over the midpoint of the feet at the walking height and the
 waist upright with the feet's mean heading (`ReachTransfer`, from the reach's CoM at rest),
-where a pattern generator starts a walk. The hand is released holding the palm where it is
-(`WholeBodyController.release_hand`) and ramps out; the posture task, as active as it was,
+where a pattern generator starts a walk. The hand leaves the stack at once, the robot being
+still (`WholeBodyController.release_hand`); the posture task, as active as it was,
 follows a path from the configuration where the stand-up starts to the standing posture in step
 with the transfer (the smooth step, with its rate as feedforward; after a walk, whose upper body
 stays, it holds it); the gaze comes back on the latest goal; the angular momentum is left free,
