@@ -138,24 +138,23 @@ def test_a_walk_that_ends_off_its_final_posture_is_replanned_from_the_stance(mon
     assert "stance off the final posture" in _replan_reasons(result)
 
 
-RUN_20 = dict(
-    placement=1265151512, seed=596760231, drift=0.0428, move=(-0.7353, 0.5689), move_at=11.2922
-)
-RUN_14 = dict(
-    placement=844783130, seed=1664299495, drift=0.0366, move=(0.9565, -0.1735), move_at=2.9866
-)
-
-
-@pytest.mark.parametrize(
-    ("config", "move_speed"), [(RUN_20, 0.5948), (RUN_14, 0.2084)], ids=["run20", "run14"]
-)
-def test_the_robot_stands_up_from_a_reach_without_falling(config, move_speed):
-    """Sweep ball seed 5, runs 20 and 14: the stand-up restarted the posture task from
-    activation 0 toward a standing posture 1.4 rad off, ramped the hand out toward a goal
-    that had rolled on (the reach had chased it beyond ``reach_follow``) and regulated the
-    momentum with nothing holding the arms and torso: the back knee ran to its limit and the
-    robot fell 1.2 s into the stand-up (run 20 at 12.70 s, run 14 at 11.83 s)."""
-    result = run_scenario("ball", sim="kinematic", move_speed=move_speed, **config)
+def test_the_robot_stands_up_from_a_reach_without_falling():
+    """Sweep ball seed 5, run 20: the stand-up restarted the posture task from activation 0
+    toward a standing posture 1.4 rad off, ramped the hand out toward a goal that had rolled on
+    (the reach had chased it beyond ``reach_follow``) and regulated the momentum with nothing
+    holding the arms and torso: the back knee ran to its limit and the robot fell 1.2 s into
+    the stand-up, at 12.70 s. (Run 14 fell the same way; with main's later walk it no longer
+    stands up.)"""
+    result = run_scenario(
+        "ball",
+        sim="kinematic",
+        placement=1265151512,
+        seed=596760231,
+        drift=0.0428,
+        move=(-0.7353, 0.5689),
+        move_at=11.2922,
+        move_speed=0.5948,
+    )
     assert not result.fell, result.reason
     assert result.success, result.reason
     assert "goal left the reach" in _replan_reasons(result)
