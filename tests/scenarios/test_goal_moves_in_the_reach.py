@@ -136,3 +136,25 @@ def test_a_walk_that_ends_off_its_final_posture_is_replanned_from_the_stance(mon
     result = run_scenario("ball", sim="kinematic", seed=3, drift=0.04)
     assert result.success, result.reason
     assert "stance off the final posture" in _replan_reasons(result)
+
+
+def test_the_robot_stands_up_from_a_reach_without_falling():
+    """Sweep ball seed 5, run 20: the stand-up restarted the posture task from activation 0
+    toward a standing posture 1.4 rad off, ramped the hand out toward a goal that had rolled on
+    (the reach had chased it beyond ``reach_follow``) and regulated the momentum with nothing
+    holding the arms and torso: the back knee ran to its limit and the robot fell 1.2 s into
+    the stand-up, at 12.70 s. (Run 14 fell the same way; with main's later walk it no longer
+    stands up.)"""
+    result = run_scenario(
+        "ball",
+        sim="kinematic",
+        placement=1265151512,
+        seed=596760231,
+        drift=0.0428,
+        move=(-0.7353, 0.5689),
+        move_at=11.2922,
+        move_speed=0.5948,
+    )
+    assert not result.fell, result.reason
+    assert result.success, result.reason
+    assert "goal left the reach" in _replan_reasons(result)
