@@ -19,8 +19,8 @@ from locoman.scenarios.loop import ControlLoop
 from locoman.scenarios.perceive import Perception
 from locoman.scenarios.phases.look import LookPhase, SearchPattern
 from locoman.scenarios.recorder import Recorder
-from locoman.scenarios.runner import ready
 from locoman.scenarios.sensing import Sensing
+from locoman.scenarios.start import ready
 from locoman.sim.kinematic import KinematicSim
 from locoman.sweep.footsteps import check_footsteps
 from locoman.walking import PatternGenerator

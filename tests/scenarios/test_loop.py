@@ -16,8 +16,8 @@ from locoman.scenarios.loop import ControlLoop, Reference, Tick
 from locoman.scenarios.perceive import Perception
 from locoman.scenarios.phases import Done
 from locoman.scenarios.recorder import Recorder
-from locoman.scenarios.runner import ready
 from locoman.scenarios.sensing import Sensing
+from locoman.scenarios.start import ready
 from locoman.scenarios.verdict import Verdict
 from locoman.sim.kinematic import KinematicSim
 from locoman.walking import PatternGenerator, walk_footsteps

@@ -10,8 +10,8 @@ from locoman.scenarios import RunSettings
 from locoman.scenarios.ball import BallScenario
 from locoman.scenarios.perceive import Perception
 from locoman.scenarios.recorder import Recorder
-from locoman.scenarios.runner import ready
 from locoman.scenarios.sensing import Sensing
+from locoman.scenarios.start import ready
 from locoman.sim.kinematic import KinematicSim
 
 

@@ -10,7 +10,7 @@ from scipy.spatial import ConvexHull
 from locoman.geometry import convex_hull, polygon_margin
 from locoman.robots import SIDES, Robot
 from locoman.scenarios import RunSettings
-from locoman.scenarios.runner import ready
+from locoman.scenarios.start import ready
 from locoman.sim.kinematic import KinematicSim
 from locoman.tasks.com_polygon import edge_distances
 from locoman.tasks.footprint import sole_corners

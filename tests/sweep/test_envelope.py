@@ -13,9 +13,9 @@ from locoman.scenarios import ObjectMove, StepDrift, make_scenario
 from locoman.scenarios.ball import DISTANCE
 from locoman.scenarios.balloon import MAX_SCENARIO_WIND
 from locoman.scenarios.disturbances import MAX_DRIFT, MAX_MOVE, MOVE_SPEEDS
-from locoman.scenarios.runner import check_start_yaw
 from locoman.scenarios.scenery import DISTRACTOR_CLEARANCE, DISTRACTOR_REACH, ELEVATION, INTENSITY
 from locoman.scenarios.settings import MAX_PLANNER_SLOWDOWN, ReplanSettings
+from locoman.scenarios.start import check_start_yaw
 from locoman.sweep.envelope import MOVE_LATEST, START_YAWS, WIND_LATEST, draw
 
 

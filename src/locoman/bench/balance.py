@@ -61,8 +61,8 @@ def walk_balance(robot: Robot, name: str, *, sim: str = "mujoco") -> dict[str, A
     from locoman.control.controller import WholeBodyController
     from locoman.scenarios.loop import ControlLoop, Reference
     from locoman.scenarios.recorder import Recorder
-    from locoman.scenarios.runner import ready
     from locoman.scenarios.settings import RunSettings
+    from locoman.scenarios.start import ready
     from locoman.walking import PatternGenerator
 
     control = RunSettings().for_robot(robot).control

@@ -28,7 +28,7 @@ from locoman.scenarios.disturbances import DEFAULT_MOVE_SPEED, ObjectMove, StepD
 from locoman.scenarios.door import DoorScenario
 from locoman.scenarios.loop import ControlLoop, Observer, Tick
 from locoman.scenarios.result import Replan, ReplanEvent, RunResult, Trace
-from locoman.scenarios.runner import START_YAW, check_start_yaw, run
+from locoman.scenarios.runner import run
 from locoman.scenarios.scenario import Scenario
 from locoman.scenarios.scenery import Scenery
 from locoman.scenarios.settings import (
@@ -38,6 +38,7 @@ from locoman.scenarios.settings import (
     ReplanSettings,
     RunSettings,
 )
+from locoman.scenarios.start import START_YAW, check_start_yaw
 from locoman.scenarios.verdict import Verdict
 from locoman.scenarios.wall import WallScenario
 from locoman.sim.protocol import Simulator

@@ -33,19 +33,14 @@ the landings.
 
 from __future__ import annotations
 
-import math
 import time
 from collections.abc import Sequence
-from dataclasses import asdict, dataclass, replace
 
 import numpy as np
-import pinocchio as pin
 
 from locoman.control.controller import WholeBodyController
-from locoman.control.standing import standing_configuration
-from locoman.errors import InvalidInput
-from locoman.planning import Footstep, FootstepPlanner
-from locoman.robots import SIDES, Robot
+from locoman.planning import FootstepPlanner
+from locoman.robots import SIDES
 from locoman.scenarios.disturbances import ObjectMove, StepDrift
 from locoman.scenarios.loop import AfterGrasp, ControlLoop, Observer
 from locoman.scenarios.perceive import Perception
@@ -53,11 +48,13 @@ from locoman.scenarios.phases.approach import Approach
 from locoman.scenarios.phases.look import LookPhase
 from locoman.scenarios.phases.watch import Watch
 from locoman.scenarios.recorder import Recorder
+from locoman.scenarios.report import RunReport
 from locoman.scenarios.result import Replan, ReplanEvent, RunResult
 from locoman.scenarios.scenario import Scenario
 from locoman.scenarios.scenery import Scenery
 from locoman.scenarios.sensing import Sensing
 from locoman.scenarios.settings import RunSettings
+from locoman.scenarios.start import check_start_yaw, ready, turned
 from locoman.sim.protocol import Simulator
 from locoman.walking import PatternGenerator
 
@@ -96,8 +93,17 @@ def run(
     """
     settings = (RunSettings() if settings is None else settings).for_robot(simulator.robot)
     law = settings.control.law
-    report = _Report(scenario, sim_name, perception, replan, law, drift, move, time.perf_counter())
-    report = replace(report, slowdown=settings.replanning.slowdown)
+    report = RunReport(
+        scenario,
+        sim_name,
+        perception,
+        replan,
+        law,
+        drift,
+        move,
+        time.perf_counter(),
+        slowdown=settings.replanning.slowdown,
+    )
     robot = simulator.robot
     recorder = Recorder(robot)
     # 1. ready
@@ -218,75 +224,6 @@ def run(
     )
 
 
-@dataclass(frozen=True)
-class _Report:
-    """Makes the run's `RunResult`: what ran, when it started, and what was sensed and traced."""
-
-    scenario: Scenario
-    sim: str
-    perception: str
-    replan: str
-    law: str
-    drift: float
-    move: ObjectMove | None
-    wall_start: float  # `time.perf_counter` at the start [s]
-    slowdown: float = 1.0  # the planner slowdown factor
-
-    def result(self, sensing: Sensing, recorder: Recorder, **outcome: object) -> RunResult:
-        """The run's result; frees the perception's rendering context."""
-        perception = sensing.perception
-        perception.close()
-        latest = sensing.latest  # the ground obstacles of the latest goal, else the scene's
-        obstacles = self.scenario.obstacles() if latest is None else latest.ground
-        return RunResult(
-            scenario=self.scenario.name,
-            sim=self.sim,
-            perception=self.perception,
-            replan=self.replan,
-            law=self.law,
-            perception_updates=perception.updates,
-            in_view=perception.in_view_fraction(),
-            drift=self.drift,
-            planner_slowdown=self.slowdown,
-            move=None if self.move is None else asdict(self.move),
-            obstacles=tuple(obstacles),
-            trace=recorder.trace(),
-            wall_time=time.perf_counter() - self.wall_start,
-            **outcome,  # type: ignore[arg-type]
-        )
-
-    def failed(
-        self,
-        sensing: Sensing,
-        recorder: Recorder,
-        reason: str,
-        footsteps: list[Footstep],
-        target: np.ndarray,
-        replans: list[Replan],
-        simulator: Simulator,
-    ) -> RunResult:
-        """The result of a run that failed before walking (after the look on ``simulator``:
-        its time and whether it fell)."""
-        status = simulator.status
-        return self.result(
-            sensing,
-            recorder,
-            success=False,
-            fell=status.fallen,
-            fall_reason=status.fall_reason,
-            reason=reason,
-            task_error=math.inf,
-            sim_time=simulator.time,
-            real_time_factor=0.0,
-            footsteps_executed=footsteps,
-            footsteps_commanded=footsteps,
-            replans=replans,
-            grasp_point=target,
-            hand_activation=None,
-            grasped=False,
-        )
-
-
 def _sensing(
     scenario: Scenario,
     simulator: Simulator,
@@ -312,46 +249,6 @@ def _sensing(
         scenery=scenery,
     )
     return Sensing(scenario, eyes, recorder, occluded=settings.perception.occluded, move=move)
-
-
-START_YAW = (-math.pi, math.pi)
-"""[rad] the range of the robot's start heading (`run`'s ``start_yaw``)."""
-
-
-def check_start_yaw(start_yaw: float) -> float:
-    """``start_yaw`` [rad] as a float; InvalidInput outside `START_YAW`."""
-    lo, hi = START_YAW
-    value = float(start_yaw)
-    if not lo <= value <= hi:
-        raise InvalidInput(
-            f"start yaw must be in [-pi, pi] rad ([{lo:.4f}, {hi:.4f}]), got {start_yaw!r}"
-        )
-    return value
-
-
-def turned(q: np.ndarray, yaw: float) -> np.ndarray:
-    """(nq,) ``q`` with its floating base turned by ``yaw`` [rad] about the world's z axis."""
-    if yaw == 0.0:
-        return q
-    out = np.array(q, dtype=float)
-    R = pin.rpy.rpyToMatrix(0.0, 0.0, yaw)
-    base = pin.XYZQUATToSE3(out[:7])
-    out[:7] = pin.SE3ToXYZQUAT(pin.SE3(R, np.zeros(3)) * base)
-    return out
-
-
-def ready(robot: Robot, walk_height: float) -> np.ndarray:
-    """(nq,) the standing configuration a run's walk starts from: the CoM over the midpoint
-    of the feet at half-sitting, at ``walk_height`` [m]."""
-    q_half = robot.half_sitting()
-    feet = [Recorder(robot).sole_pose(q_half, side) for side in SIDES]
-    middle = np.mean([[f.x, f.y] for f in feet], axis=0)
-    try:
-        return standing_configuration(
-            robot, q_half, com=np.array([middle[0], middle[1], walk_height])
-        )
-    except InvalidInput as e:
-        raise InvalidInput(f"walk_height {walk_height} m: {e}") from e
 
 
 def _task_error(
