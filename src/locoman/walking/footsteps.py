@@ -26,15 +26,16 @@ def walk_footsteps(
     dyaw: float = 0.0,
     first: Side | None = None,
     close: bool = True,
+    half_width: float | None = None,
 ) -> tuple[Footstep, ...]:
     """A regular walk from two feet: the body advances (dx, dy, dyaw) per step on average.
 
     The body frame starts halfway between the feet with their mean heading; the feet keep their
-    initial lateral spacing in it. Every step advances ``dx`` [m]; sideways motion ``2 dy`` [m]
-    and turning ``2 dyaw`` [rad] are taken only by steps of the foot on the side of the motion, so
-    the feet open and then close and never cross. ``first`` defaults to the side the walk turns
-    or moves sideways to (left for straight walks). ``close`` adds, when needed, a last step that
-    puts the feet side by side.
+    initial lateral spacing in it (or ``half_width`` [m] either side of it). Every step advances
+    ``dx`` [m]; sideways motion ``2 dy`` [m] and turning ``2 dyaw`` [rad] are taken only by steps
+    of the foot on the side of the motion, so the feet open and then close and never cross.
+    ``first`` defaults to the side the walk turns or moves sideways to (left for straight walks).
+    ``close`` adds, when needed, a last step that puts the feet side by side.
     """
     if isinstance(n_steps, bool) or not isinstance(n_steps, int) or n_steps < 0:
         raise InvalidInput(f"n_steps must be an integer >= 0, got {n_steps!r}")
@@ -42,9 +43,10 @@ def walk_footsteps(
         raise UnknownChoice("side", str(first), SIDES)
     body = Footstep.at("left", stance_midpoint(left.pose, right.pose))  # the body frame
     heading = body.yaw
-    half_width = (
-        (left.y - right.y) * math.cos(heading) - (left.x - right.x) * math.sin(heading)
-    ) / 2.0
+    if half_width is None:
+        half_width = (
+            (left.y - right.y) * math.cos(heading) - (left.x - right.x) * math.sin(heading)
+        ) / 2.0
     lateral_side: Side = "left" if dy >= 0.0 else "right"
     turning_side: Side = "left" if dyaw >= 0.0 else "right"
     side: Side = first if first is not None else (lateral_side if dy != 0.0 else turning_side)

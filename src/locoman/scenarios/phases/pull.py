@@ -6,8 +6,10 @@ the handle's arc about the hinge until the leaf is open.
    where it is; the angular momentum regulation of the walk blends back in.
 2. Segments: the next arc point is the handle with the leaf ``segment`` further open (the
    angle measured in the simulated world). The stance keeps the offset from the handle it had
-   at the grasp, at the same heading (`stance_steps`: short regular steps to it); a footprint
-   on the leaf at the segment's end fails the phase. The pattern generator walks the steps,
+   at the grasp, at the same heading (`stance_steps`: short regular steps to it, the feet's
+   spacing brought inside the step limits and each step within them from the foot it is
+   taken from, whatever stance a landing drift left); a footprint on the leaf at any angle the
+   segment sweeps fails the phase. The pattern generator walks the steps,
    the hand target slides along the arc with the walk's progress (the CoM reference's share of
    the way to the new stance) and the palm turns about z with the leaf. The robot then stands
    until the CoM reference is at rest and the hand on its target, so the next segment starts
@@ -33,18 +35,23 @@ import numpy as np
 
 from locoman.control.controller import walking_waist
 from locoman.control.reach_transfer import ReachTransfer
-from locoman.geometry import rot2, stance_midpoint, yaw_rotation
+from locoman.geometry import other_side, rot2, stance_midpoint, yaw_rotation
 from locoman.planning import Footstep
-from locoman.robots import SIDES
+from locoman.robots import SIDES, StepLimits
 from locoman.scenarios.loop import AfterGrasp, Reference
 from locoman.scenarios.result import Replan
 from locoman.scenarios.verdict import Verdict
 from locoman.tasks import Obstacle
+from locoman.tasks.limits import within_step_limits
 from locoman.walking import PatternGenerator, walk_footsteps
 
 MAX_STEP = (0.10, 0.05)
 """[m] largest step of the pull along and across the heading (short: the hand stays on the
 handle while the body moves)."""
+SPACING_MARGIN = 0.01
+"""[m] the pull's feet spacing is kept this far inside the step limits' ``dy`` range."""
+SWEEP_STEP = math.radians(1.0)
+"""[rad] the footprints of a segment keep off the leaf at every angle it sweeps, this apart."""
 SETTLE = 0.5
 """[s] the robot stands at least this long after each segment before the angle is measured ..."""
 SETTLE_ERROR = 0.005
@@ -96,6 +103,7 @@ class PullPhase:
         self.max_step = max_step
         self.max_segments = max_segments
         robot = loop.simulator.robot
+        self.step_limits = robot.description.step_limits
         self.palm_rotation = robot.frame_placement(robot.palm_frame(hand), loop.q_ref).rotation
         self.hand_error = math.inf
         self._script = self._pull(start.held)
@@ -169,11 +177,14 @@ class PullPhase:
             aim = min(start + self.segment, self.goal)
             t0 = loop.t
             feet_now = self._feet()
-            steps = stance_steps(feet_now, handle(aim)[:2] + offset, self.max_step)
+            goal = handle(aim)[:2] + offset
+            steps = stance_steps(feet_now, goal, self.max_step, self.step_limits)
             poses = np.array([[f.x, f.y, f.yaw] for f in steps]).reshape(-1, 3)
+            swept = np.linspace(start, aim, 1 + math.ceil((aim - start) / SWEEP_STEP))
             hit = [
                 o
-                for o in self.obstacles(aim)
+                for angle in swept
+                for o in self.obstacles(float(angle))
                 if poses.size and float(np.min(o.clearances(poses, sole)[0])) < 0.0
             ]
             loop.replans.append(
@@ -228,12 +239,29 @@ class PullPhase:
 
 
 def stance_steps(
-    feet: dict[str, Footstep], goal: np.ndarray, max_step: tuple[float, float]
+    feet: dict[str, Footstep],
+    goal: np.ndarray,
+    max_step: tuple[float, float],
+    limits: StepLimits,
 ) -> tuple[Footstep, ...]:
     """The steps that move the stance of ``feet`` (its midpoint) to ``goal`` (2,) [m] at the
     same heading, each at most ``max_step`` (along, across the heading) [m]: a regular walk
-    (`walk_footsteps`), the feet side by side at the end."""
-    x, y, yaw = stance_midpoint(feet["left"].pose, feet["right"].pose)
+    (`walk_footsteps`), the feet side by side at the end, their spacing across the heading
+    as they stand but brought `SPACING_MARGIN` inside the ``limits``' ``dy`` range (a landing
+    drift may have put it outside), about the same midpoints. Each step is then moved into the
+    step ``limits`` from the foot it is taken from (`within_step_limits`: the first step from
+    a stance foot turned off the heading)."""
+    left, right = feet["left"], feet["right"]
+    x, y, yaw = stance_midpoint(left.pose, right.pose)
     dx, dy = rot2(yaw).T @ (np.asarray(goal, dtype=float) - [x, y])
     n = max(2, math.ceil(abs(dx) / max_step[0]), math.ceil(abs(dy) / max_step[1]))
-    return walk_footsteps(feet["left"], feet["right"], n, dx=dx / n, dy=dy / n)
+    spacing = float((rot2(yaw).T @ [left.x - right.x, left.y - right.y])[1])
+    lo, hi = limits.dy
+    half = float(np.clip(spacing, lo + SPACING_MARGIN, hi - SPACING_MARGIN)) / 2.0
+    latest = dict(feet)
+    steps = []
+    for step in walk_footsteps(left, right, n, dx=dx / n, dy=dy / n, half_width=half):
+        step = within_step_limits(latest[other_side(step.side)], step, limits)
+        latest[step.side] = step
+        steps.append(step)
+    return tuple(steps)
