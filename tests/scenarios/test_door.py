@@ -168,3 +168,15 @@ def test_the_trace_time_goes_on_through_the_pull(kinematic_pull):
     assert result.trace.t[-1] == pytest.approx(result.sim_time, abs=0.01)
     pulls = [r for r in result.replans if r.reason == "door turned"]
     assert pulls and all(r.t > result.hand_activation.time for r in pulls)
+
+
+@pytest.mark.slow
+def test_the_pull_after_a_drifted_walk_stands_and_opens_the_door():
+    """The drifted walk's stance left the pull's stand-up with the right arm on a joint limit;
+    the first pull step took the handle out of reach, the hand and gaze level chattered at
+    period 2 and the ZMP with it: a fall at 15.51 s (before `damp_out_of_reach`)."""
+    scenario = DoorScenario.randomized(1140075503)
+    sim = make_simulator("kinematic", Robot(), scenario)
+    result = run(scenario, sim, sim_name="kinematic", seed=1465077570, drift=0.03)
+    assert not result.fell, result.reason
+    assert result.success and math.degrees(sim.object_state("door").angle) >= SUCCESS_ANGLE
