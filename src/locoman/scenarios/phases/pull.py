@@ -8,8 +8,9 @@ the handle's arc about the hinge until the leaf is open.
    angle measured in the simulated world). The stance keeps the offset from the handle it had
    at the grasp, at the same heading (`stance_steps`: short regular steps to it, the feet's
    spacing brought inside the step limits and each step within them from the foot it is
-   taken from, whatever stance a landing drift left); a footprint on the leaf at any angle the
-   segment sweeps fails the phase. The pattern generator walks the steps,
+   taken from, whatever stance a landing drift left); a footprint on the leaf at an angle the
+   segment sweeps moves that segment's stance back along the heading (at most `BACK_OFF_MAX`),
+   and fails the phase beyond. The pattern generator walks the steps,
    the hand target slides along the arc with the walk's progress (the CoM reference's share of
    the way to the new stance) and the palm turns about z with the leaf. The robot then stands
    until the CoM reference is at rest and the hand on its target, so the next segment starts
@@ -57,6 +58,10 @@ SPACING_MARGIN = 0.01
 """[m] the pull's feet spacing is kept this far inside the step limits' ``dy`` range."""
 SWEEP_STEP = math.radians(1.0)
 """[rad] the footprints of a segment keep off the leaf at every angle it sweeps, this apart."""
+BACK_OFF = 0.01
+"""[m] a segment's stance on the leaf moves back along the heading by this much at a time ..."""
+BACK_OFF_MAX = 0.05
+"""... up to this [m] (the hand holds on to the handle: the arm takes up the difference)."""
 SETTLE = 0.5
 """[s] the robot stands at least this long after each segment before the angle is measured ..."""
 SETTLE_ERROR = 0.005
@@ -144,6 +149,26 @@ class PullPhase:
         """The soles' poses in the controller's configuration."""
         return {side: self.loop.recorder.sole_pose(self.loop.q_ref, side) for side in SIDES}
 
+    def _steps_off_leaf(
+        self, feet: dict[str, Footstep], goal: np.ndarray, start: float, aim: float
+    ) -> tuple[tuple[Footstep, ...], list[Obstacle]]:
+        """The segment's steps from ``feet`` to the stance at ``goal`` (2,) [m] (`stance_steps`),
+        or to one moved back along the heading, `BACK_OFF` at a time up to `BACK_OFF_MAX`, while
+        a footprint overlaps the leaf at an angle from ``start`` to ``aim`` [rad]; and the
+        obstacles still overlapped (none: clear)."""
+        sole = self.loop.simulator.robot.description.sole
+        yaw = stance_midpoint(feet["left"].pose, feet["right"].pose)[2]
+        back = -np.array([math.cos(yaw), math.sin(yaw)])
+        swept = np.linspace(start, aim, 1 + math.ceil((aim - start) / SWEEP_STEP))
+        leaves = [o for angle in swept for o in self.obstacles(float(angle))]
+        for k in range(round(BACK_OFF_MAX / BACK_OFF) + 1):
+            steps = stance_steps(feet, goal + k * BACK_OFF * back, self.max_step, self.step_limits)
+            poses = np.array([[f.x, f.y, f.yaw] for f in steps]).reshape(-1, 3)
+            hit = [o for o in leaves if poses.size and np.min(o.clearances(poses, sole)[0]) < 0.0]
+            if not hit:
+                break
+        return steps, hit
+
     def _pull(self, held: Reference) -> Generator[None, None, Verdict]:
         """The pull, one yield per control period; returns its verdict."""
         loop, settings, handle = self.loop, self.loop.settings, self.handle
@@ -175,7 +200,6 @@ class PullPhase:
         feet = self._feet()
         offset = stance_midpoint(feet["left"].pose, feet["right"].pose)[:2]
         offset = offset - handle(self.angle())[:2]
-        sole = loop.simulator.robot.description.sole
         for _ in range(self.max_segments):
             start = self.angle()
             if start >= self.goal - math.radians(1.0):
@@ -184,15 +208,7 @@ class PullPhase:
             t0 = loop.t
             feet_now = self._feet()
             goal = handle(aim)[:2] + offset
-            steps = stance_steps(feet_now, goal, self.max_step, self.step_limits)
-            poses = np.array([[f.x, f.y, f.yaw] for f in steps]).reshape(-1, 3)
-            swept = np.linspace(start, aim, 1 + math.ceil((aim - start) / SWEEP_STEP))
-            hit = [
-                o
-                for angle in swept
-                for o in self.obstacles(float(angle))
-                if poses.size and float(np.min(o.clearances(poses, sole)[0])) < 0.0
-            ]
+            steps, hit = self._steps_off_leaf(feet_now, goal, start, aim)
             loop.replans.append(
                 Replan(
                     t0,
