@@ -119,3 +119,38 @@ class Footstep:
     def to_dict(self) -> dict[str, Any]:
         """JSON form ``{side, x, y, yaw}``."""
         return {"side": self.side, "x": self.x, "y": self.y, "yaw": self.yaw}
+
+
+def convex_hull(points: np.ndarray) -> np.ndarray:
+    """(k, 2) convex hull of 2D ``points`` (n, 2) [m], counter-clockwise (Andrew's monotone
+    chain); collinear points are dropped. Sorted by x rounded to 1e-9 m, then y: points on
+    one vertical line but for rounding errors (two soles side by side) are taken in y order,
+    as on the line, so that the chain drops those between its ends."""
+    unique = {(float(x), float(y)) for x, y in np.asarray(points, dtype=float).reshape(-1, 2)}
+    pts = sorted(unique, key=lambda p: (round(p[0], 9), p[1]))
+    if len(pts) < 3:
+        return np.array(pts, dtype=float).reshape(-1, 2)
+
+    def half(seq: list[tuple[float, float]]) -> list[tuple[float, float]]:
+        out: list[tuple[float, float]] = []
+        for p in seq:
+            while len(out) >= 2:
+                (ax, ay), (bx, by) = out[-2], out[-1]
+                if (bx - ax) * (p[1] - ay) - (by - ay) * (p[0] - ax) > 1e-12:
+                    break
+                out.pop()
+            out.append(p)
+        return out
+
+    lower, upper = half(pts), half(pts[::-1])
+    return np.array(lower[:-1] + upper[:-1], dtype=float)
+
+
+def polygon_margin(polygon: np.ndarray, p: np.ndarray) -> float:
+    """Signed distance [m] of ``p`` (2,) to the nearest edge line of the convex ``polygon``
+    (k >= 3, 2), counter-clockwise (`convex_hull`'s): positive inside."""
+    a = np.asarray(polygon, dtype=float)
+    e = np.roll(a, -1, axis=0) - a
+    w = np.asarray(p, dtype=float)[:2] - a
+    cross = e[:, 0] * w[:, 1] - e[:, 1] * w[:, 0]
+    return float(np.min(cross / np.sqrt(e[:, 0] ** 2 + e[:, 1] ** 2)))

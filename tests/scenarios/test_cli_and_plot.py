@@ -43,6 +43,10 @@ def test_run_writes_the_json_and_the_plot(ball_run, tmp_path, monkeypatch, capsy
         (["--drift", "0.2"], "--drift must be in [0, 0.05] m/rad, got 0.2"),
         (["--planner-slowdown", "0.5"], "--planner-slowdown must be in [1, 10], got 0.5"),
         (["--planner-slowdown", "10.5"], "--planner-slowdown must be in [1, 10], got 10.5"),
+        (["--start-yaw", "3.2"], "start yaw must be in [-pi, pi] rad"),
+        (["--start-yaw", "-4"], "start yaw must be in [-pi, pi] rad"),
+        (["--target", "0.5", "0.5", "0.1"], "horizontal distance from the robot's start"),
+        (["--target", "-2.5", "2.5", "0.1"], "must be in [1.0, 3.0] m, got 3.53553"),
     ],
 )
 def test_run_refuses_what_it_cannot_do(argv, message, capsys):

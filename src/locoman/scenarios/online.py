@@ -34,7 +34,7 @@ applied before its first step lifts off re-commands that step (with the same lan
 from __future__ import annotations
 
 import copy
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import cast
 
@@ -43,7 +43,7 @@ import numpy as np
 from locoman.planning import Footstep, Plan, Replanner
 from locoman.planning.replanner import STEP_PERIOD, ReplanResult
 from locoman.scenarios.disturbances import StepDrift, moved
-from locoman.scenarios.result import Replan
+from locoman.scenarios.result import Replan, ReplanEvent
 from locoman.tasks import Obstacle
 from locoman.tasks.limits import within_step_limits
 from locoman.walking import PatternGenerator
@@ -83,7 +83,10 @@ class OnlinePlan:
         budget_ms: wall-time budget of each replan [ms] (the strategy's default when None).
         slowdown: the planner slowdown factor (>= 1): a plan is due after this times its
             measured compute time.
-        records: the list the replans are recorded into (a new one when None).
+        record: called with each replan (`ReplanEvent`: its record, and the plan the
+            generator got when it got one), e.g. `ControlLoop.record`; ``records`` keeps them
+            too.
+        walked: steps of the generator before the plan's (the look's turn, all landed).
     """
 
     def __init__(
@@ -94,7 +97,8 @@ class OnlinePlan:
         drift: StepDrift | None = None,
         budget_ms: float | None = None,
         slowdown: float = 1.0,
-        records: list[Replan] | None = None,
+        record: Callable[[ReplanEvent], None] | None = None,
+        walked: int = 0,
     ):
         self.replanner = replanner
         self.generator = generator
@@ -106,10 +110,11 @@ class OnlinePlan:
         self.delay = 0.0  # the last replan's delay: slowdown times its compute time [s]
         self.target = replanner.target.copy()
         self.landed = 0  # steps of the plans landed
-        self.inserted = 0  # steps in place inserted, all before the generator's step `next`
+        self.inserted = walked  # steps not of the plans, all before the generator's `next`
         self.queued: _Queued | None = None
         self.requests: list[str] = []
-        self.records: list[Replan] = [] if records is None else records
+        self.records: list[Replan] = []
+        self._record = record
         self.limits = replanner.planner.step_limits.limits_left
         self.commanded: dict[int, Footstep] = {}  # by the generator's index of the step
         self._errors: dict[int, np.ndarray] = {}  # the landing errors, by the same index
@@ -194,7 +199,7 @@ class OnlinePlan:
         fallback = copy.copy(self.replanner)
         locked = self.replanner.locked
         if self.replanner.strategy != "stop-and-go":
-            ahead = self._lifting_off(t + AHEAD * self.delay)
+            ahead = self._lifting_off(self.generator.time + AHEAD * self.delay)
             self.replanner.locked = max(locked, ahead)
             if not self.replanner.adjustable:  # `frozen` with every free link locked: it
                 self.replanner.locked = locked  # would only add steps; it may be in time
@@ -202,14 +207,15 @@ class OnlinePlan:
         result = self.replanner.replan(budget_ms=self.budget_ms)
         self.delay = self.slowdown * result.ms / 1000.0
         if not result.accepted:
-            self.records.append(Replan(t, result.ms, reason, accepted=False, detail=result.reason))
+            self._log(Replan(t, result.ms, reason, accepted=False, detail=result.reason))
             return
         due = t + self.delay
         self.queued = _Queued(t, reason, result, due, self.landed, locked, fallback)
 
     def _lifting_off(self, t: float) -> int:
         """How many of the plan's footprints, from the generator's next step, are to keep: the
-        next one and those whose steps lift off by ``t`` [s] (at most the plan's steps)."""
+        next one and those whose steps lift off by ``t`` [s] on the generator's clock (a walk
+        after a stand-up starts its clock at 0) (at most the plan's steps)."""
         g, first = self.generator, self.next
         steps = self.replanner.links.size // 3
         later = sum(
@@ -229,23 +235,22 @@ class OnlinePlan:
         if queued.in_place:
             detail = f"{detail}; " if detail else ""
             detail += f"{queued.in_place} steps in place while it was late"
-        self.records.append(
-            Replan(
-                queued.t,
-                queued.result.ms,
-                queued.reason,
-                steps=queued.result.plan.steps,
-                applied_at=t,
-                detail=detail,
-            )
+        record = Replan(
+            queued.t,
+            queued.result.ms,
+            queued.reason,
+            steps=queued.result.plan.steps,
+            applied_at=t,
+            detail=detail,
         )
+        self._log(record, self.replanner.plan)
 
     def _drop(self, why: str) -> None:
         queued = cast(_Queued, self.queued)
         self.queued = None
         self.replanner = queued.fallback
         self.replanner.set_target(self.target)  # the newest target stays
-        self.records.append(
+        self._log(
             Replan(
                 queued.t,
                 queued.result.ms,
@@ -256,6 +261,12 @@ class OnlinePlan:
             )
         )
         self.request("retry")
+
+    def _log(self, replan: Replan, plan: Plan | None = None) -> None:
+        """Keep ``replan`` and hand it out (the ``plan`` the generator got, if it got one)."""
+        self.records.append(replan)
+        if self._record is not None:
+            self._record(ReplanEvent(replan, plan))
 
     def _step_in_place(self, queued: _Queued) -> None:
         """Insert two steps in place before the generator's next step (which has not started):

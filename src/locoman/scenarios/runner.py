@@ -1,13 +1,16 @@
 """The scenario runner: the pipeline of a run, from standing to the result.
 
 1. Ready: the CoM over the midpoint of the feet at the walking height, where the pattern
-   generator starts (`standing_configuration`).
-2. Perceive the target object (`Perception`: ``ideal``, ``noisy`` or ``camera``, at the
-   perception settings' ``rate`` of simulated time) into the run's `Goal` (`Sensing`). A target
-   the scene hides from the cameras (`Scenario.visible`) is taken to be at
-   `Scenario.assumed_position` until first seen; that sighting asks for a replan.
+   generator starts (`standing_configuration`), turned by ``start_yaw`` about the origin.
+2. Look: perceive the target object (`Perception`: ``ideal``, ``noisy`` or ``camera``, at the
+   perception settings' ``rate`` of simulated time) into the run's `Goal` (`Sensing`) on the
+   control loop, standing, searching for it by the gaze and by turning in place until seen
+   (`LookPhase`; "not found" after the whole search). A target the scene hides from the
+   cameras (`Scenario.visible`) is taken to be at `Scenario.assumed_position` until first
+   seen; that sighting asks for a replan.
 3. Plan footsteps and the final posture for the goal's grasp point (Algorithm 1,
-   `FootstepPlanner`); the initial plan is the first entry of ``replans``.
+   `FootstepPlanner`, from where the look left the robot); the initial plan is the first entry
+   of ``replans``.
 4. Phases on one `ControlLoop` (`locoman.scenarios.phases`): the walk, replanning online
    (`WalkPhase`), then the reach (`ReachPhase`), again from the stance when the goal leaves
    its reach (`Approach`), the scenario's watch judged after every period (`Watch`: a caught
@@ -36,6 +39,7 @@ from collections.abc import Sequence
 from dataclasses import asdict, dataclass, replace
 
 import numpy as np
+import pinocchio as pin
 
 from locoman.control.controller import WholeBodyController
 from locoman.control.standing import standing_configuration
@@ -46,13 +50,16 @@ from locoman.scenarios.disturbances import ObjectMove, StepDrift
 from locoman.scenarios.loop import AfterGrasp, ControlLoop, Observer
 from locoman.scenarios.perceive import Perception
 from locoman.scenarios.phases.approach import Approach
+from locoman.scenarios.phases.look import LookPhase
 from locoman.scenarios.phases.watch import Watch
 from locoman.scenarios.recorder import Recorder
-from locoman.scenarios.result import Replan, RunResult
+from locoman.scenarios.result import Replan, ReplanEvent, RunResult
 from locoman.scenarios.scenario import Scenario
+from locoman.scenarios.scenery import Scenery
 from locoman.scenarios.sensing import Sensing
 from locoman.scenarios.settings import RunSettings
 from locoman.sim.protocol import Simulator
+from locoman.walking import PatternGenerator
 
 
 def run(
@@ -67,9 +74,11 @@ def run(
     move: ObjectMove | None = None,
     drift: float = 0.0,
     observers: Sequence[Observer] = (),
+    scenery: Scenery | None = None,
+    start_yaw: float = 0.0,
 ) -> RunResult:
     """Run ``scenario`` on ``simulator`` (built with the scenario's objects), from half-sitting
-    at the origin (see the module).
+    at the origin, turned by ``start_yaw`` (see the module).
 
     Args:
         scenario, simulator: what runs where; ``sim_name`` is recorded in the result.
@@ -80,6 +89,10 @@ def run(
         move: the target object's scripted roll, if any.
         drift: scale of the landing errors [m, rad] (`StepDrift`).
         observers: called after every control period (`Observer`: a video, a progress bar).
+        scenery: the light and distractor of the camera images (`Scenery`; the simulator's
+            model must already hold them, `make_simulator`).
+        start_yaw: the robot's heading at the start [rad], in [-pi, pi] (`START_YAW`): the
+            ready posture turned about the vertical through the origin.
     """
     settings = (RunSettings() if settings is None else settings).for_robot(simulator.robot)
     law = settings.control.law
@@ -88,35 +101,9 @@ def run(
     robot = simulator.robot
     recorder = Recorder(robot)
     # 1. ready
-    q0 = ready(robot, settings.control.zc)
+    q0 = turned(ready(robot, settings.control.zc), check_start_yaw(start_yaw))
     simulator.reset(q0)
     start_feet = [recorder.sole_pose(q0, side) for side in SIDES]
-    # 2. perceive
-    sensing = _sensing(scenario, simulator, recorder, perception, settings, seed=seed, move=move)
-    first = sensing.start()
-    if first is None:
-        truth = scenario.grasp_point(simulator.object_state(scenario.target_object))
-        why = f"{perception} perception did not find the target at start"
-        return report.failed(sensing, recorder, why, start_feet, truth, [])
-    # 3. plan
-    planner = FootstepPlanner(
-        robot,
-        com_margin=settings.planner.com_margin,
-        step_margin=settings.planner.step_margin,
-        joint_margin=settings.control.limit_margin,  # the posture reference is the plan's
-    )
-    plan = planner.plan(
-        first.grasp_point,
-        hand=scenario.hand,
-        orientation=scenario.orientation,
-        obstacles=first.ground,
-    )
-    initial = Replan(0.0, plan.timing_ms, "initial", steps=plan.steps, applied_at=0.0)
-    if not plan.reached:
-        why = f"plan {plan.status}: {plan.reason}"
-        feet = list(plan.footsteps[:2])
-        return report.failed(sensing, recorder, why, feet, first.grasp_point, [initial])
-    # 4. phases
     control = settings.control
     controller = WholeBodyController(
         robot,
@@ -129,8 +116,46 @@ def run(
     loop = ControlLoop(
         simulator, controller, settings=control, recorder=recorder, observers=observers
     )
-    loop.replans.append(initial)
     loop.watches.append(Watch(scenario, simulator))
+    loop_start = time.perf_counter()
+    # 2. perceive: look, and search until seen (`LookPhase`)
+    sensing = _sensing(
+        scenario, simulator, recorder, perception, settings, seed=seed, move=move, scenery=scenery
+    )
+    standing = PatternGenerator(
+        *start_feet, zc=control.zc, timing=control.timing, dt=simulator.params.control_period
+    )
+    look = LookPhase(loop, sensing, standing)
+    looked = loop.run(look)
+    first = look.goal
+    if first is None or looked.reason:
+        truth = scenario.grasp_point(simulator.object_state(scenario.target_object))
+        feet = [*start_feet, *loop.footsteps]
+        return report.failed(sensing, recorder, looked.reason, feet, truth, [], simulator)
+    # 3. plan, from where the look left the robot (half-sitting at the origin if it did not move)
+    planner = FootstepPlanner(
+        robot,
+        com_margin=settings.planner.com_margin,
+        step_margin=settings.planner.step_margin,
+        joint_margin=settings.control.limit_margin,  # the posture reference is the plan's
+    )
+    moved = loop.periods > 0 or start_yaw != 0.0
+    plan = planner.plan(
+        first.grasp_point,
+        hand=scenario.hand,
+        orientation=scenario.orientation,
+        obstacles=first.ground,
+        q_start=loop.q_ref if moved else None,
+    )
+    initial = Replan(loop.t, plan.timing_ms, "initial", steps=plan.steps, applied_at=loop.t)
+    origin = [*start_feet, *loop.footsteps] if loop.periods > 0 else list(plan.footsteps[:2])
+    if not plan.reached:
+        why = f"plan {plan.status}: {plan.reason}"
+        return report.failed(
+            sensing, recorder, why, origin, first.grasp_point, [initial], simulator
+        )
+    # 4. phases
+    loop.record(ReplanEvent(initial, plan))
     approach = Approach(
         loop,
         sensing,
@@ -140,6 +165,7 @@ def run(
         strategy=replan,
         drift=StepDrift(drift, seed=seed),
         standing=q0,
+        generator=standing if loop.periods > 0 else None,
     )
     loop_start = time.perf_counter()
     verdict = loop.run(approach)
@@ -182,8 +208,8 @@ def run(
         task_error=task_error,
         sim_time=simulator.time,
         real_time_factor=simulator.time / loop_time if loop_time > 0 else 0.0,
-        footsteps_executed=[*plan.footsteps[:2], *loop.footsteps],
-        footsteps_commanded=[*plan.footsteps[:2], *loop.commanded],
+        footsteps_executed=[*origin, *loop.footsteps[len(origin) - 2 :]],
+        footsteps_commanded=[*origin, *loop.commanded[len(origin) - 2 :]],
         replans=loop.replans,
         grasp_point=grasp_point,
         hand_activation=controller.hand_activation,
@@ -237,17 +263,20 @@ class _Report:
         footsteps: list[Footstep],
         target: np.ndarray,
         replans: list[Replan],
+        simulator: Simulator,
     ) -> RunResult:
-        """The result of a run that failed before walking."""
+        """The result of a run that failed before walking (after the look on ``simulator``:
+        its time and whether it fell)."""
+        status = simulator.status
         return self.result(
             sensing,
             recorder,
             success=False,
-            fell=False,
-            fall_reason=None,
+            fell=status.fallen,
+            fall_reason=status.fall_reason,
             reason=reason,
             task_error=math.inf,
-            sim_time=0.0,
+            sim_time=simulator.time,
             real_time_factor=0.0,
             footsteps_executed=footsteps,
             footsteps_commanded=footsteps,
@@ -267,6 +296,7 @@ def _sensing(
     *,
     seed: int,
     move: ObjectMove | None,
+    scenery: Scenery | None = None,
 ) -> Sensing:
     """The run's perception ``perception`` of the scenario's target object, at the perception
     settings' rate, seeded by ``seed``, the object moved by ``move``."""
@@ -279,8 +309,35 @@ def _sensing(
         radius=float(getattr(target_object, "radius", 0.1)),
         rate=settings.perception.rate,
         seed=seed,
+        scenery=scenery,
     )
     return Sensing(scenario, eyes, recorder, occluded=settings.perception.occluded, move=move)
+
+
+START_YAW = (-math.pi, math.pi)
+"""[rad] the range of the robot's start heading (`run`'s ``start_yaw``)."""
+
+
+def check_start_yaw(start_yaw: float) -> float:
+    """``start_yaw`` [rad] as a float; InvalidInput outside `START_YAW`."""
+    lo, hi = START_YAW
+    value = float(start_yaw)
+    if not lo <= value <= hi:
+        raise InvalidInput(
+            f"start yaw must be in [-pi, pi] rad ([{lo:.4f}, {hi:.4f}]), got {start_yaw!r}"
+        )
+    return value
+
+
+def turned(q: np.ndarray, yaw: float) -> np.ndarray:
+    """(nq,) ``q`` with its floating base turned by ``yaw`` [rad] about the world's z axis."""
+    if yaw == 0.0:
+        return q
+    out = np.array(q, dtype=float)
+    R = pin.rpy.rpyToMatrix(0.0, 0.0, yaw)
+    base = pin.XYZQUATToSE3(out[:7])
+    out[:7] = pin.SE3ToXYZQUAT(pin.SE3(R, np.zeros(3)) * base)
+    return out
 
 
 def ready(robot: Robot, walk_height: float) -> np.ndarray:

@@ -5,10 +5,12 @@ At each perception update the scene's scripted move (`ObjectMove`) has put the o
 is; the estimate becomes the new `Goal` if the scene leaves the object in sight of the cameras
 (`Scenario.visible`) and the hand does not hide it (`Scenario.hand_hides_target`: the palm of
 the controller's configuration within ``occluded`` of the estimate's grasp point, for a
-perception that models the cameras; ``ideal`` perception is the ground truth, never hidden);
-the `ReplanTrigger` says whether its grasp point moved enough to replan. The occlusion is
-judged at the estimate, not at the latest goal: a ball that rolls away from the hand comes out
-from under it (judged at the latest goal, the goal stayed frozen where the ball had been).
+perception that models the cameras; ``ideal`` perception is the ground truth, never hidden),
+conditioned on the object's height when the scene fixes it (`Scenario.resting_height`: a ball
+on the ground); the `ReplanTrigger` says whether its grasp point moved enough to replan. The
+occlusion is judged at the estimate, not at the latest goal: a ball that rolls away from the
+hand comes out from under it (judged at the latest goal, the goal stayed frozen where the ball
+had been).
 """
 
 from __future__ import annotations
@@ -20,6 +22,7 @@ import numpy as np
 from locoman.errors import LocomanError
 from locoman.perception.filter import ReplanTrigger
 from locoman.perception.pipeline import Estimate
+from locoman.perception.support import at_height
 from locoman.scenarios.disturbances import ObjectMove
 from locoman.scenarios.goal import Goal
 from locoman.scenarios.perceive import Perception
@@ -83,37 +86,42 @@ class Sensing:
 
     def start(self) -> Goal | None:
         """The goal at time 0: the estimate if the target is in sight, else where the scenario
-        assumes it (`Scenario.assumed_position`); None when there is neither."""
-        estimate = self.perception.update(0.0)
-        self._last = 0.0
+        assumes it (`Scenario.assumed_position`); None when there is neither (`look` goes on)."""
+        seen = self.look(0.0)
+        if seen is not None:
+            return seen
+        assumed = self.scenario.assumed_position()  # hidden: head for where it should be
+        eye = self.perception.eye()
+        self.latest = None if assumed is None else self._make(assumed, eye)
+        return self.latest
+
+    def look(self, t: float) -> Goal | None:
+        """Move the scripted object and update perception at time ``t`` [s] before any goal is
+        known: the goal if this update sees the target, else None (none due, or not seen)."""
+        estimate = self._perceive(t)
+        if estimate is None:
+            return None
         eye = self.perception.eye()
         seen = self._sighted(estimate, eye)
-        if seen is not None and estimate is not None:
-            self.latest = self._make(seen, eye)
-            self.trigger.update(0.0, self.latest.grasp_point, estimate.covariance)
-            return self.latest
-        assumed = self.scenario.assumed_position()  # hidden: head for where it should be
-        self.latest = None if assumed is None else self._make(assumed, eye)
+        if seen is None:
+            return None
+        self.latest = self._make(seen, eye, estimate.covariance)
+        self.trigger.update(t, self.latest.grasp_point, estimate.covariance)
         return self.latest
 
     def update(self, t: float, q_ref: np.ndarray) -> Sighting | None:
         """Move the scripted object and update perception at time ``t`` [s], the controller
         at ``q_ref`` (nq,); None when no update is due (or one was made at ``t`` already)."""
-        if self._last is not None and t == self._last:
-            return None
-        self._last = t
-        scenario, sim = self.scenario, self.perception.simulator
-        if self.move is not None and self.move.active(t, sim.params.control_period):
-            set_object_state(sim, scenario.target_object, *self.move.state(self.move_start, t))
-        estimate = self.perception.update(t)
+        estimate = self._perceive(t)
         if estimate is None:
             return None
+        scenario = self.scenario
         palm = self.recorder.palm(q_ref, scenario.hand)
         eye = None if estimate.position is None else self.perception.eye()
         seen = None if eye is None else self._sighted(estimate, eye)
         if seen is None or eye is None:
             return Sighting(False, False, palm)
-        goal = self._make(seen, eye)
+        goal = self._make(seen, eye, estimate.covariance)
         if self._hidden(palm, goal):
             return Sighting(False, False, palm)
         self.latest = goal
@@ -127,6 +135,17 @@ class Sensing:
             return False
         return float(np.linalg.norm(palm - goal.grasp_point)) < self.occluded
 
+    def _perceive(self, t: float) -> Estimate | None:
+        """The scripted move at ``t`` [s], then the perception update due then (None when none
+        is due, or one was made at ``t`` already)."""
+        if self._last is not None and t == self._last:
+            return None
+        self._last = t
+        scenario, sim = self.scenario, self.perception.simulator
+        if self.move is not None and self.move.active(t, sim.params.control_period):
+            set_object_state(sim, scenario.target_object, *self.move.state(self.move_start, t))
+        return self.perception.update(t)
+
     def _sighted(self, estimate: Estimate | None, eye: np.ndarray) -> np.ndarray | None:
         """The estimated position [m] if there is one and the scene leaves the object in
         sight of the cameras at ``eye`` (`Scenario.visible`), else None."""
@@ -137,5 +156,12 @@ class Sensing:
         truth = np.asarray(sim.object_state(self.scenario.target_object).position, dtype=float)
         return position if self.scenario.visible(eye, truth) else None
 
-    def _make(self, position: np.ndarray, eye: np.ndarray) -> Goal:
+    def _make(
+        self, position: np.ndarray, eye: np.ndarray, covariance: np.ndarray | None = None
+    ) -> Goal:
+        """The goal of the object estimated at ``position`` (3,) [m] with ``covariance`` (3, 3)
+        [m^2] (if known), given its known height (`Scenario.resting_height`)."""
+        height = self.scenario.resting_height()
+        if height is not None and covariance is not None:
+            position = at_height(position, covariance, height)
         return Goal.of(self.scenario, position, eye=eye, target=self.perception.target)

@@ -14,6 +14,19 @@ measured compute time, a slower or loaded machine), and per scenario:
   `MAX_SCENARIO_WIND` [m/s] in any horizontal direction, changing within the first
   `WIND_LATEST` seconds.
 
+Camera sweeps (``--perception camera``) also draw the scene's look (`locoman.scenarios.scenery`):
+``light`` (intensity uniform in `INTENSITY`, any azimuth, elevation uniform in `ELEVATION`) and,
+in half the runs, a ``distractor`` ball of the target's colour on the floor beside the target,
+`DISTRACTOR_SIDE` to one side of the line of sight and `DISTRACTOR_DEPTH` along it (in front of
+a door), from their own generator (``default_rng([seed, index, 1])``: the other draws stay).
+Then, drawn last (so that a run's seed, drift, roll and wind are those of the sweeps before
+them, session 4): the robot's ``start_yaw`` [rad], uniform within `START_YAWS` of the scenario
+(none drawn where it is 0), and for the ball a ``target`` all around the robot: its centre at a
+distance uniform in `DISTANCE` (1 to 3 m) and a bearing uniform in [-pi, pi] (often out of the
+cameras' view at the start: the look searches for it), in place of the ``placement`` seed
+(which drew the centre from 1.6 to 2.4 m ahead and within 0.4 m to either side, the acceptance
+runs' placements).
+
 Run ``index`` of a sweep with seed ``seed`` draws from ``numpy.random.default_rng([seed,
 index])``: the same sweep draws the same runs, and a longer one extends a shorter one.
 """
@@ -27,8 +40,10 @@ from typing import Any
 import numpy as np
 
 from locoman.errors import UnknownChoice
+from locoman.scenarios.ball import DISTANCE, around
 from locoman.scenarios.balloon import MAX_SCENARIO_WIND
 from locoman.scenarios.disturbances import MAX_DRIFT, MAX_MOVE, MOVE_SPEEDS
+from locoman.scenarios.scenery import ELEVATION, INTENSITY
 from locoman.scenarios.settings import MAX_PLANNER_SLOWDOWN
 
 MOVE_LATEST = 14.0
@@ -37,11 +52,19 @@ MOVE_LATEST = 14.0
 WIND_LATEST = 6.0
 """[s] the balloon's wind changes within this time (it lands by about 8 s)."""
 
+DISTRACTOR_SIDE = (0.5, 0.9)
+"""[m] how far to the side of the robot's line of sight to the target the distractor lies."""
+
+DISTRACTOR_DEPTH = {"door": (-0.8, -0.4)}
+"""[m] along the line of sight, beyond the target (negative: before it); (-0.3, 0.6) unless
+the scenario is listed (a door's leaf would hide a ball beyond it)."""
+
 Config = dict[str, Any]
 
 
-def draw(scenario: str, seed: int, index: int) -> Config:
-    """The configuration of run ``index`` of a sweep of ``scenario`` seeded ``seed``."""
+def draw(scenario: str, seed: int, index: int, perception: str = "ideal") -> Config:
+    """The configuration of run ``index`` of a sweep of ``scenario`` seeded ``seed``, with
+    the scene's look when ``perception`` is ``camera``."""
     if scenario not in ENVELOPES:
         raise UnknownChoice("scenario", scenario, sorted(ENVELOPES))
     rng = np.random.default_rng([seed, index])
@@ -52,7 +75,36 @@ def draw(scenario: str, seed: int, index: int) -> Config:
     }
     config.update(ENVELOPES[scenario](rng))
     config["planner_slowdown"] = _round(rng.uniform(1.0, MAX_PLANNER_SLOWDOWN))  # drawn last
+    if START_YAWS[scenario] > 0.0:
+        config["start_yaw"] = _round(rng.uniform(-1.0, 1.0) * START_YAWS[scenario], down=True)
+    if scenario == "ball":
+        del config["placement"]
+        lo, hi = DISTANCE  # inside by 1 mm: the rounded centre stays within
+        distance, bearing = rng.uniform(lo + 1e-3, hi - 1e-3), rng.uniform(-math.pi, math.pi)
+        config["target"] = [_round(v) for v in around(distance, bearing)]
+    if perception == "camera":
+        config.update(_look(scenario, config, np.random.default_rng([seed, index, 1])))
     return config
+
+
+def _look(scenario: str, config: Config, rng: np.random.Generator) -> Config:
+    """The light, and in half the runs a distractor beside the target of ``config`` (its
+    ``target`` or ``placement``)."""
+    light = [_round(rng.uniform(*INTENSITY)), _round(rng.uniform(-180.0, 180.0))]
+    look: Config = {"light": [*light, _round(rng.uniform(*ELEVATION))]}
+    if rng.uniform() < 0.5:
+        from locoman.scenarios import make_scenario
+
+        scene = make_scenario(
+            scenario, target=config.get("target"), placement=config.get("placement")
+        )
+        center = np.asarray(scene.center[:2], dtype=float)
+        ahead = center / max(float(np.linalg.norm(center)), 1e-9)
+        side = np.array([-ahead[1], ahead[0]]) * rng.choice([-1.0, 1.0])
+        depth = rng.uniform(*DISTRACTOR_DEPTH.get(scenario, (-0.3, 0.6)))
+        at = center + rng.uniform(*DISTRACTOR_SIDE) * side + depth * ahead
+        look["distractor"] = [_round(at[0]), _round(at[1])]
+    return look
 
 
 def _ball(rng: np.random.Generator) -> Config:
@@ -120,3 +172,8 @@ ENVELOPES: dict[str, Callable[[np.random.Generator], Config]] = {
     "wall": _nothing,
 }
 """Scenario name -> its draws beyond the placement, the noise seed and the drift."""
+
+START_YAWS: dict[str, float] = {"ball": math.pi, "balloon": 0.0, "door": 0.0, "wall": 0.5}
+"""[rad] scenario name -> the largest start yaw a sweep draws (either way; 0: none drawn yet,
+`locoman run --start-yaw` takes any in [-pi, pi]): the wall's 0.5 rad measured (one kinematic
+run, 19 steps, 0.1 mm), the door's and the balloon's not yet."""

@@ -7,7 +7,8 @@ object where the user put it (the run's perception sees it move and its replanne
 the step in flight locked: Algorithm 2), paces simulated time to the wall clock times
 ``speed``, holds while paused (or lets ``step`` seconds through), and makes a `WalkFrame` at
 ``frame_rate``; a thread of the player hands the latest to ``on_frame`` (drawing never holds
-up the run's loop).
+up the run's loop). The run's replans (`Tick.replans`) go to ``on_replan`` as they come, each
+before the frame of its period (a frame is made at every period that brings one).
 """
 
 from __future__ import annotations
@@ -23,7 +24,15 @@ import pinocchio as pin
 from locoman.errors import LocomanError
 from locoman.geometry import Footstep
 from locoman.robots import Robot
-from locoman.scenarios import RunResult, RunSettings, Scenario, Tick, make_simulator, run
+from locoman.scenarios import (
+    ReplanEvent,
+    RunResult,
+    RunSettings,
+    Scenario,
+    Tick,
+    make_simulator,
+    run,
+)
 from locoman.sim.object_motion import set_object_state
 from locoman.sim.protocol import Simulator
 
@@ -40,6 +49,7 @@ class WalkFrame:
         com: (k, 3) the CoM so far, one point per frame made [m].
         zmp: (k, 2) the measured ZMP so far [m] (NaN where none).
         real_time_factor: simulated over wall time since the last (re)start of the clock.
+        wall: `time.perf_counter` in the run's thread when the frame was made [s].
     """
 
     t: float
@@ -48,6 +58,7 @@ class WalkFrame:
     com: np.ndarray
     zmp: np.ndarray
     real_time_factor: float
+    wall: float
 
 
 class _Stop(Exception):
@@ -59,7 +70,8 @@ class WalkPlayer:
 
     Args:
         robot: the robot.
-        on_frame: called from the run's thread with each `WalkFrame`.
+        on_frame: called from the player's drawing thread with each `WalkFrame`.
+        on_replan: called from that thread with each (re)planning of the run, in order.
         on_end: called from the run's thread with the `RunResult` (None after a reset) and a
             one-line reason ("" on success).
         settings: how to run (`RunSettings()` when None).
@@ -71,6 +83,7 @@ class WalkPlayer:
         robot: Robot,
         *,
         on_frame: Callable[[WalkFrame], None],
+        on_replan: Callable[[ReplanEvent], None],
         on_end: Callable[[RunResult | None, str], None],
         settings: RunSettings | None = None,
         frame_rate: float = 20.0,
@@ -78,6 +91,7 @@ class WalkPlayer:
         self.robot = robot
         self.data = robot.model.createData()
         self.on_frame = on_frame
+        self.on_replan = on_replan
         self.on_end = on_end
         self.settings = RunSettings() if settings is None else settings
         self.frame_period = 1.0 / frame_rate
@@ -97,6 +111,7 @@ class WalkPlayer:
         self._last_frame = -np.inf
         self._latest: WalkFrame | None = None
         self._fresh = threading.Event()
+        self._replans: list[ReplanEvent] = []  # not yet handed to on_replan
         self._com: list[np.ndarray] = []
         self._zmp: list[np.ndarray] = []
 
@@ -120,6 +135,7 @@ class WalkPlayer:
         self._clock = (0.0, time.perf_counter())
         self._last_frame = -np.inf
         self._com, self._zmp, self._latest = [], [], None
+        self._replans = []
 
         def play() -> None:
             try:
@@ -193,6 +209,10 @@ class WalkPlayer:
         while self._thread is not None and self._thread.is_alive():
             if self._fresh.wait(0.1):
                 self._fresh.clear()
+                with self._cv:
+                    replans, self._replans = self._replans, []
+                for event in replans:
+                    self.on_replan(event)
                 frame = self._latest
                 if frame is not None:
                     self.on_frame(frame)
@@ -208,7 +228,7 @@ class WalkPlayer:
 
     def on_tick(self, tick: Tick) -> None:
         """After each control period of the run (`Observer`): move the target, pace, pause,
-        make a frame."""
+        make a frame (at once when the period brings replans, which it queues)."""
         sim, scenario = tick.simulator, self._scenario
         if scenario is None:  # set before the thread starts
             return
@@ -223,19 +243,20 @@ class WalkPlayer:
                 raise _Stop
             t0, wall0 = self._clock
             speed = self.speed
+            self._replans.extend(tick.replans)
         if np.isfinite(speed):
             ahead = wall0 + (sim.time - t0) / speed - time.perf_counter()
             if ahead > 0:
                 time.sleep(ahead)
         now = time.perf_counter()
-        if now - self._last_frame >= self.frame_period:
+        if tick.replans or now - self._last_frame >= self.frame_period:
             self._last_frame = now
             footprints = tuple(tick.reference.footprints)
-            self._latest = self._frame(sim, footprints, now - wall0, sim.time - t0)
+            self._latest = self._frame(sim, footprints, now, wall0, t0)
             self._fresh.set()
 
     def _frame(
-        self, sim: Simulator, footprints: tuple[Footstep, ...], wall: float, simulated: float
+        self, sim: Simulator, footprints: tuple[Footstep, ...], now: float, wall0: float, t0: float
     ) -> WalkFrame:
         q = sim.q_measured()
         self._com.append(np.array(pin.centerOfMass(self.robot.model, self.data, q, False)))
@@ -247,5 +268,6 @@ class WalkPlayer:
             footprints=footprints,
             com=np.array(self._com),
             zmp=np.array(self._zmp),
-            real_time_factor=simulated / wall if wall > 0 else float("nan"),
+            real_time_factor=(sim.time - t0) / (now - wall0) if now > wall0 else float("nan"),
+            wall=now,
         )

@@ -45,7 +45,7 @@ from locoman.geometry import other_side, rot2, stance_midpoint, yaw_rotation
 from locoman.planning import Footstep
 from locoman.robots import SIDES, StepLimits
 from locoman.scenarios.loop import AfterGrasp, Reference
-from locoman.scenarios.result import Replan
+from locoman.scenarios.result import Replan, ReplanEvent
 from locoman.scenarios.verdict import Verdict
 from locoman.tasks import Obstacle
 from locoman.tasks.limits import within_step_limits
@@ -88,7 +88,7 @@ class PullPhase:
         max_segments: at most this many segments.
 
     Its verdict: "" unless it fell or a footprint would land on the leaf (the scenario judges
-    the final angle); each segment is recorded as a `Replan` in the loop's ``replans``.
+    the final angle); each segment is recorded as a `Replan` (`ControlLoop.record`).
     """
 
     def __init__(
@@ -209,17 +209,16 @@ class PullPhase:
             feet_now = self._feet()
             goal = handle(aim)[:2] + offset
             steps, hit = self._steps_off_leaf(feet_now, goal, start, aim)
-            loop.replans.append(
-                Replan(
-                    t0,
-                    0.0,
-                    "door turned",
-                    accepted=not hit,
-                    steps=len(steps),
-                    applied_at=None if hit else t0,
-                    detail="a footprint overlaps the leaf" if hit else "",
-                )
+            record = Replan(
+                t0,
+                0.0,
+                "door turned",
+                accepted=not hit,
+                steps=len(steps),
+                applied_at=None if hit else t0,
+                detail="a footprint overlaps the leaf" if hit else "",
             )
+            loop.record(ReplanEvent(record))
             if hit:
                 return Verdict(
                     f"the steps to pull the door from {math.degrees(start):.1f} to "
