@@ -66,9 +66,12 @@ def test_joint_speeds_settle_while_a_target_out_of_reach_is_held(robot):
     assert np.abs(v).max() < 0.5, f"joints still move at {np.abs(v).max():.2f} rad/s"
 
 
-def test_the_damping_asked_for_later_settles_the_hold_too(robot):
-    speeds = hold_out_of_reach(robot, "cascade", ticks=1740, damping=DAMPING, switched=True)
-    assert np.abs(speeds[-100:]).max() < 0.5
+def test_the_damping_asked_for_later_holds_as_the_damping_given_at_the_start(robot):
+    given = hold_out_of_reach(robot, "cascade", ticks=600, damping=DAMPING)
+    later = hold_out_of_reach(robot, "cascade", ticks=600, damping=DAMPING, switched=True)
+    undamped = hold_out_of_reach(robot, "cascade", ticks=600, damping=0.0)
+    assert np.allclose(later, given, atol=1e-9)
+    assert not np.allclose(undamped, given, atol=1e-3)  # the switch did something
 
 
 def test_a_negative_damping_is_refused(robot):
