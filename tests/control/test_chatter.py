@@ -13,29 +13,19 @@ import pytest
 from locoman.control.controller import WholeBodyController
 from locoman.control.hqp_law import DAMPING
 from locoman.control.standing import standing_configuration
-from locoman.errors import InvalidInput
 from locoman.walking import PatternGenerator, walk_footsteps
 
 
-def hold_out_of_reach(
-    robot, backend: str, ticks: int, damping: float, *, switched: bool = False
-) -> np.ndarray:
+def hold_out_of_reach(robot, backend: str, ticks: int, damping: float) -> np.ndarray:
     """Joint speeds (ticks, nv - 6) of the kinematic loop after a 2-step walk, the palm target
-    1.5 m beyond the last step and 0.6 m high; ``switched``: the damping asked for after the
-    controller was made (`damp_out_of_reach`, as the door's pull does)."""
+    1.5 m beyond the last step and 0.6 m high."""
     zc = robot.description.walking.com_height
     left, right = robot.half_sitting_feet()
     q = standing_configuration(robot, robot.half_sitting(), com=np.array([0.0, 0.0, zc]))
     generator = PatternGenerator(left, right, zc=zc, steps=walk_footsteps(left, right, 2, dx=0.2))
     controller = WholeBodyController(
-        robot,
-        law="hqp",
-        backend=backend,
-        posture_threshold=1e3,
-        reachable_damping=0.0 if switched else damping,
+        robot, law="hqp", backend=backend, posture_threshold=1e3, reachable_damping=damping
     )
-    if switched:
-        controller.damp_out_of_reach(damping)
     controller.set_posture(q)
     far = np.array([0.4 + 1.5, -0.2, 0.6])
     speeds = []
@@ -64,17 +54,3 @@ def test_joint_speeds_settle_while_a_target_out_of_reach_is_held(robot):
     speeds = hold_out_of_reach(robot, "cascade", ticks=1740, damping=DAMPING)
     v = speeds[-100:]  # the last 0.5 s, standing
     assert np.abs(v).max() < 0.5, f"joints still move at {np.abs(v).max():.2f} rad/s"
-
-
-def test_the_damping_asked_for_later_holds_as_the_damping_given_at_the_start(robot):
-    given = hold_out_of_reach(robot, "cascade", ticks=600, damping=DAMPING)
-    later = hold_out_of_reach(robot, "cascade", ticks=600, damping=DAMPING, switched=True)
-    undamped = hold_out_of_reach(robot, "cascade", ticks=600, damping=0.0)
-    assert np.allclose(later, given, atol=1e-9)
-    assert not np.allclose(undamped, given, atol=1e-3)  # the switch did something
-
-
-def test_a_negative_damping_is_refused(robot):
-    controller = WholeBodyController(robot, law="hqp")
-    with pytest.raises(InvalidInput, match="damping"):
-        controller.damp_out_of_reach(-0.1)

@@ -237,18 +237,6 @@ class WholeBodyController:
         if not on:
             ramp.finish()
 
-    def damp_out_of_reach(self, damping: float) -> None:
-        """Ask the levels below the balance ones only the rate one damped least-squares step
-        delivers inside the bounds (`HqpLaw` ``damping``, e.g. `hqp_law.DAMPING`; 0: off), so
-        that a held target leaving the reach settles instead of chattering at period 2
-        (docs/control.md). The projected law has no bounds: no effect on it."""
-        from locoman.control.hqp_law import HqpLaw
-
-        if not (math.isfinite(damping) and damping >= 0):
-            raise InvalidInput(f"damping must be a non-negative number, got {damping}")
-        if isinstance(self.law, HqpLaw):
-            self.law.damping = float(damping)
-
     def set_posture(self, q_ref: np.ndarray) -> None:
         """Reference configuration (nq,) of the upper body (the planner's final posture).
 

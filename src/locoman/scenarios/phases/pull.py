@@ -20,11 +20,7 @@ the handle's arc about the hinge until the leaf is open.
    footprint on the leaf, or after ``max_segments``.
 
 The phase runs on the run's `ControlLoop` (its stabilizer restarted: the reach released it),
-one period per `PullPhase.tick`. The stand-up takes the arm to a joint limit (R_SHOULDER_R)
-in every door run, and a step can take the handle out of its reach: the controller's levels
-below balance are asked only the rates they can reach (`damp_out_of_reach`, docs/control.md),
-else the hand and gaze level chatters at period 2 and the ZMP with it (a fall at 15.5 s,
-``--placement 1140075503 --seed 1465077570 --drift 0.03``). The hand target is the handle's
+one period per `PullPhase.tick`. The hand target is the handle's
 arc point at the planned angle: in MuJoCo the grasp weld pulls the leaf, in the kinematic
 simulator the leaf follows the palm (`KinematicDoor`).
 """
@@ -39,7 +35,6 @@ from typing import cast
 import numpy as np
 
 from locoman.control.controller import walking_waist
-from locoman.control.hqp_law import DAMPING
 from locoman.control.reach_transfer import ReachTransfer
 from locoman.geometry import other_side, rot2, stance_midpoint, yaw_rotation
 from locoman.planning import Footstep
@@ -174,7 +169,6 @@ class PullPhase:
         loop, settings, handle = self.loop, self.loop.settings, self.handle
         dt = loop.dt
         loop.restart_stabilizer()  # the reach released it; the pull walks again
-        loop.controller.damp_out_of_reach(DAMPING)  # the handle may leave the arm's reach
         # 1. stand up, holding the handle where it is
         end = held.sample
         middle = np.mean([f.position for f in (end.left, end.right)], axis=0)
