@@ -215,12 +215,31 @@ def test_unreachable_plan_exits_1_and_writes_its_json(tmp_path, capsys):
     assert json.loads(path.read_text())["status"] == "unreachable"
 
 
-def test_the_balls_footprint_is_named_as_the_ball(capsys):
+def test_a_ball_nearer_than_its_range_is_refused_naming_target(capsys):
     code, _, err = _invoke(
         ["run", "ball", "--sim", "kinematic", "--target", "0.05", "0", "0.1"], capsys
     )
-    assert code == 1 and err.count("\n") == 1
-    assert "overlaps the ball (--target)" in err and "obstacle 0" not in err
+    assert code == 2 and err.count("\n") == 1
+    assert "(--target X Y) must be in [1.0, 3.0] m, got 0.05" in err
+
+
+def test_the_balls_footprint_is_named_as_the_ball():
+    """A plan's refusal names the ball's disc as the ball (a ball under the start stance,
+    possible from Python with the distance range off)."""
+    from locoman.planning import FootstepPlanner
+    from locoman.robots import Robot
+    from locoman.scenarios import BallScenario
+
+    class Anywhere(BallScenario):
+        distance_range = None
+
+    scenario = Anywhere(center=(0.05, 0.0, 0.1))
+    center = [float(v) for v in scenario.center]
+    obstacles = scenario.footprint(center)
+    top = [center[0], center[1], center[2] + scenario.radius]
+    plan = FootstepPlanner(Robot()).plan(top, obstacles=obstacles)
+    assert not plan.reached
+    assert "overlaps the ball (--target)" in plan.reason and "obstacle 0" not in plan.reason
 
 
 def test_a_move_after_the_runs_end_is_refused_and_writes_nothing(tmp_path, capsys, monkeypatch):

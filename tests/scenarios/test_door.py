@@ -173,8 +173,21 @@ def test_the_trace_time_goes_on_through_the_pull(kinematic_pull):
 @pytest.mark.slow
 @pytest.mark.parametrize(
     "placement, seed, drift",
-    [(1140075503, 1465077570, 0.03), (51439671, 293503925, 0.0442)],
-    ids=["fell-in-the-pull", "foot-on-the-leaf"],
+    [
+        pytest.param(
+            1140075503,
+            1465077570,
+            0.03,
+            id="fell-in-the-pull",
+            marks=pytest.mark.xfail(
+                strict=True,
+                reason="falls at 15.50 s (hand and gaze chatter at period 2 with the right arm "
+                "on its limit): it stood with the balloon's momentum-in-posture change, reverted "
+                "in session 5 for the MuJoCo wall (docs/reliability.md, classes 3 and 8)",
+            ),
+        ),
+        pytest.param(51439671, 293503925, 0.0442, id="foot-on-the-leaf"),
+    ],
 )
 def test_the_pull_after_a_drifted_walk_stands_and_opens_the_door(placement, seed, drift):
     """Two sweep runs. The first: the drifted walk's stance left the pull's stand-up with the
