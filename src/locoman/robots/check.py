@@ -4,7 +4,8 @@ Problems looked for, at half-sitting: a sole frame not flat, or on a parent fram
 flat itself (an outside checker reads the sole through its parent); the CoM not inside the
 support polygon by `COM_MARGIN`; joints outside their limits; a camera whose optical axis
 (z) does not look forward; the two palms or the two cameras mirrored badly across the
-sagittal plane.
+sagittal plane. `locoman robot check` adds the walk's stances that leave a leg joint too
+little room (`locoman.robots.stances`).
 """
 
 from __future__ import annotations

@@ -88,12 +88,13 @@ def _cmd_check(args: argparse.Namespace) -> int:
     from locoman.outputs import OutputSet, plot_formats
     from locoman.robots.check import draw, problems
     from locoman.robots.robot import load_robot
+    from locoman.robots.stances import stance_problems
 
     if args.png is None:
         args.png = f"{Path(args.profile).with_suffix('').name}.png"
     paths = {"png": _checked(args, "png", plot_formats())}
     robot = load_robot(args.profile)
-    found = problems(robot)
+    found = problems(robot) + stance_problems(robot)
     d = robot.description
     print(
         f"robot {d.name}: {robot.nv - 6} joints ({len(d.locked_joints)} locked), "

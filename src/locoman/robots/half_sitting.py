@@ -86,7 +86,9 @@ def _bent_knees(robot: Robot, q: np.ndarray) -> np.ndarray:
     return robot.clip_to_limits(q)
 
 
-def _pose_rows(M: pin.SE3, target: pin.SE3, J: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def pose_rows(M: pin.SE3, target: pin.SE3, J: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``(J, e)``: the rows that move the frame at ``M`` to ``target`` (position, then the
+    rotation vector, world axes) [m, rad]."""
     error = np.concatenate(
         [target.translation - M.translation, pin.log3(target.rotation @ M.rotation.T)]
     )
@@ -120,7 +122,7 @@ def solve_half_sitting(robot: Robot) -> dict[str, float]:
         for s in SIDES:
             fid = robot.frame_id(robot.sole_frame(s))
             J = pin.getFrameJacobian(model, robot.data, fid, WORLD_ALIGNED)
-            levels.append(_pose_rows(robot.data.oMf[fid], targets[s], J))
+            levels.append(pose_rows(robot.data.oMf[fid], targets[s], J))
         soles_level = Level.equality(
             np.vstack([r[0] for r in levels]), np.concatenate([r[1] for r in levels]), name="soles"
         )
@@ -147,7 +149,7 @@ def solve_half_sitting(robot: Robot) -> dict[str, float]:
     residual = max(
         float(
             np.linalg.norm(
-                _pose_rows(
+                pose_rows(
                     robot.data.oMf[robot.frame_id(robot.sole_frame(s))], targets[s], np.zeros(1)
                 )[1]
             )
