@@ -18,6 +18,7 @@ IDENTIFIERS = re.compile(r"(jvrc|talos|unitree|hrp2)", re.IGNORECASE)  # g1 is a
 ALLOWED_NUMBERS = {
     # perception/synthetic.py draws grey scene colours (RGB fractions, not lengths)
     ("perception/synthetic.py", "0.78"),
+    ("perception/synthetic.py", "0.66"),
 }
 
 

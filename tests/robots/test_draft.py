@@ -1,15 +1,25 @@
 """`locoman robot init`: the limbs, soles, cameras and half-sitting drafted from a URDF alone,
 checked against the URDFs' own facts and against physics (soles flat, CoM over the feet)."""
 
+import dataclasses
+
 import numpy as np
 import pinocchio as pin
 import pytest
 
 from locoman.robots import BUILTIN, Robot, load_description, profile_to_toml, read_profile
 from locoman.robots.check import problems
-from locoman.robots.draft import BASELINE, CAMERA_PITCH
+from locoman.robots.description import StepLimits
+from locoman.robots.draft import BASELINE, CAMERA_PITCH, SWING_RATIO
 from locoman.robots.half_sitting import HIP_RATIO, leg_length
 from locoman.robots.tree import find_limbs
+
+HAND_EDITS = {  # beyond the extra; docs/robots.md says why
+    "g1": {
+        "step_limits": StepLimits(dx=(-0.159, 0.2), dy=(0.123, 0.28), dyaw=(-0.1, 0.45)),
+        "com_height": 0.66,
+    }
+}
 
 
 def _urdf_model(name: str) -> pin.Model:
@@ -143,12 +153,17 @@ def test_draft_round_trips_and_builtin_profiles_are_drafts(drafts, name, tmp_pat
     assert again.half_sitting == pytest.approx(
         dict(drafts[name].description.half_sitting), abs=1e-6
     )
-    if name != "jvrc1":  # talos and g1 are robot init's output plus the extra (hand edit)
+    if name != "jvrc1":  # talos and g1 are robot init's output plus the hand edits
         builtin = load_description(name)
         assert builtin.frames == again.frames
         assert builtin.half_sitting == pytest.approx(dict(again.half_sitting), abs=1e-6)
-        assert builtin.step_limits == again.step_limits and builtin.sole == again.sole
+        assert builtin.sole == again.sole
         assert builtin.urdf_extra == "robots" and again.urdf_extra is None
+        edits = HAND_EDITS.get(name, {})
+        limits, walking = edits.get("step_limits", again.step_limits), again.walking
+        if "com_height" in edits:
+            walking = dataclasses.replace(walking, com_height=edits["com_height"])
+        assert builtin.step_limits == limits and builtin.walking == walking
     d = drafts[name].description
     assert d.step_limits.dy[0] > d.sole.width
 
@@ -161,3 +176,15 @@ def test_the_stance_is_a_step_the_limits_allow(name):
     left, right = robot.half_sitting_feet()
     lo, hi = robot.description.step_limits.dy
     assert lo <= abs(left.y - right.y) <= hi
+
+
+@pytest.mark.parametrize("name", BUILTIN)
+def test_swing_height_in_proportion_to_the_leg(drafts, name):
+    """The swing height is `SWING_RATIO` of the leg length: JVRC-1's own 0.07 m comes back
+    from its URDF, and a shorter leg lifts its foot less (G1 lifting 0.07 m fell in its
+    second step, the knee and ankle bending faster)."""
+    robot = Robot(drafts[name].description)
+    swing = drafts[name].description.walking.swing_height
+    assert swing == pytest.approx(SWING_RATIO * leg_length(robot), abs=5e-4)
+    if name == "jvrc1":
+        assert swing == load_description("jvrc1").walking.swing_height == 0.07

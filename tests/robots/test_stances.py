@@ -37,17 +37,19 @@ def test_a_stance_out_of_reach_is_reported():
 
 
 @pytest.mark.slow
-def test_g1_profile_flags_the_ankle_its_first_step_braked():
-    """G1 at JVRC-1's walking ratio (0.9 of the half-sitting CoM height): the longest step
-    forward leaves its ankle pitch 0.04 rad from the limit; a higher walking CoM leaves the
-    knees straighter and the ankles more room."""
-    robot = Robot.load("g1")
+def test_g1_draft_is_flagged_where_its_first_step_braked_and_the_profile_is_not(drafts):
+    """G1 drafted at JVRC-1's walking ratio (0.9 of the half-sitting CoM height): the longest
+    step forward leaves its ankle pitch 0.04 rad from the limit, the joint whose damper broke
+    its first step; a higher walking CoM leaves the ankles more room; the built-in profile
+    (walking at 0.66 m, docs/robots.md) is not flagged."""
+    robot = Robot(drafts["g1"].description)
     lines = stance_problems(robot)
     assert any("longest step forward" in line and "ankle_pitch" in line for line in lines)
     step = (robot.description.step_limits.dx[1], -_stance(robot), 0.0)
     low = stance_margin(robot, step, 0.5, robot.description.walking.com_height)[0]
     high = stance_margin(robot, step, 0.5, robot.description.walking.com_height + 0.03)[0]
     assert low < MARGIN < high
+    assert stance_problems(Robot.load("g1")) == []
 
 
 @pytest.mark.slow

@@ -1,6 +1,8 @@
 """The ball run on the kinematic simulator for the other built-in robots (JVRC-1's is
-`test_ball_kinematic.py`). Talos and G1 do not walk it yet: strict expected failures with the
-measured reasons, so that the day they pass the marks must go."""
+`test_ball_kinematic.py`). G1 walks it (its fall in the first steps had three causes,
+docs/robots.md: the walking height and step limits its ankles allow, the swing height, the
+gaze on a robot without a neck); Talos does not yet: a strict expected failure with the
+measured reason, so that the day it passes the mark must go."""
 
 import pytest
 
@@ -8,19 +10,23 @@ from locoman.robots import Robot
 from locoman.scenarios import run_scenario
 
 NOT_YET = {
-    "talos": "at t = 5.36 s, in the double support after the fifth step (0.28 m, at its "
-    "limit): the multibody ZMP swings 5 to 10 cm from one tick to the next about the shifting "
-    "reference and leaves the soles by 1.1 cm",
-    "g1": "at t = 1.55 s, in the first swing: the CoM sways 0.10 m toward the stance sole "
-    "(0.12 m out), the pelvis 1.5 times that (the legs are 43 % of the mass) and both legs "
-    "slant to the 0.26 rad ankle roll limit; the joints brake and the ZMP jumps out",
+    "talos": "at t = 5.37 s, in the double support after the fifth step: the momentum level "
+    "asks the arms for the swing leg's momentum along directions where they deliver 0.012 "
+    "m^2/s per rad/s (JVRC-1 0.041), 7 rad/s beyond their 3.7 to 4.6 rad/s limits: the "
+    "arms flip between their speed limits every tick and the multibody ZMP with them; "
+    "passes with the momentum rows in the posture level (branch balloon, b3fb796)",
 }
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize(
     "name",
-    [pytest.param(n, marks=pytest.mark.xfail(reason=r, strict=True)) for n, r in NOT_YET.items()],
+    [
+        pytest.param(
+            n, marks=[pytest.mark.xfail(reason=NOT_YET[n], strict=True)] if n in NOT_YET else []
+        )
+        for n in ("talos", "g1")
+    ],
 )
 def test_ball_kinematic_run(name):
     result = run_scenario("ball", sim="kinematic", robot=Robot.load(name))

@@ -93,11 +93,14 @@ class WalkingParams:
             longest steps.
         single_support: time on one foot in a step [s].
         double_support: time on both feet between two steps [s].
+        swing_height: highest point of a swinging sole above the ground [m] (JVRC-1's 0.07;
+            `robot init` drafts it in proportion to the leg length).
     """
 
     com_height: float
     single_support: float = 0.7
     double_support: float = 0.1
+    swing_height: float = 0.07
 
 
 @dataclass(frozen=True)

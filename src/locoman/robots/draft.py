@@ -18,6 +18,8 @@ The limbs come from the kinematic tree (`find_limbs`). At the neutral configurat
   s cos 0.45), s + 0.15 L] (the largest turn from the stance stays allowed), dyaw in
   [-0.10, 0.45] rad (JVRC-1's limits for its L = 0.85 m, s = 0.19 m);
 - **walking**: CoM height `WALK_RATIO` of the half-sitting one (knees bent on long steps);
+  the swing height `SWING_RATIO` of the leg length (a short leg lifting JVRC-1's 0.07 m
+  bends its knee and ankle faster: G1 fell so in its second step);
 - **servos**: stiff position servos scaled by the robot's mass over `REFERENCE_MASS`.
 """
 
@@ -52,6 +54,7 @@ BASELINE = 0.06  # [m], between virtual cameras
 HEAD_BAND = 0.15  # of the leg length: the top of the head in which virtual eyes sit
 CAMERA_PITCH = math.radians(30.0)  # virtual cameras look this far down
 WALK_RATIO = 0.9  # walking CoM height over the half-sitting one
+SWING_RATIO = 0.082  # swing height over the leg length (JVRC-1: 0.07 m for 0.85 m)
 REFERENCE_MASS = 60.0  # [kg], the mass the base servo gains are for
 
 
@@ -308,12 +311,16 @@ def draft_profile(urdf: str | Path, *, name: str | None = None) -> Draft:
         robot.description,
         **source,  # type: ignore[arg-type]
         step_limits=limits,
-        walking=WalkingParams(com_height=round(WALK_RATIO * com_height, 3)),
+        walking=WalkingParams(
+            com_height=round(WALK_RATIO * com_height, 3),
+            swing_height=round(SWING_RATIO * length, 3),
+        ),
         servos=servos,
     )
     draft.found.append(
         f"step limits from the leg length: dx {list(limits.dx)}, dy {list(limits.dy)} m; "
-        f"walking CoM height {draft.description.walking.com_height} m; servos for "
+        f"walking CoM height {draft.description.walking.com_height} m, swing height "
+        f"{draft.description.walking.swing_height} m; servos for "
         f"{robot.mass:.1f} kg"
     )
     draft.check.append("camera.hfov (1.0 rad unless set) and the servo gains for the real drives")

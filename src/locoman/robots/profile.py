@@ -189,6 +189,7 @@ def profile_from_dict(
         com_height=walking_table.number("com_height", positive=True),
         single_support=walking_table.number("single_support", 0.7, positive=True),
         double_support=walking_table.number("double_support", 0.1, positive=True),
+        swing_height=walking_table.number("swing_height", 0.07, positive=True),
     )
     walking_table.done()
     camera = top.table("camera", required=True)

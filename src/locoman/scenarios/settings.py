@@ -153,7 +153,9 @@ class RunSettings:
             walk_height=walking.com_height if c.walk_height is None else c.walk_height,
             timing=c.timing
             or StepTiming(
-                single_support=walking.single_support, double_support=walking.double_support
+                single_support=walking.single_support,
+                double_support=walking.double_support,
+                swing_height=walking.swing_height,
             ),
         )
         return replace(self, control=control)
