@@ -16,7 +16,7 @@ from locoman.robots.tree import find_limbs
 
 HAND_EDITS = {  # beyond the extra; docs/robots.md says why
     "g1": {
-        "step_limits": StepLimits(dx=(-0.159, 0.15), dy=(0.123, 0.26), dyaw=(-0.1, 0.45)),
+        "step_limits": StepLimits(dx=(-0.159, 0.18), dy=(0.123, 0.28), dyaw=(-0.1, 0.45)),
         "com_height": 0.66,
     }
 }
