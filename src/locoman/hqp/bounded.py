@@ -13,21 +13,15 @@ among ties (what `solve_cascade` returns).
   ``t(W)`` the certificate below either proves the point optimal or names a bound of W whose
   release improves a level without touching the levels above it. W starts from the previous
   tick's working set, which rarely changes: most ticks are one target and one certificate.
-* **Certificate** (KKT, level by level). x is the lexicographic optimum when, for every
-  level i, it minimizes ``f_i = 1/2 ||A_i x - b_i||^2`` under the bounds and ``A_j x = A_j x``
-  (j < i): with N an orthonormal basis of ``null(A_{<i})`` and ``g = A_i' (A_i x - b_i)``,
-  ``N' g + N_W' nu = 0`` (``N_W``: the rows of N of the bounds in W) with ``nu >= 0`` at an
-  upper side, ``<= 0`` at a lower one (free when ``lb == ub``). A level met exactly
-  (``g = 0``) passes at once; the minimum norm is checked as a last level (``g = x``, N the
-  null space of every level). The check is independent of how x was found: any multipliers
-  that pass prove optimality.
+* **Certificate** (`locoman.hqp.certificate`): the KKT conditions of every level at the
+  target, from the null spaces of the levels above (computed once per solve, shared by every
+  round). Passing proves lexicographic optimality whatever produced x.
 
 When a step or a certificate meets degeneracy (dependent bounds in the null space, cycling),
 `solve_bounded` hands the problem to the general cascade, warm started at the current point.
 
-Tolerances: a bound is met within ``FEAS_TOL * (1 + |side|)``; stationarity within
-``STATIONARITY_TOL * (1 + |g|)``; a multiplier has the wrong sign beyond
-``DUAL_TOL * max(1, |nu|, |g|)``; a level is met exactly when ``|g| <= EXACT_TOL``.
+A bound is met within ``FEAS_TOL * (1 + |side|)``; the certificate's tolerances are in
+`locoman.hqp.certificate`.
 """
 
 from __future__ import annotations
@@ -40,127 +34,17 @@ from itertools import accumulate
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.optimize import nnls
 
 from locoman.errors import HqpError
 from locoman.hqp.cascade import solve_cascade
-from locoman.hqp.cascade_algebra import (
-    DUAL_TOL,
-    IntArray,
-    _dormqr,
-    _exact_step,
-    _margin,
-    _RowSpace,
-    _tall_solve,
-)
+from locoman.hqp.cascade_algebra import _dormqr, _exact_step, _margin, _RowSpace, _tall_solve
+from locoman.hqp.certificate import NullSpaces, WorkingSet, certify
 from locoman.hqp.daqp_native import solve_daqp_equalities
 from locoman.hqp.level import FloatArray, equality_levels
 from locoman.hqp.solution import HqpSolution, LevelInfo, Status
 from locoman.hqp.validate import validate_problem
 
-STATIONARITY_TOL = 1e-7
-EXACT_TOL = 1e-12
 MAX_ROUNDS = 60
-
-
-@dataclass(frozen=True)
-class WorkingSet:
-    """Bounds held at a side: ``index`` (w,) of the variables, ``upper`` (w,) True at the upper
-    bound (the warm start of the next solve)."""
-
-    index: IntArray
-    upper: NDArray[np.bool_]
-
-    @classmethod
-    def empty(cls) -> WorkingSet:
-        """No bound held."""
-        return cls(np.zeros(0, dtype=np.intp), np.zeros(0, dtype=bool))
-
-
-@dataclass(frozen=True)
-class Verdict:
-    """Result of `certify`: ``optimal``; else ``level`` (index, ``len(sizes)`` for the minimum
-    norm) that fails and ``release``, the positions in the working set of the bounds that a
-    direction improving that level leaves (None or empty: none found)."""
-
-    optimal: bool
-    level: int = -1
-    release: IntArray | None = None
-
-
-def certify(
-    A: FloatArray,
-    b: FloatArray,
-    ends: list[int],
-    x: FloatArray,
-    work: WorkingSet,
-    pinned: NDArray[np.bool_],
-    bases: dict[int, FloatArray] | None = None,
-) -> Verdict:
-    """Check the KKT conditions of every level at x (see the module docstring).
-
-    Args:
-        A, b: (m, n), (m,) the stacked levels; level i is rows ``ends[i-1]:ends[i]``.
-        x: (n,) the point, within the bounds, with the working set's entries on their sides.
-        work: the bounds active at x.
-        pinned: (w,) True for a bound of W with ``lb == ub`` (its multiplier is free).
-        bases: known bases of ``null(A_{<i})`` by level (`target`'s with nothing held).
-    """
-    N: FloatArray | None = None  # null(A_{<i}): from the first level that needs it on
-    start = 0
-    for i, end in enumerate([*ends, -1]):
-        if N is not None and N.shape[1] == 0:
-            break  # nothing moves without changing a level above: the rest is optimal
-        if end < 0:  # the minimum norm, below every level
-            g = x
-        else:
-            rows = A[start:end]
-            g = rows.T @ (rows @ x - b[start:end])
-        if bases is not None and i in bases:
-            N = bases[i]
-        scale = float(np.abs(g).max()) if g.size else 0.0
-        if scale > EXACT_TOL:
-            if N is None:  # one QR of the levels above
-                N = _null_space(A[:start])
-            release = _stationary(N, g, scale, work, pinned) if N.shape[1] else None
-            if release is not None:
-                return Verdict(False, i, release)
-        if end >= 0 and N is not None and not (bases is not None and i + 1 in bases):
-            space = _RowSpace(rows @ N)
-            N = space.rotate(N)[:, space.rank :]
-        start = max(end, start)
-    return Verdict(True)
-
-
-def _null_space(A: FloatArray) -> FloatArray:
-    """(n, d) orthonormal basis of the null space of A (m, n), Fortran order."""
-    n = A.shape[1]
-    if A.shape[0] == 0:
-        return np.eye(n, order="F")
-    space = _RowSpace(A)
-    return space.rotate(np.eye(n, order="F"))[:, space.rank :]
-
-
-def _stationary(
-    N: FloatArray, g: FloatArray, scale: float, work: WorkingSet, pinned: NDArray[np.bool_]
-) -> IntArray | None:
-    """None when ``N' g + N_W' nu = 0`` has a solution with the signs of the working set
-    (nonnegative least squares); else the positions in the working set of the bounds that
-    the improving direction ``-N residual`` leaves (it keeps the levels above: it is in N)."""
-    ng = N.T @ g
-    W = work.index
-    if W.size == 0:
-        return None if float(np.abs(ng).max()) <= STATIONARITY_TOL * (1.0 + scale) else W
-    # nu = sign * mu, mu >= 0 (free for a pinned bound: both signs as two columns)
-    C = N[W].T * np.where(work.upper, 1.0, -1.0)  # (d, w)
-    C = np.hstack([C, -C[:, pinned]]) if pinned.any() else C
-    mu, _ = nnls(C, -ng)
-    residual = ng + C @ mu
-    if float(np.abs(residual).max()) <= STATIONARITY_TOL * (1.0 + scale):
-        return None
-    # the direction moves off the bounds of W where (C' residual) > 0, only there
-    leave = (C.T @ residual)[: W.size]
-    return np.flatnonzero(leave > DUAL_TOL * (1.0 + scale) * max(1.0, float(np.abs(leave).max())))
 
 
 def target(
@@ -260,9 +144,12 @@ def active_set(
     x = np.zeros(n) if x0 is None else np.array(x0, dtype=float)
     np.clip(x, lb, ub, out=x)
     x[held] = np.where(upper[held], ub[held], lb[held])
+    spaces = NullSpaces(A, ends)  # shared by every certificate of this solve
     for rounds in range(1, MAX_ROUNDS + 1):
         bases: dict[int, FloatArray] | None = None if held.any() else {}
         t = target(A, b, ends, x, held, bases)
+        if bases is not None:
+            spaces.seed(bases)
         d = t - x
         with np.errstate(divide="ignore", invalid="ignore"):
             ratio = np.where(d > 0.0, (ub - x) / d, np.where(d < 0.0, (lb - x) / d, np.inf))
@@ -270,7 +157,7 @@ def active_set(
         block = int(np.argmin(ratio))
         alpha = float(ratio[block])
         if alpha < 1.0 and rounds == 1:
-            guess = _first_guess(A, b, ends, lb, ub, alternatives)
+            guess = _first_guess(A, b, ends, lb, ub, alternatives, spaces)
             if guess is not None:
                 return guess
         if alpha < 1.0:  # a bound on the way joins the working set
@@ -280,11 +167,12 @@ def active_set(
             continue
         x = np.clip(t, lb, ub)
         current = _working(held, upper)
-        verdict = certify(A, b, ends, x, current, lb[current.index] == ub[current.index], bases)
+        pinned = lb[current.index] == ub[current.index]
+        verdict = certify(A, b, ends, x, current, pinned, spaces)
         if verdict.optimal:
             return BoundedResult(x, current, rounds, True)
         if rounds == 1:
-            guess = _first_guess(A, b, ends, lb, ub, alternatives)
+            guess = _first_guess(A, b, ends, lb, ub, alternatives, spaces)
             if guess is not None:
                 return guess
         if verdict.release is None or verdict.release.size == 0:
@@ -306,18 +194,25 @@ def _first_guess(
     lb: FloatArray,
     ub: FloatArray,
     alternatives: Sequence[Callable[[], WorkingSet | None]],
+    spaces: NullSpaces,
 ) -> BoundedResult | None:
     """The first of the proposed working sets whose target is proven optimal, else None."""
     for tries, propose in enumerate(alternatives, start=2):
         work = propose()
-        guess = None if work is None else _guess(A, b, ends, lb, ub, work)
+        guess = None if work is None else _guess(A, b, ends, lb, ub, work, spaces)
         if guess is not None:
             return BoundedResult(guess[0], guess[1], tries, True)
     return None
 
 
 def _guess(
-    A: FloatArray, b: FloatArray, ends: list[int], lb: FloatArray, ub: FloatArray, work: WorkingSet
+    A: FloatArray,
+    b: FloatArray,
+    ends: list[int],
+    lb: FloatArray,
+    ub: FloatArray,
+    work: WorkingSet,
+    spaces: NullSpaces,
 ) -> tuple[FloatArray, WorkingSet] | None:
     """The target of ``work`` when it is within the bounds and `certify` proves it optimal;
     else None."""
@@ -327,15 +222,15 @@ def _guess(
     held[work.index] = True
     x = np.zeros(n)
     x[work.index] = np.where(work.upper, ub[work.index], lb[work.index])
-    t = target(A, b, ends, x, held)
+    bases: dict[int, FloatArray] | None = None if held.any() else {}
+    t = target(A, b, ends, x, held, bases)
+    if bases is not None:
+        spaces.seed(bases)
     if (t > ub + _margin(ub)).any() or (t < lb - _margin(lb)).any():
         return None
     t = np.clip(t, lb, ub)
-    return (
-        (t, work)
-        if certify(A, b, ends, t, work, lb[work.index] == ub[work.index]).optimal
-        else None
-    )
+    pinned = lb[work.index] == ub[work.index]
+    return (t, work) if certify(A, b, ends, t, work, pinned, spaces).optimal else None
 
 
 def _finite(work: WorkingSet, lb: FloatArray, ub: FloatArray) -> WorkingSet:
