@@ -2,6 +2,7 @@
 active set on the bounds with a KKT certificate, against the independent reference."""
 
 from itertools import accumulate
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -143,3 +144,28 @@ def test_when_the_cascade_fails_the_checked_daqp_answer_is_returned(monkeypatch)
         sol, work = _solve(A, b, sizes, lb, ub)
         assert sol.backend == "daqp" and sol.status in ("optimal", "uncertified")
         assert np.isfinite(np.where(work.upper, ub[work.index], lb[work.index])).all()
+
+
+def test_a_stale_warm_start_still_gives_the_exact_optimum():
+    """A tick of the conflicting control benchmark (JVRC-1, the palm target out of reach)
+    warm started from the working sets of the two ticks before, DAQP's proposal last: the
+    active set's rounds release bounds whose multipliers shrink to 1e-7 (a relative
+    stationarity tolerance of 1e-7 accepted that point: the hand level 6e-6 above its optimum,
+    the posture 9 % below). Every start must give the optimum of the cold solve and of the
+    general cascade."""
+    data = np.load(Path(__file__).parent / "data" / "stale_warm_start.npz")
+    A, b, lb, ub = data["A"], data["b"], data["lb"], data["ub"]
+    sizes = data["sizes"].tolist()
+    warm = (
+        WorkingSet(data["warm_index"], data["warm_upper"]),
+        WorkingSet(data["warm2_index"], data["warm2_upper"]),
+    )
+    cold, _ = _solve(A, b, sizes, lb, ub)
+    stale, _ = _solve(A, b, sizes, lb, ub, warm=warm, x0=data["x0"])
+    names = [f"level {i}" for i in range(len(sizes))]
+    cascade = solve_equalities(A, b, sizes, names, lb, ub, backend="cascade")
+    for sol in (cold, stale):
+        assert sol.status == "optimal"
+        for v, v_ref in zip(sol.level_violations, cascade.level_violations, strict=True):
+            assert abs(v - v_ref) <= 1e-7 * max(1.0, v_ref), (sol.level_violations, v_ref)
+    np.testing.assert_allclose(stale.x, cold.x, atol=1e-9)

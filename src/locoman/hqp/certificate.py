@@ -24,7 +24,7 @@ from scipy.optimize import nnls
 from locoman.hqp.cascade_algebra import DUAL_TOL, IntArray, _RowSpace
 from locoman.hqp.level import FloatArray
 
-STATIONARITY_TOL = 1e-7
+STATIONARITY_TOL = 1e-9
 EXACT_TOL = 1e-12
 
 
