@@ -59,52 +59,61 @@ def target(
     variables (n,) kept at their values in x (n,) and the others free, no bound. ``bases``
     receives the null-space bases of the free variables met on the way: key i, the basis of
     ``null(A_{<i})`` (``len(ends)``: of every level); nothing held, these are `certify`'s."""
-    free = ~held
-    AF = A[:, free]
-    rhs = b - A[:, held] @ x[held]
+    free: NDArray[np.bool_] | None = None  # None: every variable
+    AF, rhs = A, b
+    if held.any():
+        free = ~held
+        AF, rhs = A[:, free], b - A[:, held] @ x[held]
     nf = AF.shape[1]
     xf = np.zeros(nf)
-    Z = np.eye(nf, order="F")
+    Z: FloatArray | None = None  # None: the identity (nothing fixed yet)
     bounds = list(zip([0, *ends[:-1]], ends, strict=True))
-    i = 0
-    while i < len(bounds) and Z.shape[1] > 0:
-        if bases is not None:
+    i, k = 0, nf
+    while i < len(bounds) and k > 0:
+        if bases is not None and Z is not None:
             bases[i] = Z
-        k = Z.shape[1]
         j, rows = i, 0  # the run of levels from i whose rows fit in the freedom left
         while j < len(bounds) and rows + bounds[j][1] - bounds[j][0] <= k:
             rows += bounds[j][1] - bounds[j][0]
             j += 1
         if j > i:  # met exactly at once when the run's rows are independent
             start, end = bounds[i][0], bounds[j - 1][1]
-            M = AF[start:end] @ Z
-            exact = _exact_step(M, rhs[start:end] - AF[start:end] @ xf)
+            run = AF[start:end]
+            exact = _exact_step(run if Z is None else run @ Z, rhs[start:end] - run @ xf)
             if exact is not None:
                 dz, qr, tau = exact
-                xf = xf + Z @ dz
-                Z = _dormqr("R", "N", qr, tau, Z, 64 * nf + 64)[0][:, rows:]
-                i = j
+                if Z is None:  # the null space: Q's last k - rows columns
+                    xf = dz
+                    rest = np.eye(k, k - rows, -rows, order="F")
+                    Z = _dormqr("L", "N", qr, tau, rest, 64 * nf + 64)[0]
+                else:
+                    xf = xf + Z @ dz
+                    Z = _dormqr("R", "N", qr, tau, Z, 64 * nf + 64)[0][:, rows:]
+                i, k = j, k - rows
                 continue
         start, end = bounds[i]
         i += 1
-        M = AF[start:end] @ Z
-        r = rhs[start:end] - AF[start:end] @ xf
+        level = AF[start:end]
+        M = level if Z is None else level @ Z
+        r = rhs[start:end] - level @ xf
         if M.shape[0] >= k:
             tall = _tall_solve(M, r)
             if tall is not None:  # full column rank: no freedom left
-                xf = xf + Z @ tall
-                Z = Z[:, :0]
+                xf = xf + (tall if Z is None else Z @ tall)
+                Z, k = np.zeros((nf, 0), order="F"), 0
                 break
         space = _RowSpace(M)
         if space.rank == 0:
             continue
-        ZQ = space.rotate(Z)
+        ZQ = space.rotate(np.eye(nf, order="F") if Z is None else Z)
         xf = xf + ZQ[:, : space.rank] @ space.coefficients(r)
-        Z = ZQ[:, space.rank :]
+        Z, k = ZQ[:, space.rank :], k - space.rank
     if bases is not None:
-        bases[len(bounds) if i == len(bounds) else i] = Z
-    if Z.shape[1]:
-        xf = xf - Z @ (Z.T @ xf)
+        bases[len(bounds) if i == len(bounds) else i] = np.eye(nf, order="F") if Z is None else Z
+    if k:
+        xf = np.zeros(nf) if Z is None else xf - Z @ (Z.T @ xf)
+    if free is None:
+        return xf
     out = x.copy()
     out[free] = xf
     return out

@@ -103,15 +103,16 @@ def certify(
         spaces: the null spaces of A's levels, shared by the certificates of one solve.
     """
     spaces = NullSpaces(A, ends) if spaces is None else spaces
-    start = 0
-    for i, end in enumerate([*ends, -1]):
-        if end < 0:  # the minimum norm, below every level
-            g = x
-        else:
-            rows = A[start:end]
-            g = rows.T @ (rows @ x - b[start:end])
-            start = end
-        scale = float(np.abs(g).max()) if g.size else 0.0
+    starts = [0, *ends[:-1]]
+    filled = [i for i, (s, e) in enumerate(zip(starts, ends, strict=True)) if e > s]
+    gradients = np.zeros((len(ends), A.shape[1]))  # every level's g, at once
+    if filled:
+        rows = [starts[i] for i in filled]
+        gradients[filled] = np.add.reduceat(A * (A @ x - b)[:, None], rows, axis=0)
+    scales = np.abs(gradients).max(axis=1, initial=0.0).tolist()
+    for i in [*(i for i, scale in enumerate(scales) if scale > EXACT_TOL), len(ends)]:
+        g = x if i == len(ends) else gradients[i]  # the minimum norm, below every level
+        scale = float(np.abs(g).max(initial=0.0)) if i == len(ends) else scales[i]
         if scale <= EXACT_TOL:
             continue
         N = spaces.at(i)
