@@ -169,3 +169,27 @@ def test_a_stale_warm_start_still_gives_the_exact_optimum():
         for v, v_ref in zip(sol.level_violations, cascade.level_violations, strict=True):
             assert abs(v - v_ref) <= 1e-7 * max(1.0, v_ref), (sol.level_violations, v_ref)
     np.testing.assert_allclose(stale.x, cold.x, atol=1e-9)
+
+
+@pytest.mark.parametrize("seed", range(30))
+def test_wrong_warm_starts_give_the_optimum_of_the_cold_solve_and_of_the_cascade(seed):
+    """Random working sets (bounds of 40 % of the variables at a random side), the optimum's
+    with every side flipped, a random x0, DAQP's proposal first or last: x is the cold
+    solve's to 1e-9, whose level values are the general cascade's to 1e-9."""
+    A, b, sizes, lb, ub = _draw(seed, pin=seed % 2 == 1)
+    cold, work = _solve(A, b, sizes, lb, ub)
+    names = [f"level {i}" for i in range(len(sizes))]
+    cascade = solve_equalities(A, b, sizes, names, lb, ub, backend="cascade")
+    for v, v_ref in zip(cold.level_violations, cascade.level_violations, strict=True):
+        assert abs(v - v_ref) <= 1e-9 * max(1.0, v_ref)
+    rng = np.random.default_rng(seed)
+    flipped = WorkingSet(work.index, ~work.upper)
+    for trial in range(4):
+        index = np.flatnonzero(np.isfinite(lb) & (rng.random(A.shape[1]) < 0.4))
+        wrong = WorkingSet(index, rng.random(index.size) < 0.5)
+        x0 = rng.uniform(lb.clip(-1), ub.clip(max=1))
+        sol, _ = _solve(
+            A, b, sizes, lb, ub, warm=(wrong, flipped), x0=x0, daqp_first=trial % 2 == 0
+        )
+        assert sol.status == "optimal"
+        np.testing.assert_allclose(sol.x, cold.x, rtol=0, atol=1e-9)

@@ -160,11 +160,13 @@ def active_set(
         if bases is not None:
             spaces.seed(bases)
         d = t - x
-        with np.errstate(divide="ignore", invalid="ignore"):
-            ratio = np.where(d > 0.0, (ub - x) / d, np.where(d < 0.0, (lb - x) / d, np.inf))
-        ratio[held | (np.abs(d) <= 1e-15 * (1.0 + np.abs(x)))] = np.inf
-        block = int(np.argmin(ratio))
-        alpha = float(ratio[block])
+        block, alpha = -1, np.inf  # t within the bounds: nothing blocks the step
+        if ((t > ub) | (t < lb)).any():
+            with np.errstate(divide="ignore", invalid="ignore"):
+                ratio = np.where(d > 0.0, (ub - x) / d, np.where(d < 0.0, (lb - x) / d, np.inf))
+            ratio[held | (np.abs(d) <= 1e-15 * (1.0 + np.abs(x)))] = np.inf
+            block = int(np.argmin(ratio))
+            alpha = float(ratio[block])
         if alpha < 1.0 and rounds == 1:
             guess = _first_guess(A, b, ends, lb, ub, alternatives, spaces)
             if guess is not None:

@@ -103,12 +103,10 @@ def certify(
         spaces: the null spaces of A's levels, shared by the certificates of one solve.
     """
     spaces = NullSpaces(A, ends) if spaces is None else spaces
-    starts = [0, *ends[:-1]]
-    filled = [i for i, (s, e) in enumerate(zip(starts, ends, strict=True)) if e > s]
-    gradients = np.zeros((len(ends), A.shape[1]))  # every level's g, at once
-    if filled:
-        rows = [starts[i] for i in filled]
-        gradients[filled] = np.add.reduceat(A * (A @ x - b)[:, None], rows, axis=0)
+    sizes = np.diff([0, *ends])
+    spread = np.zeros((len(ends), A.shape[0]))  # row i: the residuals of level i's rows
+    spread[np.repeat(np.arange(len(ends)), sizes), np.arange(A.shape[0])] = A @ x - b
+    gradients = spread @ A  # every level's g at once
     scales = np.abs(gradients).max(axis=1, initial=0.0).tolist()
     for i in [*(i for i, scale in enumerate(scales) if scale > EXACT_TOL), len(ends)]:
         g = x if i == len(ends) else gradients[i]  # the minimum norm, below every level
