@@ -265,8 +265,9 @@ def solve_bounded(
     """The lexicographic optimum of consecutive equality levels of ``A x = b`` (level i the
     next ``sizes[i]`` rows, named ``names[i]``) under ``lb <= x <= ub``, by `active_set` from
     the working sets ``warm`` (the last ticks', latest first) and the bounds active at DAQP's
-    hierarchical answer, tried in turn as starts (DAQP's first when ``daqp_first``: when the
-    working set changes from tick to tick it is most often right), with ``x0`` (the last
+    hierarchical answer, tried in turn as starts: the last tick's, DAQP's, the one before
+    (DAQP's first when ``daqp_first``: when the working set changes from tick to tick it is
+    most often right; right more often than the one before), with ``x0`` (the last
     tick's x); else by the general cascade; DAQP's hierarchical mode, checked by `certify`, if
     the cascade fails. Returns the solution and its working set (the next warm start). Inputs
     must be well formed (finite, ``lb <= ub``)."""
@@ -277,7 +278,7 @@ def solve_bounded(
         return _active(solve_daqp_equalities(A, b, sizes, names, lb, ub).x, lb, ub)
 
     starts: list[Callable[[], WorkingSet | None]] = [partial(_given, w) for w in warm[:2]]
-    starts.insert(0 if daqp_first else len(starts), daqp)
+    starts.insert(0 if daqp_first else min(1, len(starts)), daqp)
     first = starts[0]() or WorkingSet.empty()
     result = active_set(A, b, ends, lb, ub, work=first, x0=x0, alternatives=starts[1:])
     x, status, backend = result.x, Status.OPTIMAL, "bounded"
