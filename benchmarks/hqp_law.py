@@ -1,0 +1,107 @@
+"""The controller's law alone: `solve_bounded` on the ticks of ``locoman bench control``'s walk.
+
+Records every problem `HqpLaw` poses on both motions (JVRC-1, 8 steps), then replays them
+through `solve_bounded` with the law's warm starts (the last two ticks' working sets, the last
+x, DAQP first when the last tick needed more than one target), timing each solve in CPU time of
+the thread; the best of ``--repeats`` replays (by median) is reported with the load. Every
+answer is compared with the general cascade's (untimed): the largest ``|x - x_cascade|`` and
+level gap ``(v - v_ref) / max(v_ref, 1e-6)``.
+
+Usage: ``python benchmarks/hqp_law.py [--repeats 3] [--json FILE]`` (runs on whatever
+``locoman`` is first on ``PYTHONPATH``: run it on two trees to compare them).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import time
+from typing import Any
+
+import numpy as np
+
+import locoman.control.hqp_law as hqp_law
+from locoman.bench.control import MOTIONS, control_tick_benchmark
+from locoman.hqp import solve_equalities
+from locoman.robots import Robot
+
+
+def record(motion: str) -> list[tuple]:
+    """The law's problems ``(A, b, sizes, names, lb, ub)`` of every tick of ``motion``."""
+    solve = hqp_law.solve_bounded
+    problems: list[tuple] = []
+
+    def recording(A, b, sizes, names, lb, ub, **warm):
+        problems.append((A.copy(), b.copy(), list(sizes), list(names), lb.copy(), ub.copy()))
+        return solve(A, b, sizes, names, lb, ub, **warm)
+
+    hqp_law.solve_bounded = recording
+    try:
+        control_tick_benchmark(Robot(), law="hqp", motion=motion, check=False)
+    finally:
+        hqp_law.solve_bounded = solve
+    return problems
+
+
+def replay(problems: list[tuple]) -> tuple[np.ndarray, list]:
+    """CPU time [ms] of each solve with the law's warm starts, and the solutions."""
+    warm: tuple = ()
+    x, last, times, solutions = None, None, [], []
+    for A, b, sizes, names, lb, ub in problems:
+        start = time.thread_time()
+        solution, work = hqp_law.solve_bounded(
+            A, b, sizes, names, lb, ub, warm=warm, x0=x,
+            daqp_first=last is not None and last.iterations > 1,
+        )  # fmt: skip
+        times.append(time.thread_time() - start)
+        warm, x, last = (work, *warm[:1]), solution.x, solution
+        solutions.append(solution)
+    return np.array(times) * 1e3, solutions
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--json", default=None)
+    args = parser.parse_args()
+    rows: list[dict[str, Any]] = []
+    for motion in MOTIONS:
+        problems = record(motion)
+        runs = [replay(problems) for _ in range(args.repeats)]
+        ms, solutions = min(runs, key=lambda run: float(np.median(run[0])))
+        dx, gap = 0.0, -np.inf
+        for (A, b, sizes, names, lb, ub), sol in zip(problems, solutions, strict=True):
+            ref = solve_equalities(A, b, sizes, names, lb, ub, backend="cascade")
+            dx = max(dx, float(np.abs(sol.x - ref.x).max()))
+            v, r = np.array(sol.level_violations), np.array(ref.level_violations)
+            gap = max(gap, float(((v - r) / np.maximum(r, 1e-6)).max()))
+        rows.append(
+            {
+                "motion": motion,
+                "ticks": len(problems),
+                "cpu_median_ms": float(np.median(ms)),
+                "cpu_mean_ms": float(ms.mean()),
+                "cpu_p99_ms": float(np.percentile(ms, 99)),
+                "certified": float(np.mean([s.optimal for s in solutions])),
+                "max_dx_vs_cascade": dx,
+                "max_gap_vs_cascade": gap,
+            }
+        )
+    load = os.getloadavg()[0]
+    print(f"HqpLaw's solve_bounded on the control benchmark's ticks (CPU), load {load:.2f}")
+    print(f"{'motion':<12} {'ticks':>6} {'median':>8} {'mean':>8} {'p99':>8} {'certified':>9} "
+          f"{'max |dx|':>9} {'max gap':>9}")  # fmt: skip
+    for row in rows:
+        print(
+            f"{row['motion']:<12} {row['ticks']:>6} {row['cpu_median_ms']:8.3f} "
+            f"{row['cpu_mean_ms']:8.3f} {row['cpu_p99_ms']:8.3f} {100 * row['certified']:8.1f}% "
+            f"{row['max_dx_vs_cascade']:9.1e} {row['max_gap_vs_cascade']:9.1e}"
+        )
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump({"load": load, "repeats": args.repeats, "rows": rows}, f, indent=2)
+
+
+if __name__ == "__main__":
+    main()
