@@ -168,7 +168,7 @@ def active_set(
             block = int(np.argmin(ratio))
             alpha = float(ratio[block])
         if alpha < 1.0 and rounds == 1:
-            guess = _first_guess(A, b, ends, lb, ub, alternatives, spaces)
+            guess = _first_guess((A, b, ends, lb, ub), alternatives, spaces)
             if guess is not None:
                 return guess
         if alpha < 1.0:  # a bound on the way joins the working set
@@ -183,7 +183,7 @@ def active_set(
         if verdict.optimal:
             return BoundedResult(x, current, rounds, True)
         if rounds == 1:
-            guess = _first_guess(A, b, ends, lb, ub, alternatives, spaces)
+            guess = _first_guess((A, b, ends, lb, ub), alternatives, spaces)
             if guess is not None:
                 return guess
         if verdict.release is None or verdict.release.size == 0:
@@ -198,35 +198,28 @@ def _working(held: NDArray[np.bool_], upper: NDArray[np.bool_]) -> WorkingSet:
     return WorkingSet(index, upper[index])
 
 
+Stacked = tuple[FloatArray, FloatArray, list[int], FloatArray, FloatArray]
+"""A, b, ends, lb, ub of `active_set`."""
+
+
 def _first_guess(
-    A: FloatArray,
-    b: FloatArray,
-    ends: list[int],
-    lb: FloatArray,
-    ub: FloatArray,
-    alternatives: Sequence[Callable[[], WorkingSet | None]],
-    spaces: NullSpaces,
+    problem: Stacked, alternatives: Sequence[Callable[[], WorkingSet | None]], spaces: NullSpaces
 ) -> BoundedResult | None:
     """The first of the proposed working sets whose target is proven optimal, else None."""
     for tries, propose in enumerate(alternatives, start=2):
         work = propose()
-        guess = None if work is None else _guess(A, b, ends, lb, ub, work, spaces)
+        guess = None if work is None else _guess(problem, work, spaces)
         if guess is not None:
             return BoundedResult(guess[0], guess[1], tries, True)
     return None
 
 
 def _guess(
-    A: FloatArray,
-    b: FloatArray,
-    ends: list[int],
-    lb: FloatArray,
-    ub: FloatArray,
-    work: WorkingSet,
-    spaces: NullSpaces,
+    problem: Stacked, work: WorkingSet, spaces: NullSpaces
 ) -> tuple[FloatArray, WorkingSet] | None:
     """The target of ``work`` when it is within the bounds and `certify` proves it optimal;
     else None."""
+    A, b, ends, lb, ub = problem
     n = A.shape[1]
     work = _finite(work, lb, ub)
     held = np.zeros(n, dtype=bool)
