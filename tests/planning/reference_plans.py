@@ -14,6 +14,7 @@ from typing import Any
 import numpy as np
 
 from locoman.planning import FootstepPlanner
+from locoman.planning.reference_targets import as_arrays, reference_targets
 from locoman.planning.replanner import Replanner
 from locoman.robots import Robot
 from locoman.tasks.obstacles import DiscObstacle
@@ -35,6 +36,18 @@ PROBLEMS: dict[str, dict[str, Any]] = {
     "left hand far left": {"target": (0.5, 1.5, 0.8), "hand": "left"},
 }
 """Palm targets [m] and `FootstepPlanner.plan` keywords, by name."""
+
+GOAL_CHANGES = (0.01, 0.02, 0.05, 0.1, 0.2, 0.5)  # [m], the rows of Tables I and II
+TABLE_DIRECTIONS = 2  # seeded random directions per row and strategy
+MID_WALK = ((1, 0.05), (3, 0.5), (5, 0.2))  # (steps landed, goal change [m])
+SEQUENCE = (  # events of one replanner: a goal offset from the ball (x, y) [m] or a landing
+    (0.05, 0.02),
+    "land",
+    (0.12, -0.05),
+    "land",
+    (-0.05, 0.1),
+    (0.3, 0.0),
+)
 
 REPLANS = (  # (strategy, steps landed first, goal offset from the ball (x, y) [m])
     ("full", 0, (0.05, 0.0)),
@@ -67,13 +80,73 @@ def replan_sequence(planner: FootstepPlanner) -> list[dict[str, Any]]:
     """The plan of the ball, then each of `REPLANS` from it (fresh replanner each)."""
     plan = planner.plan(np.array(BALL))
     out = []
-    for strategy, steps, (dx, dy) in REPLANS:
+    for strategy, steps, offset in REPLANS:
+        out.append(_replanned(_walked(planner, plan, strategy, steps), offset))
+    return out
+
+
+def _replanned(replanner: Replanner, offset: tuple[float, float]) -> dict[str, Any]:
+    """The summary of ``replanner``'s replan to the ball moved by ``offset`` (x, y) [m]."""
+    replanner.set_target(np.array(BALL) + np.array([*offset, 0.0]))
+    result = replanner.replan()
+    return {"status_replan": result.status, **summary(result.plan)}
+
+
+def _walked(planner: FootstepPlanner, plan: Any, strategy: str, steps: int) -> Replanner:
+    """A replanner on ``plan`` after ``steps`` steps landed where planned."""
+    replanner = Replanner(planner, plan, strategy=strategy)
+    for f in plan.footsteps[2 : 2 + steps]:
+        replanner.on_step_landed(f.side, (f.x, f.y, f.yaw))
+    return replanner
+
+
+def table_replans(planner: FootstepPlanner) -> list[dict[str, Any]]:
+    """Replans of the rows of `locoman bench replan` from the ball's plan: each strategy and
+    goal change in `TABLE_DIRECTIONS` seeded directions, then the `MID_WALK` cases."""
+    plan = planner.plan(np.array(BALL))
+    rng = np.random.default_rng(0)
+    cases = [
+        (strategy, 0, change, angle)
+        for strategy in ("full", "frozen")
+        for change in GOAL_CHANGES
+        for angle in rng.uniform(0.0, 2 * np.pi, TABLE_DIRECTIONS)
+    ]
+    cases += [
+        (strategy, steps, change, angle)
+        for strategy in ("full", "frozen")
+        for (steps, change), angle in zip(MID_WALK, rng.uniform(0.0, 2 * np.pi, len(MID_WALK)), strict=True)
+    ]
+    out = []
+    for strategy, steps, change, angle in cases:
+        replanner = _walked(planner, plan, strategy, steps)
+        offset = (change * float(np.cos(angle)), change * float(np.sin(angle)))
+        out.append({"case": [strategy, steps, change], **_replanned(replanner, offset)})
+    return out
+
+
+def event_sequences(planner: FootstepPlanner) -> dict[str, list[dict[str, Any]]]:
+    """For each strategy, one replanner through `SEQUENCE` (each landing where planned):
+    the summary after every replan, so that state kept between replans is covered."""
+    plan = planner.plan(np.array(BALL))
+    out: dict[str, list[dict[str, Any]]] = {}
+    for strategy in ("full", "frozen"):
         replanner = Replanner(planner, plan, strategy=strategy)
-        for f in plan.footsteps[2 : 2 + steps]:
-            replanner.on_step_landed(f.side, (f.x, f.y, f.yaw))
-        replanner.set_target(np.array(BALL) + np.array([dx, dy, 0.0]))
-        result = replanner.replan()
-        out.append({"status_replan": result.status, **summary(result.plan)})
+        out[strategy] = []
+        for event in SEQUENCE:
+            if event == "land":
+                f = replanner.plan.footsteps[2]
+                replanner.on_step_landed(f.side, (f.x, f.y, f.yaw))
+            else:
+                out[strategy].append(_replanned(replanner, event))  # type: ignore[arg-type]
+    return out
+
+
+def bench_plans(planner: FootstepPlanner) -> dict[str, dict[str, Any]]:
+    """The plans of `locoman bench plan`'s six problems (`reference_targets`)."""
+    out = {}
+    for problem in reference_targets(planner.robot):
+        target, obstacles = as_arrays(problem)
+        out[problem.name] = summary(planner.plan(target, obstacles=obstacles))
     return out
 
 
@@ -83,6 +156,9 @@ def record() -> dict[str, Any]:
     return {
         "plans": {name: summary(plan_problem(planner, name)) for name in PROBLEMS},
         "replans": replan_sequence(planner),
+        "bench_plans": bench_plans(planner),
+        "table_replans": table_replans(planner),
+        "sequences": event_sequences(planner),
     }
 
 
