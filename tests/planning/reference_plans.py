@@ -114,7 +114,9 @@ def table_replans(planner: FootstepPlanner) -> list[dict[str, Any]]:
     cases += [
         (strategy, steps, change, angle)
         for strategy in ("full", "frozen")
-        for (steps, change), angle in zip(MID_WALK, rng.uniform(0.0, 2 * np.pi, len(MID_WALK)), strict=True)
+        for (steps, change), angle in zip(
+            MID_WALK, rng.uniform(0.0, 2 * np.pi, len(MID_WALK)), strict=True
+        )
     ]
     out = []
     for strategy, steps, change, angle in cases:
