@@ -35,11 +35,20 @@ def segment_distances(p1: np.ndarray, q1: np.ndarray, p2: np.ndarray, q2: np.nda
     b = np.einsum("ij,ij->i", d1, d2)
     tiny = 1e-12
     denom = a * e - b * b
-    s = np.where(denom > tiny, np.clip((b * f - c * e) / np.maximum(denom, tiny), 0.0, 1.0), 0.0)
-    t = np.where(e > tiny, (b * s + f) / np.maximum(e, tiny), 0.0)
+    s = _unit((b * f - c * e) / np.maximum(denom, tiny))
+    s[denom <= tiny] = 0.0
+    t = (b * s + f) / np.maximum(e, tiny)
+    t[e <= tiny] = 0.0
     # t outside [0, 1]: clamp it and recompute s for the clamped t
-    s = np.where(t < 0.0, np.clip(-c / np.maximum(a, tiny), 0.0, 1.0), s)
-    s = np.where(t > 1.0, np.clip((b - c) / np.maximum(a, tiny), 0.0, 1.0), s)
-    s = np.where(a > tiny, s, 0.0)
-    t = np.clip(t, 0.0, 1.0)
-    return np.linalg.norm(p1 + d1 * s[:, None] - (p2 + d2 * t[:, None]), axis=1)
+    inv_a = 1.0 / np.maximum(a, tiny)
+    low, high = t < 0.0, t > 1.0
+    s[low] = _unit(-c[low] * inv_a[low])
+    s[high] = _unit((b[high] - c[high]) * inv_a[high])
+    s[a <= tiny] = 0.0
+    gap = r + d1 * s[:, None] - d2 * _unit(t)[:, None]
+    return np.sqrt(np.einsum("ij,ij->i", gap, gap))
+
+
+def _unit(x: np.ndarray) -> np.ndarray:
+    """``x`` clamped to [0, 1] (`np.clip` without its overhead)."""
+    return np.minimum(np.maximum(x, 0.0), 1.0)

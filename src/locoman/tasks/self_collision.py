@@ -7,9 +7,11 @@ bodies whose joints are neither the same nor parent and child, and that are apar
 ``d_min`` at the reference posture (pairs that touch by design there are left out). For JVRC-1
 this covers the arms against the torso, the pelvis, the thighs and the shins, knee against
 knee, the two arms, and what a squatting reach brings together (torso and thighs, hands and
-shins). Bounding capsules (vectorized) keep only the pairs closer than ``activation``; each
-gives one row, the distance [m], linearized as ``d + n^T (J_p2 - J_p1) v >= d_min`` at the
-witness points p1, p2 with the unit normal n from body 1 to body 2.
+shins). Bounding capsules (vectorized) keep only the pairs closer than ``activation`` (their
+bounding spheres first discard the pairs far apart, so that the capsule distance is computed
+for the few left); each gives one row, the distance [m], linearized as
+``d + n^T (J_p2 - J_p1) v >= d_min`` at the witness points p1, p2 with the unit normal n from
+body 1 to body 2, from the world-frame joint Jacobians of the kinematics pass.
 """
 
 from __future__ import annotations
@@ -23,6 +25,8 @@ from locoman.robots.collision import collision_geometry, object_points
 from locoman.tasks.base import MinimumTask
 from locoman.tasks.capsules import fit_capsule, segment_distances
 from locoman.tasks.state import AugmentedState
+
+SPHERE_SLACK = 1e-6  # [m], the bounding-sphere test keeps pairs this much beyond activation
 
 
 def _joint_point_clouds(robot: Robot) -> dict[int, np.ndarray]:
@@ -76,10 +80,23 @@ class SelfCollisionTask(MinimumTask):
         self.capsule_a = np.array([c[0] for c in capsules])
         self.capsule_b = np.array([c[1] for c in capsules])
         self.capsule_radius = np.array([c[2] for c in capsules])
+        # (b, 4, 2): the two capsule ends of each body in homogeneous joint coordinates
+        ends = np.stack([self.capsule_a, self.capsule_b], axis=-1)
+        self._ends = np.concatenate([ends, np.ones((len(capsules), 1, 2))], axis=1)
+        # bounding spheres of the capsules: centre (in the joint frame) and radius [m]
+        self._sphere_centre = np.concatenate(
+            [(self.capsule_a + self.capsule_b) / 2, np.ones((len(capsules), 1))], axis=1
+        )
+        self._sphere_radius = (
+            np.linalg.norm(self.capsule_b - self.capsule_a, axis=1) / 2 + self.capsule_radius
+        )
+        self._masks = _support_masks(robot.model, self._joint_ids)
         self.request = coal.DistanceRequest()
         self.request.gjk_tolerance = 1e-9
         self.result = coal.DistanceResult()
         self.pairs = self._select_pairs(robot.half_sitting() if reference is None else reference)
+        # a pair whose bounding spheres are this far apart [m] gives no row
+        self._pair_reach = self._sphere_radius[self.pairs].sum(axis=1) + self.activation
 
     @property
     def body_names(self) -> list[str]:
@@ -93,63 +110,62 @@ class SelfCollisionTask(MinimumTask):
         keep = (parents[ji] != jj) & (parents[jj] != ji)
         candidates = np.column_stack([i[keep], j[keep]])
         pin.forwardKinematics(self.robot.model, self.robot.data, q_ref)
-        d = np.array([self._distance(a, b)[0] for a, b in candidates])
+        bodies = self._bodies()
+        d = np.array([self._distance(a, b, bodies)[0] for a, b in candidates])
         return candidates[d > self.minimum]
 
-    def _distance(self, a: int, b: int) -> tuple[float, np.ndarray, np.ndarray, np.ndarray]:
+    def _bodies(self) -> list[pin.SE3]:
+        """Placements of the bodies' joints in ``robot.data``."""
+        oMi = list(self.robot.data.oMi)
+        return [oMi[j] for j in self._joint_ids]
+
+    def _distance(
+        self, a: int, b: int, bodies: list[pin.SE3]
+    ) -> tuple[float, np.ndarray, np.ndarray, np.ndarray]:
         """Distance between bodies a and b [m], witness points p1 on a and p2 on b in the
-        world, unit normal from a to b; from the joint placements in ``robot.data``. The
-        arrays are the result's own: copy them before the next call."""
-        a, b = int(a), int(b)
-        oMi, joints = self.robot.data.oMi, self._joint_ids
-        self.result.clear()
+        world, unit normal from a to b; at the placements ``bodies`` (`_bodies`)."""
         result = self.result
+        result.clear()
         d = coal.distance(
-            self.shapes[a], oMi[joints[a]], self.shapes[b], oMi[joints[b]], self.request, result
+            self.shapes[a], bodies[a], self.shapes[b], bodies[b], self.request, result
         )
         return float(d), result.getNearestPoint1(), result.getNearestPoint2(), result.normal
 
-    def _placements(self) -> tuple[np.ndarray, np.ndarray]:
-        """Rotations (b, 3, 3) and translations (b, 3) of the bodies' joints in ``robot.data``."""
-        oMi = self.robot.data.oMi
-        frames = [oMi[j] for j in self._joint_ids]
-        return np.array([M.rotation for M in frames]), np.array([M.translation for M in frames])
-
-    def active_pairs(self) -> np.ndarray:
+    def active_pairs(self, bodies: list[pin.SE3] | None = None) -> np.ndarray:
         """(m, 2) pairs whose bounding capsules are closer than ``activation`` at the
-        configuration of ``robot.data``."""
-        R, t = self._placements()
-        a_world = np.einsum("nij,nj->ni", R, self.capsule_a) + t
-        b_world = np.einsum("nij,nj->ni", R, self.capsule_b) + t
+        placements ``bodies`` (default: the configuration of ``robot.data``)."""
+        bodies = self._bodies() if bodies is None else bodies
+        H = np.array([M.homogeneous[:3] for M in bodies])  # (b, 3, 4)
+        centres = np.einsum("nij,nj->ni", H, self._sphere_centre)
         i, j = self.pairs[:, 0], self.pairs[:, 1]
-        gap = segment_distances(a_world[i], b_world[i], a_world[j], b_world[j])
+        apart = centres[i] - centres[j]
+        near = np.einsum("ij,ij->i", apart, apart) < (self._pair_reach + SPHERE_SLACK) ** 2
+        pairs = self.pairs[near]
+        ends = np.matmul(H, self._ends)  # (b, 3, 2): capsule ends in the world
+        i, j = pairs[:, 0], pairs[:, 1]
+        gap = segment_distances(ends[i, :, 0], ends[i, :, 1], ends[j, :, 0], ends[j, :, 1])
         gap -= self.capsule_radius[i] + self.capsule_radius[j]
-        return self.pairs[gap < self.activation]
+        return pairs[gap < self.activation]
 
     def _rows(self, state: AugmentedState) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Distances (m,), their (m, nv) Jacobian and the (m, 2) active pairs.
 
-        A witness point p on body b moves at ``v_o + omega x (p - o)`` (o its joint's origin),
-        so ``n . v_p = n^T J_v + ((p - o) x n)^T J_omega``.
+        A witness point p on a body moves at ``v + omega x p`` from the body's spatial velocity
+        ``(v, omega)`` in the world frame (its joint's columns of the world-frame Jacobian of
+        the kinematics pass, ``data.J``), so ``n . v_p = n^T J_v + (p x n)^T J_omega``.
         """
-        pairs = self.active_pairs()
+        bodies = self._bodies()
+        pairs = self.active_pairs(bodies)
         m = len(pairs)
         values, points, normals = np.empty(m), np.empty((m, 2, 3)), np.empty((m, 3))
         for r, (a, b) in enumerate(pairs.tolist()):
-            values[r], points[r, 0], points[r, 1], normals[r] = self._distance(a, b)
+            values[r], points[r, 0], points[r, 1], normals[r] = self._distance(a, b, bodies)
         J = np.zeros((m, state.nv))
         if m:
-            bodies, inverse = np.unique(pairs, return_inverse=True)
-            inverse = inverse.reshape(m, 2)
-            J_bodies = np.array([state.joint_jacobian(int(self.joints[b])) for b in bodies])
-            origins = np.array(
-                [self.robot.data.oMi[int(self.joints[b])].translation for b in bodies]
-            )
+            J_world = self.robot.data.J
             for side, sign in ((0, -1.0), (1, 1.0)):
-                Jb = J_bodies[inverse[:, side]]  # (m, 6, nv)
-                arm = points[:, side] - origins[inverse[:, side]]
-                weights = np.concatenate([normals, _cross(arm, normals)], axis=1)  # (m, 6)
-                J += sign * np.matmul(weights[:, None, :], Jb)[:, 0]
+                weights = np.concatenate([normals, _cross(points[:, side], normals)], axis=1)
+                J += sign * (weights @ J_world) * self._masks[pairs[:, side]]
         return values, J, pairs
 
     def distances(self, state: AugmentedState) -> dict[tuple[str, str], float]:
@@ -170,3 +186,15 @@ def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Row-wise cross products of (m, 3) arrays (`np.cross` without its generic overhead)."""
     i, j = [1, 2, 0], [2, 0, 1]
     return a[:, i] * b[:, j] - a[:, j] * b[:, i]
+
+
+def _support_masks(model: pin.Model, joints: list[int]) -> np.ndarray:
+    """(b, nv) 1 where a velocity of the model moves the joint ``joints[i]`` (its supporting
+    joints' columns of a Jacobian), else 0."""
+    masks = np.zeros((len(joints), model.nv))
+    for row, joint in enumerate(joints):
+        for support in model.supports[joint]:
+            idx, nv = model.joints[support].idx_v, model.joints[support].nv
+            if support and nv:
+                masks[row, idx : idx + nv] = 1.0
+    return masks
