@@ -119,9 +119,10 @@ class FrozenPosture:
 
     def point(self, local: np.ndarray, anchor: np.ndarray) -> np.ndarray:
         """(3,) world position of a point fixed in the anchor frame [m]."""
-        c, s = np.cos(anchor[2]), np.sin(anchor[2])
-        x, y = local[0], local[1]
-        return np.array([anchor[0] + c * x - s * y, anchor[1] + s * x + c * y, local[2]])
+        ax, ay, yaw = anchor.tolist()
+        x, y, z = local.tolist()
+        c, s = math.cos(yaw), math.sin(yaw)
+        return np.array([ax + c * x - s * y, ay + s * x + c * y, z])
 
 
 @dataclass(frozen=True)
@@ -212,8 +213,9 @@ class FrozenSolver:
         for iteration in range(self.max_iterations + 1):
             footsteps = chain.footsteps(links)
             anchor = footsteps[-1]
-            e_vec = posture.point(posture.hand, anchor)[:2] - target[:2]
-            e = float(np.linalg.norm(e_vec))
+            hand = posture.point(posture.hand, anchor)
+            e_vec = hand[:2] - target[:2]
+            e = math.hypot(e_vec[0], e_vec[1])
             rows = None  # built only for the QP or the final check (an insertion skips them)
             if e <= self.hand_tolerance:
                 rows = self._constraints(aug, links, sides, clearance)
@@ -226,9 +228,10 @@ class FrozenSolver:
             if time.perf_counter() > deadline:
                 why = f"out of time, the palm {e * 1000:.1f} mm away"
                 return FrozenResult(links, footsteps, False, why, iteration)
-            free = np.arange(3 * locked, links.size - 3)
+            free = slice(3 * locked, links.size - 3)
+            n_free = max(0, links.size - 3 - 3 * locked)
             stalled = e > max(self.hand_tolerance, (1.0 - STALL_RATIO) * e_previous)
-            if free.size == 3 and e > self.hand_tolerance and not stalled:  # one free link:
+            if n_free == 3 and e > self.hand_tolerance and not stalled:  # one free link:
                 # a stall is certain when its box cannot reach, so do not iterate toward it
                 stalled = not one_link_reaches(
                     footsteps[-3],
@@ -238,7 +241,7 @@ class FrozenSolver:
                     (lo[free], hi[free]),
                     self.hand_tolerance,
                 )
-            if stalled or free.size == 0:
+            if stalled or n_free == 0:
                 if not grow:
                     why = f"stalled with {links.size // 3} steps, the palm {e:.3f} m away"
                     return FrozenResult(links, footsteps, False, why, iteration)
@@ -263,7 +266,7 @@ class FrozenSolver:
                 np.maximum(lo - links, -LINK_STEP)[free],
                 np.minimum(hi - links, LINK_STEP)[free],
             )
-            links[free] += self._step(J_anchor, anchor, posture, e_vec, box, rows, free)
+            links[free] += self._step(J_anchor, hand[:2] - anchor[:2], e_vec, box, rows, free)
             links = np.minimum(np.maximum(links, lo), hi)
             e_previous = e
         why = f"no convergence within {self.max_iterations} iterations"
@@ -291,19 +294,18 @@ class FrozenSolver:
     def _step(
         self,
         J_anchor: np.ndarray,
-        anchor: np.ndarray,
-        posture: FrozenPosture,
+        arm: np.ndarray,
         e_vec: np.ndarray,
         box: tuple[np.ndarray, np.ndarray],
         rows: Sequence[tuple[np.ndarray, np.ndarray, float]],
-        free: np.ndarray,
+        free: slice,
     ) -> np.ndarray:
         """The change of the ``free`` links: one dense QP. ``J_anchor`` (3, n) is the anchor's
-        Jacobian on them, ``box`` their bounds, ``rows`` the chain constraints."""
-        arm = posture.point(posture.hand, anchor)[:2] - anchor[:2]
+        Jacobian on them, ``arm`` (2,) the palm point from the anchor in the world [m],
+        ``box`` their bounds, ``rows`` the chain constraints."""
         J_hand = J_anchor[:2] + (S2 @ arm)[:, None] * J_anchor[2]
         goal = -e_vec * min(1.0, HAND_STEP / math.hypot(e_vec[0], e_vec[1]))
-        n = free.size
+        n = J_anchor.shape[1]
         H = J_hand.T @ J_hand
         H.flat[:: n + 1] += DAMPING
         f = -J_hand.T @ goal

@@ -31,6 +31,8 @@ class FootprintSeparationTask(MinimumTask):
     def __init__(self, sole: SoleGeometry, *, gap: float = 0.01):
         self.sole = sole
         self.set_target(gap)
+        self._cx = np.array([sole.length / 2, -sole.length / 2])[None, :]  # inner corners' x
+        self._sign_cache: dict[tuple[str, ...], np.ndarray] = {}
 
     def evaluate(self, state: AugmentedState) -> tuple[np.ndarray, np.ndarray]:
         k = state.n_links
@@ -46,22 +48,31 @@ class FootprintSeparationTask(MinimumTask):
         its own (dx, dy, dyaw)."""
         u = chain.reshape(-1, 3)
         k = u.shape[0]
-        sign = np.array([1.0 if s == "left" else -1.0 for s in sides])[:, None]
-        half_l, half_w = self.sole.length / 2, self.sole.width / 2
-        cx = np.array([half_l, -half_l])[None, :]  # the front and back inner corners
+        sign = self._signs(tuple(sides))
+        half_w = self.sole.width / 2
+        cx = self._cx
         dx, dy, th = u[:, :1], u[:, 1:2], u[:, 2:3]
         c, s = np.cos(th), np.sin(th)
+        side_w = sign * half_w
         # inner corners of j (y = -sign half_w) in the frame of j-1, lateral coordinate
-        y_a = dy + s * cx - c * sign * half_w
+        y_a = dy + s * cx - c * side_w
         # inner corners of j-1 (y = +sign half_w) in the frame of j
-        y_b = -s * (cx - dx) + c * (sign * half_w - dy)
-        values = np.hstack([sign * y_a - half_w, -sign * y_b - half_w]).ravel()
-        cy_a = -sign * half_w
-        cy_b = sign * half_w
+        y_b = -s * (cx - dx) + c * (side_w - dy)
+        values = np.empty((k, 4))
+        values[:, :2] = sign * y_a - half_w
+        values[:, 2:] = -sign * y_b - half_w
         blocks = np.zeros((k, 4, 3))
         blocks[:, :2, 1] = sign  # d(sign y_a) / d(dx, dy, dyaw)
-        blocks[:, :2, 2] = sign * (c * cx - s * cy_a)
+        blocks[:, :2, 2] = sign * (c * cx + s * side_w)
         blocks[:, 2:, 0] = -sign * s  # d(-sign y_b) / d(dx, dy, dyaw)
         blocks[:, 2:, 1] = sign * c
-        blocks[:, 2:, 2] = sign * (c * (cx - dx) + s * (cy_b - dy))
-        return values, blocks
+        blocks[:, 2:, 2] = sign * (c * (cx - dx) + s * (side_w - dy))
+        return values.ravel(), blocks
+
+    def _signs(self, sides: tuple[str, ...]) -> np.ndarray:
+        """(k, 1) +1 for a left footprint, -1 for a right one (kept per ``sides``)."""
+        sign = self._sign_cache.get(sides)
+        if sign is None:
+            sign = np.array([1.0 if s == "left" else -1.0 for s in sides])[:, None]
+            self._sign_cache[sides] = sign
+        return sign

@@ -86,13 +86,14 @@ class StepLimitsTask(BoundTask):
     name = "step_limits"
 
     def __init__(self, limits: StepLimits):
-        self.limits_left = limits
+        self.set_target(limits)
 
     def set_target(self, target: StepLimits) -> None:
         """Use other step limits (of a left step)."""
         if not isinstance(target, StepLimits):
             raise InvalidInput(f"step limits must be a StepLimits, got {type(target).__name__}")
         self.limits_left = target
+        self._boxes: dict[tuple[str, ...], tuple[np.ndarray, np.ndarray]] = {}
 
     def indices(self, state: AugmentedState) -> np.ndarray:
         return np.arange(state.nv, state.n)
@@ -101,9 +102,17 @@ class StepLimitsTask(BoundTask):
         return np.asarray(state.chain, dtype=float)
 
     def boxes(self, sides: Sequence[str]) -> tuple[np.ndarray, np.ndarray]:
-        """(3k,) lower and upper bounds of the links that place footprints of ``sides``."""
-        boxes = np.array([side_step_limits(self.limits_left, s) for s in sides]).reshape(-1, 2)
-        return boxes[:, 0], boxes[:, 1]
+        """(3k,) lower and upper bounds of the links that place footprints of ``sides``
+        (read-only arrays, kept for the next call with the same sides)."""
+        key = tuple(sides)
+        cached = self._boxes.get(key)
+        if cached is None:
+            boxes = np.array([side_step_limits(self.limits_left, s) for s in key]).reshape(-1, 2)
+            cached = boxes[:, 0].copy(), boxes[:, 1].copy()
+            for bound in cached:
+                bound.flags.writeable = False
+            self._boxes[key] = cached
+        return cached
 
     def clip(self, links: np.ndarray, sides: Sequence[str]) -> np.ndarray:
         """``links`` (3k,) clipped into the limits of their footprints' ``sides``."""
