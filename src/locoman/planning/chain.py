@@ -76,13 +76,15 @@ class FootstepChain:
     def links_from_footsteps(self, poses: np.ndarray) -> np.ndarray:
         """(3k,) links that place footprints 1..k at ``poses`` (k, 3), in order."""
         poses = np.asarray(poses, dtype=float).reshape(-1, 3)
-        previous = np.vstack([self.support, poses[:-1]])
+        previous = np.empty_like(poses)
+        previous[0], previous[1:] = self.support, poses[:-1]
         c, s = np.cos(previous[:, 2]), np.sin(previous[:, 2])
-        d = poses[:, :2] - previous[:, :2]
-        turn = (poses[:, 2] - previous[:, 2] + np.pi) % (2 * np.pi) - np.pi
-        return np.column_stack(
-            [c * d[:, 0] + s * d[:, 1], -s * d[:, 0] + c * d[:, 1], turn]
-        ).ravel()
+        d = poses - previous
+        links = np.empty_like(poses)
+        links[:, 0] = c * d[:, 0] + s * d[:, 1]
+        links[:, 1] = -s * d[:, 0] + c * d[:, 1]
+        links[:, 2] = (d[:, 2] + np.pi) % (2 * np.pi) - np.pi
+        return links.ravel()
 
     @staticmethod
     def end_jacobian(footsteps: np.ndarray) -> np.ndarray:

@@ -13,12 +13,13 @@ from __future__ import annotations
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
+from typing import cast
 
 import numpy as np
 
 from locoman.checks import validate_point
 from locoman.errors import InvalidInput, UnknownChoice
-from locoman.geometry import Footstep
+from locoman.geometry import Footstep, Side
 from locoman.planning.chain import FootstepChain
 from locoman.planning.frozen import FrozenPosture, FrozenSolver
 from locoman.planning.plan import Plan
@@ -295,4 +296,5 @@ def _poses(footsteps: Sequence[Footstep]) -> np.ndarray:
 def _footsteps(chain: FootstepChain, poses: np.ndarray) -> list[Footstep]:
     """Footsteps of a plan from the chain's poses (rows in plan order)."""
     sides = chain.sides(len(poses) - 2)
-    return [Footstep.at(s, pose) for s, pose in zip(sides, poses, strict=True)]
+    rows = zip(sides, poses.tolist(), strict=True)
+    return [Footstep(cast(Side, s), x, y, yaw) for s, (x, y, yaw) in rows]
