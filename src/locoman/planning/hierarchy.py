@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field, replace
+from functools import lru_cache
 
 import numpy as np
 
@@ -138,7 +139,7 @@ class Hierarchy:
         """The HQP of one step at ``state``: levels of the linearized rows (the stance's trust
         row level first; gaze and posture dropped once the hand is near) and the bounds."""
         e = self.hand.position_error(state)
-        bound = trust.vector(state.nv, state.n_links)
+        bound = _trust_vector(trust, state.nv, state.n_links)
         lb, ub = -bound, bound.copy()
         levels = []
         if state.n_links:  # the links add up: bound the final stance's motion as rows
@@ -223,6 +224,15 @@ class Hierarchy:
                 if f.size and f.min() < task.minimum - tol.constraint:
                     unmet.append(f"{task.what} {f.min():.4f} m < {task.minimum:.3f} m")
         return unmet
+
+
+@lru_cache(maxsize=128)
+def _trust_vector(trust: TrustRegion, nv: int, n_links: int) -> np.ndarray:
+    """`TrustRegion.vector`, read-only and kept: it is the same at every iteration with as
+    many links."""
+    bound = trust.vector(nv, n_links)
+    bound.flags.writeable = False
+    return bound
 
 
 def _scaled(target: np.ndarray, gain: float, limit: float) -> np.ndarray:

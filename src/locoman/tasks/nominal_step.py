@@ -29,6 +29,7 @@ class NominalStepTask(Task):
         self.width = 0.0
         self.weight = float(weight)
         self.set_target(width)
+        self._jacobians: dict[tuple[int, int, float], np.ndarray] = {}
 
     def set_target(self, target: float) -> None:
         """Set the nominal distance between the sole centres [m] (positive)."""
@@ -45,16 +46,23 @@ class NominalStepTask(Task):
         return self.weight * np.concatenate(rows)
 
     def jacobian(self, state: AugmentedState) -> np.ndarray:
+        """The constant rows of ``k`` links (read-only, kept per ``k``, ``nv`` and weight)."""
         k = state.n_links
-        J = np.zeros((max(3 * k - 1, 0), 3 * k))
-        if k:
-            j = np.arange(k - 1)
-            J[j, 3 * (j + 1)] = 1.0
-            J[j, 3 * j] = -1.0
-            links = np.arange(k)
-            J[k - 1 + links, 3 * links + 1] = 1.0
-            J[2 * k - 1 + links, 3 * links + 2] = 1.0
-        return state.augment(np.zeros((J.shape[0], state.nv)), self.weight * J)
+        key = (k, state.nv, self.weight)
+        cached = self._jacobians.get(key)
+        if cached is None:
+            J = np.zeros((max(3 * k - 1, 0), 3 * k))
+            if k:
+                j = np.arange(k - 1)
+                J[j, 3 * (j + 1)] = 1.0
+                J[j, 3 * j] = -1.0
+                links = np.arange(k)
+                J[k - 1 + links, 3 * links + 1] = 1.0
+                J[2 * k - 1 + links, 3 * links + 2] = 1.0
+            cached = state.augment(np.zeros((J.shape[0], state.nv)), self.weight * J)
+            cached.flags.writeable = False
+            self._jacobians[key] = cached
+        return cached
 
     def _describe(self) -> str:
         return f"width={self.width:.3f} m, weight={self.weight:g}"

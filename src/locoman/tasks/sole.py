@@ -44,21 +44,23 @@ class SoleTask(Task):
         return row, np.array([x, y, self.ground_height]), yaw_rotation(float(yaw))
 
     def error(self, state: AugmentedState) -> np.ndarray:
-        _, p_target, R_target = self._target(state)
-        M = state.placement(self.frame_id)
-        e_rot, _, _ = rotation_error(M.rotation, R_target)
-        return np.concatenate([M.translation - p_target, e_rot])
+        return self.evaluate(state)[0]
 
     def jacobian(self, state: AugmentedState) -> np.ndarray:
-        row, _, R_target = self._target(state)
+        return self.evaluate(state)[1]
+
+    def evaluate(self, state: AugmentedState) -> tuple[np.ndarray, np.ndarray]:
+        row, p_target, R_target = self._target(state)
         M = state.placement(self.frame_id)
-        _, J_frame, J_target = rotation_error(M.rotation, R_target)
+        e_rot, J_frame, J_target = rotation_error(M.rotation, R_target)
         J6 = state.frame_jacobian(self.frame_id)
         J_foot = state.footstep_jacobians[row]  # (3, 3k): x, y, yaw
         J_chain = np.zeros((6, state.chain.size))
         J_chain[:2] = -J_foot[:2]
         J_chain[3:] = np.outer(J_target[:, 2], J_foot[2])
-        return state.augment(np.vstack([J6[:3], J_frame @ J6[3:]]), J_chain)
+        J_robot = np.vstack([J6[:3], J_frame @ J6[3:]])
+        error = np.concatenate([M.translation - p_target, e_rot])
+        return error, state.augment(J_robot, J_chain)
 
     def _describe(self) -> str:
         return f"on the final {self.side} footprint at z={self.ground_height:g} m"
