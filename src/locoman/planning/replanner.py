@@ -290,7 +290,7 @@ class Replanner:
 
 def _poses(footsteps: Sequence[Footstep]) -> np.ndarray:
     """(n, 3) poses (x, y, yaw) of footsteps."""
-    return np.array([f.pose for f in footsteps])
+    return np.array([(f.x, f.y, f.yaw) for f in footsteps])
 
 
 def _footsteps(chain: FootstepChain, poses: np.ndarray) -> list[Footstep]:

@@ -37,6 +37,6 @@ def stance_rates(limits: StepLimits) -> tuple[float, float]:
 def fewest_steps(start: np.ndarray, final: np.ndarray, limits: StepLimits) -> int:
     """Lower bound of the steps that take stance ``start`` to ``final`` (x, y, yaw)."""
     stride, turn = stance_rates(limits)
-    distance = float(np.linalg.norm(np.asarray(final[:2]) - np.asarray(start[:2])))
+    distance = math.hypot(float(final[0] - start[0]), float(final[1] - start[1]))
     rotation = abs(wrap_angle(float(final[2] - start[2])))
     return max(math.ceil(distance / stride - 1e-9), math.ceil(rotation / turn - 1e-9))
