@@ -110,6 +110,7 @@ class Hierarchy:
         com: the CoM in the final support polygon (a plan reports its margin).
         levels: task lists, highest priority first; `BoundTask`s enter as variable bounds.
         tolerances: what a reached plan may leave unmet.
+        frames: what a plan publishes about the robot (`RobotFrames.of` for the hand).
         locked: the first links, held fixed (footprints the feet are moving to).
         history: footstep poses (k+2, 3) at every iteration.
     """
@@ -121,6 +122,7 @@ class Hierarchy:
     com: ComPolygonTask
     levels: list[list[Task]]
     tolerances: Tolerances
+    frames: RobotFrames
     locked: int = 0
     history: list[np.ndarray] = field(default_factory=list)
 
@@ -185,7 +187,7 @@ class Hierarchy:
             com=state.p_world_com.copy(),
             iterations=iterations,
             timing_ms=(time.perf_counter() - t0) * 1000,
-            frames=RobotFrames.of(self.aug.robot, self.hand.side),
+            frames=self.frames,
             history=self.history,
             obstacles=self.obstacles.obstacles,
         )

@@ -32,7 +32,7 @@ from locoman.planning.entry import default_support, out_of_range, sole_poses, va
 from locoman.planning.hierarchy import Hierarchy, Tolerances, TrustRegion, Values
 from locoman.planning.initial_guess import WalkGuess
 from locoman.planning.lock import LockedLinksTask
-from locoman.planning.plan import Plan
+from locoman.planning.plan import Plan, RobotFrames
 from locoman.planning.reach import reach_height
 from locoman.planning.starts import Starts
 from locoman.planning.step_bound import fewest_steps
@@ -202,6 +202,7 @@ class FootstepPlanner:
         self.tolerances = Tolerances(hand=self.hand_tolerance)
         self.reach_height = {side: reach_height(robot, side) for side in SIDES}
         self.reach_height["both"] = min(self.reach_height.values())
+        self._frames: dict[str, RobotFrames] = {}
 
     # -- public API ------------------------------------------------------------------------
     def plan(
@@ -335,9 +336,10 @@ class FootstepPlanner:
             [self.posture, self.nominal_step],
         ]
         aug = AugmentedRobot(self.robot, chain)
-        return Hierarchy(
-            aug, task, clearance, self.soles, self.com, levels, self.tolerances, locked=locked
-        )
+        if hand not in self._frames:  # the same for every plan with this hand
+            self._frames[hand] = RobotFrames.of(self.robot, hand)
+        parts = (aug, task, clearance, self.soles, self.com, levels, self.tolerances)
+        return Hierarchy(*parts, self._frames[hand], locked=locked)
 
     def _gaze(self, target: np.ndarray) -> list[list[Task]]:
         """The gaze level, on a robot with a neck; none on one whose cameras sit on the
@@ -366,10 +368,6 @@ class FootstepPlanner:
             feet=feet,
             sole=self.sole,
         )
-
-    def _clip(self, chain: FootstepChain, links: np.ndarray) -> np.ndarray:
-        """``links`` clipped into the step limits of their sides."""
-        return self.starts.clip(chain, links)
 
     # -- iterations ------------------------------------------------------------------------------
     def _iterate(
@@ -422,7 +420,8 @@ class FootstepPlanner:
                         t0,
                     )
                 p.insertions.append(e)
-                links, p.e_previous = self._clip(aug.chain, aug.chain.step_in_place(links)), np.inf
+                links = self.starts.clip(aug.chain, aug.chain.step_in_place(links))
+                p.e_previous = np.inf
                 continue
             try:
                 dx = self._step(run, state, values)
@@ -432,7 +431,7 @@ class FootstepPlanner:
             if stuck:  # every later iteration would repeat this one
                 break
             q, links = aug.integrate(q, links, dx)
-            q, links = self.robot.clip_to_limits(q), self._clip(aug.chain, links)
+            q, links = self.robot.clip_to_limits(q), self.starts.clip(aug.chain, links)
             p.e_previous = e
         if stuck and deadline < np.inf:
             return self._late(run, p, q0, iteration, t0)
