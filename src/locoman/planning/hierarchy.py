@@ -9,6 +9,7 @@ final stance is bounded by a row level of its own, first (the links add up along
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass, field, replace
 from functools import lru_cache
@@ -73,9 +74,9 @@ class TrustRegion:
 
     def stance(self, hand_error: float) -> np.ndarray:
         """(6,) bound on the motion (x, y, yaw) of each of the two final footprints."""
-        scale = float(np.clip(hand_error / self.stance_shrink_below, self.stance_floor, 1.0))
-        limit = [self.stance_translation, self.stance_translation, self.stance_rotation]
-        return scale * np.tile(limit, 2)
+        scale = min(max(hand_error / self.stance_shrink_below, self.stance_floor), 1.0)
+        move, turn = scale * self.stance_translation, scale * self.stance_rotation
+        return np.array([move, move, turn, move, move, turn])
 
 
 @dataclass(frozen=True)
@@ -241,7 +242,7 @@ def _scaled(target: np.ndarray, gain: float, limit: float) -> np.ndarray:
     """The target ``-e`` of equality rows ``A dx = -e`` as ``-gain e``, its norm clamped to
     ``limit`` (a bounded task step per iteration)."""
     target = gain * target
-    norm = float(np.linalg.norm(target))
+    norm = math.sqrt(target.dot(target))  # `np.linalg.norm` of a vector, without its overhead
     if norm > limit:
         target *= limit / norm
     return target

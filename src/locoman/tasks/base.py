@@ -124,6 +124,10 @@ class MinimumTask(Task):
     def limits(self, state: AugmentedState, m: int) -> tuple[np.ndarray, np.ndarray]:
         return np.full(m, self.minimum), np.full(m, np.inf)
 
+    def step_sides(self, state: AugmentedState, f: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``(minimum - f, +inf)``: `Task.step_sides` without building the limits."""
+        return self.minimum - f, np.full(f.size, np.inf)
+
     def error(self, state: AugmentedState) -> np.ndarray:
         return self.evaluate(state)[0]
 
