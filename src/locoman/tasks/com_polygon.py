@@ -11,6 +11,11 @@ from __future__ import annotations
 import numpy as np
 from scipy.spatial import ConvexHull
 
+try:  # qhull itself: ConvexHull's vertices without its other attributes (half the time)
+    from scipy.spatial._qhull import _Qhull
+except ImportError:  # pragma: no cover - a SciPy without it: ConvexHull
+    _Qhull = None
+
 from locoman.robots import SoleGeometry
 from locoman.tasks.base import MinimumTask
 from locoman.tasks.footprint import corner_pose_jacobians, sole_corners, world_corners
@@ -35,11 +40,25 @@ def edge_distances(points: np.ndarray, p: np.ndarray) -> tuple[np.ndarray, np.nd
     Returns ``(f, ia, ib)``: (m,) distances and the indices of each edge's start and end points
     (counter-clockwise).
     """
-    ia = ConvexHull(points).vertices
+    ia = hull_cycle(points)
     ib = np.concatenate((ia[1:], ia[:1]))  # each edge's end: the next corner
     e = points[ib] - points[ia]
     w = p - points[ia]
     return (e[:, 0] * w[:, 1] - e[:, 1] * w[:, 0]) / _lengths(e), ia, ib
+
+
+def hull_cycle(points: np.ndarray) -> np.ndarray:
+    """Indices of the convex hull's vertices of 2D ``points`` (n, 2), counter-clockwise:
+    ``ConvexHull(points).vertices``, from the same qhull run (options ``i Qt``, then the 2D
+    extremes) without ConvexHull's facets, equations, area and volume."""
+    if _Qhull is None:
+        return np.asarray(ConvexHull(points).vertices)
+    qhull = _Qhull(b"i", np.ascontiguousarray(points, dtype=float), b"", required_options=b"Qt")
+    try:
+        qhull.triangulate()
+        return np.asarray(qhull.get_extremes_2d())
+    finally:
+        qhull.close()
 
 
 def _lengths(e: np.ndarray) -> np.ndarray:
