@@ -10,6 +10,8 @@ the frame of j-1. Inner corners are the two on the side facing the other foot (v
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from locoman.robots import SoleGeometry
@@ -45,29 +47,31 @@ class FootprintSeparationTask(MinimumTask):
     def link_rows(self, chain: np.ndarray, sides: tuple[str, ...]) -> tuple[np.ndarray, np.ndarray]:
         """``(values, blocks)``: the (4k,) values of the links ``chain`` (3k,) placing
         footprints of ``sides``, and (k, 4, 3) the derivative of each link's 4 values w.r.t.
-        its own (dx, dy, dyaw)."""
-        u = chain.reshape(-1, 3)
-        k = u.shape[0]
-        sign = self._signs(tuple(sides))
-        half_w = self.sole.width / 2
-        cx = self._cx
-        dx, dy, th = u[:, :1], u[:, 1:2], u[:, 2:3]
-        c, s = np.cos(th), np.sin(th)
-        side_w = sign * half_w
-        # inner corners of j (y = -sign half_w) in the frame of j-1, lateral coordinate
-        y_a = dy + s * cx - c * side_w
-        # inner corners of j-1 (y = +sign half_w) in the frame of j
-        y_b = -s * (cx - dx) + c * (side_w - dy)
-        values = np.empty((k, 4))
-        values[:, :2] = sign * y_a - half_w
-        values[:, 2:] = -sign * y_b - half_w
-        blocks = np.zeros((k, 4, 3))
-        blocks[:, :2, 1] = sign  # d(sign y_a) / d(dx, dy, dyaw)
-        blocks[:, :2, 2] = sign * (c * cx + s * side_w)
-        blocks[:, 2:, 0] = -sign * s  # d(-sign y_b) / d(dx, dy, dyaw)
-        blocks[:, 2:, 1] = sign * c
-        blocks[:, 2:, 2] = sign * (c * (cx - dx) + s * (side_w - dy))
-        return values.ravel(), blocks
+        its own (dx, dy, dyaw). (A loop on floats: k is small, and numpy's per-call cost
+        on (k, 2) arrays exceeds the arithmetic.)"""
+        half_l, half_w = self.sole.length / 2, self.sole.width / 2
+        values: list[float] = []
+        blocks: list[float] = []
+        links = np.asarray(chain, dtype=float).reshape(-1, 3).tolist()
+        for (dx, dy, th), side in zip(links, sides, strict=True):
+            sign = 1.0 if side == "left" else -1.0
+            c, s = math.cos(th), math.sin(th)
+            w = sign * half_w
+            a_front, a_back = [], []
+            b_rows = []
+            for cx in (half_l, -half_l):  # the front and back inner corners
+                # inner corner of j (y = -sign half_w) in the frame of j-1, lateral coordinate
+                y_a = dy + s * cx - c * w
+                # inner corner of j-1 (y = +sign half_w) in the frame of j
+                y_b = -s * (cx - dx) + c * (w - dy)
+                a_front.append(sign * y_a - half_w)
+                a_back.append(-sign * y_b - half_w)
+                b_rows.append((sign * (c * cx + s * w), sign * (c * (cx - dx) + s * (w - dy))))
+            values += a_front + a_back
+            (a0, b0), (a1, b1) = b_rows
+            blocks += [0.0, sign, a0, 0.0, sign, a1]  # d(sign y_a) / d(dx, dy, dyaw)
+            blocks += [-sign * s, sign * c, b0, -sign * s, sign * c, b1]  # d(-sign y_b) / ...
+        return np.array(values), np.array(blocks).reshape(-1, 4, 3)
 
     def _signs(self, sides: tuple[str, ...]) -> np.ndarray:
         """(k, 1) +1 for a left footprint, -1 for a right one (kept per ``sides``)."""
