@@ -86,6 +86,10 @@ class Footstep:
     def __post_init__(self) -> None:
         if self.side not in SIDES:
             raise UnknownChoice("side", str(self.side), SIDES)
+        x, y, yaw = self.x, self.y, self.yaw
+        if type(x) is type(y) is type(yaw) is float and math.isfinite(x + y + yaw):
+            return  # the common case: three finite floats (a sum of finite floats may
+            # overflow to inf, which only sends them through the field-by-field check)
         for name in ("x", "y", "yaw"):
             unit = "[rad]" if name == "yaw" else "[m]"
             object.__setattr__(self, name, finite(f"footstep {name}", getattr(self, name), unit))
