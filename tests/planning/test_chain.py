@@ -57,3 +57,7 @@ def test_links_from_footsteps_roundtrip(chain):
     np.testing.assert_allclose(
         chain.links_from_footsteps(chain.footsteps(links)[2:]), links, atol=1e-12
     )
+
+
+def test_links_from_no_footsteps_are_empty(chain):
+    assert chain.links_from_footsteps(np.zeros((0, 3))).shape == (0,)

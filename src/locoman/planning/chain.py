@@ -76,6 +76,8 @@ class FootstepChain:
     def links_from_footsteps(self, poses: np.ndarray) -> np.ndarray:
         """(3k,) links that place footprints 1..k at ``poses`` (k, 3), in order."""
         poses = np.asarray(poses, dtype=float).reshape(-1, 3)
+        if not poses.size:
+            return np.zeros(0)
         previous = np.empty_like(poses)
         previous[0], previous[1:] = self.support, poses[:-1]
         c, s = np.cos(previous[:, 2]), np.sin(previous[:, 2])

@@ -169,9 +169,14 @@ class Hierarchy:
                 levels.append(_stacked(rows, name="+".join(t.name for t in tasks)))
         return levels, lb, np.maximum(ub, lb)
 
-    def plan(self, state: AugmentedState, iterations: int, t0: float) -> Plan:
+    def plan(
+        self, state: AugmentedState, iterations: int, t0: float, values: Values | None = None
+    ) -> Plan:
         """The reached plan at ``state`` after ``iterations``, planning since ``t0``
-        (`time.perf_counter` [s])."""
+        (`time.perf_counter` [s]); ``values`` (of ``state``, when known) give the CoM margin."""
+        margin = (
+            self.com.com_margin(state) if values is None else float(np.min(values[self.com][0]))
+        )
         return Plan(
             status="reached",
             reason="",
@@ -184,7 +189,7 @@ class Hierarchy:
             ],
             final_q=state.q.copy(),
             hand_error=self.hand.position_error(state),
-            com_margin=self.com.com_margin(state),
+            com_margin=margin,
             com=state.p_world_com.copy(),
             iterations=iterations,
             timing_ms=(time.perf_counter() - t0) * 1000,

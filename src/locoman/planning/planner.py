@@ -401,7 +401,7 @@ class FootstepPlanner:
                     p.removals, p.removed_at = p.removals + 1, iteration
                     links, p.e_previous = links[:-3], np.inf
                     continue
-                return run.plan(state, iteration, t0)
+                return run.plan(state, iteration, t0, values)
             stalled = e > (1.0 - self.stall_ratio) * p.e_previous and e > self.hand_tolerance
             if p.best is not None:  # trying one step less: back to the last plan if it fails
                 if stalled or iteration - p.removed_at > REMOVAL_ITERATIONS:
