@@ -22,10 +22,12 @@ def without_pair(
     links (3k - 6,) without the last free pair of footprints before the final stance, then
     without the first one (after the ``locked`` footprints); else no candidate. The merged
     link is never the last one (the final stance keeps its two footprints)."""
-    poses = chain.footsteps(links)
     k = links.size // 3
+    if k - locked < 4:  # (checked first: it needs no footstep poses)
+        return []
+    poses = chain.footsteps(links)
     start, final = stance_midpoint(poses[0], poses[1]), stance_midpoint(poses[-1], poses[-2])
-    if k <= fewest_steps(start, final, step_limits.limits_left) + 2 or k - locked < 4:
+    if k <= fewest_steps(start, final, step_limits.limits_left) + 2:
         return []
     candidates = []
     for j in sorted({k - 4, locked}, reverse=True):  # drop footprints j + 1 and j + 2
