@@ -91,15 +91,16 @@ class FootstepChain:
     @staticmethod
     def end_jacobian(footsteps: np.ndarray) -> np.ndarray:
         """(3, 3k) derivative of the last footprint's pose w.r.t. the links: the last row of
-        `jacobians`, alone."""
-        k = footsteps.shape[0] - 2
-        yaw = footsteps[1:-1, 2]  # R(yaw_{i-1}) for links i = 1..k
-        c, s = np.cos(yaw), np.sin(yaw)
-        arm = footsteps[-1, :2] - footsteps[2:, :2]  # p_k - p_i
-        J = np.zeros((3, k, 3))
-        J[0, :, 0], J[0, :, 1], J[1, :, 0], J[1, :, 1] = c, -s, s, c
-        J[0, :, 2], J[1, :, 2], J[2, :, 2] = -arm[:, 1], arm[:, 0], 1.0
-        return J.reshape(3, 3 * k)
+        `jacobians`, alone (a loop on floats: k is small)."""
+        poses = footsteps.tolist()
+        x_end, y_end = poses[-1][0], poses[-1][1]
+        rows: tuple[list[float], list[float], list[float]] = ([], [], [])
+        for (_, _, yaw), (x, y, _) in zip(poses[1:-1], poses[2:], strict=True):
+            c, s = math.cos(yaw), math.sin(yaw)  # R(yaw_{i-1}) for link i, arm p_k - p_i
+            rows[0].extend((c, -s, -(y_end - y)))
+            rows[1].extend((s, c, x_end - x))
+            rows[2].extend((0.0, 0.0, 1.0))
+        return np.array(rows, dtype=float).reshape(3, -1)
 
     def __repr__(self) -> str:
         return (
