@@ -9,6 +9,7 @@ row 1 + j footprint j. With k links the final stance is rows k and k + 1.
 from __future__ import annotations
 
 import math
+from itertools import pairwise
 
 import numpy as np
 
@@ -95,7 +96,7 @@ class FootstepChain:
         poses = footsteps.tolist()
         x_end, y_end = poses[-1][0], poses[-1][1]
         rows: tuple[list[float], list[float], list[float]] = ([], [], [])
-        for (_, _, yaw), (x, y, _) in zip(poses[1:-1], poses[2:], strict=True):
+        for (_, _, yaw), (x, y, _) in pairwise(poses[1:]):
             c, s = math.cos(yaw), math.sin(yaw)  # R(yaw_{i-1}) for link i, arm p_k - p_i
             rows[0].extend((c, -s, -(y_end - y)))
             rows[1].extend((s, c, x_end - x))
