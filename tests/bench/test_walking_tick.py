@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import pytest
+
 from locoman.bench.walking_tick import tick_time_benchmark
 
 
@@ -21,8 +23,21 @@ def test_walking_bench_plans_the_six_step_walk_and_prints_its_rows():
     assert result["walk"]["samples"] == round((0.6 + 0.8 + 7 * 0.8 - 0.1 + 1.0) / 0.005) + 1
     assert result["walk"]["median_ms"] > 0 and result["tick"]["median_ms"] > 0
     table = format_table(result)
-    for row in ("walk planned (6 steps", "online tick", "footstep change"):
+    for row in ("walk planned (6 steps", "online tick", "footstep change", "PlaCo, the same"):
         assert row in table
+
+
+def test_placo_plans_the_same_footsteps_and_supports_on_its_grid():
+    """Two starting feet and 7 footsteps: PlaCo's supports alternate single and double (15),
+    and its walk lasts locoman's supports rounded to its 0.07 s grid (first and final double
+    supports 0.98 s, the single ones 0.7 s, the 6 between 0.07 s)."""
+    pytest.importorskip("placo")
+    from locoman.bench.walking import walk_plan_times
+
+    placo = walk_plan_times(trials=1)["placo"]
+    assert placo["supports"] == 15
+    assert placo["duration_s"] == pytest.approx(2 * 0.98 + 7 * 0.7 + 6 * 0.07)
+    assert placo["median_ms"] > 0
 
 
 def test_bench_walking_runs_from_the_command_line_with_trials(monkeypatch, tmp_path, capsys):

@@ -5,7 +5,9 @@ one), at its walking CoM height (JVRC-1: 0.78 m), 0.7 s single + 0.1 s double su
 200 Hz: `PatternGenerator` built on the plan, then `generate_walk` (CoM, ZMP, supports and
 feet trajectories to the end of the final double support). The online tick and the cost of
 a footstep change come from `locoman.bench.walking_tick.tick_time_benchmark` (a 10-step
-walk, the last step moved at every landing).
+walk, the last step moved at every landing). PlaCo's `WalkPatternGenerator` plans the same
+footsteps with the same supports beside it (`locoman.bench.placo_walk`), interleaved trial by
+trial.
 """
 
 from __future__ import annotations
@@ -17,9 +19,10 @@ from typing import Any
 
 import numpy as np
 
+from locoman.bench.placo_walk import PlacoWalk
 from locoman.bench.progress import Counter, Report
 from locoman.bench.walking_tick import tick_time_benchmark
-from locoman.walking import PatternGenerator, generate_walk, walk_footsteps
+from locoman.walking import PatternGenerator, StepTiming, generate_walk, walk_footsteps
 
 BUDGET_WALK_MS = 5.0  # median, a 6-step walk planned
 BUDGET_TICK_MS = 0.02  # median online tick
@@ -29,28 +32,55 @@ def walk_plan_times(
     *, trials: int = 50, steps: int = 6, stride: float = 0.2, progress: Report | None = None
 ) -> dict[str, Any]:
     """Wall and CPU times [ms] of planning a walk of ``steps`` of ``stride`` [m], ``trials``
-    times (``progress`` hears of each)."""
+    times (``progress`` hears of each), and PlaCo's on the same footsteps in the same trials
+    (``placo``; None without placo)."""
     from locoman.robots import Robot
 
     robot = Robot.load()
     left, right = robot.half_sitting_feet()
-    zc = robot.description.walking.com_height
+    walking = robot.description.walking
+    zc = walking.com_height
     footsteps = walk_footsteps(left, right, steps, dx=stride)
-    ms, cpu = [], []
+    timing = StepTiming(
+        single_support=walking.single_support, double_support=walking.double_support
+    )
+    try:
+        placo: PlacoWalk | None = PlacoWalk(robot, left, right, footsteps, zc=zc, timing=timing)
+    except ImportError:
+        placo = None
+    ms, cpu, placo_ms, placo_cpu = [], [], [], []
     count = Counter(trials, progress)
     for _ in range(trials):
         start, start_cpu = time.perf_counter(), time.thread_time()
-        walk = generate_walk(PatternGenerator(left, right, zc=zc, steps=footsteps))
+        walk = generate_walk(PatternGenerator(left, right, zc=zc, steps=footsteps, timing=timing))
         ms.append((time.perf_counter() - start) * 1e3)
         cpu.append((time.thread_time() - start_cpu) * 1e3)
+        if placo is not None:
+            wall, thread = placo()
+            placo_ms.append(wall)
+            placo_cpu.append(thread)
         count()
     return {
         "steps": steps,
         "samples": len(walk.t),
+        **_times(ms, cpu),
+        "trials": trials,
+        "placo": None
+        if placo is None
+        else {
+            "supports": placo.supports,
+            "duration_s": placo.duration,
+            **_times(placo_ms, placo_cpu),
+        },
+    }
+
+
+def _times(ms: list[float], cpu: list[float]) -> dict[str, float]:
+    """Median and p99 of the wall times, median of the CPU times [ms]."""
+    return {
         "median_ms": float(np.median(ms)),
         "p99_ms": float(np.percentile(ms, 99)),
         "cpu_median_ms": float(np.median(cpu)),
-        "trials": trials,
     }
 
 
@@ -89,9 +119,21 @@ def format_table(result: dict[str, Any]) -> str:
             f"{planned:<44} {walk['median_ms']:9.3f} {walk['p99_ms']:9.3f} {walk['trials']:6d}"
             f"  <= {budget['walk_ms']} ms: {verdict(budget['walk_ok'])}",
             f"{'  the same, CPU time of the thread':<44} {walk['cpu_median_ms']:9.3f}",
+            *_placo_rows(walk.get("placo")),
             f"{'online tick':<44} {tick['median_ms']:9.4f} {tick['p99_ms']:9.4f} {tick['ticks']:6d}"
             f"  <= {budget['tick_ms']} ms: {verdict(budget['tick_ok'])}",
             f"{'footstep change (last step moved)':<44} {tick['change_median_ms']:9.3f}"
             f" {'':>9} {tick['changes']:6d}",
         ]
     )
+
+
+def _placo_rows(placo: dict[str, Any] | None) -> list[str]:
+    """PlaCo's rows of the table (a note when it is not installed)."""
+    if placo is None:
+        return ["PlaCo's WalkPatternGenerator: placo not installed, skipped"]
+    name = f"PlaCo, the same footsteps ({placo['supports']} supports)"
+    return [
+        f"{name:<44} {placo['median_ms']:9.3f} {placo['p99_ms']:9.3f}",
+        f"{'  the same, CPU time of the thread':<44} {placo['cpu_median_ms']:9.3f}",
+    ]
