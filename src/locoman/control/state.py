@@ -16,11 +16,14 @@ _NO_FOOTSTEP_JACOBIANS = np.zeros((0, 3, 0))
 def robot_state(robot: Robot, q: np.ndarray) -> AugmentedState:
     """Kinematics at ``q`` for the tasks, whose steps are then just ``v`` in R^nv.
 
-    One pass on ``robot.data``: joint Jacobians (and joint placements), frame placements, the
-    CoM and its Jacobian. Valid until ``robot.data`` is recomputed for another configuration.
+    One kinematics pass on ``robot.data``: joint placements and the centroidal map (which the
+    angular momentum task reads), then from those placements the joint Jacobians, the frame
+    placements, the CoM and its Jacobian. Valid until ``robot.data`` is recomputed for another
+    configuration.
     """
     model, data = robot.model, robot.data
-    pin.computeJointJacobians(model, data, q)
+    centroidal_map = pin.computeCentroidalMap(model, data, q)
+    pin.computeJointJacobians(model, data)  # from the placements just computed
     pin.updateFramePlacements(model, data)
     J_com = pin.jacobianCenterOfMass(model, data, False)
     return AugmentedState(
@@ -32,4 +35,5 @@ def robot_state(robot: Robot, q: np.ndarray) -> AugmentedState:
         sides=(),
         p_world_com=np.array(data.com[0]),
         J_com=np.asarray(J_com),
+        centroidal_map=centroidal_map,
     )

@@ -29,7 +29,7 @@ class AngularMomentumTask(TrackingTask):
     def __init__(self, robot: Robot):
         self.robot = robot
         self.reference = np.zeros(3)
-        self._data = robot.model.createData()  # the centroidal map leaves the state's data alone
+        self._data = robot.model.createData()  # a map computed here leaves the state's data alone
 
     def set_target(self, target: np.ndarray) -> None:
         """Aim at the angular momentum ``target`` (3,) about the CoM [kg m^2/s]."""
@@ -39,8 +39,11 @@ class AngularMomentumTask(TrackingTask):
         return np.zeros(3)
 
     def jacobian(self, state: AugmentedState) -> np.ndarray:
-        A = pin.computeCentroidalMap(self.robot.model, self._data, state.q)
-        return state.augment(np.asarray(A[3:]) / self.robot.mass)
+        """``A_L / m`` (3, n): the state's centroidal map when it has one, else computed."""
+        A = state.centroidal_map
+        if A is None:
+            A = pin.computeCentroidalMap(self.robot.model, self._data, state.q)
+        return state.augment(A[3:] / self.robot.mass)
 
     def target_rate(self, state: AugmentedState) -> np.ndarray:
         return -self.reference / self.robot.mass

@@ -41,16 +41,19 @@ class GazeTask(Task):
         """Look at ``target`` (3,) in the world [m]."""
         self.target = validate_point(target, "gaze target")
 
-    def _direction(self, state: AugmentedState) -> tuple[np.ndarray, np.ndarray, float]:
-        """``r = p_world_target - p_world_gaze`` (3,) [m], ``d = R_world_gaze^T r`` (3,) [m] and
-        ``max(|d|, 1e-9)`` [m]."""
+    def _direction(
+        self, state: AugmentedState
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
+        """``R_world_gaze`` (3, 3), ``r = p_world_target - p_world_gaze`` (3,) [m],
+        ``d = R_world_gaze^T r`` (3,) [m] and ``max(|d|, 1e-9)`` [m]."""
         M = state.placement(self.frame_id)
+        R = M.rotation
         r = self.target - M.translation
-        d = M.rotation.T.dot(r)  # .dot: cheaper than @ on small arrays
-        return r, d, max(math.hypot(*d.tolist()), 1e-9)
+        d = R.T.dot(r)  # .dot: cheaper than @ on small arrays
+        return R, r, d, max(math.hypot(*d.tolist()), 1e-9)
 
     def error(self, state: AugmentedState) -> np.ndarray:
-        _, d, dist = self._direction(state)
+        _, _, d, dist = self._direction(state)
         return d[:2] / dist
 
     def jacobian(self, state: AugmentedState) -> np.ndarray:
@@ -58,9 +61,10 @@ class GazeTask(Task):
 
     def evaluate(self, state: AugmentedState) -> tuple[np.ndarray, np.ndarray]:
         # d' = R^T (r x omega - v_gaze), u = d / |d|: u' = (I - u u^T) d' / |d|; rows x and y
-        r, d, dist = self._direction(state)
+        R, r, d, dist = self._direction(state)
         u = d / dist
-        G = (_I3[:2] - np.outer(u[:2], u)).dot(state.placement(self.frame_id).rotation.T) / dist
+        uu = u[:2, None] * u  # rows x and y of u u^T (np.outer's product)
+        G = (_I3[:2] - uu).dot(R.T) / dist
         J6 = state.frame_jacobian(self.frame_id)
         return u[:2], state.augment(G.dot(pin.skew(r).dot(J6[3:]) - J6[:3]))
 

@@ -14,8 +14,8 @@ def rotation_error(
     world-frame angular velocities of the frame and of the target. (``.dot``: on 3x3 arrays
     it costs less than ``@``, and this runs several times per control tick.)"""
     R_e = R_world_frame.dot(R_world_target.T)
-    J_log = np.asarray(pin.Jlog3(R_e))
-    return np.asarray(pin.log3(R_e)), J_log.dot(R_e.T), -J_log
+    J_log = pin.Jlog3(R_e)
+    return pin.log3(R_e), J_log.dot(R_e.T), -J_log
 
 
 def axis_error(
@@ -23,5 +23,5 @@ def axis_error(
 ) -> tuple[np.ndarray, np.ndarray]:
     """``e = R_world_frame axis_frame - axis_world_target`` (3,) (unit vectors; rank 2) and the
     (3, 3) matrix ``M`` with ``de = M omega``: ``d(R a) = omega x (R a)``."""
-    a = R_world_frame @ axis_frame
+    a = R_world_frame.dot(axis_frame)
     return a - axis_world_target, -pin.skew(a)

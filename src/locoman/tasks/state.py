@@ -36,6 +36,8 @@ class AugmentedState:
         sides: side (``left``/``right``) of each footstep row.
         p_world_com: (3,) centre of mass in the world [m].
         J_com: (3, nv) Jacobian of the centre of mass.
+        centroidal_map: (6, nv) centroidal momentum matrix (linear then angular momentum
+            about the CoM, world axes) when the kinematics pass computed it, else None.
     """
 
     robot: Robot
@@ -46,6 +48,7 @@ class AugmentedState:
     sides: tuple[str, ...]
     p_world_com: np.ndarray
     J_com: np.ndarray
+    centroidal_map: np.ndarray | None = None
 
     @property
     def nv(self) -> int:
