@@ -13,7 +13,9 @@ Each law is timed over the same walk: ``projected`` (eq. 11-13), ``hqp`` (the ex
 the default) and ``hqp-daqp`` (DAQP's hierarchical mode). For the HQP laws every tick's
 problem is solved again by the general cascade (`locoman.hqp.solve_equalities`, untimed), and
 the largest level gap ``(v - v_ref) / max(v_ref, 1e-6)`` over the run is reported with the
-share of ticks the law certified optimal. ``locoman bench control`` prints `format_table`, with
+share of ticks the law certified optimal. The tick's time outside the law (its ``solve`` timed
+apart: targets, kinematics, the stack's rows, integration) is its own column. ``locoman bench
+control`` prints `format_table`, with
 the pattern generator's tick beside it (`locoman.bench.walking_tick.tick_time_benchmark`).
 """
 
@@ -21,6 +23,7 @@ from __future__ import annotations
 
 import os
 import time
+from collections.abc import Sequence
 from dataclasses import asdict, dataclass
 from typing import Any
 
@@ -29,6 +32,7 @@ import numpy as np
 from locoman.bench.walking_tick import tick_time_benchmark
 from locoman.control.controller import WholeBodyController
 from locoman.control.hqp_law import HqpLaw
+from locoman.control.stack import LevelRows, ResolutionLaw
 from locoman.control.standing import standing_configuration
 from locoman.hqp import solve_equalities
 from locoman.robots import Robot
@@ -55,6 +59,8 @@ class ControlTimes:
         law: the benchmark's law name (`LAWS`). motion: ``normal`` or ``conflicting``.
         median_ms, p99_ms, max_ms: wall time of one tick (`track` + `step`).
         cpu_median_ms: median CPU time of the thread in one tick.
+        outside_median_ms: median wall time of the tick outside the law's ``solve``
+            (targets, kinematics, the stack's rows, integration, errors).
         ticks: number of ticks timed. rows: rows of the stack (all levels) in a tick.
         certified: share of ticks the law returned as the proven lexicographic optimum
             (nan for the projected law).
@@ -68,6 +74,7 @@ class ControlTimes:
     p99_ms: float
     max_ms: float
     cpu_median_ms: float
+    outside_median_ms: float
     ticks: int
     rows: int
     certified: float
@@ -97,9 +104,12 @@ def control_tick_benchmark(
     kind, backend = LAWS[law]
     controller = WholeBodyController(robot, law=kind, backend=backend, posture_threshold=1e3)
     controller.set_posture(q)
+    law_time = _LawTimer(controller.law)
+    controller.law = law_time
     far = np.array([steps * stride + 0.5, -0.2, 0.6])
     ticks: list[float] = []
     cpu: list[float] = []
+    outside: list[float] = []
     gaps: list[float] = []
     certified = 0
     while not generator.finished:
@@ -112,13 +122,14 @@ def control_tick_benchmark(
         q = controller.step(q).q_des
         ticks.append(time.perf_counter() - start)
         cpu.append(time.thread_time() - start_cpu)
-        if isinstance(controller.law, HqpLaw) and controller.law.solution is not None:
-            certified += controller.law.solution.optimal
+        outside.append(ticks[-1] - law_time.seconds)
+        if isinstance(law_time.law, HqpLaw) and law_time.law.solution is not None:
+            certified += law_time.law.solution.optimal
             if check:
-                gaps.append(_gap(controller.law))
+                gaps.append(_gap(law_time.law))
         generator.tick()
     ms = np.array(ticks) * 1e3
-    hqp = isinstance(controller.law, HqpLaw)
+    hqp = isinstance(law_time.law, HqpLaw)
     return ControlTimes(
         law=law,
         motion=motion,
@@ -126,12 +137,26 @@ def control_tick_benchmark(
         p99_ms=float(np.percentile(ms, 99)),
         max_ms=float(np.max(ms)),
         cpu_median_ms=float(np.median(cpu)) * 1e3,
+        outside_median_ms=float(np.median(outside)) * 1e3,
         ticks=int(ms.size),
         rows=sum(e.error.size for level in controller.levels for e in level.tasks),
         certified=certified / ms.size if hqp else float("nan"),
         max_gap=float(np.max(gaps)) if gaps else float("nan"),
         median_gap=float(np.median(gaps)) if gaps else float("nan"),
     )
+
+
+class _LawTimer:
+    """The controller's law, its last `solve` timed (``seconds`` of wall time)."""
+
+    def __init__(self, law: ResolutionLaw):
+        self.law, self.name, self.seconds = law, law.name, 0.0
+
+    def solve(self, levels: Sequence[LevelRows], q: np.ndarray) -> np.ndarray:
+        start = time.perf_counter()
+        v = self.law.solve(levels, q)
+        self.seconds = time.perf_counter() - start
+        return v
 
 
 def _circle(com: np.ndarray, t: float) -> np.ndarray:
@@ -186,14 +211,15 @@ def format_table(result: dict[str, Any]) -> str:
     lines = [
         f"controller tick, {result['robot']} (nv {result['nv']}), load {result['load']:.2f}",
         f"{'motion':<12} {'law':<10} {'median':>8} {'p99':>8} {'max':>8} {'cpu med':>8} "
-        f"{'ticks':>6} {'certified':>9} {'max gap':>9} {'med gap':>9}  budget",
-        f"{'':<12} {'':<10} {'[ms]':>8} {'[ms]':>8} {'[ms]':>8} {'[ms]':>8}",
+        f"{'outside':>8} {'ticks':>6} {'certified':>9} {'max gap':>9} {'med gap':>9}  budget",
+        f"{'':<12} {'':<10} {'[ms]':>8} {'[ms]':>8} {'[ms]':>8} {'[ms]':>8} {'[ms]':>8}",
     ]
     for t in result["control"]:
         ok = "OK" if t["median_ms"] <= budget["control_ms"] else "MISSED"
         lines.append(
             f"{t['motion']:<12} {t['law']:<10} {t['median_ms']:8.3f} {t['p99_ms']:8.3f} "
-            f"{t['max_ms']:8.3f} {t['cpu_median_ms']:8.3f} {t['ticks']:6d} "
+            f"{t['max_ms']:8.3f} {t['cpu_median_ms']:8.3f} {_ms(t.get('outside_median_ms'))} "
+            f"{t['ticks']:6d} "
             f"{_share(t['certified']):>9} {t['max_gap']:9.2g} {t['median_gap']:9.2g}"
             f"  <= {budget['control_ms']} ms median: {ok}"
         )
@@ -204,6 +230,11 @@ def format_table(result: dict[str, Any]) -> str:
         f"{w['max_ms']:8.3f} {'':>8} {w['ticks']:6d}  <= {budget['walking_ms']} ms median: {ok}"
     )
     return "\n".join(lines)
+
+
+def _ms(value: float | None) -> str:
+    """A median [ms] of the table, ``-`` where the row has none (a contender)."""
+    return f"{'-':>8}" if value is None else f"{value:8.3f}"
 
 
 def _share(value: float) -> str:

@@ -41,9 +41,7 @@ class GazeTask(Task):
         """Look at ``target`` (3,) in the world [m]."""
         self.target = validate_point(target, "gaze target")
 
-    def _direction(
-        self, state: AugmentedState
-    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
+    def _direction(self, state: AugmentedState) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
         """``R_world_gaze`` (3, 3), ``r = p_world_target - p_world_gaze`` (3,) [m],
         ``d = R_world_gaze^T r`` (3,) [m] and ``max(|d|, 1e-9)`` [m]."""
         M = state.placement(self.frame_id)
