@@ -3,7 +3,7 @@ its saved output.
 
 ``data/reference_rows.npz`` holds, for each case, every level's ``J`` and ``rate`` and every
 task's error, as computed by the tick of commit 08846f0 (before the tick was made cheaper):
-random configurations (`random_q` of tests/control/conftest.py), random targets moving at
+random configurations (`configurations.random_q`), random targets moving at
 random rates, random previous steps, activations below 1 on the posture, gaze and momentum,
 the three hand orientations and both hands. ``python tests/control/reference_rows.py``
 rewrites it (only to record a deliberate change).
@@ -21,22 +21,11 @@ from locoman.control.controller import WholeBodyController
 from locoman.control.state import robot_state
 from locoman.robots import Robot
 from locoman.walking import Footstep, PatternGenerator, walk_footsteps
+from tests.control.configurations import random_q
 
 DATA = Path(__file__).parent / "data" / "reference_rows.npz"
 CASES = 8  # random configurations
 ORIENTATIONS = (None, "palm_down", "rotation")
-
-
-def random_q(robot: Robot, seed: int) -> NDArray[np.float64]:
-    """Half-sitting, joints perturbed inside the limits, the base moved (as `random_q`)."""
-    rng = np.random.default_rng(seed)
-    q = robot.half_sitting()
-    q[7:] = np.clip(
-        q[7:] + rng.uniform(-0.2, 0.2, q[7:].size), robot.lower_limits, robot.upper_limits
-    )
-    v = np.zeros(robot.nv)
-    v[:6] = rng.normal(0.0, 0.2, 6)
-    return robot.integrate(q, v)
 
 
 def _controller(robot: Robot, case: int) -> WholeBodyController:

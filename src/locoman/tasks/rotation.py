@@ -23,5 +23,5 @@ def axis_error(
 ) -> tuple[np.ndarray, np.ndarray]:
     """``e = R_world_frame axis_frame - axis_world_target`` (3,) (unit vectors; rank 2) and the
     (3, 3) matrix ``M`` with ``de = M omega``: ``d(R a) = omega x (R a)``."""
-    a = R_world_frame.dot(axis_frame)
+    a = R_world_frame @ axis_frame
     return a - axis_world_target, -pin.skew(a)
