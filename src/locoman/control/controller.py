@@ -275,6 +275,7 @@ class WholeBodyController:
             t, posture_error=_norm(self._posture.error), armed=self._hand_armed
         )
         self._hand.enabled = self.activation.event is not None or self._hand.activation > 0.0
+        self._hand.watched = self._hand_armed  # no target: its error is reported as inf
         rows = [level.rows(state, v_prev) for level in self.levels[:-1]]
         v = self.law.solve([*rows, posture], q)
         self._v = v

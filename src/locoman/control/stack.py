@@ -67,6 +67,8 @@ class StackTask:
 
     Attributes:
         enabled: whether the task is in the stack.
+        watched: whether its error is computed while it is not enabled (True by default; the
+            controller's hand while it has no target is not: nobody reads that error).
         activation: in [0, 1], the blend of an enabled task: 1 fully in, below while being
             inserted (0: it only keeps doing what it did).
         error: (m,) the (selected) error at the last `rows_at` call.
@@ -95,6 +97,7 @@ class StackTask:
         self._select = _selection(self.rows)
         self._tracking = task if isinstance(task, TrackingTask) else None
         self.enabled = True
+        self.watched = True
         self.activation = 1.0
         self.error = np.zeros(0)
 
@@ -144,13 +147,15 @@ class StackLevel:
 
     def rows(self, state: AugmentedState, v_prev: np.ndarray) -> LevelRows:
         """The rows of the enabled tasks at the state, ``v_prev`` the previous step (errors of
-        the others are kept too)."""
+        the others are kept too, when `StackTask.watched`)."""
         Js, rates = [], []
         for entry in self.tasks:
-            e, J = entry.evaluate(state)
             if entry.enabled:
+                e, J = entry.evaluate(state)
                 Js.append(J)
                 rates.append(entry.rate(state, e, J, v_prev))
+            elif entry.watched:
+                entry.evaluate(state)
         if not Js:
             return LevelRows(self.name, np.zeros((0, state.n)), np.zeros(0))
         if len(Js) == 1:  # no copy
