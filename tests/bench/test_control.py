@@ -15,6 +15,9 @@ def test_benchmark_times_every_law_on_both_motions_and_checks_the_hqp_ticks(robo
         # feet 12, CoM 3, waist 3, momentum 2, hand 3, gaze 2, posture 20
         assert t.ticks > 300 and t.rows == 45
         assert 0 < t.median_ms <= t.p99_ms <= t.max_ms
+        # each tick less its law's solve is shorter than the tick: so are the medians
+        assert 0 < t.outside_median_ms < t.median_ms
+        assert 0 < t.outside_cpu_median_ms <= t.cpu_median_ms
         if t.law == "projected":
             assert math.isnan(t.certified) and math.isnan(t.max_gap)
         else:

@@ -59,8 +59,9 @@ class ControlTimes:
         law: the benchmark's law name (`LAWS`). motion: ``normal`` or ``conflicting``.
         median_ms, p99_ms, max_ms: wall time of one tick (`track` + `step`).
         cpu_median_ms: median CPU time of the thread in one tick.
-        outside_median_ms: median wall time of the tick outside the law's ``solve``
-            (targets, kinematics, the stack's rows, integration, errors).
+        outside_median_ms, outside_cpu_median_ms: median wall and CPU times of the tick
+            outside the law's ``solve`` (targets, kinematics, the stack's rows, integration,
+            errors).
         ticks: number of ticks timed. rows: rows of the stack (all levels) in a tick.
         certified: share of ticks the law returned as the proven lexicographic optimum
             (nan for the projected law).
@@ -75,6 +76,7 @@ class ControlTimes:
     max_ms: float
     cpu_median_ms: float
     outside_median_ms: float
+    outside_cpu_median_ms: float
     ticks: int
     rows: int
     certified: float
@@ -110,6 +112,7 @@ def control_tick_benchmark(
     ticks: list[float] = []
     cpu: list[float] = []
     outside: list[float] = []
+    outside_cpu: list[float] = []
     gaps: list[float] = []
     certified = 0
     while not generator.finished:
@@ -123,6 +126,7 @@ def control_tick_benchmark(
         ticks.append(time.perf_counter() - start)
         cpu.append(time.thread_time() - start_cpu)
         outside.append(ticks[-1] - law_time.seconds)
+        outside_cpu.append(cpu[-1] - law_time.cpu_seconds)
         if isinstance(law_time.law, HqpLaw) and law_time.law.solution is not None:
             certified += law_time.law.solution.optimal
             if check:
@@ -138,6 +142,7 @@ def control_tick_benchmark(
         max_ms=float(np.max(ms)),
         cpu_median_ms=float(np.median(cpu)) * 1e3,
         outside_median_ms=float(np.median(outside)) * 1e3,
+        outside_cpu_median_ms=float(np.median(outside_cpu)) * 1e3,
         ticks=int(ms.size),
         rows=sum(e.error.size for level in controller.levels for e in level.tasks),
         certified=certified / ms.size if hqp else float("nan"),
@@ -147,15 +152,18 @@ def control_tick_benchmark(
 
 
 class _LawTimer:
-    """The controller's law, its last `solve` timed (``seconds`` of wall time)."""
+    """The controller's law, its last `solve` timed (``seconds`` of wall time, ``cpu_seconds``
+    of the thread's CPU time)."""
 
     def __init__(self, law: ResolutionLaw):
-        self.law, self.name, self.seconds = law, law.name, 0.0
+        self.law, self.name = law, law.name
+        self.seconds = self.cpu_seconds = 0.0
 
     def solve(self, levels: Sequence[LevelRows], q: np.ndarray) -> np.ndarray:
-        start = time.perf_counter()
+        start, start_cpu = time.perf_counter(), time.thread_time()
         v = self.law.solve(levels, q)
         self.seconds = time.perf_counter() - start
+        self.cpu_seconds = time.thread_time() - start_cpu
         return v
 
 
@@ -211,14 +219,16 @@ def format_table(result: dict[str, Any]) -> str:
     lines = [
         f"controller tick, {result['robot']} (nv {result['nv']}), load {result['load']:.2f}",
         f"{'motion':<12} {'law':<10} {'median':>8} {'p99':>8} {'max':>8} {'cpu med':>8} "
-        f"{'outside':>8} {'ticks':>6} {'certified':>9} {'max gap':>9} {'med gap':>9}  budget",
-        f"{'':<12} {'':<10} {'[ms]':>8} {'[ms]':>8} {'[ms]':>8} {'[ms]':>8} {'[ms]':>8}",
+        f"{'outside':>8} {'out cpu':>8} {'ticks':>6} {'certified':>9} {'max gap':>9} "
+        f"{'med gap':>9}  budget",
+        f"{'':<12} {'':<10}" + f" {'[ms]':>8}" * 6,
     ]
     for t in result["control"]:
         ok = "OK" if t["median_ms"] <= budget["control_ms"] else "MISSED"
         lines.append(
             f"{t['motion']:<12} {t['law']:<10} {t['median_ms']:8.3f} {t['p99_ms']:8.3f} "
             f"{t['max_ms']:8.3f} {t['cpu_median_ms']:8.3f} {_ms(t.get('outside_median_ms'))} "
+            f"{_ms(t.get('outside_cpu_median_ms'))} "
             f"{t['ticks']:6d} "
             f"{_share(t['certified']):>9} {t['max_gap']:9.2g} {t['median_gap']:9.2g}"
             f"  <= {budget['control_ms']} ms median: {ok}"
