@@ -136,7 +136,7 @@ class PatternGenerator:
         k, ahead = self._k, self._ahead
         i = k - int(ahead.k[0])
         phase = self._phases[self._p]
-        left, right = self._stance[self._p]
+        left, right = self._stance_feet(self._p)
         if phase.target is not None:
             swing = self._swing(self._p, phase.target, k - phase.start)
             left, right = (swing, right) if phase.target.side == "left" else (left, swing)
@@ -297,10 +297,11 @@ class PatternGenerator:
         self._ahead = self._stretch(now, 0)
 
     def _use_phases(self, phases: list[Phase]) -> None:
-        """Make ``phases`` the schedule (the stance feet of each, no swing computed yet)."""
+        """Make ``phases`` the schedule (no stance feet or swing computed yet: `sample` computes
+        them for the phases it reaches)."""
         self._phases = phases
         self._p = max(i for i, phase in enumerate(phases) if phase.start <= self._k)
-        self._stance = [(stance_state(p.left), stance_state(p.right)) for p in phases]
+        self._stance: dict[int, tuple[FootState, FootState]] = {}
         self._swings: dict[int, tuple[Any, ...]] = {}
 
     def _now(self) -> NDArray[np.float64]:
@@ -322,6 +323,13 @@ class PatternGenerator:
             first_phase=self._p,
             com_height=self._com_height,
         )
+
+    def _stance_feet(self, p: int) -> tuple[FootState, FootState]:
+        """The feet (left, right) standing on phase ``p``'s footprints (computed once)."""
+        if p not in self._stance:
+            phase = self._phases[p]
+            self._stance[p] = stance_state(phase.left), stance_state(phase.right)
+        return self._stance[p]
 
     def _swing(self, p: int, target: Footstep, i: int) -> FootState:
         """The swing foot to ``target`` ``i`` samples into the single support phase ``p`` (the
