@@ -11,7 +11,6 @@ active tasks; a resolution law (`ResolutionLaw`) turns the levels into ``v``.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Protocol
@@ -121,7 +120,7 @@ class StackTask:
         feedforward, blended with ``J v_prev`` while the activation is below 1."""
         rate = -self.gain * e
         if self.max_rate is not None:
-            norm = math.hypot(*rate.tolist())
+            norm = float(np.linalg.norm(rate))
             if norm > self.max_rate:
                 rate *= self.max_rate / norm
         if self._tracking is not None:
