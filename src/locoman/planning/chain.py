@@ -9,6 +9,7 @@ row 1 + j footprint j. With k links the final stance is rows k and k + 1.
 from __future__ import annotations
 
 import math
+from itertools import pairwise
 
 import numpy as np
 
@@ -76,26 +77,31 @@ class FootstepChain:
     def links_from_footsteps(self, poses: np.ndarray) -> np.ndarray:
         """(3k,) links that place footprints 1..k at ``poses`` (k, 3), in order."""
         poses = np.asarray(poses, dtype=float).reshape(-1, 3)
-        previous = np.vstack([self.support, poses[:-1]])
+        if not poses.size:
+            return np.zeros(0)
+        previous = np.empty_like(poses)
+        previous[0], previous[1:] = self.support, poses[:-1]
         c, s = np.cos(previous[:, 2]), np.sin(previous[:, 2])
-        d = poses[:, :2] - previous[:, :2]
-        turn = (poses[:, 2] - previous[:, 2] + np.pi) % (2 * np.pi) - np.pi
-        return np.column_stack(
-            [c * d[:, 0] + s * d[:, 1], -s * d[:, 0] + c * d[:, 1], turn]
-        ).ravel()
+        d = poses - previous
+        links = np.empty_like(poses)
+        links[:, 0] = c * d[:, 0] + s * d[:, 1]
+        links[:, 1] = -s * d[:, 0] + c * d[:, 1]
+        links[:, 2] = (d[:, 2] + np.pi) % (2 * np.pi) - np.pi
+        return links.ravel()
 
     @staticmethod
     def end_jacobian(footsteps: np.ndarray) -> np.ndarray:
         """(3, 3k) derivative of the last footprint's pose w.r.t. the links: the last row of
-        `jacobians`, alone."""
-        k = footsteps.shape[0] - 2
-        yaw = footsteps[1:-1, 2]  # R(yaw_{i-1}) for links i = 1..k
-        c, s = np.cos(yaw), np.sin(yaw)
-        arm = footsteps[-1, :2] - footsteps[2:, :2]  # p_k - p_i
-        J = np.zeros((3, k, 3))
-        J[0, :, 0], J[0, :, 1], J[1, :, 0], J[1, :, 1] = c, -s, s, c
-        J[0, :, 2], J[1, :, 2], J[2, :, 2] = -arm[:, 1], arm[:, 0], 1.0
-        return J.reshape(3, 3 * k)
+        `jacobians`, alone (a loop on floats: k is small)."""
+        poses = footsteps.tolist()
+        x_end, y_end = poses[-1][0], poses[-1][1]
+        rows: tuple[list[float], list[float], list[float]] = ([], [], [])
+        for (_, _, yaw), (x, y, _) in pairwise(poses[1:]):
+            c, s = math.cos(yaw), math.sin(yaw)  # R(yaw_{i-1}) for link i, arm p_k - p_i
+            rows[0].extend((c, -s, -(y_end - y)))
+            rows[1].extend((s, c, x_end - x))
+            rows[2].extend((0.0, 0.0, 1.0))
+        return np.array(rows, dtype=float).reshape(3, -1)
 
     def __repr__(self) -> str:
         return (

@@ -9,8 +9,10 @@ final stance is bounded by a row level of its own, first (the links add up along
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass, field, replace
+from functools import lru_cache
 
 import numpy as np
 
@@ -72,9 +74,9 @@ class TrustRegion:
 
     def stance(self, hand_error: float) -> np.ndarray:
         """(6,) bound on the motion (x, y, yaw) of each of the two final footprints."""
-        scale = float(np.clip(hand_error / self.stance_shrink_below, self.stance_floor, 1.0))
-        limit = [self.stance_translation, self.stance_translation, self.stance_rotation]
-        return scale * np.tile(limit, 2)
+        scale = min(max(hand_error / self.stance_shrink_below, self.stance_floor), 1.0)
+        move, turn = scale * self.stance_translation, scale * self.stance_rotation
+        return np.array([move, move, turn, move, move, turn])
 
 
 @dataclass(frozen=True)
@@ -109,6 +111,7 @@ class Hierarchy:
         com: the CoM in the final support polygon (a plan reports its margin).
         levels: task lists, highest priority first; `BoundTask`s enter as variable bounds.
         tolerances: what a reached plan may leave unmet.
+        frames: what a plan publishes about the robot (`RobotFrames.of` for the hand).
         locked: the first links, held fixed (footprints the feet are moving to).
         history: footstep poses (k+2, 3) at every iteration.
     """
@@ -120,6 +123,7 @@ class Hierarchy:
     com: ComPolygonTask
     levels: list[list[Task]]
     tolerances: Tolerances
+    frames: RobotFrames
     locked: int = 0
     history: list[np.ndarray] = field(default_factory=list)
 
@@ -138,7 +142,7 @@ class Hierarchy:
         """The HQP of one step at ``state``: levels of the linearized rows (the stance's trust
         row level first; gaze and posture dropped once the hand is near) and the bounds."""
         e = self.hand.position_error(state)
-        bound = trust.vector(state.nv, state.n_links)
+        bound = _trust_vector(trust, state.nv, state.n_links)
         lb, ub = -bound, bound.copy()
         levels = []
         if state.n_links:  # the links add up: bound the final stance's motion as rows
@@ -165,9 +169,14 @@ class Hierarchy:
                 levels.append(_stacked(rows, name="+".join(t.name for t in tasks)))
         return levels, lb, np.maximum(ub, lb)
 
-    def plan(self, state: AugmentedState, iterations: int, t0: float) -> Plan:
+    def plan(
+        self, state: AugmentedState, iterations: int, t0: float, values: Values | None = None
+    ) -> Plan:
         """The reached plan at ``state`` after ``iterations``, planning since ``t0``
-        (`time.perf_counter` [s])."""
+        (`time.perf_counter` [s]); ``values`` (of ``state``, when known) give the CoM margin."""
+        margin = (
+            self.com.com_margin(state) if values is None else float(np.min(values[self.com][0]))
+        )
         return Plan(
             status="reached",
             reason="",
@@ -180,11 +189,11 @@ class Hierarchy:
             ],
             final_q=state.q.copy(),
             hand_error=self.hand.position_error(state),
-            com_margin=self.com.com_margin(state),
+            com_margin=margin,
             com=state.p_world_com.copy(),
             iterations=iterations,
             timing_ms=(time.perf_counter() - t0) * 1000,
-            frames=RobotFrames.of(self.aug.robot, self.hand.side),
+            frames=self.frames,
             history=self.history,
             obstacles=self.obstacles.obstacles,
         )
@@ -225,11 +234,20 @@ class Hierarchy:
         return unmet
 
 
+@lru_cache(maxsize=128)
+def _trust_vector(trust: TrustRegion, nv: int, n_links: int) -> np.ndarray:
+    """`TrustRegion.vector`, read-only and kept: it is the same at every iteration with as
+    many links."""
+    bound = trust.vector(nv, n_links)
+    bound.flags.writeable = False
+    return bound
+
+
 def _scaled(target: np.ndarray, gain: float, limit: float) -> np.ndarray:
     """The target ``-e`` of equality rows ``A dx = -e`` as ``-gain e``, its norm clamped to
     ``limit`` (a bounded task step per iteration)."""
     target = gain * target
-    norm = float(np.linalg.norm(target))
+    norm = math.sqrt(target.dot(target))  # `np.linalg.norm` of a vector, without its overhead
     if norm > limit:
         target *= limit / norm
     return target

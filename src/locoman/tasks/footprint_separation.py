@@ -10,6 +10,8 @@ the frame of j-1. Inner corners are the two on the side facing the other foot (v
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from locoman.robots import SoleGeometry
@@ -31,6 +33,8 @@ class FootprintSeparationTask(MinimumTask):
     def __init__(self, sole: SoleGeometry, *, gap: float = 0.01):
         self.sole = sole
         self.set_target(gap)
+        self._cx = np.array([sole.length / 2, -sole.length / 2])[None, :]  # inner corners' x
+        self._sign_cache: dict[tuple[str, ...], np.ndarray] = {}
 
     def evaluate(self, state: AugmentedState) -> tuple[np.ndarray, np.ndarray]:
         k = state.n_links
@@ -43,25 +47,36 @@ class FootprintSeparationTask(MinimumTask):
     def link_rows(self, chain: np.ndarray, sides: tuple[str, ...]) -> tuple[np.ndarray, np.ndarray]:
         """``(values, blocks)``: the (4k,) values of the links ``chain`` (3k,) placing
         footprints of ``sides``, and (k, 4, 3) the derivative of each link's 4 values w.r.t.
-        its own (dx, dy, dyaw)."""
-        u = chain.reshape(-1, 3)
-        k = u.shape[0]
-        sign = np.array([1.0 if s == "left" else -1.0 for s in sides])[:, None]
+        its own (dx, dy, dyaw). (A loop on floats: k is small, and numpy's per-call cost
+        on (k, 2) arrays exceeds the arithmetic.)"""
         half_l, half_w = self.sole.length / 2, self.sole.width / 2
-        cx = np.array([half_l, -half_l])[None, :]  # the front and back inner corners
-        dx, dy, th = u[:, :1], u[:, 1:2], u[:, 2:3]
-        c, s = np.cos(th), np.sin(th)
-        # inner corners of j (y = -sign half_w) in the frame of j-1, lateral coordinate
-        y_a = dy + s * cx - c * sign * half_w
-        # inner corners of j-1 (y = +sign half_w) in the frame of j
-        y_b = -s * (cx - dx) + c * (sign * half_w - dy)
-        values = np.hstack([sign * y_a - half_w, -sign * y_b - half_w]).ravel()
-        cy_a = -sign * half_w
-        cy_b = sign * half_w
-        blocks = np.zeros((k, 4, 3))
-        blocks[:, :2, 1] = sign  # d(sign y_a) / d(dx, dy, dyaw)
-        blocks[:, :2, 2] = sign * (c * cx - s * cy_a)
-        blocks[:, 2:, 0] = -sign * s  # d(-sign y_b) / d(dx, dy, dyaw)
-        blocks[:, 2:, 1] = sign * c
-        blocks[:, 2:, 2] = sign * (c * (cx - dx) + s * (cy_b - dy))
-        return values, blocks
+        values: list[float] = []
+        blocks: list[float] = []
+        links = np.asarray(chain, dtype=float).reshape(-1, 3).tolist()
+        for (dx, dy, th), side in zip(links, sides, strict=True):
+            sign = 1.0 if side == "left" else -1.0
+            c, s = math.cos(th), math.sin(th)
+            w = sign * half_w
+            a_front, a_back = [], []
+            b_rows = []
+            for cx in (half_l, -half_l):  # the front and back inner corners
+                # inner corner of j (y = -sign half_w) in the frame of j-1, lateral coordinate
+                y_a = dy + s * cx - c * w
+                # inner corner of j-1 (y = +sign half_w) in the frame of j
+                y_b = -s * (cx - dx) + c * (w - dy)
+                a_front.append(sign * y_a - half_w)
+                a_back.append(-sign * y_b - half_w)
+                b_rows.append((sign * (c * cx + s * w), sign * (c * (cx - dx) + s * (w - dy))))
+            values += a_front + a_back
+            (a0, b0), (a1, b1) = b_rows
+            blocks += [0.0, sign, a0, 0.0, sign, a1]  # d(sign y_a) / d(dx, dy, dyaw)
+            blocks += [-sign * s, sign * c, b0, -sign * s, sign * c, b1]  # d(-sign y_b) / ...
+        return np.array(values), np.array(blocks).reshape(-1, 4, 3)
+
+    def _signs(self, sides: tuple[str, ...]) -> np.ndarray:
+        """(k, 1) +1 for a left footprint, -1 for a right one (kept per ``sides``)."""
+        sign = self._sign_cache.get(sides)
+        if sign is None:
+            sign = np.array([1.0 if s == "left" else -1.0 for s in sides])[:, None]
+            self._sign_cache[sides] = sign
+        return sign
