@@ -2,6 +2,7 @@
 active set on the bounds with a KKT certificate, against the independent reference."""
 
 from itertools import accumulate
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -143,3 +144,52 @@ def test_when_the_cascade_fails_the_checked_daqp_answer_is_returned(monkeypatch)
         sol, work = _solve(A, b, sizes, lb, ub)
         assert sol.backend == "daqp" and sol.status in ("optimal", "uncertified")
         assert np.isfinite(np.where(work.upper, ub[work.index], lb[work.index])).all()
+
+
+def test_a_stale_warm_start_still_gives_the_exact_optimum():
+    """A tick of the conflicting control benchmark (JVRC-1, the palm target out of reach)
+    warm started from the working sets of the two ticks before, DAQP's proposal last: the
+    active set's rounds release bounds whose multipliers shrink to 1e-7 (a relative
+    stationarity tolerance of 1e-7 accepted that point: the hand level 6e-6 above its optimum,
+    the posture 9 % below). Every start must give the optimum of the cold solve and of the
+    general cascade."""
+    data = np.load(Path(__file__).parent / "data" / "stale_warm_start.npz")
+    A, b, lb, ub = data["A"], data["b"], data["lb"], data["ub"]
+    sizes = data["sizes"].tolist()
+    warm = (
+        WorkingSet(data["warm_index"], data["warm_upper"]),
+        WorkingSet(data["warm2_index"], data["warm2_upper"]),
+    )
+    cold, _ = _solve(A, b, sizes, lb, ub)
+    stale, _ = _solve(A, b, sizes, lb, ub, warm=warm, x0=data["x0"])
+    names = [f"level {i}" for i in range(len(sizes))]
+    cascade = solve_equalities(A, b, sizes, names, lb, ub, backend="cascade")
+    for sol in (cold, stale):
+        assert sol.status == "optimal"
+        for v, v_ref in zip(sol.level_violations, cascade.level_violations, strict=True):
+            assert abs(v - v_ref) <= 1e-7 * max(1.0, v_ref), (sol.level_violations, v_ref)
+    np.testing.assert_allclose(stale.x, cold.x, atol=1e-9)
+
+
+@pytest.mark.parametrize("seed", range(30))
+def test_wrong_warm_starts_give_the_optimum_of_the_cold_solve_and_of_the_cascade(seed):
+    """Random working sets (bounds of 40 % of the variables at a random side), the optimum's
+    with every side flipped, a random x0, DAQP's proposal first or last: x is the cold
+    solve's to 1e-9, whose level values are the general cascade's to 1e-9."""
+    A, b, sizes, lb, ub = _draw(seed, pin=seed % 2 == 1)
+    cold, work = _solve(A, b, sizes, lb, ub)
+    names = [f"level {i}" for i in range(len(sizes))]
+    cascade = solve_equalities(A, b, sizes, names, lb, ub, backend="cascade")
+    for v, v_ref in zip(cold.level_violations, cascade.level_violations, strict=True):
+        assert abs(v - v_ref) <= 1e-9 * max(1.0, v_ref)
+    rng = np.random.default_rng(seed)
+    flipped = WorkingSet(work.index, ~work.upper)
+    for trial in range(4):
+        index = np.flatnonzero(np.isfinite(lb) & (rng.random(A.shape[1]) < 0.4))
+        wrong = WorkingSet(index, rng.random(index.size) < 0.5)
+        x0 = rng.uniform(lb.clip(-1), ub.clip(max=1))
+        sol, _ = _solve(
+            A, b, sizes, lb, ub, warm=(wrong, flipped), x0=x0, daqp_first=trial % 2 == 0
+        )
+        assert sol.status == "optimal"
+        np.testing.assert_allclose(sol.x, cold.x, rtol=0, atol=1e-9)

@@ -14,8 +14,8 @@ def rotation_error(
     world-frame angular velocities of the frame and of the target. (``.dot``: on 3x3 arrays
     it costs less than ``@``, and this runs several times per control tick.)"""
     R_e = R_world_frame.dot(R_world_target.T)
-    J_log = np.asarray(pin.Jlog3(R_e))
-    return np.asarray(pin.log3(R_e)), J_log.dot(R_e.T), -J_log
+    J_log = pin.Jlog3(R_e)
+    return pin.log3(R_e), J_log.dot(R_e.T), -J_log
 
 
 def axis_error(
