@@ -44,6 +44,21 @@ def test_the_drifting_balloon_is_caught_between_both_palms_in_the_world(robot):
     assert not result.fell and not result.grasped
 
 
+def test_in_still_air_it_is_caught(robot):
+    # The momentum task held at zero above the gaze made the arms mirror the torso leaning back
+    # to look up: fell at 3.37 s (docs/reliability.md class 3).
+    result, _ = _run(robot, BalloonScenario(wind=[(0.0, 0.0, 0.0)]), perception="ideal")
+    assert result.success, result.reason
+    assert result.task_error < 0.01
+
+
+def test_a_gust_and_its_counter_gust_are_caught(robot):
+    # fell at 3.4 s like still air (class 3); the balloon drifts 0.45 m right and back ahead
+    gust = BalloonScenario(wind=[(0.3, 0.3, -0.3), (2.0, -0.2, 0.2), (3.0, 0.0, 0.0)])
+    result, _ = _run(robot, gust, perception="ideal")
+    assert result.success, result.reason
+
+
 def test_a_balloon_that_comes_down_before_the_hands_are_up_is_missed(robot):
     early = BalloonScenario(center=(1.5, 0.0, 1.5), wind=[])  # down at the hands mid-walk
     result, simulator = _run(robot, early, perception="ideal")

@@ -8,15 +8,22 @@ posture is collision-free and the walking stack keeps the arms near it):
 2. ``waist``: the orientation of the waist (the free flyer's body), 3 rows: upright and
    heading along the mean of the feet's headings while walking (verticality, and no twist of
    the hips), turned smoothly to the final posture's for the reach;
-3. ``momentum``: the horizontal components (about x and y) of the centroidal angular momentum
-   at zero while walking (the arms and the torso balance the swing leg, so the multibody ZMP
-   stays near the cart-table ZMP). The vertical component is left free: it does not move the
-   ZMP, and the waist task turns the body with the feet, so holding it at zero made the arms
-   counter-rotate on every turning step (seen in MuJoCo: wrists hitting the hips, and a wall);
-4. ``hand_gaze``: the palm point on its target (only once activated, see `HandActivation`),
+3. ``hand_gaze``: the palm point on its target (only once activated, see `HandActivation`),
    and the target near the image centre;
-5. ``posture``: the upper body (torso, arms, head) toward a reference, the planner's final
-   posture; the legs are left free.
+4. ``posture``: the upper body (torso, arms, head) toward a reference, the planner's final
+   posture (the legs are left free); and in the same least squares, weighted, the horizontal
+   components (about x and y) of the centroidal angular momentum toward zero while walking
+   (the arms balance the swing leg, so the multibody ZMP stays near the cart-table ZMP).
+   The momentum is not a level of its own: held at zero above the gaze (or as its own level
+   anywhere above the posture) it conserved the upper body's momentum, so every sustained
+   lean of the torso that the gaze asked for (the balloon, looking up) had to be mirrored by
+   the arms, 6 times lighter: they spun into their limits and the robot fell (docs/reliability.md,
+   class 3). What moves the ZMP is the momentum's rate, ``dL/dt / (m g)``; a smooth lean
+   (the gaze closes at `gaze_speed`) makes little of it, the swing leg much, and in the posture
+   level the arms balance the leg as far as they stay near their posture. The vertical
+   component is left free: it does not move the ZMP, and the waist task turns the body with
+   the feet, so holding it at zero made the arms counter-rotate on every turning step (seen in
+   MuJoCo: wrists hitting the hips, and a wall).
 
 Each tick: one kinematics pass (`robot_state`), the tasks' rows, one resolution law
 (`ProjectedLaw`, the paper's eq. 11-13, or `HqpLaw` with joint limits), then
@@ -100,6 +107,9 @@ class WholeBodyController:
         backend: HQP backend of the ``hqp`` law (see `HqpLaw`).
         reachable_damping: damping of the ``hqp`` law's reachable rates (`HqpLaw` ``damping``;
             0, the default: the rates as the tasks ask them).
+        momentum_inertia: in the posture level, an angular momentum of this many kg m^2/s
+            weighs as much as 1 rad/s of posture rate [kg m^2] (the momentum row is
+            ``L / momentum_inertia``); about an arm's inertia about its shoulder is 0.3 to 0.5.
     """
 
     def __init__(
@@ -116,11 +126,16 @@ class WholeBodyController:
         ramp: float = 1.0,
         backend: str = "cascade",
         reachable_damping: float = 0.0,
+        momentum_inertia: float = 1.0,
     ):
         if hand not in HANDS:
             raise UnknownChoice("hand", hand, HANDS)
         if not (np.isfinite(dt) and dt > 0):
             raise InvalidInput(f"dt must be a positive number of seconds, got {dt}")
+        if not (np.isfinite(momentum_inertia) and momentum_inertia > 0):
+            raise InvalidInput(
+                f"momentum_inertia must be a positive number [kg m^2], got {momentum_inertia}"
+            )
         limit_blas_threads_once()
         self.robot = robot
         self.dt = float(dt)
@@ -142,15 +157,17 @@ class WholeBodyController:
         self.waist = FramePoseTask(robot, robot.joint_names[0], name="waist")  # the free flyer
         self._waist = StackTask(self.waist, gain=g.waist, rows=np.arange(3, 6))
         self._momentum = StackTask(  # no error to converge; about x and y only (see above)
-            AngularMomentumTask(robot), gain=1.0, rows=np.arange(2)
+            AngularMomentumTask(robot),  # its rows are L / m: weighted to L / momentum_inertia
+            gain=1.0,
+            rows=np.arange(2),
+            weight=robot.mass / momentum_inertia,
         )
         feet = [StackTask(task, gain=g.feet) for task in self.feet.values()]
         self.levels = [
             StackLevel("feet_com", [*feet, StackTask(self.com, gain=g.com)]),
             StackLevel("waist", [self._waist]),
-            StackLevel("momentum", [self._momentum]),
             StackLevel("hand_gaze", [self._hand, self._gaze]),
-            StackLevel("posture", [self._posture]),
+            StackLevel("posture", [self._posture, self._momentum]),
         ]
         self._ramps = {
             self._momentum: Ramp(1.0, duration=ramp),
@@ -216,9 +233,9 @@ class WholeBodyController:
         ramp.set(1.0, self.time)
 
     def regulate_momentum(self, on: bool) -> None:
-        """Keep the centroidal angular momentum at zero (walking: the arms and the torso
-        balance the swing leg, and the ZMP stays that of the CoM; on by default, blends in), or
-        stop at once (do it while the tasks below move slowly)."""
+        """Draw the horizontal centroidal angular momentum toward zero in the posture level
+        (walking: the arms balance the swing leg, and the ZMP stays near that of the CoM; on by
+        default, blends in), or stop at once (do it while the other tasks move slowly)."""
         ramp = self._ramps[self._momentum]
         ramp.set(1.0 if on else 0.0, self.time)
         if not on:

@@ -63,6 +63,8 @@ class StackTask:
             posture task.
         max_rate: the feedback rate ``-gain * e`` is scaled down to this norm when above it
             [error unit/s] (None: no cap); a large error then closes at a bounded speed.
+        weight: the task's rows (``J`` and its rate) are multiplied by this in its level's
+            least squares [level unit per task unit]: its share against the level's other tasks.
 
     Attributes:
         enabled: whether the task is in the stack.
@@ -78,6 +80,7 @@ class StackTask:
         gain: float,
         rows: np.ndarray | None = None,
         max_rate: float | None = None,
+        weight: float = 1.0,
     ):
         if not task.equality:
             raise InvalidInput(f"the stack of tasks takes equality tasks; {task!r} is not one")
@@ -87,8 +90,11 @@ class StackTask:
             raise InvalidInput(
                 f"max_rate of {task.name} must be a positive number or None, got {max_rate}"
             )
+        if not (np.isfinite(weight) and weight > 0):
+            raise InvalidInput(f"weight of {task.name} must be a positive number, got {weight}")
         self.task = task
         self.gain = float(gain)
+        self.weight = float(weight)
         self.max_rate = None if max_rate is None else float(max_rate)
         self.rows = None if rows is None else np.asarray(rows, dtype=int)
         self._select = _selection(self.rows)
@@ -148,8 +154,10 @@ class StackLevel:
         for entry in self.tasks:
             e, J = entry.evaluate(state)
             if entry.enabled:
-                Js.append(J)
-                rates.append(entry.rate(state, e, J, v_prev))
+                rate = entry.rate(state, e, J, v_prev)
+                w = entry.weight
+                Js.append(J if w == 1.0 else w * J)
+                rates.append(rate if w == 1.0 else w * rate)
         if not Js:
             return LevelRows(self.name, np.zeros((0, state.n)), np.zeros(0))
         if len(Js) == 1:  # no copy

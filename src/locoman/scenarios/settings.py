@@ -48,6 +48,11 @@ class ControlSettings:
             `RunSettings.for_robot` fills it, `zc` reads it).
         timing: step timing (None: the profile's single and double support times).
         reach_duration: time of the CoM transfer to the final posture's CoM [s].
+        reach_bound: in the reach, the hand target is the goal moved at most this far (x, y)
+            from the plan's palm target [m]: the stance was planned for that target, and a
+            goal drifting farther (a balloon in the wind, in a scenario that does not plan
+            again from the stance) is missed standing, not chased by the arms until the robot
+            falls.
         posture_threshold: posture error below which the hand task enters [rad].
         reach_follow: the hand follows a goal up to this far from the grasp point the
             reach's final posture was planned for [m]; once the goal is farther (on two
@@ -70,6 +75,7 @@ class ControlSettings:
     walk_height: float | None = None
     timing: StepTiming | None = None
     reach_duration: float = 3.0
+    reach_bound: float = 0.1
     posture_threshold: float = 0.05
     reach_follow: float = 0.05
     stance_tolerance: float = 0.01

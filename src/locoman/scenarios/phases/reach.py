@@ -8,16 +8,20 @@ the robot crept about its stance foot).
 Once the CoM and the waist have arrived the hand is armed on the goal's grasp point; it enters
 once the posture error is below its threshold. At each perception update the hand target is
 the latest goal's grasp point, less the offset of the measured palm from the controller's (what
-the servos leave off: none in the kinematic simulator). Done when the CoM has arrived, the hand
-task is in and its error below ``stop_error`` and the robot has stopped (unless the scenario
-ends itself: `Scenario.ends_when_settled`); or at a fall, a watch's verdict or the time limit.
+the servos leave off: none in the kinematic simulator), the goal taken at most ``reach_bound``
+(x, y) from the plan's palm target: the stance was planned for that target, and arms chasing
+a goal that left it (a balloon drifting in the wind) toppled the robot. Done when the CoM has
+arrived, the hand task is in and its error below ``stop_error`` and the robot has stopped
+(unless the scenario ends itself: `Scenario.ends_when_settled`); or at a fall, a watch's
+verdict or the time limit.
 
 The final posture is the plan's for one grasp point: the hand follows a goal that moves up to
 ``reach_follow`` from it. Once the CoM has arrived and the goal is farther on two updates in a
 row (one is not enough: noise), the phase ends with ``left`` set: the object has left the
 stance's reach, the run stands up and plans again from the stance (`Approach`; not for a
-scenario without `Scenario.plans_from_stance`: the hands follow). Before, the
-hand chased a ball rolling away from a stance that takes no step, and the robot fell over it.
+scenario without `Scenario.plans_from_stance`: the hands follow, within ``reach_bound``).
+Before, the hand chased a ball rolling away from a stance that takes no step, and the robot
+fell over it.
 """
 
 from __future__ import annotations
@@ -37,6 +41,8 @@ from locoman.scenarios.phases.base import out_of_time
 from locoman.scenarios.sensing import Sensing
 from locoman.scenarios.verdict import Verdict
 from locoman.walking import WalkSample
+
+_NONE = np.zeros(3)
 
 
 class ReachPhase:
@@ -79,6 +85,13 @@ class ReachPhase:
         self.left = False  # the goal left the stance's reach: stand up and plan again
         self.planned_for = np.array(final.target, dtype=float)  # the posture's grasp point
         self.away = 0  # consecutive updates with the goal beyond `reach_follow`
+        self.planned = final.target
+
+    def _aim(self, goal: np.ndarray, correction: np.ndarray = _NONE) -> None:
+        """Aim the hand at the goal point ``goal`` [m], moved within ``reach_bound`` of the
+        plan's target, less ``correction`` (the measured palm's offset from the controller's)."""
+        target = within(goal, self.planned, self.loop.settings.reach_bound) - correction
+        self.loop.controller.set_hand_target(target, orientation=self.sensing.scenario.orientation)
 
     def held(self) -> Reference:
         """The reference the reach holds at its end (feet, CoM, waist)."""
@@ -101,10 +114,9 @@ class ReachPhase:
         follows = self.away == 0 or not scenario.plans_from_stance  # a goal beyond: not chased
         if sighting is not None and self.armed and follows:  # less what the servos leave off
             palm = loop.recorder.palm(loop.simulator.q_measured(), scenario.hand)
-            target = goal.grasp_point - (palm - sighting.palm)
-            ctl.set_hand_target(target, orientation=scenario.orientation)
+            self._aim(goal.grasp_point, palm - sighting.palm)
         if arrived and not self.armed:
-            ctl.set_hand_target(goal.grasp_point, orientation=scenario.orientation)
+            self._aim(goal.grasp_point)
             self.armed = True
         reference = Reference(sample, self.transfer.waist(sample.t), self.footprints)
         tick = loop.tick(reference)
@@ -126,4 +138,14 @@ def inside_limits(robot: Robot, q: np.ndarray, margin: float) -> np.ndarray:
     """``q`` with its joint angles at least ``margin`` [rad] inside the joint limits."""
     out = np.array(q, dtype=float)
     out[7:] = np.clip(out[7:], robot.lower_limits + margin, robot.upper_limits - margin)
+    return out
+
+
+def within(point: np.ndarray, centre: np.ndarray, radius: float) -> np.ndarray:
+    """``point`` (3,) [m] with its horizontal offset from ``centre`` cut to ``radius`` [m]."""
+    out = np.array(point, dtype=float)
+    offset = out[:2] - centre[:2]
+    norm = float(np.hypot(*offset))
+    if norm > radius:
+        out[:2] = centre[:2] + offset * (radius / norm)
     return out
