@@ -1,5 +1,6 @@
-"""The angular momentum regulation against a torso that leans back to look up (the balloon,
-docs/reliability.md class 3): the arms balance the swing leg, but do not mirror the lean."""
+"""The angular momentum regulation (docs/control.md, docs/reliability.md class 3): weighted in
+the posture level, it balances the swing leg (the wall's long strides) without making the arms
+mirror a torso that leans back to look up (the balloon)."""
 
 from __future__ import annotations
 
@@ -8,11 +9,14 @@ import pinocchio as pin
 import pytest
 
 from locoman.control import WholeBodyController
+from locoman.control.stack import StackLevel
 from locoman.control.standing import standing_configuration
 from locoman.robots import Robot
+from locoman.scenarios.settings import ControlSettings
 from locoman.walking import PatternGenerator, walk_footsteps
 
 HIGH = np.array([1.2, 0.0, 2.5])  # the balloon's release point, 0.7 rad above the cameras
+G = 9.81
 
 
 @pytest.fixture(scope="module")
@@ -20,43 +24,95 @@ def robot() -> Robot:
     return Robot()
 
 
-def _walk(robot: Robot, *, gaze: np.ndarray | None, momentum: bool = True) -> dict:
-    """Walk 4 steps of 0.1 m with the full stack (HQP law) and the gaze on ``gaze``; the
-    largest arm excursion from the posture [rad], waist pitch [rad] and |L_xy| [kg m^2/s]."""
+def _as_a_level(controller: WholeBodyController) -> None:
+    """The session-4 stack: the momentum held at zero as its own level above the gaze."""
+    momentum = controller._momentum
+    momentum.weight = 1.0
+    feet_com, waist, hand_gaze, posture = controller.levels
+    rest = [task for task in posture.tasks if task is not momentum]
+    controller.levels = [
+        feet_com,
+        waist,
+        StackLevel("momentum", [momentum]),
+        hand_gaze,
+        StackLevel("posture", rest),
+    ]
+
+
+def _walk(
+    robot: Robot,
+    *,
+    steps: int = 4,
+    dx: float = 0.1,
+    gaze: np.ndarray | None = None,
+    momentum: bool = True,
+    level: bool = False,
+) -> dict:
+    """Walk ``steps`` steps of ``dx`` [m] with the full stack (HQP law), the gaze on ``gaze``.
+
+    Returns the torso's lean (most negative WAIST_P travel) [rad], the arms' smallest distance
+    to a joint limit [rad] and largest rate [rad/s], the RMS of |L_xy| [kg m^2/s] and the 95th
+    percentile of the ZMP shift its rate makes, |dL_xy/dt| / (m g) over 40 ms [m]."""
     zc = robot.description.walking.com_height
     left, right = robot.half_sitting_feet()
     q = standing_configuration(robot, robot.half_sitting(), com=np.array([0.0, 0.0, zc]))
     q0 = q.copy()
-    generator = PatternGenerator(left, right, zc=zc, steps=walk_footsteps(left, right, 4, dx=0.1))
+    generator = PatternGenerator(
+        left, right, zc=zc, steps=walk_footsteps(left, right, steps, dx=dx)
+    )
     controller = WholeBodyController(robot, hand="both", law="hqp")
+    if level:
+        _as_a_level(controller)
     controller.set_posture(q)
     controller.regulate_momentum(momentum)
     if gaze is not None:
         controller.set_gaze_target(gaze)
-    arms = robot.group_v_indices("arms") + 1  # q index of a revolute joint: its v index + 1
+    arms = robot.group_v_indices("arms")  # v indices; q index of a revolute joint: + 1
+    lower, upper = robot.lower_limits[arms - 6], robot.upper_limits[arms - 6]
     waist_p = robot.v_index("WAIST_P") + 1
     data = robot.model.createData()
-    arm, lean, momenta = 0.0, 0.0, []
+    margin, rate, lean, momenta = np.inf, 0.0, 0.0, []
     while not generator.finished:
         controller.track(generator.sample())
         step = controller.step(q)
         q = step.q_des
         A = pin.computeCentroidalMap(robot.model, data, q)
-        momenta.append(float(np.linalg.norm(np.asarray(A[3:5]) @ step.v)))
-        arm = max(arm, float(np.max(np.abs(q[arms] - q0[arms]))))
+        momenta.append(np.asarray(A[3:5]) @ step.v)
+        joints = q[arms + 1]
+        margin = min(margin, float(np.min(np.minimum(joints - lower, upper - joints))))
+        rate = max(rate, float(np.max(np.abs(step.v[arms]))))
         lean = min(lean, float(q[waist_p] - q0[waist_p]))
         generator.tick()
-    return {"arm": arm, "lean": lean, "momentum": float(np.sqrt(np.mean(np.square(momenta))))}
+    L = np.array(momenta)
+    over = 8  # ticks: 40 ms
+    shift = np.linalg.norm(L[over:] - L[:-over], axis=1) / (over * controller.dt) / (robot.mass * G)
+    return {
+        "lean": lean,
+        "margin": margin,
+        "rate": rate,
+        "momentum": float(np.sqrt(np.mean(np.sum(L**2, axis=1)))),
+        "shift": float(np.percentile(shift, 95)),
+    }
 
 
-def test_a_torso_leaning_back_to_look_up_does_not_spin_the_arms(robot):
-    # Held at zero above the gaze, the momentum made the arms mirror the lean (2 rad and more
-    # of shoulder travel, into their limits): the robot fell in still air.
-    walk = _walk(robot, gaze=HIGH)
-    assert walk["lean"] < -0.3  # the torso leans back to look up ...
-    assert walk["arm"] < 0.5  # ... and the arms stay near their posture
+def test_a_torso_leaning_back_to_look_up_keeps_the_arms_off_their_limits(robot):
+    # Held at zero as a level above the gaze, the momentum made the arms mirror the lean, the
+    # torso 6 times heavier: they ran onto their limits (the damper's last 0.035 rad) at
+    # 4.2 rad/s and still air fell at 3.37 s.
+    margin = ControlSettings().limit_margin  # the posture reference keeps this off the limits
+    weighted = _walk(robot, gaze=HIGH)
+    assert weighted["lean"] < -0.3  # the torso leans back to look up ...
+    assert weighted["margin"] > margin  # ... and the arms keep off their limits
+    held = _walk(robot, gaze=HIGH, level=True)
+    assert held["lean"] < -0.3 and held["margin"] < margin  # the old stack: onto the limits
+    assert weighted["rate"] < 0.5 * held["rate"]
 
 
-def test_the_arms_still_balance_the_swing_leg(robot):
-    on, off = _walk(robot, gaze=None), _walk(robot, gaze=None, momentum=False)
-    assert on["momentum"] < 0.7 * off["momentum"]
+def test_the_arms_balance_the_swing_leg_of_a_long_stride(robot):
+    # The wall's walk (strides of 0.3 m, turning) fell in MuJoCo at 10.39 s with the momentum
+    # weighted at 1 kg m^2 (its rate shifted the ZMP by 12 mm, p95, on a 2 to 4 cm margin):
+    # at 0.3 m strides here 8.2 mm before, the unregulated walk 70 mm.
+    on = _walk(robot, steps=6, dx=0.3)
+    off = _walk(robot, steps=6, dx=0.3, momentum=False)
+    assert on["shift"] < 0.003  # [m]: a tenth of the walk's smallest ZMP margins
+    assert on["momentum"] < 0.05 * off["momentum"]

@@ -174,18 +174,7 @@ def test_the_trace_time_goes_on_through_the_pull(kinematic_pull):
 @pytest.mark.parametrize(
     "placement, seed, drift",
     [
-        pytest.param(
-            1140075503,
-            1465077570,
-            0.03,
-            id="fell-in-the-pull",
-            marks=pytest.mark.xfail(
-                strict=True,
-                reason="falls at 15.50 s (hand and gaze chatter at period 2 with the right arm "
-                "on its limit): it stood with the balloon's momentum-in-posture change, reverted "
-                "in session 5 for the MuJoCo wall (docs/reliability.md, classes 3 and 8)",
-            ),
-        ),
+        pytest.param(1140075503, 1465077570, 0.03, id="fell-in-the-pull"),
         pytest.param(51439671, 293503925, 0.0442, id="foot-on-the-leaf"),
     ],
 )

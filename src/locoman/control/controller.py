@@ -109,7 +109,9 @@ class WholeBodyController:
             0, the default: the rates as the tasks ask them).
         momentum_inertia: in the posture level, an angular momentum of this many kg m^2/s
             weighs as much as 1 rad/s of posture rate [kg m^2] (the momentum row is
-            ``L / momentum_inertia``); about an arm's inertia about its shoulder is 0.3 to 0.5.
+            ``L / momentum_inertia``). 0.3: the momentum's rate shifts the ZMP by 1.4 mm (p95)
+            on strides of 0.3 m (8 mm at 1.0: the wall's walk fell in MuJoCo), and the arms
+            keep 0.11 rad off their limits while the torso leans back to look up (docs/control.md).
     """
 
     def __init__(
@@ -126,7 +128,7 @@ class WholeBodyController:
         ramp: float = 1.0,
         backend: str = "cascade",
         reachable_damping: float = 0.0,
-        momentum_inertia: float = 1.0,
+        momentum_inertia: float = 0.3,
     ):
         if hand not in HANDS:
             raise UnknownChoice("hand", hand, HANDS)
