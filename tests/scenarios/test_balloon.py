@@ -124,3 +124,24 @@ def test_bad_input_on_the_command_line_exits_2_with_one_line(argv, message, caps
     assert code == 2
     err = capsys.readouterr().err.strip()
     assert message in err and "\n" not in err
+
+
+def test_hands_that_follow_a_balloon_drifting_after_the_walk_do_not_topple_the_robot(robot):
+    # Sweep balloon seed 1 run 23: the balloon drifted on after the walk, the hands entered
+    # 0.1 m (`reach_bound`) off the posture's palms with the momentum free, the arms ran at
+    # 1.7 rad/s and the robot fell at 9.70 s (ZMP 2.4 cm out). A catch that cannot happen is a
+    # miss standing.
+    from locoman.scenarios import run_scenario
+
+    result = run_scenario(
+        "balloon",
+        robot=robot,
+        sim="kinematic",
+        placement=52851245,
+        seed=1633878072,
+        drift=0.0366,
+        wind=[(0.1115, 0.1671, -0.4557), (3.0117, 0.0, 0.0)],
+        planner_slowdown=1.0854,
+    )
+    assert not result.fell, result.reason
+    assert "came down to the hands" in result.reason  # judged as a miss, in the world

@@ -86,7 +86,7 @@ class BalloonScenario(Scenario):
     options = ("wind",)
     ends_when_settled = False
     hand_hides_target = False
-    plans_from_stance = False
+    stands_up_in_reach = False
 
     def __init__(
         self,

@@ -34,10 +34,13 @@ class Scenario(ABC):
             a `watch` verdict, a fall or the time limit).
         hand_hides_target: the palm near the grasp point hides the object from the cameras
             (`PerceptionSettings.occluded`).
-        plans_from_stance: the robot stands up and plans again from its stance when the goal
-            leaves the reach or the walk ends off its final posture's stance (`Approach`);
-            False: the reach goes on from whatever stance (the balloon comes down onto the
-            hands, and a new stance would be too late).
+        plans_from_stance: the robot plans again from its stance when the walk ends off its
+            final posture's stance (`Approach`), and, for a scenario that does not stand up in
+            the reach, when the goal has moved beyond ``reach_follow`` of the plan's;
+            False: the reach goes on from whatever stance.
+        stands_up_in_reach: the robot stands up (`reach_duration`) and plans again from its
+            stance when the goal leaves the reach (`ReachPhase.left`); False: the hands follow
+            it within ``reach_bound`` (a falling balloon is down before a new stance).
     """
 
     name: str
@@ -50,6 +53,7 @@ class Scenario(ABC):
     ends_when_settled: bool = True
     hand_hides_target: bool = True
     plans_from_stance: bool = True
+    stands_up_in_reach: bool = True
 
     @classmethod
     @abstractmethod

@@ -11,8 +11,10 @@ stance for the latest goal (`FootstepPlanner.plan` from the controller's configu
 plan may have no step, a new posture only), holds the standing posture for the plan's compute
 time (in simulated time, as a replan during the walk), then walks it and reaches again; an
 obstacle a sole already stands on is left out of that plan (`off_stance`). A goal
-that no plan from the stance reaches ends the run. Not for a scenario without
-`Scenario.plans_from_stance` (the balloon).
+that no plan from the stance reaches ends the run. A scenario without
+`Scenario.stands_up_in_reach` (the balloon: down before a stand-up is over) plans from the
+stance at the walk's end also when the goal has moved beyond ``reach_follow`` of the plan's
+(the balloon drifting on), never from the reach.
 """
 
 from __future__ import annotations
@@ -87,10 +89,9 @@ class Approach:
         loop, sensing = self.loop, self.sensing
         if isinstance(phase, WalkPhase):
             generator = phase.generator
-            off = self.stance_error(phase.plan) > loop.settings.stance_tolerance
-            if off and sensing.scenario.plans_from_stance:
+            why = self.replan_at_walk_end(phase.plan)
+            if why:
                 held = Reference(phase.sample(), footprints=generator.footprints)
-                why = "stance off the final posture"
                 settle = generator.timing.double_support  # the walk ends standing
                 self.phase = StandPhase(  # the upper body stays as it walked
                     loop, sensing, held, None, reason=why, restart=False, duration=settle
@@ -142,6 +143,22 @@ class Approach:
             sensing.trigger.reset(t, self.planned.target)
             self.phase, self.planned = self._walk(self.planned), None
         return None
+
+    def replan_at_walk_end(self, plan: Plan) -> str:
+        """Why the walk of ``plan`` that just ended is planned again from the stance before
+        the reach ("": it is not): its stance is off the final posture's, or, in a scenario
+        that does not stand up in the reach, the goal moved beyond ``reach_follow`` of the
+        plan's (the balloon drifting on: after the walk its hands could follow it only
+        within ``reach_bound``)."""
+        scenario, settings = self.sensing.scenario, self.loop.settings
+        if not scenario.plans_from_stance:
+            return ""
+        if self.stance_error(plan) > settings.stance_tolerance:
+            return "stance off the final posture"
+        moved = float(np.linalg.norm(self.sensing.goal.grasp_point - plan.target))
+        if not scenario.stands_up_in_reach and moved > settings.reach_follow:
+            return "goal moved off the plan"
+        return ""
 
     def stance_error(self, plan: Plan) -> float:
         """How far [m, rad] the soles of ``plan``'s final posture are from the feet of the

@@ -19,7 +19,7 @@ The final posture is the plan's for one grasp point: the hand follows a goal tha
 ``reach_follow`` from it. Once the CoM has arrived and the goal is farther on two updates in a
 row (one is not enough: noise), the phase ends with ``left`` set: the object has left the
 stance's reach, the run stands up and plans again from the stance (`Approach`; not for a
-scenario without `Scenario.plans_from_stance`: the hands follow, within ``reach_bound``).
+scenario without `Scenario.stands_up_in_reach`: the hands follow, within ``reach_bound``).
 Before, the hand chased a ball rolling away from a stance that takes no step, and the robot
 fell over it.
 """
@@ -79,7 +79,7 @@ class ReachPhase:
         robot = loop.simulator.robot
         ctl.set_posture(inside_limits(robot, final.final_q, settings.limit_margin))
         ctl.set_gaze_target(None)  # the final posture holds the gaze the planner gave
-        ctl.regulate_momentum(False)  # the reach is slow
+        ctl.regulate_momentum(False)  # the reach is slow (but see `tick`: a goal moved on)
         loop.stabilizer.release(loop.t, settings.reach_duration)  # it stabilizes the walk
         self.armed = False
         self.left = False  # the goal left the stance's reach: stand up and plan again
@@ -108,10 +108,15 @@ class ReachPhase:
         if sighting is not None and sighting.new_goal:
             far = float(np.linalg.norm(goal.grasp_point - self.planned_for))
             self.away = self.away + 1 if far > loop.settings.reach_follow else 0
-        if arrived and self.away >= 2 and scenario.plans_from_stance:
+            if self.away == 1 and not scenario.stands_up_in_reach:
+                # the hands follow it up to `reach_bound` from the posture's palms: not slow
+                # (entering 0.1 m off, the arms ran at 1.7 rad/s and the momentum's rate put
+                # the ZMP out): the momentum is balanced again, as in the walk
+                ctl.regulate_momentum(True)
+        if arrived and self.away >= 2 and scenario.stands_up_in_reach:
             self.left = True
             return Verdict("")
-        follows = self.away == 0 or not scenario.plans_from_stance  # a goal beyond: not chased
+        follows = self.away == 0 or not scenario.stands_up_in_reach  # a goal beyond: not chased
         if sighting is not None and self.armed and follows:  # less what the servos leave off
             palm = loop.recorder.palm(loop.simulator.q_measured(), scenario.hand)
             self._aim(goal.grasp_point, palm - sighting.palm)
