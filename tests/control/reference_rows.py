@@ -6,7 +6,10 @@ task's error, as computed by the tick of commit 08846f0 (before the tick was mad
 random configurations (`configurations.random_q`), random targets moving at
 random rates, random previous steps, activations below 1 on the posture, gaze and momentum,
 the three hand orientations and both hands. ``python tests/control/reference_rows.py``
-rewrites it (only to record a deliberate change).
+rewrites it (only to record a deliberate change). Rewritten in session 6 for the momentum rows
+in the posture level (weighted ``m / momentum_inertia``, docs/reliability.md class 3): before,
+the cases with full activations reproduced 08846f0's rows exactly, its posture level being
+the old posture rows stacked on the old momentum level's rows times that weight.
 """
 
 from __future__ import annotations

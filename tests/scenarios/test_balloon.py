@@ -44,6 +44,21 @@ def test_the_drifting_balloon_is_caught_between_both_palms_in_the_world(robot):
     assert not result.fell and not result.grasped
 
 
+def test_in_still_air_it_is_caught(robot):
+    # The momentum task held at zero above the gaze made the arms mirror the torso leaning back
+    # to look up: fell at 3.37 s (docs/reliability.md class 3).
+    result, _ = _run(robot, BalloonScenario(wind=[(0.0, 0.0, 0.0)]), perception="ideal")
+    assert result.success, result.reason
+    assert result.task_error < 0.01
+
+
+def test_a_gust_and_its_counter_gust_are_caught(robot):
+    # fell at 3.4 s like still air (class 3); the balloon drifts 0.45 m right and back ahead
+    gust = BalloonScenario(wind=[(0.3, 0.3, -0.3), (2.0, -0.2, 0.2), (3.0, 0.0, 0.0)])
+    result, _ = _run(robot, gust, perception="ideal")
+    assert result.success, result.reason
+
+
 def test_a_balloon_that_comes_down_before_the_hands_are_up_is_missed(robot):
     early = BalloonScenario(center=(1.5, 0.0, 1.5), wind=[])  # down at the hands mid-walk
     result, simulator = _run(robot, early, perception="ideal")
@@ -109,3 +124,24 @@ def test_bad_input_on_the_command_line_exits_2_with_one_line(argv, message, caps
     assert code == 2
     err = capsys.readouterr().err.strip()
     assert message in err and "\n" not in err
+
+
+def test_hands_that_follow_a_balloon_drifting_after_the_walk_do_not_topple_the_robot(robot):
+    # Sweep balloon seed 1 run 23: the balloon drifted on after the walk, the hands entered
+    # 0.1 m (`reach_bound`) off the posture's palms with the momentum free, the arms ran at
+    # 1.7 rad/s and the robot fell at 9.70 s (ZMP 2.4 cm out). A catch that cannot happen is a
+    # miss standing.
+    from locoman.scenarios import run_scenario
+
+    result = run_scenario(
+        "balloon",
+        robot=robot,
+        sim="kinematic",
+        placement=52851245,
+        seed=1633878072,
+        drift=0.0366,
+        wind=[(0.1115, 0.1671, -0.4557), (3.0117, 0.0, 0.0)],
+        planner_slowdown=1.0854,
+    )
+    assert not result.fell, result.reason
+    assert "came down to the hands" in result.reason  # judged as a miss, in the world
