@@ -174,25 +174,15 @@ def test_the_trace_time_goes_on_through_the_pull(kinematic_pull):
 @pytest.mark.parametrize(
     "placement, seed, drift",
     [
-        pytest.param(
-            1140075503,
-            1465077570,
-            0.03,
-            id="fell-in-the-pull",
-            marks=pytest.mark.xfail(
-                strict=True,
-                reason="falls at 15.50 s (hand and gaze chatter at period 2 with the right arm "
-                "on its limit): it stood with the balloon's momentum-in-posture change, reverted "
-                "in session 5 for the MuJoCo wall (docs/reliability.md, classes 3 and 8)",
-            ),
-        ),
+        pytest.param(1140075503, 1465077570, 0.03, id="fell-in-the-pull"),
         pytest.param(51439671, 293503925, 0.0442, id="foot-on-the-leaf"),
     ],
 )
 def test_the_pull_after_a_drifted_walk_stands_and_opens_the_door(placement, seed, drift):
     """Two sweep runs. The first: the drifted walk's stance left the pull's stand-up with the
     right arm on a joint limit, the first pull step took the handle out of reach, the hand and
-    gaze level chattered at period 2 and the ZMP with it (a fall at 15.51 s).
+    gaze level chattered at period 2 and the ZMP with it (a fall at 15.51 s; the reachable
+    rates, `ControlSettings.reachable_damping`, by default since session 6, settle it).
     The second: the steps of the 30-45 deg segment put a foot 7 mm into
     the leaf (before the stance's back-off)."""
     scenario = DoorScenario.randomized(placement)

@@ -118,6 +118,7 @@ def run(
         gains=control.gains,
         dt=simulator.params.control_period,
         posture_threshold=control.posture_threshold,
+        reachable_damping=control.reachable_damping,
     )
     loop = ControlLoop(
         simulator, controller, settings=control, recorder=recorder, observers=observers

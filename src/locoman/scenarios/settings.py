@@ -15,6 +15,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field, replace
 
 from locoman.control.gains import Gains
+from locoman.control.hqp_law import DAMPING
 from locoman.errors import InvalidInput
 from locoman.robots import Robot
 from locoman.walking import StepTiming
@@ -49,6 +50,9 @@ class ControlSettings:
         timing: step timing (None: the profile's single and double support times).
         reach_duration: time of the CoM transfer to the final posture's CoM [s].
         posture_threshold: posture error below which the hand task enters [rad].
+        reachable_damping: damping of the ``hqp`` law's reachable rates (`HqpLaw`
+            ``damping``, docs/control.md "period-2 cycle"): a held target out of reach settles
+            instead of flipping the arm between its speed limits; 0 turns it off.
         reach_follow: the hand follows a goal up to this far from the grasp point the
             reach's final posture was planned for [m]; once the goal is farther (on two
             updates in a row), the robot stands up and plans again from its stance.
@@ -71,6 +75,7 @@ class ControlSettings:
     timing: StepTiming | None = None
     reach_duration: float = 3.0
     posture_threshold: float = 0.05
+    reachable_damping: float = DAMPING
     reach_follow: float = 0.05
     stance_tolerance: float = 0.01
     limit_margin: float = 0.05
