@@ -112,8 +112,8 @@ def test_a_plan_reaches_the_generator_after_the_slowdown_times_its_compute_time(
     dt = 0.005
     real = Replanner.replan
 
-    def timed(self, *, budget_ms=None):  # 50 ms each, whatever the machine's load
-        return dataclasses.replace(real(self, budget_ms=budget_ms), ms=50.0)
+    def timed(self, *, budget_ms=None, grow=True):  # 50 ms each, whatever the machine's load
+        return dataclasses.replace(real(self, budget_ms=budget_ms, grow=grow), ms=50.0)
 
     monkeypatch.setattr(Replanner, "replan", timed)
     _, online = walk(planner, plan, strategy, 5, slowdown=10.0)
@@ -137,8 +137,8 @@ def test_a_slow_planner_locks_the_steps_that_lift_off_before_its_plan_and_the_wa
     where the moved target is in reach."""
     real = Replanner.replan
 
-    def slow(self, *, budget_ms=None):
-        return dataclasses.replace(real(self, budget_ms=budget_ms), ms=ms)
+    def slow(self, *, budget_ms=None, grow=True):
+        return dataclasses.replace(real(self, budget_ms=budget_ms, grow=grow), ms=ms)
 
     monkeypatch.setattr(Replanner, "replan", slow)
     moved = BALL + np.array([0.3, -0.4, 0.0])
@@ -154,12 +154,34 @@ def test_a_slow_planner_locks_the_steps_that_lift_off_before_its_plan_and_the_wa
         assert np.abs(last[side].pose - stance[side].pose).max() <= DRIFT + 1e-9
 
 
+def test_a_slow_frozen_planner_with_drift_and_a_moved_target_ends_its_walk(
+    planner, plan, monkeypatch
+):
+    """``frozen`` at 10 times a 100 ms replan (1 s, more than a stepping period): plans
+    dropped as late alternated with retries that added steps, and the walk went on without end
+    (80 steps and more, class 9). Steps are added only for the target change; the drift's
+    replans keep the plan's steps or fail, and the walk ends near the moved target."""
+    real = Replanner.replan
+
+    def slow(self, *, budget_ms=None, grow=True):
+        return dataclasses.replace(real(self, budget_ms=budget_ms, grow=grow), ms=100.0)
+
+    monkeypatch.setattr(Replanner, "replan", slow)
+    moved = BALL + np.array([0.3, -0.4, 0.0])
+    _, online = walk(planner, plan, "frozen", 6, slowdown=10.0, moved=moved)
+    applied = [r for r in online.records if r.applied_at is not None]
+    assert applied  # the moved target was heard
+    final = online.plan
+    np.testing.assert_allclose(final.target, moved)
+    assert final.hand_error < 0.1  # within the reach's correction (or a plan from the stance)
+
+
 def test_a_plan_still_pending_when_the_walk_ends_is_recorded_as_dropped(planner, plan, monkeypatch):
     real, calls = Replanner.replan, []
 
-    def slowest(self, *, budget_ms=None):  # 5 s each, 50 s at 10x: after the walk
+    def slowest(self, *, budget_ms=None, grow=True):  # 5 s each, 50 s at 10x: after the walk
         calls.append(self.locked)
-        return dataclasses.replace(real(self, budget_ms=budget_ms), ms=5000.0)
+        return dataclasses.replace(real(self, budget_ms=budget_ms, grow=grow), ms=5000.0)
 
     monkeypatch.setattr(Replanner, "replan", slowest)
     _, online = walk(planner, plan, "full", 7, slowdown=10.0)

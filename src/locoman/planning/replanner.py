@@ -162,19 +162,21 @@ class Replanner:
         return self.strategy != "frozen" or self.links.size // 3 - self.locked > 1
 
     # -- replanning --------------------------------------------------------------------------
-    def replan(self, *, budget_ms: float | None = None) -> ReplanResult:
+    def replan(self, *, budget_ms: float | None = None, grow: bool = True) -> ReplanResult:
         """Re-converge from the current plan toward the current target.
 
         Args:
             budget_ms: wall-time budget [ms]; default a stepping period for `timeout`, none
                 for the others. A replan out of time is a failure, except for `timeout`, which
                 hands over an intermediate state when every constraint holds there.
+            grow: False: a ``frozen`` replan fails rather than add steps (the other
+                strategies ignore it).
         """
         t0 = time.perf_counter()
         if budget_ms is None:
             budget_ms = STEP_PERIOD * 1000 if self.strategy == "timeout" else np.inf
         deadline = t0 + budget_ms / 1000
-        candidate = self._solve(self.links, deadline)
+        candidate = self._solve(self.links, deadline, grow=grow)
         handed = self.strategy == "timeout" and candidate.status == "timeout"
         accepted = candidate.reached or (handed and candidate.iterations > 0)
         # a frozen solve that added steps stalled with fewer: fewer are not tried again

@@ -29,6 +29,11 @@ plan's own steps are inside already; the guard covers steps in place and plans m
 landing), and the step's landing error (`StepDrift`) is added to it in the generator. A plan
 applied before its first step lifts off re-commands that step (with the same landing error).
 `commanded` keeps every step's commanded target: the run's ``footsteps_commanded``.
+
+A ``frozen`` replan adds steps only while a target change has not reached the generator: the
+replans of the landings alone (the drift) keep the plan's steps or fail, and the reach takes up
+what they leave. (Before: at 10 times a 100 ms replan, plans dropped as late alternated with
+retries that added steps, and the walk went on without end; docs/reliability.md, class 9.)
 """
 
 from __future__ import annotations
@@ -64,6 +69,7 @@ class _Queued:
     landed: int  # steps of the plans landed when it was computed
     locked: int  # footprints it kept from the previous plan, from the generator's next step
     fallback: Replanner = field(repr=False)
+    targets: int = 0  # target changes it was planned for (`OnlinePlan.set_target` calls)
     in_place: int = 0  # steps in place made while it was late (`stop-and-go`)
 
 
@@ -109,6 +115,8 @@ class OnlinePlan:
         self.slowdown = slowdown
         self.delay = 0.0  # the last replan's delay: slowdown times its compute time [s]
         self.target = replanner.target.copy()
+        self._targets = 0  # target changes (`set_target` calls) ...
+        self._walked_targets = 0  # ... and those the generator has a plan for
         self.landed = 0  # steps of the plans landed
         self.inserted = walked  # steps not of the plans, all before the generator's `next`
         self.queued: _Queued | None = None
@@ -138,6 +146,7 @@ class OnlinePlan:
         """The hand's target moved to ``target`` (3,) [m], with the ground ``obstacles`` when
         they moved too (`Replanner.set_target`): ask for a replan."""
         self.target = np.array(target, dtype=float)
+        self._targets += 1
         self.replanner.set_target(self.target, obstacles=obstacles)
         self.request("target moved")
 
@@ -204,13 +213,16 @@ class OnlinePlan:
             if not self.replanner.adjustable:  # `frozen` with every free link locked: it
                 self.replanner.locked = locked  # would only add steps; it may be in time
             locked = self.replanner.locked
-        result = self.replanner.replan(budget_ms=self.budget_ms)
+        grow = self._targets != self._walked_targets  # else the drift alone: no more steps
+        result = self.replanner.replan(budget_ms=self.budget_ms, grow=grow)
         self.delay = self.slowdown * result.ms / 1000.0
         if not result.accepted:
             self._log(Replan(t, result.ms, reason, accepted=False, detail=result.reason))
             return
         due = t + self.delay
-        self.queued = _Queued(t, reason, result, due, self.landed, locked, fallback)
+        self.queued = _Queued(
+            t, reason, result, due, self.landed, locked, fallback, targets=self._targets
+        )
 
     def _lifting_off(self, t: float) -> int:
         """How many of the plan's footprints, from the generator's next step, are to keep: the
@@ -229,6 +241,7 @@ class OnlinePlan:
         first = max(g.first_modifiable, self.next)
         planned = self.replanner.plan.footsteps[2 + first - self.next :]
         g.replace_steps(first, planned)
+        self._walked_targets = queued.targets
         if first == self.next:  # its first step has not lifted off: commanded anew
             self._command(first, planned[0] if planned else None)
         detail = queued.result.reason
