@@ -55,6 +55,22 @@ def test_run_refuses_what_it_cannot_do(argv, message, capsys):
     assert message in err and err.count("\n") == 1
 
 
+@pytest.mark.parametrize("sign", [1.0, -1.0])
+def test_run_refuses_a_door_start_yaw_beyond_its_measured_range(sign, capsys):
+    """The door is measured to work from start yaws within ``DoorScenario.max_start_yaw``
+    (docs/reliability.md); beyond, one line, exit 2, before anything runs."""
+    from locoman.scenarios.door import DoorScenario
+
+    largest = DoorScenario.max_start_yaw
+    assert largest < 3.14  # narrower than the other scenarios' [-pi, pi]
+    yaw = f"{sign * (largest + 0.01):.4f}"
+    argv = ["run", "door", "--sim", "kinematic", "--start-yaw", yaw]
+    assert cli.main(argv) == cli.EXIT_BAD_INPUT
+    err = capsys.readouterr().err
+    assert f"door scenario's start yaw must be in [-{largest:g}, {largest:g}] rad" in err
+    assert err.count("\n") == 1
+
+
 def test_run_passes_the_replanning_options(ball_run, monkeypatch):
     calls = {}
 

@@ -33,8 +33,8 @@ from locoman.tasks.limits import JointLimitsTask
 
 DAMPING = 0.2
 """Damping of the reachable rates that settles a held target out of reach (docs/control.md) [m/rad
-for the palm rows, rad/rad for the posture]; off (0) by default until the MuJoCo acceptance runs
-are measured with it."""
+for the palm rows, rad/rad for the posture]; `HqpLaw` is off (0) by default, the scenario runs use
+this (`ControlSettings.reachable_damping`, docs/reliability.md class 13)."""
 
 
 class HqpLaw:

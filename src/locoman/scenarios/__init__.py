@@ -175,6 +175,7 @@ def run_scenario(
         settings = replace(settings, replanning=replanning)
     check_start_yaw(start_yaw)
     scenario = make_scenario(name, target=target, placement=placement, wind=wind)
+    check_start_yaw(start_yaw, scenario.max_start_yaw, name)
     scenery.check(scenario.center)
     robot = Robot() if robot is None else robot
     simulator = make_simulator(sim, robot, scenario, scenery)

@@ -107,7 +107,10 @@ def run(
     robot = simulator.robot
     recorder = Recorder(robot)
     # 1. ready
-    q0 = turned(ready(robot, settings.control.zc), check_start_yaw(start_yaw))
+    q0 = turned(
+        ready(robot, settings.control.zc),
+        check_start_yaw(start_yaw, scenario.max_start_yaw, scenario.name),
+    )
     simulator.reset(q0)
     start_feet = [recorder.sole_pose(q0, side) for side in SIDES]
     control = settings.control

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from abc import ABC, abstractmethod
 from typing import TYPE_CHECKING
 
@@ -38,6 +39,8 @@ class Scenario(ABC):
             leaves the reach or the walk ends off its final posture's stance (`Approach`);
             False: the reach goes on from whatever stance (the balloon comes down onto the
             hands, and a new stance would be too late).
+        max_start_yaw: the largest start yaw [rad], either way, the scenario is measured to
+            work from (`locoman run --start-yaw` refuses beyond, docs/reliability.md).
     """
 
     name: str
@@ -50,6 +53,7 @@ class Scenario(ABC):
     ends_when_settled: bool = True
     hand_hides_target: bool = True
     plans_from_stance: bool = True
+    max_start_yaw: float = math.pi
 
     @classmethod
     @abstractmethod

@@ -17,13 +17,19 @@ START_YAW = (-math.pi, math.pi)
 """[rad] the range of the robot's start heading (`run`'s ``start_yaw``)."""
 
 
-def check_start_yaw(start_yaw: float) -> float:
-    """``start_yaw`` [rad] as a float; InvalidInput outside `START_YAW`."""
+def check_start_yaw(start_yaw: float, largest: float = math.pi, scenario: str = "") -> float:
+    """``start_yaw`` [rad] as a float; InvalidInput outside `START_YAW` or beyond
+    ``largest`` [rad] either way (the ``scenario``'s measured range)."""
     lo, hi = START_YAW
     value = float(start_yaw)
     if not lo <= value <= hi:
         raise InvalidInput(
             f"start yaw must be in [-pi, pi] rad ([{lo:.4f}, {hi:.4f}]), got {start_yaw!r}"
+        )
+    if abs(value) > largest:
+        raise InvalidInput(
+            f"the {scenario} scenario's start yaw must be in [-{largest:g}, {largest:g}] rad "
+            f"(the range it is measured to work over, docs/reliability.md), got {start_yaw!r}"
         )
     return value
 
