@@ -68,10 +68,15 @@ def test_ball_targets_and_start_yaws_go_all_around_the_robot():
         check_start_yaw(c["start_yaw"])
 
 
-def test_the_other_scenarios_draw_their_start_yaw_within_their_range():
-    yaws = [draw("wall", 0, i)["start_yaw"] for i in range(100)]
-    assert max(map(abs, yaws)) <= START_YAWS["wall"] and max(map(abs, yaws)) > 0.45
-    assert "start_yaw" not in draw("balloon", 0, 0) and "start_yaw" not in draw("door", 0, 0)
+@pytest.mark.parametrize("scenario", ["wall", "door"])
+def test_the_other_scenarios_draw_their_start_yaw_within_their_range(scenario):
+    yaws = [draw(scenario, 0, i)["start_yaw"] for i in range(100)]
+    largest = START_YAWS[scenario]
+    assert max(map(abs, yaws)) <= largest and max(map(abs, yaws)) > 0.9 * largest
+    assert min(yaws) < 0 < max(yaws)
+    for yaw in yaws:  # `run` takes each
+        check_start_yaw(yaw, make_scenario(scenario).max_start_yaw, scenario)
+    assert "start_yaw" not in draw("balloon", 0, 0)
 
 
 def test_balloon_winds_are_still_single_gusts_or_several_changes():

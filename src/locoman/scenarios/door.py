@@ -75,6 +75,7 @@ class DoorScenario(Scenario):
     name = "door"
     target_object = "door"
     hand = "right"
+    max_start_yaw = 1.5  # measured (docs/reliability.md): +-2 rad ends at 53 s of the 60 s limit
 
     def __init__(
         self, *, center: Sequence[float] | np.ndarray = (1.5, -0.35, 1.0), open_to: float = 60.0

@@ -43,6 +43,7 @@ from locoman.errors import UnknownChoice
 from locoman.scenarios.ball import DISTANCE, around
 from locoman.scenarios.balloon import MAX_SCENARIO_WIND
 from locoman.scenarios.disturbances import MAX_DRIFT, MAX_MOVE, MOVE_SPEEDS
+from locoman.scenarios.door import DoorScenario
 from locoman.scenarios.scenery import ELEVATION, INTENSITY
 from locoman.scenarios.settings import MAX_PLANNER_SLOWDOWN
 
@@ -173,7 +174,13 @@ ENVELOPES: dict[str, Callable[[np.random.Generator], Config]] = {
 }
 """Scenario name -> its draws beyond the placement, the noise seed and the drift."""
 
-START_YAWS: dict[str, float] = {"ball": math.pi, "balloon": 0.0, "door": 0.0, "wall": 0.5}
+START_YAWS: dict[str, float] = {
+    "ball": math.pi,
+    "balloon": 0.0,
+    "door": DoorScenario.max_start_yaw,
+    "wall": 0.5,
+}
 """[rad] scenario name -> the largest start yaw a sweep draws (either way; 0: none drawn yet,
-`locoman run --start-yaw` takes any in [-pi, pi]): the wall's 0.5 rad measured (one kinematic
-run, 19 steps, 0.1 mm), the door's and the balloon's not yet."""
+`locoman run --start-yaw` takes any in [-pi, pi] but the door's): the wall's 0.5 rad measured
+(one kinematic run, 19 steps, 0.1 mm), the door's 1.5 (`DoorScenario.max_start_yaw`, which
+`run` enforces; docs/reliability.md), the balloon's not yet."""
