@@ -181,8 +181,7 @@ def test_the_trace_time_goes_on_through_the_pull(kinematic_pull):
 def test_the_pull_after_a_drifted_walk_stands_and_opens_the_door(placement, seed, drift):
     """Two sweep runs. The first: the drifted walk's stance left the pull's stand-up with the
     right arm on a joint limit, the first pull step took the handle out of reach, the hand and
-    gaze level chattered at period 2 and the ZMP with it (a fall at 15.51 s; the reachable
-    rates, `ControlSettings.reachable_damping`, by default since session 6, settle it).
+    gaze level chattered at period 2 and the ZMP with it (a fall at 15.51 s).
     The second: the steps of the 30-45 deg segment put a foot 7 mm into
     the leaf (before the stance's back-off)."""
     scenario = DoorScenario.randomized(placement)

@@ -33,8 +33,8 @@ from locoman.tasks.limits import JointLimitsTask
 
 DAMPING = 0.2
 """Damping of the reachable rates that settles a held target out of reach (docs/control.md) [m/rad
-for the palm rows, rad/rad for the posture]; `HqpLaw` is off (0) by default, the scenario runs use
-this (`ControlSettings.reachable_damping`, docs/reliability.md class 13)."""
+for the palm rows, rad/rad for the posture]; off (0) by default until the MuJoCo acceptance runs
+are measured with it."""
 
 
 class HqpLaw:
@@ -55,7 +55,7 @@ class HqpLaw:
             docs/control.md).
         damping: damping of the levels' reachable rates (`reachable_rates`) [row units per
             rad/s], >= 0 (0: the rates as the tasks ask them).
-        keep: the first ``keep`` levels (the controller's feet and CoM, waist, momentum: the
+        keep: the first ``keep`` levels (the controller's feet and CoM, and waist: the
             balance) are asked their rates as they are.
     """
 
@@ -70,7 +70,7 @@ class HqpLaw:
         velocity_scale: float = 1.0,
         backend: str = "cascade",
         damping: float = 0.0,
-        keep: int = 3,
+        keep: int = 2,
     ):
         if not (np.isfinite(dt) and dt > 0):
             raise InvalidInput(f"dt must be a positive number of seconds, got {dt}")

@@ -15,7 +15,6 @@ from __future__ import annotations
 from dataclasses import dataclass, field, replace
 
 from locoman.control.gains import Gains
-from locoman.control.hqp_law import DAMPING
 from locoman.errors import InvalidInput
 from locoman.robots import Robot
 from locoman.walking import StepTiming
@@ -51,8 +50,10 @@ class ControlSettings:
         reach_duration: time of the CoM transfer to the final posture's CoM [s].
         posture_threshold: posture error below which the hand task enters [rad].
         reachable_damping: damping of the ``hqp`` law's reachable rates (`HqpLaw`
-            ``damping``, docs/control.md "period-2 cycle"): a held target out of reach settles
-            instead of flipping the arm between its speed limits; 0 turns it off.
+            ``damping``, docs/control.md "period-2 cycle"; e.g. `hqp_law.DAMPING`, 0.2): a
+            held target out of reach settles instead of flipping the arm between its speed
+            limits. 0, the default: off (with it, a kinematic ball run fell that succeeds
+            without, docs/reliability.md class 13).
         reach_follow: the hand follows a goal up to this far from the grasp point the
             reach's final posture was planned for [m]; once the goal is farther (on two
             updates in a row), the robot stands up and plans again from its stance.
@@ -75,7 +76,7 @@ class ControlSettings:
     timing: StepTiming | None = None
     reach_duration: float = 3.0
     posture_threshold: float = 0.05
-    reachable_damping: float = DAMPING
+    reachable_damping: float = 0.0
     reach_follow: float = 0.05
     stance_tolerance: float = 0.01
     limit_margin: float = 0.05
