@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from abc import ABC, abstractmethod
 from typing import TYPE_CHECKING
 
@@ -41,6 +42,8 @@ class Scenario(ABC):
         stands_up_in_reach: the robot stands up (`reach_duration`) and plans again from its
             stance when the goal leaves the reach (`ReachPhase.left`); False: the hands follow
             it within ``reach_bound`` (a falling balloon is down before a new stance).
+        max_start_yaw: the largest start yaw [rad], either way, the scenario is measured to
+            work from (`locoman run --start-yaw` refuses beyond, docs/reliability.md).
     """
 
     name: str
@@ -54,6 +57,7 @@ class Scenario(ABC):
     hand_hides_target: bool = True
     plans_from_stance: bool = True
     stands_up_in_reach: bool = True
+    max_start_yaw: float = math.pi
 
     @classmethod
     @abstractmethod
