@@ -152,16 +152,28 @@ def test_walk_moves_the_robot_and_replans_as_the_target_moves(page, live) -> Non
     assert viewer.walk.running  # printed live, not at the end of the walk
     walked = lines[before:]  # the run's plans: the initial one, then its replans
     assert walked[0].startswith("plan: reached ") and walked[0].endswith("target 2.400 0.000 0.100")
-    replans = [e for e in viewer.walk_replans if "target moved" in e.replan.reason]
-    plan = next(e.plan for e in replans if e.plan is not None)
-    planned = np.array([(f.x, f.y, f.yaw) for f in plan.footsteps[2:]])
+    first = next(i for i, e in enumerate(viewer.walk_replans) if "target moved" in e.replan.reason)
+
+    def replanned() -> list:
+        """The plans the generator got from the move on: a replan that comes too late is
+        refused (no plan) and the next landing's replan, for the moved target, takes over."""
+        return [e.plan for e in viewer.walk_replans[first:] if e.plan is not None]
+
+    wait_for(lambda: bool(replanned()), what="a plan for the moved target", page=page)
+    planned = np.array([(f.x, f.y, f.yaw) for f in replanned()[0].footsteps[2:]])
     assert np.max(np.abs(planned[:, 1])) > 0.1  # steps toward the ball's new y
 
     def replanned_in_browser() -> bool:
+        # The page gets the footprints of the last replan drawn in a frame: viser culls a
+        # node's updates that a later one overrides before it is sent, so under load a replan
+        # after the move may be overtaken by the next one.
+        after = replanned()
+        wanted = [np.array([(f.x, f.y, f.yaw) for f in p.footsteps[2:]]) for p in after]
         for nodes in scenes(page.frames_received[sent:]):
             steps = footprints_in(nodes)[2:]
-            if len(steps) == len(planned) and np.allclose(steps, planned, atol=1e-5):
-                return True
+            for w in wanted:
+                if len(steps) == len(w) and np.allclose(steps, w, atol=1e-5):
+                    return True
         return False
 
     wait_for(replanned_in_browser, what="the replanned footprints in the browser", page=page)
