@@ -105,3 +105,15 @@ def test_mid_walk_frozen_replan_keeps_limits_and_gaps(planner, plan, steps, chan
         f = result.plan.footsteps[-1]
         palm = replanner.posture.point(replanner.posture.hand, np.array([f.x, f.y, f.yaw]))
         assert np.linalg.norm(palm[:2] - replanner.target[:2]) <= planner.hand_tolerance + 1e-9
+
+
+def test_a_repair_step_with_the_palm_exactly_on_the_target_is_finite(planner, plan):
+    """A repair (the palm within tolerance, a footprint constraint violated) asks the QP step
+    for a zero hand correction: the step's scaling divided by the error's norm and raised
+    ZeroDivisionError when that error was exactly zero (it stopped a MuJoCo acceptance run)."""
+    solver = walked(planner, plan, 2).frozen
+    rng = np.random.default_rng(0)
+    J_anchor = rng.normal(size=(3, 6))
+    box = (np.full(6, -0.05), np.full(6, 0.05))
+    step = solver._step(J_anchor, np.array([0.3, -0.1]), np.zeros(2), box, [], slice(6, 12))
+    assert np.all(np.isfinite(step)) and np.allclose(step, 0.0, atol=1e-9)

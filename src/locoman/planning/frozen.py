@@ -304,7 +304,8 @@ class FrozenSolver:
         Jacobian on them, ``arm`` (2,) the palm point from the anchor in the world [m],
         ``box`` their bounds, ``rows`` the chain constraints."""
         J_hand = J_anchor[:2] + (S2 @ arm)[:, None] * J_anchor[2]
-        goal = -e_vec * min(1.0, HAND_STEP / math.hypot(e_vec[0], e_vec[1]))
+        e = math.hypot(e_vec[0], e_vec[1])  # 0 in a repair: the palm on the target already
+        goal = -e_vec if e <= HAND_STEP else -e_vec * (HAND_STEP / e)
         n = J_anchor.shape[1]
         H = J_hand.T @ J_hand
         H.flat[:: n + 1] += DAMPING
