@@ -117,6 +117,19 @@ def test_a_ball_behind_the_robot_is_found_by_the_search_and_reached_with_the_cam
     assert result.replans[0].t >= first_seen  # planned once seen
 
 
+@pytest.mark.parametrize("target", [(-2.0, 0.5, 0.1), (-2.1846, -2.0433, 0.1)])
+def test_a_ball_seen_behind_the_robot_is_faced_before_the_walk(target):
+    # docs/reliability.md, class 16: seen at once (ideal perception) behind the feet, the plan
+    # walked backward while turning and fell (8.1 s and 4.3 s); the gaze on the target during
+    # a turn toward it fell too (11.2 s): the look turns in place, the gaze ahead of the turn
+    result = run_scenario("ball", sim="kinematic", target=target)
+    assert result.success, result.reason
+    first = result.footsteps_executed[2]  # the first step is the turn's, not the plan's
+    heading = math.atan2(target[1], target[0])
+    assert abs(first.yaw) < abs(heading)
+    assert result.replans[0].t > 0.0  # planned from the turned stance
+
+
 def test_a_ball_placement_6_is_found_with_the_camera():
     # docs/reliability.md, class 4: the first stereo pair's size check rejected it
     result = run_scenario("ball", sim="kinematic", perception="camera", placement=6)

@@ -18,6 +18,10 @@ target, searching for it by its gaze and then by turning in place (`SearchPatter
    after the next two steps (`TURN_AHEAD`; the feet side by side).
 4. Then "not found": the phase's verdict names the search.
 
+Once seen, a target farther than ``face`` (pi/2) from the stance's heading is faced first:
+steps turning the stance toward it, the gaze ahead of the turn as in 3 (docs/reliability.md,
+class 16: planned from a stance facing away, the walk stepped backward while turning and fell).
+
 With the defaults the gaze sees bearings within about 1.6 rad of the start heading (the
 cameras' half field of view, 0.5 rad, beyond the 1.2 rad bearings), and the turn, led by the
 gaze, the rest: the whole circle at the distances the floor points show (about 1 to 3.5 m).
@@ -37,7 +41,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from locoman.errors import InvalidInput
-from locoman.geometry import Footstep, stance_midpoint
+from locoman.geometry import Footstep, stance_midpoint, wrap_angle
 from locoman.scenarios.goal import Goal
 from locoman.scenarios.loop import ControlLoop, Reference
 from locoman.scenarios.sensing import Sensing
@@ -65,6 +69,10 @@ class SearchPattern:
         hold: ... and at most this long in all [s].
         turn: the turn in place after the gaze search [rad] (positive: to the left).
         turn_step: the turn of each pair of steps [rad] (within the step limits' dyaw).
+        face: a target seen at a bearing beyond this from the stance's heading [rad] is faced
+            first: the robot turns in place toward it before it plans (a plan toward a target
+            behind the feet walks backward while turning, and fell; docs/reliability.md,
+            class 16).
     """
 
     updates: int = 5
@@ -75,6 +83,7 @@ class SearchPattern:
     hold: float = 9.0
     turn: float = math.pi
     turn_step: float = 0.4
+    face: float = math.pi / 2
 
     def __post_init__(self) -> None:
         if self.updates < 1 or not self.bearings:
@@ -87,12 +96,18 @@ class SearchPattern:
             )
         if not (0.0 < self.turn_step <= abs(self.turn) or self.turn == 0.0):
             raise InvalidInput(f"search turn_step must be in (0, |turn|], got {self.turn_step} rad")
+        if not 0.0 < self.face <= math.pi:
+            raise InvalidInput(f"search face must be in (0, pi] rad, got {self.face} rad")
 
-    def turning_steps(self, generator: PatternGenerator) -> tuple[Footstep, ...]:
-        """The steps that turn the generator's current stance by ``turn`` (pairs)."""
+    def turning_steps(
+        self, generator: PatternGenerator, turn: float | None = None
+    ) -> tuple[Footstep, ...]:
+        """The steps that turn the generator's current stance by ``turn`` [rad] (the
+        pattern's ``turn`` when None), in pairs of at most ``turn_step``."""
+        turn = self.turn if turn is None else turn
         left, right = generator.footprints[:2]
-        pairs = math.ceil(abs(self.turn) / self.turn_step - 1e-9)
-        dyaw = math.copysign(abs(self.turn) / pairs / 2.0, self.turn)
+        pairs = math.ceil(abs(turn) / self.turn_step - 1e-9)
+        dyaw = math.copysign(abs(turn) / pairs / 2.0, turn)
         return walk_footsteps(left, right, 2 * pairs, dyaw=dyaw)
 
 
@@ -121,13 +136,14 @@ class LookPhase:
         self.generator = generator
         self.pattern = SearchPattern() if pattern is None else pattern
         self.goal: Goal | None = None
-        self.stage = "look"  # look, gaze, turn, done
+        self.stage = "look"  # look, gaze, turn, done; face once seen behind
         self.looks = 0  # perception updates made
         self._bearing = -1  # index into the pattern's bearings
         self._since = 0.0  # when the current gaze point was set [s]
         self._on = math.inf  # when the gaze got on it [s]
         self._turn_start = 0  # the generator's index of the first turning step
         self._gaze_error = math.inf  # the gaze task's error at the last period
+        self._facing = 0.0  # the gaze's bearing while facing a target seen behind [rad]
         loop.controller.set_posture(loop.q_ref)  # stand as it stands
 
     def tick(self, t: float) -> Verdict | None:
@@ -138,10 +154,12 @@ class LookPhase:
             self.looks += len(self.sensing.perception.updates) - before
             if self.goal is not None and self.stage == "turn":
                 self._stop_turning()
-        if self.goal is not None and self.generator.finished:
+        if self.goal is not None and self.generator.finished and not self._face(self.goal):
             return Verdict("")
         if self.goal is None and not self._search(t):
             return Verdict(self._not_found())
+        if self.stage == "face":  # the gaze ahead of the turn, as in the search's turn
+            self.loop.controller.set_gaze_target(self._floor_point(self._facing))
         reference = Reference(
             self.generator.sample(),
             footprints=self.generator.footprints,
@@ -178,6 +196,22 @@ class LookPhase:
             else:  # the gaze ahead of the turn, at the last bearing from the feet's heading
                 ctl.set_gaze_target(self._floor_point(p.bearings[-1]))
         return self.stage != "done"
+
+    def _face(self, goal: Goal) -> bool:
+        """Whether turning in place toward ``goal`` starts now (it is seen beyond the
+        pattern's ``face`` bearing, and was not faced yet)."""
+        if self.stage == "face":
+            return False
+        left, right = self.generator.footprints[:2]
+        x, y, heading = stance_midpoint(left.pose, right.pose)
+        target = goal.grasp_point
+        bearing = wrap_angle(math.atan2(target[1] - y, target[0] - x) - heading)
+        if abs(bearing) <= self.pattern.face:
+            return False
+        self.stage = "face"
+        self._facing = math.copysign(max(abs(b) for b in self.pattern.bearings), bearing)
+        self.generator.append_steps(self.pattern.turning_steps(self.generator, bearing))
+        return True
 
     def _next_gaze(self, t: float) -> bool:
         """Whether the gaze is done with its point at ``t`` [s] (or has none yet)."""
