@@ -154,7 +154,7 @@ class LookPhase:
             self.looks += len(self.sensing.perception.updates) - before
             if self.goal is not None and self.stage == "turn":
                 self._stop_turning()
-        if self.goal is not None and self.generator.finished and not self._face(self.goal):
+        if self.goal is not None and self.generator.finished and not self._start_facing(self.goal):
             return Verdict("")
         if self.goal is None and not self._search(t):
             return Verdict(self._not_found())
@@ -197,7 +197,7 @@ class LookPhase:
                 ctl.set_gaze_target(self._floor_point(p.bearings[-1]))
         return self.stage != "done"
 
-    def _face(self, goal: Goal) -> bool:
+    def _start_facing(self, goal: Goal) -> bool:
         """Whether turning in place toward ``goal`` starts now (it is seen beyond the
         pattern's ``face`` bearing, and was not faced yet)."""
         if self.stage == "face":
