@@ -109,7 +109,11 @@ def test_typing_target_x_replans_with_the_planners_footprints(page, live, robot)
         )
 
     wait_for(in_browser, timeout=180, what="the planner's footprints in the browser", page=page)
-    assert lines[-1] == expected.line().replace(f"{expected.ms:.1f}", lines[-1].split()[4])
+    # the same line but its compute time: only the "ms" field is swapped (a plain replace also
+    # rewrote the target's "2.4" in "2.400" whenever the time printed as 2.4 ms)
+    words = expected.line().split()
+    words[4] = lines[-1].split()[4]
+    assert lines[-1] == " ".join(words)
     last = expected.plan.footsteps[-1]
     assert f"| {last.x:.3f} | {last.y:.3f} |" in viewer.controls.table.content
 
