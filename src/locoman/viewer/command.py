@@ -65,6 +65,9 @@ def run(args: argparse.Namespace) -> int:
         session = PlanSession(robot, args.scenario, target=args.target, strategy=args.replan)
     server = start_server(args.host, args.port)
     viewer: Any = None
+    activity = getattr(args, "activity", None)
+    if activity is not None:  # serving from here on: a Ctrl-C while the viewer builds says so
+        activity.doing = f"serving {url(server)}"
     try:
         print(f"viewer at {url(server)}", flush=True)
         if args.replay:
@@ -75,9 +78,6 @@ def run(args: argparse.Namespace) -> int:
             from locoman.viewer.live import LiveViewer
 
             viewer = LiveViewer(server, session, out=lambda line: print(line, flush=True))
-        activity = getattr(args, "activity", None)
-        if activity is not None:
-            activity.doing = f"serving {url(server)}"
         threading.Event().wait()  # until Ctrl-C
     finally:
         if viewer is not None:
