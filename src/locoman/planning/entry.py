@@ -46,8 +46,22 @@ def sole_poses(robot: Robot, q: np.ndarray) -> dict[str, np.ndarray]:
     return feet
 
 
-def default_support(stance: np.ndarray, target: np.ndarray, hand: str) -> str:
-    """The support foot: the one away from a turn over 45 degrees, else opposite the hand."""
+def default_support(
+    stance: np.ndarray,
+    target: np.ndarray,
+    hand: str,
+    feet: dict[str, np.ndarray],
+    stagger: float,
+) -> str:
+    """The support foot: the front one of ``feet`` when it is more than ``stagger`` [m] ahead
+    of the other along the ``stance``'s heading (the rear foot steps first: with the CoM over
+    the rear foot, ahead of the pelvis, the front leg stretched straight before lift-off and
+    the robot fell, docs/reliability.md class 17), else the one away from a turn over 45
+    degrees, else the one opposite the hand."""
+    heading = np.array([np.cos(stance[2]), np.sin(stance[2])])
+    ahead = float((feet["right"][:2] - feet["left"][:2]) @ heading)  # the right foot's lead
+    if abs(ahead) > stagger:
+        return "right" if ahead > 0 else "left"
     to_target = target[:2] - stance[:2]
     bearing = wrap_angle(float(np.arctan2(to_target[1], to_target[0]) - stance[2]))
     if bearing > np.pi / 4:

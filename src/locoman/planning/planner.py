@@ -61,6 +61,7 @@ USELESS_INSERTIONS = 2  # that many useless steps in a row: unreachable
 MAX_REMOVALS = 4  # attempts at one step less per plan
 REMOVAL_ITERATIONS = 15  # iterations an attempt may take to reach again
 FIXED_POINT_STEP = 1e-7  # a step this small (every variable) short of a plan: stuck
+STAGGER = 0.5  # a stance whose front foot leads by more than this share of dx_hi: it supports
 
 Point = tuple[np.ndarray, np.ndarray]
 """A point of the iterations: (q, links)."""
@@ -179,6 +180,7 @@ class FootstepPlanner:
                 )
             )
         self.step_limits = StepLimitsTask(desc.step_limits.shrunk(*step_margin))
+        self.stagger = STAGGER * desc.step_limits.dx[1]  # [m] (`default_support`)
         self.com = ComPolygonTask(desc.sole, margin=com_margin)
         self.self_collision = SelfCollisionTask(robot, d_min=self_collision_distance)
         self.separation = FootprintSeparationTask(desc.sole, gap=footprint_gap)
@@ -226,11 +228,12 @@ class FootstepPlanner:
                 rotation of the palm frame.
             q_start: current configuration, both soles flat on the ground (half-sitting when
                 None).
-            support: current support foot (footprint 0, it does not move). Default: the right
-                foot when the target lies more than 45 degrees to the left of the current
-                heading (the left foot steps first, turning left), the left foot when more
-                than 45 degrees to the right, else the foot opposite to the hand (the left
-                one for both hands).
+            support: current support foot (footprint 0, it does not move). Default: the front
+                foot when one foot stands more than `STAGGER` of the longest step ahead of
+                the other (the rear foot steps first), else the right foot when the target
+                lies more than 45 degrees to the left of the current heading (the left foot
+                steps first, turning left), the left foot when more than 45 degrees to the
+                right, else the foot opposite to the hand (the left one for both hands).
 
         Returns:
             a `Plan`; ``status`` is ``"unreachable"`` with a one-line ``reason`` when no plan
@@ -247,7 +250,7 @@ class FootstepPlanner:
         feet = sole_poses(self.robot, q0)
         stance = stance_midpoint(feet["left"], feet["right"])
         if support is None:
-            support = default_support(stance, p_target, hand)
+            support = default_support(stance, p_target, hand, feet, self.stagger)
         elif support not in SIDES:
             raise UnknownChoice("support", support, SIDES)
         chain = FootstepChain(
