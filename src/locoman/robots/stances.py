@@ -13,7 +13,7 @@ step in the frame of the left sole (a left one mirrors): the longest step forwar
 and the widest one (the CoM midway), the largest turn at the half-sitting stance width (the
 CoM midway), and that stance with the CoM `SWAY` of the way over each sole (the preview CoM's
 sway in a step: 0.62 to 0.84 measured on G1), and reports a leg joint less than `MARGIN`
-inside its range.
+inside its range. `walking_height` drafts the walking CoM height from the longest steps.
 """
 
 from __future__ import annotations
@@ -23,6 +23,7 @@ import math
 import numpy as np
 import pinocchio as pin
 
+from locoman.errors import HqpError
 from locoman.geometry import yaw_rotation
 from locoman.hqp import Level, solve
 from locoman.robots.description import SIDES
@@ -35,6 +36,7 @@ ITERATIONS = 40
 TOLERANCE = 1e-6  # [m, rad], largest step at convergence
 MAX_STEP = 0.2  # [rad, m], largest change of a coordinate in one iteration
 REACHED = 1e-3  # [m, rad], residual of the soles and the CoM at which a stance is reached
+HEIGHT_STEP = 0.01  # [m], the grid on which `walking_height` raises the CoM
 
 
 def stance_margin(
@@ -43,7 +45,9 @@ def stance_margin(
     """Smallest distance of a leg joint to its limits [rad] (and that joint) with the left
     sole at the origin, the right one at ``right`` = (x, y, yaw) [m, m, rad] in its frame,
     the CoM at ``height`` [m] above the point ``com`` of the way from the right sole to the
-    left one (0.5: midway); ``-inf`` when the stance cannot be reached."""
+    left one (0.5: midway); ``-inf`` when the stance cannot be reached, NaN when its QP
+    fails (the cascade cycled on G1's longest drafted step at 0.646 to 0.654 m; the
+    whole-hierarchy DAQP solve then takes over)."""
     model, data = robot.model, robot.data
     targets = {
         "left": pin.SE3(np.eye(3), np.zeros(3)),
@@ -83,7 +87,13 @@ def stance_margin(
         lb, ub = lower.copy(), -lower
         lb[6:] = np.maximum(lb[6:], robot.lower_limits - q[7:])
         ub[6:] = np.minimum(ub[6:], robot.upper_limits - q[7:])
-        dq = solve([soles, base, com_level, posture], lb=lb, ub=ub).x
+        try:
+            dq = solve([soles, base, com_level, posture], lb=lb, ub=ub).x
+        except HqpError:
+            try:
+                dq = solve([soles, base, com_level, posture], lb=lb, ub=ub, backend="daqp").x
+            except HqpError:
+                return math.nan, ""
         residual = max(
             float(np.max(np.abs(np.concatenate([e for _, e in rows])))),
             float(np.max(np.abs(e_com))),
@@ -119,9 +129,37 @@ def stance_problems(robot: Robot) -> list[str]:
         room, joint = stance_margin(robot, step, com, height)
         if room == -np.inf:
             out.append(f"{what} cannot be stood at the walking CoM height {height} m")
+        elif math.isnan(room):
+            out.append(f"{what} at the walking CoM height {height} m: its solve failed")
         elif room < MARGIN:
             out.append(
                 f"{what} at the walking CoM height {height} m leaves {joint} {room:.3f} rad from "
                 f"its limit (less than {MARGIN}: the limit damper brakes it while a sole needs it)"
             )
     return out
+
+
+def walking_height(robot: Robot, start: float) -> float:
+    """The walking CoM height [m]: ``start``, else the lowest whole centimetre above it (up to
+    the half-sitting CoM height), at which the longest steps forward and back of the profile's
+    limits leave every leg joint at least the room it has at half-sitting. A lower CoM bends
+    the knees and ankles more on a long step: JVRC-1 and Talos keep their half-sitting room at
+    0.9 of their half-sitting CoM height, G1 (0.604 m) leaves its ankle pitch 0.044 rad.
+    ``start`` when no height qualifies."""
+    legs = robot.group_v_indices("legs") - 6
+    q = robot.half_sitting()
+    joints = q[7:][legs]
+    room = float(
+        np.min(np.minimum(joints - robot.lower_limits[legs], robot.upper_limits[legs] - joints))
+    )
+    top = float(robot.com(q)[2])
+    left, right = robot.half_sitting_feet()
+    stance = math.hypot(left.x - right.x, left.y - right.y)
+    dx = robot.description.step_limits.dx
+    height = start
+    while height <= top:
+        margins = [stance_margin(robot, (x, -stance, 0.0), 0.5, height)[0] for x in dx]
+        if all(m >= room - REACHED for m in margins):  # NaN (a failed solve) fails
+            return height
+        height = round((math.floor(height / HEIGHT_STEP + 1e-9) + 1) * HEIGHT_STEP, 3)
+    return start
