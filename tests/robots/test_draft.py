@@ -10,14 +10,14 @@ import pytest
 from locoman.robots import BUILTIN, Robot, load_description, profile_to_toml, read_profile
 from locoman.robots.check import problems
 from locoman.robots.description import StepLimits
-from locoman.robots.draft import BASELINE, CAMERA_PITCH, SWING_RATIO
+from locoman.robots.draft import BASELINE, CAMERA_PITCH, SWING_RATIO, WALK_RATIO
 from locoman.robots.half_sitting import HIP_RATIO, leg_length
+from locoman.robots.stances import HEIGHT_STEP, stance_margin
 from locoman.robots.tree import find_limbs
 
 HAND_EDITS = {  # beyond the extra; docs/robots.md says why
     "g1": {
         "step_limits": StepLimits(dx=(-0.159, 0.18), dy=(0.123, 0.28), dyaw=(-0.1, 0.45)),
-        "com_height": 0.66,
     }
 }
 
@@ -188,3 +188,39 @@ def test_swing_height_in_proportion_to_the_leg(drafts, name):
     assert swing == pytest.approx(SWING_RATIO * leg_length(robot), abs=5e-4)
     if name == "jvrc1":
         assert swing == load_description("jvrc1").walking.swing_height == 0.07
+
+
+def _room_at_longest_steps(robot: Robot, height: float) -> tuple[float, float]:
+    """(smallest leg-joint room at the longest steps forward and back at ``height``, that
+    room at half-sitting) [rad]; NaN when a solve fails."""
+    left, right = robot.half_sitting_feet()
+    stance = float(np.hypot(left.x - right.x, left.y - right.y))
+    dx = robot.description.step_limits.dx
+    margins = [stance_margin(robot, (x, -stance, 0.0), 0.5, height)[0] for x in dx]
+    legs = robot.group_v_indices("legs") - 6
+    q = robot.half_sitting()[7:][legs]
+    room = np.minimum(q - robot.lower_limits[legs], robot.upper_limits[legs] - q)
+    return min(margins), float(room.min())
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", BUILTIN)
+def test_walking_height_keeps_the_half_sitting_room_at_the_longest_steps(drafts, name):
+    """The drafted walking CoM height is 0.9 of the half-sitting one unless the longest steps
+    there take a leg joint nearer its limit than half-sitting does; then the first whole
+    centimetre above at which they do not (G1: 0.604 m left its ankle pitch 0.044 rad, the
+    joint whose damper broke its first step; 0.66 m, the height its runs were measured at)."""
+    d = drafts[name].description
+    robot = Robot(d)
+    height = d.walking.com_height
+    start = round(WALK_RATIO * float(robot.com(robot.half_sitting())[2]), 3)
+    at, room = _room_at_longest_steps(robot, height)
+    assert at >= room - 1e-3
+    if name == "g1":
+        assert height == 0.66
+        below, _ = _room_at_longest_steps(robot, height - HEIGHT_STEP)
+        first, _ = _room_at_longest_steps(robot, start)
+        assert not below >= room - 1e-3  # NaN (a failed solve) counts as not kept
+        assert first < 0.05
+    else:
+        assert height == start

@@ -17,9 +17,11 @@ The limbs come from the kinematic tree (`find_limbs`). At the neutral configurat
   width s (between the sole centres): dx in [-0.23 L, 0.35 L], dy in [min(w + 0.08 L,
   s cos 0.45), s + 0.15 L] (the largest turn from the stance stays allowed), dyaw in
   [-0.10, 0.45] rad (JVRC-1's limits for its L = 0.85 m, s = 0.19 m);
-- **walking**: CoM height `WALK_RATIO` of the half-sitting one (knees bent on long steps);
-  the swing height `SWING_RATIO` of the leg length (a short leg lifting JVRC-1's 0.07 m
-  bends its knee and ankle faster: G1 fell so in its second step);
+- **walking**: CoM height `WALK_RATIO` of the half-sitting one (knees bent on long steps),
+  raised to the next whole centimetre until the longest steps leave every leg joint its
+  half-sitting room (`walking_height`: G1 0.604 -> 0.66 m); the swing height `SWING_RATIO`
+  of the leg length (a short leg lifting JVRC-1's 0.07 m bends its knee and ankle faster:
+  G1 fell so in its second step);
 - **servos**: stiff position servos scaled by the robot's mass over `REFERENCE_MASS`.
 """
 
@@ -46,6 +48,7 @@ from locoman.robots.description import (
 )
 from locoman.robots.half_sitting import HIP_RATIO, leg_length, solve_half_sitting
 from locoman.robots.robot import Robot
+from locoman.robots.stances import walking_height
 from locoman.robots.tree import Limbs, find_limbs, subtree
 
 FACE_TOLERANCE = 0.003  # [m], points this close to the lowest one are on the sole
@@ -295,6 +298,8 @@ def draft_profile(urdf: str | Path, *, name: str | None = None) -> Draft:
         dyaw=dyaw,
     )
     com_height = float(robot.com(robot.half_sitting())[2])
+    walker = Robot(dataclasses.replace(robot.description, step_limits=limits))
+    walk_height = walking_height(walker, round(WALK_RATIO * com_height, 3))
     scale = robot.mass / REFERENCE_MASS
     servos = {
         g: dataclasses.replace(s, kp=round(s.kp * scale, 1), kv=round(s.kv * scale, 2))
@@ -312,7 +317,7 @@ def draft_profile(urdf: str | Path, *, name: str | None = None) -> Draft:
         **source,  # type: ignore[arg-type]
         step_limits=limits,
         walking=WalkingParams(
-            com_height=round(WALK_RATIO * com_height, 3),
+            com_height=walk_height,
             swing_height=round(SWING_RATIO * length, 3),
         ),
         servos=servos,
