@@ -44,3 +44,28 @@ def test_no_executed_step_lands_on_a_ball_that_rolled_in_front_of_the_robot():
         disc.clearance(np.array([f.x, f.y, f.yaw]), sole)[0] for f in result.footsteps_executed
     ]
     assert min(clearances) >= 0.019  # the planner's 2 cm obstacle margin
+
+
+def test_a_ball_rolled_into_the_standing_robots_foot_is_grasped_there():
+    # a sweep draw (ball seed 31, run 37): the roll ends where the robot's right foot stands.
+    # The scripted move pushed the ball into the foot; every replan was then refused ("the
+    # current right foot overlaps the ball") and the robot fell stepping away at 17.2 s. The
+    # roll now stops against the foot.
+    result = run_scenario(
+        "ball",
+        sim="kinematic",
+        seed=514263015,
+        target=(-1.9436, 1.7235, 0.1),
+        move=(-0.0241, -0.2028),
+        move_at=8.4979,
+        move_speed=0.293,
+        drift=0.0275,
+        planner_slowdown=8.058,
+        start_yaw=-2.6047,
+    )
+    assert result.success, result.reason
+    c = result.grasp_point
+    disc = DiscObstacle(float(c[0]), float(c[1]), 0.1)
+    sole = Robot().description.sole
+    last = result.footsteps_executed[-2:]
+    assert min(disc.clearance(np.array([f.x, f.y, f.yaw]), sole)[0] for f in last) >= 0.0

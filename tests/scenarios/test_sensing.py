@@ -8,6 +8,7 @@ import pytest
 from locoman.robots import Robot
 from locoman.scenarios import RunSettings
 from locoman.scenarios.ball import BallScenario
+from locoman.scenarios.disturbances import ObjectMove
 from locoman.scenarios.perceive import Perception
 from locoman.scenarios.recorder import Recorder
 from locoman.scenarios.sensing import Sensing
@@ -54,3 +55,28 @@ def test_a_raised_ball_is_not_assumed_on_the_ground(robot):
     assert scenario.resting_height() is None
     goal, estimate = _goal_and_estimate_errors(robot, scenario)
     assert goal == pytest.approx(estimate, abs=1e-12)
+
+
+def test_a_roll_into_a_foot_stops_against_it(robot):
+    """A scripted roll aimed through the standing robot's right sole ends at rest with the
+    ball's disc touching the sole, not inside it (the writes pushed it through the foot: a
+    sweep run then found its ball inside the foot and fell replanning from there)."""
+    scenario = BallScenario(center=(1.0, -0.09, 0.10))
+    sim = KinematicSim(robot, scenario.objects())
+    sim.reset(ready(robot, RunSettings().for_robot(robot).control.zc))
+    recorder = Recorder(robot)
+    right = recorder.sole_pose(sim.q_measured(), "right").pose
+    end = right[:2] + np.array([0.05, 0.0])  # inside the sole's toe
+    move = ObjectMove(dx=end[0] - 1.0, dy=end[1] + 0.09, at=0.0, speed=0.5)
+    perception = Perception("ideal", sim, scenario.target_object, radius=0.1, seed=0)
+    sensing = Sensing(scenario, perception, recorder, occluded=0.3, move=move)
+    sensing.start()
+    dt = sim.params.control_period
+    for k in range(1, int((move.duration + 0.5) / dt)):
+        sensing.update(k * dt, sim.q_measured())
+    state = sim.object_state("ball")
+    (disc,) = scenario.footprint(np.asarray(state.position))
+    gap = disc.clearance(right, robot.description.sole)[0]
+    assert 0.0 <= gap < 0.5 * dt + 1e-6  # against the foot: one period's travel at most
+    assert np.allclose(state.velocity, 0.0)
+    assert np.linalg.norm(np.asarray(state.position)[:2] - right[:2]) > 0.1  # not at the end

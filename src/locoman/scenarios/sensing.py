@@ -20,6 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from locoman.errors import LocomanError
+from locoman.geometry import SIDES
 from locoman.perception.filter import ReplanTrigger
 from locoman.perception.pipeline import Estimate
 from locoman.perception.support import at_height
@@ -74,6 +75,8 @@ class Sensing:
         self.trigger = ReplanTrigger()  # its first update, once the target is in sight, replans
         state = perception.simulator.object_state(scenario.target_object)
         self.move_start = np.asarray(state.position, dtype=float)
+        self._rolled = self.move_start  # the scripted move's last position clear of the feet
+        self._stopped: np.ndarray | None = None  # where it stopped against a foot, if it did
         self.latest: Goal | None = None  # the latest goal, None before one is known
         self._last: float | None = None
 
@@ -143,8 +146,32 @@ class Sensing:
         self._last = t
         scenario, sim = self.scenario, self.perception.simulator
         if self.move is not None and self.move.active(t, sim.params.control_period):
-            set_object_state(sim, scenario.target_object, *self.move.state(self.move_start, t))
+            set_object_state(sim, scenario.target_object, *self._roll(self.move, t))
         return self.perception.update(t)
+
+    def _roll(self, move: ObjectMove, t: float) -> tuple[np.ndarray, np.ndarray]:
+        """Position [m] and velocity [m/s] of the scripted move at ``t`` [s], stopped at rest
+        where the object's footprint (`Scenario.footprint`) would first overlap a sole of the
+        measured robot: a roll into a foot ends against it (the writes of a scripted move
+        would otherwise push the object through the foot, in either simulator)."""
+        if self._stopped is None:
+            position, velocity = move.state(self.move_start, t)
+            if not self._touches_feet(position):
+                self._rolled = position
+                return position, velocity
+            self._stopped = self._rolled
+        return self._stopped, np.zeros(3)
+
+    def _touches_feet(self, position: np.ndarray) -> bool:
+        """Whether the target's footprint at ``position`` (3,) [m] overlaps a sole."""
+        q = self.perception.simulator.q_measured()
+        sole = self.recorder.robot.description.sole
+        feet = [self.recorder.sole_pose(q, side).pose for side in SIDES]
+        return any(
+            o.clearance(pose, sole)[0] < 0
+            for o in self.scenario.footprint(position)
+            for pose in feet
+        )
 
     def _sighted(self, estimate: Estimate | None, eye: np.ndarray) -> np.ndarray | None:
         """The estimated position [m] if there is one and the scene leaves the object in
