@@ -299,7 +299,8 @@ def draft_profile(urdf: str | Path, *, name: str | None = None) -> Draft:
     )
     com_height = float(robot.com(robot.half_sitting())[2])
     walker = Robot(dataclasses.replace(robot.description, step_limits=limits))
-    walk_height = walking_height(walker, round(WALK_RATIO * com_height, 3))
+    low_height = round(WALK_RATIO * com_height, 3)
+    walk_height = walking_height(walker, low_height)
     scale = robot.mass / REFERENCE_MASS
     servos = {
         g: dataclasses.replace(s, kp=round(s.kp * scale, 1), kv=round(s.kv * scale, 2))
@@ -322,9 +323,15 @@ def draft_profile(urdf: str | Path, *, name: str | None = None) -> Draft:
         ),
         servos=servos,
     )
+    raised = (
+        f" (raised from {low_height} m, {WALK_RATIO} of the half-sitting one, until the longest "
+        "steps leave every leg joint its half-sitting room)"
+        if walk_height != low_height
+        else ""
+    )
     draft.found.append(
         f"step limits from the leg length: dx {list(limits.dx)}, dy {list(limits.dy)} m; "
-        f"walking CoM height {draft.description.walking.com_height} m, swing height "
+        f"walking CoM height {draft.description.walking.com_height} m{raised}, swing height "
         f"{draft.description.walking.swing_height} m; servos for "
         f"{robot.mass:.1f} kg"
     )
