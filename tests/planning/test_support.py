@@ -1,6 +1,6 @@
 """The default support foot of a plan from a stance (`default_support`).
 
-docs/reliability.md, class 17: from a stance with the right foot 0.29 m ahead, the plan's first
+docs/reliability.md, class 18: from a stance with the right foot 0.29 m ahead, the plan's first
 step swung the front foot; the CoM went over the rear foot and, the upper body's CoM lying ahead
 of the pelvis, the front knee straightened to 0.1 rad before lift-off: the robot fell.
 """

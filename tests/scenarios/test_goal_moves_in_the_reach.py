@@ -184,7 +184,7 @@ def test_the_robot_stands_up_from_a_reach_without_falling():
     ],
 )
 def test_a_walk_from_a_staggered_stance_steps_with_the_rear_foot_first(options):
-    """docs/reliability.md, class 17: the reach's stance had the right foot 0.29 to 0.30 m
+    """docs/reliability.md, class 18: the reach's stance had the right foot 0.29 to 0.30 m
     ahead; the plan from it swung the front foot first, the CoM went over the rear foot, the
     front knee straightened to its limit before lift-off and the robot fell (15.6 s, 20.0 s).
     The front foot now supports: the rear foot steps first."""

@@ -56,7 +56,7 @@ def default_support(
     """The support foot: the front one of ``feet`` when it is more than ``stagger`` [m] ahead
     of the other along the ``stance``'s heading (the rear foot steps first: with the CoM over
     the rear foot, ahead of the pelvis, the front leg stretched straight before lift-off and
-    the robot fell, docs/reliability.md class 17), else the one away from a turn over 45
+    the robot fell, docs/reliability.md class 18), else the one away from a turn over 45
     degrees, else the one opposite the hand."""
     heading = np.array([np.cos(stance[2]), np.sin(stance[2])])
     ahead = float((feet["right"][:2] - feet["left"][:2]) @ heading)  # the right foot's lead
