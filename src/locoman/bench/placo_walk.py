@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import re
 import tempfile
-import time
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -66,16 +65,13 @@ class PlacoWalk:
         self.supports = 0
         self.duration = 0.0  # [s] of the last walk planned
 
-    def __call__(self) -> tuple[float, float]:
-        """Plan the walk once: (wall, CPU) times [ms]."""
-        start, start_cpu = time.perf_counter(), time.thread_time()
+    def __call__(self) -> None:
+        """Plan the walk once (the caller times it)."""
         supports = self._placo.FootstepsPlanner.make_supports(
             self._footsteps, 0.0, True, self._parameters.has_double_support(), True
         )
         trajectory = self._generator.plan(supports, self._com, 0.0)
-        wall, cpu = time.perf_counter() - start, time.thread_time() - start_cpu
         self.supports, self.duration = len(supports), float(trajectory.t_end)
-        return wall * 1e3, cpu * 1e3
 
     def _footstep(self, step: Footstep) -> Any:
         """A PlaCo footstep of the sole's size at ``step``'s sole centre pose."""

@@ -13,7 +13,6 @@ trial.
 from __future__ import annotations
 
 import os
-import time
 from dataclasses import asdict
 from typing import Any
 
@@ -21,6 +20,7 @@ import numpy as np
 
 from locoman.bench.placo_walk import PlacoWalk
 from locoman.bench.progress import Counter, Report
+from locoman.bench.stopwatch import Stopwatch
 from locoman.bench.walking_tick import tick_time_benchmark
 from locoman.walking import PatternGenerator, StepTiming, generate_walk, walk_footsteps
 
@@ -48,39 +48,44 @@ def walk_plan_times(
         placo: PlacoWalk | None = PlacoWalk(robot, left, right, footsteps, zc=zc, timing=timing)
     except ImportError:
         placo = None
-    ms, cpu, placo_ms, placo_cpu = [], [], [], []
+    laps: list[Stopwatch] = []
+    placo_laps: list[Stopwatch] = []
     count = Counter(trials, progress)
     for _ in range(trials):
-        start, start_cpu = time.perf_counter(), time.thread_time()
-        walk = generate_walk(PatternGenerator(left, right, zc=zc, steps=footsteps, timing=timing))
-        ms.append((time.perf_counter() - start) * 1e3)
-        cpu.append((time.thread_time() - start_cpu) * 1e3)
+        with Stopwatch() as lap:
+            walk = generate_walk(
+                PatternGenerator(left, right, zc=zc, steps=footsteps, timing=timing)
+            )
+        laps.append(lap)
         if placo is not None:
-            wall, thread = placo()
-            placo_ms.append(wall)
-            placo_cpu.append(thread)
+            with Stopwatch() as lap:
+                placo()
+            placo_laps.append(lap)
         count()
     return {
         "steps": steps,
         "samples": len(walk.t),
-        **_times(ms, cpu),
+        **_times(laps),
         "trials": trials,
         "placo": None
         if placo is None
         else {
             "supports": placo.supports,
             "duration_s": placo.duration,
-            **_times(placo_ms, placo_cpu),
+            **_times(placo_laps),
         },
     }
 
 
-def _times(ms: list[float], cpu: list[float]) -> dict[str, float]:
-    """Median and p99 of the wall times, median of the CPU times [ms]."""
+def _times(laps: list[Stopwatch]) -> dict[str, float]:
+    """Median and p99 of the wall times, medians of the CPU times and of the waits for a core
+    (the run queue: the machine's load) [ms]."""
+    ms = [lap.wall_ms for lap in laps]
     return {
         "median_ms": float(np.median(ms)),
         "p99_ms": float(np.percentile(ms, 99)),
-        "cpu_median_ms": float(np.median(cpu)),
+        "cpu_median_ms": float(np.median([lap.cpu_ms for lap in laps])),
+        "waited_median_ms": float(np.median([lap.waited_ms for lap in laps])),
     }
 
 
@@ -118,7 +123,7 @@ def format_table(result: dict[str, Any]) -> str:
             f"{'':<44} {'[ms]':>9} {'[ms]':>9}",
             f"{planned:<44} {walk['median_ms']:9.3f} {walk['p99_ms']:9.3f} {walk['trials']:6d}"
             f"  <= {budget['walk_ms']} ms: {verdict(budget['walk_ok'])}",
-            f"{'  the same, CPU time of the thread':<44} {walk['cpu_median_ms']:9.3f}",
+            *_cpu_rows(walk),
             *_placo_rows(walk.get("placo")),
             f"{'online tick':<44} {tick['median_ms']:9.4f} {tick['p99_ms']:9.4f} {tick['ticks']:6d}"
             f"  <= {budget['tick_ms']} ms: {verdict(budget['tick_ok'])}",
@@ -135,5 +140,13 @@ def _placo_rows(placo: dict[str, Any] | None) -> list[str]:
     name = f"PlaCo, the same footsteps ({placo['supports']} supports)"
     return [
         f"{name:<44} {placo['median_ms']:9.3f} {placo['p99_ms']:9.3f}",
-        f"{'  the same, CPU time of the thread':<44} {placo['cpu_median_ms']:9.3f}",
+        *_cpu_rows(placo),
+    ]
+
+
+def _cpu_rows(times: dict[str, float]) -> list[str]:
+    """The CPU and run-queue rows under a wall-time row."""
+    return [
+        f"{'  the same, CPU time of the thread':<44} {times['cpu_median_ms']:9.3f}",
+        f"{'  the same, waiting for a core (load)':<44} {times['waited_median_ms']:9.3f}",
     ]

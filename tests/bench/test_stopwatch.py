@@ -1,0 +1,42 @@
+"""The benchmarks' stopwatch: wall time is the thread's CPU time, its wait for a core, and sleep."""
+
+import math
+import sys
+import time
+
+import pytest
+
+from locoman.bench.stopwatch import Stopwatch, run_queue_wait
+
+linux = pytest.mark.skipif(not sys.platform.startswith("linux"), reason="schedstat is Linux's")
+
+
+@linux
+def test_a_busy_thread_is_either_running_or_waiting_for_a_core():
+    """A 30 ms busy loop never sleeps: its wall time is its CPU time plus its run-queue wait
+    (the kernel's counters, whatever the machine's load), to the clocks' resolution."""
+    with Stopwatch() as lap:
+        end = time.perf_counter() + 0.03
+        while time.perf_counter() < end:
+            pass
+    assert lap.wall_ms >= 30.0
+    assert lap.cpu_ms > 0 and lap.waited_ms >= 0
+    assert lap.cpu_ms + lap.waited_ms == pytest.approx(lap.wall_ms, abs=0.5)
+
+
+@linux
+def test_a_sleeping_thread_neither_runs_nor_waits():
+    """20 ms of sleep: wall time, no CPU time to speak of, and not counted as a wait for a core."""
+    with Stopwatch() as lap:
+        time.sleep(0.02)
+    assert lap.wall_ms >= 20.0
+    assert lap.cpu_ms + lap.waited_ms < lap.wall_ms - 15.0
+
+
+def test_the_wait_is_nan_where_the_kernel_does_not_count_it(monkeypatch):
+    """No schedstat file (not Linux, or a kernel without it): nan, not an error."""
+    monkeypatch.setattr("locoman.bench.stopwatch.SCHEDSTAT", "/nonexistent/schedstat")
+    assert math.isnan(run_queue_wait())
+    with Stopwatch() as lap:
+        pass
+    assert math.isnan(lap.waited_ms) and lap.wall_ms >= 0
