@@ -9,11 +9,44 @@ row 1 + j footprint j. With k links the final stance is rows k and k + 1.
 from __future__ import annotations
 
 import math
-from itertools import pairwise
 
+import numba
 import numpy as np
 
 from locoman.geometry import S2, other_side, relative
+
+
+@numba.njit(cache=True)
+def _poses(support: np.ndarray, other: np.ndarray, links: np.ndarray) -> np.ndarray:
+    """`FootstepChain.footsteps` from the (3,) ``support`` and ``other`` feet and (k, 3)
+    ``links`` (compiled: k is small)."""
+    k = links.shape[0]
+    poses = np.empty((k + 2, 3))
+    poses[0] = other
+    x, y, yaw = support[0], support[1], support[2]
+    poses[1, 0], poses[1, 1], poses[1, 2] = x, y, yaw
+    for j in range(k):
+        dx, dy, dyaw = links[j, 0], links[j, 1], links[j, 2]
+        c, s = math.cos(yaw), math.sin(yaw)
+        x, y, yaw = x + c * dx - s * dy, y + s * dx + c * dy, yaw + dyaw
+        poses[j + 2, 0], poses[j + 2, 1], poses[j + 2, 2] = x, y, yaw
+    return poses
+
+
+@numba.njit(cache=True)
+def _end_jacobian(footsteps: np.ndarray) -> np.ndarray:
+    """`FootstepChain.end_jacobian` (compiled): link i (footprint i, footstep row i + 1) moves
+    the end by ``R(yaw_{i-1})`` and, through its dyaw, by ``S2 (p_end - p_i)``."""
+    k = footsteps.shape[0] - 2
+    x_end, y_end = footsteps[k + 1, 0], footsteps[k + 1, 1]
+    J = np.zeros((3, 3 * k))
+    for i in range(k):
+        yaw, x, y = footsteps[i + 1, 2], footsteps[i + 2, 0], footsteps[i + 2, 1]
+        c, s = math.cos(yaw), math.sin(yaw)
+        J[0, 3 * i], J[0, 3 * i + 1], J[0, 3 * i + 2] = c, -s, -(y_end - y)
+        J[1, 3 * i], J[1, 3 * i + 1], J[1, 3 * i + 2] = s, c, x_end - x
+        J[2, 3 * i + 2] = 1.0
+    return J
 
 
 class FootstepChain:
@@ -38,13 +71,8 @@ class FootstepChain:
 
     def footsteps(self, chain: np.ndarray) -> np.ndarray:
         """(k+2, 3) poses of every footstep row for the links ``chain`` (3k,)."""
-        x, y, yaw = (float(v) for v in self.support)
-        poses = [self.other.tolist(), [x, y, yaw]]
-        for dx, dy, dyaw in np.asarray(chain, dtype=float).reshape(-1, 3).tolist():
-            c, s = math.cos(yaw), math.sin(yaw)  # a plain loop: k is small
-            x, y, yaw = x + c * dx - s * dy, y + s * dx + c * dy, yaw + dyaw
-            poses.append([x, y, yaw])
-        return np.array(poses)
+        links = np.ascontiguousarray(chain, dtype=float).reshape(-1, 3)
+        return _poses(self.support, self.other, links)
 
     @staticmethod
     def jacobians(footsteps: np.ndarray) -> np.ndarray:
@@ -75,33 +103,27 @@ class FootstepChain:
         return np.concatenate([chain, relative(poses[-1], poses[-2])])
 
     def links_from_footsteps(self, poses: np.ndarray) -> np.ndarray:
-        """(3k,) links that place footprints 1..k at ``poses`` (k, 3), in order."""
-        poses = np.asarray(poses, dtype=float).reshape(-1, 3)
-        if not poses.size:
-            return np.zeros(0)
-        previous = np.empty_like(poses)
-        previous[0], previous[1:] = self.support, poses[:-1]
-        c, s = np.cos(previous[:, 2]), np.sin(previous[:, 2])
-        d = poses - previous
-        links = np.empty_like(poses)
-        links[:, 0] = c * d[:, 0] + s * d[:, 1]
-        links[:, 1] = -s * d[:, 0] + c * d[:, 1]
-        links[:, 2] = (d[:, 2] + np.pi) % (2 * np.pi) - np.pi
-        return links.ravel()
+        """(3k,) links that place footprints 1..k at ``poses`` (k, 3), in order (a loop on
+        floats: k is small)."""
+        rows = np.asarray(poses, dtype=float).reshape(-1, 3).tolist()
+        links: list[float] = []
+        px, py, pyaw = self.support.tolist()
+        for x, y, yaw in rows:
+            c, s = math.cos(pyaw), math.sin(pyaw)
+            dx, dy = x - px, y - py
+            links += (
+                c * dx + s * dy,
+                -s * dx + c * dy,
+                (yaw - pyaw + math.pi) % (2 * math.pi) - math.pi,
+            )
+            px, py, pyaw = x, y, yaw
+        return np.array(links)
 
     @staticmethod
     def end_jacobian(footsteps: np.ndarray) -> np.ndarray:
         """(3, 3k) derivative of the last footprint's pose w.r.t. the links: the last row of
-        `jacobians`, alone (a loop on floats: k is small)."""
-        poses = footsteps.tolist()
-        x_end, y_end = poses[-1][0], poses[-1][1]
-        rows: tuple[list[float], list[float], list[float]] = ([], [], [])
-        for (_, _, yaw), (x, y, _) in pairwise(poses[1:]):
-            c, s = math.cos(yaw), math.sin(yaw)  # R(yaw_{i-1}) for link i, arm p_k - p_i
-            rows[0].extend((c, -s, -(y_end - y)))
-            rows[1].extend((s, c, x_end - x))
-            rows[2].extend((0.0, 0.0, 1.0))
-        return np.array(rows, dtype=float).reshape(3, -1)
+        `jacobians`, alone (compiled: k is small)."""
+        return _end_jacobian(np.ascontiguousarray(footsteps, dtype=float))
 
     def __repr__(self) -> str:
         return (

@@ -281,11 +281,8 @@ class FrozenSolver:
     ) -> list[tuple[np.ndarray, np.ndarray, float]]:
         """``(values, jacobian on the links, minimum)`` of footprint separation and, with
         obstacles, clearance."""
-        k = links.size // 3
-        values, blocks = self.separation.link_rows(links, sides[2:])
-        J = np.zeros((k, 4, k, 3))
-        J[np.arange(k), :, np.arange(k), :] = blocks
-        rows = [(values, J.reshape(4 * k, 3 * k), self.separation.minimum)]
+        values, J = self.separation.link_rows(links, sides[2:])
+        rows = [(values, J, self.separation.minimum)]
         if clearance.obstacles:
             f, J_aug = clearance.evaluate(aug.chain_state(links))
             rows.append((f, J_aug[:, self.robot.nv :], clearance.minimum))
