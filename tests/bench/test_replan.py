@@ -15,7 +15,8 @@ def test_benchmark_rows_and_table():
         for r in rows:
             assert r["trials"] == 1 and 0.0 <= r["converged"] <= 1.0
             assert r["min_ms"] <= r["avg_ms"] <= r["max_ms"]
-            assert r["cpu_avg_ms"] > 0
+            assert 0 < r["cpu_avg_ms"] <= r["cpu_max_ms"]
+            assert r["waited_avg_ms"] >= 0 or r["waited_avg_ms"] != r["waited_avg_ms"]  # nan off Linux
     assert result["load"] >= 0
     assert set(result["mid_walk"]) == {"1", "3", "5"}
     table = format_table(result)

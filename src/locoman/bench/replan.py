@@ -9,12 +9,12 @@ re-converges. Each row: wall time (min, max, average) [ms], iterations, converge
 from __future__ import annotations
 
 import os
-import time
 from typing import Any
 
 import numpy as np
 
 from locoman.bench.progress import Counter, Report
+from locoman.bench.stopwatch import Stopwatch
 from locoman.planning.plan import Plan
 from locoman.planning.planner import FootstepPlanner
 from locoman.planning.replanner import Replanner
@@ -44,14 +44,19 @@ def run_benchmark(
 ) -> dict[str, Any]:
     """``{"full": rows, "frozen": rows, "mid_walk": {steps: {"full": rows, "frozen": rows}},
     "load"}`` (the 1-minute load average at the start), one row per goal change:
-    ``goal_change_m``, ``trials``, ``min_ms``, ``max_ms``, ``avg_ms``, ``cpu_avg_ms`` (process
-    time), ``iterations_avg``, ``converged`` (a fraction); ``progress`` hears of every replan
-    timed."""
+    ``goal_change_m``, ``trials``, ``min_ms``, ``max_ms``, ``avg_ms`` (wall), ``cpu_avg_ms``,
+    ``cpu_max_ms`` (the thread's CPU time), ``waited_avg_ms`` (its wait for a core: the load),
+    ``iterations_avg``, ``converged`` (a fraction); ``progress`` hears of every replan timed.
+    One replan of each strategy runs untimed first (the compiled loops load on first call)."""
     load = os.getloadavg()[0]
     planner = FootstepPlanner(Robot())
     plan = planner.plan(BALL, hand="right")
     if not plan.reached:
         raise RuntimeError(f"the benchmark's plan failed: {plan.reason}")
+    for strategy in STRATEGIES:  # warm-up, untimed
+        warm = Replanner(planner, plan, strategy=strategy)
+        warm.set_target(BALL + np.array([0.05, 0.0, 0.0]))
+        warm.replan()
     rng = np.random.default_rng(seed)
     mid_walk = [steps for steps in MID_WALK_STEPS if steps < plan.steps]
     count = Counter((1 + len(mid_walk)) * len(STRATEGIES) * len(GOAL_CHANGES) * trials, progress)
@@ -85,13 +90,14 @@ def _rows(
     counted by ``count``)."""
     rows = []
     for change in GOAL_CHANGES:
-        ms, cpu, iterations, converged = [], [], [], 0
+        ms, cpu, waited, iterations, converged = [], [], [], [], 0
         for angle in rng.uniform(0.0, 2 * np.pi, trials):
             replanner = _walked(planner, plan, strategy, steps)
             replanner.set_target(BALL + change * np.array([np.cos(angle), np.sin(angle), 0.0]))
-            c0 = time.process_time()
-            result = replanner.replan()
-            cpu.append((time.process_time() - c0) * 1000)
+            with Stopwatch() as lap:
+                result = replanner.replan()
+            cpu.append(lap.cpu_ms)
+            waited.append(lap.waited_ms)
             ms.append(result.ms)
             iterations.append(result.iterations)
             converged += result.status == "reached"
@@ -104,6 +110,8 @@ def _rows(
                 "max_ms": float(np.max(ms)),
                 "avg_ms": float(np.mean(ms)),
                 "cpu_avg_ms": float(np.mean(cpu)),
+                "cpu_max_ms": float(np.max(cpu)),
+                "waited_avg_ms": float(np.mean(waited)),
                 "iterations_avg": float(np.mean(iterations)),
                 "converged": converged / trials,
             }
@@ -119,10 +127,10 @@ def format_table(result: dict[str, Any]) -> str:
     for strategy in STRATEGIES:
         paper = PAPER[strategy]
         lines += [
-            f"{titles[strategy]} [ms] (ours vs the paper; cpu: our average process time; "
-            f"load {result['load']:.1f})",
+            f"{titles[strategy]} [ms] (ours vs the paper, wall; cpu: our average and largest "
+            f"CPU time, wait: our average wait for a core; load {result['load']:.1f})",
             f"{'change m':>8} {'min':>13} {'max':>13} {'avg':>15} {'ratio':>7} {'cpu':>6} "
-            f"{'iter':>5} {'conv':>5}",
+            f"{'cpu max':>7} {'wait':>6} {'iter':>5} {'conv':>5}",
         ]
         for i, row in enumerate(result[strategy]):
             lines.append(
@@ -131,7 +139,7 @@ def format_table(result: dict[str, Any]) -> str:
                 f"{row['max_ms']:>6.1f}/{paper['max_ms'][i]:<6} "
                 f"{row['avg_ms']:>7.2f}/{paper['avg_ms'][i]:<7} "
                 f"{paper['avg_ms'][i] / row['avg_ms']:>6.0f}x "
-                f"{row['cpu_avg_ms']:>6.2f} "
+                f"{row['cpu_avg_ms']:>6.2f} {row['cpu_max_ms']:>7.2f} {row['waited_avg_ms']:>6.2f} "
                 f"{row['iterations_avg']:>5.1f} {row['converged']:>5.0%}"
             )
         lines.append("")
