@@ -1,5 +1,7 @@
 """The replanning benchmark: its rows and table (no timing is asserted)."""
 
+import math
+
 from locoman.bench.replan import GOAL_CHANGES, format_table, run_benchmark
 
 
@@ -16,7 +18,7 @@ def test_benchmark_rows_and_table():
             assert r["trials"] == 1 and 0.0 <= r["converged"] <= 1.0
             assert r["min_ms"] <= r["avg_ms"] <= r["max_ms"]
             assert 0 < r["cpu_avg_ms"] <= r["cpu_max_ms"]
-            assert r["waited_avg_ms"] >= 0 or r["waited_avg_ms"] != r["waited_avg_ms"]  # nan off Linux
+            assert r["waited_avg_ms"] >= 0 or math.isnan(r["waited_avg_ms"])  # nan off Linux
     assert result["load"] >= 0
     assert set(result["mid_walk"]) == {"1", "3", "5"}
     table = format_table(result)
