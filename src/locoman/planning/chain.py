@@ -49,6 +49,24 @@ def _end_jacobian(footsteps: np.ndarray) -> np.ndarray:
     return J
 
 
+@numba.njit(cache=True)
+def _links(support: np.ndarray, poses: np.ndarray) -> np.ndarray:
+    """`FootstepChain.links_from_footsteps` from the (3,) ``support`` foot and (k, 3)
+    ``poses`` (compiled): each pose in the frame of the one before, the yaw wrapped."""
+    k = poses.shape[0]
+    links = np.empty(3 * k)
+    px, py, pyaw = support[0], support[1], support[2]
+    for j in range(k):
+        x, y, yaw = poses[j, 0], poses[j, 1], poses[j, 2]
+        c, s = math.cos(pyaw), math.sin(pyaw)
+        dx, dy = x - px, y - py
+        links[3 * j] = c * dx + s * dy
+        links[3 * j + 1] = -s * dx + c * dy
+        links[3 * j + 2] = (yaw - pyaw + math.pi) % (2 * math.pi) - math.pi
+        px, py, pyaw = x, y, yaw
+    return links
+
+
 class FootstepChain:
     """The root of the chain (the two current feet) and the maps from links to footprints.
 
@@ -103,21 +121,10 @@ class FootstepChain:
         return np.concatenate([chain, relative(poses[-1], poses[-2])])
 
     def links_from_footsteps(self, poses: np.ndarray) -> np.ndarray:
-        """(3k,) links that place footprints 1..k at ``poses`` (k, 3), in order (a loop on
-        floats: k is small)."""
-        rows = np.asarray(poses, dtype=float).reshape(-1, 3).tolist()
-        links: list[float] = []
-        px, py, pyaw = self.support.tolist()
-        for x, y, yaw in rows:
-            c, s = math.cos(pyaw), math.sin(pyaw)
-            dx, dy = x - px, y - py
-            links += (
-                c * dx + s * dy,
-                -s * dx + c * dy,
-                (yaw - pyaw + math.pi) % (2 * math.pi) - math.pi,
-            )
-            px, py, pyaw = x, y, yaw
-        return np.array(links)
+        """(3k,) links that place footprints 1..k at ``poses`` (k, 3), in order (compiled: k
+        is small)."""
+        rows = np.ascontiguousarray(poses, dtype=float).reshape(-1, 3)
+        return _links(self.support, rows)
 
     @staticmethod
     def end_jacobian(footsteps: np.ndarray) -> np.ndarray:

@@ -43,6 +43,7 @@ USELESS_INSERTIONS = 2  # that many useless steps in a row: unreachable
 REPAIRS = 5  # iterations allowed to repair footprint constraints with the palm on the target
 YAW_SAMPLES = 64  # headings tried by the one-free-link reachability test
 DAQP_INF = 1e30
+_ANCHOR_LOWER = np.full(3, -ANCHOR_STEP)  # the anchor motion rows' lower bounds
 
 
 def _se2(pose: np.ndarray) -> pin.SE3:
@@ -307,13 +308,13 @@ class FrozenSolver:
         H = J_hand.T @ J_hand
         H.flat[:: n + 1] += DAMPING
         f = -J_hand.T @ goal
-        A = np.vstack([J[:, free] for _, J, _ in rows] + [J_anchor])
+        A = np.concatenate([*(J[:, free] for _, J, _ in rows), J_anchor])
         m = A.shape[0]
-        bl = np.concatenate([box[0], *(minimum - v for v, _, minimum in rows), [-ANCHOR_STEP] * 3])
+        bl = np.concatenate([box[0], *(minimum - v for v, _, minimum in rows), _ANCHOR_LOWER])
         bu = np.full(n + m, DAQP_INF)
         bu[:n], bu[-3:] = box[1], ANCHOR_STEP
-        bu = np.maximum(bu, bl)
-        x, _, flag, _ = daqp.solve(H, f, A, bu, bl, np.zeros(bu.size, dtype=np.intc))
+        np.maximum(bu, bl, out=bu)
+        x, _, flag, _ = daqp.solve(H, f, A, bu, bl, np.zeros(n + m, dtype=np.intc))
         if flag < 1:  # infeasible linearization: a plain least-squares step inside the box
             x = np.clip(np.linalg.lstsq(J_hand, goal, rcond=None)[0], *box)
         return np.asarray(x)
