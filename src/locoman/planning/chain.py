@@ -10,13 +10,13 @@ from __future__ import annotations
 
 import math
 
-import numba
 import numpy as np
 
+from locoman.compiled import compiled
 from locoman.geometry import S2, other_side, relative
 
 
-@numba.njit(cache=True)
+@compiled
 def _poses(support: np.ndarray, other: np.ndarray, links: np.ndarray) -> np.ndarray:
     """`FootstepChain.footsteps` from the (3,) ``support`` and ``other`` feet and (k, 3)
     ``links`` (compiled: k is small)."""
@@ -33,7 +33,7 @@ def _poses(support: np.ndarray, other: np.ndarray, links: np.ndarray) -> np.ndar
     return poses
 
 
-@numba.njit(cache=True)
+@compiled
 def _end_jacobian(footsteps: np.ndarray) -> np.ndarray:
     """`FootstepChain.end_jacobian` (compiled): link i (footprint i, footstep row i + 1) moves
     the end by ``R(yaw_{i-1})`` and, through its dyaw, by ``S2 (p_end - p_i)``."""
@@ -49,7 +49,7 @@ def _end_jacobian(footsteps: np.ndarray) -> np.ndarray:
     return J
 
 
-@numba.njit(cache=True)
+@compiled
 def _links(support: np.ndarray, poses: np.ndarray) -> np.ndarray:
     """`FootstepChain.links_from_footsteps` from the (3,) ``support`` foot and (k, 3)
     ``poses`` (compiled): each pose in the frame of the one before, the yaw wrapped."""

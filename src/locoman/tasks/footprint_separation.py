@@ -12,15 +12,15 @@ from __future__ import annotations
 
 import math
 
-import numba
 import numpy as np
 
+from locoman.compiled import compiled
 from locoman.robots import SoleGeometry
 from locoman.tasks.base import MinimumTask
 from locoman.tasks.state import AugmentedState
 
 
-@numba.njit(cache=True)
+@compiled
 def _separation_rows(
     links: np.ndarray, signs: np.ndarray, half_l: float, half_w: float
 ) -> tuple[np.ndarray, np.ndarray]:
