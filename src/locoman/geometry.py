@@ -63,9 +63,9 @@ def relative(pose_a: np.ndarray, pose_b: np.ndarray) -> NDArray[np.float64]:
 def stance_midpoint(pose_a: np.ndarray, pose_b: np.ndarray) -> NDArray[np.float64]:
     """Stance ``(x, y, yaw)`` of two footprints: their midpoint [m] and mean heading [rad]
     (``pose_a``'s heading turned half the wrapped turn to ``pose_b``'s)."""
-    yaw = float(pose_a[2] + 0.5 * wrap_angle(pose_b[2] - pose_a[2]))
-    mid = 0.5 * (pose_a[:2] + pose_b[:2])
-    return np.array([mid[0], mid[1], yaw])
+    ax, ay, a_yaw = np.asarray(pose_a, dtype=float).tolist()
+    bx, by, b_yaw = np.asarray(pose_b, dtype=float).tolist()
+    return np.array([0.5 * (ax + bx), 0.5 * (ay + by), a_yaw + 0.5 * wrap_angle(b_yaw - a_yaw)])
 
 
 @dataclass(frozen=True)

@@ -22,7 +22,8 @@ import daqp
 import numpy as np
 import pinocchio as pin
 
-from locoman.geometry import S2, relative, rot2
+from locoman.compiled import compiled
+from locoman.geometry import relative, rot2
 from locoman.planning.augmented import AugmentedRobot
 from locoman.planning.chain import FootstepChain
 from locoman.robots import Robot
@@ -82,6 +83,33 @@ def one_link_reaches(
     gap = np.linalg.norm(need - np.minimum(np.maximum(need, lo[:2]), hi[:2]), axis=1)
     spacing = (hi[2] - lo[2]) / (YAW_SAMPLES - 1)
     return bool(gap.min() <= tolerance + float(np.linalg.norm(arm)) * spacing / 2)
+
+
+@compiled
+def _step_box(
+    links: np.ndarray, lo: np.ndarray, hi: np.ndarray, start: int, stop: int
+) -> tuple[np.ndarray, np.ndarray]:
+    """The bounds of the change of ``links[start:stop]``: inside the step limits ``lo``,
+    ``hi`` and within `LINK_STEP` of where they are (compiled)."""
+    n = stop - start
+    low, high = np.empty(n), np.empty(n)
+    for i in range(n):
+        j = start + i
+        low[i] = max(lo[j] - links[j], -LINK_STEP)
+        high[i] = min(hi[j] - links[j], LINK_STEP)
+    return low, high
+
+
+@compiled
+def _hand_jacobian(J_anchor: np.ndarray, arm_x: float, arm_y: float) -> np.ndarray:
+    """(2, n) derivative of the palm point's ground position from the anchor's (3, n)
+    ``J_anchor``, the palm ``arm`` from the anchor [m]: ``J_xy + S2 arm J_yaw`` (compiled)."""
+    n = J_anchor.shape[1]
+    J = np.empty((2, n))
+    for i in range(n):
+        J[0, i] = J_anchor[0, i] + -arm_y * J_anchor[2, i]
+        J[1, i] = J_anchor[1, i] + arm_x * J_anchor[2, i]
+    return J
 
 
 @dataclass(frozen=True)
@@ -263,10 +291,7 @@ class FrozenSolver:
             if rows is None:
                 rows = self._constraints(aug, links, sides, clearance)
             J_anchor = chain.end_jacobian(footsteps)[:, free]
-            box = (
-                np.maximum(lo - links, -LINK_STEP)[free],
-                np.minimum(hi - links, LINK_STEP)[free],
-            )
+            box = _step_box(links, lo, hi, 3 * locked, links.size - 3)
             links[free] += self._step(J_anchor, hand[:2] - anchor[:2], e_vec, box, rows, free)
             links = np.minimum(np.maximum(links, lo), hi)
             e_previous = e
@@ -301,7 +326,7 @@ class FrozenSolver:
         """The change of the ``free`` links: one dense QP. ``J_anchor`` (3, n) is the anchor's
         Jacobian on them, ``arm`` (2,) the palm point from the anchor in the world [m],
         ``box`` their bounds, ``rows`` the chain constraints."""
-        J_hand = J_anchor[:2] + (S2 @ arm)[:, None] * J_anchor[2]
+        J_hand = _hand_jacobian(np.ascontiguousarray(J_anchor), float(arm[0]), float(arm[1]))
         e = math.hypot(e_vec[0], e_vec[1])  # 0 in a repair: the palm on the target already
         goal = -e_vec if e <= HAND_STEP else -e_vec * (HAND_STEP / e)
         n = J_anchor.shape[1]

@@ -10,6 +10,7 @@ one of `STRATEGIES`. A replan that fails or runs out of time leaves the current 
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
@@ -237,6 +238,7 @@ class Replanner:
         footsteps = result.footsteps
         anchor = footsteps[-1]
         hand = self.posture.point(self.posture.hand, anchor)
+        miss = hand - self.target
         return replace(
             self.plan,
             status="reached" if result.converged else "unreachable",
@@ -244,7 +246,7 @@ class Replanner:
             target=self.target.copy(),
             footsteps=_footsteps(self.chain, footsteps),
             final_q=self.posture.configuration(anchor),
-            hand_error=float(np.linalg.norm(hand - self.target)),
+            hand_error=math.sqrt(float(miss.dot(miss))),  # np.linalg.norm's own sum
             com=self.posture.point(self.posture.com, anchor),
             iterations=result.iterations,
             history=[],
