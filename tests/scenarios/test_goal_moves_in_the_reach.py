@@ -160,20 +160,34 @@ def test_the_robot_stands_up_from_a_reach_without_falling():
     assert "goal left the reach" in _replan_reasons(result)
 
 
-def test_a_walk_from_a_staggered_stance_steps_with_the_rear_foot_first():
-    """docs/reliability.md, class 18 (ball sweep seed 5 run 35): the ball rolls behind and to
-    the right; the reach's stance had the right foot 0.30 m ahead, the plan from it swung the
-    front foot first, the CoM went over the rear foot, the front knee straightened before
-    lift-off and the robot fell (20.0 s). The front foot now supports: the rear foot steps
-    first."""
-    options = dict(
-        placement=396589529,
-        seed=461542880,
-        drift=0.0222,
-        move=(-0.3888, -0.7218),
-        move_at=8.0693,
-        move_speed=0.1178,
-    )
+@pytest.mark.parametrize(
+    "options",
+    [
+        dict(  # ball sweep seed 5 run 35 (session 5's draws): fell at 20.0 s
+            placement=396589529,
+            seed=461542880,
+            drift=0.0222,
+            move=(-0.3888, -0.7218),
+            move_at=8.0693,
+            move_speed=0.1178,
+        ),
+        dict(  # session 7's ball sweep seed 5 run 33: a stance 0.297 m staggered, fell at 18.1 s
+            seed=325114885,
+            drift=0.0134,
+            move=(0.7272, 0.2332),
+            move_at=13.1672,
+            move_speed=0.5044,
+            planner_slowdown=4.4389,
+            start_yaw=2.4336,
+            target=(-2.5086, 1.4396, 0.1),
+        ),
+    ],
+)
+def test_a_walk_from_a_staggered_stance_steps_with_the_rear_foot_first(options):
+    """docs/reliability.md, class 18: the ball rolled out of the reach; the reach's stance had
+    the right foot 0.30 m ahead, the plan from it swung the front foot first, the CoM went over
+    the rear foot, the front knee straightened before lift-off and the robot fell. The front
+    foot now supports: the rear foot steps first."""
     result = run_scenario("ball", sim="kinematic", **options)
     assert not result.fell, result.reason
     assert result.success, result.reason
