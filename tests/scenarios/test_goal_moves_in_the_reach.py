@@ -144,14 +144,16 @@ def test_the_robot_stands_up_from_a_reach_without_falling():
     (the reach had chased it beyond ``reach_follow``) and regulated the momentum with nothing
     holding the arms and torso: the back knee ran to its limit and the robot fell 1.2 s into
     the stand-up, at 12.70 s. (Run 14 fell the same way; with main's later walk it no longer
-    stands up.)"""
+    stands up.) That run's roll, (-0.74, 0.57) m, went back through the robot's feet; it now
+    stops against them (class 17), so the ball rolls the mirrored way, away from the robot,
+    out of the reach at the same time."""
     result = run_scenario(
         "ball",
         sim="kinematic",
         placement=1265151512,
         seed=596760231,
         drift=0.0428,
-        move=(-0.7353, 0.5689),
+        move=(0.7353, -0.5689),
         move_at=11.2922,
         move_speed=0.5948,
     )

@@ -151,27 +151,28 @@ class Sensing:
 
     def _roll(self, move: ObjectMove, t: float) -> tuple[np.ndarray, np.ndarray]:
         """Position [m] and velocity [m/s] of the scripted move at ``t`` [s], stopped at rest
-        where the object's footprint (`Scenario.footprint`) would first overlap a sole of the
+        where it would carry the object's footprint (`Scenario.footprint`) into a sole of the
         measured robot: a roll into a foot ends against it (the writes of a scripted move
-        would otherwise push the object through the foot, in either simulator)."""
+        would otherwise push the object through the foot, in either simulator). A footprint
+        that overlaps a sole already (the ground disc is wider than the ball at the height of
+        a toe) rolls on as long as it moves out of it."""
         if self._stopped is None:
             position, velocity = move.state(self.move_start, t)
-            if not self._touches_feet(position):
+            gap = self._gap(position)
+            if gap >= 0 or gap >= self._gap(self._rolled):
                 self._rolled = position
                 return position, velocity
             self._stopped = self._rolled
         return self._stopped, np.zeros(3)
 
-    def _touches_feet(self, position: np.ndarray) -> bool:
-        """Whether the target's footprint at ``position`` (3,) [m] overlaps a sole."""
+    def _gap(self, position: np.ndarray) -> float:
+        """The smallest clearance [m] of the target's footprint at ``position`` (3,) [m] from
+        the measured soles (negative: overlapping; inf: no footprint)."""
         q = self.perception.simulator.q_measured()
         sole = self.recorder.robot.description.sole
         feet = [self.recorder.sole_pose(q, side).pose for side in SIDES]
-        return any(
-            o.clearance(pose, sole)[0] < 0
-            for o in self.scenario.footprint(position)
-            for pose in feet
-        )
+        footprint = self.scenario.footprint(position)
+        return min((o.clearance(pose, sole)[0] for o in footprint for pose in feet), default=np.inf)
 
     def _sighted(self, estimate: Estimate | None, eye: np.ndarray) -> np.ndarray | None:
         """The estimated position [m] if there is one and the scene leaves the object in
