@@ -40,6 +40,7 @@ import pinocchio as pin
 from locoman.checks import check_range, validate_point
 from locoman.errors import InvalidInput
 from locoman.robots import SIDES
+from locoman.scenarios.landing import LandingPredictor
 from locoman.scenarios.scenario import Scenario, Verdict
 from locoman.sim.balloon_flight import BalloonFlight, WindSchedule
 from locoman.sim.objects import Balloon, ObjectState, SceneObject
@@ -127,9 +128,15 @@ class BalloonScenario(Scenario):
         return [self.balloon]
 
     def grasp_point(self, state: ObjectState) -> np.ndarray:
-        """The balloon's x, y at the catch height: no dynamics assumed."""
+        """The x, y of the balloon in ``state`` at the catch height (the run gives it the
+        predicted landing point, `predictor`)."""
         x, y = np.asarray(state.position, dtype=float)[:2]
         return np.array([x, y, self.catch_height])
+
+    def predictor(self) -> LandingPredictor:
+        """Where the balloon comes down to the catch height, from its measurements (it assumes
+        the wind stays as it is: `LandingPredictor`)."""
+        return LandingPredictor(self.balloon, self.catch_height, max_wind=MAX_SCENARIO_WIND)
 
     def assumed_position(self) -> np.ndarray:
         return self.center.copy()

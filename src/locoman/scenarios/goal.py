@@ -19,7 +19,8 @@ class Goal:
 
     Attributes:
         position: (3,) the object's estimated position [m].
-        grasp_point: (3,) where the palm point goes (`Scenario.grasp_point`) [m].
+        grasp_point: (3,) where the palm point goes (`Scenario.grasp_point` of the object at
+            ``aim``: its estimate, or where a `Predictor` says the hand meets it) [m].
         gaze_point: (3,) where the cameras look while walking: the point of the object they
             measure (`TargetModel.seen_point`), as the scenario looks at it from the cameras'
             midpoint at the update (`Scenario.gaze_point`) [m].
@@ -35,12 +36,20 @@ class Goal:
 
     @classmethod
     def of(
-        cls, scenario: Scenario, position: np.ndarray, *, eye: np.ndarray, target: TargetModel
+        cls,
+        scenario: Scenario,
+        position: np.ndarray,
+        *,
+        eye: np.ndarray,
+        target: TargetModel,
+        aim: np.ndarray | None = None,
     ) -> Goal:
         """The goal of ``scenario`` for its object estimated at ``position`` (3,), seen from
-        ``eye`` (3,) [m] by a pipeline looking for ``target``."""
+        ``eye`` (3,) [m] by a pipeline looking for ``target``, the hand meeting it at ``aim``
+        (3,) [m] (None: at ``position``)."""
         position = np.asarray(position, dtype=float)
-        state = ObjectState(scenario.target_object, position, np.eye(3), np.zeros(3))
+        at = position if aim is None else np.asarray(aim, dtype=float)
+        state = ObjectState(scenario.target_object, at, np.eye(3), np.zeros(3))
         return cls(
             position=position,
             grasp_point=scenario.grasp_point(state),

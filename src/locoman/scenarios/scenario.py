@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 from abc import ABC, abstractmethod
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 
@@ -17,6 +17,19 @@ from locoman.tasks.hand import Orientation
 if TYPE_CHECKING:
     from locoman.scenarios.loop import AfterGrasp, Phase
     from locoman.sim.protocol import Simulator
+
+
+class Predictor(Protocol):
+    """Where the hand meets a moving target object, from its measurements (e.g. where a falling
+    balloon comes down to the hands: `locoman.scenarios.landing.LandingPredictor`)."""
+
+    def observe(self, t: float, position: np.ndarray, covariance: np.ndarray | None) -> None:
+        """Take the measurement ``position`` (3,) [m] of time ``t`` [s], ``covariance`` (3, 3)
+        [m^2] (None: not known)."""
+
+    def landing(self, position: np.ndarray) -> np.ndarray:
+        """(3,) where the object estimated at ``position`` (3,) will be met [m]."""
+        ...
 
 
 class Scenario(ABC):
@@ -86,6 +99,11 @@ class Scenario(ABC):
     def assumed_position(self) -> np.ndarray | None:
         """(3,) where the target object is taken to be [m] until the cameras first see it; None
         (the default): the run needs it in sight at the start."""
+        return None
+
+    def predictor(self) -> Predictor | None:
+        """A new predictor of where the hand meets the target object, fed with each
+        measurement of a run (`Sensing`); None (the default): where the object is."""
         return None
 
     def visible(self, eye: np.ndarray, point: np.ndarray) -> bool:

@@ -10,7 +10,9 @@ conditioned on the object's height when the scene fixes it (`Scenario.resting_he
 on the ground); the `ReplanTrigger` says whether its grasp point moved enough to replan. The
 occlusion is judged at the estimate, not at the latest goal: a ball that rolls away from the
 hand comes out from under it (judged at the latest goal, the goal stayed frozen where the ball
-had been).
+had been). A scenario's `Predictor` (the falling balloon's landing point) is fed each update's
+measurement when it found the target; the goal's grasp point is then taken where it predicts
+the hand meets the object.
 """
 
 from __future__ import annotations
@@ -74,6 +76,7 @@ class Sensing:
         self.trigger = ReplanTrigger()  # its first update, once the target is in sight, replans
         state = perception.simulator.object_state(scenario.target_object)
         self.move_start = np.asarray(state.position, dtype=float)
+        self.predictor = scenario.predictor()  # None: the hand goes where the object is
         self.latest: Goal | None = None  # the latest goal, None before one is known
         self._last: float | None = None
 
@@ -105,6 +108,7 @@ class Sensing:
         seen = self._sighted(estimate, eye)
         if seen is None:
             return None
+        self._predict(estimate)
         self.latest = self._make(seen, eye, estimate.covariance)
         self.trigger.update(t, self.latest.grasp_point, estimate.covariance)
         return self.latest
@@ -121,6 +125,7 @@ class Sensing:
         seen = None if eye is None else self._sighted(estimate, eye)
         if seen is None or eye is None:
             return Sighting(False, False, palm)
+        self._predict(estimate)
         goal = self._make(seen, eye, estimate.covariance)
         if self._hidden(palm, goal):
             return Sighting(False, False, palm)
@@ -134,6 +139,16 @@ class Sensing:
         if not self.scenario.hand_hides_target or self.perception.name == "ideal":
             return False
         return float(np.linalg.norm(palm - goal.grasp_point)) < self.occluded
+
+    def _predict(self, estimate: Estimate) -> None:
+        """Feed the predictor, if any, the measurement of ``estimate`` if it found the target."""
+        if self.predictor is None or not estimate.found:
+            return
+        measured = estimate.measurement is not None
+        position = estimate.measurement if measured else estimate.position
+        covariance = estimate.measurement_covariance if measured else estimate.covariance
+        if position is not None:
+            self.predictor.observe(estimate.t, position, covariance)
 
     def _perceive(self, t: float) -> Estimate | None:
         """The scripted move at ``t`` [s], then the perception update due then (None when none
@@ -164,4 +179,5 @@ class Sensing:
         height = self.scenario.resting_height()
         if height is not None and covariance is not None:
             position = at_height(position, covariance, height)
-        return Goal.of(self.scenario, position, eye=eye, target=self.perception.target)
+        aim = None if self.predictor is None else self.predictor.landing(position)
+        return Goal.of(self.scenario, position, eye=eye, target=self.perception.target, aim=aim)

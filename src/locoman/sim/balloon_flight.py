@@ -75,14 +75,16 @@ class WindSchedule:
 
 
 class BalloonFlight:
-    """The flight of ``balloon`` in ``wind``, from its initial position at rest.
+    """The flight of ``balloon`` in ``wind``, from its initial position at rest, integrated in
+    sub-steps of at most ``substep`` [s].
 
     Attributes:
         position: (3,) centre [m]. velocity: (3,) [m/s]. time: [s].
     """
 
-    def __init__(self, balloon: Balloon, wind: WindSchedule):
+    def __init__(self, balloon: Balloon, wind: WindSchedule, *, substep: float = MAX_SUBSTEP):
         self.balloon = balloon
+        self.substep = substep
         self.wind = wind
         self.mass = balloon.displaced_air + balloon.rubber_mass
         area = math.pi * balloon.radius**2
@@ -103,7 +105,7 @@ class BalloonFlight:
         span = t - self.time
         if span <= 0:
             return
-        n = math.ceil(span / MAX_SUBSTEP - 1e-9)
+        n = math.ceil(span / self.substep - 1e-9)
         h = span / n
         for _ in range(n):
             self.velocity = self.velocity + h * self.acceleration(

@@ -1,0 +1,180 @@
+"""Where a falling balloon comes down to the catch height, predicted from its perceived positions.
+
+What the robot knows: the balloon's flight model (`BalloonFlight`: its mass, size and drag, so
+its terminal speed and how fast its horizontal velocity relaxes to the wind) and the
+perceived positions of its centre, at the perception's rate, with their noise. What it does
+not know: the wind, and any future change of it. `LandingPredictor` fits, over the last
+``window`` seconds of measurements, the linearised flight
+
+    x(s) = p + v tau (1 - e^(-s/tau)) + w (s - tau (1 - e^(-s/tau)))        (each axis)
+
+(s [s] the time relative to the latest measurement; p, v the position and velocity then; w
+the horizontal wind, which the velocity relaxes to with the time constant tau = m / (rho/2 Cd
+A |v - w|) of the flight model; vertically w is the still-air terminal velocity), by least
+squares weighted by each measurement's variance, with a prior that the balloon already moves
+with the wind (w - v ~ 0, standard deviation ``lag_sigma``): a short or noisy window cannot
+tell the wind from the velocity, and the prediction then carries the velocity on. It then flies
+the model from (p, v) in the constant wind w down to the catch height: the prediction assumes
+the wind stays as it is. A wind change shows in the next windows, and the prediction moves.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import deque
+from dataclasses import replace
+
+import numpy as np
+
+from locoman.constants import GRAVITY
+from locoman.sim.balloon_flight import MAX_WIND, BalloonFlight, WindSchedule
+from locoman.sim.objects import Balloon
+
+PREDICTION_STEP = 0.05
+"""[s] the integration step of the predicted flight (the model's time constants are 0.7 to
+3.7 s in the envelope's winds)."""
+MIN_OBSERVATIONS = 4
+"""Measurements in the window before a prediction is made (else the current position)."""
+HORIZON = 30.0
+"""[s] the longest predicted flight (a balloon that does not come down by then stays put)."""
+
+
+class LandingPredictor:
+    """The catch point of ``balloon`` at ``height`` [m], from measurements of its centre.
+
+    Args:
+        balloon: the balloon's physical model (its size, mass and drag).
+        height: the height the centre is predicted down to [m].
+        window: the measurements fitted are the last ``window`` seconds' [s].
+        sigma: the floor of a measurement's standard deviation per axis [m] (an ideal
+            measurement has none).
+        lag_sigma: the prior's standard deviation of the horizontal wind from the balloon's
+            horizontal velocity [m/s].
+        max_wind: the largest wind speed the fit may return [m/s] (the envelope's).
+    """
+
+    def __init__(
+        self,
+        balloon: Balloon,
+        height: float,
+        *,
+        window: float = 3.0,
+        sigma: float = 0.005,
+        lag_sigma: float = 0.15,
+        max_wind: float = MAX_WIND,
+    ):
+        self.balloon = balloon
+        self.height = float(height)
+        self.window = window
+        self.sigma = sigma
+        self.lag_sigma = lag_sigma
+        self.max_wind = min(max_wind, MAX_WIND)
+        flight = BalloonFlight(balloon, WindSchedule())
+        self._mass, self._drag = flight.mass, flight.drag
+        self.terminal_speed = balloon.terminal_speed(GRAVITY)  # [m/s]
+        self._obs: deque[tuple[float, np.ndarray, np.ndarray]] = deque()
+        self.position: np.ndarray | None = None  # (3,) [m] at the latest measurement
+        self.velocity = np.zeros(3)  # [m/s]
+        self.wind = np.zeros(3)  # [m/s], horizontal
+        self._landing: np.ndarray | None = None
+        self._covariances: list[np.ndarray] = []  # (3, 3) of (p, v, w) in x and y
+
+    def observe(self, t: float, position: np.ndarray, covariance: np.ndarray | None) -> None:
+        """Add the measurement ``position`` (3,) [m] of time ``t`` [s] with ``covariance``
+        (3, 3) [m^2] (None: ``sigma``), refit and predict again."""
+        if self._obs and t <= self._obs[-1][0]:
+            return
+        var = np.full(3, self.sigma**2)
+        if covariance is not None:
+            var = np.maximum(var, np.diag(np.asarray(covariance, dtype=float)))
+        self._obs.append((float(t), np.asarray(position, dtype=float).copy(), var))
+        while self._obs[0][0] < t - self.window:
+            self._obs.popleft()
+        self._fit()
+        self._landing = self._shrunk(*self._fly()) if len(self._obs) >= MIN_OBSERVATIONS else None
+
+    def landing(self, position: np.ndarray) -> np.ndarray:
+        """(3,) the predicted centre where it comes down to ``height`` [m]; the object's
+        ``position`` (3,) [m] while there are too few measurements."""
+        if self._landing is None:
+            return np.asarray(position, dtype=float)
+        return self._landing.copy()
+
+    def _tau(self) -> float:
+        """[s] the flight model's relaxation time at the current relative velocity (floored
+        at 0.05 m/s: in still air at rest it would be infinite)."""
+        relative = self.velocity - self.wind
+        relative[2] = self.velocity[2]
+        speed = max(float(np.linalg.norm(relative)), 0.05)
+        return self._mass / (self._drag * speed)
+
+    def _fit(self) -> None:
+        """Least-squares (p, v, w) of each axis over the window (see the module)."""
+        t_now, p_now, _ = self._obs[-1]
+        if len(self._obs) < MIN_OBSERVATIONS:
+            self.position, self.velocity, self.wind = p_now.copy(), np.zeros(3), np.zeros(3)
+            return
+        times = np.array([o[0] for o in self._obs]) - t_now
+        points = np.array([o[1] for o in self._obs])
+        variances = np.array([o[2] for o in self._obs])
+        for _ in range(2):  # tau depends on the fit's relative velocity: refit once with it
+            tau = self._tau()
+            phi = tau * -np.expm1(-times / tau)
+            psi = times - phi
+            p, v, w = np.zeros(3), np.zeros(3), np.zeros(3)
+            covariances = []
+            for axis in range(2):
+                weight = 1.0 / np.sqrt(variances[:, axis])
+                a = np.column_stack([np.ones_like(times), phi, psi]) * weight[:, None]
+                b = points[:, axis] * weight
+                prior = np.array([[0.0, -1.0, 1.0]]) / self.lag_sigma  # w - v ~ 0
+                a = np.vstack([a, prior])
+                p[axis], v[axis], w[axis] = np.linalg.lstsq(a, np.append(b, 0.0), rcond=None)[0]
+                covariances.append(np.linalg.pinv(a.T @ a))
+            weight = 1.0 / np.sqrt(variances[:, 2])
+            a = np.column_stack([np.ones_like(times), phi]) * weight[:, None]
+            b = (points[:, 2] + self.terminal_speed * psi) * weight
+            p[2], v[2] = np.linalg.lstsq(a, b, rcond=None)[0]
+            speed = math.hypot(w[0], w[1])
+            if speed > self.max_wind:
+                w[:2] *= self.max_wind / speed
+            self.position, self.velocity, self.wind = p, v, w
+            self._covariances = covariances
+
+    def _shrunk(self, point: np.ndarray, duration: float) -> np.ndarray:
+        """``point`` (3,) [m], the balloon's drift to it from ``position`` shrunk by
+        d^2 / (d^2 + (2 sigma_d)^2) (d its length, sigma_d its standard deviation from the
+        fit's covariance over the ``duration`` [s] of the flight there): a drift within the
+        noise is not chased, one well beyond it is kept whole."""
+        assert self.position is not None
+        drift = point[:2] - self.position[:2]
+        tau = self._tau()
+        phi = tau * -math.expm1(-duration / tau)
+        jacobian = np.array([0.0, phi, duration - phi])
+        variance = sum(float(jacobian @ c @ jacobian) for c in self._covariances)
+        size = float(drift @ drift)
+        share = size / (size + 4.0 * variance) if size > 0.0 else 0.0
+        return np.array([*(self.position[:2] + share * drift), self.height])
+
+    def _fly(self) -> tuple[np.ndarray, float]:
+        """(3,) the centre where the model flown from the fit in its constant wind comes down
+        to ``height`` (linear between two steps) [m], and the time it takes [s]."""
+        assert self.position is not None
+        if self.position[2] <= self.height:
+            return np.array([self.position[0], self.position[1], self.height]), 0.0
+        x, y, z = (float(v) for v in self.position)
+        start = replace(self.balloon, position=(x, y, z))
+        wind = WindSchedule([(0.0, float(self.wind[0]), float(self.wind[1]))])
+        flight = BalloonFlight(start, wind, substep=PREDICTION_STEP)
+        flight.velocity = self.velocity.copy()
+        previous = flight.position.copy()
+        while flight.time < HORIZON:
+            flight.advance(flight.time + PREDICTION_STEP)
+            now = flight.position
+            if now[2] <= self.height:
+                share = (previous[2] - self.height) / max(previous[2] - now[2], 1e-12)
+                point = previous + share * (now - previous)
+                duration = flight.time - (1.0 - share) * PREDICTION_STEP
+                return np.array([point[0], point[1], self.height]), duration
+            previous = now.copy()
+        return np.array([previous[0], previous[1], self.height]), flight.time
