@@ -178,6 +178,7 @@ def run_scenario(
     check_start_yaw(start_yaw, scenario.max_start_yaw, name)
     scenery.check(scenario.center)
     robot = Robot() if robot is None else robot
+    scenario.check_for(robot, settings)
     simulator = make_simulator(sim, robot, scenario, scenery)
     return run(
         scenario,

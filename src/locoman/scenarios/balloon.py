@@ -4,10 +4,11 @@ A light balloon (`BALLOON`: radius 0.13 m, 0.062 g heavier than the air it displ
 terminal speed in still air is 0.201 m/s) is let go at rest from ``center`` and falls through a
 wind that changes on a schedule (`WindSchedule`). Its flight is ours (`BalloonFlight`, written
 into the simulator every control period): it passes through everything, and the catch is
-judged geometrically in the simulated world. No dynamics of the balloon is assumed by the
-robot: its goal is the balloon's latest estimated x, y at the catch height ``catch_height``
-(`grasp_point`); the planner puts the midpoint of both palms there, the palms `DEFAULT_SPACING`
-(the balloon's diameter) apart across the stance (``hand="both"``).
+judged geometrically in the simulated world. The robot's goal is where it predicts the
+balloon comes down to the catch height ``catch_height`` (`predictor`, `LandingPredictor`: the
+flight model fitted to the measurements, the wind assumed to stay as it is); the planner
+puts the midpoint of both palms there, the palms `DEFAULT_SPACING` (the balloon's diameter)
+apart across the stance (``hand="both"``).
 
 The catch is judged in the simulated world (`watch`) when the balloon's centre comes down to
 the height of the palms' midpoint: success if it is then within ``tolerance`` (5 cm) of that
@@ -22,7 +23,10 @@ Ranges (checked, `InvalidInput` outside; `BalloonScenario.randomized` draws with
 | ``center`` x, y: where it is let go | 0.5 .. 3.0 m, -1.0 .. 1.0 m | 1.2, 0.0 |
 | ``center`` z | 1.5 .. 3.5 m | 2.5 |
 | ``catch_height``: the palms' midpoint height | 0.8 .. 1.2 m | 1.0 |
-| wind changes ``(t, vx, vy)`` | t >= 0 s, increasing; speed <= 1 m/s | `DEFAULT_WIND` |
+| wind changes ``(t, vx, vy)`` | t >= 0 s, increasing; <= 5 m/s; landing in reach | `DEFAULT_WIND` |
+
+A landing "in reach": within the palms' reach of the robot's walk (`check_for`); every wind up
+to `MAX_SCENARIO_WIND` is.
 
 The balloon's start is taken as known (`assumed_position`: where it is let go) until the
 cameras see it: at the start the head looks straight ahead and the balloon is above its view.
@@ -39,9 +43,11 @@ import pinocchio as pin
 
 from locoman.checks import check_range, validate_point
 from locoman.errors import InvalidInput
-from locoman.robots import SIDES
+from locoman.robots import SIDES, Robot
+from locoman.scenarios.catchable import Walker, out_of_reach, reach_of
 from locoman.scenarios.landing import LandingPredictor
 from locoman.scenarios.scenario import Scenario, Verdict
+from locoman.scenarios.settings import RunSettings
 from locoman.sim.balloon_flight import BalloonFlight, WindSchedule
 from locoman.sim.objects import Balloon, ObjectState, SceneObject
 from locoman.sim.protocol import Simulator
@@ -65,9 +71,15 @@ RANGES = {"x": (0.5, 3.0), "y": (-1.0, 1.0), "z": (1.5, 3.5), "catch_height": (0
 """Accepted range of each parameter [m]."""
 RANDOM = {"x": (1.0, 1.5), "y": (-0.3, 0.3)}
 """Ranges [m] that `BalloonScenario.randomized` draws the release point from (z stays 2.5 m)."""
-MAX_SCENARIO_WIND = 1.0
-"""[m/s] the strongest wind of the scenario's envelope (`WindSchedule` flies up to `MAX_WIND`):
-the balloon drifts with the wind within about 3 s, and a walk of a few steps follows 1 m/s."""
+MAX_SCENARIO_WIND = 0.07
+"""[m/s] the strongest wind of the scenario's envelope in every direction: JVRC-1 (the default
+robot) catches a balloon let go at the farthest `RANDOM` point in a steady wind up to 0.074 m/s
+blowing straight away from it (`catchable.max_wind`; docs/scenarios/balloon.md, "Envelope:
+what the robot can catch"). Stronger winds are run when the balloon comes down within the
+walk's reach (`check_for`)."""
+WIND_LATEST = 4.1
+"""[s] the latest wind change of the envelope: a later one is seen after the walk's last step
+is planned (`catchable.latest_change`: 4.19 s for JVRC-1)."""
 
 
 class BalloonScenario(Scenario):
@@ -103,12 +115,6 @@ class BalloonScenario(Scenario):
             )
         check_range("catch height", catch_height, RANGES["catch_height"])
         self.wind = WindSchedule(DEFAULT_WIND if wind is None else wind)
-        for t, vx, vy in self.wind.changes:
-            if math.hypot(vx, vy) > MAX_SCENARIO_WIND:
-                raise InvalidInput(
-                    f"wind speed {math.hypot(vx, vy):g} m/s at t = {t:g} s is outside the "
-                    f"balloon scenario's envelope: at most {MAX_SCENARIO_WIND:g} m/s"
-                )
         self.catch_height = float(catch_height)
         x, y, z = (float(v) for v in self.center)
         self.balloon = replace(BALLOON, position=(x, y, z))
@@ -136,7 +142,18 @@ class BalloonScenario(Scenario):
     def predictor(self) -> LandingPredictor:
         """Where the balloon comes down to the catch height, from its measurements (it assumes
         the wind stays as it is: `LandingPredictor`)."""
-        return LandingPredictor(self.balloon, self.catch_height, max_wind=MAX_SCENARIO_WIND)
+        return LandingPredictor(self.balloon, self.catch_height)
+
+    def check_for(self, robot: Robot, settings: RunSettings | None) -> None:
+        """InvalidInput when the balloon comes down beyond the palms' reach of ``robot``'s
+        walk in this wind (`catchable.out_of_reach`), for winds above `MAX_SCENARIO_WIND`
+        (within it every direction is in reach: one plan spared)."""
+        if all(math.hypot(vx, vy) <= MAX_SCENARIO_WIND for _, vx, vy in self.wind.changes):
+            return
+        walker = Walker.of(robot, reach_of(robot, settings), settings)
+        why = out_of_reach(walker, self.balloon, self.wind, self.catch_height)
+        if why is not None:
+            raise InvalidInput(why)
 
     def assumed_position(self) -> np.ndarray:
         return self.center.copy()

@@ -15,7 +15,9 @@ from locoman.tasks import Obstacle
 from locoman.tasks.hand import Orientation
 
 if TYPE_CHECKING:
+    from locoman.robots import Robot
     from locoman.scenarios.loop import AfterGrasp, Phase
+    from locoman.scenarios.settings import RunSettings
     from locoman.sim.protocol import Simulator
 
 
@@ -105,6 +107,11 @@ class Scenario(ABC):
         """A new predictor of where the hand meets the target object, fed with each
         measurement of a run (`Sensing`); None (the default): where the object is."""
         return None
+
+    def check_for(self, robot: Robot, settings: RunSettings | None) -> None:
+        """Raise `InvalidInput` when the scenario is outside its envelope for ``robot`` run with
+        ``settings`` (None: the defaults); nothing by default."""
+        del robot, settings
 
     def visible(self, eye: np.ndarray, point: np.ndarray) -> bool:
         """Whether the scene leaves ``point`` (3,) in sight of a camera at ``eye`` (3,) [m]

@@ -12,7 +12,8 @@ measured compute time, a slower or loaded machine), and per scenario:
   the reach), at ``move_speed`` uniform in `MOVE_SPEEDS` (0.1 to 1 m/s);
 - balloon: ``wind``: still air, one gust (and its end), or several changes, each at most
   `MAX_SCENARIO_WIND` [m/s] in any horizontal direction, changing within the first
-  `WIND_LATEST` seconds.
+  `WIND_LATEST` seconds (the gust's end too): both derived from the robot's walk and the
+  flight (`locoman.scenarios.catchable`, docs/scenarios/balloon.md).
 
 Camera sweeps (``--perception camera``) also draw the scene's look (`locoman.scenarios.scenery`):
 ``light`` (intensity uniform in `INTENSITY`, any azimuth, elevation uniform in `ELEVATION`) and,
@@ -41,7 +42,7 @@ import numpy as np
 
 from locoman.errors import UnknownChoice
 from locoman.scenarios.ball import DISTANCE, around
-from locoman.scenarios.balloon import MAX_SCENARIO_WIND
+from locoman.scenarios.balloon import MAX_SCENARIO_WIND, WIND_LATEST
 from locoman.scenarios.disturbances import MAX_DRIFT, MAX_MOVE, MOVE_SPEEDS
 from locoman.scenarios.door import DoorScenario
 from locoman.scenarios.scenery import ELEVATION, INTENSITY
@@ -49,9 +50,6 @@ from locoman.scenarios.settings import MAX_PLANNER_SLOWDOWN
 
 MOVE_LATEST = 14.0
 """[s] the latest start of the ball's roll a sweep draws (the reach ends by about 13 s)."""
-
-WIND_LATEST = 6.0
-"""[s] the balloon's wind changes within this time (it lands by about 8 s)."""
 
 DISTRACTOR_SIDE = (0.5, 0.9)
 """[m] how far to the side of the robot's line of sight to the target the distractor lies."""
@@ -130,10 +128,12 @@ def _balloon(rng: np.random.Generator) -> Config:
     if kind == 0:
         return {"wind": [[0.0, 0.0, 0.0]]}
     count = 1 if kind == 1 else int(rng.integers(2, 5))
-    times = np.sort(rng.uniform(0.0, WIND_LATEST, count))
+    latest = WIND_LATEST - 0.5 if kind == 1 else WIND_LATEST  # a gust ends by WIND_LATEST
+    times = np.sort(rng.uniform(0.0, latest, count))
     changes = [[_round(t), *_wind(rng)] for t in times]
     if kind == 1:
-        changes.append([_round(times[0] + rng.uniform(0.5, 3.0)), 0.0, 0.0])
+        length = rng.uniform(0.5, min(3.0, WIND_LATEST - times[0]))
+        changes.append([_round(min(times[0] + length, WIND_LATEST), down=True), 0.0, 0.0])
     return {"wind": _increasing(changes)}
 
 
