@@ -96,7 +96,6 @@ def test_random_placements_stay_in_their_documented_ranges():
         ),
         ({"catch_height": 2.0}, r"catch height must be in \[0.8, 1.2\] m, got 2"),
         ({"wind": [(1.0, 9.0, 0.0)]}, "wind speed 9 m/s at t = 1 s is above the maximum 5 m/s"),
-        ({"wind": [(1.0, 1.2, 0.0)]}, "1.2 m/s at t = 1 s is outside the balloon scenario's"),
     ],
 )
 def test_bad_options_are_refused(options, message):
@@ -145,3 +144,23 @@ def test_hands_that_follow_a_balloon_drifting_after_the_walk_do_not_topple_the_r
     )
     assert not result.fell, result.reason
     assert "came down to the hands" in result.reason  # judged as a miss, in the world
+
+
+@pytest.mark.parametrize("predicted", [True, False])
+def test_a_steady_wind_at_the_envelope_edge_is_caught_where_the_balloon_comes_down(
+    robot, predicted, monkeypatch
+):
+    # The farthest release of the envelope, 0.07 m/s (`MAX_SCENARIO_WIND`) straight on: the
+    # balloon drifts 0.38 m while it falls. Aimed at where it was (session 6's goal, no
+    # prediction) the walk ended short and it came down 17.7 cm from the hands' midpoint.
+    scenario = BalloonScenario(center=(1.5, 0.3, 2.5), wind=[(0.0, 0.07, 0.0)])
+    if not predicted:
+        monkeypatch.setattr(BalloonScenario, "predictor", lambda self: None)
+    result, simulator = _run(robot, scenario, perception="ideal")
+    landed = simulator.object_state("balloon").position
+    assert landed[0] - 1.5 > 0.3  # it drifted on
+    if predicted:
+        assert result.success, result.reason
+        assert result.task_error < 0.02
+    else:
+        assert not result.success and "from their midpoint" in result.reason
