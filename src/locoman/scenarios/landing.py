@@ -35,6 +35,11 @@ PREDICTION_STEP = 0.05
 3.7 s in the envelope's winds)."""
 MIN_OBSERVATIONS = 4
 """Measurements in the window before a prediction is made (else the current position)."""
+WINDOWS = (1.0, 2.0 / 3.0, 1.0 / 2.0, 1.0 / 3.0)
+"""The shares of ``window`` fitted, longest first: the longest whose fit is consistent
+(`CONSISTENT`) is kept (the wind has not changed within it)."""
+CONSISTENT = 2.0
+"""Largest mean squared normalised residual of a consistent fit."""
 HORIZON = 30.0
 """[s] the longest predicted flight (a balloon that does not come down by then stays put)."""
 
@@ -59,7 +64,7 @@ class LandingPredictor:
         height: float,
         *,
         window: float = 3.0,
-        sigma: float = 0.005,
+        sigma: float = 0.001,
         lag_sigma: float = 0.15,
         max_wind: float = MAX_WIND,
     ):
@@ -78,6 +83,7 @@ class LandingPredictor:
         self.wind = np.zeros(3)  # [m/s], horizontal
         self._landing: np.ndarray | None = None
         self._covariances: list[np.ndarray] = []  # (3, 3) of (p, v, w) in x and y
+        self._steady_since: float | None = None  # [s] the wind's latest change seen
 
     def observe(self, t: float, position: np.ndarray, covariance: np.ndarray | None) -> None:
         """Add the measurement ``position`` (3,) [m] of time ``t`` [s] with ``covariance``
@@ -88,6 +94,8 @@ class LandingPredictor:
         if covariance is not None:
             var = np.maximum(var, np.diag(np.asarray(covariance, dtype=float)))
         self._obs.append((float(t), np.asarray(position, dtype=float).copy(), var))
+        if self._steady_since is None:
+            self._steady_since = float(t)
         while self._obs[0][0] < t - self.window:
             self._obs.popleft()
         self._fit()
@@ -109,20 +117,36 @@ class LandingPredictor:
         return self._mass / (self._drag * speed)
 
     def _fit(self) -> None:
-        """Least-squares (p, v, w) of each axis over the window (see the module)."""
+        """The (p, v, w) of the longest consistent share of the window (see the module); the
+        wind has been steady since that share's start when it is not the whole window."""
         t_now, p_now, _ = self._obs[-1]
         if len(self._obs) < MIN_OBSERVATIONS:
             self.position, self.velocity, self.wind = p_now.copy(), np.zeros(3), np.zeros(3)
             return
-        times = np.array([o[0] for o in self._obs]) - t_now
-        points = np.array([o[1] for o in self._obs])
-        variances = np.array([o[2] for o in self._obs])
+        observations = list(self._obs)
+        for share in WINDOWS:
+            since = t_now - share * (t_now - observations[0][0]) - 1e-9
+            kept = [o for o in observations if o[0] >= since]
+            if len(kept) < MIN_OBSERVATIONS:
+                break
+            if self._fit_on(kept) <= CONSISTENT:
+                if share < 1.0:
+                    self._steady_since = max(self._steady_since or since, kept[0][0])
+                return
+
+    def _fit_on(self, observations: list[tuple[float, np.ndarray, np.ndarray]]) -> float:
+        """Least-squares (p, v, w) of each axis over ``observations``; the mean squared
+        normalised horizontal residual."""
+        t_now = observations[-1][0]
+        times = np.array([o[0] for o in observations]) - t_now
+        points = np.array([o[1] for o in observations])
+        variances = np.array([o[2] for o in observations])
         for _ in range(2):  # tau depends on the fit's relative velocity: refit once with it
             tau = self._tau()
             phi = tau * -np.expm1(-times / tau)
             psi = times - phi
             p, v, w = np.zeros(3), np.zeros(3), np.zeros(3)
-            covariances = []
+            covariances, residual = [], 0.0
             for axis in range(2):
                 weight = 1.0 / np.sqrt(variances[:, axis])
                 a = np.column_stack([np.ones_like(times), phi, psi]) * weight[:, None]
@@ -130,6 +154,7 @@ class LandingPredictor:
                 prior = np.array([[0.0, -1.0, 1.0]]) / self.lag_sigma  # w - v ~ 0
                 a = np.vstack([a, prior])
                 p[axis], v[axis], w[axis] = np.linalg.lstsq(a, np.append(b, 0.0), rcond=None)[0]
+                residual += float(np.sum((a[:-1] @ [p[axis], v[axis], w[axis]] - b) ** 2))
                 covariances.append(np.linalg.pinv(a.T @ a))
             weight = 1.0 / np.sqrt(variances[:, 2])
             a = np.column_stack([np.ones_like(times), phi]) * weight[:, None]
@@ -140,6 +165,7 @@ class LandingPredictor:
                 w[:2] *= self.max_wind / speed
             self.position, self.velocity, self.wind = p, v, w
             self._covariances = covariances
+        return residual / max(2 * len(observations) - 6, 1)
 
     def _shrunk(self, point: np.ndarray, duration: float) -> np.ndarray:
         """``point`` (3,) [m], the balloon's drift to it from ``position`` shrunk by
@@ -164,7 +190,9 @@ class LandingPredictor:
             return np.array([self.position[0], self.position[1], self.height]), 0.0
         x, y, z = (float(v) for v in self.position)
         start = replace(self.balloon, position=(x, y, z))
-        wind = WindSchedule([(0.0, float(self.wind[0]), float(self.wind[1]))])
+        assert self._steady_since is not None
+        steady = max(self._obs[-1][0] - self._steady_since, PREDICTION_STEP)
+        wind = WindSchedule([(0.0, float(self.wind[0]), float(self.wind[1])), (steady, 0.0, 0.0)])
         flight = BalloonFlight(start, wind, substep=PREDICTION_STEP)
         flight.velocity = self.velocity.copy()
         previous = flight.position.copy()
