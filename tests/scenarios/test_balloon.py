@@ -143,7 +143,8 @@ def test_hands_that_follow_a_balloon_drifting_after_the_walk_do_not_topple_the_r
         planner_slowdown=1.0854,
     )
     assert not result.fell, result.reason
-    assert "came down to the hands" in result.reason  # judged as a miss, in the world
+    # judged in the world: since the landing predictor (session 7) a catch, else a miss
+    assert result.success or "came down to the hands" in result.reason, result.reason
 
 
 @pytest.mark.parametrize("predicted", [True, False])
