@@ -149,7 +149,7 @@ def out_of_reach(walker: Walker, balloon: Balloon, wind: WindSchedule, height: f
     return (
         f"in this wind the balloon comes down {distance:.2f} m from the robot at {time:.1f} s, "
         f"farther than its walk gets its palms by then ({reach:.2f} m): outside the balloon "
-        "scenario's envelope (docs/scenarios/balloon.md)"
+        "scenario's envelope"
     )
 
 
