@@ -3,8 +3,9 @@
 The balloon is let go at rest 1.2 m ahead, 2.5 m high; it falls at about 0.2 m/s while a gust
 (0.3 m/s to the left from 0.5 s, a counter-gust from 3 s, still air from 4.5 s) drifts it
 0.33 m sideways. The robot perceives it at 10 Hz (``ideal``: its true position; ``camera``
-for the stereo images), replans its footsteps as the estimate moves, and puts both palms around
-the balloon's latest estimated x, y at 1 m; the catch is judged in the simulated world.
+for the stereo images), replans its footsteps as the estimate moves, and puts both palms where
+it predicts the balloon comes down to 1 m (`LandingPredictor`); the catch is judged in the
+simulated world.
 Kinematic simulation by default (``sim="mujoco"`` for the physics).
 Run: ``python examples/catch_balloon.py [OUT_DIR]``; writes ``catch_balloon.json`` and
 ``catch_balloon.png``.
