@@ -22,7 +22,8 @@ import daqp
 import numpy as np
 import pinocchio as pin
 
-from locoman.geometry import S2, relative, rot2
+from locoman.compiled import compiled
+from locoman.geometry import relative, rot2
 from locoman.planning.augmented import AugmentedRobot
 from locoman.planning.chain import FootstepChain
 from locoman.robots import Robot
@@ -43,6 +44,7 @@ USELESS_INSERTIONS = 2  # that many useless steps in a row: unreachable
 REPAIRS = 5  # iterations allowed to repair footprint constraints with the palm on the target
 YAW_SAMPLES = 64  # headings tried by the one-free-link reachability test
 DAQP_INF = 1e30
+_ANCHOR_LOWER = np.full(3, -ANCHOR_STEP)  # the anchor motion rows' lower bounds
 
 
 def _se2(pose: np.ndarray) -> pin.SE3:
@@ -81,6 +83,33 @@ def one_link_reaches(
     gap = np.linalg.norm(need - np.minimum(np.maximum(need, lo[:2]), hi[:2]), axis=1)
     spacing = (hi[2] - lo[2]) / (YAW_SAMPLES - 1)
     return bool(gap.min() <= tolerance + float(np.linalg.norm(arm)) * spacing / 2)
+
+
+@compiled
+def _step_box(
+    links: np.ndarray, lo: np.ndarray, hi: np.ndarray, start: int, stop: int
+) -> tuple[np.ndarray, np.ndarray]:
+    """The bounds of the change of ``links[start:stop]``: inside the step limits ``lo``,
+    ``hi`` and within `LINK_STEP` of where they are (compiled)."""
+    n = stop - start
+    low, high = np.empty(n), np.empty(n)
+    for i in range(n):
+        j = start + i
+        low[i] = max(lo[j] - links[j], -LINK_STEP)
+        high[i] = min(hi[j] - links[j], LINK_STEP)
+    return low, high
+
+
+@compiled
+def _hand_jacobian(J_anchor: np.ndarray, arm_x: float, arm_y: float) -> np.ndarray:
+    """(2, n) derivative of the palm point's ground position from the anchor's (3, n)
+    ``J_anchor``, the palm ``arm`` from the anchor [m]: ``J_xy + S2 arm J_yaw`` (compiled)."""
+    n = J_anchor.shape[1]
+    J = np.empty((2, n))
+    for i in range(n):
+        J[0, i] = J_anchor[0, i] + -arm_y * J_anchor[2, i]
+        J[1, i] = J_anchor[1, i] + arm_x * J_anchor[2, i]
+    return J
 
 
 @dataclass(frozen=True)
@@ -262,10 +291,7 @@ class FrozenSolver:
             if rows is None:
                 rows = self._constraints(aug, links, sides, clearance)
             J_anchor = chain.end_jacobian(footsteps)[:, free]
-            box = (
-                np.maximum(lo - links, -LINK_STEP)[free],
-                np.minimum(hi - links, LINK_STEP)[free],
-            )
+            box = _step_box(links, lo, hi, 3 * locked, links.size - 3)
             links[free] += self._step(J_anchor, hand[:2] - anchor[:2], e_vec, box, rows, free)
             links = np.minimum(np.maximum(links, lo), hi)
             e_previous = e
@@ -281,11 +307,8 @@ class FrozenSolver:
     ) -> list[tuple[np.ndarray, np.ndarray, float]]:
         """``(values, jacobian on the links, minimum)`` of footprint separation and, with
         obstacles, clearance."""
-        k = links.size // 3
-        values, blocks = self.separation.link_rows(links, sides[2:])
-        J = np.zeros((k, 4, k, 3))
-        J[np.arange(k), :, np.arange(k), :] = blocks
-        rows = [(values, J.reshape(4 * k, 3 * k), self.separation.minimum)]
+        values, J = self.separation.link_rows(links, sides[2:])
+        rows = [(values, J, self.separation.minimum)]
         if clearance.obstacles:
             f, J_aug = clearance.evaluate(aug.chain_state(links))
             rows.append((f, J_aug[:, self.robot.nv :], clearance.minimum))
@@ -303,20 +326,20 @@ class FrozenSolver:
         """The change of the ``free`` links: one dense QP. ``J_anchor`` (3, n) is the anchor's
         Jacobian on them, ``arm`` (2,) the palm point from the anchor in the world [m],
         ``box`` their bounds, ``rows`` the chain constraints."""
-        J_hand = J_anchor[:2] + (S2 @ arm)[:, None] * J_anchor[2]
+        J_hand = _hand_jacobian(np.ascontiguousarray(J_anchor), float(arm[0]), float(arm[1]))
         e = math.hypot(e_vec[0], e_vec[1])  # 0 in a repair: the palm on the target already
         goal = -e_vec if e <= HAND_STEP else -e_vec * (HAND_STEP / e)
         n = J_anchor.shape[1]
         H = J_hand.T @ J_hand
         H.flat[:: n + 1] += DAMPING
         f = -J_hand.T @ goal
-        A = np.vstack([J[:, free] for _, J, _ in rows] + [J_anchor])
+        A = np.concatenate([*(J[:, free] for _, J, _ in rows), J_anchor])
         m = A.shape[0]
-        bl = np.concatenate([box[0], *(minimum - v for v, _, minimum in rows), [-ANCHOR_STEP] * 3])
+        bl = np.concatenate([box[0], *(minimum - v for v, _, minimum in rows), _ANCHOR_LOWER])
         bu = np.full(n + m, DAQP_INF)
         bu[:n], bu[-3:] = box[1], ANCHOR_STEP
-        bu = np.maximum(bu, bl)
-        x, _, flag, _ = daqp.solve(H, f, A, bu, bl, np.zeros(bu.size, dtype=np.intc))
+        np.maximum(bu, bl, out=bu)
+        x, _, flag, _ = daqp.solve(H, f, A, bu, bl, np.zeros(n + m, dtype=np.intc))
         if flag < 1:  # infeasible linearization: a plain least-squares step inside the box
             x = np.clip(np.linalg.lstsq(J_hand, goal, rcond=None)[0], *box)
         return np.asarray(x)
