@@ -13,9 +13,13 @@ the horizontal wind, which the velocity relaxes to with the time constant tau = 
 A |v - w|) of the flight model; vertically w is the still-air terminal velocity), by least
 squares weighted by each measurement's variance, with a prior that the balloon already moves
 with the wind (w - v ~ 0, standard deviation ``lag_sigma``): a short or noisy window cannot
-tell the wind from the velocity, and the prediction then carries the velocity on. It then flies
-the model from (p, v) in the constant wind w down to the catch height: the prediction assumes
-the wind stays as it is. A wind change shows in the next windows, and the prediction moves.
+tell the wind from the velocity, and the prediction then carries the velocity on. A wind change
+shows as residuals beyond the measurements' noise: the fit is of the longest recent share of
+the window consistent with one wind (`WINDOWS`, `CONSISTENT`), and the wind is taken to have
+changed at that share's start. The model is then flown from (p, v) down to the catch height
+in the wind w held for as long as it has been steady so far, then calm (the next wind's
+direction is not known: zero on average); the drift to that point is shrunk when it is within
+the fit's noise (`_shrunk`).
 """
 
 from __future__ import annotations
