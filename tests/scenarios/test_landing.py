@@ -9,8 +9,8 @@ import math
 import numpy as np
 import pytest
 
-from locoman.scenarios.balloon import BALLOON
-from locoman.scenarios.landing import LandingPredictor
+from locoman.scenarios.balloon import BALLOON, DEFAULT_WIND
+from locoman.scenarios.landing import WINDOWS, LandingPredictor
 from locoman.sim.balloon_flight import BalloonFlight, WindSchedule
 
 RATE = 10.0  # [Hz], the runs' perception rate
@@ -91,3 +91,21 @@ def test_it_assumes_the_wind_stays_and_follows_a_change():
     errors = _errors(wind, sigma=0.0)
     assert errors[29] > 0.5  # at 3 s it could not know
     assert max(errors[69:]) < 0.05
+
+
+def test_a_wind_is_held_only_as_long_as_it_is_known_to_have_blown():
+    # the default wind seen from 2.8 s on (MuJoCo's camera at placement 3: the balloon is
+    # above the images before): its 0.2 m/s counter-gust from 3 s ends unseen at 4.5 s, when
+    # the walk ends. Held as long as it had been fitted (1.7 s) the goal was 38 cm off there;
+    # held only until the predictor's 1 s blind spot, at most that gust over 1 s (0.2 m)
+    first, end = 2.8, 4.5
+    truth = _landing(list(DEFAULT_WIND))
+    flight = BalloonFlight(BALLOON, WindSchedule(DEFAULT_WIND))
+    predictor = LandingPredictor(BALLOON, HEIGHT)
+    blind = WINDOWS[-1] * predictor.window
+    for k in range(round(first * RATE), round(end * RATE) + 1):
+        flight.advance(k / RATE)
+        predictor.observe(k / RATE, flight.position.copy(), None)
+        assert predictor.confirmed() <= max(k / RATE - first - blind, 0.0) + 1e-9
+    error = float(np.linalg.norm(predictor.landing(flight.position)[:2] - truth[:2]))
+    assert error < 0.2

@@ -16,10 +16,14 @@ with the wind (w - v ~ 0, standard deviation ``lag_sigma``): a short or noisy wi
 tell the wind from the velocity, and the prediction then carries the velocity on. A wind change
 shows as residuals beyond the measurements' noise: the fit is of the longest recent share of
 the window consistent with one wind (`WINDOWS`, `CONSISTENT`), and the wind is taken to have
-changed at that share's start. The model is then flown from (p, v) down to the catch height
-in the wind w held for as long as it has been steady so far, then calm (the next wind's
-direction is not known: zero on average); the drift to that point is shrunk when it is within
-the fit's noise (`_shrunk`).
+changed at that share's start. The shortest share fitted (``WINDOWS[-1] window``, 1 s) is
+the predictor's blind spot: a change within it lies inside every share and does not show as
+one, so the wind is known to have held only until that long before the latest measurement
+(`confirmed`). The model is then flown from (p, v) down to the catch height in the wind w held
+for as long as it is known to have been steady, then calm (the next wind's direction is not
+known: zero on average; session 7 held it as long as it had been fitted, and a counter-gust
+seen for 1.7 s that ended unseen moved the goal 39 cm off at the walk's end); the drift to that
+point is shrunk when it is within the fit's noise (`_shrunk`).
 """
 
 from __future__ import annotations
@@ -112,6 +116,15 @@ class LandingPredictor:
             return np.asarray(position, dtype=float)
         return self._landing.copy()
 
+    def confirmed(self) -> float:
+        """[s] how long the fitted wind is known to have held at the latest measurement: since
+        its latest change seen, up to the shortest share fitted before it (a later change would
+        not show yet); zero before any measurement."""
+        if self._steady_since is None:
+            return 0.0
+        blind = WINDOWS[-1] * self.window
+        return max(self._obs[-1][0] - blind - self._steady_since, 0.0)
+
     def _tau(self) -> float:
         """[s] the flight model's relaxation time at the current relative velocity (floored
         at 0.05 m/s: in still air at rest it would be infinite)."""
@@ -195,7 +208,7 @@ class LandingPredictor:
         x, y, z = (float(v) for v in self.position)
         start = replace(self.balloon, position=(x, y, z))
         assert self._steady_since is not None
-        steady = max(self._obs[-1][0] - self._steady_since, PREDICTION_STEP)
+        steady = max(self.confirmed(), PREDICTION_STEP)
         wind = WindSchedule([(0.0, float(self.wind[0]), float(self.wind[1])), (steady, 0.0, 0.0)])
         flight = BalloonFlight(start, wind, substep=PREDICTION_STEP)
         flight.velocity = self.velocity.copy()
