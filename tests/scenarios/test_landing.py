@@ -53,7 +53,11 @@ def test_in_a_steady_wind_the_prediction_converges_to_the_true_landing(speed, he
     assert (
         np.linalg.norm(truth[:2] - BALLOON.position[:2]) > 5 * speed
     )  # half a metre and more of drift
-    assert max(errors[49:]) < 0.05  # within the catch tolerance from 50 measurements (5 s) on
+    # within the catch tolerance once the wind has been seen 5 s beyond the 1 s blind spot
+    # (`confirmed`; held 1 s longer before, 5 s of measurements sufficed; at 0.3 m/s it now
+    # takes 5.2 s)
+    blind = WINDOWS[-1] * LandingPredictor(BALLOON, HEIGHT).window
+    assert max(errors[round((5.0 + blind) * RATE) - 1 :]) < 0.05
     assert errors[-1] < 0.01
 
 

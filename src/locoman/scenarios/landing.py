@@ -21,9 +21,9 @@ the predictor's blind spot: a change within it lies inside every share and does 
 one, so the wind is known to have held only until that long before the latest measurement
 (`confirmed`). The model is then flown from (p, v) down to the catch height in the wind w held
 for as long as it is known to have been steady, then calm (the next wind's direction is not
-known: zero on average; session 7 held it as long as it had been fitted, and a counter-gust
-seen for 1.7 s that ended unseen moved the goal 39 cm off at the walk's end); the drift to that
-point is shrunk when it is within the fit's noise (`_shrunk`).
+known: zero on average; docs/reliability.md class 18 c: held as long as it had been fitted,
+it moved the goal 38 cm off); the drift to that point is shrunk when it is within the fit's
+noise (`_shrunk`).
 """
 
 from __future__ import annotations
