@@ -16,21 +16,33 @@ from locoman.scenarios.catchable import Walker, out_of_reach, reach_of
 
 DIRECTIONS = {"away": 0.0, "left": math.pi / 2, "toward": math.pi, "right": -math.pi / 2}
 
-robot = Robot()
-walker = Walker.of(robot, reach_of(robot))
-for speed in [float(v) for v in sys.argv[1:]]:
-    for name, heading in DIRECTIONS.items():
-        vx, vy = (round(speed * f(heading), 4) for f in (math.cos, math.sin))
-        scenario = BalloonScenario(wind=[(0.0, vx, vy)])
-        in_reach = out_of_reach(walker, scenario.balloon, scenario.wind, 1.0) is None
-        result = run(scenario, make_simulator("kinematic", robot, scenario), sim_name="kinematic")
-        row = {
-            "speed": speed,
-            "direction": name,
-            "in_reach": in_reach,
-            "success": result.success,
-            "fell": result.fell,
-            "error": round(result.task_error, 3),
-            "reason": result.reason,
-        }
-        print(json.dumps(row), flush=True)
+
+def main(speeds: list[float], directions: tuple[str, ...] = tuple(DIRECTIONS)) -> list[dict]:
+    """One row per speed [m/s] and direction (printed as a JSON line as it finishes)."""
+    robot = Robot()
+    walker = Walker.of(robot, reach_of(robot))
+    rows = []
+    for speed in speeds:
+        for name in directions:
+            heading = DIRECTIONS[name]
+            vx, vy = (round(speed * f(heading), 4) for f in (math.cos, math.sin))
+            scenario = BalloonScenario(wind=[(0.0, vx, vy)])
+            in_reach = out_of_reach(walker, scenario.balloon, scenario.wind, 1.0) is None
+            sim = make_simulator("kinematic", robot, scenario)
+            result = run(scenario, sim, sim_name="kinematic")
+            row = {
+                "speed": speed,
+                "direction": name,
+                "in_reach": in_reach,
+                "success": result.success,
+                "fell": result.fell,
+                "error": round(result.task_error, 3),
+                "reason": result.reason,
+            }
+            print(json.dumps(row), flush=True)
+            rows.append(row)
+    return rows
+
+
+if __name__ == "__main__":
+    main([float(v) for v in sys.argv[1:]])

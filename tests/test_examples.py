@@ -25,6 +25,7 @@ def test_every_example_has_a_smoke_test():
         "open_door",
         "catch_balloon",
         "wall_detour",
+        "balloon_winds",
     }
     assert {p.stem for p in EXAMPLES.glob("*.py")} == tested
 
@@ -74,3 +75,8 @@ def test_wall_detour():
     alone, guided, result = _load("wall_detour").main()
     assert alone.status == "unreachable" and guided.reached  # the local minimum, then around
     assert result.success, result.reason
+
+
+def test_balloon_winds():
+    (row,) = _load("balloon_winds").main([0.07], directions=("left",))
+    assert row["in_reach"] and row["success"] and not row["fell"], row
