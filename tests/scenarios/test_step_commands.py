@@ -15,6 +15,7 @@ from locoman.planning import FootstepPlanner, Replanner
 from locoman.robots import Robot
 from locoman.scenarios import StepDrift
 from locoman.scenarios.online import OnlinePlan
+from locoman.tasks import PolygonObstacle
 from locoman.tasks.limits import side_step_limits
 from locoman.walking import PatternGenerator, StepTiming
 
@@ -188,3 +189,20 @@ def test_a_plan_still_pending_when_the_walk_ends_is_recorded_as_dropped(planner,
     assert len(online.records) == len(calls) >= 2  # every replan made is recorded
     assert online.records[-1].detail == "late: the walk had ended"
     assert calls[-1] > 1  # the later ones planned ahead: they lost no step to lift-off
+
+
+ALONG = PolygonObstacle(np.array([[0.3, 0.2], [2.4, 0.2], [2.4, 0.5], [0.3, 0.5]]), tall=True)
+"""A tall wall along a walk to (2.2, 0.05), beside its left foot."""
+
+
+@pytest.mark.parametrize("seed", range(1, 9))
+def test_no_commanded_footprint_enters_an_obstacle_while_replans_are_refused(planner, seed):
+    """docs/reliability.md, class 20: with every replan late (a planner 200 times slower),
+    the walk goes on the executing plan re-rooted at each landing, which moves rigidly with
+    the landing errors; seed 4 commanded a footprint 14.6 cm into the wall before
+    `guarded_step`."""
+    plan = planner.plan(np.array([2.2, 0.05, 0.10]), hand="right", obstacles=[ALONG])
+    assert plan.reached
+    _, online = walk(planner, plan, "full", seed, slowdown=200.0)
+    gaps = [ALONG.clearance(f.pose, planner.sole)[0] for f in online.commanded.values()]
+    assert min(gaps) >= 0.0, min(gaps)

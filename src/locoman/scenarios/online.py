@@ -24,10 +24,12 @@ the generator (`PatternGenerator.replace_steps` from `PatternGenerator.first_mod
 
 Each step is *commanded* when the step before it lands (the first one at the start): its target
 is the executing plan's next footprint, re-rooted at the landed sole (so planned from where the
-stance foot really is), moved into the step limits from that sole (`within_step_limits`: a
-plan's own steps are inside already; the guard covers steps in place and plans made before a
-landing), and the step's landing error (`StepDrift`) is added to it in the generator. A plan
-applied before its first step lifts off re-commands that step (with the same landing error).
+stance foot really is), moved into the step limits from that sole and off the ground obstacles
+(`guarded_step`: a plan's own steps are inside and clear already; the guard covers steps in
+place, plans made before a landing, and a plan moved with the landings' errors while replans
+are refused, docs/reliability.md class 20), and the step's landing error (`StepDrift`) is
+added to it in the generator. A plan applied before its first step lifts off re-commands that
+step (with the same landing error).
 `commanded` keeps every step's commanded target: the run's ``footsteps_commanded``.
 
 A ``frozen`` replan adds steps only while a target change has not reached the generator: the
@@ -50,7 +52,7 @@ from locoman.planning.replanner import STEP_PERIOD, ReplanResult
 from locoman.scenarios.disturbances import StepDrift, moved
 from locoman.scenarios.result import Replan, ReplanEvent
 from locoman.tasks import Obstacle
-from locoman.tasks.limits import within_step_limits
+from locoman.tasks.step_guard import guarded_step
 from locoman.walking import PatternGenerator
 
 AHEAD = 1.5
@@ -301,7 +303,10 @@ class OnlinePlan:
         g = self.generator
         if target is None or index >= len(g.plan):
             return
-        commanded = within_step_limits(self._stance, target, self.limits)
+        planner = self.replanner.planner
+        obstacles = self.replanner.clearance.obstacles
+        margin = planner.obstacle_margin
+        commanded = guarded_step(self._stance, target, self.limits, obstacles, planner.sole, margin)
         self.commanded[index] = commanded
         if index not in self._errors:
             drift = None if index in self._in_place else self.drift
