@@ -173,19 +173,19 @@ class Sensing:
         a toe) rolls on as long as it moves out of it."""
         if self._stopped is None:
             position, velocity = move.state(self.move_start, t)
-            gap = self._gap(position)
-            if gap >= 0 or gap >= self._gap(self._rolled):
+            q = self.perception.simulator.q_measured()
+            feet = [self.recorder.sole_pose(q, side).pose for side in SIDES]
+            gap = self._gap(position, feet)
+            if gap >= 0 or gap >= self._gap(self._rolled, feet):
                 self._rolled = position
                 return position, velocity
             self._stopped = self._rolled
         return self._stopped, np.zeros(3)
 
-    def _gap(self, position: np.ndarray) -> float:
+    def _gap(self, position: np.ndarray, feet: list[np.ndarray]) -> float:
         """The smallest clearance [m] of the target's footprint at ``position`` (3,) [m] from
-        the measured soles (negative: overlapping; inf: no footprint)."""
-        q = self.perception.simulator.q_measured()
+        the soles at ``feet`` (poses (3,)) (negative: overlapping; inf: no footprint)."""
         sole = self.recorder.robot.description.sole
-        feet = [self.recorder.sole_pose(q, side).pose for side in SIDES]
         footprint = self.scenario.footprint(position)
         return min((o.clearance(pose, sole)[0] for o in footprint for pose in feet), default=np.inf)
 
