@@ -59,8 +59,9 @@ def _controller(robot: Robot, case: int) -> WholeBodyController:
     return controller
 
 
-def rows(robot: Robot, case: int) -> dict[str, NDArray[np.float64]]:
-    """The levels' rows and the tasks' errors of case ``case``, under ``case/...`` keys."""
+def rows(robot: Robot, case: int, *, compiled: bool = False) -> dict[str, NDArray[np.float64]]:
+    """The levels' rows and the tasks' errors of case ``case``, under ``case/...`` keys, by
+    the tasks' classes (`StackLevel.rows`) or by the controller's `CompiledRows`."""
     rng = np.random.default_rng(300 + case)
     controller = _controller(robot, case)
     q = random_q(robot, case)
@@ -72,8 +73,13 @@ def rows(robot: Robot, case: int) -> dict[str, NDArray[np.float64]]:
             entry.enabled = True
             entry.activation = float(rng.uniform(0.1, 0.9)) if partial else 1.0
     out: dict[str, NDArray[np.float64]] = {f"{case}/q": q, f"{case}/v_prev": v_prev}
-    for level in controller.levels:
-        level_rows = level.rows(state, v_prev)
+    levels = controller.levels
+    if compiled:
+        assert controller.compiled is not None, "the controller has no compiled rows"
+        computed = controller.compiled.rows(state, v_prev)
+    else:
+        computed = [level.rows(state, v_prev) for level in levels]
+    for level, level_rows in zip(levels, computed, strict=True):
         out[f"{case}/{level.name}/J"] = np.array(level_rows.J)
         out[f"{case}/{level.name}/rate"] = np.array(level_rows.rate)
         for entry in level.tasks:
@@ -81,12 +87,12 @@ def rows(robot: Robot, case: int) -> dict[str, NDArray[np.float64]]:
     return out
 
 
-def arrays() -> dict[str, NDArray[np.float64]]:
-    """Every case's arrays."""
+def arrays(*, compiled: bool = False) -> dict[str, NDArray[np.float64]]:
+    """Every case's arrays (`rows`)."""
     robot = Robot()
     out: dict[str, NDArray[np.float64]] = {}
     for case in range(CASES):
-        out |= rows(robot, case)
+        out |= rows(robot, case, compiled=compiled)
     return out
 
 

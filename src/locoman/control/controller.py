@@ -39,6 +39,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from locoman.control.activation import Activation, HandActivation, Ramp
+from locoman.control.compiled_rows import CompiledRows, supports
 from locoman.control.gains import Gains
 from locoman.control.projected import ProjectedLaw
 from locoman.control.stack import ResolutionLaw, StackLevel, StackTask
@@ -112,6 +113,9 @@ class WholeBodyController:
             ``L / momentum_inertia``). 0.3: the momentum's rate shifts the ZMP by 1.4 mm (p95)
             on strides of 0.3 m (8 mm at 1.0: the wall's walk fell in MuJoCo), and the arms
             keep 0.11 rad off their limits while the torso leans back to look up (docs/control.md).
+        compiled: compute the levels' rows by one compiled call per tick (`CompiledRows`,
+            the same rows to round-off) where the robot allows it (`compiled_rows.supports`);
+            False: by the tasks' Python classes (`StackLevel.rows`, the reference).
     """
 
     def __init__(
@@ -129,6 +133,7 @@ class WholeBodyController:
         backend: str = "cascade",
         reachable_damping: float = 0.0,
         momentum_inertia: float = 0.3,
+        compiled: bool = True,
     ):
         if hand not in HANDS:
             raise UnknownChoice("hand", hand, HANDS)
@@ -179,6 +184,7 @@ class WholeBodyController:
         self._hand_armed = False
         self._k = 0
         self._v = np.zeros(robot.nv)
+        self.compiled = CompiledRows(robot, self.levels) if compiled and supports(robot) else None
 
     def _make_law(
         self, law: str, *, damping: float, backend: str, reachable: float
@@ -291,14 +297,23 @@ class WholeBodyController:
             entry.activation = ramp.value(t)
             entry.enabled = ramp.target > 0.0 or entry.activation > 0.0
         v_prev = self._v
-        posture = self.levels[-1].rows(state, v_prev)  # first: its error decides the hand's
+        if self.compiled is None:
+            posture = self.levels[-1].rows(state, v_prev)  # first: its error decides the hand's
+            posture_error = _norm(self._posture.error)
+        elif self.activation.event is None and self._hand_armed:  # the error decides
+            posture_error = _norm(self._posture.evaluate(state)[0])
+        else:  # `HandActivation.update` does not read it
+            posture_error = math.inf
         self._hand.activation = self.activation.update(
-            t, posture_error=_norm(self._posture.error), armed=self._hand_armed
+            t, posture_error=posture_error, armed=self._hand_armed
         )
         self._hand.enabled = self.activation.event is not None or self._hand.activation > 0.0
         self._hand.watched = self._hand_armed  # no target: its error is reported as inf
-        rows = [level.rows(state, v_prev) for level in self.levels[:-1]]
-        v = self.law.solve([*rows, posture], q)
+        if self.compiled is None:
+            levels = [*(level.rows(state, v_prev) for level in self.levels[:-1]), posture]
+        else:
+            levels = self.compiled.rows(state, v_prev)
+        v = self.law.solve(levels, q)
         self._v = v
         q_des = self.robot.integrate(q, v * self.dt)
         errors = {e.name: _norm(e.error) for level in self.levels for e in level.tasks}
