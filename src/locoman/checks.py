@@ -69,7 +69,7 @@ def validate_point(target: object, what: str) -> np.ndarray:
         raise InvalidInput(f"{what} must be 3 finite numbers [m], got {target!r}") from e
     if p.shape != (3,):
         raise InvalidInput(f"{what} must be 3 finite numbers [m], got shape {p.shape}")
-    if not np.isfinite(p).all():
+    if not all(map(math.isfinite, p.tolist())):  # cheaper than np.isfinite on 3 numbers
         raise InvalidInput(f"{what} must be 3 finite numbers [m], got {p.tolist()}")
     return p
 

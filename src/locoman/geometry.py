@@ -45,7 +45,7 @@ def rot2(yaw: float) -> NDArray[np.float64]:
 def yaw_rotation(yaw: float) -> NDArray[np.float64]:
     """(3, 3) rotation about the world z axis by ``yaw`` [rad]."""
     c, s = math.cos(yaw), math.sin(yaw)
-    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+    return np.array((c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)).reshape(3, 3)
 
 
 def compose(pose: np.ndarray, step: np.ndarray) -> NDArray[np.float64]:

@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 
-from locoman.control.stack import LevelRows, StackLevel, StackTask
+from locoman.control.stack import LevelRows, StackLevel, StackTask, small_norm
 from locoman.robots import Robot
 from locoman.tasks.frame_pose import FramePoseTask
 from locoman.tasks.hand import HandTask
@@ -62,98 +62,120 @@ class CompiledRows:
         palm = hand.frame_id if isinstance(hand, HandTask) else gaze.frame_id  # not used then
         self._frames = (left.frame_id, right.frame_id, waist.frame_id, palm, gaze.frame_id)
         self._masks = np.array([support_mask(robot, f) for f in self._frames])
-        self._placements = np.zeros((5, 4, 4))
-        self._poses = np.zeros((3, 18))
-        self._rotations = [self._poses[k, 3:12].reshape(3, 3) for k in range(3)]
-        self._points = np.zeros((5, 3))
-        nj = robot.nv - 6
-        self._posture_rows = np.zeros((2, nj + 1))
-        self._posture_rows[1, nj] = robot.mass
-        self._scalars = np.zeros((len(self.tasks), 4))
-        sizes = [6, 6, 3, 6, 3, 2, nj, 3]  # each task's full rows
-        sels = [np.arange(m) if e.rows is None else e.rows for e, m in zip(self.tasks, sizes)]
-        self._sels = np.concatenate(sels).astype(np.int64)
-        self._offsets = np.cumsum([0, *(s.size for s in sels)]).astype(np.int64)
-        self._task_rows = [
-            (int(a), int(b)) for a, b in zip(self._offsets[:-1], self._offsets[1:])
+        self._inputs = np.zeros(rows_kernel.layout(robot.nv)["size"][0])
+        view = {
+            name: self._inputs[start : start + int(np.prod(shape))].reshape(shape)
+            for name, (start, shape) in rows_kernel.layout(robot.nv).items()
+            if name != "size"
+        }
+        self._placements, self._points = view["placements"], view["points"]
+        self._posture_rows, self._scalars = view["posture"], view["scalars"]
+        self._pose_rows = [
+            (row[:3], row[3:12].reshape(3, 3), row[12:]) for row in view["poses"]
         ]
+        view["constants"][1] = robot.mass
+        self._constants = view["constants"]
+        self._posture_source: tuple[np.ndarray, np.ndarray] | None = None
+        sizes = [6, 6, 3, 6, 3, 2, robot.nv - 6, 3]  # each task's full rows
+        sels = [np.arange(m) if e.rows is None else e.rows for e, m in zip(self.tasks, sizes)]
+        offsets = np.cumsum([0, *(s.size for s in sels)])
+        self._sels = np.concatenate([*sels, offsets]).astype(np.int64)
+        self._n = int(offsets[-1])
+        self._task_rows = [(int(a), int(b)) for a, b in zip(offsets[:-1], offsets[1:])]
         self._level_rows = []
         start = 0
         for level in levels:
-            end = start + len(level.tasks)
-            self._level_rows.append((start, end))
-            start = end
+            self._level_rows.append((start, start + len(level.tasks)))
+            start += len(level.tasks)
+        self.norms = np.zeros(len(self.tasks))
+        self._compiled_hand = True
+        self._names = [entry.name for entry in self.tasks]
+        self._plans: dict[tuple[int, ...], tuple[list, list]] = {}
 
     def rows(self, state: AugmentedState, v_prev: np.ndarray) -> list[LevelRows]:
         """Every level's rows at the state (its ``robot.data`` as `robot_state` left it),
-        ``v_prev`` the previous step; the tasks' errors set as `StackLevel.rows` sets them."""
+        ``v_prev`` the previous step; the tasks' errors set as `StackLevel.rows` sets them,
+        and their norms in `norms` (TASKS,)."""
         data = self.robot.data
         oMf = data.oMf
         H = self._placements
         for k, frame in enumerate(self._frames):
             H[k] = oMf[frame].homogeneous
-        poses = self._poses
-        for k, task in enumerate(self._poses_of):
-            poses[k, :3] = task.position
-            self._rotations[k][...] = task.rotation
-            poses[k, 12:] = task.velocity
+        for (position, rotation, twist), task in zip(self._pose_rows, self._poses_of):
+            position[:] = task.position
+            rotation[:] = task.rotation
+            twist[:] = task.velocity
         points = self._points
         points[0], points[1] = self._com.target, self._com.velocity
         points[2], points[3] = self._hand.target, self._gaze.target
         points[4] = self._momentum.reference
-        posture, nj = self._posture_rows, self.robot.nv - 6
-        posture[0, :nj] = self._posture.reference[7:]
-        posture[1, :nj] = self._posture.rate
-        posture[0, nj] = self._posture.weight
+        posture = self._posture
+        if self._posture_source != (posture.reference, posture.rate):  # new arrays when set
+            self._posture_rows[0] = posture.reference[7:]
+            self._posture_rows[1] = posture.rate
+            self._posture_source = (posture.reference, posture.rate)
+        self._constants[0] = posture.weight
         self._scalars[:] = [
             (e.gain, math.inf if e.max_rate is None else e.max_rate, e.activation, e.weight)
             for e in self.tasks
         ]
-        n = int(self._offsets[-1])
-        e_out, J_out, rate_out = np.empty(n), np.empty((n, self.robot.nv)), np.empty(n)
+        n = self._n
+        J_out, out = np.empty((n, self.robot.nv)), np.empty(2 * n + len(self.tasks))
         self._kernel(
             data.J,
-            H,
-            self._masks,
             state.J_com,
             state.p_world_com,
             state.centroidal_map,
             state.q,
             v_prev,
-            poses,
-            points,
-            posture,
-            self._scalars,
+            self._inputs,
+            self._masks,
             self._sels,
-            self._offsets,
-            e_out,
             J_out,
-            rate_out,
+            out,
         )
-        compiled_hand = isinstance(self._hand, HandTask) and self._hand.orientation is None
-        out = []
-        for level, (first, last) in zip(self.levels, self._level_rows):
-            if not compiled_hand and self.tasks[first].task is self._hand:
-                out.append(level.rows(state, v_prev))
+        e_out, rate_out, self.norms = out[:n], out[n : 2 * n], out[2 * n :]
+        self._compiled_hand = isinstance(self._hand, HandTask) and self._hand.orientation is None
+        key = (self._compiled_hand, *(2 * e.enabled + e.watched for e in self.tasks))
+        plan = self._plans.get(key)
+        if plan is None:
+            plan = self._plans[key] = self._plan()
+        levels_plan, fresh = plan
+        for entry, a, b in fresh:
+            entry.error = e_out[a:b]
+        levels = []
+        for level, rows in zip(self.levels, levels_plan):
+            if rows is None:  # the hand's level in Python
+                levels.append(level.rows(state, v_prev))
+            else:  # a slice: views of this tick's arrays
+                levels.append(LevelRows(level.name, J_out[rows], rate_out[rows]))
+        return levels
+
+    def _plan(self) -> tuple[list[slice | np.ndarray | None], list[tuple[StackTask, int, int]]]:
+        """For the tasks' current flags: each level's rows (a slice when consecutive, indices
+        otherwise, None for the hand's level in Python) and the tasks whose errors are set."""
+        levels: list[slice | np.ndarray | None] = []
+        fresh = []
+        for first, last in self._level_rows:
+            if not self._compiled_hand and self.tasks[first].task is self._hand:
+                levels.append(None)
                 continue
             on = []
             for i in range(first, last):
-                entry = self.tasks[i]
-                a, b = self._task_rows[i]
+                entry, (a, b) = self.tasks[i], self._task_rows[i]
                 if entry.enabled:
-                    on.append((a, b))
+                    on.extend(range(a, b))
                 if entry.enabled or entry.watched:
-                    entry.error = e_out[a:b]
-            out.append(_level(level.name, on, J_out, rate_out))
+                    fresh.append((entry, a, b))
+            consecutive = not on or on == list(range(on[0], on[-1] + 1))
+            levels.append(slice(on[0], on[-1] + 1) if on and consecutive else np.array(on, int))
+        return levels, fresh
+
+    def errors(self) -> dict[str, float]:
+        """The norm of each task's error by name, as of the last `rows` [m or rad]."""
+        out = dict(zip(self._names, self.norms.tolist()))
+        for entry in self.tasks:
+            fresh = entry.enabled or entry.watched
+            if not fresh or not (self._compiled_hand or entry.task not in (self._hand, self._gaze)):
+                out[entry.name] = small_norm(entry.error)  # not the kernel's error
         return out
-
-
-def _level(name: str, on: list[tuple[int, int]], J: np.ndarray, rate: np.ndarray) -> LevelRows:
-    """The level of the enabled tasks' row ranges ``on`` of ``J`` and ``rate``."""
-    if not on:
-        return LevelRows(name, np.zeros((0, J.shape[1])), np.zeros(0))
-    if all(b == a for (_, b), (a, _) in zip(on[:-1], on[1:])):  # consecutive: a view
-        return LevelRows(name, J[on[0][0] : on[-1][1]], rate[on[0][0] : on[-1][1]])
-    return LevelRows(
-        name, np.concatenate([J[a:b] for a, b in on]), np.concatenate([rate[a:b] for a, b in on])
-    )

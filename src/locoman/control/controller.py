@@ -42,7 +42,7 @@ from locoman.control.activation import Activation, HandActivation, Ramp
 from locoman.control.compiled_rows import CompiledRows, supports
 from locoman.control.gains import Gains
 from locoman.control.projected import ProjectedLaw
-from locoman.control.stack import ResolutionLaw, StackLevel, StackTask
+from locoman.control.stack import ResolutionLaw, StackLevel, StackTask, small_norm
 from locoman.control.state import robot_state
 from locoman.errors import InvalidInput, UnknownChoice
 from locoman.geometry import yaw_rotation
@@ -184,6 +184,7 @@ class WholeBodyController:
         self._hand_armed = False
         self._k = 0
         self._v = np.zeros(robot.nv)
+        self._headings: dict[str, tuple[float, np.ndarray]] = {}
         self.compiled = CompiledRows(robot, self.levels) if compiled and supports(robot) else None
 
     def _make_law(
@@ -205,12 +206,19 @@ class WholeBodyController:
         the waist at ``waist``: its world orientation (3, 3) and angular velocity (3,)
         [rad/s], or when None upright with the mean heading of the feet."""
         for side, foot in (("left", sample.left), ("right", sample.right)):
-            twist = np.zeros(6)
-            twist[:3], twist[5] = foot.velocity, foot.yaw_rate
-            self.feet[side].set_reference(foot.position, yaw_rotation(foot.yaw), twist)
+            twist = np.array([*foot.velocity.tolist(), 0.0, 0.0, foot.yaw_rate])
+            self.feet[side].set_reference(foot.position, self._heading(side, foot.yaw), twist)
         self.com.set_reference(sample.com, sample.com_velocity)
         rotation, angular_velocity = walking_waist(sample) if waist is None else waist
         self.waist.set_reference(_ORIGIN, rotation, np.concatenate([_ORIGIN, angular_velocity]))
+
+    def _heading(self, key: str, yaw: float) -> np.ndarray:
+        """``yaw_rotation(yaw)``, the same array as the last tick's when ``yaw`` [rad] is (a
+        reference is kept, never written)."""
+        last = self._headings.get(key)
+        if last is None or last[0] != yaw:
+            last = self._headings[key] = (yaw, yaw_rotation(yaw))
+        return last[1]
 
     def set_hand_target(self, point: np.ndarray, *, orientation: Orientation = None) -> None:
         """Palm point target in the world [m], optionally with an orientation (`HandTask`);
@@ -299,9 +307,9 @@ class WholeBodyController:
         v_prev = self._v
         if self.compiled is None:
             posture = self.levels[-1].rows(state, v_prev)  # first: its error decides the hand's
-            posture_error = _norm(self._posture.error)
+            posture_error = small_norm(self._posture.error)
         elif self.activation.event is None and self._hand_armed:  # the error decides
-            posture_error = _norm(self._posture.evaluate(state)[0])
+            posture_error = small_norm(self._posture.evaluate(state)[0])
         else:  # `HandActivation.update` does not read it
             posture_error = math.inf
         self._hand.activation = self.activation.update(
@@ -316,9 +324,12 @@ class WholeBodyController:
         v = self.law.solve(levels, q)
         self._v = v
         q_des = self.robot.integrate(q, v * self.dt)
-        errors = {e.name: _norm(e.error) for level in self.levels for e in level.tasks}
+        if self.compiled is None:
+            errors = {e.name: small_norm(e.error) for level in self.levels for e in level.tasks}
+        else:
+            errors = self.compiled.errors()
         e_hand = self._hand.error[: self.hand.position_rows]
-        errors["hand"] = _norm(e_hand) if self._hand_armed else math.inf
+        errors["hand"] = small_norm(e_hand) if self._hand_armed else math.inf
         self._k += 1
         return ControlStep(
             t=t,
@@ -334,11 +345,6 @@ class WholeBodyController:
             f"WholeBodyController({self.robot.description.name!r}, {self.hand.side} hand, "
             f"law={self.law.name}, dt={self.dt:g} s, t={self.time:.3f} s, {self.activation!r})"
         )
-
-
-def _norm(e: np.ndarray) -> float:
-    """Euclidean norm of a small vector (cheaper than `np.linalg.norm`)."""
-    return math.hypot(*e.tolist())
 
 
 def walking_waist(sample: WalkSample) -> tuple[np.ndarray, np.ndarray]:

@@ -27,6 +27,10 @@ FOOT_LEFT, FOOT_RIGHT, COM, WAIST, HAND, GAZE, POSTURE, MOMENTUM = range(8)
 TASKS = 8
 # frames of `placements` (and of the support masks)
 F_LEFT, F_RIGHT, F_WAIST, F_PALM, F_GAZE = range(5)
+SHAPES = {"placements": (5, 4, 4), "poses": (3, 18), "points": (5, 3)}
+"""The first entries of `stack_rows`' float inputs (`layout`), then ``posture`` (2, nv - 6),
+``constants`` (2,) and ``scalars`` (TASKS, 4)."""
+N_PLACEMENTS, N_POSES, N_POINTS = 80, 54, 15  # their sizes
 
 
 @njit(cache=True)
@@ -232,43 +236,67 @@ def _put(
             J_out[i, j] = J[k, j] * weight
 
 
+def layout(nv: int) -> dict[str, tuple[int, tuple[int, ...]]]:
+    """Where `stack_rows`' inputs sit in its one float buffer: name -> (start, shape).
+
+    ``placements`` (5, 4, 4) of the frames ``F_*``; ``poses`` (3, 18): per frame-pose task
+    (left, right sole, waist) its target position (3), rotation (9, row-major) and twist (6);
+    ``points`` (5, 3): the CoM target and velocity, the palm target, the gaze target [m, m/s],
+    the momentum's reference [kg m^2/s]; ``posture`` (2, nv - 6): the reference's joints and
+    their rate [rad, rad/s]; ``constants`` (2,): the posture weight and the mass [kg];
+    ``scalars`` (TASKS, 4): per task gain, max_rate (inf: none), activation and weight.
+    """
+    shapes = {**SHAPES, "posture": (2, nv - 6), "constants": (2,), "scalars": (TASKS, 4)}
+    out, start = {}, 0
+    for name, shape in shapes.items():
+        out[name] = (start, shape)
+        start += int(np.prod(shape))
+    out["size"] = (start, ())
+    return out
+
+
 @njit(cache=True)
 def stack_rows(
     Jw: np.ndarray,
-    placements: np.ndarray,
-    masks: np.ndarray,
     J_com: np.ndarray,
     com: np.ndarray,
     centroidal: np.ndarray,
     q: np.ndarray,
     v_prev: np.ndarray,
-    poses: np.ndarray,
-    points: np.ndarray,
-    posture: np.ndarray,
-    scalars: np.ndarray,
+    inputs: np.ndarray,
+    masks: np.ndarray,
     sels: np.ndarray,
-    offsets: np.ndarray,
-    e_out: np.ndarray,
     J_out: np.ndarray,
-    rate_out: np.ndarray,
+    out: np.ndarray,
 ) -> None:
-    """Every task's selected error, weighted Jacobian and weighted rate into the rows
-    ``offsets[t]:offsets[t + 1]`` of ``e_out`` (rows,), ``J_out`` (rows, nv), ``rate_out`` (rows,).
+    """Every task's selected error, weighted Jacobian and weighted rate: task ``t``'s rows are
+    ``o[t]:o[t + 1]`` of ``J_out`` (rows, nv), ``e = out[:rows]`` and ``rate = out[rows:2 rows]``,
+    where ``o = sels[-(TASKS + 1):]`` and ``sels[:rows]`` are the tasks' selected rows; the
+    norm of each task's error in ``out[2 rows:]`` (TASKS,).
 
-    Inputs: ``placements`` (5, 4, 4) of the frames ``F_*``; ``masks`` (5, nv) their supports;
-    ``poses`` (3, 18): per frame-pose task (left, right sole, waist) its target position (3),
-    rotation (9, row-major) and twist (6); ``points`` (5, 3): the CoM target and velocity, the
-    palm target, the gaze target [m, m/s], the momentum's reference [kg m^2/s]; ``posture`` (2, nv - 6 + 1): the reference's joints
-    and their rate, then the posture weight and the mass in the last column of rows 0 and 1;
-    ``scalars`` (TASKS, 4): per task gain, max_rate, activation and weight; ``sels``: the
-    selected rows of each task, from ``offsets`` (TASKS + 1,); ``centroidal`` (6, nv) the
-    centroidal map (its angular rows map ``v`` to the momentum ``L``).
+    ``Jw`` (6, nv): the world joint Jacobians; ``J_com`` (3, nv), ``com`` (3,) [m]: the CoM's;
+    ``centroidal`` (6, nv): the centroidal map; ``masks`` (5, nv): the frames' supports;
+    ``inputs``: the targets, gains and activations (`layout`).
     """
     nv = Jw.shape[1]
+    nj = nv - 6
+    placements = inputs[:N_PLACEMENTS].reshape(5, 4, 4)
+    at = N_PLACEMENTS
+    poses = inputs[at : at + N_POSES].reshape(3, 18)
+    at += N_POSES
+    points = inputs[at : at + N_POINTS].reshape(5, 3)
+    at += N_POINTS
+    posture = inputs[at : at + 2 * nj].reshape(2, nj)
+    at += 2 * nj
+    w, mass = inputs[at], inputs[at + 1]
+    scalars = inputs[at + 2 : at + 2 + 4 * TASKS].reshape(TASKS, 4)
+    offsets = sels[sels.size - TASKS - 1 :]
+    rows = offsets[TASKS]
+    e_out, rate_out, norms = out[:rows], out[rows : 2 * rows], out[2 * rows :]
     J6 = np.empty((6, nv))
-    e = np.empty(max(6, nv - 6))
-    J = np.empty((max(6, nv - 6), nv))
-    ff = np.zeros(max(6, nv - 6))
+    e = np.empty(max(6, nj))
+    J = np.empty((max(6, nj), nv))
+    ff = np.zeros(max(6, nj))
     for k in range(3):
         t, f, pose = (FOOT_LEFT, FOOT_RIGHT, WAIST)[k], (F_LEFT, F_RIGHT, F_WAIST)[k], poses[k]
         frame_jacobian(Jw, masks[f], placements[f, :3, 3], J6)
@@ -291,8 +319,6 @@ def stack_rows(
     gaze(placements[F_GAZE], J6, points[3], e, J)
     ff[:2] = 0.0
     _rows(GAZE, e, J, ff, sels, offsets, scalars, v_prev, e_out, J_out, rate_out)
-    nj = nv - 6
-    w, mass = posture[0, nj], posture[1, nj]
     for i in range(nj):  # joints only: pin.difference is q - q_ref on them
         e[i] = w * (q[7 + i] - posture[0, i])
         ff[i] = -w * posture[1, i]
@@ -305,6 +331,11 @@ def stack_rows(
         for j in range(nv):
             J[i, j] = centroidal[3 + i, j] / mass
     _rows(MOMENTUM, e, J, ff, sels, offsets, scalars, v_prev, e_out, J_out, rate_out)
+    for t in range(TASKS):
+        norm = 0.0
+        for i in range(offsets[t], offsets[t + 1]):
+            norm += e_out[i] * e_out[i]
+        norms[t] = math.sqrt(norm)
 
 
 @njit(cache=True)

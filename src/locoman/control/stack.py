@@ -11,9 +11,10 @@ active tasks; a resolution law (`ResolutionLaw`) turns the levels into ``v``.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Protocol
+from typing import NamedTuple, Protocol
 
 import numpy as np
 
@@ -23,9 +24,8 @@ from locoman.tasks.state import AugmentedState
 from locoman.tasks.tracking import TrackingTask
 
 
-@dataclass(frozen=True)
-class LevelRows:
-    """Rows ``J v = rate`` of one priority level.
+class LevelRows(NamedTuple):
+    """Rows ``J v = rate`` of one priority level (a named tuple: built every tick, cheaply).
 
     Attributes:
         name: the level's name.
@@ -168,6 +168,11 @@ class StackLevel:
         if len(Js) == 1:  # no copy
             return LevelRows(self.name, Js[0], rates[0])
         return LevelRows(self.name, np.concatenate(Js), np.concatenate(rates))
+
+
+def small_norm(e: np.ndarray) -> float:
+    """Euclidean norm of a small vector (cheaper than `np.linalg.norm`)."""
+    return math.hypot(*e.tolist())
 
 
 def _selection(rows: np.ndarray | None) -> slice | np.ndarray | None:
