@@ -127,3 +127,19 @@ def test_a_walk_reaching_and_looking_has_the_python_rows_at_every_tick(robot):
         q = step.q_des
         generator.tick()
     assert not active[0] and active[-1]  # the hand entered during the walk
+
+
+def test_a_stack_changed_after_construction_takes_the_python_rows(robot):
+    """Levels replaced (a test's or a user's stack) are not the kernel's: the tick is then the
+    Python rows' tick, bitwise."""
+    from locoman.control.stack import StackLevel
+
+    q = robot.half_sitting()
+    ticks = []
+    for compiled in (True, False):
+        controller = WholeBodyController(robot, law="projected", compiled=compiled)
+        feet_com, waist, hand_gaze, posture = controller.levels
+        controller.levels = [feet_com, StackLevel("posture", posture.tasks), waist]
+        assert controller.compiled is None or not controller.compiled.covers(controller.levels)
+        ticks.append(controller.step(q).v)
+    np.testing.assert_array_equal(*ticks)

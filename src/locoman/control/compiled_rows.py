@@ -52,6 +52,7 @@ class CompiledRows:
 
         self._kernel = rows_kernel.stack_rows
         self.robot, self.levels = robot, levels
+        self._structure = [(level, tuple(level.tasks)) for level in levels]
         self.tasks: list[StackTask] = [entry for level in levels for entry in level.tasks]
         left, right, com, waist, hand, gaze, posture, momentum = (e.task for e in self.tasks)
         assert isinstance(left, FramePoseTask) and isinstance(right, FramePoseTask)
@@ -91,6 +92,13 @@ class CompiledRows:
         self._compiled_hand = True
         self._names = [entry.name for entry in self.tasks]
         self._plans: dict[tuple[int, ...], tuple[list, list]] = {}
+
+    def covers(self, levels: list[StackLevel]) -> bool:
+        """Whether ``levels`` are still the stack this was built for (the same level objects
+        with the same tasks, in order)."""
+        return levels is self.levels and all(
+            tuple(level.tasks) == tasks for level, tasks in self._structure
+        )
 
     def rows(self, state: AugmentedState, v_prev: np.ndarray) -> list[LevelRows]:
         """Every level's rows at the state (its ``robot.data`` as `robot_state` left it),

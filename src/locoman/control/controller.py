@@ -305,7 +305,10 @@ class WholeBodyController:
             entry.activation = ramp.value(t)
             entry.enabled = ramp.target > 0.0 or entry.activation > 0.0
         v_prev = self._v
-        if self.compiled is None:
+        compiled = self.compiled
+        if compiled is not None and not compiled.covers(self.levels):  # levels changed
+            compiled = None
+        if compiled is None:
             posture = self.levels[-1].rows(state, v_prev)  # first: its error decides the hand's
             posture_error = small_norm(self._posture.error)
         elif self.activation.event is None and self._hand_armed:  # the error decides
@@ -317,17 +320,17 @@ class WholeBodyController:
         )
         self._hand.enabled = self.activation.event is not None or self._hand.activation > 0.0
         self._hand.watched = self._hand_armed  # no target: its error is reported as inf
-        if self.compiled is None:
+        if compiled is None:
             levels = [*(level.rows(state, v_prev) for level in self.levels[:-1]), posture]
         else:
-            levels = self.compiled.rows(state, v_prev)
+            levels = compiled.rows(state, v_prev)
         v = self.law.solve(levels, q)
         self._v = v
         q_des = self.robot.integrate(q, v * self.dt)
-        if self.compiled is None:
+        if compiled is None:
             errors = {e.name: small_norm(e.error) for level in self.levels for e in level.tasks}
         else:
-            errors = self.compiled.errors()
+            errors = compiled.errors()
         e_hand = self._hand.error[: self.hand.position_rows]
         errors["hand"] = small_norm(e_hand) if self._hand_armed else math.inf
         self._k += 1
