@@ -138,7 +138,7 @@ def test_a_stack_changed_after_construction_takes_the_python_rows(robot):
     ticks = []
     for compiled in (True, False):
         controller = WholeBodyController(robot, law="projected", compiled=compiled)
-        feet_com, waist, hand_gaze, posture = controller.levels
+        feet_com, waist, _, posture = controller.levels
         controller.levels = [feet_com, StackLevel("posture", posture.tasks), waist]
         assert controller.compiled is None or not controller.compiled.covers(controller.levels)
         ticks.append(controller.step(q).v)

@@ -8,15 +8,31 @@ kernel: that level (the hand and the gaze) is then `StackLevel.rows`.
 
 from __future__ import annotations
 
+import itertools
 import math
+from typing import TypeVar
 
 import numpy as np
 
 from locoman.control.stack import LevelRows, StackLevel, StackTask, small_norm
 from locoman.robots import Robot
+from locoman.tasks.angular_momentum import AngularMomentumTask
+from locoman.tasks.both_hands import BothHandsTask
+from locoman.tasks.com import ComTask
 from locoman.tasks.frame_pose import FramePoseTask
+from locoman.tasks.gaze import GazeTask
 from locoman.tasks.hand import HandTask
+from locoman.tasks.posture import PostureTask
 from locoman.tasks.state import AugmentedState
+
+T = TypeVar("T")
+
+
+def _of(entry: StackTask, kind: type[T] | tuple[type, ...]) -> T:
+    """The entry's task, checked to be the kernel's ``kind`` at its place in the stack."""
+    if not isinstance(entry.task, kind):
+        raise TypeError(f"the compiled rows do not know the task {entry.task!r} at its place")
+    return entry.task  # type: ignore[return-value]
 
 
 def supports(robot: Robot) -> bool:
@@ -54,14 +70,18 @@ class CompiledRows:
         self.robot, self.levels = robot, levels
         self._structure = [(level, tuple(level.tasks)) for level in levels]
         self.tasks: list[StackTask] = [entry for level in levels for entry in level.tasks]
-        left, right, com, waist, hand, gaze, posture, momentum = (e.task for e in self.tasks)
-        assert isinstance(left, FramePoseTask) and isinstance(right, FramePoseTask)
-        assert isinstance(waist, FramePoseTask)
-        self._poses_of = (left, right, waist)
-        self._com, self._hand, self._gaze = com, hand, gaze
-        self._posture, self._momentum = posture, momentum
-        palm = hand.frame_id if isinstance(hand, HandTask) else gaze.frame_id  # not used then
-        self._frames = (left.frame_id, right.frame_id, waist.frame_id, palm, gaze.frame_id)
+        left, right, com, waist, hand, gaze, posture, momentum = self.tasks
+        self._poses_of = [_of(entry, FramePoseTask) for entry in (left, right, waist)]
+        self._com, self._gaze = _of(com, ComTask), _of(gaze, GazeTask)
+        self._hand: HandTask | BothHandsTask = _of(hand, (HandTask, BothHandsTask))
+        self._posture, self._momentum = (
+            _of(posture, PostureTask),
+            _of(momentum, AngularMomentumTask),
+        )
+        left_id, right_id, waist_id = (task.frame_id for task in self._poses_of)
+        gaze_id = self._gaze.frame_id
+        palm: int = self._hand.frame_id if isinstance(self._hand, HandTask) else gaze_id
+        self._frames = (left_id, right_id, waist_id, palm, gaze_id)
         self._masks = np.array([support_mask(robot, f) for f in self._frames])
         self._inputs = np.zeros(rows_kernel.layout(robot.nv)["size"][0])
         view = {
@@ -71,18 +91,19 @@ class CompiledRows:
         }
         self._placements, self._points = view["placements"], view["points"]
         self._posture_rows, self._scalars = view["posture"], view["scalars"]
-        self._pose_rows = [
-            (row[:3], row[3:12].reshape(3, 3), row[12:]) for row in view["poses"]
-        ]
+        self._pose_rows = [(row[:3], row[3:12].reshape(3, 3), row[12:]) for row in view["poses"]]
         view["constants"][1] = robot.mass
         self._constants = view["constants"]
         self._posture_source: tuple[np.ndarray, np.ndarray] | None = None
         sizes = [6, 6, 3, 6, 3, 2, robot.nv - 6, 3]  # each task's full rows
-        sels = [np.arange(m) if e.rows is None else e.rows for e, m in zip(self.tasks, sizes)]
+        sels = [
+            np.arange(m) if e.rows is None else e.rows
+            for e, m in zip(self.tasks, sizes, strict=True)
+        ]
         offsets = np.cumsum([0, *(s.size for s in sels)])
         self._sels = np.concatenate([*sels, offsets]).astype(np.int64)
         self._n = int(offsets[-1])
-        self._task_rows = [(int(a), int(b)) for a, b in zip(offsets[:-1], offsets[1:])]
+        self._task_rows = [(int(a), int(b)) for a, b in itertools.pairwise(offsets)]
         self._level_rows = []
         start = 0
         for level in levels:
@@ -109,7 +130,7 @@ class CompiledRows:
         H = self._placements
         for k, frame in enumerate(self._frames):
             H[k] = oMf[frame].homogeneous
-        for (position, rotation, twist), task in zip(self._pose_rows, self._poses_of):
+        for (position, rotation, twist), task in zip(self._pose_rows, self._poses_of, strict=True):
             position[:] = task.position
             rotation[:] = task.rotation
             twist[:] = task.velocity
@@ -127,6 +148,8 @@ class CompiledRows:
             (e.gain, math.inf if e.max_rate is None else e.max_rate, e.activation, e.weight)
             for e in self.tasks
         ]
+        if state.centroidal_map is None:
+            raise ValueError("the compiled rows need the state's centroidal map (robot_state)")
         n = self._n
         J_out, out = np.empty((n, self.robot.nv)), np.empty(2 * n + len(self.tasks))
         self._kernel(
@@ -152,7 +175,7 @@ class CompiledRows:
         for entry, a, b in fresh:
             entry.error = e_out[a:b]
         levels = []
-        for level, rows in zip(self.levels, levels_plan):
+        for level, rows in zip(self.levels, levels_plan, strict=True):
             if rows is None:  # the hand's level in Python
                 levels.append(level.rows(state, v_prev))
             else:  # a slice: views of this tick's arrays
@@ -168,7 +191,7 @@ class CompiledRows:
             if not self._compiled_hand and self.tasks[first].task is self._hand:
                 levels.append(None)
                 continue
-            on = []
+            on: list[int] = []
             for i in range(first, last):
                 entry, (a, b) = self.tasks[i], self._task_rows[i]
                 if entry.enabled:
@@ -181,7 +204,7 @@ class CompiledRows:
 
     def errors(self) -> dict[str, float]:
         """The norm of each task's error by name, as of the last `rows` [m or rad]."""
-        out = dict(zip(self._names, self.norms.tolist()))
+        out = dict(zip(self._names, self.norms.tolist(), strict=True))
         for entry in self.tasks:
             fresh = entry.enabled or entry.watched
             if not fresh or not (self._compiled_hand or entry.task not in (self._hand, self._gaze)):

@@ -151,7 +151,9 @@ def frame_pose(
     R_e = np.empty((3, 3))
     for i in range(3):
         for j in range(3):
-            R_e[i, j] = R[i, 0] * rotation[j, 0] + R[i, 1] * rotation[j, 1] + R[i, 2] * rotation[j, 2]
+            R_e[i, j] = (
+                R[i, 0] * rotation[j, 0] + R[i, 1] * rotation[j, 1] + R[i, 2] * rotation[j, 2]
+            )
     w = np.empty(3)
     theta = log3(R_e, w)
     J_log = np.empty((3, 3))
@@ -300,9 +302,7 @@ def stack_rows(
     for k in range(3):
         t, f, pose = (FOOT_LEFT, FOOT_RIGHT, WAIST)[k], (F_LEFT, F_RIGHT, F_WAIST)[k], poses[k]
         frame_jacobian(Jw, masks[f], placements[f, :3, 3], J6)
-        frame_pose(
-            placements[f], J6, pose[:3], pose[3:12].reshape(3, 3), pose[12:], e, J, ff
-        )
+        frame_pose(placements[f], J6, pose[:3], pose[3:12].reshape(3, 3), pose[12:], e, J, ff)
         _rows(t, e, J, ff, sels, offsets, scalars, v_prev, e_out, J_out, rate_out)
     for i in range(3):  # the CoM
         e[i] = com[i] - points[0, i]
