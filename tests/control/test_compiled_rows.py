@@ -88,7 +88,7 @@ def test_a_walk_reaching_and_looking_has_the_python_rows_at_every_tick(robot):
     """One closed loop (the compiled controller's), a second controller with the tasks'
     classes given the same configurations and steps: every tick's levels and errors agree
     to round-off (the hand entering on its posture threshold, ramps below 1, the gaze
-    capped)."""
+    capped, the posture reference moved)."""
     from locoman.control.projected import ProjectedLaw
     from locoman.control.standing import standing_configuration
     from locoman.walking import PatternGenerator, walk_footsteps
@@ -109,6 +109,8 @@ def test_a_walk_reaching_and_looking_has_the_python_rows_at_every_tick(robot):
             controller.set_gaze_target(sample.com + np.array([1.0, 0.3, 0.2]))
             if k == 20:
                 controller.set_hand_target(sample.com + np.array([0.3, -0.2, 0.0]))
+            if k == 250:  # a posture moving along a path
+                controller.move_posture(q + 0.01, np.full(robot.nv - 6, 0.05))
             controller.track(sample)
         step = fast.step(q)
         slow.law.replay = step.v

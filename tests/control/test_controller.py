@@ -141,37 +141,24 @@ def test_the_gaze_turns_to_a_far_target_no_faster_than_its_speed(robot, speed):
 
 
 @pytest.mark.parametrize("compiled", [False, True])
-def test_the_hand_without_a_target_has_its_error_inf(robot, compiled):
-    """No target: the hand's error is reported as inf and the tick is the same; armed, its
-    error is reported (the Python rows and the compiled ones)."""
+def test_the_hand_without_a_target_is_not_evaluated_and_its_error_is_inf(
+    robot, monkeypatch, compiled
+):
+    """No target: the hand's error is reported as inf and the tick is the same; the Python
+    rows skip its rows and error (nobody reads them); armed, they evaluate it once a tick (the
+    compiled rows never call the task's Python evaluation) and its error is reported."""
     controller = WholeBodyController(robot, law="projected", compiled=compiled)
-    q = robot.half_sitting()
-    step = controller.step(q)
-    assert step.errors["hand"] == np.inf and not step.hand_active
-    reference = WholeBodyController(robot, law="projected", compiled=compiled)
-    np.testing.assert_array_equal(step.v, reference.step(q).v)
-    target = np.array([0.4, -0.2, 0.8])
-    controller.set_hand_target(target)
-    step = controller.step(q)
-    palm = robot.data.oMf[controller.hand.frame_id].translation
-    assert step.errors["hand"] == pytest.approx(np.linalg.norm(palm - target))
-
-
-def test_the_hand_without_a_target_is_not_evaluated_by_the_python_rows(robot, monkeypatch):
-    """No target: the Python rows skip the hand's rows and error (nobody reads them) and the
-    tick is the same; armed, it is evaluated once a tick and its error reported."""
-    controller = WholeBodyController(robot, law="projected", compiled=False)
     q = robot.half_sitting()
     calls = []
     evaluate = controller.hand.evaluate
     monkeypatch.setattr(controller.hand, "evaluate", lambda s: calls.append(s) or evaluate(s))
     step = controller.step(q)
     assert calls == [] and step.errors["hand"] == np.inf and not step.hand_active
-    reference = WholeBodyController(robot, law="projected", compiled=False)
+    reference = WholeBodyController(robot, law="projected", compiled=compiled)
     np.testing.assert_array_equal(step.v, reference.step(q).v)
     target = np.array([0.4, -0.2, 0.8])
     controller.set_hand_target(target)
     step = controller.step(q)
     palm = robot.data.oMf[controller.hand.frame_id].translation
-    assert len(calls) == 1
+    assert len(calls) == (0 if compiled else 1)
     assert step.errors["hand"] == pytest.approx(np.linalg.norm(palm - target))

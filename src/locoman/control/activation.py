@@ -56,7 +56,7 @@ class Ramp:
 
     def value(self, t: float) -> float:
         """The activation at time ``t`` [s]."""
-        if self.duration == 0.0:
+        if self.duration == 0.0 or self._start == self._end:  # the same number as the blend
             return self._end
         s, _, _ = smooth_step((t - self._t0) / self.duration)
         return self._start + s * (self._end - self._start)

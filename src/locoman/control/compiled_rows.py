@@ -139,7 +139,8 @@ class CompiledRows:
         points[2], points[3] = self._hand.target, self._gaze.target
         points[4] = self._momentum.reference
         posture = self._posture
-        if self._posture_source != (posture.reference, posture.rate):  # new arrays when set
+        source = self._posture_source  # `PostureTask.set_target` sets new arrays
+        if source is None or source[0] is not posture.reference or source[1] is not posture.rate:
             self._posture_rows[0] = posture.reference[7:]
             self._posture_rows[1] = posture.rate
             self._posture_source = (posture.reference, posture.rate)
