@@ -46,3 +46,34 @@ def test_pink_contender_walks_the_same_ticks(robot):
     assert theirs is not None, "pin-pink is a dev dependency"
     assert theirs["ticks"] == ours.ticks and theirs["rows"] == ours.rows - 4
     assert 0 < theirs["median_ms"] <= theirs["p99_ms"] <= theirs["max_ms"]
+
+
+def test_a_tick_the_reference_cascade_fails_on_is_counted_not_fatal(robot, monkeypatch):
+    """The general cascade that the gaps are measured against can raise `HqpError` on a
+    controller problem (seen on the conflicting walk with DAQP's mode): that tick is counted
+    and left out of the gaps; the benchmark goes on."""
+    from locoman.bench import control
+    from locoman.errors import HqpError
+
+    calls = []
+    real = control.solve_equalities
+
+    def fail_every_other(*args, **kwargs):
+        calls.append(1)
+        if len(calls) % 2:
+            raise HqpError("DAQP failed on level 3 ('posture')", backend="cascade")
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(control, "solve_equalities", fail_every_other)
+    t = control_tick_benchmark(robot, law="hqp", motion="normal", steps=1)
+    assert t.reference_failures == (len(calls) + 1) // 2 > 0
+    assert 0 <= t.max_gap < 1e-4  # the others compared
+    result = {
+        "robot": "jvrc1",
+        "nv": robot.nv,
+        "load": 1.0,
+        "control": [vars(t)],
+        "walking": {"median_ms": 0.01, "p99_ms": 0.1, "max_ms": 0.2, "ticks": 10},
+        "budget": {"control_ms": 0.2, "walking_ms": 0.02, "walking_ok": True},
+    }
+    assert "failed on" in format_table(result)

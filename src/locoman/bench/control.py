@@ -34,6 +34,7 @@ from locoman.control.controller import WholeBodyController
 from locoman.control.hqp_law import HqpLaw
 from locoman.control.stack import LevelRows, ResolutionLaw
 from locoman.control.standing import standing_configuration
+from locoman.errors import HqpError
 from locoman.hqp import solve_equalities
 from locoman.robots import Robot
 from locoman.walking import PatternGenerator, walk_footsteps
@@ -67,6 +68,8 @@ class ControlTimes:
             (nan for the projected law).
         max_gap, median_gap: largest and median over the ticks of the largest level gap
             against the general cascade (nan for the projected law).
+        reference_failures: ticks on which the general cascade, the reference, raised
+            `HqpError` (their gaps are left out).
     """
 
     law: str
@@ -82,6 +85,7 @@ class ControlTimes:
     certified: float
     max_gap: float
     median_gap: float
+    reference_failures: int = 0
 
 
 def control_tick_benchmark(
@@ -134,6 +138,7 @@ def control_tick_benchmark(
         generator.tick()
     ms = np.array(ticks) * 1e3
     hqp = isinstance(law_time.law, HqpLaw)
+    compared = [gap for gap in gaps if not np.isnan(gap)]
     return ControlTimes(
         law=law,
         motion=motion,
@@ -146,8 +151,9 @@ def control_tick_benchmark(
         ticks=int(ms.size),
         rows=sum(e.error.size for level in controller.levels for e in level.tasks),
         certified=certified / ms.size if hqp else float("nan"),
-        max_gap=float(np.max(gaps)) if gaps else float("nan"),
-        median_gap=float(np.median(gaps)) if gaps else float("nan"),
+        max_gap=float(np.max(compared)) if compared else float("nan"),
+        median_gap=float(np.median(compared)) if compared else float("nan"),
+        reference_failures=len(gaps) - len(compared),
     )
 
 
@@ -175,9 +181,13 @@ def _circle(com: np.ndarray, t: float) -> np.ndarray:
 
 
 def _gap(law: HqpLaw) -> float:
-    """The largest level gap of the law's last solution against the general cascade."""
+    """The largest level gap of the law's last solution against the general cascade (nan when
+    the cascade fails on the tick)."""
     J, rate, sizes, names, lb, ub = law.problem
-    reference = solve_equalities(J, rate, sizes, names, lb, ub, backend="cascade")
+    try:
+        reference = solve_equalities(J, rate, sizes, names, lb, ub, backend="cascade")
+    except HqpError:
+        return float("nan")
     solution = law.solution
     if solution is None:
         return float("nan")
@@ -233,6 +243,12 @@ def format_table(result: dict[str, Any]) -> str:
             f"{_share(t['certified']):>9} {t['max_gap']:9.2g} {t['median_gap']:9.2g}"
             f"  <= {budget['control_ms']} ms median: {ok}"
         )
+    failed = [t for t in result["control"] if t.get("reference_failures")]
+    lines += [
+        f"{t['motion']} {t['law']}: the general cascade (the gaps' reference) failed on "
+        f"{t['reference_failures']} ticks"
+        for t in failed
+    ]
     w = result["walking"]
     ok = "OK" if budget["walking_ok"] else "MISSED"
     lines.append(
