@@ -1,0 +1,22 @@
+"""The cascade reproduces its recorded answers (`reference_cascade.py`): the bench's random
+hierarchies, ``test_random.py``'s draws, whole-body ones and a plan's HQPs. Its answer is the
+unique minimum-norm lexicographic optimum, so a faster cascade must give the same ``x``."""
+
+import numpy as np
+import pytest
+
+from locoman.hqp import solve
+
+from .reference_cascade import load
+
+RECORDED = load()
+X_TOL = 1e-9  # |x - x_ref| <= X_TOL * max(1, |x_ref|_inf)
+
+
+@pytest.mark.parametrize("name, problem, x_ref, v_ref", RECORDED, ids=[r[0] for r in RECORDED])
+def test_the_cascade_gives_its_recorded_answer(name, problem, x_ref, v_ref):
+    levels, lb, ub = problem
+    sol = solve(levels, lb, ub, backend="cascade")
+    scale = max(1.0, float(np.abs(x_ref).max()))
+    assert float(np.abs(sol.x - x_ref).max()) <= X_TOL * scale, name
+    np.testing.assert_allclose(sol.level_violations, v_ref, rtol=1e-9, atol=1e-12)
