@@ -42,10 +42,10 @@ from locoman.hqp.validate import Problem
 
 
 def _met_block(state: _Cascade, levels: tuple[Level, ...], i: int) -> tuple[int, bool]:
-    """Meet exactly the longest run of equality levels from ``i`` that `equality_block` can
-    (the run stops at an inequality level and at the freedom left; a failing run is retried
-    without its last level). Returns the index after the run (``i`` when even level i alone
-    fails: it goes through the level-by-level path) and whether constraints were clamped."""
+    """Meet exactly the longest run of equality levels from ``i`` that `equality_run` can (the
+    run stops at an inequality level and at the freedom left). Returns the index after the
+    run (``i`` when even level i alone fails: it goes through the level-by-level path) and
+    whether constraints were clamped."""
     members: list[int] = []
     rows, j = 0, i
     while j < len(levels) and levels[j].kind != "inequality":
@@ -55,11 +55,10 @@ def _met_block(state: _Cascade, levels: tuple[Level, ...], i: int) -> tuple[int,
             members.append(j)
             rows += levels[j].n_rows
         j += 1
-    for cut in range(len(members), 0, -1):
-        clamped = state.equality_block([levels[m] for m in members[:cut]])
-        if clamped is not None:
-            return members[cut - 1] + 1, clamped
-    return i, False
+    if not members:
+        return i, False
+    met, clamped = state.equality_run([levels[m] for m in members])
+    return (members[met - 1] + 1, clamped) if met else (i, False)
 
 
 def solve_cascade(problem: Problem, x0: FloatArray | None = None) -> HqpSolution:

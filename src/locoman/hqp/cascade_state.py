@@ -3,6 +3,8 @@
 
 from __future__ import annotations
 
+from itertools import accumulate
+
 import daqp
 import numpy as np
 
@@ -16,8 +18,10 @@ from locoman.hqp.cascade_algebra import (
     DUAL_TOL,
     FEAS_TOL,
     POLISH_REG,
+    RANK_TOL,
     VIOLATED_TOL,
     IntArray,
+    _dgeqrf,
     _dormqr,
     _dtrtrs,
     _exact_step,
@@ -131,84 +135,36 @@ class _Cascade:
         Returns None when the working set degenerates (dependent constraints) or after
         ``max_iter`` iterations.
         """
+        from locoman.hqp import cascade_core  # numba: imported on the first call
+
         C, lo, up = hard.C, hard.lo, hard.up
-        Z = self._basis()
-        k = Z.shape[1]
+        Z = self.Z
+        k = self.k
         dz = np.zeros(k) if start is None else start
-        cx = C @ self._move(dz)  # C (x + Z dz), kept up to date
+        cx = C @ self._move(dz)  # C (x + Z dz)
         if active is None:
             at_lo, at_up = hard.activity(cx)
-            work = np.flatnonzero(at_lo | at_up).tolist()
+            work = np.flatnonzero(at_lo | at_up)
         else:
             with np.errstate(invalid="ignore"):  # inf - inf on free sides
                 at_up = np.abs(up - cx) < np.abs(cx - lo)
-            work = active.tolist()
-        upper = {i: bool(at_up[i]) for i in work}  # side of each working constraint
-        pinned = {i: bool(lo[i] == up[i]) for i in work}
-        first = True
-        for _ in range(max_iter):
-            self.iterations += 1
-            residual = f - E @ dz
-            w = len(work)
-            if w:
-                space = _RowSpace(C[work] @ Z)
-                if space.rank < w:
-                    if not first:
-                        return None
-                    work = [work[j] for j in space.perm[: space.rank].tolist()]
-                    w = len(work)
-                    space = _RowSpace(C[work] @ Z)
-            first = False
-            coef = np.zeros(k)
-            if w:
-                sides = np.array([up[i] if upper[i] else lo[i] for i in work])
-                coef[:w] = space.coefficients(sides - cx[work])
-                EQ = space.rotate(np.asfortranarray(E))
-                inner = _RowSpace(EQ[:, w:])
-                tail = np.zeros(k - w)
-                if inner.rank:
-                    tail[: inner.rank] = inner.coefficients(residual - EQ[:, :w] @ coef[:w])
-                coef[w:] = inner.apply(tail)
-                step = space.apply(coef)
-            else:
-                space = _RowSpace(E)
-                if space.rank:
-                    coef[: space.rank] = space.coefficients(residual)
-                step = space.apply(coef)
-            Cp = C @ (step if self.Z is None else Z @ step)
-            with np.errstate(divide="ignore", invalid="ignore"):
-                # the step length at which each constraint meets the side it moves toward
-                ratios = np.fmax((up - cx) / Cp, (lo - cx) / Cp)
-            ratios[work] = np.inf
-            ratios[np.abs(Cp) <= 1e-13 * max(1.0, float(np.abs(step).max()))] = np.inf  # parallel
-            block = int(np.argmin(ratios))
-            alpha = max(0.0, float(ratios[block]))
-            if alpha >= 1.0:
-                alpha, block = 1.0, -1
-            block_up = block >= 0 and Cp[block] > 0.0
-            dz = dz + alpha * step
-            cx = cx + alpha * Cp
-            if block >= 0:
-                work.append(block)
-                upper[block] = block_up
-                pinned[block] = bool(lo[block] == up[block])
-                continue
-            if not w:
-                return dz
-            gradient = E.T @ (E @ dz - f)
-            mu_perm = _dtrtrs(space.qr, -space.apply(gradient, transpose=True)[:w])[0]
-            mu = np.empty(w)
-            mu[space.perm] = mu_perm
-            # an upper side needs mu >= 0, a lower one mu <= 0; a pinned row (lo == up) is free
-            wrong = [
-                0.0 if pinned[i] else (-v if upper[i] else v)
-                for i, v in zip(work, mu.tolist(), strict=True)
-            ]
-            worst = max(range(w), key=wrong.__getitem__)
-            if wrong[worst] <= DUAL_TOL * max(1.0, float(np.abs(mu).max())):
-                return dz
-            del work[worst]
-        return None
+            work = active
+        dz, status, iterations = cascade_core.active_set(
+            np.ascontiguousarray(E),
+            np.ascontiguousarray(f),
+            np.ascontiguousarray(C if Z is None else C @ Z),
+            cx,
+            lo,
+            up,
+            np.ascontiguousarray(dz, dtype=float),
+            work.astype(np.int64),
+            at_up,
+            max_iter,
+            DUAL_TOL,
+            RANK_TOL,
+        )
+        self.iterations += iterations
+        return dz if status == cascade_core.OPTIMAL else None
 
     # -- the dense QP (DAQP) ----------------------------------------------------------------
     def _qp(
@@ -292,36 +248,45 @@ class _Cascade:
         return np.asarray(y[:k])
 
     # -- levels -----------------------------------------------------------------------------
-    def equality_block(self, levels: list[Level]) -> bool | None:
-        """Meet consecutive equality levels exactly, at once, when their rows (m in all) are
-        independent in the freedom left (m <= k). The step is the min-norm solution of the
-        stacked rows (what the level-by-level cascade gives); when it breaks hard constraints,
-        these are clamped (held at the side they break, then solved again, for at most
-        ``CLAMP_ROUNDS`` rounds). Every level is then met exactly, hence optimal. Returns
-        whether constraints were clamped, or None (nothing changed) when the block fails.
-        """
+    def equality_run(self, levels: list[Level]) -> tuple[int, bool]:
+        """Meet exactly, at once, the longest prefix of consecutive equality levels whose
+        rows (m in all, m <= k) are independent in the freedom left and whose step keeps the
+        hard constraints (clamped if needed). The step is the min-norm solution of the
+        stacked rows (what the level-by-level cascade gives); when it breaks hard
+        constraints, these are clamped (held at the side they break, then solved again, for
+        at most ``CLAMP_ROUNDS`` rounds). Every level met is then met exactly, hence optimal.
+        One QR of all the rows serves every prefix (a QR's leading columns are the QR of the
+        leading rows). Returns (levels met, whether constraints were clamped); (0, False)
+        when no prefix can be met (nothing changed)."""
         A = np.concatenate([lv.A for lv in levels]) if len(levels) > 1 else levels[0].A
         Z = self.Z
         M = A if Z is None else A @ Z
-        m, k = M.shape
-        if m > k:
-            return None
-        r = np.concatenate([lv.lower for lv in levels]) - A @ self.x
-        exact = _exact_step(M, r)
-        if exact is None:
-            return None
-        dz, qr, tau = exact
-        x_exact = self._move(dz)
-        hard = self._broken(x_exact)
-        x_new = x_exact if hard is None else self._clamp(M, r, x_exact, hard)
-        if x_new is None:
-            return None
-        self.x = x_new
-        if Z is None:  # the null space: Q's last k - m columns
-            self.Z = _dormqr("L", "N", qr, tau, np.eye(k, k - m, -m, order="F"), 64 * k + 64)[0]
-        else:
-            self.Z = _dormqr("R", "N", qr, tau, Z, 64 * self.n + 64)[0][:, m:]
-        return hard is not None
+        k = M.shape[1]
+        rhs = np.concatenate([lv.lower for lv in levels]) - A @ self.x
+        qr, tau, _, _ = _dgeqrf(M.T)
+        pivots = np.abs(qr.diagonal())
+        ends = list(accumulate(lv.n_rows for lv in levels))
+        for cut in range(len(levels), 0, -1):
+            m = ends[cut - 1]
+            if pivots[:m].min() <= RANK_TOL * max(1.0, float(pivots[:m].max())):
+                continue  # dependent rows in this prefix
+            y = np.zeros(k)
+            y[:m] = _dtrtrs(qr[:m, :m], rhs[:m], lower=0, trans=1)[0]
+            reflectors, t = qr[:, :m], tau[:m]
+            dz = _dormqr("L", "N", reflectors, t, y[:, None], 64 * k + 64)[0][:, 0]
+            x_exact = self._move(dz)
+            hard = self._broken(x_exact)
+            x_new = x_exact if hard is None else self._clamp(M[:m], rhs[:m], x_exact, hard)
+            if x_new is None:
+                return 0, False
+            self.x = x_new
+            if Z is None:  # the null space: Q's last k - m columns
+                null = np.eye(k, k - m, -m, order="F")
+                self.Z = _dormqr("L", "N", reflectors, t, null, 64 * k + 64)[0]
+            else:
+                self.Z = _dormqr("R", "N", reflectors, t, Z, 64 * self.n + 64)[0][:, m:]
+            return cut, hard is not None
+        return 0, False
 
     def _clamp(
         self, M: FloatArray, r: FloatArray, x_new: FloatArray, hard: _Hard

@@ -1,0 +1,302 @@
+"""The cascade's primal active-set method compiled (numba, ``cache=True``): one call per
+least-squares problem, every iteration inside it.
+
+``min ||E dz - f||^2`` under ``lo <= cx + CZ dz <= up`` (``CZ = C Z``, ``cx = C x`` at the
+start point), from a working set of constraints held at a side. Each iteration takes the
+min-norm step to the least-squares optimum on the working set (a pivoted QR of the working
+rows, then one of the cost in their null space), stops at the first constraint that blocks it
+(which joins the set), or releases the constraint whose multiplier has the wrong sign. The
+same iterations as `locoman.hqp.cascade_state._Cascade._active_set` documents, with LAPACK's
+Householder conventions (``dgeqp3``, ``dormqr``) written out: at 20 to 100 columns the
+arithmetic is microseconds and LAPACK's calls from Python cost more than it.
+
+A QR here is kept LAPACK's way in a (k, m) array ``B`` of the factored matrix ``M'``: R on and
+above the diagonal, reflector j below it (``v[j] = 1`` implied) with ``tau[j]``. This module
+imports numba (0.5 to 0.9 s): `locoman.hqp.cascade_state` imports it on its first active-set
+call. The first call compiles (12 s of CPU, once per machine: numba's cache beside this file).
+"""
+
+from __future__ import annotations
+
+import numba
+import numpy as np
+
+FAIL, OPTIMAL = 0, 1  # status of `active_set`
+
+
+@numba.njit(cache=True)
+def _pivoted_qr(B: np.ndarray, tau: np.ndarray, perm: np.ndarray, rank_tol: float) -> int:
+    """Householder QR with column pivoting of B (k, m) in place (``B[:, perm] = Q R``, all
+    ``min(k, m)`` steps, largest remaining column norm first); returns the rank: the leading
+    pivots ``|R_jj|`` above ``rank_tol * max(1, |R_00|)``."""
+    k, m = B.shape
+    for c in range(m):
+        perm[c] = c
+    steps = min(k, m)
+    for j in range(steps):
+        best, norm2 = j, -1.0
+        for c in range(j, m):
+            s = 0.0
+            for p in range(j, k):
+                s += B[p, c] * B[p, c]
+            if s > norm2:
+                best, norm2 = c, s
+        if best != j:
+            for p in range(k):
+                B[p, j], B[p, best] = B[p, best], B[p, j]
+            perm[j], perm[best] = perm[best], perm[j]
+        alpha = B[j, j]
+        below = norm2 - alpha * alpha
+        if below <= 0.0:  # nothing below the diagonal: H_j = I (LAPACK's dlarfg)
+            tau[j] = 0.0
+            continue
+        norm = np.sqrt(alpha * alpha + below)
+        beta = -norm if alpha >= 0.0 else norm
+        tau[j] = (beta - alpha) / beta
+        scale = 1.0 / (alpha - beta)
+        for p in range(j + 1, k):
+            B[p, j] *= scale
+        B[j, j] = beta
+        for c in range(j + 1, m):
+            s = B[j, c]
+            for p in range(j + 1, k):
+                s += B[p, j] * B[p, c]
+            s *= tau[j]
+            B[j, c] -= s
+            for p in range(j + 1, k):
+                B[p, c] -= s * B[p, j]
+    tol = rank_tol * max(1.0, abs(B[0, 0])) if steps else 0.0
+    for j in range(steps):
+        if abs(B[j, j]) <= tol:
+            return j
+    return steps
+
+
+@numba.njit(cache=True)
+def _apply_q(B: np.ndarray, tau: np.ndarray, v: np.ndarray, transpose: bool) -> None:
+    """``v <- Q v`` (or ``Q' v``) in place, Q (k, k) of the QR in B (k, m)."""
+    k, m = B.shape
+    steps = min(k, m)
+    for i in range(steps):
+        j = i if transpose else steps - 1 - i
+        if tau[j] == 0.0:
+            continue
+        s = v[j]
+        for p in range(j + 1, k):
+            s += B[p, j] * v[p]
+        s *= tau[j]
+        v[j] -= s
+        for p in range(j + 1, k):
+            v[p] -= s * B[p, j]
+
+
+@numba.njit(cache=True)
+def _rotate(X: np.ndarray, B: np.ndarray, tau: np.ndarray) -> None:
+    """``X <- X Q`` in place for X (q, k), Q of the QR in B (k, m)."""
+    k, m = B.shape
+    for j in range(min(k, m)):
+        if tau[j] == 0.0:
+            continue
+        for r in range(X.shape[0]):
+            s = X[r, j]
+            for p in range(j + 1, k):
+                s += X[r, p] * B[p, j]
+            s *= tau[j]
+            X[r, j] -= s
+            for p in range(j + 1, k):
+                X[r, p] -= s * B[p, j]
+
+
+@numba.njit(cache=True)
+def _coefficients(B: np.ndarray, perm: np.ndarray, rank: int, r: np.ndarray) -> np.ndarray:
+    """y (rank,) with ``Q[:, :rank] y`` the min-norm least squares ``M dz = r`` (M' factored in
+    B (k, m)): ``R[:rank]' y = r[perm]`` solved exactly when rank = m, else in least squares
+    (a Householder QR of the (m, rank) full-column-rank ``R[:rank]'``)."""
+    m = B.shape[1]
+    rp = np.empty(m)
+    for i in range(m):
+        rp[i] = r[perm[i]]
+    y = np.zeros(rank)
+    if rank == m:
+        for i in range(m):
+            s = rp[i]
+            for j in range(i):
+                s -= B[j, i] * y[j]
+            y[i] = s / B[i, i]
+        return y
+    L = np.zeros((m, rank))
+    for i in range(m):
+        for j in range(min(i + 1, rank)):
+            L[i, j] = B[j, i]
+    for j in range(rank):  # Householder QR of L, applied to rp as it goes
+        norm2 = 0.0
+        for i in range(j, m):
+            norm2 += L[i, j] * L[i, j]
+        alpha = L[j, j]
+        if norm2 - alpha * alpha <= 0.0:
+            continue
+        norm = np.sqrt(norm2)
+        beta = -norm if alpha >= 0.0 else norm
+        t = (beta - alpha) / beta
+        scale = 1.0 / (alpha - beta)
+        for i in range(j + 1, m):
+            L[i, j] *= scale
+        L[j, j] = beta
+        for c in range(j + 1, rank):
+            s = L[j, c]
+            for i in range(j + 1, m):
+                s += L[i, j] * L[i, c]
+            s *= t
+            L[j, c] -= s
+            for i in range(j + 1, m):
+                L[i, c] -= s * L[i, j]
+        s = rp[j]
+        for i in range(j + 1, m):
+            s += L[i, j] * rp[i]
+        s *= t
+        rp[j] -= s
+        for i in range(j + 1, m):
+            rp[i] -= s * L[i, j]
+    for i in range(rank - 1, -1, -1):
+        s = rp[i]
+        for j in range(i + 1, rank):
+            s -= L[i, j] * y[j]
+        y[i] = s / L[i, i]
+    return y
+
+
+@numba.njit(cache=True)
+def _factor(M: np.ndarray, rank_tol: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
+    """The row space of M (m, k): QR of M' in a new (k, m) array, its tau, perm and rank."""
+    m, k = M.shape
+    B = np.ascontiguousarray(M.T)
+    tau = np.zeros(min(k, m))
+    perm = np.zeros(m, dtype=np.int64)
+    rank = _pivoted_qr(B, tau, perm, rank_tol) if m and k else 0
+    return B, tau, perm, rank
+
+
+@numba.njit(cache=True)
+def active_set(
+    E: np.ndarray,
+    f: np.ndarray,
+    CZ: np.ndarray,
+    cx: np.ndarray,
+    lo: np.ndarray,
+    up: np.ndarray,
+    dz: np.ndarray,
+    start_work: np.ndarray,
+    start_up: np.ndarray,
+    max_iter: int,
+    dual_tol: float,
+    rank_tol: float,
+) -> tuple[np.ndarray, int, int]:
+    """Primal active set for ``min ||E dz - f||^2`` (E (q, k)) under ``lo <= cx + CZ d <= up``
+    (CZ (p, k); ``cx`` (p,) at the start ``dz``), from the working set ``start_work`` (indices,
+    each held at its upper side where ``start_up`` (p,) says so). Returns (dz (k,), status,
+    iterations): `OPTIMAL`, or `FAIL` when the working set degenerates after the first
+    iteration (dependent rows) or after ``max_iter`` iterations."""
+    q, k = E.shape
+    p = CZ.shape[0]
+    dz = dz.copy()
+    cx = cx.copy()
+    upper = start_up.copy()
+    work = np.empty(p + 1, dtype=np.int64)
+    w = start_work.shape[0]
+    work[:w] = start_work
+    in_work = np.zeros(p, dtype=np.bool_)
+    for i in range(w):
+        in_work[work[i]] = True
+    first = True
+    for it in range(max_iter):
+        residual = f - E @ dz
+        coef = np.zeros(k)
+        B, tau, perm, rank = _factor(CZ[work[:w]] if w else E, rank_tol)
+        if w and rank < w:
+            if not first:
+                return dz, FAIL, it + 1
+            kept = work[:w][perm[:rank]].copy()
+            for i in range(w):
+                in_work[work[i]] = False
+            w = rank
+            work[:w] = kept
+            for i in range(w):
+                in_work[work[i]] = True
+            B, tau, perm, rank = _factor(CZ[work[:w]] if w else E, rank_tol)
+        first = False
+        if w:
+            sides = np.empty(w)
+            for i in range(w):
+                c = work[i]
+                sides[i] = (up[c] if upper[c] else lo[c]) - cx[c]
+            coef[:w] = _coefficients(B, perm, rank, sides)
+            EQ = E.copy()
+            _rotate(EQ, B, tau)
+            inner_B, inner_tau, inner_perm, inner_rank = _factor(EQ[:, w:], rank_tol)
+            tail = np.zeros(k - w)
+            if inner_rank:
+                rest = residual.copy()  # what the working rows' step leaves of the residual
+                for r in range(q):
+                    for j in range(w):
+                        rest[r] -= EQ[r, j] * coef[j]
+                tail[:inner_rank] = _coefficients(inner_B, inner_perm, inner_rank, rest)
+                _apply_q(inner_B, inner_tau, tail, False)
+            coef[w:] = tail
+        elif rank:
+            coef[:rank] = _coefficients(B, perm, rank, residual)
+        step = coef
+        if rank:
+            _apply_q(B, tau, step, False)
+        Cp = CZ @ step
+        big = 1.0
+        for i in range(k):
+            big = max(big, abs(step[i]))
+        block, ratio = -1, np.inf
+        for c in range(p):
+            if in_work[c] or abs(Cp[c]) <= 1e-13 * big:
+                continue  # held, or parallel to the step
+            a = (up[c] - cx[c]) / Cp[c]
+            b = (lo[c] - cx[c]) / Cp[c]
+            r = b if np.isnan(a) else (a if np.isnan(b) else max(a, b))
+            if r < ratio:
+                block, ratio = c, r
+        alpha = max(0.0, ratio)
+        if alpha >= 1.0:
+            alpha, block = 1.0, -1
+        dz += alpha * step
+        cx += alpha * Cp
+        if block >= 0:
+            work[w] = block
+            w += 1
+            in_work[block] = True
+            upper[block] = Cp[block] > 0.0
+            continue
+        if not w:
+            return dz, OPTIMAL, it + 1
+        g = E.T @ (E @ dz - f)
+        _apply_q(B, tau, g, True)
+        mu_perm = np.empty(w)
+        for i in range(w - 1, -1, -1):  # R mu_perm = -g[:w]
+            s = -g[i]
+            for j in range(i + 1, w):
+                s -= B[i, j] * mu_perm[j]
+            mu_perm[i] = s / B[i, i]
+        mu = np.empty(w)
+        big_mu = 1.0
+        for i in range(w):
+            mu[perm[i]] = mu_perm[i]
+            big_mu = max(big_mu, abs(mu_perm[i]))
+        worst, wrong = 0, -np.inf
+        for i in range(w):
+            c = work[i]
+            # an upper side needs mu >= 0, a lower one mu <= 0; a pinned row (lo == up) is free
+            v = 0.0 if lo[c] == up[c] else (-mu[i] if upper[c] else mu[i])
+            if v > wrong:
+                worst, wrong = i, v
+        if wrong <= dual_tol * big_mu:
+            return dz, OPTIMAL, it + 1
+        in_work[work[worst]] = False
+        for i in range(worst, w - 1):
+            work[i] = work[i + 1]
+        w -= 1
+    return dz, FAIL, max_iter

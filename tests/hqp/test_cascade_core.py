@@ -1,0 +1,87 @@
+"""The compiled pieces of the cascade's active set against LAPACK and against a brute-force
+optimum: pivoted QR, the application of Q, the min-norm least squares, the active set."""
+
+import numpy as np
+import pytest
+from scipy.linalg import lapack
+from scipy.optimize import minimize
+
+from locoman.hqp import cascade_core as core
+
+
+def _deficient(rng, m, k, rank):
+    """A (m, k) Gaussian matrix of the given rank."""
+    return rng.standard_normal((m, rank)) @ rng.standard_normal((rank, k))
+
+
+def _q(B, tau):
+    """Q (k, k) of a QR kept in B, built by applying it to the identity's columns."""
+    k = B.shape[0]
+    Q = np.eye(k)
+    for j in range(k):
+        core._apply_q(B, tau, Q[:, j], False)
+    return Q
+
+
+@pytest.mark.parametrize("m, k, rank", [(6, 20, 6), (9, 20, 8), (25, 20, 20), (30, 12, 5)])
+def test_pivoted_qr_factors_and_reveals_the_rank_like_lapack(m, k, rank):
+    M = _deficient(np.random.default_rng(m + k), m, k, rank)
+    B, tau, perm, got = core._factor(M, 1e-10)
+    assert got == rank
+    Q, R = _q(B, tau), np.triu(B)
+    np.testing.assert_allclose(Q.T @ Q, np.eye(k), atol=1e-12)
+    np.testing.assert_allclose(Q @ R, M.T[:, perm], atol=1e-11)
+    qr, _, _, _, _ = lapack.dgeqp3(M.T)  # the same pivots, up to their sign
+    n = min(rank, m, k)
+    np.testing.assert_allclose(np.abs(B.diagonal()[:n]), np.abs(qr.diagonal()[:n]), rtol=1e-9)
+
+
+def test_q_transpose_undoes_q_and_rotate_is_the_product():
+    rng = np.random.default_rng(3)
+    B, tau, _, _ = core._factor(rng.standard_normal((7, 15)), 1e-10)
+    v = rng.standard_normal(15)
+    w = v.copy()
+    core._apply_q(B, tau, w, False)
+    core._apply_q(B, tau, w, True)
+    np.testing.assert_allclose(w, v, atol=1e-13)
+    X = rng.standard_normal((4, 15))
+    XQ = X.copy()
+    core._rotate(XQ, B, tau)
+    np.testing.assert_allclose(XQ, X @ _q(B, tau), atol=1e-12)
+
+
+@pytest.mark.parametrize("m, k, rank", [(5, 12, 5), (8, 12, 4), (12, 7, 7)])
+def test_coefficients_give_the_min_norm_least_squares(m, k, rank):
+    rng = np.random.default_rng(m * k)
+    M, r = _deficient(rng, m, k, rank), rng.standard_normal(m)
+    B, tau, perm, got = core._factor(M, 1e-10)
+    y = np.zeros(k)
+    y[:got] = core._coefficients(B, perm, got, r)
+    core._apply_q(B, tau, y, False)
+    np.testing.assert_allclose(y, np.linalg.pinv(M) @ r, atol=1e-10)
+
+
+@pytest.mark.parametrize("seed", range(8))
+def test_active_set_reaches_the_bounded_least_squares_optimum(seed):
+    """``min ||E d - f||`` under box rows ``lo <= C d <= up`` (feasible start d = 0): the
+    compiled active set and SLSQP agree on the optimal cost, and the answer is feasible."""
+    rng = np.random.default_rng(seed)
+    q, k, p = 12, 8, 10
+    E, f = rng.standard_normal((q, k)), 3.0 * rng.standard_normal(q)
+    C = rng.standard_normal((p, k))
+    lo, up = -rng.uniform(0.2, 1.0, p), rng.uniform(0.2, 1.0, p)
+    d, status, _ = core.active_set(
+        E, f, C, np.zeros(p), lo, up, np.zeros(k), np.zeros(0, np.int64),
+        np.zeros(p, np.bool_), 100, 1e-9, 1e-10,
+    )  # fmt: skip
+    assert status == core.OPTIMAL
+    assert np.all(C @ d >= lo - 1e-9) and np.all(C @ d <= up + 1e-9)
+    cons = [
+        {"type": "ineq", "fun": lambda x: C @ x - lo},
+        {"type": "ineq", "fun": lambda x: up - C @ x},
+    ]
+    ref = minimize(lambda x: np.sum((E @ x - f) ** 2), np.zeros(k), constraints=cons,
+                   method="SLSQP", options={"ftol": 1e-14, "maxiter": 500})  # fmt: skip
+    cost = float(np.sum((E @ d - f) ** 2))
+    assert cost <= ref.fun + 1e-7 * max(1.0, ref.fun)
+    assert cost >= ref.fun - 1e-6 * max(1.0, ref.fun)  # SLSQP is near the optimum too
