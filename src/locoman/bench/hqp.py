@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import functools
 import importlib.util
+import os
 import platform
 import statistics
 import time
@@ -96,15 +97,22 @@ def naive_qpsolvers(
 
 
 def _time(fns: Sequence[Callable[[], object]], repeats: int) -> dict[str, float]:
-    """Median, min and max wall time [ms] of ``repeats`` calls of each function."""
-    times = []
+    """Median, min and max wall time [ms] of ``repeats`` calls of each function, and the
+    median of their CPU time (the thread's: what the load does not inflate as much)."""
+    times, cpu = [], []
     for fn in fns:
         fn()  # warm-up
         for _ in range(repeats):
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.thread_time()
             fn()
             times.append((time.perf_counter() - t0) * 1e3)
-    return {"median_ms": statistics.median(times), "min_ms": min(times), "max_ms": max(times)}
+            cpu.append((time.thread_time() - c0) * 1e3)
+    return {
+        "median_ms": statistics.median(times),
+        "min_ms": min(times),
+        "max_ms": max(times),
+        "cpu_median_ms": statistics.median(cpu),
+    }
 
 
 def _worst_gap(violations: list[float], reference: list[float]) -> float:
@@ -165,6 +173,7 @@ def run_benchmark(
     on each random one, split over the instances, at least 5); ``progress`` hears of every
     case."""
     limit_blas_threads_once()
+    load = os.getloadavg()[0]  # 1-minute load average at the start
     rng = np.random.default_rng(seed)
     cases: dict[str, dict[str, Any]] = {}
     sizes, whole_body = (
@@ -189,6 +198,7 @@ def run_benchmark(
         "repeats": repeats,
         "seed": seed,
         "machine": f"{platform.machine()} {platform.processor() or platform.system()}",
+        "load": load,
         "cases": cases,
         "budget": {
             "whole_body_median_ms": default_ms,
@@ -217,6 +227,7 @@ def format_table(result: dict[str, Any]) -> str:
             else:
                 cells.append(e["status"][:width])
         lines.append(f"{case:<21} {row['rows']:>4} " + " ".join(f"{c:>{width}}" for c in cells))
+    lines += _cpu_lines(result, names)
     b = result["budget"]
     speed = "n/a" if b["speedup_vs_qpsolvers"] is None else f"{b['speedup_vs_qpsolvers']:.0f}x"
     lines += [
@@ -236,3 +247,24 @@ def _statuses(result: dict[str, Any]) -> set[str]:
         for e in row["backends"].values()
         if "median_ms" in e and e["status"] not in ("optimal", "baseline")
     } or {"none"}
+
+
+def _cpu_lines(result: dict[str, Any], names: list[str]) -> list[str]:
+    """CPU medians [ms] per problem and backend, and the cascade's speed-up over the naive
+    qpsolvers cascade in CPU time; the load at the start."""
+    lines = [
+        f"CPU median [ms], load {result.get('load', float('nan')):.1f}: "
+        + ", ".join(names)
+        + ", cascade speed-up over qpsolvers"
+    ]
+    for case, row in result["cases"].items():
+        cpu = [row["backends"][nm].get("cpu_median_ms") for nm in names]
+        cells = ["-" if c is None else f"{c:.3f}" for c in cpu]
+        naive, cascade = row["backends"].get("qpsolvers", {}), row["backends"]["cascade"]
+        up = (
+            f"{naive['cpu_median_ms'] / cascade['cpu_median_ms']:.1f}x"
+            if "cpu_median_ms" in naive and "cpu_median_ms" in cascade
+            else "-"
+        )
+        lines.append(f"  {case:<21} " + " / ".join(cells) + f"  {up}")
+    return lines
