@@ -25,17 +25,19 @@ FAIL, OPTIMAL = 0, 1  # status of `active_set`
 
 
 @numba.njit(cache=True)
-def _pivoted_qr(B: np.ndarray, tau: np.ndarray, perm: np.ndarray, rank_tol: float) -> int:
-    """Householder QR with column pivoting of B (k, m) in place (``B[:, perm] = Q R``, all
-    ``min(k, m)`` steps, largest remaining column norm first); returns the rank: the leading
-    pivots ``|R_jj|`` above ``rank_tol * max(1, |R_00|)``."""
+def _householder_qr(
+    B: np.ndarray, tau: np.ndarray, perm: np.ndarray, rank_tol: float, pivot: bool
+) -> int:
+    """Householder QR of B (k, m) in place (``B[:, perm] = Q R``, all ``min(k, m)`` steps),
+    with ``pivot`` the largest remaining column first (else in order); returns the rank: the
+    leading pivots ``|R_jj|`` above ``rank_tol * max(1, |R_00|)``."""
     k, m = B.shape
     for c in range(m):
         perm[c] = c
     steps = min(k, m)
     for j in range(steps):
         best, norm2 = j, -1.0
-        for c in range(j, m):
+        for c in range(j, m if pivot else j + 1):
             s = 0.0
             for p in range(j, k):
                 s += B[p, c] * B[p, c]
@@ -166,13 +168,16 @@ def _coefficients(B: np.ndarray, perm: np.ndarray, rank: int, r: np.ndarray) -> 
 
 
 @numba.njit(cache=True)
-def _factor(M: np.ndarray, rank_tol: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
-    """The row space of M (m, k): QR of M' in a new (k, m) array, its tau, perm and rank."""
+def _factor(
+    M: np.ndarray, rank_tol: float, pivot: bool = True
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
+    """The row space of M (m, k): QR of M' (pivoted or not) in a new (k, m) array, its tau,
+    perm and rank."""
     m, k = M.shape
     B = np.ascontiguousarray(M.T)
     tau = np.zeros(min(k, m))
     perm = np.zeros(m, dtype=np.int64)
-    rank = _pivoted_qr(B, tau, perm, rank_tol) if m and k else 0
+    rank = _householder_qr(B, tau, perm, rank_tol, pivot) if m and k else 0
     return B, tau, perm, rank
 
 
@@ -300,3 +305,134 @@ def active_set(
             work[i] = work[i + 1]
         w -= 1
     return dz, FAIL, max_iter
+
+
+@numba.njit(cache=True)
+def _met(C: np.ndarray, x: np.ndarray, lo_tol: np.ndarray, up_tol: np.ndarray) -> bool:
+    """True when ``lo_tol <= C x <= up_tol`` (the hard constraints' tolerance bands)."""
+    v = C @ x
+    ok = True
+    for i in range(v.shape[0]):
+        ok &= lo_tol[i] <= v[i] <= up_tol[i]
+    return ok
+
+
+@numba.njit(cache=True)
+def _exact_step(S: np.ndarray, t: np.ndarray, rank_tol: float) -> tuple[np.ndarray, bool]:
+    """Min-norm dz (k,) with ``S dz = t`` for S (m, k), m <= k, by an unpivoted QR of S';
+    False when S is not of full row rank (a pivot ``|R_jj|`` at or below ``rank_tol * max(1,
+    max |R_jj|)``)."""
+    m, k = S.shape
+    B, tau, _, _ = _factor(S, rank_tol, False)
+    small, big = np.inf, 1.0
+    for j in range(m):
+        small, big = min(small, abs(B[j, j])), max(big, abs(B[j, j]))
+    y = np.zeros(k)
+    if m and small <= rank_tol * big:
+        return y, False
+    for i in range(m):  # R' y = t
+        s = t[i]
+        for j in range(i):
+            s -= B[j, i] * y[j]
+        y[i] = s / B[i, i]
+    _apply_q(B, tau, y, False)
+    return y, True
+
+
+@numba.njit(cache=True)
+def _clamp(
+    M: np.ndarray,
+    r: np.ndarray,
+    x_new: np.ndarray,
+    x: np.ndarray,
+    Z: np.ndarray,
+    C: np.ndarray,
+    sides: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray],
+    rounds: int,
+    rank_tol: float,
+) -> tuple[np.ndarray, bool]:
+    """A point meeting ``M dz = r`` (M (m, k)) and the hard constraints ``lo <= C x <= up``
+    (``sides``: lo, up and their tolerance bands lo_tol, up_tol), found from ``x + Z dz`` by
+    holding the constraints that ``x_new`` breaks at their side, then those the next try
+    breaks; False when that fails within ``rounds`` rounds."""
+    lo, up, lo_tol, up_tol = sides
+    m, k = M.shape
+    p = C.shape[0]
+    cx = C @ x
+    CZ = C @ Z
+    hold_lo = np.zeros(p, dtype=np.bool_)
+    hold_up = np.zeros(p, dtype=np.bool_)
+    for _ in range(rounds):
+        v = C @ x_new
+        broken = False
+        for i in range(p):
+            if v[i] < lo_tol[i]:
+                hold_lo[i], broken = True, True
+            elif v[i] > up_tol[i]:
+                hold_up[i], broken = True, True
+        if not broken:
+            return x_new, True
+        held = np.flatnonzero(hold_lo | hold_up)
+        h = held.shape[0]
+        if h + m > k:
+            return x_new, False
+        S = np.empty((h + m, k))
+        t = np.empty(h + m)
+        for i in range(h):
+            c = held[i]
+            S[i] = CZ[c]
+            t[i] = (up[c] if hold_up[c] else lo[c]) - cx[c]
+        S[h:] = M
+        t[h:] = r
+        dz, ok = _exact_step(S, t, rank_tol)
+        if not ok:
+            return x_new, False
+        x_new = x + Z @ dz
+    return x_new, _met(C, x_new, lo_tol, up_tol)
+
+
+@numba.njit(cache=True)
+def meet_run(
+    M: np.ndarray,
+    rhs: np.ndarray,
+    ends: np.ndarray,
+    x: np.ndarray,
+    Z: np.ndarray,
+    C: np.ndarray,
+    sides: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray],
+    rounds: int,
+    rank_tol: float,
+) -> tuple[int, bool, np.ndarray, np.ndarray]:
+    """Meet exactly the longest prefix of a run of equality levels (rows ``M dz = rhs``, M
+    (m, k) in the basis Z (n, k) at x; level i ends at row ``ends[i]``) whose rows are
+    independent and whose min-norm step keeps the hard constraints ``lo <= C x <= up``
+    (`_clamp`ed if needed). One unpivoted QR of M' serves every prefix. Returns (levels met,
+    clamped, x (n,), the basis left (n, k - rows met)); 0 levels when the longest independent
+    prefix cannot be clamped, or none is independent."""
+    k = M.shape[1]
+    B, tau, _, _ = _factor(M, rank_tol, False)
+    for cut in range(ends.shape[0], 0, -1):
+        m = ends[cut - 1]
+        small, big = np.inf, 1.0
+        for j in range(m):
+            small, big = min(small, abs(B[j, j])), max(big, abs(B[j, j]))
+        if small <= rank_tol * big:
+            continue  # dependent rows in this prefix
+        y = np.zeros(k)
+        for i in range(m):  # R' y = rhs, the prefix's leading (m, m) block
+            s = rhs[i]
+            for j in range(i):
+                s -= B[j, i] * y[j]
+            y[i] = s / B[i, i]
+        reflectors, t = B[:, :m], tau[:m]
+        _apply_q(reflectors, t, y, False)
+        x_new = x + Z @ y
+        clamped = not _met(C, x_new, sides[2], sides[3])
+        if clamped:
+            x_new, ok = _clamp(M[:m], rhs[:m], x_new, x, Z, C, sides, rounds, rank_tol)
+            if not ok:
+                return 0, False, x, Z
+        ZQ = Z.copy()
+        _rotate(ZQ, reflectors, t)
+        return cut, clamped, x_new, ZQ[:, m:].copy()
+    return 0, False, x, Z

@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 from itertools import accumulate
+from types import ModuleType
 
 import daqp
 import numpy as np
@@ -21,16 +22,19 @@ from locoman.hqp.cascade_algebra import (
     RANK_TOL,
     VIOLATED_TOL,
     IntArray,
-    _dgeqrf,
-    _dormqr,
-    _dtrtrs,
-    _exact_step,
     _Hard,
     _RowSpace,
     _tall_solve,
 )
 from locoman.hqp.level import FloatArray, Level
 from locoman.hqp.validate import Problem
+
+
+def cascade_core() -> ModuleType:
+    """`locoman.hqp.cascade_core`, imported on its first use (it imports numba)."""
+    from locoman.hqp import cascade_core as core
+
+    return core
 
 
 class _Cascade:
@@ -135,8 +139,7 @@ class _Cascade:
         Returns None when the working set degenerates (dependent constraints) or after
         ``max_iter`` iterations.
         """
-        from locoman.hqp import cascade_core  # numba: imported on the first call
-
+        core = cascade_core()
         C, lo, up = hard.C, hard.lo, hard.up
         Z = self.Z
         k = self.k
@@ -149,7 +152,7 @@ class _Cascade:
             with np.errstate(invalid="ignore"):  # inf - inf on free sides
                 at_up = np.abs(up - cx) < np.abs(cx - lo)
             work = active
-        dz, status, iterations = cascade_core.active_set(
+        dz, status, iterations = core.active_set(
             np.ascontiguousarray(E),
             np.ascontiguousarray(f),
             np.ascontiguousarray(C if Z is None else C @ Z),
@@ -164,7 +167,7 @@ class _Cascade:
             RANK_TOL,
         )
         self.iterations += iterations
-        return dz if status == cascade_core.OPTIMAL else None
+        return dz if status == core.OPTIMAL else None
 
     # -- the dense QP (DAQP) ----------------------------------------------------------------
     def _qp(
@@ -261,61 +264,27 @@ class _Cascade:
         A = np.concatenate([lv.A for lv in levels]) if len(levels) > 1 else levels[0].A
         Z = self.Z
         M = A if Z is None else A @ Z
-        k = M.shape[1]
         rhs = np.concatenate([lv.lower for lv in levels]) - A @ self.x
-        qr, tau, _, _ = _dgeqrf(M.T)
-        pivots = np.abs(qr.diagonal())
-        ends = list(accumulate(lv.n_rows for lv in levels))
-        for cut in range(len(levels), 0, -1):
-            m = ends[cut - 1]
-            if pivots[:m].min() <= RANK_TOL * max(1.0, float(pivots[:m].max())):
-                continue  # dependent rows in this prefix
-            y = np.zeros(k)
-            y[:m] = _dtrtrs(qr[:m, :m], rhs[:m], lower=0, trans=1)[0]
-            reflectors, t = qr[:, :m], tau[:m]
-            dz = _dormqr("L", "N", reflectors, t, y[:, None], 64 * k + 64)[0][:, 0]
-            x_exact = self._move(dz)
-            hard = self._broken(x_exact)
-            x_new = x_exact if hard is None else self._clamp(M[:m], rhs[:m], x_exact, hard)
-            if x_new is None:
-                return 0, False
-            self.x = x_new
-            if Z is None:  # the null space: Q's last k - m columns
-                null = np.eye(k, k - m, -m, order="F")
-                self.Z = _dormqr("L", "N", reflectors, t, null, 64 * k + 64)[0]
-            else:
-                self.Z = _dormqr("R", "N", reflectors, t, Z, 64 * self.n + 64)[0][:, m:]
-            return cut, hard is not None
-        return 0, False
-
-    def _clamp(
-        self, M: FloatArray, r: FloatArray, x_new: FloatArray, hard: _Hard
-    ) -> FloatArray | None:
-        """A point meeting ``M dz = r`` (M (m, k)) and the hard constraints, found by holding
-        the constraints that ``x_new`` breaks at their side, then those the next try breaks;
-        None when that fails within ``CLAMP_ROUNDS`` rounds."""
-        C, Z = hard.C, self.Z
-        cx = C @ self.x
-        hold_lo = np.zeros(C.shape[0], dtype=bool)
-        hold_up = np.zeros(C.shape[0], dtype=bool)
-        for _ in range(CLAMP_ROUNDS):
-            v = C @ x_new
-            below, above = v < hard.lo_tol, v > hard.up_tol
-            if not (below.any() or above.any()):
-                return x_new
-            hold_lo |= below
-            hold_up |= above
-            held = hold_lo | hold_up
-            CW = C[held]
-            S = np.concatenate([CW if Z is None else CW @ Z, M])
-            if S.shape[0] > S.shape[1]:
-                return None
-            side = np.where(hold_up[held], hard.up[held], hard.lo[held])
-            exact = _exact_step(S, np.concatenate([side - cx[held], r]))
-            if exact is None:
-                return None
-            x_new = self._move(exact[0])
-        return x_new if hard.met(x_new) else None
+        hard = self.hard()
+        C, sides = (
+            (np.zeros((0, self.n)), (np.zeros(0),) * 4)
+            if hard is None
+            else (hard.C, (hard.lo, hard.up, hard.lo_tol, hard.up_tol))
+        )
+        met, clamped, x, Z_left = cascade_core().meet_run(
+            np.ascontiguousarray(M),
+            rhs,
+            np.fromiter(accumulate(lv.n_rows for lv in levels), dtype=np.int64),
+            self.x,
+            np.eye(self.n) if Z is None else np.ascontiguousarray(Z),
+            np.ascontiguousarray(C),
+            tuple(np.ascontiguousarray(v, dtype=float) for v in sides),
+            CLAMP_ROUNDS,
+            RANK_TOL,
+        )
+        if met:
+            self.x, self.Z = x, np.asfortranarray(Z_left)
+        return met, clamped
 
     def equality(self, level: Level, where: str) -> tuple[int, bool]:
         """Optimize an equality level; returns (rank fixed, needed more than least squares)."""
