@@ -40,10 +40,11 @@ def plan(planner):
     return plan
 
 
-def walk(planner, plan, strategy, seed, slowdown=1.0, moved=None):
+def walk(planner, plan, strategy, seed, slowdown=1.0, moved=None, lag=None):
     """Walk ``plan`` with drift ``DRIFT`` and the planner ``slowdown``, the target moved to
-    ``moved`` at the first landing if given: the landed footprints (the two start feet first)
-    and the `OnlinePlan`."""
+    ``moved`` at the first landing if given, each sole measured ``lag`` (dx, dy, dyaw) in its
+    frame off where the generator holds it if given: the landed footprints (the two start feet
+    first; the measured ones with a ``lag``) and the `OnlinePlan`."""
     replanner = Replanner(planner, plan, strategy=strategy, locked=1)
     feet = {f.side: f for f in plan.footsteps[:2]}
     g = PatternGenerator(
@@ -64,8 +65,9 @@ def walk(planner, plan, strategy, seed, slowdown=1.0, moved=None):
         g.tick()
         if in_flight is not None and g.step_in_flight != in_flight:
             foot = g.plan[in_flight]  # where the generator put it: landing error included
-            landed.append(foot)
-            online.on_landed(g.time, in_flight, foot.side, foot.pose)
+            real = foot if lag is None else foot.moved(*lag)
+            landed.append(real)
+            online.on_landed(g.time, in_flight, foot.side, foot.pose, real.pose)
             if moved is not None and len(landed) == 3:
                 online.set_target(moved)
     online.tick(g.time)  # the walk phase's last tick, as it sees the walk has ended
@@ -88,6 +90,22 @@ def test_each_step_is_commanded_within_the_limits_from_the_landed_stance_foot(
         step = relative(landed[j - 1].pose, commanded)
         box = side_step_limits(robot.description.step_limits, landed[j].side)
         assert np.all(step >= box[:, 0] - tol) and np.all(step <= box[:, 1] + tol), (j, step)
+
+
+@pytest.mark.parametrize("lag", [(-0.012, 0.006, 0.02), (0.01, -0.008, -0.02)])
+def test_each_step_is_commanded_within_the_limits_from_where_the_stance_sole_really_is(
+    robot, planner, plan, lag
+):
+    """In MuJoCo a sole lands millimetres off the pose the controller holds (its swing lags:
+    1 to 5 mm short in the default ball run); a step commanded within the limits from the held
+    pose then left them by up to 9 mm from the real sole (`locoman sweep ball --sim mujoco`,
+    session 8). The command is clipped from where the stance sole is."""
+    landed, online = walk(planner, plan, "full", 1, lag=lag)
+    assert len(landed) - 2 >= plan.steps - 2
+    for j in range(2, len(landed)):
+        step = relative(landed[j - 1].pose, online.commanded[j - 2].pose)
+        box = side_step_limits(robot.description.step_limits, landed[j].side)
+        assert np.all(step >= box[:, 0] - 1e-9) and np.all(step <= box[:, 1] + 1e-9), (j, step)
 
 
 def test_the_commanded_targets_are_recorded_and_the_drift_is_on_top(planner, plan):

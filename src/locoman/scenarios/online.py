@@ -156,14 +156,23 @@ class OnlinePlan:
         """Ask for a replan (made at the next `tick` when the planner is free)."""
         self.requests.append(reason)
 
-    def on_landed(self, t: float, index: int, side: str, pose: tuple[float, float, float]) -> None:
-        """The generator's step ``index`` landed at ``t`` [s], the ``side`` sole measured at
-        ``pose`` (x, y, yaw) [m, m, rad]. A step of the plans re-roots the replanner and asks
-        for a replan if one can correct the drift without adding steps
-        (`Replanner.adjustable`): the hand task of the final reach takes up what is left,
-        where a frozen posture would add steps in place at every landing. The next step is
-        commanded from ``pose``."""
-        self._stance = Footstep.at(side, np.asarray(pose, dtype=float))
+    def on_landed(
+        self,
+        t: float,
+        index: int,
+        side: str,
+        pose: tuple[float, float, float],
+        measured: tuple[float, float, float] | None = None,
+    ) -> None:
+        """The generator's step ``index`` landed at ``t`` [s], the ``side`` sole held at
+        ``pose`` (x, y, yaw) [m, m, rad] and really at ``measured`` (default: ``pose``). A step
+        of the plans re-roots the replanner at ``pose`` and asks for a replan if one can
+        correct the drift without adding steps (`Replanner.adjustable`): the hand task of the
+        final reach takes up what is left, where a frozen posture would add steps in place at
+        every landing. The next step is commanded within the step limits from ``measured``:
+        where the stance sole is, which in MuJoCo lags the held pose by millimetres."""
+        real = pose if measured is None else measured
+        self._stance = Footstep.at(side, np.asarray(real, dtype=float))
         if index not in self._in_place:
             if self.queued is not None and len(self.replanner.plan.footsteps) < 3:
                 self._drop("late: the walk passed the plan's last step")

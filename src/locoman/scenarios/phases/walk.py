@@ -115,6 +115,7 @@ class WalkPhase:
         tick = loop.tick(reference)
         landing = tick.landing
         if landing is not None:
-            held = landing.held  # where the controller holds the sole (docs/scenarios)
-            online.on_landed(loop.t, landing.index, landing.side, (held.x, held.y, held.yaw))
+            held, real = landing.held, landing.measured  # the controller's and the world's
+            pose, measured = (held.x, held.y, held.yaw), (real.x, real.y, real.yaw)
+            online.on_landed(loop.t, landing.index, landing.side, pose, measured)
         return tick.verdict or out_of_time(loop)
