@@ -347,19 +347,20 @@ def _clamp(
     x: np.ndarray,
     Z: np.ndarray,
     C: np.ndarray,
+    CZ: np.ndarray,
     sides: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray],
     rounds: int,
     rank_tol: float,
 ) -> tuple[np.ndarray, bool]:
     """A point meeting ``M dz = r`` (M (m, k)) and the hard constraints ``lo <= C x <= up``
-    (``sides``: lo, up and their tolerance bands lo_tol, up_tol), found from ``x + Z dz`` by
-    holding the constraints that ``x_new`` breaks at their side, then those the next try
-    breaks; False when that fails within ``rounds`` rounds."""
+    (``CZ = C Z``; ``sides``: lo, up and their tolerance bands lo_tol, up_tol), found from
+    ``x + Z dz`` (Z of shape (0, 0): the identity) by holding the constraints that ``x_new``
+    breaks at their side, then those the next try breaks; False when that fails within
+    ``rounds`` rounds."""
     lo, up, lo_tol, up_tol = sides
     m, k = M.shape
     p = C.shape[0]
     cx = C @ x
-    CZ = C @ Z
     hold_lo = np.zeros(p, dtype=np.bool_)
     hold_up = np.zeros(p, dtype=np.bool_)
     for _ in range(rounds):
@@ -387,7 +388,7 @@ def _clamp(
         dz, ok = _exact_step(S, t, rank_tol)
         if not ok:
             return x_new, False
-        x_new = x + Z @ dz
+        x_new = x + dz if Z.shape[0] == 0 else x + Z @ dz
     return x_new, _met(C, x_new, lo_tol, up_tol)
 
 
@@ -399,16 +400,19 @@ def meet_run(
     x: np.ndarray,
     Z: np.ndarray,
     C: np.ndarray,
+    CZ: np.ndarray,
     sides: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray],
     rounds: int,
     rank_tol: float,
-) -> tuple[int, bool, np.ndarray, np.ndarray]:
+) -> tuple[int, bool, np.ndarray, np.ndarray, np.ndarray]:
     """Meet exactly the longest prefix of a run of equality levels (rows ``M dz = rhs``, M
-    (m, k) in the basis Z (n, k) at x; level i ends at row ``ends[i]``) whose rows are
-    independent and whose min-norm step keeps the hard constraints ``lo <= C x <= up``
-    (`_clamp`ed if needed). One unpivoted QR of M' serves every prefix. Returns (levels met,
-    clamped, x (n,), the basis left (n, k - rows met)); 0 levels when the longest independent
-    prefix cannot be clamped, or none is independent."""
+    (m, k) in the basis Z (n, k), or (0, 0) for the identity, at x; level i ends at row
+    ``ends[i]``) whose rows are independent and whose min-norm step keeps the hard
+    constraints ``lo <= C x <= up`` (``CZ = C Z``; `_clamp`ed if needed). One unpivoted QR
+    of M' serves every prefix. Returns (levels met, clamped, x (n,), and the QR of M' in
+    LAPACK's ``dgeqrf`` form: reflectors (k, m) and tau, whose first ``rows met`` rotate the
+    basis); 0 levels when the longest independent prefix cannot be clamped, or none is
+    independent."""
     k = M.shape[1]
     B, tau, _, _ = _factor(M, rank_tol, False)
     for cut in range(ends.shape[0], 0, -1):
@@ -424,15 +428,12 @@ def meet_run(
             for j in range(i):
                 s -= B[j, i] * y[j]
             y[i] = s / B[i, i]
-        reflectors, t = B[:, :m], tau[:m]
-        _apply_q(reflectors, t, y, False)
-        x_new = x + Z @ y
+        _apply_q(B[:, :m], tau[:m], y, False)
+        x_new = x + y if Z.shape[0] == 0 else x + Z @ y
         clamped = not _met(C, x_new, sides[2], sides[3])
         if clamped:
-            x_new, ok = _clamp(M[:m], rhs[:m], x_new, x, Z, C, sides, rounds, rank_tol)
+            x_new, ok = _clamp(M[:m], rhs[:m], x_new, x, Z, C, CZ, sides, rounds, rank_tol)
             if not ok:
-                return 0, False, x, Z
-        ZQ = Z.copy()
-        _rotate(ZQ, reflectors, t)
-        return cut, clamped, x_new, ZQ[:, m:].copy()
-    return 0, False, x, Z
+                return 0, False, x, B, tau
+        return cut, clamped, x_new, B, tau
+    return 0, False, x, B, tau

@@ -22,6 +22,7 @@ from locoman.hqp.cascade_algebra import (
     RANK_TOL,
     VIOLATED_TOL,
     IntArray,
+    _dormqr,
     _Hard,
     _RowSpace,
     _tall_solve,
@@ -271,19 +272,29 @@ class _Cascade:
             if hard is None
             else (hard.C, (hard.lo, hard.up, hard.lo_tol, hard.up_tol))
         )
-        met, clamped, x, Z_left = cascade_core().meet_run(
+        ends = np.fromiter(accumulate(lv.n_rows for lv in levels), dtype=np.int64)
+        met, clamped, x, qr, tau = cascade_core().meet_run(
             np.ascontiguousarray(M),
             rhs,
-            np.fromiter(accumulate(lv.n_rows for lv in levels), dtype=np.int64),
+            ends,
             self.x,
-            np.eye(self.n) if Z is None else np.ascontiguousarray(Z),
+            np.zeros((0, 0)) if Z is None else np.ascontiguousarray(Z),
             np.ascontiguousarray(C),
+            np.ascontiguousarray(C if Z is None else C @ Z),
             tuple(np.ascontiguousarray(v, dtype=float) for v in sides),
             CLAMP_ROUNDS,
             RANK_TOL,
         )
-        if met:
-            self.x, self.Z = x, np.asfortranarray(Z_left)
+        if not met:
+            return 0, False
+        self.x = x
+        m, k = int(ends[met - 1]), M.shape[1]
+        reflectors, t = np.asfortranarray(qr[:, :m]), tau[:m]
+        if Z is None:  # the null space: Q's last k - m columns
+            null = np.eye(k, k - m, -m, order="F")
+            self.Z = _dormqr("L", "N", reflectors, t, null, 64 * k + 64)[0]
+        else:
+            self.Z = _dormqr("R", "N", reflectors, t, Z, 64 * self.n + 64)[0][:, m:]
         return met, clamped
 
     def equality(self, level: Level, where: str) -> tuple[int, bool]:
