@@ -85,3 +85,39 @@ def test_active_set_reaches_the_bounded_least_squares_optimum(seed):
     cost = float(np.sum((E @ d - f) ** 2))
     assert cost <= ref.fun + 1e-7 * max(1.0, ref.fun)
     assert cost >= ref.fun - 1e-6 * max(1.0, ref.fun)  # SLSQP is near the optimum too
+
+
+def _run(M, rhs, ends, x, lo, up):
+    """`meet_run` in the identity basis under the bounds ``lo <= x <= up``."""
+    n = x.shape[0]
+    tol = 1e-9 * (1.0 + np.abs(lo)), 1e-9 * (1.0 + np.abs(up))
+    sides = (lo, up, lo - tol[0], up + tol[1])
+    ends = np.asarray(ends, np.int64)
+    identity = np.eye(n)  # C and C Z: the bounds, in the identity basis
+    return core.meet_run(M, rhs, ends, x, np.zeros((0, 0)), identity, identity, sides, 4, 1e-10)
+
+
+def test_a_run_meets_its_longest_independent_prefix_at_the_min_norm_point():
+    rng = np.random.default_rng(5)
+    n = 12
+    A = rng.standard_normal((5, n))
+    A[4] = A[0] - 2.0 * A[1]  # the second level (rows 3, 4) depends on the first
+    rhs = rng.standard_normal(5)
+    wide = np.full(n, 1e6)
+    met, clamped, x, _, _ = _run(A, rhs, [3, 5], np.zeros(n), -wide, wide)
+    assert (met, clamped) == (1, False)
+    np.testing.assert_allclose(x, np.linalg.pinv(A[:3]) @ rhs[:3], atol=1e-12)
+
+
+def test_a_run_whose_step_breaks_a_bound_is_clamped_onto_it():
+    rng = np.random.default_rng(6)
+    n = 10
+    A, rhs = rng.standard_normal((3, n)), 5.0 * rng.standard_normal(3)
+    free = np.linalg.pinv(A) @ rhs
+    lo, up = np.full(n, -np.inf), np.full(n, np.inf)
+    j = int(np.argmax(np.abs(free)))
+    lo[j], up[j] = -0.5 * abs(free[j]), 0.5 * abs(free[j])  # the free step breaks this bound
+    met, clamped, x, _, _ = _run(A, rhs, [3], np.zeros(n), lo, up)
+    assert (met, clamped) == (1, True)
+    np.testing.assert_allclose(A @ x, rhs, atol=1e-10)
+    assert lo[j] - 1e-9 <= x[j] <= up[j] + 1e-9 and abs(abs(x[j]) - up[j]) < 1e-9

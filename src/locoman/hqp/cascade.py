@@ -28,7 +28,8 @@ Per level (rows ``lower <= A x <= upper``, ``M = A Z`` (m, k)):
   convex QP when a hard constraint binds), so that the answer is unique.
 
 The tolerances are documented in `locoman.hqp.cascade_algebra`, the state in
-`locoman.hqp.cascade_state`.
+`locoman.hqp.cascade_state`, the compiled active set and runs of equality levels in
+`locoman.hqp.cascade_core`.
 """
 
 from __future__ import annotations

@@ -1,19 +1,21 @@
-"""The cascade's primal active-set method compiled (numba, ``cache=True``): one call per
-least-squares problem, every iteration inside it.
+"""The cascade's compiled core (numba, ``cache=True``): its primal active set (`active_set`,
+one call per bounded least-squares problem, every iteration inside it) and its runs of
+equality levels met at once (`meet_run`, one call per run, the clamp rounds inside it).
 
-``min ||E dz - f||^2`` under ``lo <= cx + CZ dz <= up`` (``CZ = C Z``, ``cx = C x`` at the
-start point), from a working set of constraints held at a side. Each iteration takes the
-min-norm step to the least-squares optimum on the working set (a pivoted QR of the working
-rows, then one of the cost in their null space), stops at the first constraint that blocks it
-(which joins the set), or releases the constraint whose multiplier has the wrong sign. The
-same iterations as `locoman.hqp.cascade_state._Cascade._active_set` documents, with LAPACK's
-Householder conventions (``dgeqp3``, ``dormqr``) written out: at 20 to 100 columns the
-arithmetic is microseconds and LAPACK's calls from Python cost more than it.
+`active_set`: ``min ||E dz - f||^2`` under ``lo <= cx + CZ dz <= up`` (``CZ = C Z``, ``cx =
+C x`` at the start point), from a working set of constraints held at a side. Each iteration
+takes the min-norm step to the least-squares optimum on the working set (a pivoted QR of the
+working rows, then one of the cost in their null space), stops at the first constraint that
+blocks it (which joins the set), or releases the constraint whose multiplier has the wrong
+sign; `locoman.hqp.cascade_state._Cascade._active_set` documents its use. LAPACK's
+Householder conventions (``dgeqp3``, ``dgeqrf``, ``dormqr``) are written out: at 20 to 100
+columns the arithmetic is microseconds and LAPACK's calls from Python cost more than it.
 
 A QR here is kept LAPACK's way in a (k, m) array ``B`` of the factored matrix ``M'``: R on and
 above the diagonal, reflector j below it (``v[j] = 1`` implied) with ``tau[j]``. This module
-imports numba (0.5 to 0.9 s): `locoman.hqp.cascade_state` imports it on its first active-set
-call. The first call compiles (12 s of CPU, once per machine: numba's cache beside this file).
+imports numba (0.5 to 0.9 s): `locoman.hqp.cascade_state` imports it on first use. The first
+call compiles (22 s of CPU, once per machine: numba's cache beside this file; about 1 s to
+load it in a new process).
 """
 
 from __future__ import annotations
