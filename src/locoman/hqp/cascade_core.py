@@ -27,6 +27,19 @@ FAIL, OPTIMAL = 0, 1  # status of `active_set`
 
 
 @numba.njit(cache=True)
+def _reflect(B: np.ndarray, j: int, t: float, v: np.ndarray) -> None:
+    """``v <- H_j v`` in place: reflector j of the QR in B (k, m), ``H_j = I - t u u'`` with
+    ``u = (0, ..., 0, 1, B[j+1:, j])``."""
+    s = v[j]
+    for p in range(j + 1, B.shape[0]):
+        s += B[p, j] * v[p]
+    s *= t
+    v[j] -= s
+    for p in range(j + 1, B.shape[0]):
+        v[p] -= s * B[p, j]
+
+
+@numba.njit(cache=True)
 def _householder_qr(
     B: np.ndarray, tau: np.ndarray, perm: np.ndarray, rank_tol: float, pivot: bool
 ) -> int:
@@ -62,13 +75,7 @@ def _householder_qr(
             B[p, j] *= scale
         B[j, j] = beta
         for c in range(j + 1, m):
-            s = B[j, c]
-            for p in range(j + 1, k):
-                s += B[p, j] * B[p, c]
-            s *= tau[j]
-            B[j, c] -= s
-            for p in range(j + 1, k):
-                B[p, c] -= s * B[p, j]
+            _reflect(B, j, tau[j], B[:, c])
     tol = rank_tol * max(1.0, abs(B[0, 0])) if steps else 0.0
     for j in range(steps):
         if abs(B[j, j]) <= tol:
@@ -83,15 +90,8 @@ def _apply_q(B: np.ndarray, tau: np.ndarray, v: np.ndarray, transpose: bool) -> 
     steps = min(k, m)
     for i in range(steps):
         j = i if transpose else steps - 1 - i
-        if tau[j] == 0.0:
-            continue
-        s = v[j]
-        for p in range(j + 1, k):
-            s += B[p, j] * v[p]
-        s *= tau[j]
-        v[j] -= s
-        for p in range(j + 1, k):
-            v[p] -= s * B[p, j]
+        if tau[j] != 0.0:
+            _reflect(B, j, tau[j], v)
 
 
 @numba.njit(cache=True)
@@ -102,13 +102,19 @@ def _rotate(X: np.ndarray, B: np.ndarray, tau: np.ndarray) -> None:
         if tau[j] == 0.0:
             continue
         for r in range(X.shape[0]):
-            s = X[r, j]
-            for p in range(j + 1, k):
-                s += X[r, p] * B[p, j]
-            s *= tau[j]
-            X[r, j] -= s
-            for p in range(j + 1, k):
-                X[r, p] -= s * B[p, j]
+            _reflect(B, j, tau[j], X[r])
+
+
+@numba.njit(cache=True)
+def _solve_rt(B: np.ndarray, t: np.ndarray, m: int) -> np.ndarray:
+    """y (m,) with ``R' y = t[:m]``, R the leading (m, m) upper triangle of B."""
+    y = np.zeros(m)
+    for i in range(m):
+        s = t[i]
+        for j in range(i):
+            s -= B[j, i] * y[j]
+        y[i] = s / B[i, i]
+    return y
 
 
 @numba.njit(cache=True)
@@ -120,48 +126,17 @@ def _coefficients(B: np.ndarray, perm: np.ndarray, rank: int, r: np.ndarray) -> 
     rp = np.empty(m)
     for i in range(m):
         rp[i] = r[perm[i]]
-    y = np.zeros(rank)
     if rank == m:
-        for i in range(m):
-            s = rp[i]
-            for j in range(i):
-                s -= B[j, i] * y[j]
-            y[i] = s / B[i, i]
-        return y
+        return _solve_rt(B, rp, m)
     L = np.zeros((m, rank))
     for i in range(m):
         for j in range(min(i + 1, rank)):
             L[i, j] = B[j, i]
-    for j in range(rank):  # Householder QR of L, applied to rp as it goes
-        norm2 = 0.0
-        for i in range(j, m):
-            norm2 += L[i, j] * L[i, j]
-        alpha = L[j, j]
-        if norm2 - alpha * alpha <= 0.0:
-            continue
-        norm = np.sqrt(norm2)
-        beta = -norm if alpha >= 0.0 else norm
-        t = (beta - alpha) / beta
-        scale = 1.0 / (alpha - beta)
-        for i in range(j + 1, m):
-            L[i, j] *= scale
-        L[j, j] = beta
-        for c in range(j + 1, rank):
-            s = L[j, c]
-            for i in range(j + 1, m):
-                s += L[i, j] * L[i, c]
-            s *= t
-            L[j, c] -= s
-            for i in range(j + 1, m):
-                L[i, c] -= s * L[i, j]
-        s = rp[j]
-        for i in range(j + 1, m):
-            s += L[i, j] * rp[i]
-        s *= t
-        rp[j] -= s
-        for i in range(j + 1, m):
-            rp[i] -= s * L[i, j]
-    for i in range(rank - 1, -1, -1):
+    tau = np.zeros(rank)
+    _householder_qr(L, tau, np.zeros(rank, dtype=np.int64), 0.0, False)
+    _apply_q(L, tau, rp, True)
+    y = np.zeros(rank)
+    for i in range(rank - 1, -1, -1):  # R y = (Q' rp)[:rank]
         s = rp[i]
         for j in range(i + 1, rank):
             s -= L[i, j] * y[j]
@@ -332,11 +307,7 @@ def _exact_step(S: np.ndarray, t: np.ndarray, rank_tol: float) -> tuple[np.ndarr
     y = np.zeros(k)
     if m and small <= rank_tol * big:
         return y, False
-    for i in range(m):  # R' y = t
-        s = t[i]
-        for j in range(i):
-            s -= B[j, i] * y[j]
-        y[i] = s / B[i, i]
+    y[:m] = _solve_rt(B, t, m)
     _apply_q(B, tau, y, False)
     return y, True
 
@@ -425,11 +396,7 @@ def meet_run(
         if small <= rank_tol * big:
             continue  # dependent rows in this prefix
         y = np.zeros(k)
-        for i in range(m):  # R' y = rhs, the prefix's leading (m, m) block
-            s = rhs[i]
-            for j in range(i):
-                s -= B[j, i] * y[j]
-            y[i] = s / B[i, i]
+        y[:m] = _solve_rt(B, rhs, m)  # the prefix's leading (m, m) block
         _apply_q(B[:, :m], tau[:m], y, False)
         x_new = x + y if Z.shape[0] == 0 else x + Z @ y
         clamped = not _met(C, x_new, sides[2], sides[3])
