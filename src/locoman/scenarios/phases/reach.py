@@ -85,6 +85,8 @@ class ReachPhase:
         self.left = False  # the goal left the stance's reach: stand up and plan again
         self.planned_for = np.array(final.target, dtype=float)  # the posture's grasp point
         self.away = 0  # consecutive updates with the goal beyond `reach_follow`
+        self.moved_on = False  # the goal went beyond it in a scenario whose hands follow
+        self.balanced = False  # the momentum balanced again for hands that follow
         self.planned = final.target
 
     def _aim(self, goal: np.ndarray, correction: np.ndarray = _NONE) -> None:
@@ -108,11 +110,15 @@ class ReachPhase:
         if sighting is not None and sighting.new_goal:
             far = float(np.linalg.norm(goal.grasp_point - self.planned_for))
             self.away = self.away + 1 if far > loop.settings.reach_follow else 0
-            if self.away == 1 and not scenario.stands_up_in_reach:
-                # the hands follow it up to `reach_bound` from the posture's palms: not slow
-                # (entering 0.1 m off, the arms ran at 1.7 rad/s and the momentum's rate put
-                # the ZMP out): the momentum is balanced again, as in the walk
-                ctl.regulate_momentum(True)
+            self.moved_on = self.moved_on or (self.away > 0 and not scenario.stands_up_in_reach)
+        if self.moved_on and not self.balanced and ctl.activation.event is not None:
+            # the hands follow it up to `reach_bound` from the posture's palms: not slow
+            # (entering 0.1 m off, the arms ran at 1.7 rad/s and the momentum's rate put the
+            # ZMP out): the momentum is balanced again, as in the walk, once the hands enter;
+            # before, it held the posture off its target (mirroring the transfer: 0.21 rad)
+            # and the hands never entered (docs/reliability.md class 22)
+            ctl.regulate_momentum(True)
+            self.balanced = True
         if arrived and self.away >= 2 and scenario.stands_up_in_reach:
             self.left = True
             return Verdict("")

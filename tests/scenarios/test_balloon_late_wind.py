@@ -1,0 +1,63 @@
+"""A late wind change in the balloon's envelope (docs/reliability.md class 22): the landing point
+moves on after the walk's end, before the hands have entered; the hands must still enter and
+follow it within ``reach_bound`` (the kinematic simulation)."""
+
+from __future__ import annotations
+
+import pytest
+
+from locoman.robots import Robot
+from locoman.scenarios import run_scenario
+
+LATE_CHANGES = {  # sweep seed 21 (session 7): missed 9 to 13 cm, the hands never entered
+    "change at 3.88 s": dict(
+        placement=1343872981,
+        seed=1593955649,
+        drift=0.0037,
+        planner_slowdown=4.4188,
+        wind=[(2.1274, -0.014, 0.0437), (3.8751, -0.0049, -0.0043)],
+    ),
+    "change at 3.76 s": dict(
+        placement=850713486,
+        seed=1620728392,
+        drift=0.0173,
+        planner_slowdown=9.4133,
+        wind=[(0.1588, 0.0061, 0.0484), (3.7581, 0.0287, -0.03)],
+    ),
+    "four changes, the last at 3.82 s": dict(
+        placement=1645606041,
+        seed=435240060,
+        drift=0.05,
+        planner_slowdown=5.1753,
+        wind=[
+            (0.2615, 0.0526, 0.0015),
+            (0.7879, 0.048, 0.0359),
+            (3.1927, 0.0567, -0.0376),
+            (3.8162, -0.0091, 0.0234),
+        ],
+    ),
+}
+
+
+@pytest.fixture(scope="module")
+def robot() -> Robot:
+    return Robot()
+
+
+@pytest.mark.parametrize(
+    "case",
+    [
+        "change at 3.88 s",
+        pytest.param("change at 3.76 s", marks=pytest.mark.slow),
+        pytest.param("four changes, the last at 3.82 s", marks=pytest.mark.slow),
+    ],
+)
+def test_hands_enter_and_follow_a_landing_point_that_moved_on_in_the_reach(robot, case):
+    # Before: the goal moved beyond `reach_follow` during the CoM transfer, which switched the
+    # momentum balance on; it mirrored the transfer in the torso (WAIST_R 0.19 rad off the final
+    # posture), the posture error stayed at 0.21 rad (threshold 0.05), the hands never entered
+    # and the palms stayed where the posture held them, 9 to 13 cm from the landing point.
+    result = run_scenario("balloon", robot=robot, sim="kinematic", **LATE_CHANGES[case])
+    assert result.hand_activation is not None, result.reason
+    assert result.success, result.reason
+    assert result.task_error <= 0.05
