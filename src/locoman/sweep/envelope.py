@@ -183,4 +183,5 @@ START_YAWS: dict[str, float] = {
 """[rad] scenario name -> the largest start yaw a sweep draws (either way; 0: none drawn yet,
 `locoman run --start-yaw` takes any in [-pi, pi] but the door's): the wall's 0.5 rad measured
 (one kinematic run, 19 steps, 0.1 mm), the door's 1.5 (`DoorScenario.max_start_yaw`, which
-`run` enforces; docs/reliability.md), the balloon's not yet."""
+`run` enforces; docs/reliability.md), the balloon's none: measured not to hold (0.25 rad
+missed, 0.5 rad fell; docs/scenarios/balloon.md)."""
