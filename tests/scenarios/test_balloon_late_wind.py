@@ -8,6 +8,7 @@ import pytest
 
 from locoman.robots import Robot
 from locoman.scenarios import run_scenario
+from locoman.scenarios.balloon import MAX_SCENARIO_WIND, WIND_LATEST
 
 LATE_CHANGES = {  # sweep seed 21 (session 7): missed 9 to 13 cm, the hands never entered
     "change at 3.88 s": dict(
@@ -61,3 +62,24 @@ def test_hands_enter_and_follow_a_landing_point_that_moved_on_in_the_reach(robot
     assert result.hand_activation is not None, result.reason
     assert result.success, result.reason
     assert result.task_error <= 0.05
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("before", [0.0, 0.5])
+def test_the_strongest_wind_reversed_late_in_the_envelope_is_caught_after_a_short_walk(
+    robot, before
+):
+    # The derivation's case (`catchable.latest_change`): the envelope's strongest wind reversed
+    # ``before`` seconds before `WIND_LATEST`, the balloon let go 1 m ahead (a walk of 4 steps,
+    # ended by 5.5 s). In session 7's envelope (4.1 s) a reversal at 3.6 s was in it: the
+    # landing point moved ~15 cm after the walk's last plan, the hands followed 10 cm
+    # (`reach_bound`), a miss.
+    change = WIND_LATEST - before
+    result = run_scenario(
+        "balloon",
+        robot=robot,
+        sim="kinematic",
+        target=(1.0, 0.0, 2.5),
+        wind=[(0.0, 0.0, MAX_SCENARIO_WIND), (change, 0.0, -MAX_SCENARIO_WIND)],
+    )
+    assert result.success, result.reason

@@ -57,7 +57,7 @@ def test_the_walker_is_the_profiles_steps_and_timing(robot, walker):
 def test_the_envelope_is_the_derived_bound(walker):
     bound = max_wind(walker, BALLOON, 1.0, FARTHEST)
     assert MAX_SCENARIO_WIND <= bound < MAX_SCENARIO_WIND + 0.01
-    latest = latest_change(walker, BALLOON, 1.0)
+    latest = latest_change(walker, BALLOON, 1.0, MAX_SCENARIO_WIND)
     assert WIND_LATEST <= latest < WIND_LATEST + 0.1
 
 

@@ -17,10 +17,12 @@ flight model, `BalloonFlight`); blowing straight away from the robot, from the f
 point of the envelope (distance c), the catch needs c + D(w) <= L(T(w)): `max_wind` is the
 largest such w. A change of the wind must be seen before the walk's last step is planned:
 the walk ends by T - (final double support + reach_duration), and the predictor
-(`LandingPredictor`) needs ``delay`` to see the change in the balloon's motion; later changes
-move the landing point more than the hands follow within a stance (``reach_bound``, 0.1 m):
-`latest_change`. `out_of_reach` flies a given schedule and says whether its landing point is
-beyond L(T) (`locoman run balloon` refuses such a wind, exit 2).
+(`LandingPredictor`) must by then have the new landing point within what the hands follow
+from a stance (``reach_bound``, 0.1 m): for the strongest change, the wind reversed, that
+takes it about 2 s (`follow_time`; session 7 assumed 1 s, and a reversal at 3.5 s after a
+short walk was missed, docs/reliability.md class 22): `latest_change`. `out_of_reach` flies
+a given schedule and says whether its landing point is beyond L(T) (`locoman run balloon`
+refuses such a wind, exit 2).
 """
 
 from __future__ import annotations
@@ -31,14 +33,13 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from locoman.robots import Robot
+from locoman.scenarios.landing import LandingPredictor
 from locoman.scenarios.settings import RunSettings
 from locoman.sim.balloon_flight import BalloonFlight, WindSchedule
 from locoman.sim.objects import Balloon
 
-DETECTION_DELAY = 1.0
-"""[s] how long after a wind change the predicted landing point has moved (10 perception
-updates; tests/scenarios/test_landing.py)."""
 FLIGHT_STEP = 0.01  # [s] the flights' integration step here
+CHANGE_STEP = 0.1  # [s] the resolution of `latest_change`
 
 
 @dataclass(frozen=True)
@@ -113,11 +114,47 @@ def max_wind(walker: Walker, balloon: Balloon, height: float, distance: float) -
     return lo
 
 
-def latest_change(walker: Walker, balloon: Balloon, height: float) -> float:
-    """[s] the latest wind change the walk can still follow: seen `DETECTION_DELAY` after it,
-    before the last step of a walk that ends in time for the palms (still air's fall)."""
+def follow_time(
+    balloon: Balloon, height: float, speed: float, change: float, *, rate: float, bound: float
+) -> float:
+    """[s] how long after a wind of ``speed`` [m/s] reverses at ``change`` [s] the predicted
+    landing point (`LandingPredictor`, exact measurements at ``rate`` [Hz]) is within
+    ``bound`` [m] of where the balloon comes down to ``height`` [m], and stays there."""
+    wind = WindSchedule([(0.0, 0.0, speed), (change, 0.0, -speed)])
+    flight = BalloonFlight(balloon, wind, substep=FLIGHT_STEP)
+    predictor = LandingPredictor(balloon, height)
+    period, k, predictions = 1.0 / rate, 0, []
+    while flight.position[2] > height:
+        predictor.observe(flight.time, flight.position, None)
+        predictions.append((flight.time, predictor.landing(flight.position)[:2]))
+        k += 1
+        flight.advance(k * period)
+    landing = flight.position[:2]
+    off = [t for t, point in predictions if np.linalg.norm(point - landing) > bound]
+    return max(max(off, default=change) + period - change, 0.0)
+
+
+def latest_change(
+    walker: Walker,
+    balloon: Balloon,
+    height: float,
+    speed: float,
+    *,
+    rate: float = 10.0,
+    bound: float = 0.1,
+) -> float:
+    """[s] the latest change of a wind of up to ``speed`` [m/s] the walk can still follow: the
+    strongest (the wind reversed) predicted within ``bound`` [m] of its landing point
+    (`follow_time`, perception at ``rate`` [Hz]) before the last step of a walk that ends in
+    time for the palms (still air's fall) is planned; to a multiple of `CHANGE_STEP`."""
     time, _ = fall(balloon, WindSchedule(), height)
-    return max(time - walker.after - walker.period - DETECTION_DELAY, 0.0)
+    plan_by = time - walker.after - walker.period
+    change = floor_to(plan_by, CHANGE_STEP)
+    while change > 0.0:
+        if change + follow_time(balloon, height, speed, change, rate=rate, bound=bound) <= plan_by:
+            return change
+        change = floor_to(change - CHANGE_STEP, CHANGE_STEP)
+    return 0.0
 
 
 def reach_of(robot: Robot, settings: RunSettings | None = None) -> float:
