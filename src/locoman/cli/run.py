@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+from dataclasses import replace
 from functools import partial
 from pathlib import Path
 from typing import Any
@@ -10,6 +11,7 @@ from typing import Any
 from locoman.cli.arguments import add_quiet, count, finite, report
 from locoman.cli.outputs import check_outputs, write_results
 from locoman.cli.progress import RunProgress
+from locoman.cli.replan_times import read_replan_times
 from locoman.errors import InvalidInput
 from locoman.outputs import JSON_FORMATS, VIDEO_FORMATS, OutputSet, plot_formats
 
@@ -107,6 +109,13 @@ def _arguments(p: argparse.ArgumentParser) -> None:
         f"(a machine F times slower), in [1, {MAX_PLANNER_SLOWDOWN:g}]",
     )
     p.add_argument(
+        "--replan-times",
+        metavar="FILE[:INDEX]",
+        help="replay the replans' compute times recorded in a run's JSON (--json), or in the "
+        "line INDEX of a sweep's runs.jsonl, instead of measuring them: a run that failed "
+        "under load runs again the same (with its --planner-slowdown)",
+    )
+    p.add_argument(
         "--wind",
         action="append",
         nargs=3,
@@ -154,9 +163,12 @@ def run(args: argparse.Namespace) -> int:
 
     from locoman import scenarios
     from locoman.robots import load_robot
-    from locoman.scenarios import ControlSettings, Observer, RunSettings
+    from locoman.scenarios import ControlSettings, Observer, ReplanSettings, RunSettings
 
     settings = RunSettings(control=ControlSettings(law=args.law))
+    if args.replan_times is not None:
+        times = read_replan_times(args.replan_times)
+        settings = replace(settings, replanning=ReplanSettings(compute_ms=times))
     max_time = settings.control.max_time
     for option, t in _scripted(args):
         if t >= max_time:

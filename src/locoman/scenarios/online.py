@@ -15,7 +15,8 @@ previous plan goes on. (Locking the next footprint alone, a planner slower than 
 period was never heard: at 10 times the compute time every replan of the wall and the ball
 came late, and the walk went on the initial plan to the old target.) Every replan is
 recorded (`Replan`): when it was asked for and why, its compute time, whether the generator
-got it, when, and its steps.
+got it, when, and its steps. `ComputeTimes` can replace the measured times with a run's
+recorded ones: the same run then replays the same, whatever the machine's load.
 
 Landings re-root the replanner at the landed sole pose (`Replanner.on_step_landed`), in the
 state of the queued plan and in that of the executing one alike, so that dropping a queued plan
@@ -42,7 +43,7 @@ from __future__ import annotations
 
 import copy
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import cast
 
 import numpy as np
@@ -58,6 +59,21 @@ from locoman.walking import PatternGenerator
 AHEAD = 1.5
 """A replan locks the footprints whose steps lift off within this times the last replan's delay
 (simulated time): a margin for a compute time that varies."""
+
+
+class ComputeTimes:
+    """The compute times [ms] that a run's replans count, in the order they are made: the
+    measured ones, or ``recorded`` ones while they last (`ReplanSettings.compute_ms`: a
+    recorded run replays with its timing, so a run that failed under load fails again)."""
+
+    def __init__(self, recorded: Sequence[float] = ()):
+        self.recorded = tuple(recorded)
+        self.made = 0  # replans counted so far
+
+    def count(self, measured: float) -> float:
+        """The time [ms] the next replan counts, ``measured`` [ms] once the record is out."""
+        k, self.made = self.made, self.made + 1
+        return self.recorded[k] if k < len(self.recorded) else measured
 
 
 @dataclass
@@ -95,6 +111,7 @@ class OnlinePlan:
             generator got when it got one), e.g. `ControlLoop.record`; ``records`` keeps them
             too.
         walked: steps of the generator before the plan's (the look's turn, all landed).
+        times: the compute time each replan counts (`ComputeTimes`; None: the measured one).
     """
 
     def __init__(
@@ -107,8 +124,10 @@ class OnlinePlan:
         slowdown: float = 1.0,
         record: Callable[[ReplanEvent], None] | None = None,
         walked: int = 0,
+        times: ComputeTimes | None = None,
     ):
         self.replanner = replanner
+        self.times = ComputeTimes() if times is None else times
         self.generator = generator
         self.drift = drift
         if budget_ms is None and replanner.strategy == "timeout":
@@ -217,6 +236,7 @@ class OnlinePlan:
             locked = self.replanner.locked
         grow = self._targets != self._walked_targets  # else the drift alone: no more steps
         result = self.replanner.replan(budget_ms=self.budget_ms, grow=grow)
+        result = replace(result, ms=self.times.count(result.ms))
         self.delay = self.slowdown * result.ms / 1000.0
         if not result.accepted:
             self._log(Replan(t, result.ms, reason, accepted=False, detail=result.reason))

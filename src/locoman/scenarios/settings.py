@@ -12,6 +12,7 @@ soles. Both are the values the acceptance runs and the plan tests were measured 
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field, replace
 
 from locoman.control.gains import Gains
@@ -129,10 +130,15 @@ class ReplanSettings:
         slowdown: the planner slowdown factor, in [1, `MAX_PLANNER_SLOWDOWN`]: a replan's
             result reaches the pattern generator after this times its measured compute time
             (simulated time), as on a machine that many times slower (or loaded).
+        compute_ms: compute times [ms] that the replans after the initial plan count in
+            turn instead of their measured ones (each >= 0; measured beyond the last): a
+            run's recorded ``replans[1:].ms`` replay its timing, so a run that failed under
+            load runs again the same (`ComputeTimes`, ``locoman run --replan-times``).
     """
 
     budget_ms: float | None = None
     slowdown: float = 1.0
+    compute_ms: tuple[float, ...] = ()
 
     def __post_init__(self) -> None:
         s = self.slowdown
@@ -141,6 +147,10 @@ class ReplanSettings:
             raise InvalidInput(
                 f"--planner-slowdown must be in [1, {MAX_PLANNER_SLOWDOWN:g}], got {s!r}"
             )
+        times = tuple(float(ms) for ms in self.compute_ms)
+        if not all(math.isfinite(ms) and ms >= 0 for ms in times):
+            raise InvalidInput(f"replan compute times must be finite and >= 0 ms, got {times}")
+        object.__setattr__(self, "compute_ms", times)
 
 
 @dataclass(frozen=True)

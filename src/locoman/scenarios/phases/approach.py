@@ -29,6 +29,7 @@ from locoman.planning.entry import sole_poses
 from locoman.robots import SIDES
 from locoman.scenarios.disturbances import StepDrift
 from locoman.scenarios.loop import ControlLoop, Reference
+from locoman.scenarios.online import ComputeTimes
 from locoman.scenarios.phases.reach import ReachPhase
 from locoman.scenarios.phases.stand import StandPhase
 from locoman.scenarios.phases.walk import WalkPhase
@@ -76,6 +77,7 @@ class Approach:
         self.strategy = strategy
         self.drift = drift
         self.standing = standing
+        self.times = ComputeTimes(settings.replanning.compute_ms)  # those after the initial
         self.phase: WalkPhase | ReachPhase | StandPhase = self._walk(plan, generator)
         self.reach: ReachPhase | None = None  # the reach under way, if any
         self.planned: Plan | None = None  # a plan from the stance, while its time passes
@@ -123,11 +125,12 @@ class Approach:
                 obstacles=self.off_stance(goal.ground),
                 q_start=loop.q_ref,
             )
-            due = t + plan.timing_ms / 1000.0
+            ms = self.times.count(plan.timing_ms)
+            due = t + ms / 1000.0
             reason, detail = phase.reason, "" if plan.reached else plan.reason
             record = Replan(
                 t,
-                plan.timing_ms,
+                ms,
                 reason,
                 accepted=plan.reached,
                 steps=plan.steps if plan.reached else None,
@@ -188,4 +191,5 @@ class Approach:
             settings=self.settings,
             drift=self.drift,
             generator=generator,
+            times=self.times,
         )

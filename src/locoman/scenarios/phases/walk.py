@@ -19,7 +19,7 @@ from dataclasses import replace
 from locoman.planning import Plan, Replanner
 from locoman.scenarios.disturbances import StepDrift
 from locoman.scenarios.loop import ControlLoop, Reference
-from locoman.scenarios.online import OnlinePlan
+from locoman.scenarios.online import ComputeTimes, OnlinePlan
 from locoman.scenarios.phases.base import out_of_time
 from locoman.scenarios.sensing import Sensing
 from locoman.scenarios.settings import RunSettings
@@ -39,6 +39,7 @@ class WalkPhase:
         generator: the look's pattern generator, standing where the plan starts, to walk on
             (its clock is the loop's: `LookPhase`); None: a new one at the plan's first two
             footprints (the loop at its start).
+        times: the compute time each replan counts (`ComputeTimes`; None: the measured one).
     """
 
     def __init__(
@@ -50,6 +51,7 @@ class WalkPhase:
         settings: RunSettings,
         drift: StepDrift,
         generator: PatternGenerator | None = None,
+        times: ComputeTimes | None = None,
     ):
         self.loop = loop
         self.sensing = sensing
@@ -76,6 +78,7 @@ class WalkPhase:
             slowdown=settings.replanning.slowdown,
             record=loop.record,
             walked=walked,
+            times=times,
         )
         self.done = False  # every step walked: the reach follows
         self.t0 = loop.t - generator.time  # the loop's time at the generator's 0 [s]
