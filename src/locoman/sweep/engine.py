@@ -10,7 +10,10 @@ The local instance takes the loopback address as its node's address (``ray.init`
 ``127.0.0.1`` into the machine's address unless ``RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER=0``, which
 is set before Ray is imported): measured with ``ss -ltnp``, every listening socket of the
 instance (GCS included) is then on 127.0.0.1 (docs/reliability.md). Its dashboard is off and
-usage statistics are off (``RAY_USAGE_STATS_ENABLED=0``); Ray 2.61 authenticates every request
+usage statistics are off (``RAY_USAGE_STATS_ENABLED=0``). Ray starts its API server
+(``dashboard.py``) all the same, with the usage-statistics module alone and no frontend: its
+host is pinned to 127.0.0.1 too (in a minimal install it listens on no port). Ray 2.61
+authenticates every request
 with a token (``RAY_AUTH_MODE=token``, its default), generated for a local instance.
 ``address`` joins an existing head (``ray start --head``): with token authentication, the
 token comes from ``RAY_AUTH_TOKEN``, ``RAY_AUTH_TOKEN_PATH`` or ``~/.ray/auth_token`` as Ray
@@ -41,6 +44,9 @@ register, which a loaded machine (load 60 on 2 cores, measured) can exceed."""
 
 STARTUP_TIMEOUT = "timed out during startup"
 """What Ray's error says when the node did not register in time."""
+
+LOOPBACK = "127.0.0.1"
+"""The local instance's node address and its API server's host."""
 
 Task = tuple[int, dict[str, Any]]
 """A run to do: its index and its configuration."""
@@ -84,7 +90,11 @@ def connect(address: str | None, *, cpus: int | None = None) -> Cluster:
         try:
             if address is None:
                 ray.init(
-                    num_cpus=cpus, include_dashboard=False, _node_ip_address="127.0.0.1", **common
+                    num_cpus=cpus,
+                    include_dashboard=False,
+                    dashboard_host=LOOPBACK,  # the API server Ray starts all the same
+                    _node_ip_address=LOOPBACK,
+                    **common,
                 )
             else:
                 ray.init(address=address, **common)
