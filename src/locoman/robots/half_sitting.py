@@ -19,6 +19,7 @@ import pinocchio as pin
 from locoman.errors import RobotDescriptionError
 from locoman.hqp import Level, solve
 from locoman.robots.description import SIDES
+from locoman.robots.knees import knee_joints
 from locoman.robots.robot import WORLD_ALIGNED, Robot
 
 HIP_RATIO = 0.95  # hip height over leg length (JVRC-1 0.97, Unitree's G1 stance 0.95)
@@ -68,15 +69,10 @@ def _bent_knees(robot: Robot, q: np.ndarray) -> np.ndarray:
     (hip and ankle pitch) turned back by `KNEE_START` each, so the soles stay parallel to
     the pelvis: a straight knee is singular, and the solve starts off it."""
     q = q.copy()
-    robot.forward(q)
-    for side in SIDES:
+    for side, (knee, sign) in knee_joints(robot, q).items():  # runs `Robot.forward`
         leg = robot.description.groups[f"{side}_leg"]
-        z = {j: robot.data.oMi[robot.joint_id(j)].translation[2] for j in leg}
-        middle = 0.5 * (z[leg[0]] + z[leg[-1]])
-        knee = min(leg, key=lambda j: abs(z[j] - middle))
         axis = {j: _axis(robot, j) for j in leg}
-        i = robot.q_index(knee) - 7
-        bend = KNEE_START if robot.upper_limits[i] >= -robot.lower_limits[i] else -KNEE_START
+        bend = sign * KNEE_START
         for joint in leg:
             parallel = float(axis[joint] @ axis[knee])
             if joint == knee:

@@ -41,6 +41,7 @@ import numpy as np
 from locoman.control.controller import WholeBodyController
 from locoman.planning import FootstepPlanner
 from locoman.robots import SIDES
+from locoman.robots.knees import bent_knee_limits
 from locoman.scenarios.disturbances import ObjectMove, StepDrift
 from locoman.scenarios.loop import AfterGrasp, ControlLoop, Observer
 from locoman.scenarios.perceive import Perception
@@ -149,6 +150,9 @@ def run(
         step_margin=settings.planner.step_margin,
         joint_margin=settings.control.limit_margin,  # the posture reference is the plan's
     )
+    limits = planner.joint_limits
+    bend = settings.planner.knee_bend
+    limits.set_target(bent_knee_limits(robot, limits.lower, limits.upper, bend, loop.q_ref))
     moved = loop.periods > 0 or start_yaw != 0.0
     plan = planner.plan(
         first.grasp_point,

@@ -30,10 +30,16 @@ class PlannerSettings:
         step_margin: the step limits shrink by this much (m, rad): a sole slips by a
             millimetre or so when it lands in MuJoCo, and the executed steps must stay within
             the limits.
+        knee_bend: the final posture's knees stay at least this bent [rad] (`bent_knee_limits`;
+            the robot's start keeps its bend if less): the legs are singular at a straight
+            knee, where the controller's law jumped a knee from -0.8 to 2.5 rad/s in one
+            period (docs/reliability.md, class 21). Plans from a standing start bend the
+            knees 0.46 rad or more; a replan at the edge of the reach (fewer steps) had 0.14.
     """
 
     com_margin: float = 0.04
     step_margin: tuple[float, float] = (0.005, 0.01)
+    knee_bend: float = 0.3
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,78 @@
+"""Class 21 (docs/reliability.md): a replan at the edge of the reach planned the rear knee
+nearly straight (0.14 rad), the reach's transfer drove that knee against its limit and the
+controller's exact law jumped it from -0.8 to +2.5 rad/s in one period: the ZMP spike of a
+fall (session 7's wall sweep, run 199). The final posture's knees now stay bent
+(`PlannerSettings.knee_bend`, `bent_knee_limits`). The run is replayed with its recorded
+replan compute times (`ReplanSettings.compute_ms`): under load it fell, alone it did not."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from locoman.planning import FootstepPlanner
+from locoman.robots import Robot
+from locoman.robots.knees import bent_knee_limits, knee_joints
+from locoman.scenarios import ReplanSettings, RunSettings, run_scenario
+
+RUN_199 = dict(placement=728587543, seed=946418474, drift=0.0366, start_yaw=-0.1539)
+RUN_199_MS = (320.5, 200.6, 207.2, 14.7, 12.7, 14.3, 9.2, 17.9, 8.6, 31.4, 11.0, 8.6, 8.8, 7.2)
+"""The replans' compute times [ms] recorded by the sweep (`runs.jsonl` of seed 31, index 199)."""
+
+
+def _run_199(settings: RunSettings):
+    replanning = ReplanSettings(slowdown=3.304, compute_ms=RUN_199_MS)
+    settings = replace(settings, replanning=replanning)
+    return run_scenario("wall", sim="kinematic", settings=settings, **RUN_199)
+
+
+def test_the_wall_run_that_fell_under_load_reaches_with_its_recorded_timing():
+    result = _run_199(RunSettings())
+    assert result.success, result.reason
+    assert not result.fell
+
+
+@pytest.mark.slow
+def test_with_straight_knees_allowed_the_replayed_run_falls_as_in_the_sweep():
+    settings = RunSettings()
+    settings = replace(settings, planner=replace(settings.planner, knee_bend=0.0))
+    result = _run_199(settings)
+    assert result.fell and result.sim_time == pytest.approx(15.46, abs=0.01)
+
+
+def test_the_knees_are_the_legs_middle_joints_bending_forward():
+    robot = Robot()
+    knees = knee_joints(robot, robot.half_sitting())
+    assert knees == {"left": ("L_KNEE", 1.0), "right": ("R_KNEE", 1.0)}
+
+
+def test_bent_knee_limits_raise_the_knees_bound_and_keep_the_start_inside():
+    robot = Robot()
+    q = robot.half_sitting()
+    lower, upper = bent_knee_limits(robot, robot.lower_limits, robot.upper_limits, 0.3, q)
+    knees = [robot.q_index(n) - 7 for n in ("L_KNEE", "R_KNEE")]
+    others = np.setdiff1d(np.arange(lower.size), knees)
+    assert np.all(lower[knees] == 0.3) and np.array_equal(upper, robot.upper_limits)
+    assert np.array_equal(lower[others], robot.lower_limits[others])
+    straight = q.copy()
+    straight[robot.q_index("L_KNEE")] = 0.1  # a start bent less keeps its bend
+    lower, _ = bent_knee_limits(robot, robot.lower_limits, robot.upper_limits, 0.3, straight)
+    assert lower[knees[0]] == pytest.approx(0.1) and lower[knees[1]] == 0.3
+
+
+def test_a_plan_with_bent_knee_limits_keeps_its_knees_bent():
+    robot = Robot()
+    planner = FootstepPlanner(robot, joint_margin=0.05)
+    limits = planner.joint_limits
+    bend = 0.6  # above what this far, low reach would take (0.46 rad, below)
+    target = np.array([2.24, 0.25, 0.2])
+    free = planner.plan(target, hand="right")
+    knees = [robot.q_index(n) for n in ("L_KNEE", "R_KNEE")]
+    assert free.reached and free.final_q[knees].min() < bend
+    limits.set_target(
+        bent_knee_limits(robot, limits.lower, limits.upper, bend, robot.half_sitting())
+    )
+    bent = planner.plan(target, hand="right")
+    assert bent.reached and bent.final_q[knees].min() >= bend - 1e-6
