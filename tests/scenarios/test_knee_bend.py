@@ -1,4 +1,4 @@
-"""Class 21 (docs/reliability.md): a replan at the edge of the reach planned the rear knee
+"""Class 24 (docs/reliability.md): a replan at the edge of the reach planned the rear knee
 nearly straight (0.14 rad), the reach's transfer drove that knee against its limit and the
 controller's exact law jumped it from -0.8 to +2.5 rad/s in one period: the ZMP spike of a
 fall (session 7's wall sweep, run 199). The final posture's knees now stay bent

@@ -3,7 +3,7 @@
 A leg's knee is its joint nearest the middle of the leg (hip to ankle, at the configuration
 given); it bends toward its wider limit. A straight knee is a singular leg: the joint rates
 that hold a sole while the pelvis moves along the leg grow as the knee straightens (docs/
-reliability.md, class 21).
+reliability.md, class 24).
 """
 
 from __future__ import annotations

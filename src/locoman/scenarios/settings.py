@@ -33,7 +33,7 @@ class PlannerSettings:
         knee_bend: the final posture's knees stay at least this bent [rad] (`bent_knee_limits`;
             the robot's start keeps its bend if less): the legs are singular at a straight
             knee, where the controller's law jumped a knee from -0.8 to 2.5 rad/s in one
-            period (docs/reliability.md, class 21). Plans from a standing start bend the
+            period (docs/reliability.md, class 24). Plans from a standing start bend the
             knees 0.46 rad or more; a replan at the edge of the reach (fewer steps) had 0.14.
     """
 
