@@ -137,6 +137,7 @@ def test_when_the_cascade_fails_the_checked_daqp_answer_is_returned(monkeypatch)
     def fail(*args, **kwargs):
         raise HqpError("cascade: DAQP failed", backend="cascade")
 
+    monkeypatch.setattr(bounded, "_compiled", lambda *args: None)  # gives up too
     monkeypatch.setattr(bounded, "active_set", give_up)
     monkeypatch.setattr(bounded, "solve_cascade", fail)
     for seed in range(10):

@@ -45,6 +45,9 @@ from locoman.hqp.solution import HqpSolution, LevelInfo, Status
 from locoman.hqp.validate import validate_problem
 
 MAX_ROUNDS = 60
+JUMPS = 2
+"""Targets the compiled loop tries with several bounds joining at once before its primal steps
+(`locoman.hqp.bounded_core`)."""
 
 
 def target(
@@ -254,17 +257,33 @@ def solve_bounded(
     warm: tuple[WorkingSet, ...] = (),
     x0: FloatArray | None = None,
     daqp_first: bool = False,
+    compiled: bool = True,
 ) -> tuple[HqpSolution, WorkingSet]:
     """The lexicographic optimum of consecutive equality levels of ``A x = b`` (level i the
-    next ``sizes[i]`` rows, named ``names[i]``) under ``lb <= x <= ub``, by `active_set` from
-    the working sets ``warm`` (the last ticks', latest first) and the bounds active at DAQP's
-    hierarchical answer, tried in turn as starts: the last tick's, DAQP's, the one before
-    (DAQP's first when ``daqp_first``: when the working set changes from tick to tick it is
-    most often right; right more often than the one before), with ``x0`` (the last
-    tick's x); else by the general cascade; DAQP's hierarchical mode, checked by `certify`, if
-    the cascade fails. Returns the solution and its working set (the next warm start). Inputs
-    must be well formed (finite, ``lb <= ub``)."""
+    next ``sizes[i]`` rows, named ``names[i]``) under ``lb <= x <= ub``.
+
+    First by the compiled active set (`locoman.hqp.bounded_core`, unless ``compiled`` is
+    False) from ``warm[0]`` (the last tick's working set; DAQP's hierarchical answer's when
+    ``daqp_first``: when the working set changes from tick to tick it is most often right)
+    and ``x0`` (the last tick's x), ``warm[1]`` tried at once when that fails. When it does
+    not certify its answer (or not ``compiled``: the reference of the compiled loop's tests),
+    by `active_set` from the working sets ``warm`` (latest first) and the bounds active at
+    DAQP's answer, tried in turn as starts: the last tick's, DAQP's, the one before (DAQP's
+    first when ``daqp_first``); else by the general cascade; DAQP's hierarchical mode,
+    checked by `certify`, if the cascade fails. Returns the solution and its working set (the
+    next warm start). Inputs must be well formed (finite, ``lb <= ub``)."""
     t0 = time.perf_counter()
+    if compiled:
+        first = warm[:2]
+        if daqp_first:
+            first = (
+                _active(solve_daqp_equalities(A, b, sizes, names, lb, ub).x, lb, ub),
+                *warm[:1],
+            )
+        fast = _compiled(A, b, sizes, names, lb, ub, first, x0)
+        if fast is not None:
+            fast[0].time_ms = (time.perf_counter() - t0) * 1e3
+            return fast
     ends = list(accumulate(sizes))
 
     def daqp() -> WorkingSet:
@@ -313,3 +332,60 @@ def _active(x: FloatArray, lb: FloatArray, ub: FloatArray) -> WorkingSet:
         at_lo = np.isfinite(lb) & (x - lb <= _margin(lb)) & ~at_up
     index = np.flatnonzero(at_up | at_lo)
     return WorkingSet(index, at_up[index])
+
+
+def _compiled(
+    A: FloatArray,
+    b: FloatArray,
+    sizes: list[int],
+    names: list[str],
+    lb: FloatArray,
+    ub: FloatArray,
+    warm: tuple[WorkingSet, ...],
+    x0: FloatArray | None,
+) -> tuple[HqpSolution, WorkingSet] | None:
+    """`solve_bounded` by the compiled active set (`locoman.hqp.bounded_core`) from the last
+    two working sets and x0; None when it does not certify its answer."""
+    from locoman.hqp.bounded_core import active_set_core  # imports numba: on the first call
+
+    n = A.shape[1]
+    empty = WorkingSet.empty()
+    first = _masks(warm[0] if warm else empty, n)
+    second = _masks(warm[1] if len(warm) > 1 else empty, n)
+    starts = np.array([0, *accumulate(sizes)], dtype=np.int64)
+    x, held, upper, rounds, optimal, violations = active_set_core(
+        np.ascontiguousarray(A, dtype=float),
+        np.ascontiguousarray(b, dtype=float),
+        starts,
+        np.ascontiguousarray(lb, dtype=float),
+        np.ascontiguousarray(ub, dtype=float),
+        np.zeros(n) if x0 is None else np.ascontiguousarray(x0, dtype=float),
+        *first,
+        *second,
+        JUMPS,
+        MAX_ROUNDS,
+    )
+    if not optimal:
+        return None
+    v = violations.tolist()
+    solution = HqpSolution(
+        x=x,
+        level_violations=v,
+        status=Status.OPTIMAL,
+        backend="bounded",
+        levels=[
+            LevelInfo(name, "equality", size, vi)
+            for name, size, vi in zip(names, sizes, v, strict=True)
+        ],
+        time_ms=0.0,
+        iterations=rounds,
+    )
+    index = np.flatnonzero(held)
+    return solution, WorkingSet(index, upper[index])
+
+
+def _masks(work: WorkingSet, n: int) -> tuple[NDArray[np.bool_], NDArray[np.bool_]]:
+    """The working set as masks (n,): held, at the upper side."""
+    held, upper = np.zeros(n, dtype=bool), np.zeros(n, dtype=bool)
+    held[work.index], upper[work.index] = True, work.upper
+    return held, upper
