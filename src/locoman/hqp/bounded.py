@@ -274,13 +274,13 @@ def solve_bounded(
     next warm start). Inputs must be well formed (finite, ``lb <= ub``)."""
     t0 = time.perf_counter()
     if compiled:
-        first = warm[:2]
+        proposed = warm[:2]
         if daqp_first:
-            first = (
+            proposed = (
                 _active(solve_daqp_equalities(A, b, sizes, names, lb, ub).x, lb, ub),
                 *warm[:1],
             )
-        fast = _compiled(A, b, sizes, names, lb, ub, first, x0)
+        fast = _compiled(A, b, sizes, names, lb, ub, proposed, x0)
         if fast is not None:
             fast[0].time_ms = (time.perf_counter() - t0) * 1e3
             return fast
