@@ -45,9 +45,6 @@ from locoman.hqp.solution import HqpSolution, LevelInfo, Status
 from locoman.hqp.validate import validate_problem
 
 MAX_ROUNDS = 60
-JUMPS = 2
-"""Targets the compiled loop tries with several bounds joining at once before its primal steps
-(`locoman.hqp.bounded_core`)."""
 
 
 def target(
@@ -353,16 +350,17 @@ def _compiled(
     first = _masks(warm[0] if warm else empty, n)
     second = _masks(warm[1] if len(warm) > 1 else empty, n)
     starts = np.array([0, *accumulate(sizes)], dtype=np.int64)
-    x, held, upper, rounds, optimal, violations = active_set_core(
+    held, upper = first
+    x, rounds, optimal, violations = active_set_core(
         np.ascontiguousarray(A, dtype=float),
         np.ascontiguousarray(b, dtype=float),
         starts,
         np.ascontiguousarray(lb, dtype=float),
         np.ascontiguousarray(ub, dtype=float),
         np.zeros(n) if x0 is None else np.ascontiguousarray(x0, dtype=float),
-        *first,
+        held,
+        upper,
         *second,
-        JUMPS,
         MAX_ROUNDS,
     )
     if not optimal:

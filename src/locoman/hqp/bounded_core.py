@@ -33,6 +33,34 @@ from locoman.hqp.linalg_core import (
 _RANK, _FEAS, _DUAL, _EXACT, _STAT = RANK_TOL, FEAS_TOL, DUAL_TOL, EXACT_TOL, STATIONARITY_TOL
 
 
+@numba.njit(cache=True)
+def _clip(v, lb, ub):
+    """v (n,) clipped into ``[lb, ub]`` (a copy)."""
+    out = v.copy()
+    for p in range(v.size):
+        out[p] = min(max(v[p], lb[p]), ub[p])
+    return out
+
+
+@numba.njit(cache=True)
+def _outside(v, lb, ub):
+    """True when some entry of v (n,) is outside ``[lb, ub]``."""
+    for p in range(v.size):  # noqa: SIM110 (a loop numba compiles)
+        if v[p] > ub[p] or v[p] < lb[p]:
+            return True
+    return False
+
+
+@numba.njit(cache=True)
+def _keep(bases, dims, i, Z, off):
+    """``bases[i]`` <- the columns of Z from ``off`` on; ``dims[i]`` their count."""
+    nf = Z.shape[0]
+    dims[i] = nf - off
+    for p in range(nf):
+        for c in range(off, nf):
+            bases[i, p, c - off] = Z[p, c]
+
+
 @numba.njit(cache=True, fastmath=FAST)
 def _target(A, b, starts, x, held, bases, dims, want):
     """``t(W)`` (n,): the levels' lexicographic minimum-norm optimum with the ``held``
@@ -54,7 +82,7 @@ def _target(A, b, starts, x, held, bases, dims, want):
         for p in range(n):
             if held[p]:
                 rhs[q] -= A[q, p] * x[p]
-    Z = np.eye(nf) if want else np.empty((0, 0))
+    Z = np.eye(nf if want else 0)
     Y = np.zeros(nf)  # the coordinates fixed so far, in the rotated basis
     tau, perm = np.empty(m), np.empty(m, dtype=np.int64)
     offs, ranks = np.zeros(levels, dtype=np.int64), np.zeros(levels, dtype=np.int64)
@@ -63,8 +91,7 @@ def _target(A, b, starts, x, held, bases, dims, want):
     for i in range(levels):
         k = nf - off
         if want:
-            dims[i] = k
-            bases[i, :nf, :k] = Z[:, off:]
+            _keep(bases, dims, i, Z, off)
         s, e = starts[i], starts[i + 1]
         r = e - s
         if k == 0 or r == 0:
@@ -88,15 +115,15 @@ def _target(A, b, starts, x, held, bases, dims, want):
                 for c in range(min(q + 1, rank)):
                     L[q, c] = P[s + q, off + c]
             y = lstsq_full_column(L, rp)
-        Y[off : off + rank] = y
+        for c in range(rank):
+            Y[off + c] = y[c]
         apply_right(P, e, m, P, s, off, k, tau[s:], rank)
         if want:
             apply_right(Z, 0, nf, P, s, off, k, tau[s:], rank)
         offs[i], ranks[i] = off, rank
         off += rank
     if want:
-        dims[levels] = nf - off
-        bases[levels, :nf, : nf - off] = Z[:, off:]
+        _keep(bases, dims, levels, Z, off)
     for i in range(levels - 1, -1, -1):  # x = Z Y: each level's Q, the last level's first
         if ranks[i]:
             apply_q(Y, P, starts[i], offs[i], nf - offs[i], tau[starts[i] :], ranks[i])
@@ -109,13 +136,11 @@ def _target(A, b, starts, x, held, bases, dims, want):
 @numba.njit(cache=True)
 def _certify(A, b, starts, x, held, upper, lb, ub, bases, dims):
     """`locoman.hqp.certificate.certify` at x for the working set ``held`` (n,) at the sides
-    ``upper``: (optimal, release, worst), release (n,) the held bounds that the improving
-    direction of the first failing level leaves (none: no direction found), worst the one it
-    leaves fastest (-1: none)."""
+    ``upper``: (optimal, release), release (n,) the held bounds that the improving direction
+    of the first failing level leaves (none: no direction found). ``bases`` and ``dims``:
+    `_target`'s with nothing held."""
     m, n = A.shape
     levels = starts.size - 1
-    if dims[0] < 0:  # the bases, once per solve, when a certificate first needs them
-        _target(A, b, starts, x, np.zeros(n, dtype=np.bool_), bases, dims, True)
     release = np.zeros(n, dtype=np.bool_)
     index = np.flatnonzero(held)
     w = index.size
@@ -131,13 +156,12 @@ def _certify(A, b, starts, x, held, upper, lb, ub, bases, dims):
         residual[q] = t
     g = np.empty(n)
     for i in range(levels + 1):
+        for p in range(n):
+            g[p] = 0.0 if i < levels else x[p]  # the minimum norm, below every level
         if i < levels:
-            g[:] = 0.0
             for q in range(starts[i], starts[i + 1]):
                 for p in range(n):
                     g[p] += A[q, p] * residual[q]
-        else:
-            g[:] = x  # the minimum norm, below every level
         scale = 0.0
         for p in range(n):
             scale = max(scale, abs(g[p]))
@@ -155,7 +179,7 @@ def _certify(A, b, starts, x, held, upper, lb, ub, bases, dims):
         if w == 0:
             if np.abs(ng).max() <= tol:
                 continue
-            return False, release, -1
+            return False, release
         C = np.empty((d, w + pinned))  # nu = sign mu, mu >= 0 (both signs when pinned)
         extra = w
         for c in range(w):
@@ -167,110 +191,108 @@ def _certify(A, b, starts, x, held, upper, lb, ub, bases, dims):
                     C[r, extra] = -C[r, c]
                 extra += 1
         mu = nnls(C, -ng, 3 * (w + pinned) + 3)
-        res = ng + C @ mu
+        res = ng.copy()
+        for r in range(d):
+            for c in range(w + pinned):
+                res[r] += C[r, c] * mu[c]
         if np.abs(res).max() <= tol:
             continue
-        leave = C[:, :w].T @ res
+        leave = np.zeros(w)  # the direction -N res moves bound c off its side where > 0
+        for c in range(w):
+            for r in range(d):
+                leave[c] += C[r, c] * res[r]
         bar = _DUAL * (1.0 + scale) * max(1.0, np.abs(leave).max())
         for c in range(w):
             release[index[c]] = leave[c] > bar
-        worst = index[np.argmax(leave)]
-        return False, release, worst if release[worst] else -1
-    return True, release, -1
+        return False, release
+    return True, release
 
 
 @numba.njit(cache=True)
-def _jumps(A, b, starts, lb, ub, held, upper, bases, dims, count):
-    """At most ``count`` targets from the working set ``held`` / ``upper`` (updated in place),
-    each joined by every bound its target crosses (at the side crossed), or, when it crosses
-    none, left by the bound its certificate releases fastest: (True, x) at a target proven optimal,
-    else (False, .); and the targets computed. A guess: several bounds change per target,
-    nothing proves it ends."""
+def _bases(A, b, starts, bases, dims):
+    """`_target`'s bases with nothing held, once per solve (``dims[0] < 0``: not known)."""
+    if dims[0] < 0:
+        n = A.shape[1]
+        _target(A, b, starts, np.zeros(n), np.zeros(n, dtype=np.bool_), bases, dims, True)
+
+
+@numba.njit(cache=True)
+def _try(A, b, starts, lb, ub, held, upper, bases, dims):
+    """(True, x) when the target x of the working set ``held`` / ``upper`` is within the
+    bounds (``FEAS_TOL``) and proven optimal; else (False, .)."""
     n = A.shape[1]
     x = np.zeros(n)
-    for tries in range(1, count + 1):
-        for p in range(n):
-            x[p] = (ub[p] if upper[p] else lb[p]) if held[p] else 0.0
-        t = _target(A, b, starts, x, held, bases, dims, False)
-        crossed = False
-        for p in range(n):
-            if t[p] > ub[p] + _FEAS * (1.0 + abs(ub[p])):
-                held[p], upper[p], crossed = True, True, True
-            elif t[p] < lb[p] - _FEAS * (1.0 + abs(lb[p])):
-                held[p], upper[p], crossed = True, False, True
-        if crossed:
-            continue
-        x = np.minimum(np.maximum(t, lb), ub)
-        ok, _, worst = _certify(A, b, starts, x, held, upper, lb, ub, bases, dims)
-        if ok:
-            return True, x, tries
-        if worst < 0:
-            return False, x, tries
-        held[worst] = False
-    return False, x, count
-
-
-@numba.njit(cache=True)
-def _primal(A, b, starts, lb, ub, x0, held, upper, bases, dims, max_rounds):
-    """`locoman.hqp.bounded.active_set`'s steps from the working set ``held`` / ``upper``
-    (updated in place) and the point x0: (optimal, x, rounds)."""
-    n = A.shape[1]
-    x = np.minimum(np.maximum(x0, lb), ub)
     for p in range(n):
         if held[p]:
             x[p] = ub[p] if upper[p] else lb[p]
-    for rounds in range(1, max_rounds + 1):
-        t = _target(A, b, starts, x, held, bases, dims, False)
-        d = t - x
-        block, alpha = -1, np.inf  # t within the bounds: nothing blocks the step
-        if np.any(t > ub) or np.any(t < lb):
-            for p in range(n):
-                if held[p] or abs(d[p]) <= 1e-15 * (1.0 + abs(x[p])):
-                    continue
-                ratio = (ub[p] - x[p]) / d[p] if d[p] > 0.0 else (lb[p] - x[p]) / d[p]
-                if ratio < alpha:
-                    block, alpha = p, ratio
-        if alpha < 1.0:  # a bound on the way joins the working set
-            x = x + max(alpha, 0.0) * d
-            held[block], upper[block] = True, d[block] > 0.0
-            x[block] = ub[block] if upper[block] else lb[block]
-            continue
-        x = np.minimum(np.maximum(t, lb), ub)
-        ok, release, _ = _certify(A, b, starts, x, held, upper, lb, ub, bases, dims)
-        if ok:
-            return True, x, rounds
-        if not release.any():
-            return False, x, rounds
-        held &= ~release
-    return False, x, max_rounds
+    t = _target(A, b, starts, x, held, bases, dims, False)
+    for p in range(n):
+        if t[p] > ub[p] + _FEAS * (1.0 + abs(ub[p])) or t[p] < lb[p] - _FEAS * (1.0 + abs(lb[p])):
+            return False, t
+    t = _clip(t, lb, ub)
+    _bases(A, b, starts, bases, dims)
+    return _certify(A, b, starts, t, held, upper, lb, ub, bases, dims)[0], t
 
 
 @numba.njit(cache=True)
-def active_set_core(A, b, starts, lb, ub, x0, held, upper, alt_held, alt_upper, jumps, rounds):
-    """`locoman.hqp.bounded.active_set` compiled, from the working set ``held`` (n,) at the
-    sides ``upper`` and the point x0 (n,): first at most ``jumps`` targets of `_jumps`, then
-    the working set ``alt_*`` (none held: not tried), then at most ``rounds`` primal steps
-    from ``held``. Returns (x, held, upper, targets, optimal, violations), the levels'
-    squared residuals (levels,)."""
+def active_set_core(A, b, starts, lb, ub, x0, held, upper, alt_held, alt_upper, max_rounds):
+    """`locoman.hqp.bounded.active_set` compiled: from the working set ``held`` (n,) at the
+    sides ``upper`` (both updated in place) and the point x0 (n,), the working set ``alt_*``
+    tried at once when the first round fails (none held: not tried). Returns (x, targets,
+    optimal, violations), the levels' squared residuals (levels,)."""
     n = A.shape[1]
     levels = starts.size - 1
     bases = np.zeros((levels + 1, n, n))
     dims = np.full(levels + 1, -1, dtype=np.int64)  # not known yet
+    alt = False
     for p in range(n):  # no bound held at an infinite side
         if held[p] and not np.isfinite(ub[p] if upper[p] else lb[p]):
             held[p] = False
         if alt_held[p] and not np.isfinite(ub[p] if alt_upper[p] else lb[p]):
             alt_held[p] = False
-    work, side = held.copy(), upper.copy()
-    optimal, x, targets = _jumps(A, b, starts, lb, ub, work, side, bases, dims, jumps)
-    if not optimal and alt_held.any():
-        work, side = alt_held.copy(), alt_upper.copy()
-        optimal, x, tries = _jumps(A, b, starts, lb, ub, work, side, bases, dims, 1)
-        targets += tries
-    if not optimal:
-        work, side = held, upper
-        optimal, x, steps = _primal(A, b, starts, lb, ub, x0, work, side, bases, dims, rounds)
-        targets += steps
+        alt = alt or alt_held[p]
+    x = _clip(x0, lb, ub)
+    for p in range(n):
+        if held[p]:
+            x[p] = ub[p] if upper[p] else lb[p]
+    optimal, rounds = False, 0
+    for rounds in range(1, max_rounds + 1):
+        t = _target(A, b, starts, x, held, bases, dims, False)
+        block, alpha = -1, np.inf  # t within the bounds: nothing blocks the step
+        if _outside(t, lb, ub):
+            for p in range(n):
+                d = t[p] - x[p]
+                if held[p] or abs(d) <= 1e-15 * (1.0 + abs(x[p])):
+                    continue
+                ratio = (ub[p] - x[p]) / d if d > 0.0 else (lb[p] - x[p]) / d
+                if ratio < alpha:
+                    block, alpha = p, ratio
+        release = np.zeros(n, dtype=np.bool_)
+        if alpha >= 1.0:
+            x = _clip(t, lb, ub)
+            _bases(A, b, starts, bases, dims)
+            optimal, release = _certify(A, b, starts, x, held, upper, lb, ub, bases, dims)
+            if optimal:
+                break
+        if rounds == 1 and alt:
+            optimal, guess = _try(A, b, starts, lb, ub, alt_held, alt_upper, bases, dims)
+            if optimal:
+                for p in range(n):
+                    held[p], upper[p] = alt_held[p], alt_upper[p]
+                x, rounds = guess, 2
+                break
+        if alpha < 1.0:  # a bound on the way joins the working set
+            step = max(alpha, 0.0)
+            up = t[block] > x[block]
+            for p in range(n):
+                x[p] += step * (t[p] - x[p])
+            held[block], upper[block] = True, up
+            x[block] = ub[block] if up else lb[block]
+            continue
+        if not release.any():
+            break
+        for p in range(n):
+            held[p] = held[p] and not release[p]
     violations = np.zeros(levels)
     for i in range(levels):
         for q in range(starts[i], starts[i + 1]):
@@ -278,4 +300,4 @@ def active_set_core(A, b, starts, lb, ub, x0, held, upper, alt_held, alt_upper, 
             for p in range(n):
                 v += A[q, p] * x[p]
             violations[i] += v * v
-    return x, work, side, targets, optimal, violations
+    return x, rounds, optimal, violations

@@ -93,27 +93,47 @@ def apply_right(
 ):
     """``Z[z0:z1, c0:c0+k] <- Z[z0:z1, c0:c0+k] H_0 ... H_{count-1}`` in place, reflector j
     of `row_space_qr` in row ``v0 + j`` of V (columns ``c0 + j + 1 : c0 + k``), as one
-    block reflector ``I - V T V'`` (three matrix products: BLAS)."""
+    block reflector ``I - V T V'``."""
     if count == 0 or z1 <= z0:
         return
-    Vm = np.zeros((k, count))  # the reflectors as columns, and T: H_0 ... H_{r-1} = I - V T V'
+    Vt = np.zeros((count, k))  # the reflectors as rows, and T: H_0 ... H_{r-1} = I - V T V'
     for j in range(count):
-        Vm[j, j] = 1.0
+        Vt[j, j] = 1.0
         for c in range(j + 1, k):
-            Vm[c, j] = V[v0 + j, c0 + c]
+            Vt[j, c] = V[v0 + j, c0 + c]
     T = np.zeros((count, count))
     for j in range(count):
         T[j, j] = tau[j]
-        if j:
-            w = Vm[:, :j].T @ Vm[:, j]
-            for a in range(j):
-                s = 0.0
-                for c in range(a, j):
-                    s += T[a, c] * w[c]
-                T[a, j] = -tau[j] * s
-    block = np.ascontiguousarray(Z[z0:z1, c0 : c0 + k])
-    block -= ((block @ Vm) @ T) @ np.ascontiguousarray(Vm.T)
-    Z[z0:z1, c0 : c0 + k] = block
+        for a in range(j):
+            s = 0.0
+            for c in range(j, k):
+                s += Vt[a, c] * Vt[j, c]
+            T[a, j] = s
+        for a in range(j):  # T[:j, j] = -tau_j T[:j, :j] (V[:, :j]' v_j)
+            s = 0.0
+            for c in range(a, j):
+                s += T[a, c] * T[c, j] if c != a else T[a, a] * T[a, j]
+            T[a, j] = s
+        for a in range(j):
+            T[a, j] *= -tau[j]
+    W = np.empty(count)
+    U = np.empty(count)
+    for p in range(z0, z1):  # each row: z <- z - ((z V) T) V'
+        row = Z[p]
+        for j in range(count):
+            s = 0.0
+            for c in range(j, k):
+                s += row[c0 + c] * Vt[j, c]
+            W[j] = s
+        for j in range(count):
+            s = 0.0
+            for a in range(j + 1):
+                s += W[a] * T[a, j]
+            U[j] = s
+        for j in range(count):
+            u = U[j]
+            for c in range(j, k):
+                row[c0 + c] -= u * Vt[j, c]
 
 
 @numba.njit(cache=True, fastmath=FAST)
