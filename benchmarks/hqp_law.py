@@ -5,7 +5,8 @@ through `solve_bounded` with the law's warm starts (the last two ticks' working 
 x, DAQP first when the last tick needed more than one target), timing each solve in CPU time of
 the thread; the best of ``--repeats`` replays (by median) is reported with the load. Every
 answer is compared with the general cascade's (untimed): the largest ``|x - x_cascade|`` and
-level gap ``(v - v_ref) / max(v_ref, 1e-6)``.
+level gap ``(v - v_ref) / max(v_ref, 1e-6)``; and, on a tree whose `solve_bounded` has
+``compiled``, the largest ``|x - x_python|`` against its Python loop (``compiled=False``).
 
 Usage: ``python benchmarks/hqp_law.py [--repeats 3] [--json FILE]`` (runs on whatever
 ``locoman`` is first on ``PYTHONPATH``: run it on two trees to compare them).
@@ -14,6 +15,7 @@ Usage: ``python benchmarks/hqp_law.py [--repeats 3] [--json FILE]`` (runs on wha
 from __future__ import annotations
 
 import argparse
+import inspect
 import json
 import os
 import time
@@ -44,15 +46,16 @@ def record(motion: str) -> list[tuple]:
     return problems
 
 
-def replay(problems: list[tuple]) -> tuple[np.ndarray, list]:
-    """CPU time [ms] of each solve with the law's warm starts, and the solutions."""
+def replay(problems: list[tuple], **options: bool) -> tuple[np.ndarray, list]:
+    """CPU time [ms] of each solve with the law's warm starts, and the solutions
+    (``options``: `solve_bounded`'s, e.g. ``compiled=False``)."""
     warm: tuple = ()
     x, last, times, solutions = None, None, [], []
     for A, b, sizes, names, lb, ub in problems:
         start = time.thread_time()
         solution, work = hqp_law.solve_bounded(
             A, b, sizes, names, lb, ub, warm=warm, x0=x,
-            daqp_first=last is not None and last.iterations > 1,
+            daqp_first=last is not None and last.iterations > 1, **options,
         )  # fmt: skip
         times.append(time.thread_time() - start)
         warm, x, last = (work, *warm[:1]), solution.x, solution
@@ -71,6 +74,12 @@ def main() -> None:
         runs = [replay(problems) for _ in range(args.repeats)]
         ms, solutions = min(runs, key=lambda run: float(np.median(run[0])))
         dx, gap = 0.0, -np.inf
+        python = np.nan  # the compiled loop against the Python one (compiled=False), if both
+        if "compiled" in inspect.signature(hqp_law.solve_bounded).parameters:
+            _, slow = replay(problems, compiled=False)
+            python = max(
+                float(np.abs(a.x - b.x).max()) for a, b in zip(solutions, slow, strict=True)
+            )
         for (A, b, sizes, names, lb, ub), sol in zip(problems, solutions, strict=True):
             ref = solve_equalities(A, b, sizes, names, lb, ub, backend="cascade")
             dx = max(dx, float(np.abs(sol.x - ref.x).max()))
@@ -86,17 +95,19 @@ def main() -> None:
                 "certified": float(np.mean([s.optimal for s in solutions])),
                 "max_dx_vs_cascade": dx,
                 "max_gap_vs_cascade": gap,
+                "max_dx_vs_python_loop": python,
             }
         )
     load = os.getloadavg()[0]
     print(f"HqpLaw's solve_bounded on the control benchmark's ticks (CPU), load {load:.2f}")
     print(f"{'motion':<12} {'ticks':>6} {'median':>8} {'mean':>8} {'p99':>8} {'certified':>9} "
-          f"{'max |dx|':>9} {'max gap':>9}")  # fmt: skip
+          f"{'max |dx|':>9} {'max gap':>9} {'dx python':>9}")  # fmt: skip
     for row in rows:
         print(
             f"{row['motion']:<12} {row['ticks']:>6} {row['cpu_median_ms']:8.3f} "
             f"{row['cpu_mean_ms']:8.3f} {row['cpu_p99_ms']:8.3f} {100 * row['certified']:8.1f}% "
-            f"{row['max_dx_vs_cascade']:9.1e} {row['max_gap_vs_cascade']:9.1e}"
+            f"{row['max_dx_vs_cascade']:9.1e} {row['max_gap_vs_cascade']:9.1e} "
+            f"{row['max_dx_vs_python_loop']:9.1e}"
         )
     if args.json:
         with open(args.json, "w") as f:
