@@ -64,7 +64,7 @@ def test_the_compiled_loop_gives_the_python_loops_answer_on_every_controller_tic
         if daqp_first:
             daqp = bounded.solve_daqp_equalities(A, b, sizes, names, lb, ub).x
             first = (bounded._active(daqp, lb, ub), *warm[:1])
-        fast = bounded._compiled(A, b, sizes, names, lb, ub, first, x0)
+        fast = bounded._compiled((A, b, sizes, names, lb, ub), first, x0)
         assert fast is not None, "the compiled loop did not certify a controller tick"
         _agree(fast, ref, A, b, sizes, lb, ub)
         warm, x0, daqp_first = (work, *warm[:1]), ref.x, ref.iterations > 1
@@ -82,7 +82,7 @@ def test_random_hierarchies_give_the_python_loops_and_the_cascades_optimum(seed)
     assert np.all(np.abs(r - r_cascade) <= 1e-7 * np.maximum(1.0, r_cascade))
     x0 = np.random.default_rng(seed).uniform(lb.clip(-1), ub.clip(max=1))
     for warm, start in [((), None), ((work,), x0)]:
-        fast = bounded._compiled(A, b, sizes, names, lb, ub, warm, start)
+        fast = bounded._compiled((A, b, sizes, names, lb, ub), warm, start)
         assert fast is not None
         _agree(fast, ref, A, b, sizes, lb, ub)
 

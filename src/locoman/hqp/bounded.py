@@ -17,8 +17,10 @@ among ties (what `solve_cascade` returns).
   target, from the null spaces of the levels above (computed once per solve, shared by every
   round). Passing proves lexicographic optimality whatever produced x.
 
-When a step or a certificate meets degeneracy (dependent bounds in the null space, cycling),
-`solve_bounded` hands the problem to the general cascade, warm started at the current point.
+`solve_bounded` runs this method compiled first (`locoman.hqp.bounded_core`, one numba call
+a solve); the Python loop here is its reference and its fallback. When a step or a
+certificate meets degeneracy (dependent bounds in the null space, cycling), `solve_bounded`
+hands the problem to the general cascade, warm started at the current point.
 
 A bound is met within ``FEAS_TOL * (1 + |side|)``; the certificate's tolerances are in
 `locoman.hqp.certificate`.
@@ -277,7 +279,7 @@ def solve_bounded(
                 _active(solve_daqp_equalities(A, b, sizes, names, lb, ub).x, lb, ub),
                 *warm[:1],
             )
-        fast = _compiled(A, b, sizes, names, lb, ub, proposed, x0)
+        fast = _compiled((A, b, sizes, names, lb, ub), proposed, x0)
         if fast is not None:
             fast[0].time_ms = (time.perf_counter() - t0) * 1e3
             return fast
@@ -302,7 +304,22 @@ def solve_bounded(
             if not certify(A, b, ends, x, active, pinned).optimal:
                 status = Status.UNCERTIFIED
     violations = np.add.reduceat((A @ x - b) ** 2, [0, *ends[:-1]]).tolist()
-    solution = HqpSolution(
+    solution = _solution(x, violations, sizes, names, status, backend, result.rounds)
+    solution.time_ms = (time.perf_counter() - t0) * 1e3
+    return solution, (result.work if result.optimal else _active(x, lb, ub))
+
+
+def _solution(
+    x: FloatArray,
+    violations: list[float],
+    sizes: list[int],
+    names: list[str],
+    status: Status,
+    backend: str,
+    rounds: int,
+) -> HqpSolution:
+    """The solution x (n,) with its levels' squared residuals ``violations``."""
+    return HqpSolution(
         x=x,
         level_violations=violations,
         status=status,
@@ -311,10 +328,8 @@ def solve_bounded(
             LevelInfo(name, "equality", size, v)
             for name, size, v in zip(names, sizes, violations, strict=True)
         ],
-        time_ms=(time.perf_counter() - t0) * 1e3,
-        iterations=result.rounds,
+        iterations=rounds,
     )
-    return solution, (result.work if result.optimal else _active(x, lb, ub))
 
 
 def _given(work: WorkingSet) -> WorkingSet:
@@ -332,29 +347,24 @@ def _active(x: FloatArray, lb: FloatArray, ub: FloatArray) -> WorkingSet:
 
 
 def _compiled(
-    A: FloatArray,
-    b: FloatArray,
-    sizes: list[int],
-    names: list[str],
-    lb: FloatArray,
-    ub: FloatArray,
+    problem: tuple[FloatArray, FloatArray, list[int], list[str], FloatArray, FloatArray],
     warm: tuple[WorkingSet, ...],
     x0: FloatArray | None,
 ) -> tuple[HqpSolution, WorkingSet] | None:
-    """`solve_bounded` by the compiled active set (`locoman.hqp.bounded_core`) from the last
-    two working sets and x0; None when it does not certify its answer."""
+    """`solve_bounded` of ``problem`` (A, b, sizes, names, lb, ub) by the compiled active set
+    (`locoman.hqp.bounded_core`) from the working sets ``warm[:2]`` and x0; None when it does
+    not certify its answer."""
     from locoman.hqp.bounded_core import active_set_core  # imports numba: on the first call
 
+    A, b, sizes, names, lb, ub = problem
     n = A.shape[1]
     empty = WorkingSet.empty()
-    first = _masks(warm[0] if warm else empty, n)
+    held, upper = _masks(warm[0] if warm else empty, n)
     second = _masks(warm[1] if len(warm) > 1 else empty, n)
-    starts = np.array([0, *accumulate(sizes)], dtype=np.int64)
-    held, upper = first
     x, rounds, optimal, violations = active_set_core(
         np.ascontiguousarray(A, dtype=float),
         np.ascontiguousarray(b, dtype=float),
-        starts,
+        np.array([0, *accumulate(sizes)], dtype=np.int64),
         np.ascontiguousarray(lb, dtype=float),
         np.ascontiguousarray(ub, dtype=float),
         np.zeros(n) if x0 is None else np.ascontiguousarray(x0, dtype=float),
@@ -365,19 +375,7 @@ def _compiled(
     )
     if not optimal:
         return None
-    v = violations.tolist()
-    solution = HqpSolution(
-        x=x,
-        level_violations=v,
-        status=Status.OPTIMAL,
-        backend="bounded",
-        levels=[
-            LevelInfo(name, "equality", size, vi)
-            for name, size, vi in zip(names, sizes, v, strict=True)
-        ],
-        time_ms=0.0,
-        iterations=rounds,
-    )
+    solution = _solution(x, violations.tolist(), sizes, names, Status.OPTIMAL, "bounded", rounds)
     index = np.flatnonzero(held)
     return solution, WorkingSet(index, upper[index])
 

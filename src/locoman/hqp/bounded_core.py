@@ -3,14 +3,15 @@ changes of one solve in one call.
 
 The same method as `locoman.hqp.bounded.active_set`, with the same tolerances: the target
 ``t(W)`` of a working set is the null-space cascade on the free variables (one pivoted QR of
-``(A_i Z)'`` per level, its reflectors applied to the basis ``Z`` in place: the freedom left
-is a column range of one array, narrowed level by level); the certificate is
+``(A_i Z)'`` per level, its reflectors applied to the rows of the levels below: the freedom
+left is a column range of those rows, narrowed level by level; no basis is formed); the
+certificate is
 `locoman.hqp.certificate`'s KKT check (the null spaces of the levels over every variable,
 computed once per solve, then a nonnegative least squares per level with a gradient). The
 second warm working set is tried at once when the first round fails, as `active_set` tries
-its alternatives (DAQP's proposal is not: when this loop does not certify, `solve_bounded`
-runs the Python one with it). Imports numba: imported by `solve_bounded` on its first call.
-"""
+its alternatives (`solve_bounded` passes DAQP's proposal as the first when asked; when this
+loop does not certify, it runs the Python one). Imports numba: imported by `solve_bounded` on
+its first call."""
 
 from __future__ import annotations
 
