@@ -17,8 +17,10 @@ among ties (what `solve_cascade` returns).
   target, from the null spaces of the levels above (computed once per solve, shared by every
   round). Passing proves lexicographic optimality whatever produced x.
 
-When a step or a certificate meets degeneracy (dependent bounds in the null space, cycling),
-`solve_bounded` hands the problem to the general cascade, warm started at the current point.
+`solve_bounded` runs this method compiled first (`locoman.hqp.bounded_core`, one numba call
+a solve); the Python loop here is its reference and its fallback. When a step or a
+certificate meets degeneracy (dependent bounds in the null space, cycling), `solve_bounded`
+hands the problem to the general cascade, warm started at the current point.
 
 A bound is met within ``FEAS_TOL * (1 + |side|)``; the certificate's tolerances are in
 `locoman.hqp.certificate`.
@@ -254,17 +256,33 @@ def solve_bounded(
     warm: tuple[WorkingSet, ...] = (),
     x0: FloatArray | None = None,
     daqp_first: bool = False,
+    compiled: bool = True,
 ) -> tuple[HqpSolution, WorkingSet]:
     """The lexicographic optimum of consecutive equality levels of ``A x = b`` (level i the
-    next ``sizes[i]`` rows, named ``names[i]``) under ``lb <= x <= ub``, by `active_set` from
-    the working sets ``warm`` (the last ticks', latest first) and the bounds active at DAQP's
-    hierarchical answer, tried in turn as starts: the last tick's, DAQP's, the one before
-    (DAQP's first when ``daqp_first``: when the working set changes from tick to tick it is
-    most often right; right more often than the one before), with ``x0`` (the last
-    tick's x); else by the general cascade; DAQP's hierarchical mode, checked by `certify`, if
-    the cascade fails. Returns the solution and its working set (the next warm start). Inputs
-    must be well formed (finite, ``lb <= ub``)."""
+    next ``sizes[i]`` rows, named ``names[i]``) under ``lb <= x <= ub``.
+
+    First by the compiled active set (`locoman.hqp.bounded_core`, unless ``compiled`` is
+    False) from ``warm[0]`` (the last tick's working set; DAQP's hierarchical answer's when
+    ``daqp_first``: when the working set changes from tick to tick it is most often right)
+    and ``x0`` (the last tick's x), ``warm[1]`` tried at once when that fails. When it does
+    not certify its answer (or not ``compiled``: the reference of the compiled loop's tests),
+    by `active_set` from the working sets ``warm`` (latest first) and the bounds active at
+    DAQP's answer, tried in turn as starts: the last tick's, DAQP's, the one before (DAQP's
+    first when ``daqp_first``); else by the general cascade; DAQP's hierarchical mode,
+    checked by `certify`, if the cascade fails. Returns the solution and its working set (the
+    next warm start). Inputs must be well formed (finite, ``lb <= ub``)."""
     t0 = time.perf_counter()
+    if compiled:
+        proposed = warm[:2]
+        if daqp_first:
+            proposed = (
+                _active(solve_daqp_equalities(A, b, sizes, names, lb, ub).x, lb, ub),
+                *warm[:1],
+            )
+        fast = _compiled((A, b, sizes, names, lb, ub), proposed, x0)
+        if fast is not None:
+            fast[0].time_ms = (time.perf_counter() - t0) * 1e3
+            return fast
     ends = list(accumulate(sizes))
 
     def daqp() -> WorkingSet:
@@ -286,7 +304,22 @@ def solve_bounded(
             if not certify(A, b, ends, x, active, pinned).optimal:
                 status = Status.UNCERTIFIED
     violations = np.add.reduceat((A @ x - b) ** 2, [0, *ends[:-1]]).tolist()
-    solution = HqpSolution(
+    solution = _solution(x, violations, sizes, names, status, backend, result.rounds)
+    solution.time_ms = (time.perf_counter() - t0) * 1e3
+    return solution, (result.work if result.optimal else _active(x, lb, ub))
+
+
+def _solution(
+    x: FloatArray,
+    violations: list[float],
+    sizes: list[int],
+    names: list[str],
+    status: Status,
+    backend: str,
+    rounds: int,
+) -> HqpSolution:
+    """The solution x (n,) with its levels' squared residuals ``violations``."""
+    return HqpSolution(
         x=x,
         level_violations=violations,
         status=status,
@@ -295,10 +328,8 @@ def solve_bounded(
             LevelInfo(name, "equality", size, v)
             for name, size, v in zip(names, sizes, violations, strict=True)
         ],
-        time_ms=(time.perf_counter() - t0) * 1e3,
-        iterations=result.rounds,
+        iterations=rounds,
     )
-    return solution, (result.work if result.optimal else _active(x, lb, ub))
 
 
 def _given(work: WorkingSet) -> WorkingSet:
@@ -313,3 +344,44 @@ def _active(x: FloatArray, lb: FloatArray, ub: FloatArray) -> WorkingSet:
         at_lo = np.isfinite(lb) & (x - lb <= _margin(lb)) & ~at_up
     index = np.flatnonzero(at_up | at_lo)
     return WorkingSet(index, at_up[index])
+
+
+def _compiled(
+    problem: tuple[FloatArray, FloatArray, list[int], list[str], FloatArray, FloatArray],
+    warm: tuple[WorkingSet, ...],
+    x0: FloatArray | None,
+) -> tuple[HqpSolution, WorkingSet] | None:
+    """`solve_bounded` of ``problem`` (A, b, sizes, names, lb, ub) by the compiled active set
+    (`locoman.hqp.bounded_core`) from the working sets ``warm[:2]`` and x0; None when it does
+    not certify its answer."""
+    from locoman.hqp.bounded_core import active_set_core  # imports numba: on the first call
+
+    A, b, sizes, names, lb, ub = problem
+    n = A.shape[1]
+    empty = WorkingSet.empty()
+    held, upper = _masks(warm[0] if warm else empty, n)
+    second = _masks(warm[1] if len(warm) > 1 else empty, n)
+    x, rounds, optimal, violations = active_set_core(
+        np.ascontiguousarray(A, dtype=float),
+        np.ascontiguousarray(b, dtype=float),
+        np.array([0, *accumulate(sizes)], dtype=np.int64),
+        np.ascontiguousarray(lb, dtype=float),
+        np.ascontiguousarray(ub, dtype=float),
+        np.zeros(n) if x0 is None else np.ascontiguousarray(x0, dtype=float),
+        held,
+        upper,
+        *second,
+        MAX_ROUNDS,
+    )
+    if not optimal:
+        return None
+    solution = _solution(x, violations.tolist(), sizes, names, Status.OPTIMAL, "bounded", rounds)
+    index = np.flatnonzero(held)
+    return solution, WorkingSet(index, upper[index])
+
+
+def _masks(work: WorkingSet, n: int) -> tuple[NDArray[np.bool_], NDArray[np.bool_]]:
+    """The working set as masks (n,): held, at the upper side."""
+    held, upper = np.zeros(n, dtype=bool), np.zeros(n, dtype=bool)
+    held[work.index], upper[work.index] = True, work.upper
+    return held, upper
