@@ -15,10 +15,12 @@ from collections.abc import Iterator, Sequence
 
 import numpy as np
 
+from locoman.errors import InvalidInput
 from locoman.planning.chain import FootstepChain
 from locoman.planning.grid_path import Grid
 from locoman.planning.initial_guess import WalkGuess, goal_candidates
 from locoman.tasks import Obstacle
+from locoman.tasks.grasp_stance import GraspStance, GraspStanceTask
 
 GRID_RESOLUTION = 0.1  # [m], cells of the detour search
 
@@ -27,6 +29,19 @@ def reach_point(height: float, hand: str) -> np.ndarray:
     """(2,) nominal palm target in the goal stance frame for a target at ``height`` [m]."""
     ahead = 0.30 + 0.30 * float(np.clip((0.9 - height) / 0.8, 0.0, 1.0))
     return np.array([ahead, {"right": -0.22, "left": 0.22}.get(hand, 0.0)])
+
+
+def grasp_stance_task(
+    target: np.ndarray, hand: str, stance: GraspStance | None
+) -> GraspStanceTask | None:
+    """The planner's `GraspStanceTask` of ``stance`` for the ``hand``'s palm on ``target`` (3,)
+    [m] about the nominal `reach_point` (None without a ``stance``); InvalidInput for both
+    hands."""
+    if stance is None:
+        return None
+    if hand not in ("left", "right"):
+        raise InvalidInput(f"a grasp stance needs one hand (left or right), got {hand!r}")
+    return GraspStanceTask(stance, target=target, reach=reach_point(float(target[2]), hand))
 
 
 def segment_clearance(o: Obstacle, a: np.ndarray, b: np.ndarray) -> float:

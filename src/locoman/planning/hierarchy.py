@@ -31,6 +31,7 @@ from locoman.tasks import (
     Task,
 )
 from locoman.tasks.both_hands import BothHandsTask
+from locoman.tasks.grasp_stance import GraspStanceTask
 
 GAINS = {"hand": (1.0, 0.15), "gaze": (1.0, 0.3), "posture": (0.3, 0.5), "nominal_step": (0.3, 0.2)}
 """Gain and largest norm of an equality task's target change per iteration, by task name
@@ -113,6 +114,7 @@ class Hierarchy:
         tolerances: what a reached plan may leave unmet.
         frames: what a plan publishes about the robot (`RobotFrames.of` for the hand).
         locked: the first links, held fixed (footprints the feet are moving to).
+        stance: the final stance's `GraspStanceTask` (in the footprints' level), if any.
         history: footstep poses (k+2, 3) at every iteration.
     """
 
@@ -125,12 +127,27 @@ class Hierarchy:
     tolerances: Tolerances
     frames: RobotFrames
     locked: int = 0
+    stance: GraspStanceTask | None = None
     history: list[np.ndarray] = field(default_factory=list)
 
     @property
     def row_tasks(self) -> list[Task]:
         """Every task that gives QP rows (not bounds)."""
         return [t for level in self.levels for t in level if not isinstance(t, BoundTask)]
+
+    def error(self, state: AugmentedState) -> float:
+        """What the iterations drive to zero [m]: the hand's position error, plus the final
+        stance's shortfall from its grasp stance (the hand may reach first: steps are then
+        added, and the stance's trust region kept open, until the stance allows the grasp)."""
+        e = self.hand.position_error(state)
+        return e if self.stance is None else e + self.stance.shortfall(state)
+
+    def miss(self, state: AugmentedState) -> str:
+        """What keeps ``state`` from its target, in words (an unreachable plan's reason)."""
+        e = self.hand.position_error(state)
+        words = f"the {self.hand.side} palm stays {e:.3f} m from the target"
+        short = 0.0 if self.stance is None else self.stance.shortfall(state)
+        return words + (f", the stance {short:.3f} short of its grasp stance" if short else "")
 
     def values(self, state: AugmentedState) -> Values:
         """Every row task's (value, Jacobian) at ``state``."""
@@ -141,7 +158,7 @@ class Hierarchy:
     ) -> tuple[list[Level], np.ndarray, np.ndarray]:
         """The HQP of one step at ``state``: levels of the linearized rows (the stance's trust
         row level first; gaze and posture dropped once the hand is near) and the bounds."""
-        e = self.hand.position_error(state)
+        e = self.error(state)
         bound = _trust_vector(trust, state.nv, state.n_links)
         lb, ub = -bound, bound.copy()
         levels = []
@@ -196,6 +213,7 @@ class Hierarchy:
             frames=self.frames,
             history=self.history,
             obstacles=self.obstacles.obstacles,
+            grasp_stance=None if self.stance is None else self.stance.stance,
         )
 
     def unreachable(self, reason: str, q0: np.ndarray, iterations: int, t0: float) -> Plan:

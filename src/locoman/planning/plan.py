@@ -10,6 +10,7 @@ import numpy as np
 from locoman.geometry import Footstep
 from locoman.robots import Robot, StepLimits
 from locoman.tasks import Obstacle
+from locoman.tasks.grasp_stance import GraspStance
 
 
 @dataclass(frozen=True)
@@ -86,6 +87,8 @@ class Plan:
         history: footstep poses (k+2, 3) at every iteration, as the chain deployed.
         obstacles: the ground obstacles planned around.
         frames: robot frames and limits that the plan is checked against.
+        grasp_stance: what its final stance was planned to allow (`GraspStance`), if anything:
+            a replan keeps it.
     """
 
     status: str
@@ -103,6 +106,7 @@ class Plan:
     frames: RobotFrames
     history: list[np.ndarray] = field(default_factory=list)
     obstacles: tuple[Obstacle, ...] = ()
+    grasp_stance: GraspStance | None = None
 
     @property
     def reached(self) -> bool:

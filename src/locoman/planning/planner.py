@@ -25,7 +25,7 @@ from locoman.checks import validate_point
 from locoman.errors import HqpError, InvalidInput, UnknownChoice
 from locoman.geometry import other_side, relative, stance_midpoint
 from locoman.hqp import solve
-from locoman.planning.approach import Approach
+from locoman.planning.approach import Approach, GraspStance, grasp_stance_task
 from locoman.planning.augmented import AugmentedRobot
 from locoman.planning.chain import FootstepChain
 from locoman.planning.entry import default_support, out_of_range, sole_poses, validate_start
@@ -216,6 +216,7 @@ class FootstepPlanner:
         orientation: Orientation = None,
         q_start: np.ndarray | None = None,
         support: str | None = None,
+        grasp_stance: GraspStance | None = None,
     ) -> Plan:
         """Footsteps and final posture that put the ``hand``'s palm point on ``target``.
 
@@ -234,6 +235,7 @@ class FootstepPlanner:
                 lies more than 45 degrees to the left of the current heading (the left foot
                 steps first, turning left), the left foot when more than 45 degrees to the
                 right, else the foot opposite to the hand (the left one for both hands).
+            grasp_stance: what the final stance must allow (`GraspStance`; None: any).
 
         Returns:
             a `Plan`; ``status`` is ``"unreachable"`` with a one-line ``reason`` when no plan
@@ -256,7 +258,7 @@ class FootstepPlanner:
         chain = FootstepChain(
             support=feet[support], other=feet[other_side(support)], support_side=support
         )
-        run = self._run(chain, p_target, hand, obstacles, orientation)
+        run = self._run(chain, p_target, hand, obstacles, orientation, grasp_stance)
         ground = run.obstacles.obstacles
         reason = self._out_of_range(p_target, hand, stance, ground, feet)
         if reason:
@@ -284,13 +286,14 @@ class FootstepPlanner:
         orientation: Orientation = None,
         locked: int = 0,
         deadline: float = np.inf,
+        grasp_stance: GraspStance | None = None,
     ) -> Plan:
         """Algorithm 1 warm-started from ``(q, links)`` on ``chain`` (a replan).
 
         Args:
             q, links: the previous solution (final configuration, (3k,) links).
             chain: the root of the chain (current feet, support side).
-            target, hand, obstacles, orientation: as in `plan`.
+            target, hand, obstacles, orientation, grasp_stance: as in `plan`.
             locked: the first ``locked`` links do not move, and are never removed.
             deadline: `time.perf_counter` time [s] after which iterating stops: the last
                 reached point if any, else the last iterate (past the start) where every
@@ -301,7 +304,7 @@ class FootstepPlanner:
         p_target = validate_point(target, "target")
         if hand not in HANDS:
             raise UnknownChoice("hand", hand, HANDS)
-        run = self._run(chain, p_target, hand, obstacles, orientation, locked=locked)
+        run = self._run(chain, p_target, hand, obstacles, orientation, grasp_stance, locked=locked)
         feet = {chain.support_side: chain.support, other_side(chain.support_side): chain.other}
         stance = stance_midpoint(feet["left"], feet["right"])
         reason = self._out_of_range(p_target, hand, stance, run.obstacles.obstacles, feet)
@@ -316,11 +319,13 @@ class FootstepPlanner:
         hand: str,
         obstacles: Sequence[Obstacle],
         orientation: Orientation,
+        grasp_stance: GraspStance | None,
         *,
         locked: int = 0,
     ) -> Hierarchy:
         """The hierarchy for a palm ``target`` on the augmented robot of ``chain``."""
         R_target = validate_orientation(orientation)
+        stand = grasp_stance_task(target, hand, grasp_stance)
         clearance = ObstacleClearanceTask(
             self.sole, obstacles=obstacles, margin=self.obstacle_margin
         )
@@ -332,7 +337,7 @@ class FootstepPlanner:
             bounds,
             [self.com],
             [self.self_collision],
-            [self.separation, clearance],
+            [self.separation, clearance, *([stand] if stand else [])],
             list(self.soles),
             [task],
             *self._gaze(target),
@@ -342,7 +347,7 @@ class FootstepPlanner:
         if hand not in self._frames:  # the same for every plan with this hand
             self._frames[hand] = RobotFrames.of(self.robot, hand)
         parts = (aug, task, clearance, self.soles, self.com, levels, self.tolerances)
-        return Hierarchy(*parts, self._frames[hand], locked=locked)
+        return Hierarchy(*parts, self._frames[hand], locked=locked, stance=stand)
 
     def _gaze(self, target: np.ndarray) -> list[list[Task]]:
         """The gaze level, on a robot with a neck; none on one whose cameras sit on the
@@ -392,7 +397,7 @@ class FootstepPlanner:
             state = aug.state(q, links)
             run.history.append(state.footsteps.copy())
             values = run.values(state)
-            e = run.hand.position_error(state)
+            e = run.error(state)
             if time.perf_counter() > deadline:
                 return self._late(run, p, q0, iteration - 1, t0)
             late = deadline < np.inf and iteration > done + 1
@@ -416,8 +421,7 @@ class FootstepPlanner:
                 if p.useless >= USELESS_INSERTIONS or k >= self.max_steps:
                     why = "adding steps stopped helping" if p.useless else "the most steps allowed"
                     return run.unreachable(
-                        f"{why}: the {run.hand.side} palm stays {e:.3f} m from the target "
-                        f"with {k} steps",
+                        f"{why}: {run.miss(state)} with {k} steps",
                         q0,
                         iteration,
                         t0,

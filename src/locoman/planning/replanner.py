@@ -221,6 +221,7 @@ class Replanner:
             orientation=self.plan.orientation,
             locked=self.locked,
             deadline=deadline,
+            grasp_stance=self.plan.grasp_stance,
         )
 
     def _frozen(self, links: np.ndarray, deadline: float, *, grow: bool = True) -> Plan:

@@ -32,6 +32,7 @@ from locoman.checks import check_range, validate_point
 from locoman.geometry import rot2
 from locoman.perception import HANDLE_HUE, BarShape, ColorModel, TargetModel
 from locoman.perception.synthetic import SyntheticScene, handle_on_leaf
+from locoman.planning import GraspStance
 from locoman.scenarios.phases import AfterGrasp, Done, Judged, Phase
 from locoman.scenarios.phases.pull import PullPhase
 from locoman.scenarios.scenario import Scenario
@@ -56,6 +57,18 @@ LEAF_CLEARANCE = 0.04
 """[m] the leaf's rectangle is grown by this much for the footprints (the approach planner's,
 on top of its own footprint margin, and the pull's); less than the handle's reach off the face,
 as the planner refuses a palm target inside an obstacle."""
+
+
+GRASP_RADIUS = 0.15
+"""[m] the grasp stance (`GraspStance`): the handle within this of the stance's nominal reach
+point (the approach's goal stance: 0.30 m ahead, 0.22 m to the right, facing the door). The
+pull keeps the grasp's offset from the handle and first stands up (the CoM back over the feet
+at the walking height, the waist upright); from stances 0.2 to 0.4 m farther away (a replan
+that dropped steps reached with a lean, and the arm was straight there: 0.644 of 0.644 m) the
+pull fell (docs/reliability.md, class 21)."""
+GRASP_HEADING = 0.35
+"""[rad] the grasp stance faces the door (its normal) within this much either way (turned by
+0.5 to 0.66 rad, the pull's steps back along the arc were sideways ones)."""
 
 
 HANDLE_SIZE = (0.5 * Door.HANDLE_RADIUS, 2.5 * Door.HANDLE_RADIUS)
@@ -92,6 +105,7 @@ class DoorScenario(Scenario):
             hinge_position=(float(c[0]), float(c[1]) - width / 2),
             handle_height=float(c[2]),
         )
+        self.grasp_stance = GraspStance(GRASP_RADIUS, self.door.yaw, GRASP_HEADING)
 
     @classmethod
     def randomized(cls, seed: int) -> DoorScenario:

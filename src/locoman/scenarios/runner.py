@@ -156,6 +156,7 @@ def run(
         orientation=scenario.orientation,
         obstacles=first.ground,
         q_start=loop.q_ref if moved else None,
+        grasp_stance=scenario.grasp_stance,
     )
     initial = Replan(loop.t, plan.timing_ms, "initial", steps=plan.steps, applied_at=loop.t)
     origin = [*start_feet, *loop.footsteps] if loop.periods > 0 else list(plan.footsteps[:2])

@@ -12,6 +12,7 @@ from locoman.perception.target import TargetModel, ball
 from locoman.scenarios.verdict import Verdict
 from locoman.sim.objects import ObjectState, SceneObject
 from locoman.tasks import Obstacle
+from locoman.tasks.grasp_stance import GraspStance
 from locoman.tasks.hand import Orientation
 
 if TYPE_CHECKING:
@@ -59,6 +60,8 @@ class Scenario(ABC):
             it within ``reach_bound`` (a falling balloon is down before a new stance).
         max_start_yaw: the largest start yaw [rad], either way, the scenario is measured to
             work from (`locoman run --start-yaw` refuses beyond, docs/reliability.md).
+        grasp_stance: what the walk's final stance must allow beyond the grasp (every plan
+            of the run keeps to it, `GraspStance`); None: any stance the hand reaches from.
     """
 
     name: str
@@ -73,6 +76,7 @@ class Scenario(ABC):
     plans_from_stance: bool = True
     stands_up_in_reach: bool = True
     max_start_yaw: float = math.pi
+    grasp_stance: GraspStance | None = None
 
     @classmethod
     @abstractmethod

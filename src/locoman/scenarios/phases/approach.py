@@ -122,6 +122,7 @@ class Approach:
                 orientation=scenario.orientation,
                 obstacles=self.off_stance(goal.ground),
                 q_start=loop.q_ref,
+                grasp_stance=scenario.grasp_stance,
             )
             due = t + plan.timing_ms / 1000.0
             reason, detail = phase.reason, "" if plan.reached else plan.reason
