@@ -13,7 +13,7 @@ import pytest
 from locoman import cli
 from locoman.errors import InvalidInput
 from locoman.robots import Robot
-from locoman.scenarios import DoorScenario, make_simulator, run
+from locoman.scenarios import DoorScenario, make_simulator, run, run_scenario
 from locoman.scenarios.door import RANDOM, SUCCESS_ANGLE
 from locoman.scenarios.phases import AfterGrasp
 from locoman.sim.kinematic_door import HINGE_RANGE, KinematicDoor
@@ -189,3 +189,31 @@ def test_the_pull_after_a_drifted_walk_stands_and_opens_the_door(placement, seed
     result = run(scenario, sim, sim_name="kinematic", seed=seed, drift=drift)
     assert not result.fell, result.reason
     assert result.success and math.degrees(sim.object_state("door").angle) >= SUCCESS_ANGLE
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    "placement, seed, drift, slowdown, start_yaw",
+    [
+        pytest.param(1945951836, 948599526, 0.0274, 6.8772, 1.3038, id="fell-at-15.46-s"),
+        pytest.param(631794437, 1782137861, 0.0032, 1.7477, -1.0602, id="fell-at-16.90-s"),
+        pytest.param(1240225134, 1928222708, 0.0275, 6.468, 1.1051, id="fell-at-36.45-s"),
+    ],
+)
+def test_the_pull_from_a_turned_start_opens_the_door(placement, seed, drift, slowdown, start_yaw):
+    """Three sweep runs beyond 1 rad of start yaw (class 21): the walk's replans dropped steps
+    and reached with a lean from a stance 0.2 to 0.46 m off its nominal one, turned 0.16 to
+    0.66 rad off the door; the pull's stand-up straightened the arm and a pull step fell. With
+    the door's grasp stance each opens the door."""
+    result = run_scenario(
+        "door",
+        sim="kinematic",
+        placement=placement,
+        seed=seed,
+        drift=drift,
+        planner_slowdown=slowdown,
+        start_yaw=start_yaw,
+    )
+    assert not result.fell, result.reason
+    assert result.success, result.reason
+    assert result.measured["door_angle_deg"] >= SUCCESS_ANGLE

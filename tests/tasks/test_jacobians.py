@@ -18,6 +18,7 @@ from locoman.tasks import (
     SoleTask,
     StepLimitsTask,
 )
+from locoman.tasks.grasp_stance import GraspStance, GraspStanceTask
 
 
 @pytest.fixture
@@ -130,3 +131,14 @@ def test_both_hands_task(robot, check, n_links):
 
     f = check(BothHandsTask(robot, target=np.array([0.6, 0.1, 1.0]), spacing=0.3), 7, n_links)
     assert f.shape == (6,)
+
+
+@pytest.mark.parametrize("n_links", LINKS)
+@pytest.mark.parametrize("tolerance", [None, 0.35])
+def test_grasp_stance_task(robot, check, n_links, tolerance):
+    """The reach row (about the stance's own heading without a tolerance, about the given one
+    with it) and the heading rows, at 0 to 4 links (0: zero rows on the robot)."""
+    stance = GraspStance(0.15, heading=0.2, heading_tolerance=tolerance)
+    task = GraspStanceTask(stance, target=np.array([0.9, -0.3, 1.0]), reach=np.array([0.3, -0.22]))
+    f = check(task, 11, n_links)
+    assert f.shape == (1 if tolerance is None else 3,)
