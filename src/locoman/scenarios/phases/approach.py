@@ -124,6 +124,7 @@ class Approach:
                 orientation=scenario.orientation,
                 obstacles=self.off_stance(goal.ground),
                 q_start=loop.q_ref,
+                grasp_stance=scenario.grasp_stance,
             )
             ms = self.times.count(plan.timing_ms)
             due = t + ms / 1000.0
