@@ -50,3 +50,27 @@ def test_pull_steps_from_a_drifted_stance_are_inside_the_limits(left, right, goa
             np.max(np.linalg.norm(np.diff(along[::2], axis=0), axis=1))
             <= np.hypot(*MAX_STEP) * 2 + 1e-9
         )
+
+
+@pytest.mark.parametrize("goal", [(0.7, 0.1), (0.85, -0.05)])
+def test_the_pull_steps_keep_the_runs_step_margin_inside_the_limits(goal):
+    """`PullPhase` clips its steps into the limits shrunk by the run's step margin, as the walk
+    does: clipped onto the edge itself, a step left the limits by the soles' tracking error
+    (3 of 30 runs of `locoman sweep door --runs 30 --seed 83`, session 8)."""
+    from locoman.scenarios.settings import PlannerSettings
+
+    distance, angle = PlannerSettings.step_margin
+    feet = {
+        "left": Footstep("left", 1.0, 0.17, -0.05),
+        "right": Footstep("right", 1.03, -0.17, 0.05),
+    }
+    steps = stance_steps(feet, np.array(goal), MAX_STEP, LIMITS.shrunk(distance, angle))
+    latest, clipped = dict(feet), 0
+    for step in steps:
+        d = relative(latest["right" if step.side == "left" else "left"].pose, step.pose)
+        box = side_step_limits(LIMITS, step.side)
+        inside = np.minimum(d - box[:, 0], box[:, 1] - d)
+        assert np.all(inside[:2] >= distance - 1e-9) and inside[2] >= angle - 1e-9, d
+        clipped += bool(np.any(np.isclose(inside[:2], distance)))
+        latest[step.side] = step
+    assert clipped  # a step at the shrunk edge: the margin is what keeps it inside
