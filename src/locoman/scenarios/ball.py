@@ -55,6 +55,7 @@ class BallScenario(Scenario):
 
     name = "ball"
     target_object = "ball"
+    searched_when_lost = True
     distance_range: tuple[float, float] | None = DISTANCE
     """[m] the centre's horizontal distance from the origin it may have (None: unchecked)."""
 

@@ -94,6 +94,7 @@ class Perception:
             self._stereo = StereoCameras(simulator)
         self.rng = np.random.default_rng(seed)
         self.updates: list[PerceptionUpdate] = []
+        self._view: tuple[tuple[pin.SE3, pin.SE3], list[np.ndarray] | None] | None = None
 
     def camera_poses(self) -> tuple[pin.SE3, pin.SE3]:
         """World poses of the left and right cameras at the measured configuration."""
@@ -111,10 +112,30 @@ class Perception:
         poses = self.camera_poses()
         images, masks = self._images(truth, poses) if self.estimator.needs_images else (None, None)
         estimate = self.estimator.update(t, truth, images, poses, masks)
+        self._view = poses, masks
         point = self.target.seen_point(truth)
         seen = all(bool(self.camera.in_image(self.camera.project(point, T))) for T in poses)
         self.updates.append(PerceptionUpdate(estimate, seen))
         return estimate
+
+    def shows(self, position: np.ndarray) -> bool:
+        """Whether the last update's images show the object if it is at ``position`` (3,)
+        [m]: its seen point inside both images at least its apparent radius (plus 2 px) from
+        their edges, and none of the robot's own pixels (the occluder masks, MuJoCo) within
+        that radius of it (False before any update)."""
+        if self._view is None:
+            return False
+        poses, masks = self._view
+        point = self.target.seen_point(np.asarray(position, dtype=float))
+        for i, pose in enumerate(poses):
+            uv = self.camera.project(point, pose)
+            distance = float(np.linalg.norm(point - pose.translation))
+            reach = self.camera.fx * self.radius / max(distance, 1e-6) + _MARGIN
+            if not bool(self.camera.in_image(uv, margin=reach)):
+                return False
+            if masks is not None and _covered(masks[i], uv, reach):
+                return False
+        return True
 
     def in_view_fraction(self) -> float:
         """Share of the updates with the true target inside both images (nan before any)."""
@@ -140,3 +161,16 @@ class Perception:
         """Free the rendering context, if any."""
         if self._stereo is not None:
             self._stereo.close()
+
+
+_MARGIN = 2.0
+"""Pixels beyond the object's apparent radius that `Perception.shows` wants clear [px]."""
+
+
+def _covered(mask: np.ndarray, uv: np.ndarray, radius: float) -> bool:
+    """Whether ``mask`` (H, W) bool has a pixel in the square of half side ``radius`` [px]
+    around ``uv`` (2,) [px]."""
+    height, width = mask.shape
+    u0, u1 = max(int(uv[0] - radius), 0), min(int(uv[0] + radius) + 1, width)
+    v0, v1 = max(int(uv[1] - radius), 0), min(int(uv[1] + radius) + 1, height)
+    return bool(mask[v0:v1, u0:u1].any())

@@ -252,7 +252,14 @@ def _sensing(
         seed=seed,
         scenery=scenery,
     )
-    return Sensing(scenario, eyes, recorder, occluded=settings.perception.occluded, move=move)
+    return Sensing(
+        scenario,
+        eyes,
+        recorder,
+        occluded=settings.perception.occluded,
+        move=move,
+        lost_after=settings.perception.lost_after,
+    )
 
 
 def _task_error(

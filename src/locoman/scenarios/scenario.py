@@ -57,6 +57,9 @@ class Scenario(ABC):
         stands_up_in_reach: the robot stands up (`reach_duration`) and plans again from its
             stance when the goal leaves the reach (`ReachPhase.left`); False: the hands follow
             it within ``reach_bound`` (a falling balloon is down before a new stance).
+        searched_when_lost: the object may move away unseen (a ball that rolls): one not
+            where it is estimated is lost and searched for again (`Sensing.lost`); False: the
+            estimate stays.
         max_start_yaw: the largest start yaw [rad], either way, the scenario is measured to
             work from (`locoman run --start-yaw` refuses beyond, docs/reliability.md).
     """
@@ -72,6 +75,7 @@ class Scenario(ABC):
     hand_hides_target: bool = True
     plans_from_stance: bool = True
     stands_up_in_reach: bool = True
+    searched_when_lost: bool = False
     max_start_yaw: float = math.pi
 
     @classmethod

@@ -13,6 +13,14 @@ hand comes out from under it (judged at the latest goal, the goal stayed frozen 
 had been). A scenario's `Predictor` (the falling balloon's landing point) is fed each update's
 measurement when it found the target; the goal's grasp point is then taken where it predicts
 the hand meets the object.
+
+A target that is not where it is estimated is lost (`Sensing.lost`; only for a scenario whose
+object may move away, `Scenario.searched_when_lost`): ``lost_after`` updates in a row whose
+images show the estimate's place clear of the robot's own body and of the palm
+(`Perception.shows`) measure nothing there. The estimator then forgets the target (the next
+sighting starts afresh, wherever it is) and the phases search for it again (`Approach`).
+Before, a ball that rolled out of view stayed estimated where it had been, and the robot
+reached into the air there (docs/reliability.md, class 25).
 """
 
 from __future__ import annotations
@@ -58,6 +66,8 @@ class Sensing:
         recorder: measures the palm point.
         occluded: the hand hides the object within this distance of the grasp point [m].
         move: the object's scripted move, if any.
+        lost_after: updates in a row that should have seen the target and did not, after
+            which it is lost (see the module).
     """
 
     def __init__(
@@ -68,6 +78,7 @@ class Sensing:
         *,
         occluded: float,
         move: ObjectMove | None = None,
+        lost_after: int = 5,
     ):
         self.scenario = scenario
         self.perception = perception
@@ -82,6 +93,9 @@ class Sensing:
         self._stopped: np.ndarray | None = None  # where it stopped against a foot, if it did
         self.latest: Goal | None = None  # the latest goal, None before one is known
         self._last: float | None = None
+        self.lost_after = lost_after
+        self.missed = 0  # updates in a row that should have seen the target and did not
+        self.lost = False  # the target is not where it was estimated: search for it
 
     @property
     def goal(self) -> Goal:
@@ -111,6 +125,7 @@ class Sensing:
         seen = self._sighted(estimate, eye)
         if seen is None:
             return None
+        self.missed, self.lost = 0, False
         self._predict(estimate)
         self.latest = self._make(seen, eye, estimate.covariance)
         self.trigger.update(t, self.latest.grasp_point, estimate.covariance)
@@ -124,6 +139,7 @@ class Sensing:
             return None
         scenario = self.scenario
         palm = self.recorder.palm(q_ref, scenario.hand)
+        self._check_lost(estimate, palm)
         eye = None if estimate.position is None else self.perception.eye()
         seen = None if eye is None else self._sighted(estimate, eye)
         if seen is None or eye is None:
@@ -135,6 +151,28 @@ class Sensing:
         self.latest = goal
         moved = self.trigger.update(t, goal.grasp_point, estimate.covariance)
         return Sighting(True, moved, palm)
+
+    def _check_lost(self, estimate: Estimate, palm: np.ndarray) -> None:
+        """Count ``estimate`` (the palm at ``palm`` (3,) [m]) toward the target's loss: found
+        resets the count, a miss where the images show the estimate's place adds to it; at
+        ``lost_after`` the target is lost and the estimator forgets it (see the module)."""
+        if not self.scenario.searched_when_lost:
+            return
+        if estimate.found:
+            self.missed, self.lost = 0, False
+            return
+        position = estimate.position
+        if position is None:
+            return
+        near_palm = float(np.linalg.norm(palm - position)) < self.occluded
+        if near_palm or not self.perception.shows(position):
+            return
+        if not self.scenario.visible(self.perception.eye(), position):
+            return
+        self.missed += 1
+        if self.missed >= self.lost_after:
+            self.missed, self.lost = 0, True
+            self.perception.estimator.reset()
 
     def _hidden(self, palm: np.ndarray, goal: Goal) -> bool:
         """Whether the palm at ``palm`` (3,) [m] hides the object estimated as ``goal`` from

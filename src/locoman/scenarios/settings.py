@@ -109,10 +109,13 @@ class PerceptionSettings:
             the object from the cameras (seen in MuJoCo: the estimate sinks by 2 to 4 cm as the
             palm covers the top of the ball): that estimate does not move the goal (not for
             ``ideal`` perception, the ground truth).
+        lost_after: updates in a row whose images show the estimate's place without finding
+            the target, after which it is lost and searched for again (`Sensing`).
     """
 
     rate: float = 10.0
     occluded: float = 0.3
+    lost_after: int = 5
 
 
 MAX_PLANNER_SLOWDOWN = 10.0

@@ -68,6 +68,7 @@ class WallScenario(BallScenario):
     """
 
     name = "wall"
+    searched_when_lost = False  # its ball stays put behind the wall
     distance_range = None  # the wall's own ranges (``RANGES``) place its ball
 
     def __init__(

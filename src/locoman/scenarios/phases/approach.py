@@ -15,6 +15,12 @@ that no plan from the stance reaches ends the run. A scenario without
 `Scenario.stands_up_in_reach` (the balloon: down before a stand-up is over) plans from the
 stance at the walk's end also when the goal has moved beyond ``reach_follow`` of the plan's
 (the balloon drifting on), never from the reach.
+
+A target lost (`Sensing.lost`: not where it is estimated) at the walk's end or once the reach's
+CoM has arrived is searched for again: the robot stands up as above, looks and searches for it
+from the stance as at the start (`LookPhase`: the gaze, then turning in place), settles, and
+plans from the stance for where it is seen (docs/reliability.md, class 25); not found after
+the whole search ends the run.
 """
 
 from __future__ import annotations
@@ -24,11 +30,13 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from locoman.geometry import Footstep
 from locoman.planning import FootstepPlanner, Plan, Replanner
 from locoman.planning.entry import sole_poses
 from locoman.robots import SIDES
 from locoman.scenarios.disturbances import StepDrift
 from locoman.scenarios.loop import ControlLoop, Reference
+from locoman.scenarios.phases.look import LookPhase, SearchPattern
 from locoman.scenarios.phases.reach import ReachPhase
 from locoman.scenarios.phases.stand import StandPhase
 from locoman.scenarios.phases.walk import WalkPhase
@@ -38,6 +46,13 @@ from locoman.scenarios.settings import RunSettings
 from locoman.scenarios.verdict import Verdict
 from locoman.tasks import Obstacle
 from locoman.walking import PatternGenerator
+
+SEARCH_AGAIN = SearchPattern(distance=1.1)
+"""The search for a lost target (`Approach._look`): the gaze on floor points 1.1 m away (the
+images then show the floor from about 0.4 to 2.5 m; the start's 1.8 m points show it from
+about 0.8 m on): a ball lost near the stance rolled within a metre or so of it. With the
+start's points, the kinematic replay of the MuJoCo ball sweep seed 81 run 16 stood 0.5 m from
+its ball, seen only cut by the images' lower edge, and did not find it."""
 
 
 class Approach:
@@ -76,7 +91,7 @@ class Approach:
         self.strategy = strategy
         self.drift = drift
         self.standing = standing
-        self.phase: WalkPhase | ReachPhase | StandPhase = self._walk(plan, generator)
+        self.phase: WalkPhase | ReachPhase | StandPhase | LookPhase = self._walk(plan, generator)
         self.reach: ReachPhase | None = None  # the reach under way, if any
         self.planned: Plan | None = None  # a plan from the stance, while its time passes
 
@@ -102,7 +117,8 @@ class Approach:
         elif isinstance(phase, ReachPhase):
             if not phase.left:
                 return verdict
-            held, why = phase.held(), "goal left the reach"
+            held = phase.held()
+            why = "target lost" if sensing.lost else "goal left the reach"
             self.phase = StandPhase(
                 loop,
                 sensing,
@@ -113,6 +129,19 @@ class Approach:
                 duration=loop.settings.reach_duration,
             )
             self.reach = None
+        elif isinstance(phase, LookPhase):  # seen again: settle, then plan from the stance
+            settle = phase.generator.timing.double_support
+            self.phase = StandPhase(
+                loop,
+                sensing,
+                phase.reference(),
+                None,
+                reason="target searched for again",
+                restart=False,
+                duration=settle,
+            )
+        elif sensing.lost:  # stood up with the target lost: search for it from the stance
+            self.phase = self._look(phase)
         elif self.planned is None:  # stood up: plan from the stance, then hold for its time
             goal = sensing.goal
             scenario = sensing.scenario
@@ -151,6 +180,8 @@ class Approach:
         plan's (the balloon drifting on: after the walk its hands could follow it only
         within ``reach_bound``)."""
         scenario, settings = self.sensing.scenario, self.loop.settings
+        if self.sensing.lost:
+            return "target lost"
         if not scenario.plans_from_stance:
             return ""
         if self.stance_error(plan) > settings.stance_tolerance:
@@ -178,6 +209,18 @@ class Approach:
         feet = sole_poses(self.loop.simulator.robot, self.loop.q_ref).values()
         sole = self.planner.sole
         return [o for o in obstacles if all(o.clearance(pose, sole)[0] >= 0 for pose in feet)]
+
+    def _look(self, stand: StandPhase) -> LookPhase:
+        """A look and search from the stance ``stand`` stood up on (`LookPhase`), the momentum
+        regulated as in a walk (it may turn in place)."""
+        end = stand.transfer.sample(stand.transfer.end_time)
+        a, b = end.left, end.right
+        left = Footstep("left", float(a.position[0]), float(a.position[1]), float(a.yaw))
+        right = Footstep("right", float(b.position[0]), float(b.position[1]), float(b.yaw))
+        control, loop = self.settings.control, self.loop
+        generator = PatternGenerator(left, right, zc=control.zc, timing=control.timing, dt=loop.dt)
+        loop.controller.regulate_momentum(True)
+        return LookPhase(loop, self.sensing, generator, SEARCH_AGAIN)
 
     def _walk(self, plan: Plan, generator: PatternGenerator | None = None) -> WalkPhase:
         replanner = Replanner(self.planner, plan, strategy=self.strategy, locked=min(1, plan.steps))

@@ -30,13 +30,15 @@ Worst case (not found): 0.5 s of looking, about 11 s of gaze search and 16 steps
 from 11 to 24 s).
 
 The phase ticks the run's `ControlLoop` with one `PatternGenerator` (standing, then turning),
-which the walk goes on with (`WalkPhase`): its clock is the loop's.
+which the walk goes on with (`WalkPhase`): its clock is the loop's. A look later in the run
+(a target lost, searched for again from the stance: `Approach`) has a generator whose clock
+starts at 0: its samples are shifted to the loop's time.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -144,6 +146,7 @@ class LookPhase:
         self._turn_start = 0  # the generator's index of the first turning step
         self._gaze_error = math.inf  # the gaze task's error at the last period
         self._facing = 0.0  # the gaze's bearing while facing a target seen behind [rad]
+        self.t0 = loop.t - generator.time  # the loop's time at the generator's 0 [s]
         loop.controller.set_posture(loop.q_ref)  # stand as it stands
 
     def tick(self, t: float) -> Verdict | None:
@@ -160,14 +163,16 @@ class LookPhase:
             return Verdict(self._not_found())
         if self.stage == "face":  # the gaze ahead of the turn, as in the search's turn
             self.loop.controller.set_gaze_target(self._floor_point(self._facing))
-        reference = Reference(
-            self.generator.sample(),
-            footprints=self.generator.footprints,
-            generator=self.generator,
-        )
-        tick = self.loop.tick(reference)
+        tick = self.loop.tick(self.reference())
         self._gaze_error = tick.output.errors.get("gaze", math.inf)
         return tick.verdict
+
+    def reference(self) -> Reference:
+        """The generator's current reference, at the loop's time."""
+        g = self.generator
+        sample = g.sample()
+        shifted = replace(sample, t=sample.t + self.t0)
+        return Reference(shifted, footprints=g.footprints, generator=g)
 
     @property
     def turned(self) -> bool:

@@ -1,0 +1,76 @@
+"""A ball that is not where it is estimated is lost (`Sensing.lost`), searched for again."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from locoman.robots import Robot
+from locoman.scenarios import RunSettings
+from locoman.scenarios.ball import BallScenario
+from locoman.scenarios.perceive import Perception
+from locoman.scenarios.recorder import Recorder
+from locoman.scenarios.sensing import Sensing
+from locoman.scenarios.start import ready
+from locoman.sim.kinematic import KinematicSim
+from locoman.sim.object_motion import set_object_state
+
+
+@pytest.fixture(scope="module")
+def robot() -> Robot:
+    return Robot()
+
+
+def _seen(robot: Robot, scenario: BallScenario) -> tuple[KinematicSim, Perception, Sensing]:
+    """The robot standing, its camera perception on the ball ahead, which it has seen."""
+    sim = KinematicSim(robot, scenario.objects())
+    sim.reset(ready(robot, RunSettings().for_robot(robot).control.zc))
+    perception = Perception("camera", sim, scenario.target_object, radius=0.1, seed=2)
+    sensing = Sensing(scenario, perception, Recorder(robot), occluded=0.3, lost_after=5)
+    assert sensing.start() is not None
+    return sim, perception, sensing
+
+
+def test_a_ball_gone_from_where_it_was_seen_is_lost_and_forgotten(robot):
+    """The ball leaves its estimated place for one behind the robot: the cameras show that
+    place empty, so after ``lost_after`` updates the target is lost and the estimate gone (it
+    stayed where the ball had been, and the robot reached into the air there: MuJoCo ball
+    sweep seed 81, run 16)."""
+    scenario = BallScenario(center=(1.8, 0.1, 0.10))
+    sim, perception, sensing = _seen(robot, scenario)
+    seen = perception.updates[-1].estimate.position
+    assert np.linalg.norm(seen[:2] - (1.8, 0.1)) < 0.05
+    set_object_state(sim, "ball", np.array([-1.5, 0.5, 0.1]))
+    q = sim.q_measured()
+    for k in range(1, 5):
+        sensing.update(0.1 * k, q)
+        assert not sensing.lost  # a few misses are not a loss
+    sensing.update(0.5, q)
+    assert sensing.lost
+    assert sensing.update(0.6, q) is not None
+    assert perception.updates[-1].estimate.position is None  # forgotten, not held there
+
+
+def test_a_lost_ball_seen_again_is_found_where_it_is(robot):
+    scenario = BallScenario(center=(1.8, 0.1, 0.10))
+    sim, perception, sensing = _seen(robot, scenario)
+    set_object_state(sim, "ball", np.array([-1.5, 0.5, 0.1]))
+    q = sim.q_measured()
+    for k in range(1, 6):
+        sensing.update(0.1 * k, q)
+    assert sensing.lost
+    set_object_state(sim, "ball", np.array([1.6, -0.3, 0.1]))  # back in view, elsewhere
+    sighting = sensing.update(0.6, q)
+    assert sighting is not None and sighting.new_goal
+    assert not sensing.lost
+    assert np.linalg.norm(sensing.goal.position[:2] - (1.6, -0.3)) < 0.05
+
+
+def test_an_estimate_outside_the_images_is_not_counted_as_missed(robot):
+    """Not seeing a place the cameras do not look at says nothing: the ball estimated behind
+    the robot (its images show the floor ahead) is never lost."""
+    scenario = BallScenario(center=(1.8, 0.1, 0.10))
+    sim, perception, sensing = _seen(robot, scenario)
+    assert perception.shows(np.array([1.8, 0.1, 0.1]))
+    assert not perception.shows(np.array([-1.5, 0.5, 0.1]))
+    assert not perception.shows(np.array([1.8, 3.0, 0.1]))  # beside the view
