@@ -2,16 +2,18 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 
 from locoman.robots import Robot
-from locoman.scenarios import RunSettings
+from locoman.scenarios import RunSettings, run_scenario
 from locoman.scenarios.ball import BallScenario
 from locoman.scenarios.perceive import Perception
 from locoman.scenarios.recorder import Recorder
 from locoman.scenarios.sensing import Sensing
-from locoman.scenarios.start import ready
+from locoman.scenarios.start import ready, turned
 from locoman.sim.kinematic import KinematicSim
 from locoman.sim.object_motion import set_object_state
 
@@ -53,7 +55,7 @@ def test_a_ball_gone_from_where_it_was_seen_is_lost_and_forgotten(robot):
 
 def test_a_lost_ball_seen_again_is_found_where_it_is(robot):
     scenario = BallScenario(center=(1.8, 0.1, 0.10))
-    sim, perception, sensing = _seen(robot, scenario)
+    sim, _, sensing = _seen(robot, scenario)
     set_object_state(sim, "ball", np.array([-1.5, 0.5, 0.1]))
     q = sim.q_measured()
     for k in range(1, 6):
@@ -72,5 +74,35 @@ def test_an_estimate_outside_the_images_is_not_counted_as_missed(robot):
     scenario = BallScenario(center=(1.8, 0.1, 0.10))
     sim, perception, sensing = _seen(robot, scenario)
     assert perception.shows(np.array([1.8, 0.1, 0.1]))
-    assert not perception.shows(np.array([-1.5, 0.5, 0.1]))
     assert not perception.shows(np.array([1.8, 3.0, 0.1]))  # beside the view
+    set_object_state(sim, "ball", np.array([0.0, -3.0, 0.1]))  # beside, out of any view
+    sim.reset(turned(ready(robot, RunSettings().for_robot(robot).control.zc), math.pi))
+    q = sim.q_measured()
+    for k in range(1, 11):
+        sensing.update(0.1 * k, q)
+        assert not perception.shows(perception.updates[-1].estimate.position)
+    assert not sensing.lost
+
+
+@pytest.mark.slow  # a 37 s run rendering both cameras at 10 Hz, with a search
+def test_a_ball_that_rolls_out_of_view_is_searched_for_again_and_reached():
+    """MuJoCo ball sweep seed 81, run 16, on the kinematic simulator (the same failure before
+    the fix: 1.07 m from the grasp point): the ball, found by the look's search, rolls 0.9 m
+    out of the cameras' view during the walk; the robot searches for it from the stance and
+    reaches it (it reached where the ball had been)."""
+    result = run_scenario(
+        "ball",
+        sim="kinematic",
+        perception="camera",
+        seed=732787404,
+        drift=0.0311,
+        move=(0.394, 0.8086),
+        move_at=12.6012,
+        move_speed=0.9233,
+        planner_slowdown=8.9977,
+        start_yaw=0.1707,
+        target=(0.2646, -1.8765, 0.1),
+        light=(0.8901, -83.337, 20.2305),
+    )
+    assert result.success, result.reason
+    assert any(r.reason == "target searched for again" for r in result.replans)

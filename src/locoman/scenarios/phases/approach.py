@@ -141,7 +141,7 @@ class Approach:
                 duration=settle,
             )
         elif sensing.lost:  # stood up with the target lost: search for it from the stance
-            self.phase = self._look(phase)
+            self.phase, self.planned = self._look(phase), None
         elif self.planned is None:  # stood up: plan from the stance, then hold for its time
             goal = sensing.goal
             scenario = sensing.scenario

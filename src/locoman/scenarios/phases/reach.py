@@ -21,7 +21,8 @@ row (one is not enough: noise), the phase ends with ``left`` set: the object has
 stance's reach, the run stands up and plans again from the stance (`Approach`; not for a
 scenario without `Scenario.stands_up_in_reach`: the hands follow, within ``reach_bound``).
 Before, the hand chased a ball rolling away from a stance that takes no step, and the robot
-fell over it.
+fell over it. A target lost once the CoM has arrived (`Sensing.lost`) ends the phase with
+``left`` set too: the run searches for it from the stance.
 """
 
 from __future__ import annotations
@@ -113,7 +114,8 @@ class ReachPhase:
                 # (entering 0.1 m off, the arms ran at 1.7 rad/s and the momentum's rate put
                 # the ZMP out): the momentum is balanced again, as in the walk
                 ctl.regulate_momentum(True)
-        if arrived and self.away >= 2 and scenario.stands_up_in_reach:
+        lost = self.sensing.lost  # not where it was estimated: search for it (`Approach`)
+        if arrived and (self.away >= 2 or lost) and scenario.stands_up_in_reach:
             self.left = True
             return Verdict("")
         follows = self.away == 0 or not scenario.stands_up_in_reach  # a goal beyond: not chased
