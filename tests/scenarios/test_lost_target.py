@@ -106,3 +106,26 @@ def test_a_ball_that_rolls_out_of_view_is_searched_for_again_and_reached():
     )
     assert result.success, result.reason
     assert any(r.reason == "target searched for again" for r in result.replans)
+
+
+@pytest.mark.slow  # a 26 s kinematic run
+def test_a_ball_that_rolls_from_under_the_palm_is_not_left_as_reached():
+    """docs/reliability.md, class 26: the ball rolls away as the hand enters; the hand hides
+    it until 0.3 m away, and the reach ended settled on its old place (28.0 cm from it, kinematic
+    sweep seed 3, run 1). The estimate moving, the reach is not done: the goal leaves the
+    reach, the robot plans again from the stance and reaches the ball."""
+    result = run_scenario(
+        "ball",
+        sim="kinematic",
+        perception="noisy",
+        seed=543856843,
+        drift=0.0204,
+        move=(0.4837, -0.2371),
+        move_at=12.6916,
+        move_speed=0.3957,
+        planner_slowdown=5.6938,
+        start_yaw=1.557,
+        target=(1.9356, 1.1638, 0.1),
+    )
+    assert result.success, result.reason
+    assert any(r.reason == "goal left the reach" for r in result.replans)

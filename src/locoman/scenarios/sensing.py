@@ -152,6 +152,14 @@ class Sensing:
         moved = self.trigger.update(t, goal.grasp_point, estimate.covariance)
         return Sighting(True, moved, palm)
 
+    @property
+    def moving(self) -> bool:
+        """Whether the estimator's filter holds the target moving (`TargetFilter.moving`: a
+        significant velocity, held to zero once its coast after the last measurement has
+        ended); False without a filter (``ideal``)."""
+        target_filter = self.perception.estimator.filter
+        return target_filter is not None and target_filter.moving
+
     def _check_lost(self, estimate: Estimate, palm: np.ndarray) -> None:
         """Count ``estimate`` (the palm at ``palm`` (3,) [m]) toward the target's loss: found
         resets the count, a miss where the images show the estimate's place adds to it; at

@@ -12,8 +12,10 @@ the servos leave off: none in the kinematic simulator), the goal taken at most `
 (x, y) from the plan's palm target: the stance was planned for that target, and arms chasing
 a goal that left it (a balloon drifting in the wind) toppled the robot. Done when the CoM has
 arrived, the hand task is in and its error below ``stop_error`` and the robot has stopped
-(unless the scenario ends itself: `Scenario.ends_when_settled`); or at a fall, a watch's
-verdict or the time limit.
+(unless the scenario ends itself: `Scenario.ends_when_settled`) and the estimate is not moving
+(`Sensing.moving`: a ball that rolls from under the palm is hidden by the hand until 0.3 m away,
+`Sensing`; the run ended settled on its old place, 28 cm from it by the end; docs/reliability.md,
+class 26); or at a fall, a watch's verdict or the time limit.
 
 The final posture is the plan's for one grasp point: the hand follows a goal that moves up to
 ``reach_follow`` from it. Once the CoM has arrived and the goal is farther on two updates in a
@@ -133,6 +135,7 @@ class ReachPhase:
         if (
             scenario.ends_when_settled
             and arrived
+            and not self.sensing.moving  # a ball rolling from under the palm: not done
             and ctl.activation.ramp.value(sample.t) == 1.0
             and out.errors["hand"] < settings.stop_error
             and float(np.max(np.abs(out.v))) < settings.stop_speed
