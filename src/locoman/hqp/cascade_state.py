@@ -3,6 +3,9 @@
 
 from __future__ import annotations
 
+from itertools import accumulate
+from types import ModuleType
+
 import daqp
 import numpy as np
 
@@ -16,17 +19,23 @@ from locoman.hqp.cascade_algebra import (
     DUAL_TOL,
     FEAS_TOL,
     POLISH_REG,
+    RANK_TOL,
     VIOLATED_TOL,
     IntArray,
     _dormqr,
-    _dtrtrs,
-    _exact_step,
     _Hard,
     _RowSpace,
     _tall_solve,
 )
 from locoman.hqp.level import FloatArray, Level
 from locoman.hqp.validate import Problem
+
+
+def cascade_core() -> ModuleType:
+    """`locoman.hqp.cascade_core`, imported on its first use (it imports numba)."""
+    from locoman.hqp import cascade_core as core
+
+    return core
 
 
 class _Cascade:
@@ -131,84 +140,35 @@ class _Cascade:
         Returns None when the working set degenerates (dependent constraints) or after
         ``max_iter`` iterations.
         """
+        core = cascade_core()
         C, lo, up = hard.C, hard.lo, hard.up
-        Z = self._basis()
-        k = Z.shape[1]
+        Z = self.Z
+        k = self.k
         dz = np.zeros(k) if start is None else start
-        cx = C @ self._move(dz)  # C (x + Z dz), kept up to date
+        cx = C @ self._move(dz)  # C (x + Z dz)
         if active is None:
             at_lo, at_up = hard.activity(cx)
-            work = np.flatnonzero(at_lo | at_up).tolist()
+            work = np.flatnonzero(at_lo | at_up)
         else:
             with np.errstate(invalid="ignore"):  # inf - inf on free sides
                 at_up = np.abs(up - cx) < np.abs(cx - lo)
-            work = active.tolist()
-        upper = {i: bool(at_up[i]) for i in work}  # side of each working constraint
-        pinned = {i: bool(lo[i] == up[i]) for i in work}
-        first = True
-        for _ in range(max_iter):
-            self.iterations += 1
-            residual = f - E @ dz
-            w = len(work)
-            if w:
-                space = _RowSpace(C[work] @ Z)
-                if space.rank < w:
-                    if not first:
-                        return None
-                    work = [work[j] for j in space.perm[: space.rank].tolist()]
-                    w = len(work)
-                    space = _RowSpace(C[work] @ Z)
-            first = False
-            coef = np.zeros(k)
-            if w:
-                sides = np.array([up[i] if upper[i] else lo[i] for i in work])
-                coef[:w] = space.coefficients(sides - cx[work])
-                EQ = space.rotate(np.asfortranarray(E))
-                inner = _RowSpace(EQ[:, w:])
-                tail = np.zeros(k - w)
-                if inner.rank:
-                    tail[: inner.rank] = inner.coefficients(residual - EQ[:, :w] @ coef[:w])
-                coef[w:] = inner.apply(tail)
-                step = space.apply(coef)
-            else:
-                space = _RowSpace(E)
-                if space.rank:
-                    coef[: space.rank] = space.coefficients(residual)
-                step = space.apply(coef)
-            Cp = C @ (step if self.Z is None else Z @ step)
-            with np.errstate(divide="ignore", invalid="ignore"):
-                # the step length at which each constraint meets the side it moves toward
-                ratios = np.fmax((up - cx) / Cp, (lo - cx) / Cp)
-            ratios[work] = np.inf
-            ratios[np.abs(Cp) <= 1e-13 * max(1.0, float(np.abs(step).max()))] = np.inf  # parallel
-            block = int(np.argmin(ratios))
-            alpha = max(0.0, float(ratios[block]))
-            if alpha >= 1.0:
-                alpha, block = 1.0, -1
-            block_up = block >= 0 and Cp[block] > 0.0
-            dz = dz + alpha * step
-            cx = cx + alpha * Cp
-            if block >= 0:
-                work.append(block)
-                upper[block] = block_up
-                pinned[block] = bool(lo[block] == up[block])
-                continue
-            if not w:
-                return dz
-            gradient = E.T @ (E @ dz - f)
-            mu_perm = _dtrtrs(space.qr, -space.apply(gradient, transpose=True)[:w])[0]
-            mu = np.empty(w)
-            mu[space.perm] = mu_perm
-            # an upper side needs mu >= 0, a lower one mu <= 0; a pinned row (lo == up) is free
-            wrong = [
-                0.0 if pinned[i] else (-v if upper[i] else v)
-                for i, v in zip(work, mu.tolist(), strict=True)
-            ]
-            worst = max(range(w), key=wrong.__getitem__)
-            if wrong[worst] <= DUAL_TOL * max(1.0, float(np.abs(mu).max())):
-                return dz
-            del work[worst]
-        return None
+            work = active
+        dz, status, iterations = core.active_set(
+            np.ascontiguousarray(E),
+            np.ascontiguousarray(f),
+            np.ascontiguousarray(C if Z is None else C @ Z),
+            cx,
+            lo,
+            up,
+            np.ascontiguousarray(dz, dtype=float),
+            work.astype(np.int64),
+            at_up,
+            max_iter,
+            DUAL_TOL,
+            RANK_TOL,
+        )
+        self.iterations += iterations
+        return dz if status == core.OPTIMAL else None
 
     # -- the dense QP (DAQP) ----------------------------------------------------------------
     def _qp(
@@ -292,65 +252,50 @@ class _Cascade:
         return np.asarray(y[:k])
 
     # -- levels -----------------------------------------------------------------------------
-    def equality_block(self, levels: list[Level]) -> bool | None:
-        """Meet consecutive equality levels exactly, at once, when their rows (m in all) are
-        independent in the freedom left (m <= k). The step is the min-norm solution of the
-        stacked rows (what the level-by-level cascade gives); when it breaks hard constraints,
-        these are clamped (held at the side they break, then solved again, for at most
-        ``CLAMP_ROUNDS`` rounds). Every level is then met exactly, hence optimal. Returns
-        whether constraints were clamped, or None (nothing changed) when the block fails.
-        """
+    def equality_run(self, levels: list[Level]) -> tuple[int, bool]:
+        """Meet exactly, at once, the longest prefix of consecutive equality levels whose
+        rows (m in all, m <= k) are independent in the freedom left and whose step keeps the
+        hard constraints (clamped if needed). The step is the min-norm solution of the
+        stacked rows (what the level-by-level cascade gives); when it breaks hard
+        constraints, these are clamped (held at the side they break, then solved again, for
+        at most ``CLAMP_ROUNDS`` rounds). Every level met is then met exactly, hence optimal.
+        One QR of all the rows serves every prefix (a QR's leading columns are the QR of the
+        leading rows). Returns (levels met, whether constraints were clamped); (0, False)
+        when no prefix can be met (nothing changed)."""
         A = np.concatenate([lv.A for lv in levels]) if len(levels) > 1 else levels[0].A
         Z = self.Z
         M = A if Z is None else A @ Z
-        m, k = M.shape
-        if m > k:
-            return None
-        r = np.concatenate([lv.lower for lv in levels]) - A @ self.x
-        exact = _exact_step(M, r)
-        if exact is None:
-            return None
-        dz, qr, tau = exact
-        x_exact = self._move(dz)
-        hard = self._broken(x_exact)
-        x_new = x_exact if hard is None else self._clamp(M, r, x_exact, hard)
-        if x_new is None:
-            return None
-        self.x = x_new
+        rhs = np.concatenate([lv.lower for lv in levels]) - A @ self.x
+        hard = self.hard()
+        C, sides = (
+            (np.zeros((0, self.n)), (np.zeros(0),) * 4)
+            if hard is None
+            else (hard.C, (hard.lo, hard.up, hard.lo_tol, hard.up_tol))
+        )
+        ends = np.fromiter(accumulate(lv.n_rows for lv in levels), dtype=np.int64)
+        met, clamped, x, qr, tau = cascade_core().meet_run(
+            np.ascontiguousarray(M),
+            rhs,
+            ends,
+            self.x,
+            np.zeros((0, 0)) if Z is None else np.ascontiguousarray(Z),
+            np.ascontiguousarray(C),
+            np.ascontiguousarray(C if Z is None else C @ Z),
+            tuple(np.ascontiguousarray(v, dtype=float) for v in sides),
+            CLAMP_ROUNDS,
+            RANK_TOL,
+        )
+        if not met:
+            return 0, False
+        self.x = x
+        m, k = int(ends[met - 1]), M.shape[1]
+        reflectors, t = np.asfortranarray(qr[:, :m]), tau[:m]
         if Z is None:  # the null space: Q's last k - m columns
-            self.Z = _dormqr("L", "N", qr, tau, np.eye(k, k - m, -m, order="F"), 64 * k + 64)[0]
+            null = np.eye(k, k - m, -m, order="F")
+            self.Z = _dormqr("L", "N", reflectors, t, null, 64 * k + 64)[0]
         else:
-            self.Z = _dormqr("R", "N", qr, tau, Z, 64 * self.n + 64)[0][:, m:]
-        return hard is not None
-
-    def _clamp(
-        self, M: FloatArray, r: FloatArray, x_new: FloatArray, hard: _Hard
-    ) -> FloatArray | None:
-        """A point meeting ``M dz = r`` (M (m, k)) and the hard constraints, found by holding
-        the constraints that ``x_new`` breaks at their side, then those the next try breaks;
-        None when that fails within ``CLAMP_ROUNDS`` rounds."""
-        C, Z = hard.C, self.Z
-        cx = C @ self.x
-        hold_lo = np.zeros(C.shape[0], dtype=bool)
-        hold_up = np.zeros(C.shape[0], dtype=bool)
-        for _ in range(CLAMP_ROUNDS):
-            v = C @ x_new
-            below, above = v < hard.lo_tol, v > hard.up_tol
-            if not (below.any() or above.any()):
-                return x_new
-            hold_lo |= below
-            hold_up |= above
-            held = hold_lo | hold_up
-            CW = C[held]
-            S = np.concatenate([CW if Z is None else CW @ Z, M])
-            if S.shape[0] > S.shape[1]:
-                return None
-            side = np.where(hold_up[held], hard.up[held], hard.lo[held])
-            exact = _exact_step(S, np.concatenate([side - cx[held], r]))
-            if exact is None:
-                return None
-            x_new = self._move(exact[0])
-        return x_new if hard.met(x_new) else None
+            self.Z = _dormqr("R", "N", reflectors, t, Z, 64 * self.n + 64)[0][:, m:]
+        return met, clamped
 
     def equality(self, level: Level, where: str) -> tuple[int, bool]:
         """Optimize an equality level; returns (rank fixed, needed more than least squares)."""

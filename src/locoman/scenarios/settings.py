@@ -12,6 +12,7 @@ soles. Both are the values the acceptance runs and the plan tests were measured 
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field, replace
 
 from locoman.control.gains import Gains
@@ -29,10 +30,16 @@ class PlannerSettings:
         step_margin: the step limits shrink by this much (m, rad): a sole slips by a
             millimetre or so when it lands in MuJoCo, and the executed steps must stay within
             the limits.
+        knee_bend: the final posture's knees stay at least this bent [rad] (`bent_knee_limits`;
+            the robot's start keeps its bend if less): the legs are singular at a straight
+            knee, where the controller's law jumped a knee from -0.8 to 2.5 rad/s in one
+            period (docs/reliability.md, class 24). Plans from a standing start bend the
+            knees 0.46 rad or more; a replan at the edge of the reach (fewer steps) had 0.14.
     """
 
     com_margin: float = 0.04
     step_margin: tuple[float, float] = (0.005, 0.01)
+    knee_bend: float = 0.3
 
 
 @dataclass(frozen=True)
@@ -132,10 +139,15 @@ class ReplanSettings:
         slowdown: the planner slowdown factor, in [1, `MAX_PLANNER_SLOWDOWN`]: a replan's
             result reaches the pattern generator after this times its measured compute time
             (simulated time), as on a machine that many times slower (or loaded).
+        compute_ms: compute times [ms] that the replans after the initial plan count in
+            turn instead of their measured ones (each >= 0; measured beyond the last): a
+            run's recorded ``replans[1:].ms`` replay its timing, so a run that failed under
+            load runs again the same (`ComputeTimes`, ``locoman run --replan-times``).
     """
 
     budget_ms: float | None = None
     slowdown: float = 1.0
+    compute_ms: tuple[float, ...] = ()
 
     def __post_init__(self) -> None:
         s = self.slowdown
@@ -144,6 +156,10 @@ class ReplanSettings:
             raise InvalidInput(
                 f"--planner-slowdown must be in [1, {MAX_PLANNER_SLOWDOWN:g}], got {s!r}"
             )
+        times = tuple(float(ms) for ms in self.compute_ms)
+        if not all(math.isfinite(ms) and ms >= 0 for ms in times):
+            raise InvalidInput(f"replan compute times must be finite and >= 0 ms, got {times}")
+        object.__setattr__(self, "compute_ms", times)
 
 
 @dataclass(frozen=True)
