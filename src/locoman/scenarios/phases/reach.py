@@ -12,8 +12,10 @@ the servos leave off: none in the kinematic simulator), the goal taken at most `
 (x, y) from the plan's palm target: the stance was planned for that target, and arms chasing
 a goal that left it (a balloon drifting in the wind) toppled the robot. Done when the CoM has
 arrived, the hand task is in and its error below ``stop_error`` and the robot has stopped
-(unless the scenario ends itself: `Scenario.ends_when_settled`); or at a fall, a watch's
-verdict or the time limit.
+(unless the scenario ends itself: `Scenario.ends_when_settled`) and the estimate is not moving
+(`Sensing.moving`: a ball that rolls from under the palm is hidden by the hand until 0.3 m away,
+`Sensing`; the run ended settled on its old place, 28 cm from it by the end; docs/reliability.md,
+class 26); or at a fall, a watch's verdict or the time limit.
 
 The final posture is the plan's for one grasp point: the hand follows a goal that moves up to
 ``reach_follow`` from it. Once the CoM has arrived and the goal is farther on two updates in a
@@ -21,7 +23,8 @@ row (one is not enough: noise), the phase ends with ``left`` set: the object has
 stance's reach, the run stands up and plans again from the stance (`Approach`; not for a
 scenario without `Scenario.stands_up_in_reach`: the hands follow, within ``reach_bound``).
 Before, the hand chased a ball rolling away from a stance that takes no step, and the robot
-fell over it.
+fell over it. A target lost once the CoM has arrived (`Sensing.lost`) ends the phase with
+``left`` set too: the run searches for it from the stance.
 """
 
 from __future__ import annotations
@@ -119,7 +122,8 @@ class ReachPhase:
             # and the hands never entered (docs/reliability.md class 22)
             ctl.regulate_momentum(True)
             self.balanced = True
-        if arrived and self.away >= 2 and scenario.stands_up_in_reach:
+        lost = self.sensing.lost  # not where it was estimated: search for it (`Approach`)
+        if arrived and (self.away >= 2 or lost) and scenario.stands_up_in_reach:
             self.left = True
             return Verdict("")
         follows = self.away == 0 or not scenario.stands_up_in_reach  # a goal beyond: not chased
@@ -137,6 +141,7 @@ class ReachPhase:
         if (
             scenario.ends_when_settled
             and arrived
+            and not self.sensing.moving  # a ball rolling from under the palm: not done
             and ctl.activation.ramp.value(sample.t) == 1.0
             and out.errors["hand"] < settings.stop_error
             and float(np.max(np.abs(out.v))) < settings.stop_speed
