@@ -102,7 +102,7 @@ def test_obstacle_clearance_task(robot, check, obstacle):
 def test_obstacle_clearance_task_with_stance_rows(robot, check, obstacle, n_links):
     task = ObstacleClearanceTask(robot.description.sole, obstacles=[obstacle], stance=0.2)
     f = check(task, 6, n_links)
-    assert f.shape == (2 * n_links,)  # one per footprint, one per pair (1, 2), (2, 3), ...
+    assert f.shape == (4 * n_links,)  # one per footprint, three per pair (1, 2), (2, 3), ...
 
 
 def test_self_collision_task(robot, check):

@@ -1,5 +1,6 @@
-"""Clearance of every planned footprint from the ground obstacles, and of the stance midpoints
-(the pelvis's path) from the tall ones."""
+"""Clearance of every planned footprint from the ground obstacles, and of each stance's body
+(its midpoint, the pelvis's path, and two side points where the shoulders and arms are) from the
+tall ones."""
 
 from __future__ import annotations
 
@@ -19,11 +20,18 @@ STANCE_CLEARANCE = 0.30
 robot's half shoulder width and the arms' swing while it turns (in MuJoCo a wrist swings up to
 0.55 m out of the pelvis; ``docs/scenarios/wall.md``)."""
 
+STANCE_HALF_WIDTH = 0.15
+"""[m] lateral offset of a stance's two side points from its midpoint, across the stance's
+mean yaw: the body is wider than deep (in MuJoCo a wrist hangs 0.33 m and swings 0.40 m
+sideways of the pelvis, 0.12 m forward), so a robot passing a wall's end side-on needs more
+room than one facing it (docs/reliability.md, class 27)."""
+
 
 class ObstacleClearanceTask(MinimumTask):
     """Inequality task: one row per planned footprint and obstacle, clearance >= ``margin`` [m];
-    then one row per tall obstacle and consecutive pair of footprints with a planned one, the
-    signed distance of their midpoint (where the pelvis passes) minus ``stance`` >= ``margin``.
+    then three rows per tall obstacle and consecutive pair of footprints with a planned one, the
+    signed distance of their midpoint (where the pelvis passes) and of the two points ``width``
+    to either side of it across their mean yaw (the shoulders), minus ``stance``, >= ``margin``.
 
     The two current feet (rows 0 and 1) do not move and get no rows; the planner checks them
     once before planning.
@@ -32,7 +40,8 @@ class ObstacleClearanceTask(MinimumTask):
         sole: the sole rectangle.
         obstacles: discs and convex polygons on the ground (``tall`` ones also get stance rows).
         margin: minimal clearance [m].
-        stance: extra clearance of a stance midpoint from a tall obstacle [m].
+        stance: extra clearance of a stance's points from a tall obstacle [m].
+        width: lateral offset of a stance's side points from its midpoint [m].
     """
 
     name = "obstacle_clearance"
@@ -45,12 +54,16 @@ class ObstacleClearanceTask(MinimumTask):
         obstacles: Sequence[Obstacle] = (),
         margin: float = 0.02,
         stance: float = STANCE_CLEARANCE,
+        width: float = STANCE_HALF_WIDTH,
     ):
         self.sole = sole
         self.set_target(margin)
         if not (isinstance(stance, (int, float)) and np.isfinite(stance) and stance >= 0):
             raise InvalidInput(f"stance clearance must be a number >= 0 m, got {stance!r}")
         self.stance = float(stance)
+        if not (isinstance(width, (int, float)) and np.isfinite(width) and width >= 0):
+            raise InvalidInput(f"stance half width must be a number >= 0 m, got {width!r}")
+        self.width = float(width)
         self.obstacles: tuple[Obstacle, ...] = ()
         self.set_obstacles(obstacles)
 
@@ -85,21 +98,32 @@ class ObstacleClearanceTask(MinimumTask):
         return f, state.augment(np.zeros((len(f), state.nv)), J)
 
     def _stance_rows(self, state: AugmentedState) -> tuple[np.ndarray, np.ndarray]:
-        """Values (p,) and chain Jacobian (p, 3k) of the stance rows: pair-major, one per tall
-        obstacle, for the pairs (1, 2), (2, 3), ... of footprints."""
+        """Values (3p,) and chain Jacobian (3p, 3k) of the stance rows: pair-major, then tall
+        obstacle, then point (midpoint, left side, right side), for the pairs (1, 2), (2, 3),
+        ... of footprints."""
         tall = [o for o in self.obstacles if o.tall]
         poses = np.asarray(state.footsteps, dtype=float).reshape(-1, 3)[1:]
-        J_feet = np.asarray(state.footstep_jacobians)[1:, :2]  # (n, 2, 3k)
+        J_feet = np.asarray(state.footstep_jacobians)[1:]  # (n, 3, 3k)
         if not tall or len(poses) < 2:
             return np.zeros(0), np.zeros((0, state.chain.size))
-        mid = (poses[:-1, :2] + poses[1:, :2]) / 2
-        J_mid = (J_feet[:-1] + J_feet[1:]) / 2  # (p, 2, 3k)
+        mid = (poses[:-1] + poses[1:]) / 2  # x, y and the mean yaw of each pair
+        J_mid = (J_feet[:-1] + J_feet[1:]) / 2  # (p, 3, 3k)
+        c, s = np.cos(mid[:, 2]), np.sin(mid[:, 2])
+        side = self.width * np.stack([-s, c], axis=1)  # (p, 2): to the left of the stance
+        d_side = self.width * np.stack([-c, -s], axis=1)  # its derivative in the mean yaw
+        J_side = d_side[:, :, None] * J_mid[:, 2][:, None, :]  # (p, 2, 3k)
+        points = np.stack([mid[:, :2], mid[:, :2] + side, mid[:, :2] - side], axis=1)
+        J_points = np.stack(
+            [J_mid[:, :2], J_mid[:, :2] + J_side, J_mid[:, :2] - J_side], axis=1
+        )  # (p, 3, 2, 3k)
         values, J = [], []
         for o in tall:
-            d, g = o.point_clearances(mid)
-            values.append(d - self.stance)
-            J.append(np.einsum("pi,pij->pj", g, J_mid))
-        return np.stack(values, axis=1).ravel(), np.stack(J, axis=1).reshape(-1, J_mid.shape[2])
+            d, g = o.point_clearances(points.reshape(-1, 2))
+            values.append(d.reshape(-1, 3) - self.stance)
+            J.append(np.einsum("qi,qij->qj", g, J_points.reshape(-1, 2, J_mid.shape[2])))
+        n = J_mid.shape[2]
+        f = np.stack(values, axis=1).ravel()
+        return f, np.stack([j.reshape(-1, 3, n) for j in J], axis=1).reshape(-1, n)
 
     def _describe(self) -> str:
         tall = sum(o.tall for o in self.obstacles)
