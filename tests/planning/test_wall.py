@@ -15,7 +15,9 @@ from locoman.robots import Robot
 from locoman.scenarios.wall import BODY_CLEARANCE, RANDOM, WallScenario
 from locoman.sim.objects import ObjectState
 from locoman.tasks import PolygonObstacle
-from locoman.tasks.obstacle_clearance import STANCE_CLEARANCE
+from locoman.scenarios.settings import RunSettings
+from locoman.scenarios.start import ready, turned
+from locoman.tasks.obstacle_clearance import STANCE_CLEARANCE, STANCE_HALF_WIDTH
 
 EYE_HEIGHT = 1.5  # [m], about JVRC-1's head camera
 TOO_MANY_STEPS = "more than 2 above the fewest"  # that bound ignores obstacles: a detour
@@ -51,8 +53,9 @@ def crossings(footsteps, base):
 def sound_detour(plan, scenario, target, planner):
     """Failures of a plan around the wall (empty when sound): the independent check (the step
     count aside), footprints off the grown wall, the midpoint of each pair of consecutive
-    footprints with a planned one (the pelvis's path) a stance clearance further off, no swing
-    or stance across the wall."""
+    footprints with a planned one (the pelvis's path) and the points `STANCE_HALF_WIDTH` to
+    either side of it across the pair's mean yaw (the shoulders) a stance clearance further
+    off, no swing or stance across the wall."""
     fails = [f for f in check_plan(plan.to_dict(), target) if TOO_MANY_STEPS not in f]
     base = wall_base(scenario)
     p = poses(plan.footsteps)
@@ -61,9 +64,14 @@ def sound_detour(plan, scenario, target, planner):
         if gap < BODY_CLEARANCE + planner.obstacle_margin - 1e-4:
             fails.append(f"footprint {j} is {gap:.3f} m from the wall")
     body = BODY_CLEARANCE + STANCE_CLEARANCE + planner.obstacle_margin
-    for j, d in enumerate(base.signed_distance((p[1:-1, :2] + p[2:, :2]) / 2), start=1):
-        if d < body - 1e-4:
-            fails.append(f"the midpoint of footprints {j}, {j + 1} is {d:.3f} m from the wall")
+    mid = (p[1:-1] + p[2:]) / 2
+    across = STANCE_HALF_WIDTH * np.stack([-np.sin(mid[:, 2]), np.cos(mid[:, 2])], axis=1)
+    for name, points in (("midpoint", mid[:, :2]), ("left", mid[:, :2] + across)) + (
+        ("right", mid[:, :2] - across),
+    ):
+        for j, d in enumerate(base.signed_distance(points), start=1):
+            if d < body - 1e-4:
+                fails.append(f"the {name} of footprints {j}, {j + 1} is {d:.3f} m from the wall")
     return fails + [
         f"footprints {i}, {j} straddle the wall" for i, j in crossings(plan.footsteps, base)
     ]
@@ -206,6 +214,22 @@ def test_randomized_placements_are_planned_around_the_wall(planner, seed):
     scenario = WallScenario.randomized(seed)
     target = grasp(scenario)
     plan = planner.plan(target, obstacles=scenario.obstacles())
+    assert plan.reached, plan.reason
+    assert sound_detour(plan, scenario, target, planner) == []
+
+
+@pytest.mark.parametrize(
+    ("placement", "start_yaw"), [(1849537740, -0.3735), (571422058, -0.348), (812781051, 0.368)]
+)
+def test_a_turned_start_keeps_the_shoulders_off_the_wall(robot, planner, placement, start_yaw):
+    """Class 27 (docs/reliability.md): from a turned start the path passes the wall's end
+    side-on; the stance midpoints alone kept 0.47 m off the wall and a wrist, swinging 0.40 m
+    sideways of the pelvis, struck it in MuJoCo (runs 3, 6 and 10 of the MuJoCo wall sweep,
+    seed 81). Every stance's side points now keep that clearance too."""
+    scenario = WallScenario.randomized(placement)
+    q = turned(ready(robot, RunSettings().for_robot(robot).control.zc), start_yaw)
+    target = scenario.first_guess()
+    plan = planner.plan(target, obstacles=scenario.obstacles(), q_start=q)
     assert plan.reached, plan.reason
     assert sound_detour(plan, scenario, target, planner) == []
 
