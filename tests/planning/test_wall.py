@@ -12,11 +12,11 @@ from locoman.errors import InvalidInput
 from locoman.planning import FootstepPlanner, Replanner
 from locoman.planning.grid_path import grid_path
 from locoman.robots import Robot
+from locoman.scenarios.settings import RunSettings
+from locoman.scenarios.start import ready, turned
 from locoman.scenarios.wall import BODY_CLEARANCE, RANDOM, WallScenario
 from locoman.sim.objects import ObjectState
 from locoman.tasks import PolygonObstacle
-from locoman.scenarios.settings import RunSettings
-from locoman.scenarios.start import ready, turned
 from locoman.tasks.obstacle_clearance import STANCE_CLEARANCE, STANCE_HALF_WIDTH
 
 EYE_HEIGHT = 1.5  # [m], about JVRC-1's head camera
@@ -66,9 +66,8 @@ def sound_detour(plan, scenario, target, planner):
     body = BODY_CLEARANCE + STANCE_CLEARANCE + planner.obstacle_margin
     mid = (p[1:-1] + p[2:]) / 2
     across = STANCE_HALF_WIDTH * np.stack([-np.sin(mid[:, 2]), np.cos(mid[:, 2])], axis=1)
-    for name, points in (("midpoint", mid[:, :2]), ("left", mid[:, :2] + across)) + (
-        ("right", mid[:, :2] - across),
-    ):
+    sides = {"midpoint": mid[:, :2], "left": mid[:, :2] + across, "right": mid[:, :2] - across}
+    for name, points in sides.items():
         for j, d in enumerate(base.signed_distance(points), start=1):
             if d < body - 1e-4:
                 fails.append(f"the {name} of footprints {j}, {j + 1} is {d:.3f} m from the wall")
