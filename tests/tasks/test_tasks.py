@@ -8,6 +8,7 @@ from locoman.planning.augmented import AugmentedRobot
 from locoman.planning.chain import FootstepChain
 from locoman.tasks import (
     ComPolygonTask,
+    DiscObstacle,
     FootprintSeparationTask,
     GazeTask,
     HandTask,
@@ -161,7 +162,8 @@ def test_reprs_say_what_the_task_aims_at(robot, collision):
 
 def test_tall_obstacles_add_the_stance_midpoints_and_keep_the_footprint_rows(robot):
     """The rows of a tall obstacle: those of the same low obstacle, then the clearance of each
-    pair's midpoint, from footprints the chain puts where the links say."""
+    pair's midpoint and of its two side points (0.15 m across the pair's yaw), from footprints
+    the chain puts where the links say."""
     chain = FootstepChain(
         support=np.array([0.0, 0.096, 0.0]), other=np.array([0.0, -0.096, 0.0]), support_side="left"
     )
@@ -175,7 +177,17 @@ def test_tall_obstacles_add_the_stance_midpoints_and_keep_the_footprint_rows(rob
     f = tall.error(state)
     np.testing.assert_allclose(f[:2], low)
     # pairs (right at start, right at x=0.2) and (right at 0.2, left at 0.4): x = 0.1 and 0.3
-    np.testing.assert_allclose(f[2:], [0.5 - 0.1 - 0.2, 0.5 - 0.3 - 0.2], atol=1e-9)
+    # (the side points are as far from the long box as the midpoints)
+    np.testing.assert_allclose(f[2:], np.repeat([0.5 - 0.1 - 0.2, 0.5 - 0.3 - 0.2], 3), atol=1e-9)
     assert "1 tall" in repr(tall)
+    # a post to the left: the left side point (y + 0.15) is nearer, the right one farther
+    post = DiscObstacle(0.1, 0.5, 0.05, tall=True)
+    f = ObstacleClearanceTask(sole, obstacles=[post], stance=0.2).error(state)
+    mids, left = np.array([[0.1, 0.001], [0.3, 0.001]]), np.array([0.0, 0.15])
+    points = np.stack([mids, mids + left, mids - left], axis=1).reshape(-1, 2)
+    expected = np.hypot(points[:, 0] - 0.1, points[:, 1] - 0.5) - 0.05 - 0.2
+    np.testing.assert_allclose(f[2:], expected, atol=1e-9)
+    with pytest.raises(InvalidInput, match="stance half width must be a number >= 0 m"):
+        ObstacleClearanceTask(sole, width=-0.1)
     with pytest.raises(InvalidInput, match="stance clearance must be a number >= 0 m"):
         ObstacleClearanceTask(sole, stance=-0.1)
