@@ -3,7 +3,10 @@ nearly straight (0.14 rad), the reach's transfer drove that knee against its lim
 controller's exact law jumped it from -0.8 to +2.5 rad/s in one period: the ZMP spike of a
 fall (session 7's wall sweep, run 199). The final posture's knees now stay bent
 (`PlannerSettings.knee_bend`, `bent_knee_limits`). The run is replayed with its recorded
-replan compute times (`ReplanSettings.compute_ms`): under load it fell, alone it did not."""
+replan compute times (`ReplanSettings.compute_ms`): under load it fell, alone it did not.
+The same replay with ``knee_bend=0`` fell at 15.46 s until class 28 (the wall's stance side
+points) changed this run's plans (checked on 2dc2a7b); it no longer falls, so that control is
+gone (docs/reliability.md, class 24)."""
 
 from __future__ import annotations
 
@@ -32,14 +35,6 @@ def test_the_wall_run_that_fell_under_load_reaches_with_its_recorded_timing():
     result = _run_199(RunSettings())
     assert result.success, result.reason
     assert not result.fell
-
-
-@pytest.mark.slow
-def test_with_straight_knees_allowed_the_replayed_run_falls_as_in_the_sweep():
-    settings = RunSettings()
-    settings = replace(settings, planner=replace(settings.planner, knee_bend=0.0))
-    result = _run_199(settings)
-    assert result.fell and result.sim_time == pytest.approx(15.46, abs=0.01)
 
 
 def test_the_knees_are_the_legs_middle_joints_bending_forward():
