@@ -244,8 +244,11 @@ class AfterGrasp:
         loop: the run's control loop, the hand task in the stack at the grasp point.
         held: the reach's reference at its end (the feet, the CoM and the waist it holds).
         grasped: whether the simulator's grasp engaged (the phase judges a run without it).
+        step_margin: (distance [m], angle [rad]) the run's planner shrinks the step limits by
+            (`PlannerSettings.step_margin`): steps taken after the grasp keep it too.
     """
 
     loop: ControlLoop
     held: Reference
     grasped: bool = True
+    step_margin: tuple[float, float] = (0.0, 0.0)

@@ -204,7 +204,9 @@ def run(
     after = (
         None
         if reason or reach is None
-        else scenario.after_grasp(AfterGrasp(loop, reach.held(), grasped))
+        else scenario.after_grasp(
+            AfterGrasp(loop, reach.held(), grasped, settings.planner.step_margin)
+        )
     )
     if after is not None:  # the scenario's phase judges the run from the world
         outcome = loop.run(after)

@@ -41,7 +41,6 @@ from locoman.planning import Footstep
 from locoman.robots import SIDES, StepLimits
 from locoman.scenarios.loop import AfterGrasp, Reference
 from locoman.scenarios.result import Replan, ReplanEvent
-from locoman.scenarios.settings import PlannerSettings
 from locoman.scenarios.verdict import Verdict
 from locoman.tasks import Obstacle
 from locoman.tasks.limits import within_step_limits
@@ -82,10 +81,10 @@ class PullPhase:
         goal: hinge angle to open to [rad]; segment: the leaf's turn per segment [rad].
         max_step: largest step along and across the heading [m] (`stance_steps`).
         max_segments: at most this many segments.
-        step_margin: (distance [m], angle [rad]) the robot's step limits shrink by for the
-            pull's steps, as for the walk's (`PlannerSettings.step_margin`): a step clipped
-            onto the limits' edge left them by the soles' tracking error (3 of 30 door runs
-            of a kinematic sweep, session 8).
+
+    The pull's steps keep the run's step margin inside the step limits, as the walk's do
+    (`AfterGrasp.step_margin`): a step clipped onto the limits' edge left them by the soles'
+    tracking error (3 of 30 door runs of a kinematic sweep, session 8).
 
     Its verdict: "" unless it fell or a footprint would land on the leaf (the scenario judges
     the final angle); each segment is recorded as a `Replan` (`ControlLoop.record`).
@@ -103,7 +102,6 @@ class PullPhase:
         segment: float,
         max_step: tuple[float, float] = MAX_STEP,
         max_segments: int = 8,
-        step_margin: tuple[float, float] = PlannerSettings.step_margin,
     ):
         self.loop = loop = start.loop
         self.door = door
@@ -114,7 +112,7 @@ class PullPhase:
         self.max_step = max_step
         self.max_segments = max_segments
         robot = loop.simulator.robot
-        self.step_limits = robot.description.step_limits.shrunk(*step_margin)
+        self.step_limits = robot.description.step_limits.shrunk(*start.step_margin)
         self.palm_rotation = robot.frame_placement(robot.palm_frame(hand), loop.q_ref).rotation
         self.hand_error = math.inf
         self._script = self._pull(start.held)
