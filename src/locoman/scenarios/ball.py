@@ -24,6 +24,7 @@ import numpy as np
 from locoman.checks import check_range, validate_point
 from locoman.errors import InvalidInput, UnknownChoice
 from locoman.robots import SIDES
+from locoman.scenarios.disturbances import MAX_MOVE
 from locoman.scenarios.scenario import Scenario
 from locoman.sim.objects import Ball, ObjectState, SceneObject
 from locoman.tasks import DiscObstacle, Obstacle
@@ -34,6 +35,9 @@ DEFAULT_RADIUS = 0.10  # [m]
 RANDOM = {"x": (1.6, 2.4), "y": (-0.4, 0.4)}  # [m], the ball's centre of a randomized scene
 DISTANCE = (1.0, 3.0)
 """[m] the ball's horizontal distance from the robot's start (the origin), any bearing."""
+SEARCH_FLOOR = (0.3, DISTANCE[1] + MAX_MOVE)
+"""[m] the floor the look searches (`Scenario.search_floor`): from a ball at the feet (its
+centre 0.3 m from the stance midpoint) out to the farthest placement rolled its longest roll."""
 
 
 def around(distance: float, bearing: float, radius: float = DEFAULT_RADIUS) -> tuple[float, ...]:
@@ -57,6 +61,7 @@ class BallScenario(Scenario):
     target_object = "ball"
     searched_when_lost = True
     distance_range: tuple[float, float] | None = DISTANCE
+    search_floor = SEARCH_FLOOR
     """[m] the centre's horizontal distance from the origin it may have (None: unchecked)."""
 
     def __init__(

@@ -47,6 +47,7 @@ from locoman.scenarios.loop import AfterGrasp, ControlLoop, Observer
 from locoman.scenarios.perceive import Perception
 from locoman.scenarios.phases.approach import Approach
 from locoman.scenarios.phases.look import LookPhase
+from locoman.scenarios.phases.search import floor_search
 from locoman.scenarios.phases.watch import Watch
 from locoman.scenarios.recorder import Recorder
 from locoman.scenarios.report import RunReport
@@ -136,7 +137,12 @@ def run(
     standing = PatternGenerator(
         *start_feet, zc=control.zc, timing=control.timing, dt=simulator.params.control_period
     )
-    look = LookPhase(loop, sensing, standing)
+    search = None
+    if scenario.search_floor is not None:  # the floor the target may lie on, all around
+        near, far = scenario.search_floor
+        radius = float(getattr(scenario, "radius", 0.1))
+        search = floor_search(robot, q0, radius=radius, near=near, far=far)
+    look = LookPhase(loop, sensing, standing, search)
     looked = loop.run(look)
     first = look.goal
     if first is None or looked.reason:
@@ -181,6 +187,7 @@ def run(
         drift=StepDrift(drift, seed=seed),
         standing=q0,
         generator=standing if loop.periods > 0 else None,
+        search=search,
     )
     loop_start = time.perf_counter()
     verdict = loop.run(approach)

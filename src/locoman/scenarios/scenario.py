@@ -65,6 +65,9 @@ class Scenario(ABC):
             work from (`locoman run --start-yaw` refuses beyond, docs/reliability.md).
         grasp_stance: what the walk's final stance must allow beyond the grasp (every plan
             of the run keeps to it, `GraspStance`); None: any stance the hand reaches from.
+        search_floor: (near, far) [m]: the target lies on the floor that far from the
+            stance, and the look searches that floor (`floor_search`, at the start and for a
+            lost target); None: the default `SearchPattern`.
     """
 
     name: str
@@ -81,6 +84,7 @@ class Scenario(ABC):
     searched_when_lost: bool = False
     max_start_yaw: float = math.pi
     grasp_stance: GraspStance | None = None
+    search_floor: tuple[float, float] | None = None
 
     @classmethod
     @abstractmethod

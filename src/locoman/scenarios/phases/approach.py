@@ -37,8 +37,9 @@ from locoman.robots import SIDES
 from locoman.scenarios.disturbances import StepDrift
 from locoman.scenarios.loop import ControlLoop, Reference
 from locoman.scenarios.online import ComputeTimes
-from locoman.scenarios.phases.look import LookPhase, SearchPattern
+from locoman.scenarios.phases.look import LookPhase
 from locoman.scenarios.phases.reach import ReachPhase
+from locoman.scenarios.phases.search import SearchPattern
 from locoman.scenarios.phases.stand import StandPhase
 from locoman.scenarios.phases.walk import WalkPhase
 from locoman.scenarios.result import Replan, ReplanEvent
@@ -47,13 +48,6 @@ from locoman.scenarios.settings import RunSettings
 from locoman.scenarios.verdict import Verdict
 from locoman.tasks import Obstacle
 from locoman.walking import PatternGenerator
-
-SEARCH_AGAIN = SearchPattern(distance=1.1)
-"""The search for a lost target (`Approach._look`): the gaze on floor points 1.1 m away (the
-images then show the floor from about 0.4 to 2.5 m; the start's 1.8 m points show it from
-about 0.8 m on): a ball lost near the stance rolled within a metre or so of it. With the
-start's points, the kinematic replay of the MuJoCo ball sweep seed 81 run 16 stood 0.5 m from
-its ball, seen only cut by the images' lower edge, and did not find it."""
 
 
 class Approach:
@@ -70,6 +64,7 @@ class Approach:
         standing: (nq,) the standing configuration (the posture of a stand-up).
         generator: the look's pattern generator to walk the initial plan on (`WalkPhase`);
             None: a new one.
+        search: the search for a lost target (the start's: `Scenario.search_floor`).
     """
 
     def __init__(
@@ -84,6 +79,7 @@ class Approach:
         drift: StepDrift,
         standing: np.ndarray,
         generator: PatternGenerator | None = None,
+        search: SearchPattern | None = None,
     ):
         self.loop = loop
         self.sensing = sensing
@@ -92,6 +88,7 @@ class Approach:
         self.strategy = strategy
         self.drift = drift
         self.standing = standing
+        self.search = search
         self.times = ComputeTimes(settings.replanning.compute_ms)  # those after the initial
         self.phase: WalkPhase | ReachPhase | StandPhase | LookPhase = self._walk(plan, generator)
         self.reach: ReachPhase | None = None  # the reach under way, if any
@@ -224,7 +221,7 @@ class Approach:
         control, loop = self.settings.control, self.loop
         generator = PatternGenerator(left, right, zc=control.zc, timing=control.timing, dt=loop.dt)
         loop.controller.regulate_momentum(True)
-        return LookPhase(loop, self.sensing, generator, SEARCH_AGAIN)
+        return LookPhase(loop, self.sensing, generator, self.search)
 
     def _walk(self, plan: Plan, generator: PatternGenerator | None = None) -> WalkPhase:
         replanner = Replanner(self.planner, plan, strategy=self.strategy, locked=min(1, plan.steps))

@@ -5,29 +5,31 @@ target, searching for it by its gaze and then by turning in place (`SearchPatter
    that sees the target ends the phase; a target in view at the start is found by the update
    at t = 0, before any control period).
 2. **Gaze search**: the gaze (neck and waist, within their limits: the controller's gaze task)
-   turns to points of the floor ``distance`` ahead of the stance at each bearing of
-   ``bearings`` relative to the feet's heading in turn; each is held until the gaze is on it
-   (error below ``settled``) and ``dwell`` more, at most ``hold`` (the gaze turns at the
-   controller's ``gaze_speed``, 0.3 rad/s by default). Consecutive bearings (from 0) are less
-   than pi/2 apart: the gaze task's error (the sines of the angles off the optical axis) also
-   vanishes for a point behind the cameras, and a jump of 2.4 rad turned the head up and back
-   to look away from its point.
+   turns to the pattern's floor ``points`` (bearing from the feet's heading, distance from the
+   stance midpoint) in turn; each is held until the gaze is on it (error below ``settled``)
+   and ``dwell`` more, at most ``hold`` (the gaze turns at the controller's ``gaze_speed``,
+   0.3 rad/s by default). Consecutive bearings (from 0) are less than pi/2 apart: the gaze
+   task's error (the sines of the angles off the optical axis) also vanishes for a point
+   behind the cameras, and a jump of 2.4 rad turned the head up and back to look away from
+   its point.
 3. **Turn in place**: steps turning the stance by ``turn`` [rad] (left), ``turn_step`` per pair
-   of steps (`walk_footsteps`), walked by the pattern generator, the gaze held at the last
-   bearing (ahead of the turn). A sighting during the turn ends it at the end of the pair
-   after the next two steps (`TURN_AHEAD`; the feet side by side).
+   of steps (`walk_footsteps`), walked by the pattern generator, the gaze held on the last
+   point (ahead of the turn). A sighting during the turn ends it at the end of the pair
+   after the next two steps (`TURN_AHEAD`; the feet side by side). Then the gaze on the
+   pattern's ``after`` points from the turned stance, as in 2.
 4. Then "not found": the phase's verdict names the search.
 
 Once seen, a target farther than ``face`` (pi/2) from the stance's heading is faced first:
 steps turning the stance toward it, the gaze ahead of the turn as in 3 (docs/reliability.md,
 class 16: planned from a stance facing away, the walk stepped backward while turning and fell).
 
-With the defaults the gaze sees bearings within about 1.6 rad of the start heading (the
-cameras' half field of view, 0.5 rad, beyond the 1.2 rad bearings), and the turn, led by the
-gaze, the rest: the whole circle at the distances the floor points show (about 1 to 3.5 m).
-Worst case (not found): 0.5 s of looking, about 11 s of gaze search and 16 steps of turning
-(about 13 s): 24 s (measured: the gaze on its three points at 3.5, 6 and 9.5 s, the turn
-from 11 to 24 s).
+With the default pattern (the door, the wall, the balloon) the gaze sees bearings within
+about 1.6 rad of the start heading (the cameras' half field of view, 0.5 rad, beyond the 1.2
+rad bearings), and the turn, led by the gaze, the rest: the whole circle at the distances the
+floor points show (about 1 to 3.5 m). Worst case (not found): 0.5 s of looking, about 11 s of
+gaze search and 16 steps of turning (about 13 s): 24 s. A target on the floor (the ball) is
+searched for by the pattern derived from the cameras for the floor it may lie on
+(`floor_search`: docs/scenarios/ball.md, "The search").
 
 The phase ticks the run's `ControlLoop` with one `PatternGenerator` (standing, then turning),
 which the walk goes on with (`WalkPhase`): its clock is the loop's. A look later in the run
@@ -38,17 +40,17 @@ starts at 0: its samples are shifted to the loop's time.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import replace
 
 import numpy as np
 
-from locoman.errors import InvalidInput
-from locoman.geometry import Footstep, stance_midpoint, wrap_angle
+from locoman.geometry import stance_midpoint, wrap_angle
 from locoman.scenarios.goal import Goal
 from locoman.scenarios.loop import ControlLoop, Reference
+from locoman.scenarios.phases.search import Point, SearchPattern
 from locoman.scenarios.sensing import Sensing
 from locoman.scenarios.verdict import Verdict
-from locoman.walking import PatternGenerator, walk_footsteps
+from locoman.walking import PatternGenerator
 
 TURN_AHEAD = 2
 """Steps of the turn still walked after a sighting, before the end of their pair: the steps
@@ -56,61 +58,6 @@ within the pattern generator's preview (1.6 s, two steps of 0.8 s) stay as they 
 the turn at the end of the pair under way changed the ZMP reference inside the preview and
 the ZMP left the support polygon by 1.3 cm, 0.03 s after the sighting (ball sweep seed 3,
 run 12, noisy perception)."""
-
-
-@dataclass(frozen=True)
-class SearchPattern:
-    """How the look searches for a target it does not see (see the module).
-
-    Attributes:
-        updates: perception updates with the head as it stands, before the gaze search.
-        bearings: gaze bearings relative to the stance's heading, in turn [rad].
-        distance: the gaze points' distance from the stance midpoint, on the floor [m].
-        settled: the gaze is on its point below this gaze error (sine of the angle off axis).
-        dwell: a gaze point is held this long once the gaze is on it [s] ...
-        hold: ... and at most this long in all [s].
-        turn: the turn in place after the gaze search [rad] (positive: to the left).
-        turn_step: the turn of each pair of steps [rad] (within the step limits' dyaw).
-        face: a target seen at a bearing beyond this from the stance's heading [rad] is faced
-            first: the robot turns in place toward it before it plans (a plan toward a target
-            behind the feet walks backward while turning, and fell; docs/reliability.md,
-            class 16).
-    """
-
-    updates: int = 5
-    bearings: tuple[float, ...] = (-1.2, 0.0, 1.2)
-    distance: float = 1.8
-    settled: float = 0.05
-    dwell: float = 0.3
-    hold: float = 9.0
-    turn: float = math.pi
-    turn_step: float = 0.4
-    face: float = math.pi / 2
-
-    def __post_init__(self) -> None:
-        if self.updates < 1 or not self.bearings:
-            raise InvalidInput("a search pattern needs at least one update and one bearing")
-        jumps = np.abs(np.diff([0.0, *self.bearings]))
-        if np.any(jumps >= math.pi / 2):
-            raise InvalidInput(
-                f"search bearings must be less than pi/2 apart in turn (from 0), got "
-                f"{list(self.bearings)} rad"
-            )
-        if not (0.0 < self.turn_step <= abs(self.turn) or self.turn == 0.0):
-            raise InvalidInput(f"search turn_step must be in (0, |turn|], got {self.turn_step} rad")
-        if not 0.0 < self.face <= math.pi:
-            raise InvalidInput(f"search face must be in (0, pi] rad, got {self.face} rad")
-
-    def turning_steps(
-        self, generator: PatternGenerator, turn: float | None = None
-    ) -> tuple[Footstep, ...]:
-        """The steps that turn the generator's current stance by ``turn`` [rad] (the
-        pattern's ``turn`` when None), in pairs of at most ``turn_step``."""
-        turn = self.turn if turn is None else turn
-        left, right = generator.footprints[:2]
-        pairs = math.ceil(abs(turn) / self.turn_step - 1e-9)
-        dyaw = math.copysign(abs(turn) / pairs / 2.0, turn)
-        return walk_footsteps(left, right, 2 * pairs, dyaw=dyaw)
 
 
 class LookPhase:
@@ -140,12 +87,12 @@ class LookPhase:
         self.goal: Goal | None = None
         self.stage = "look"  # look, gaze, turn, done; face once seen behind
         self.looks = 0  # perception updates made
-        self._bearing = -1  # index into the pattern's bearings
+        self._point = -1  # index into the pattern's points (or its after points)
         self._since = 0.0  # when the current gaze point was set [s]
         self._on = math.inf  # when the gaze got on it [s]
         self._turn_start = 0  # the generator's index of the first turning step
         self._gaze_error = math.inf  # the gaze task's error at the last period
-        self._facing = 0.0  # the gaze's bearing while facing a target seen behind [rad]
+        self._facing: Point = (0.0, 0.0)  # the gaze's point while facing a target seen behind
         self.t0 = loop.t - generator.time  # the loop's time at the generator's 0 [s]
         loop.controller.set_posture(loop.q_ref)  # stand as it stands
 
@@ -184,12 +131,13 @@ class LookPhase:
         p, ctl = self.pattern, self.loop.controller
         if self.stage == "look" and self.looks >= p.updates:
             self.stage = "gaze"
-        if self.stage == "gaze" and self._next_gaze(t):
-            self._bearing += 1
-            if self._bearing < len(p.bearings):
-                ctl.set_gaze_target(self._floor_point(p.bearings[self._bearing]))
+        if self.stage in ("gaze", "after") and self._next_gaze(t):
+            points = p.points if self.stage == "gaze" else p.after
+            self._point += 1
+            if self._point < len(points):
+                ctl.set_gaze_target(self._floor_point(points[self._point]))
                 self._since, self._on = t, math.inf
-            elif p.turn != 0.0:
+            elif self.stage == "gaze" and p.turn != 0.0:
                 self.stage = "turn"
                 self._turn_start = len(self.generator.plan)
                 self.generator.append_steps(p.turning_steps(self.generator))
@@ -197,9 +145,9 @@ class LookPhase:
                 self.stage = "done"
         if self.stage == "turn":
             if self.generator.finished:
-                self.stage = "done"
-            else:  # the gaze ahead of the turn, at the last bearing from the feet's heading
-                ctl.set_gaze_target(self._floor_point(p.bearings[-1]))
+                self.stage, self._point = ("after", -1) if p.after else ("done", self._point)
+            else:  # the gaze ahead of the turn, on the last point from the feet's heading
+                ctl.set_gaze_target(self._floor_point(p.points[-1]))
         return self.stage != "done"
 
     def _start_facing(self, goal: Goal) -> bool:
@@ -214,24 +162,28 @@ class LookPhase:
         if abs(bearing) <= self.pattern.face:
             return False
         self.stage = "face"
-        self._facing = math.copysign(max(abs(b) for b in self.pattern.bearings), bearing)
+        distances = [d for _, d in self.pattern.points]
+        near = min(max(math.hypot(target[0] - x, target[1] - y), min(distances)), max(distances))
+        self._facing = (math.copysign(max(abs(b) for b in self.pattern.bearings), bearing), near)
         self.generator.append_steps(self.pattern.turning_steps(self.generator, bearing))
         return True
 
     def _next_gaze(self, t: float) -> bool:
         """Whether the gaze is done with its point at ``t`` [s] (or has none yet)."""
-        if self._bearing < 0:
+        if self._point < 0:
             return True
         p = self.pattern
         if self._on == math.inf and self._gaze_error < p.settled:
             self._on = t
         return t >= self._on + p.dwell or t >= self._since + p.hold
 
-    def _floor_point(self, bearing: float) -> np.ndarray:
-        """(3,) the floor point at ``bearing`` [rad] from the current stance [m]."""
+    def _floor_point(self, point: Point) -> np.ndarray:
+        """(3,) the floor point ``point`` (bearing [rad], distance [m]) from the current
+        stance [m]."""
         left, right = self.generator.footprints[:2]
         x, y, heading = stance_midpoint(left.pose, right.pose)
-        d, a = self.pattern.distance, heading + bearing
+        bearing, d = point
+        a = heading + bearing
         return np.array([x + d * math.cos(a), y + d * math.sin(a), 0.0])
 
     def _stop_turning(self) -> None:
@@ -242,10 +194,8 @@ class LookPhase:
         g.remove_steps(len(g.plan) - keep)
 
     def _not_found(self) -> str:
-        p = self.pattern
-        bearings = ", ".join(f"{b:+.1f}" for b in p.bearings)
         return (
             f"{self.sensing.perception.estimator.name} perception did not find the target: "
-            f"{self.looks} updates over {self.loop.t:.1f} s, looking ahead, then the gaze at "
-            f"bearings {bearings} rad, then turning {p.turn:.2f} rad in place"
+            f"{self.looks} updates over {self.loop.t:.1f} s, looking ahead, then "
+            f"{self.pattern.describe()}"
         )

@@ -1,0 +1,238 @@
+"""How the look searches for a target it does not see (`SearchPattern`), and the pattern that
+covers the floor a target may lie on, derived from the cameras (`floor_search`).
+
+A pattern's gaze points are floor points (bearing from the stance's heading [rad], distance
+from the stance midpoint [m]) looked at in turn; then the robot turns in place by ``turn``, the
+gaze held on the last point ahead of the turn, and looks at the ``after`` points from the turned
+stance.
+
+`floor_search` derives the points from the camera model, the robot's kinematics (the cameras'
+poses with the neck turned to each point, within the neck's joint limits: `gaze_posture`) and
+the object's radius, for the floor between ``near`` and ``far`` [m] of the stance midpoint at
+every bearing. For n = 2, 3, ... bearings spaced pi/n over the half circle ahead (from
+-(pi/2 - pi/2n) to pi/2 - pi/2n), it lays rings of gaze distances outward: each ring's distance
+is the largest whose images still show, in both cameras, a ball at the previous ring's far edge
+(``near`` for the first) anywhere in the bearing's cell (its bearing +-pi/2n), whole and 2 px
+from the image edges (the perception's `Perception.shows` criterion, without the robot's own
+body); the ring's far edge is the farthest distance its images show over the whole cell. It
+keeps the n with the fewest gaze points. Visiting the points (snaking over the rings at each
+bearing) shows the half circle ahead; the turn by pi, the gaze on the last point (a ring at
+bearing pi/2 - pi/2n), sweeps that ring over the half circle behind; the ``after`` points (the
+other rings, from the turned stance) show the rest of it.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from locoman.errors import InvalidInput
+from locoman.geometry import Footstep, stance_midpoint
+from locoman.perception.camera import CameraModel
+from locoman.perception.gaze import camera_poses, gaze_posture
+from locoman.planning.entry import sole_poses
+from locoman.robots import SIDES, Robot
+from locoman.walking import PatternGenerator, walk_footsteps
+
+Point = tuple[float, float]
+"""A gaze point: (bearing from the stance's heading [rad], distance from its midpoint [m])."""
+
+MARGIN_PX = 2.0
+"""[px] the margin of a shown object from the image edges (`Perception.shows`)."""
+
+
+@dataclass(frozen=True)
+class SearchPattern:
+    """How the look searches for a target it does not see (see the module).
+
+    Attributes:
+        updates: perception updates with the head as it stands, before the gaze search.
+        points: the gaze points, in turn (`Point`).
+        after: the gaze points looked at after the turn (from the turned stance).
+        settled: the gaze is on its point below this gaze error (sine of the angle off axis).
+        dwell: a gaze point is held this long once the gaze is on it [s] ...
+        hold: ... and at most this long in all [s].
+        turn: the turn in place after the gaze search [rad] (positive: to the left).
+        turn_step: the turn of each pair of steps [rad] (within the step limits' dyaw).
+        face: a target seen at a bearing beyond this from the stance's heading [rad] is faced
+            first: the robot turns in place toward it before it plans (a plan toward a target
+            behind the feet walks backward while turning, and fell; docs/reliability.md,
+            class 16).
+    """
+
+    updates: int = 5
+    points: tuple[Point, ...] = ((-1.2, 1.8), (0.0, 1.8), (1.2, 1.8))
+    after: tuple[Point, ...] = ()
+    settled: float = 0.05
+    dwell: float = 0.3
+    hold: float = 9.0
+    turn: float = math.pi
+    turn_step: float = 0.4
+    face: float = math.pi / 2
+
+    def __post_init__(self) -> None:
+        if self.updates < 1 or not self.points:
+            raise InvalidInput("a search pattern needs at least one update and one gaze point")
+        for points in (self.points, self.after):
+            jumps = np.abs(np.diff([0.0, *(b for b, _ in points)]))
+            if np.any(jumps >= math.pi / 2):
+                raise InvalidInput(
+                    f"search bearings must be less than pi/2 apart in turn (from 0), got "
+                    f"{[b for b, _ in points]} rad"
+                )
+            if any(not d > 0.0 for _, d in points):
+                raise InvalidInput(f"search distances must be positive, got {list(points)}")
+        if not (0.0 < self.turn_step <= abs(self.turn) or self.turn == 0.0):
+            raise InvalidInput(f"search turn_step must be in (0, |turn|], got {self.turn_step} rad")
+        if not 0.0 < self.face <= math.pi:
+            raise InvalidInput(f"search face must be in (0, pi] rad, got {self.face} rad")
+
+    @property
+    def bearings(self) -> tuple[float, ...]:
+        """The gaze points' bearings [rad], in turn."""
+        return tuple(b for b, _ in self.points)
+
+    def turning_steps(
+        self, generator: PatternGenerator, turn: float | None = None
+    ) -> tuple[Footstep, ...]:
+        """The steps that turn the generator's current stance by ``turn`` [rad] (the
+        pattern's ``turn`` when None), in pairs of at most ``turn_step``."""
+        turn = self.turn if turn is None else turn
+        left, right = generator.footprints[:2]
+        pairs = math.ceil(abs(turn) / self.turn_step - 1e-9)
+        dyaw = math.copysign(abs(turn) / pairs / 2.0, turn)
+        return walk_footsteps(left, right, 2 * pairs, dyaw=dyaw)
+
+    def describe(self) -> str:
+        """The gaze points and the turn, for a "not found" verdict."""
+
+        def listed(points: tuple[Point, ...]) -> str:
+            return ", ".join(f"({b:+.1f} rad, {d:.1f} m)" for b, d in points)
+
+        text = f"the gaze at {listed(self.points)}, then turning {self.turn:.2f} rad in place"
+        return text + (f", then the gaze at {listed(self.after)}" if self.after else "")
+
+
+class FloorView:
+    """What the standing robot's cameras show of balls on the floor with its neck turned to a
+    floor point (the stance midpoint at the origin, heading along x).
+
+    Args:
+        robot: the robot.
+        q: (nq,) the standing configuration (feet at the origin, heading 0).
+        camera: the cameras' model.
+        radius: the ball's radius [m] (its centre that high).
+    """
+
+    def __init__(self, robot: Robot, q: np.ndarray, camera: CameraModel, radius: float):
+        self.robot, self.q, self.camera, self.radius = robot, q, camera, radius
+        feet = sole_poses(robot, q)
+        self.middle = stance_midpoint(feet[SIDES[0]], feet[SIDES[1]])
+        self.data = robot.model.createData()
+
+    def floor(self, bearing: float, distance: float) -> np.ndarray:
+        """(3,) the world point at ``bearing`` [rad], ``distance`` [m] from the stance, at
+        height z [m] (0: the floor)."""
+        x, y, heading = self.middle
+        a = heading + bearing
+        return np.array([x + distance * math.cos(a), y + distance * math.sin(a), 0.0])
+
+    def poses(self, gaze: Point) -> tuple:
+        """The (left, right) camera poses with the neck turned to the floor point ``gaze``."""
+        q = gaze_posture(self.robot, self.floor(*gaze), self.q)
+        return camera_poses(self.robot, q, self.data)
+
+    def shows(self, poses: tuple, centres: np.ndarray) -> np.ndarray:
+        """(m,) whether both images show the balls at ``centres`` (m, 3) whole, `MARGIN_PX`
+        from their edges."""
+        seen = np.ones(len(centres), dtype=bool)
+        for pose in poses:
+            uv = self.camera.project(centres, pose)
+            distance = np.linalg.norm(centres - pose.translation, axis=1)
+            reach = self.camera.fx * self.radius / np.maximum(distance, 1e-6) + MARGIN_PX
+            lo, w, h = reach - 0.5, self.camera.width - 0.5 - reach, self.camera.height - 0.5
+            seen &= (uv[:, 0] >= lo) & (uv[:, 0] <= w) & (uv[:, 1] >= lo) & (uv[:, 1] <= h - reach)
+        return seen
+
+    def arc(self, bearing: float, half: float, distance: float) -> np.ndarray:
+        """(m, 3) ball centres on the arc ``distance`` [m] from the stance, within ``half``
+        [rad] of ``bearing``, spaced at most half the radius apart."""
+        m = math.ceil(2.0 * half * distance / (0.5 * self.radius)) + 2
+        centres = np.array([self.floor(b, distance) for b in np.linspace(-half, half, m) + bearing])
+        centres[:, 2] = self.radius
+        return centres
+
+
+def _ring(view: FloorView, bearings: list[float], half: float, start: float, far: float):
+    """(gaze distance, far edge) [m] of the ring whose images show every cell (``bearings``
+    +- ``half``) from ``start`` [m] outward, as far as it can; None if none shows ``start``."""
+    step = 0.5 * view.radius
+
+    def start_shown(g: float) -> bool:
+        return all(view.shows(view.poses((b, g)), view.arc(b, half, start)).all() for b in bearings)
+
+    lo, hi = 0.05, far + 5.0  # the gaze distance: the start arc leaves the images' bottom
+    if not start_shown(lo):
+        lo = next((g for g in np.arange(lo, start + 1.0, step) if start_shown(g)), math.nan)
+        if math.isnan(lo):
+            return None
+    for _ in range(20):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if start_shown(mid) else (lo, mid)
+    edge = far
+    for b in bearings:
+        poses, r = view.poses((b, lo)), start
+        while r < far and view.shows(poses, view.arc(b, half, r + step)).all():
+            r += step
+        edge = min(edge, r)
+    return lo, edge
+
+
+@functools.lru_cache(maxsize=16)
+def _derived(robot: Robot, q_key: bytes, radius: float, near: float, far: float) -> SearchPattern:
+    q = np.frombuffer(q_key, dtype=float).copy()
+    camera = CameraModel.from_description(robot.description)
+    view = FloorView(robot, q, camera, radius)
+    best: tuple[int, list[float], list[float]] | None = None
+    for n in range(2, 9):
+        if best is not None and n >= best[0]:  # one ring of n points: no fewer
+            break
+        half = math.pi / (2 * n)
+        bearings = [-math.pi / 2 + half * (2 * k + 1) for k in range(n)]
+        rings: list[float] = []
+        start = near
+        while start < far and len(rings) < 4:
+            ring = _ring(view, bearings, half, start, far)
+            if ring is None or ring[1] <= start:
+                break
+            rings.append(float(ring[0]))
+            start = float(ring[1])
+        if start >= far and (best is None or n * len(rings) < best[0]):
+            best = (n * len(rings), bearings, rings)
+    if best is None:
+        raise InvalidInput(
+            f"no search pattern of the cameras covers the floor from {near} to {far} m"
+        )
+    _, bearings, rings = best
+    points: list[Point] = []
+    for k, b in enumerate(bearings):  # snake: each bearing's rings, alternately outward
+        order = rings if k % 2 == 0 else rings[::-1]
+        points.extend((b, d) for d in order)
+    last = points[-1][1]
+    after = [(b, d) for k, b in enumerate(reversed(bearings)) for d in rings if d != last]
+    return SearchPattern(points=tuple(points), after=tuple(after))
+
+
+def floor_search(
+    robot: Robot, q: np.ndarray, *, radius: float, near: float, far: float
+) -> SearchPattern:
+    """The search that shows a ball of ``radius`` [m] anywhere on the floor from ``near`` to
+    ``far`` [m] of the stance (see the module), for the robot standing at ``q`` (nq,) (feet at
+    the origin, heading 0); derived once per robot and configuration."""
+    if not 0.0 < near < far:
+        raise InvalidInput(f"a floor search needs 0 < near < far, got {near} and {far} m")
+    key = np.ascontiguousarray(q, dtype=float).tobytes()
+    return _derived(robot, key, float(radius), float(near), float(far))
