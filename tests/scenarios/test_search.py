@@ -104,7 +104,9 @@ def test_the_floor_search_points_keep_the_gaze_limits(robot, standing):
     pattern = floor_search(robot, standing, radius=RADIUS, near=near, far=far)
     jumps = np.abs(np.diff([0.0, *pattern.bearings]))
     assert np.all(jumps < math.pi / 2)
-    assert {d for _, d in pattern.after} < {d for _, d in pattern.points}  # the turn swept one
+    distances = {d for _, d in pattern.points}
+    assert pattern.points[-1][1] == max(distances)  # the turn sweeps the farthest ring
+    assert {d for _, d in pattern.after} == distances - {max(distances)}
     assert floor_search(robot, standing, radius=RADIUS, near=near, far=far) is pattern  # cached
 
 

@@ -16,9 +16,10 @@ is the largest whose images still show, in both cameras, a ball at the previous 
 from the image edges (the perception's `Perception.shows` criterion, without the robot's own
 body); the ring's far edge is the farthest distance its images show over the whole cell. It
 keeps the n with the fewest gaze points. Visiting the points (snaking over the rings at each
-bearing) shows the half circle ahead; the turn by pi, the gaze on the last point (a ring at
-bearing pi/2 - pi/2n), sweeps that ring over the half circle behind; the ``after`` points (the
-other rings, from the turned stance) show the rest of it.
+bearing, ending on the farthest ring) shows the half circle ahead; the turn by pi, the gaze on
+the last point (the farthest ring at bearing pi/2 - pi/2n), sweeps that ring over the half
+circle behind; the ``after`` points (the nearer rings, from the turned stance) show the rest
+of it.
 """
 
 from __future__ import annotations
@@ -217,13 +218,17 @@ def _derived(robot: Robot, q_key: bytes, radius: float, near: float, far: float)
             f"no search pattern of the cameras covers the floor from {near} to {far} m"
         )
     _, bearings, rings = best
+    return SearchPattern(points=_snake(bearings, rings), after=_snake(bearings[::-1], rings[:-1]))
+
+
+def _snake(bearings: list[float], rings: list[float]) -> tuple[Point, ...]:
+    """The points of ``rings`` at each of ``bearings`` in turn, inward and outward by turns,
+    the last bearing's outward (the search ends on the farthest ring)."""
     points: list[Point] = []
-    for k, b in enumerate(bearings):  # snake: each bearing's rings, alternately outward
-        order = rings if k % 2 == 0 else rings[::-1]
-        points.extend((b, d) for d in order)
-    last = points[-1][1]
-    after = [(b, d) for k, b in enumerate(reversed(bearings)) for d in rings if d != last]
-    return SearchPattern(points=tuple(points), after=tuple(after))
+    for k, b in enumerate(bearings):
+        outward = (len(bearings) - 1 - k) % 2 == 0
+        points.extend((b, d) for d in (rings if outward else rings[::-1]))
+    return tuple(points)
 
 
 def floor_search(
