@@ -48,11 +48,11 @@ def shown(robot: Robot, q: np.ndarray, gaze: np.ndarray, centres: np.ndarray) ->
     return seen
 
 
-def floor(point, heading: float, height: float = 0.0) -> np.ndarray:
+def floor(point, heading: float) -> np.ndarray:
     """(3,) the floor point (bearing, distance) from a stance at the origin facing ``heading``."""
     bearing, distance = point
     a = heading + bearing
-    return np.array([distance * math.cos(a), distance * math.sin(a), height])
+    return np.array([distance * math.cos(a), distance * math.sin(a), 0.0])
 
 
 def covered(robot: Robot, q: np.ndarray, pattern: SearchPattern, centres: np.ndarray):
@@ -72,9 +72,13 @@ def balls(count: int, near: float, far: float, seed: int = 14) -> np.ndarray:
     """(count, 3) ball centres at random on the floor from ``near`` to ``far`` [m] of the
     origin (uniform in distance and bearing), one radius up."""
     rng = np.random.default_rng(seed)
-    distance = rng.uniform(near, far, count)
-    bearing = rng.uniform(-math.pi, math.pi, count)
-    return np.stack([distance * np.cos(bearing), distance * np.sin(bearing), 0 * distance + RADIUS], 1)
+    return centred(rng.uniform(near, far, count), rng.uniform(-math.pi, math.pi, count))
+
+
+def centred(distance: np.ndarray, bearing: np.ndarray) -> np.ndarray:
+    """(m, 3) the centres of balls on the floor at ``distance`` [m], ``bearing`` [rad] (m,)."""
+    x, y = distance * np.cos(bearing), distance * np.sin(bearing)
+    return np.stack([x, y, np.full_like(x, RADIUS)], axis=1)
 
 
 def test_the_floor_search_shows_a_ball_anywhere_on_the_floor_it_may_lie_on(robot, standing):
@@ -86,7 +90,7 @@ def test_the_floor_search_shows_a_ball_anywhere_on_the_floor_it_may_lie_on(robot
     assert seen.all(), f"{len(missed)} balls not shown, e.g. at {missed[:3].round(2).tolist()}"
     # at the feet, all around: the circle at the near edge
     bearings = np.linspace(-math.pi, math.pi, 73)
-    ring = np.stack([near * np.cos(bearings), near * np.sin(bearings), 0 * bearings + RADIUS], 1)
+    ring = centred(np.full_like(bearings, near), bearings)
     assert covered(robot, standing, pattern, ring).all()
 
 
