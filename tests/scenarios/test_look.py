@@ -17,7 +17,8 @@ from locoman.robots import SIDES, Robot
 from locoman.scenarios import BallScenario, RunSettings, make_simulator, run, run_scenario
 from locoman.scenarios.loop import ControlLoop
 from locoman.scenarios.perceive import Perception
-from locoman.scenarios.phases.look import LookPhase, SearchPattern
+from locoman.scenarios.phases.look import LookPhase
+from locoman.scenarios.phases.search import SearchPattern
 from locoman.scenarios.recorder import Recorder
 from locoman.scenarios.sensing import Sensing
 from locoman.scenarios.start import ready
