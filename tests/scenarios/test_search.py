@@ -17,6 +17,7 @@ from locoman.errors import InvalidInput
 from locoman.perception.camera import CameraModel
 from locoman.perception.gaze import camera_poses, gaze_posture
 from locoman.robots import Robot
+from locoman.robots.robot import load_robot
 from locoman.scenarios import RunSettings, run_scenario
 from locoman.scenarios.ball import DEFAULT_RADIUS, SEARCH_FLOOR
 from locoman.scenarios.phases.search import SearchPattern, floor_search
@@ -139,3 +140,13 @@ def test_the_ball_rolled_behind_the_robot_near_its_feet_is_found():
         distractor=(0.9326, 0.5037),
     )
     assert result.success, result.reason
+
+
+@pytest.mark.parametrize("name", ["g1", "talos"])
+def test_cameras_that_cannot_show_the_near_floor_have_no_floor_search(name):
+    # G1 has no neck (its waist turns the cameras), Talos' head cameras look ahead: neither
+    # shows a ball at 0.3 m; the runner then keeps the default pattern
+    other = load_robot(name)
+    q = ready(other, RunSettings().for_robot(other).control.zc)
+    with pytest.raises(InvalidInput, match="no search pattern of the cameras covers"):
+        floor_search(other, q, radius=RADIUS, near=SEARCH_FLOOR[0], far=SEARCH_FLOOR[1])

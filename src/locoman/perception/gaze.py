@@ -19,17 +19,24 @@ GAZE_JOINTS = ("NECK_Y", "NECK_P")
 
 
 def gaze_posture(
-    robot: Robot, target: ArrayLike, q: np.ndarray | None = None, *, iterations: int = 8
+    robot: Robot,
+    target: ArrayLike,
+    q: np.ndarray | None = None,
+    *,
+    iterations: int = 8,
+    joints: tuple[str, ...] = GAZE_JOINTS,
 ) -> np.ndarray:
-    """``q`` (half-sitting when None) with the neck yaw and pitch that put ``target`` (world [m])
-    on the optical axis of the stereo rig (`rig_pose`), within the neck's joint limits.
+    """``q`` (half-sitting when None) with the ``joints`` (the neck's yaw and pitch by default)
+    that put ``target`` (world [m]) on the optical axis of the stereo rig (`rig_pose`), within
+    their joint limits.
 
     Gauss-Newton on the target's normalized image coordinates (x/z, y/z) in the rig frame, with
-    a finite-difference Jacobian of the robot's forward kinematics.
+    a finite-difference Jacobian of the robot's forward kinematics (the least-norm step for
+    more than two joints).
     """
     p = np.asarray(target, dtype=float)
     q = (robot.half_sitting() if q is None else np.asarray(q, dtype=float)).copy()
-    index = [robot.q_index(name) for name in GAZE_JOINTS]
+    index = [robot.q_index(name) for name in joints]
     lower = robot.model.lowerPositionLimit[index]
     upper = robot.model.upperPositionLimit[index]
 
@@ -45,12 +52,13 @@ def gaze_posture(
         error = image_offset(q)
         if np.linalg.norm(error) < 1e-9:
             break
-        J = np.empty((2, 2))
+        J = np.empty((2, len(index)))
         for k, i in enumerate(index):
             dq = q.copy()
             dq[i] += step
             J[:, k] = (image_offset(dq) - error) / step
-        q[index] = np.clip(q[index] - np.linalg.solve(J, error), lower, upper)
+        move = np.linalg.lstsq(J, error, rcond=None)[0]
+        q[index] = np.clip(q[index] - move, lower, upper)
     return q
 
 

@@ -39,6 +39,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from locoman.control.controller import WholeBodyController
+from locoman.errors import InvalidInput
 from locoman.planning import FootstepPlanner
 from locoman.robots import SIDES
 from locoman.robots.knees import bent_knee_limits
@@ -141,7 +142,10 @@ def run(
     if scenario.search_floor is not None:  # the floor the target may lie on, all around
         near, far = scenario.search_floor
         radius = float(getattr(scenario, "radius", 0.1))
-        search = floor_search(robot, q0, radius=radius, near=near, far=far)
+        try:
+            search = floor_search(robot, q0, radius=radius, near=near, far=far)
+        except InvalidInput:  # cameras that cannot show it (no neck): the default pattern
+            search = None
     look = LookPhase(loop, sensing, standing, search)
     looked = loop.run(look)
     first = look.goal

@@ -33,7 +33,7 @@ import numpy as np
 from locoman.errors import InvalidInput
 from locoman.geometry import Footstep, stance_midpoint
 from locoman.perception.camera import CameraModel
-from locoman.perception.gaze import camera_poses, gaze_posture
+from locoman.perception.gaze import GAZE_JOINTS, camera_poses, gaze_posture
 from locoman.planning.entry import sole_poses
 from locoman.robots import SIDES, Robot
 from locoman.walking import PatternGenerator, walk_footsteps
@@ -133,6 +133,9 @@ class FloorView:
         feet = sole_poses(robot, q)
         self.middle = stance_midpoint(feet[SIDES[0]], feet[SIDES[1]])
         self.data = robot.model.createData()
+        groups, names = robot.description.groups, set(robot.model.names)
+        turning = (GAZE_JOINTS, tuple(groups.get("head", ())), tuple(groups.get("torso", ())))
+        self.joints = next((j for j in turning if j and names.issuperset(j)), ())
 
     def floor(self, bearing: float, distance: float) -> np.ndarray:
         """(3,) the world point at ``bearing`` [rad], ``distance`` [m] from the stance, at
@@ -141,15 +144,22 @@ class FloorView:
         a = heading + bearing
         return np.array([x + distance * math.cos(a), y + distance * math.sin(a), 0.0])
 
-    def poses(self, gaze: Point) -> tuple:
-        """The (left, right) camera poses with the neck turned to the floor point ``gaze``."""
-        q = gaze_posture(self.robot, self.floor(*gaze), self.q)
+    def poses(self, gaze: Point) -> tuple | None:
+        """The (left, right) camera poses with the neck turned to the floor point ``gaze``
+        (its yaw and pitch, `GAZE_JOINTS`; else the head's joints, else the torso's); None
+        if they cannot turn the cameras toward it."""
+        try:
+            q = gaze_posture(self.robot, self.floor(*gaze), self.q, joints=self.joints)
+        except InvalidInput:  # the point behind the cameras
+            return None
         return camera_poses(self.robot, q, self.data)
 
-    def shows(self, poses: tuple, centres: np.ndarray) -> np.ndarray:
+    def shows(self, poses: tuple | None, centres: np.ndarray) -> np.ndarray:
         """(m,) whether both images show the balls at ``centres`` (m, 3) whole, `MARGIN_PX`
         from their edges."""
-        seen = np.ones(len(centres), dtype=bool)
+        seen = np.full(len(centres), poses is not None)
+        if poses is None:
+            return seen
         for pose in poses:
             uv = self.camera.project(centres, pose)
             distance = np.linalg.norm(centres - pose.translation, axis=1)
