@@ -119,11 +119,11 @@ class SearchPattern:
 
 class FloorView:
     """What the standing robot's cameras show of balls on the floor with its neck turned to a
-    floor point (the stance midpoint at the origin, heading along x).
+    floor point (bearing and distance from the stance of ``q``).
 
     Args:
         robot: the robot.
-        q: (nq,) the standing configuration (feet at the origin, heading 0).
+        q: (nq,) the standing configuration.
         camera: the cameras' model.
         radius: the ball's radius [m] (its centre that high).
     """
@@ -164,8 +164,7 @@ class FloorView:
             uv = self.camera.project(centres, pose)
             distance = np.linalg.norm(centres - pose.translation, axis=1)
             reach = self.camera.fx * self.radius / np.maximum(distance, 1e-6) + MARGIN_PX
-            lo, w, h = reach - 0.5, self.camera.width - 0.5 - reach, self.camera.height - 0.5
-            seen &= (uv[:, 0] >= lo) & (uv[:, 0] <= w) & (uv[:, 1] >= lo) & (uv[:, 1] <= h - reach)
+            seen &= self.camera.in_image(uv, margin=reach)
         return seen
 
     def arc(self, bearing: float, half: float, distance: float) -> np.ndarray:
@@ -245,8 +244,8 @@ def floor_search(
     robot: Robot, q: np.ndarray, *, radius: float, near: float, far: float
 ) -> SearchPattern:
     """The search that shows a ball of ``radius`` [m] anywhere on the floor from ``near`` to
-    ``far`` [m] of the stance (see the module), for the robot standing at ``q`` (nq,) (feet at
-    the origin, heading 0); derived once per robot and configuration."""
+    ``far`` [m] of the stance (see the module), for the robot standing at ``q`` (nq,); derived
+    once per robot and configuration. Raises InvalidInput if no pattern of the cameras does."""
     if not 0.0 < near < far:
         raise InvalidInput(f"a floor search needs 0 < near < far, got {near} and {far} m")
     key = np.ascontiguousarray(q, dtype=float).tobytes()
