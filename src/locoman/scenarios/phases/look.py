@@ -85,7 +85,7 @@ class LookPhase:
         self.generator = generator
         self.pattern = SearchPattern() if pattern is None else pattern
         self.goal: Goal | None = None
-        self.stage = "look"  # look, gaze, turn, done; face once seen behind
+        self.stage = "look"  # look, gaze, turn, after, done; face once seen behind
         self.looks = 0  # perception updates made
         self._point = -1  # index into the pattern's points (or its after points)
         self._since = 0.0  # when the current gaze point was set [s]
