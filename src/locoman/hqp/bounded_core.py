@@ -29,6 +29,7 @@ from locoman.hqp.linalg_core import (
     row_space_qr,
     solve_r_transposed,
 )
+from locoman.hqp.multipliers_core import certified
 
 # numba reads these as compile-time constants
 _RANK, _FEAS, _DUAL, _EXACT, _STAT = RANK_TOL, FEAS_TOL, DUAL_TOL, EXACT_TOL, STATIONARITY_TOL
@@ -68,13 +69,16 @@ def _target(A, b, starts, x, held, bases, dims, want):
     variables at their values in x. The levels' rows are rotated into the freedom left
     (``P = A_F Z``, each level's reflectors applied to the rows below it); x is rebuilt from
     the coordinates each level fixed. ``want``: ``bases[i, :, :dims[i]]`` receives the basis
-    of ``null(A_{<i})`` on the free variables (i = levels: of every level), as it does
-    when nothing is held and ``dims[0] < 0`` (not known yet)."""
+    of ``null(A_{<i})`` on the free variables (i = levels: of every level).
+
+    Returns ``(t, factors)``, ``factors`` what `multipliers_core.certified` reads: P (its
+    levels' QR factors in place), perm, at (levels + 1,: the first column of each level's
+    freedom, then the freedom left), ranks (levels,), Y (nf,: the coordinates of t's free
+    part in the rotated basis)."""
     m, n = A.shape
     levels = starts.size - 1
     free = np.flatnonzero(~held)
     nf = free.size
-    want = want or (nf == n and dims[0] < 0)  # nothing held: the certificate's bases too
     P = np.empty((m, nf))
     rhs = b.copy()
     for q in range(m):
@@ -87,9 +91,11 @@ def _target(A, b, starts, x, held, bases, dims, want):
     Y = np.zeros(nf)  # the coordinates fixed so far, in the rotated basis
     tau, perm = np.empty(m), np.empty(m, dtype=np.int64)
     offs, ranks = np.zeros(levels, dtype=np.int64), np.zeros(levels, dtype=np.int64)
+    at = np.zeros(levels + 1, dtype=np.int64)
     res = np.empty(m)
     off = 0
     for i in range(levels):
+        at[i] = off
         k = nf - off
         if want:
             _keep(bases, dims, i, Z, off)
@@ -123,15 +129,17 @@ def _target(A, b, starts, x, held, bases, dims, want):
             apply_right(Z, 0, nf, P, s, off, k, tau[s:], rank)
         offs[i], ranks[i] = off, rank
         off += rank
+    at[levels] = off
     if want:
         _keep(bases, dims, levels, Z, off)
+    coordinates = Y.copy()
     for i in range(levels - 1, -1, -1):  # x = Z Y: each level's Q, the last level's first
         if ranks[i]:
             apply_q(Y, P, starts[i], offs[i], nf - offs[i], tau[starts[i] :], ranks[i])
     out = x.copy()
     for p in range(nf):
         out[free[p]] = Y[p]
-    return out
+    return out, (P, perm, at, ranks, coordinates)
 
 
 @numba.njit(cache=True)
@@ -226,11 +234,13 @@ def _try(A, b, starts, lb, ub, held, upper, bases, dims):
     for p in range(n):
         if held[p]:
             x[p] = ub[p] if upper[p] else lb[p]
-    t = _target(A, b, starts, x, held, bases, dims, False)
+    t, factors = _target(A, b, starts, x, held, bases, dims, False)
     for p in range(n):
         if t[p] > ub[p] + _FEAS * (1.0 + abs(ub[p])) or t[p] < lb[p] - _FEAS * (1.0 + abs(lb[p])):
             return False, t
     t = _clip(t, lb, ub)
+    if certified(A, b, starts, t, held, upper, lb, ub, factors):
+        return True, t
     _bases(A, b, starts, bases, dims)
     return _certify(A, b, starts, t, held, upper, lb, ub, bases, dims)[0], t
 
@@ -258,7 +268,7 @@ def active_set_core(A, b, starts, lb, ub, x0, held, upper, alt_held, alt_upper, 
             x[p] = ub[p] if upper[p] else lb[p]
     optimal, rounds = False, 0
     for rounds in range(1, max_rounds + 1):
-        t = _target(A, b, starts, x, held, bases, dims, False)
+        t, factors = _target(A, b, starts, x, held, bases, dims, False)
         block, alpha = -1, np.inf  # t within the bounds: nothing blocks the step
         if _outside(t, lb, ub):
             for p in range(n):
@@ -271,6 +281,9 @@ def active_set_core(A, b, starts, lb, ub, x0, held, upper, alt_held, alt_upper, 
         release = np.zeros(n, dtype=np.bool_)
         if alpha >= 1.0:
             x = _clip(t, lb, ub)
+            if certified(A, b, starts, x, held, upper, lb, ub, factors):
+                optimal = True
+                break
             _bases(A, b, starts, bases, dims)
             optimal, release = _certify(A, b, starts, x, held, upper, lb, ub, bases, dims)
             if optimal:
