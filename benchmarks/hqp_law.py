@@ -23,26 +23,29 @@ from typing import Any
 
 import numpy as np
 
-import locoman.control.hqp_law as hqp_law
+import locoman.hqp.bounded as bounded
 from locoman.bench.control import MOTIONS, control_tick_benchmark
+from locoman.control.hqp_law import HqpLaw
 from locoman.hqp import solve_equalities
 from locoman.robots import Robot
 
 
 def record(motion: str) -> list[tuple]:
     """The law's problems ``(A, b, sizes, names, lb, ub)`` of every tick of ``motion``."""
-    solve = hqp_law.solve_bounded
+    solve = HqpLaw.solve
     problems: list[tuple] = []
 
-    def recording(A, b, sizes, names, lb, ub, **warm):
+    def recording(law, levels, q):
+        v = solve(law, levels, q)
+        A, b, sizes, names, lb, ub = law.problem
         problems.append((A.copy(), b.copy(), list(sizes), list(names), lb.copy(), ub.copy()))
-        return solve(A, b, sizes, names, lb, ub, **warm)
+        return v
 
-    hqp_law.solve_bounded = recording
+    HqpLaw.solve = recording
     try:
         control_tick_benchmark(Robot(), law="hqp", motion=motion, check=False)
     finally:
-        hqp_law.solve_bounded = solve
+        HqpLaw.solve = solve
     return problems
 
 
@@ -53,7 +56,7 @@ def replay(problems: list[tuple], **options: bool) -> tuple[np.ndarray, list]:
     x, last, times, solutions = None, None, [], []
     for A, b, sizes, names, lb, ub in problems:
         start = time.thread_time()
-        solution, work = hqp_law.solve_bounded(
+        solution, work = bounded.solve_bounded(
             A, b, sizes, names, lb, ub, warm=warm, x0=x,
             daqp_first=last is not None and last.iterations > 1, **options,
         )  # fmt: skip
@@ -75,7 +78,7 @@ def main() -> None:
         ms, solutions = min(runs, key=lambda run: float(np.median(run[0])))
         dx, gap = 0.0, -np.inf
         python = np.nan  # the compiled loop against the Python one (compiled=False), if both
-        if "compiled" in inspect.signature(hqp_law.solve_bounded).parameters:
+        if "compiled" in inspect.signature(bounded.solve_bounded).parameters:
             _, slow = replay(problems, compiled=False)
             python = max(
                 float(np.abs(a.x - b.x).max()) for a, b in zip(solutions, slow, strict=True)

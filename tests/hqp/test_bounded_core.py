@@ -8,11 +8,11 @@ from itertools import accumulate
 import numpy as np
 import pytest
 
-import locoman.control.hqp_law as hqp_law
 from locoman.bench.control import control_tick_benchmark
 from locoman.hqp import bounded, solve_equalities
 from locoman.hqp.bounded import solve_bounded
 from locoman.hqp.certificate import certify
+from locoman.hqp.warm_bounded import WarmBounded
 from locoman.robots import Robot
 
 from .test_bounded import _draw
@@ -24,17 +24,17 @@ X_TOL = 1e-9  # the solution (unique: the minimum-norm lexicographic optimum)
 def _record(motion: str) -> list[tuple]:
     """The law's problems ``(A, b, sizes, names, lb, ub)`` of every tick of a one-step walk
     of ``locoman bench control``'s ``motion``."""
-    solve, problems = hqp_law.solve_bounded, []
+    solve, problems = WarmBounded.solve, []
 
-    def recording(A, b, sizes, names, lb, ub, **warm):
+    def recording(self, A, b, sizes, names, lb, ub):
         problems.append((A.copy(), b.copy(), list(sizes), list(names), lb.copy(), ub.copy()))
-        return solve(A, b, sizes, names, lb, ub, **warm)
+        return solve(self, A, b, sizes, names, lb, ub)
 
-    hqp_law.solve_bounded = recording
+    WarmBounded.solve = recording  # type: ignore[method-assign]
     try:
         control_tick_benchmark(Robot(), law="hqp", motion=motion, steps=1, check=False)
     finally:
-        hqp_law.solve_bounded = solve
+        WarmBounded.solve = solve  # type: ignore[method-assign]
     return problems
 
 
@@ -62,11 +62,34 @@ def test_the_compiled_loop_gives_the_python_loops_answer_on_every_controller_tic
         )
         first = warm
         if daqp_first:
-            daqp = bounded.solve_daqp_equalities(A, b, sizes, names, lb, ub).x
+            daqp = bounded.daqp_x(A, b, sizes, names, lb, ub)
             first = (bounded._active(daqp, lb, ub), *warm[:1])
         fast = bounded._compiled((A, b, sizes, names, lb, ub), first, x0)
         assert fast is not None, "the compiled loop did not certify a controller tick"
         _agree(fast, ref, A, b, sizes, lb, ub)
+        warm, x0, daqp_first = (work, *warm[:1]), ref.x, ref.iterations > 1
+
+
+def test_the_warm_sequence_is_solve_bounded_with_the_laws_warm_starts():
+    """`WarmBounded` (the law's path: masks, one compiled call a tick) on every tick of the
+    conflicting walk gives `solve_bounded`'s answer with the law's warm starts (the last two
+    ticks' working sets, the last x, DAQP first after a tick of more than one target), and
+    the same working set."""
+    problems = _record("conflicting")
+    sequence = WarmBounded(problems[0][0].shape[1])
+    warm, x0, daqp_first = (), None, False
+    for A, b, sizes, names, lb, ub in problems:
+        ref, work = solve_bounded(
+            A, b, sizes, names, lb, ub, warm=warm, x0=x0, daqp_first=daqp_first
+        )
+        x = sequence.solve(A, b, sizes, names, lb, ub)
+        assert np.abs(x - ref.x).max() <= 1e-12 * max(1.0, np.abs(ref.x).max())
+        assert sequence.solution is not None and sequence.solution.optimal
+        assert sequence.solution.level_violations == pytest.approx(
+            ref.level_violations, rel=1e-9, abs=1e-15
+        )
+        np.testing.assert_array_equal(sequence.work.index, work.index)
+        np.testing.assert_array_equal(sequence.work.upper, work.upper)
         warm, x0, daqp_first = (work, *warm[:1]), ref.x, ref.iterations > 1
 
 

@@ -23,11 +23,13 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from locoman.compiled import compiled
 from locoman.control.reachable import reachable_rates
 from locoman.control.stack import LevelRows
 from locoman.errors import InvalidInput
 from locoman.hqp import HqpSolution, solve_equalities
-from locoman.hqp.bounded import WorkingSet, solve_bounded
+from locoman.hqp.daqp_native import balanced
+from locoman.hqp.warm_bounded import WarmBounded
 from locoman.robots import Robot
 from locoman.tasks.limits import JointLimitsTask
 
@@ -49,7 +51,8 @@ class HqpLaw:
         velocity_scale: multiple of the URDF velocity limits allowed (> 0).
         backend: ``"cascade"`` (default): the exact lexicographic optimum, by
             `locoman.hqp.bounded.solve_bounded` warm started from the last two ticks' working
-            sets and certified by its KKT check (the general cascade if that fails); any
+            sets (`WarmBounded`) and certified by its KKT check (the general cascade if that
+            fails); any
             other `locoman.hqp` backend by name, e.g. ``"daqp"`` (DAQP's hierarchical mode:
             faster, but its answers are not always the lexicographic optimum, see
             docs/control.md).
@@ -92,19 +95,21 @@ class HqpLaw:
         self.velocity_limit = velocity_scale * np.asarray(robot.model.velocityLimit[6:], float)
         self._speed = np.r_[np.full(6, np.inf), self.velocity_limit]
         self._free = np.full(robot.nv, -np.inf)  # lower bounds before the joints' are set
-        self._warm: tuple[WorkingSet, ...] = ()  # the last two ticks' working sets
-        self._x: np.ndarray | None = None
-        self.solution: HqpSolution | None = None  # the last tick's, and its problem:
+        self._warm = WarmBounded(robot.nv)
+        self._other: HqpSolution | None = None  # the last tick's of another backend
         self.problem: tuple[np.ndarray, np.ndarray, list[int], list[str], np.ndarray, np.ndarray]
         self.problem = (np.zeros((0, robot.nv)), np.zeros(0), [], [], self._free, -self._free)
 
+    @property
+    def solution(self) -> HqpSolution | None:
+        """The last tick's solution (None before the first); ``problem`` holds its problem."""
+        return self._warm.solution if self._other is None else self._other
+
     def bounds(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(nv,) bounds on ``v`` at ``q`` [m/s, rad/s]; the free flyer's are infinite."""
-        lb, ub = self._free.copy(), -self._free
-        k, vmax, joints = self.limit_rate, self.velocity_limit, q[7:]
-        up = np.maximum(np.minimum(k * (self.limits.upper - joints), vmax), -vmax, out=ub[6:])
-        low = np.maximum(np.minimum(k * (self.limits.lower - joints), vmax), -vmax)
-        np.minimum(low, up, out=lb[6:])
+        lb, ub = np.empty(self.robot.nv), np.empty(self.robot.nv)
+        limits = self.limits
+        _bounds(q, limits.lower, limits.upper, self.velocity_limit, self.limit_rate, lb, ub)
         return lb, ub
 
     def solve(self, levels: Sequence[LevelRows], q: np.ndarray) -> np.ndarray:
@@ -122,26 +127,28 @@ class HqpLaw:
         rate = np.concatenate(rates)
         sizes, names = [lv.size for lv in active], [lv.name for lv in active]
         self.problem = (J, rate, sizes, names, lb, ub)
-        if self.backend != "cascade" or not (np.isfinite(J).all() and np.isfinite(rate).all()):
-            self.solution = solve_equalities(J, rate, sizes, names, lb, ub, backend=self.backend)
-            return self.solution.x
-        last = self.solution
-        self.solution, work = solve_bounded(
-            J,
-            rate,
-            sizes,
-            names,
-            lb,
-            ub,
-            warm=self._warm,
-            x0=self._x,
-            daqp_first=last is not None and last.iterations > 1,  # the working set moves
-        )
-        self._warm = (work, *self._warm[:1])
-        self._x = self.solution.x
-        return self._x
+        finite = np.isfinite(J).all() and np.isfinite(rate).all()
+        if self.backend != "cascade" or not finite:
+            A, b = balanced(J, rate, sizes) if finite and self.backend == "daqp" else (J, rate)
+            self._other = solve_equalities(A, b, sizes, names, lb, ub, backend=self.backend)
+            return self._other.x
+        self._other = None
+        return self._warm.solve(J, rate, sizes, names, lb, ub)
 
     def __repr__(self) -> str:
         return (
             f"HqpLaw(dt={self.dt:g} s, limit_rate={self.limit_rate:g}/s, backend={self.backend!r})"
         )
+
+
+@compiled
+def _bounds(q, lower, upper, vmax, k, lb, ub):
+    """`HqpLaw.bounds` into lb, ub (nv,): the free flyer's infinite, a joint's
+    ``max(-vmax, k (q_min - q)) <= v <= min(vmax, k (q_max - q))`` (its lower side at most its
+    upper one) [rad/s]."""
+    for j in range(6):
+        lb[j], ub[j] = -np.inf, np.inf
+    for j in range(vmax.size):
+        up = max(min(k * (upper[j] - q[7 + j]), vmax[j]), -vmax[j])
+        low = max(min(k * (lower[j] - q[7 + j]), vmax[j]), -vmax[j])
+        lb[6 + j], ub[6 + j] = min(low, up), up

@@ -41,7 +41,7 @@ from locoman.errors import HqpError
 from locoman.hqp.cascade import solve_cascade
 from locoman.hqp.cascade_algebra import _dormqr, _exact_step, _margin, _RowSpace, _tall_solve
 from locoman.hqp.certificate import NullSpaces, WorkingSet, certify
-from locoman.hqp.daqp_native import solve_daqp_equalities
+from locoman.hqp.daqp_native import balanced, solve_daqp_equalities
 from locoman.hqp.level import FloatArray, equality_levels
 from locoman.hqp.solution import HqpSolution, LevelInfo, Status
 from locoman.hqp.validate import validate_problem
@@ -276,7 +276,7 @@ def solve_bounded(
         proposed = warm[:2]
         if daqp_first:
             proposed = (
-                _active(solve_daqp_equalities(A, b, sizes, names, lb, ub).x, lb, ub),
+                _active(daqp_x(A, b, sizes, names, lb, ub), lb, ub),
                 *warm[:1],
             )
         fast = _compiled((A, b, sizes, names, lb, ub), proposed, x0)
@@ -286,7 +286,7 @@ def solve_bounded(
     ends = list(accumulate(sizes))
 
     def daqp() -> WorkingSet:
-        return _active(solve_daqp_equalities(A, b, sizes, names, lb, ub).x, lb, ub)
+        return _active(daqp_x(A, b, sizes, names, lb, ub), lb, ub)
 
     starts: list[Callable[[], WorkingSet | None]] = [partial(_given, w) for w in warm[:2]]
     starts.insert(0 if daqp_first else min(1, len(starts)), daqp)
@@ -298,7 +298,7 @@ def solve_bounded(
         try:
             x, backend = solve_cascade(validate_problem(levels, lb, ub), result.x).x, "cascade"
         except HqpError:
-            x, backend = solve_daqp_equalities(A, b, sizes, names, lb, ub).x, "daqp"
+            x, backend = daqp_x(A, b, sizes, names, lb, ub), "daqp"
             active = _active(x, lb, ub)
             pinned = lb[active.index] == ub[active.index]
             if not certify(A, b, ends, x, active, pinned).optimal:
@@ -307,6 +307,20 @@ def solve_bounded(
     solution = _solution(x, violations, sizes, names, status, backend, result.rounds)
     solution.time_ms = (time.perf_counter() - t0) * 1e3
     return solution, (result.work if result.optimal else _active(x, lb, ub))
+
+
+def daqp_x(
+    A: FloatArray,
+    b: FloatArray,
+    sizes: list[int],
+    names: list[str],
+    lb: FloatArray,
+    ub: FloatArray,
+) -> FloatArray:
+    """DAQP's hierarchical answer (n,) to the levels, their rows balanced first (`balanced`:
+    unbalanced, DAQP reweights them)."""
+    A, b = balanced(A, b, sizes)
+    return solve_daqp_equalities(A, b, sizes, names, lb, ub).x
 
 
 def _solution(
@@ -339,11 +353,19 @@ def _given(work: WorkingSet) -> WorkingSet:
 
 def _active(x: FloatArray, lb: FloatArray, ub: FloatArray) -> WorkingSet:
     """The bounds x (n,) sits on (within ``FEAS_TOL``), as a working set."""
+    held, upper = active_masks(x, lb, ub)
+    index = np.flatnonzero(held)
+    return WorkingSet(index, upper[index])
+
+
+def active_masks(
+    x: FloatArray, lb: FloatArray, ub: FloatArray
+) -> tuple[NDArray[np.bool_], NDArray[np.bool_]]:
+    """The bounds x (n,) sits on (within ``FEAS_TOL``) as masks (n,): held, at the upper side."""
     with np.errstate(invalid="ignore"):  # inf - inf: never active
         at_up = np.isfinite(ub) & (ub - x <= _margin(ub))
         at_lo = np.isfinite(lb) & (x - lb <= _margin(lb)) & ~at_up
-    index = np.flatnonzero(at_up | at_lo)
-    return WorkingSet(index, at_up[index])
+    return at_up | at_lo, at_up
 
 
 def _compiled(
@@ -354,33 +376,56 @@ def _compiled(
     """`solve_bounded` of ``problem`` (A, b, sizes, names, lb, ub) by the compiled active set
     (`locoman.hqp.bounded_core`) from the working sets ``warm[:2]`` and x0; None when it does
     not certify its answer."""
-    from locoman.hqp.bounded_core import active_set_core  # imports numba: on the first call
-
     A, b, sizes, names, lb, ub = problem
     n = A.shape[1]
     empty = WorkingSet.empty()
     held, upper = _masks(warm[0] if warm else empty, n)
     second = _masks(warm[1] if len(warm) > 1 else empty, n)
-    x, rounds, optimal, violations = active_set_core(
-        np.ascontiguousarray(A, dtype=float),
-        np.ascontiguousarray(b, dtype=float),
-        np.array([0, *accumulate(sizes)], dtype=np.int64),
-        np.ascontiguousarray(lb, dtype=float),
-        np.ascontiguousarray(ub, dtype=float),
-        np.zeros(n) if x0 is None else np.ascontiguousarray(x0, dtype=float),
-        held,
-        upper,
-        *second,
-        MAX_ROUNDS,
-    )
-    if not optimal:
+    starts = np.array([0, *accumulate(sizes)], dtype=np.int64)
+    fast = compiled_active_set(A, b, starts, lb, ub, x0, (held, upper), second)
+    if fast is None:
         return None
+    x, rounds, violations = fast
     solution = _solution(x, violations.tolist(), sizes, names, Status.OPTIMAL, "bounded", rounds)
     index = np.flatnonzero(held)
     return solution, WorkingSet(index, upper[index])
 
 
-def _masks(work: WorkingSet, n: int) -> tuple[NDArray[np.bool_], NDArray[np.bool_]]:
+Masks = tuple[NDArray[np.bool_], NDArray[np.bool_]]
+"""A working set as masks (n,): held, at the upper side."""
+
+
+def compiled_active_set(
+    A: FloatArray,
+    b: FloatArray,
+    starts: NDArray[np.int64],
+    lb: FloatArray,
+    ub: FloatArray,
+    x0: FloatArray | None,
+    first: Masks,
+    second: Masks,
+) -> tuple[FloatArray, int, FloatArray] | None:
+    """`locoman.hqp.bounded_core.active_set_core` from the working set ``first`` (its masks
+    updated in place to the answer's) and x0, ``second`` tried at once when that fails; level
+    i the rows ``starts[i]:starts[i+1]``. Returns (x, targets computed, the levels' squared
+    residuals), None when it does not certify its answer."""
+    from locoman.hqp.bounded_core import active_set_core  # imports numba: on the first call
+
+    x, rounds, optimal, violations = active_set_core(
+        np.ascontiguousarray(A, dtype=float),
+        np.ascontiguousarray(b, dtype=float),
+        starts,
+        np.ascontiguousarray(lb, dtype=float),
+        np.ascontiguousarray(ub, dtype=float),
+        np.zeros(A.shape[1]) if x0 is None else np.ascontiguousarray(x0, dtype=float),
+        *first,
+        *second,
+        MAX_ROUNDS,
+    )
+    return (x, rounds, violations) if optimal else None
+
+
+def _masks(work: WorkingSet, n: int) -> Masks:
     """The working set as masks (n,): held, at the upper side."""
     held, upper = np.zeros(n, dtype=bool), np.zeros(n, dtype=bool)
     held[work.index], upper[work.index] = True, work.upper

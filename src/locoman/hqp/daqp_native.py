@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Sequence
-from itertools import accumulate
+from itertools import accumulate, pairwise
 
 import daqp
 import numpy as np
@@ -75,6 +75,8 @@ def solve_daqp_equalities(
     """`solve_daqp_native` of consecutive equality levels given as one stacked system
     ``A x = b``, without building a `Problem`: level i is the next ``sizes[i]`` rows.
 
+    DAQP reweights rows of unequal norms (`balanced`).
+
     Args:
         A: (m, n) the stacked rows, finite.
         b: (m,) their right-hand sides, finite.
@@ -91,6 +93,25 @@ def solve_daqp_equalities(
     )
     shapes = [(str(name), "equality", m) for name, m in zip(names, sizes, strict=True)]
     return _solution(x, certified, shapes, violations, iterations, t_start)
+
+
+def balanced(A: FloatArray, b: FloatArray, sizes: Sequence[int]) -> tuple[FloatArray, FloatArray]:
+    """Copies of the stacked levels ``A x = b`` (level i the next ``sizes[i]`` rows) with each
+    level's rows rotated to one norm (`linalg_core.equal_row_norms`: an orthogonal
+    transformation, the same least squares).
+
+    DAQP's hierarchical mode scales every row of a level to unit norm, which reweights the
+    level's least squares: measured on the controller's ticks, its answers are the exact
+    optimum of the row-normalized levels to 1e-9, and the posture level, whose weighted
+    momentum rows are 35 times longer than the posture's, ended 8 times (up to 25 times)
+    above its optimum. On balanced rows the scaling is one factor a level, which changes no
+    optimum. Imports numba (on the first call)."""
+    from locoman.hqp.linalg_core import equal_row_norms
+
+    A, b = np.array(A, dtype=float), np.array(b, dtype=float)
+    for start, end in pairwise([0, *accumulate(sizes)]):
+        equal_row_norms(A, b, start, end)
+    return A, b
 
 
 def _hierarchical(

@@ -269,3 +269,45 @@ def nnls(C: np.ndarray, f: np.ndarray, max_iter: int) -> np.ndarray:
                 s -= C[i, j] * mu[j]
             residual[i] = s
     return mu
+
+
+@numba.njit(cache=True)
+def equal_row_norms(A: np.ndarray, b: np.ndarray, r0: int, r1: int):
+    """Rotate rows ``r0:r1`` of A (and b) in place by an orthogonal transformation that gives
+    them one norm (their root mean square): the least squares ``||A x - b||`` of those rows is
+    unchanged. Plane rotations of the longest and the shortest row, each setting the shorter
+    one to the mean squared norm (reachable: the rotated pair's squared norms range between
+    the eigenvalues of its Gram matrix, which enclose the mean)."""
+    count, n = r1 - r0, A.shape[1]
+    if count < 2:
+        return
+    d = np.empty(count)
+    for q in range(count):
+        s = 0.0
+        for p in range(n):
+            s += A[r0 + q, p] * A[r0 + q, p]
+        d[q] = s
+    mean = d.mean()
+    for _ in range(count - 1):
+        i, j = int(np.argmax(d)), int(np.argmin(d))
+        high, low = d[i] - mean, d[j] - mean
+        if high <= 1e-14 * mean or low >= 0.0:
+            break
+        c = 0.0
+        for p in range(n):
+            c += A[r0 + i, p] * A[r0 + j, p]
+        # row j <- cos row j + sin row i has squared norm mean: t = tan, high t^2 + 2 c t + low = 0
+        root = np.sqrt(c * c - high * low)
+        t = -low / (c + root) if c >= 0.0 else -low / (c - root)  # the root of least |t|
+        cs = 1.0 / np.sqrt(1.0 + t * t)
+        sn = t * cs
+        for p in range(n):
+            ai, aj = A[r0 + i, p], A[r0 + j, p]
+            A[r0 + j, p] = cs * aj + sn * ai
+            A[r0 + i, p] = cs * ai - sn * aj
+        bi, bj = b[r0 + i], b[r0 + j]
+        b[r0 + j], b[r0 + i] = cs * bj + sn * bi, cs * bi - sn * bj
+        s = 0.0
+        for p in range(n):
+            s += A[r0 + i, p] * A[r0 + i, p]
+        d[i], d[j] = s, mean
