@@ -404,11 +404,12 @@ def compiled_active_set(
     x0: FloatArray | None,
     first: Masks,
     second: Masks,
+    rounds: int = MAX_ROUNDS,
 ) -> tuple[FloatArray, int, FloatArray] | None:
     """`locoman.hqp.bounded_core.active_set_core` from the working set ``first`` (its masks
-    updated in place to the answer's) and x0, ``second`` tried at once when that fails; level
-    i the rows ``starts[i]:starts[i+1]``. Returns (x, targets computed, the levels' squared
-    residuals), None when it does not certify its answer."""
+    updated in place to the answer's) and x0, ``second`` tried at once when that fails, at
+    most ``rounds`` targets; level i the rows ``starts[i]:starts[i+1]``. Returns (x, targets
+    computed, the levels' squared residuals), None when it does not certify its answer."""
     from locoman.hqp.bounded_core import active_set_core  # imports numba: on the first call
 
     x, rounds, optimal, violations = active_set_core(
@@ -420,7 +421,7 @@ def compiled_active_set(
         np.zeros(A.shape[1]) if x0 is None else np.ascontiguousarray(x0, dtype=float),
         *first,
         *second,
-        MAX_ROUNDS,
+        rounds,
     )
     return (x, rounds, violations) if optimal else None
 

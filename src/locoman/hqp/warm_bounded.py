@@ -1,13 +1,15 @@
 """`solve_bounded` over a sequence of problems of one size, warm started tick to tick.
 
 A controller poses one problem per tick, and its working set rarely changes: `WarmBounded`
-keeps the last two ticks' working sets as masks and the last x, and solves a tick by one
-compiled call (`bounded.compiled_active_set`) from them, with DAQP's proposal first after a
-tick that needed more than one target (when the working set moves, DAQP's active bounds are
-most often right). The answers are `solve_bounded`'s with the same warm starts
-(``warm=(last, before), x0=last x, daqp_first=last rounds > 1``); when the compiled loop does
-not certify, `solve_bounded` itself runs (its Python loop). The solution is built when asked
-(`WarmBounded.solution`): the tick only computes x.
+keeps the last two ticks' working sets as masks and the last x, and solves a tick by
+compiled calls (`bounded.compiled_active_set`) from them: one round from the last tick's set
+(the one before tried at once when it fails), then, if that does not certify, the active set
+from DAQP's proposal (when the working set moves, DAQP's active bounds are most often right:
+a tick of 10 to 20 bound changes one at a time becomes a few); after a tick that needed more
+than one target, DAQP's proposal first. The answer is the unique lexicographic minimum-norm
+optimum, `solve_bounded`'s (the tests compare them tick by tick); when the compiled loop
+does not certify, `solve_bounded` itself runs (its Python loop) with the same warm starts.
+The solution is built when asked (`WarmBounded.solution`): the tick only computes x.
 """
 
 from __future__ import annotations
@@ -18,6 +20,7 @@ from itertools import accumulate
 import numpy as np
 
 from locoman.hqp.bounded import (
+    MAX_ROUNDS,
     Masks,
     WorkingSet,
     _masks,
@@ -63,15 +66,25 @@ class WarmBounded:
         t0 = time.perf_counter()
         first = (self._last[0].copy(), self._last[1].copy())
         second = self._before
-        if self.rounds > 1:  # the working set moves: DAQP's proposal first
+        moving = self.rounds > 1
+        if moving:  # the working set moves: DAQP's proposal first
             first, second = (
                 active_masks(daqp_x(A, b, sizes, names, lb, ub), lb, ub),
                 self._last,
             )
         starts = np.array([0, *accumulate(sizes)], dtype=np.int64)
-        fast = compiled_active_set(A, b, starts, lb, ub, self.x, first, second)
+        fast = compiled_active_set(
+            A, b, starts, lb, ub, self.x, first, second, MAX_ROUNDS if moving else 1
+        )
+        extra = 0
+        if fast is None and not moving:  # the warm starts failed: DAQP's proposal, then on
+            extra = 1
+            first = active_masks(daqp_x(A, b, sizes, names, lb, ub), lb, ub)
+            second = (self._last[0].copy(), self._last[1].copy())
+            fast = compiled_active_set(A, b, starts, lb, ub, self.x, first, second)
         if fast is not None:
-            x, self.rounds, violations = fast
+            x, rounds, violations = fast
+            self.rounds = rounds + extra
             self._answer = (violations.tolist(), sizes, names, None)
         else:
             solution, work = solve_bounded(
