@@ -26,6 +26,7 @@ from locoman.hqp.linalg_core import (
     apply_right,
     lstsq_full_column,
     nnls,
+    residuals,
     row_space_qr,
     solve_r_transposed,
 )
@@ -148,7 +149,7 @@ def _certify(A, b, starts, x, held, upper, lb, ub, bases, dims):
     ``upper``: (optimal, release), release (n,) the held bounds that the improving direction
     of the first failing level leaves (none: no direction found). ``bases`` and ``dims``:
     `_target`'s with nothing held."""
-    m, n = A.shape
+    n = A.shape[1]
     levels = starts.size - 1
     release = np.zeros(n, dtype=np.bool_)
     index = np.flatnonzero(held)
@@ -157,12 +158,7 @@ def _certify(A, b, starts, x, held, upper, lb, ub, bases, dims):
     for c in range(w):
         if lb[index[c]] == ub[index[c]]:
             pinned += 1
-    residual = np.empty(m)
-    for q in range(m):
-        t = -b[q]
-        for p in range(n):
-            t += A[q, p] * x[p]
-        residual[q] = t
+    residual = residuals(A, b, x)
     g = np.empty(n)
     for i in range(levels + 1):
         for p in range(n):

@@ -272,6 +272,19 @@ def nnls(C: np.ndarray, f: np.ndarray, max_iter: int) -> np.ndarray:
 
 
 @numba.njit(cache=True)
+def residuals(A: np.ndarray, b: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """``A x - b`` (m,), row by row."""
+    m, n = A.shape
+    out = np.empty(m)
+    for q in range(m):
+        t = -b[q]
+        for p in range(n):
+            t += A[q, p] * x[p]
+        out[q] = t
+    return out
+
+
+@numba.njit(cache=True)
 def equal_row_norms(A: np.ndarray, b: np.ndarray, r0: int, r1: int):
     """Rotate rows ``r0:r1`` of A (and b) in place by an orthogonal transformation that gives
     them one norm (their root mean square): the least squares ``||A x - b||`` of those rows is

@@ -27,7 +27,7 @@ import numpy as np
 
 from locoman.hqp.cascade_algebra import RANK_TOL
 from locoman.hqp.certificate import EXACT_TOL, STATIONARITY_TOL
-from locoman.hqp.linalg_core import apply_right, nnls, row_space_qr
+from locoman.hqp.linalg_core import apply_right, nnls, residuals, row_space_qr
 
 _EXACT, _STAT, _RANK = EXACT_TOL, STATIONARITY_TOL, RANK_TOL  # compile-time constants
 
@@ -40,12 +40,7 @@ def certified(A, b, starts, x, held, upper, lb, ub, factors):
     P, perm, at, ranks, Y = factors
     m, n = A.shape
     levels = starts.size - 1
-    residual = np.empty(m)
-    for q in range(m):
-        t = -b[q]
-        for p in range(n):
-            t += A[q, p] * x[p]
-        residual[q] = t
+    residual = residuals(A, b, x)
     lam = np.zeros(m)
     for i in range(levels + 1):
         top = starts[i] if i < levels else m  # the rows above level i
