@@ -108,6 +108,32 @@ def test_each_step_is_commanded_within_the_limits_from_where_the_stance_sole_rea
         assert np.all(step >= box[:, 0] - 1e-9) and np.all(step <= box[:, 1] + 1e-9), (j, step)
 
 
+@pytest.mark.parametrize("behind", [0.01, 0.03])
+def test_the_first_step_of_a_walk_is_commanded_from_where_the_support_sole_really_is(
+    robot, planner, plan, behind
+):
+    """A walk planned from a stance (after a reach, `Approach`) starts from the feet the
+    controller holds; in MuJoCo the support sole really stands 1 to 7 cm off that pose (the
+    MuJoCo wall sweep seed 82, run 38: its first steps 1.2 and 2.4 cm beyond dx's limit from
+    the real sole, docs/reliability.md class 34). Here the support sole really is ``behind``
+    [m] farther back than the plan's first step allows: that step is commanded within the
+    limits from it."""
+    support, first = plan.footsteps[1], plan.footsteps[2]
+    box = side_step_limits(robot.description.step_limits, first.side)
+    dx = relative(support.pose, first.pose)[0]
+    real = support.moved(-(box[0, 1] - dx + behind), 0.0, 0.0)
+    assert relative(real.pose, first.pose)[0] > box[0, 1] + behind - 1e-9  # the plan's step
+    replanner = Replanner(planner, plan, strategy="full", locked=1)
+    feet = {f.side: f for f in plan.footsteps[:2]}
+    g = PatternGenerator(feet["left"], feet["right"], zc=0.78, steps=plan.footsteps[2:], dt=0.005)
+    online = OnlinePlan(replanner, g, stance=real)
+    step = relative(real.pose, online.commanded[0].pose)
+    assert np.all(step >= box[:, 0] - 1e-9) and np.all(step <= box[:, 1] + 1e-9), step
+    assert g.plan[0] == online.commanded[0]  # no drift: the generator walks the command
+    with pytest.raises(ValueError, match="stance is the"):
+        OnlinePlan(replanner, g, stance=first)  # the swing foot: not the support
+
+
 def test_the_commanded_targets_are_recorded_and_the_drift_is_on_top(planner, plan):
     landed, online = walk(planner, plan, "full", 4)
     commanded = [online.commanded[i] for i in range(len(landed) - 2)]

@@ -23,9 +23,10 @@ state of the queued plan and in that of the executing one alike, so that droppin
 returns to the executing one with every landing applied. Only steps not yet started change in
 the generator (`PatternGenerator.replace_steps` from `PatternGenerator.first_modifiable`).
 
-Each step is *commanded* when the step before it lands (the first one at the start): its target
-is the executing plan's next footprint, re-rooted at the landed sole (so planned from where the
-stance foot really is), moved into the step limits from that sole and off the ground obstacles
+Each step is *commanded* when the step before it lands (the first one at the start, from where
+the support sole really is then: ``stance``): its target is the executing plan's next
+footprint, re-rooted at the landed sole (so planned from where the stance foot really is),
+moved into the step limits from that sole and off the ground obstacles
 (`guarded_step`: a plan's own steps are inside and clear already; the guard covers steps in
 place, plans made before a landing, and a plan moved with the landings' errors while replans
 are refused, docs/reliability.md class 20), and the step's landing error (`StepDrift`) is
@@ -112,6 +113,10 @@ class OnlinePlan:
             too.
         walked: steps of the generator before the plan's (the look's turn, all landed).
         times: the compute time each replan counts (`ComputeTimes`; None: the measured one).
+        stance: where the plan's support sole (its footprint 1) really is when the walk
+            starts, which the first step is commanded from (None: that footprint). In MuJoCo
+            a walk from a stance after a reach starts 1 to 3 cm off the pose the controller
+            holds (docs/reliability.md, class 34).
     """
 
     def __init__(
@@ -125,6 +130,7 @@ class OnlinePlan:
         record: Callable[[ReplanEvent], None] | None = None,
         walked: int = 0,
         times: ComputeTimes | None = None,
+        stance: Footstep | None = None,
     ):
         self.replanner = replanner
         self.times = ComputeTimes() if times is None else times
@@ -148,7 +154,12 @@ class OnlinePlan:
         self.commanded: dict[int, Footstep] = {}  # by the generator's index of the step
         self._errors: dict[int, np.ndarray] = {}  # the landing errors, by the same index
         self._in_place: set[int] = set()
-        self._stance = replanner.plan.footsteps[1]  # the sole the next step is taken from
+        support = replanner.plan.footsteps[1]
+        if stance is not None and stance.side != support.side:
+            raise ValueError(
+                f"the stance is the {stance.side} sole, the plan's support the {support.side}"
+            )
+        self._stance = support if stance is None else stance  # the sole the next step is from
         self._command(self.next, replanner.plan.footsteps[2] if replanner.plan.steps else None)
 
     @property
