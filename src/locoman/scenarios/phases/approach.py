@@ -10,7 +10,8 @@ plans afresh from its
 stance for the latest goal (`FootstepPlanner.plan` from the controller's configuration: the
 plan may have no step, a new posture only), holds the standing posture for the plan's compute
 time (in simulated time, as a replan during the walk), then walks it and reaches again; an
-obstacle a sole already stands on is left out of that plan (`off_stance`). A goal
+obstacle a sole already stands on is shrunk clear of it for that plan, or left out
+(`off_stance`). A goal
 that no plan from the stance reaches ends the run. A scenario without
 `Scenario.stands_up_in_reach` (the balloon: down before a stand-up is over) plans from the
 stance at the walk's end also when the goal has moved beyond ``reach_follow`` of the plan's
@@ -46,6 +47,7 @@ from locoman.scenarios.sensing import Sensing
 from locoman.scenarios.settings import RunSettings
 from locoman.scenarios.verdict import Verdict
 from locoman.tasks import Obstacle
+from locoman.tasks.stance_obstacles import clear_of_stance
 from locoman.walking import PatternGenerator
 
 SEARCH_AGAIN = SearchPattern(distance=1.1)
@@ -207,12 +209,13 @@ class Approach:
         return worst
 
     def off_stance(self, obstacles: Sequence[Obstacle]) -> list[Obstacle]:
-        """``obstacles`` without those a sole of the controller's configuration stands on:
-        the stance cannot keep off them (the ball's disc under a drifted foot), and the planner
-        refuses a start on an obstacle."""
+        """``obstacles`` clear of the soles of the controller's configuration: the stance
+        cannot keep off them (the ball's disc under a drifted foot), and the planner refuses a
+        start on an obstacle; a disc shrinks until they stand clear of it, the plan's steps
+        keeping off the rest (`clear_of_stance`), another obstacle is left out."""
         feet = sole_poses(self.loop.simulator.robot, self.loop.q_ref).values()
-        sole = self.planner.sole
-        return [o for o in obstacles if all(o.clearance(pose, sole)[0] >= 0 for pose in feet)]
+        planner = self.planner
+        return clear_of_stance(obstacles, feet, planner.sole, planner.obstacle_margin)
 
     def _look(self, stand: StandPhase) -> LookPhase:
         """A look and search from the stance ``stand`` stood up on (`LookPhase`), the momentum
