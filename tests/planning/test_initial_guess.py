@@ -54,6 +54,17 @@ def test_goal_stance_puts_the_reach_point_on_the_target():
     )
 
 
+@pytest.mark.parametrize("ahead", [0.0, 0.1, 0.25])
+def test_a_target_nearer_than_the_reach_is_faced_from_a_step_back(ahead):
+    # docs/reliability.md class 37: facing along the walk from the start, a target nearer than
+    # the reach turned the goal stance around to its far side (heading pi, 0.55 m away for a
+    # target 0.25 m ahead), and the walking guess turned the robot round in 12 steps.
+    reach = np.array([0.3, 0.0])
+    target = np.array([ahead, 0.0])
+    goal = goal_stance(np.zeros(2), target, reach)
+    np.testing.assert_allclose(goal, [ahead - 0.3, 0.0, 0.0], atol=1e-9)
+
+
 def test_grid_path_goes_around_a_disc():
     disc = DiscObstacle(1.0, 0.0, 0.3)
     path = grid_path(np.zeros(2), np.array([1.7, 0.2]), [disc], clearance=0.25)

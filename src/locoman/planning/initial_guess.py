@@ -31,12 +31,15 @@ def foot_of(stance: np.ndarray, side: str, width: float) -> np.ndarray:
 
 def goal_stance(start: np.ndarray, target_xy: np.ndarray, reach: np.ndarray) -> np.ndarray:
     """Stance facing away from ``start`` (2,) such that ``reach`` (2,), the palm point in the
-    stance frame, lands on ``target_xy`` [m]."""
+    stance frame, lands on ``target_xy`` [m]. A target nearer than the reach is faced: the
+    stance steps back (before, facing along that backward walk turned the stance around to
+    the far side of the target, a walk of 8 to 12 steps for a goal 0.25 m ahead:
+    docs/reliability.md class 37)."""
     heading = float(np.arctan2(*(target_xy - start)[::-1]))
     for _ in range(5):  # fixed point: face along the walk from the start to the stance
         walk = target_xy - rot2(heading) @ reach - start
-        if np.linalg.norm(walk) < 1e-6:
-            break
+        if np.linalg.norm(walk) < 1e-6 or walk @ rot2(heading)[:, 0] < 0.0:
+            break  # there already, or a walk backward: keep facing the target
         heading = float(np.arctan2(walk[1], walk[0]))
     centre = target_xy - rot2(heading) @ reach
     return np.array([centre[0], centre[1], heading])
