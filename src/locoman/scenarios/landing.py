@@ -90,6 +90,7 @@ class LandingPredictor:
         self.velocity = np.zeros(3)  # [m/s]
         self.wind = np.zeros(3)  # [m/s], horizontal
         self._landing: np.ndarray | None = None
+        self._arrival: float | None = None  # [s] when it comes down to ``height``
         self._covariances: list[np.ndarray] = []  # (3, 3) of (p, v, w) in x and y
         self._steady_since: float | None = None  # [s] the wind's latest change seen
 
@@ -107,7 +108,10 @@ class LandingPredictor:
         while self._obs[0][0] < t - self.window:
             self._obs.popleft()
         self._fit()
-        self._landing = self._shrunk(*self._fly()) if len(self._obs) >= MIN_OBSERVATIONS else None
+        self._landing, self._arrival = None, None
+        if len(self._obs) >= MIN_OBSERVATIONS:
+            point, duration = self._fly()
+            self._landing, self._arrival = self._shrunk(point, duration), float(t) + duration
 
     def landing(self, position: np.ndarray) -> np.ndarray:
         """(3,) the predicted centre where it comes down to ``height`` [m]; the object's
@@ -115,6 +119,11 @@ class LandingPredictor:
         if self._landing is None:
             return np.asarray(position, dtype=float)
         return self._landing.copy()
+
+    def arrival(self) -> float | None:
+        """[s] when the balloon is predicted to come down to ``height`` (None before a
+        prediction)."""
+        return self._arrival
 
     def confirmed(self) -> float:
         """[s] how long the fitted wind is known to have held at the latest measurement: since

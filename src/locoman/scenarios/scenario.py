@@ -34,6 +34,10 @@ class Predictor(Protocol):
         """(3,) where the object estimated at ``position`` (3,) will be met [m]."""
         ...
 
+    def arrival(self) -> float | None:
+        """[s] when the object is predicted where it is met (None: not known yet)."""
+        ...
+
 
 class Scenario(ABC):
     """A task for the robot: reach a point of an object of the scene with one hand.

@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from dataclasses import replace
 
 import numpy as np
 
@@ -34,6 +35,7 @@ from locoman.geometry import Footstep
 from locoman.planning import FootstepPlanner, Plan, Replanner
 from locoman.planning.entry import sole_poses
 from locoman.robots import SIDES
+from locoman.scenarios.catchable import Walker
 from locoman.scenarios.disturbances import StepDrift
 from locoman.scenarios.loop import ControlLoop, Reference
 from locoman.scenarios.online import ComputeTimes
@@ -96,6 +98,8 @@ class Approach:
         self.phase: WalkPhase | ReachPhase | StandPhase | LookPhase = self._walk(plan, generator)
         self.reach: ReachPhase | None = None  # the reach under way, if any
         self.planned: Plan | None = None  # a plan from the stance, while its time passes
+        self.ended: Plan | None = None  # the plan of a walk that ended off its goal
+        self.reach_on = False  # its plan from the stance came too late: reach on ``ended``
 
     def tick(self, t: float) -> Verdict | None:
         """One period of the current phase at ``t`` [s], or the move to the next one."""
@@ -108,6 +112,7 @@ class Approach:
             generator = phase.generator
             why = self.replan_at_walk_end(phase.plan)
             if why:
+                self.ended = phase.plan
                 held = Reference(phase.sample(), footprints=generator.footprints)
                 settle = generator.timing.double_support  # the walk ends standing
                 self.phase = StandPhase(  # the upper body stays as it walked
@@ -143,7 +148,12 @@ class Approach:
                 duration=settle,
             )
         elif sensing.lost:  # stood up with the target lost: search for it from the stance
-            self.phase, self.planned = self._look(phase), None
+            self.phase, self.planned, self.reach_on = self._look(phase), None, False
+        elif self.reach_on:  # the walk's plan, reached from the stance it stood on
+            assert self.ended is not None
+            end = phase.transfer.sample(phase.transfer.end_time)
+            self.reach = ReachPhase(loop, sensing, self.ended, replace(end, t=t), phase.footprints)
+            self.phase, self.reach_on, self.ended = self.reach, False, None
         elif self.planned is None:  # stood up: plan from the stance, then hold for its time
             goal = sensing.goal
             scenario = sensing.scenario
@@ -157,20 +167,23 @@ class Approach:
             )
             ms = self.times.count(plan.timing_ms)
             due = t + ms / 1000.0
-            reason, detail = phase.reason, "" if plan.reached else plan.reason
+            late = self.too_late(plan, due) if plan.reached and self.ended else ""
+            walked = plan.reached and not late
+            reason, detail = phase.reason, late or ("" if plan.reached else plan.reason)
             record = Replan(
                 t,
                 ms,
                 reason,
-                accepted=plan.reached,
+                accepted=walked,
                 steps=plan.steps if plan.reached else None,
-                applied_at=due if plan.reached else None,
+                applied_at=due if walked else None,
                 detail=detail,
             )
-            loop.record(ReplanEvent(record, plan if plan.reached else None))
+            loop.record(ReplanEvent(record, plan if walked else None))
             if not plan.reached:
                 return Verdict(f"no plan from the stance at t = {t:.2f} s: {plan.reason}")
-            self.planned = plan
+            self.planned = plan if walked else None
+            self.reach_on = late != ""
             phase.hold_until = due
         else:
             sensing.trigger.reset(t, self.planned.target)
@@ -194,6 +207,23 @@ class Approach:
         if not scenario.stands_up_in_reach and moved > settings.reach_follow:
             return "goal moved off the plan"
         return ""
+
+    def too_late(self, plan: Plan, due: float) -> str:
+        """Why walking ``plan`` from the stance, from ``due`` [s] on, gets the palms up only
+        after the target is predicted where they meet it (`Predictor.arrival`: the balloon
+        down to them), or ``""``: its steps (the profile's timing from a stand: `Walker`), the
+        final double support and the reach's transfer. A walk that late is a miss standing at
+        best; the reach on the walk's plan follows the goal within ``reach_bound``
+        (docs/reliability.md class 38)."""
+        predictor = self.sensing.predictor
+        arrival = None if predictor is None else predictor.arrival()
+        if arrival is None or plan.steps == 0:
+            return ""
+        walker = Walker.of(self.loop.simulator.robot, 0.0, self.settings)
+        up = due + walker.before + plan.steps * walker.period + walker.after
+        if up <= arrival:
+            return ""
+        return f"too late: the palms up at {up:.2f} s, the target there at {arrival:.2f} s"
 
     def stance_error(self, plan: Plan) -> float:
         """How far [m, rad] the soles of ``plan``'s final posture are from the feet of the
