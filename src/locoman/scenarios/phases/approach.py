@@ -48,7 +48,7 @@ from locoman.scenarios.sensing import Sensing
 from locoman.scenarios.settings import RunSettings
 from locoman.scenarios.verdict import Verdict
 from locoman.tasks import Obstacle
-from locoman.walking import PatternGenerator
+from locoman.walking import PatternGenerator, WalkSample
 
 SEARCH_AGAIN = SearchPattern(distance=1.1)
 """The search for a lost target (`Approach._look`): the gaze on floor points 1.1 m away (the
@@ -119,7 +119,7 @@ class Approach:
                     loop, sensing, held, None, reason=why, restart=False, duration=settle
                 )
                 return None
-            self.reach = ReachPhase(loop, sensing, phase.plan, phase.sample(), generator.footprints)
+            self.reach = self._reach(phase.plan, phase.sample(), generator.footprints)
             self.phase = self.reach
         elif isinstance(phase, ReachPhase):
             if not phase.left:
@@ -152,22 +152,12 @@ class Approach:
         elif self.reach_on:  # the walk's plan, reached from the stance it stood on
             assert self.ended is not None
             end = phase.transfer.sample(phase.transfer.end_time)
-            self.reach = ReachPhase(loop, sensing, self.ended, replace(end, t=t), phase.footprints)
+            self.reach = self._reach(self.ended, replace(end, t=t), phase.footprints)
             self.phase, self.reach_on, self.ended = self.reach, False, None
         elif self.planned is None:  # stood up: plan from the stance, then hold for its time
-            goal = sensing.goal
-            scenario = sensing.scenario
-            plan = self.planner.plan(
-                goal.grasp_point,
-                hand=scenario.hand,
-                orientation=scenario.orientation,
-                obstacles=self.off_stance(goal.ground),
-                q_start=loop.q_ref,
-                grasp_stance=scenario.grasp_stance,
-            )
-            ms = self.times.count(plan.timing_ms)
+            plan, ms = self.from_stance(t)
             due = t + ms / 1000.0
-            late = self.too_late(plan, due) if plan.reached and self.ended else ""
+            late = self.too_late(plan.steps, due) if plan.reached and self.ended else ""
             walked = plan.reached and not late
             reason, detail = phase.reason, late or ("" if plan.reached else plan.reason)
             record = Replan(
@@ -205,11 +195,39 @@ class Approach:
             return "stance off the final posture"
         moved = float(np.linalg.norm(self.sensing.goal.grasp_point - plan.target))
         if not scenario.stands_up_in_reach and moved > settings.reach_follow:
-            return "goal moved off the plan"
+            # no step in time: the reach plans its posture again from the stance (`restep`)
+            return "" if self.too_late(1, self.loop.t) else "goal moved off the plan"
         return ""
 
-    def too_late(self, plan: Plan, due: float) -> str:
-        """Why walking ``plan`` from the stance, from ``due`` [s] on, gets the palms up only
+    def from_stance(self, t: float) -> tuple[Plan, float]:
+        """A plan from the controller's configuration for the latest goal at ``t`` [s], and
+        the compute time [ms] it counts (`ComputeTimes`)."""
+        del t  # planned now; the caller holds for its time
+        goal, scenario = self.sensing.goal, self.sensing.scenario
+        plan = self.planner.plan(
+            goal.grasp_point,
+            hand=scenario.hand,
+            orientation=scenario.orientation,
+            obstacles=self.off_stance(goal.ground),
+            q_start=self.loop.q_ref,
+            grasp_stance=scenario.grasp_stance,
+        )
+        return plan, self.times.count(plan.timing_ms)
+
+    def repose(self, plan: Plan) -> tuple[Plan | None, float, str]:
+        """A plan from the stance for the latest goal warm-started at ``plan``'s (`Replanner`,
+        ``plan`` rooted at the feet): the new plan (None: failed), the compute time [ms] it
+        counts and why it failed. (A plan from the stance from scratch turned the arms 2.2 rad
+        off the reach's posture, and the robot fell.)"""
+        goal = self.sensing.goal
+        replanner = Replanner(self.planner, plan)
+        replanner.set_target(goal.grasp_point, obstacles=self.off_stance(goal.ground))
+        result = replanner.replan()
+        ms = self.times.count(result.ms)
+        return (result.plan if result.accepted else None), ms, result.reason
+
+    def too_late(self, steps: int, due: float) -> str:
+        """Why a walk of ``steps`` from the stance, from ``due`` [s] on, gets the palms up only
         after the target is predicted where they meet it (`Predictor.arrival`: the balloon
         down to them), or ``""``: its steps (the profile's timing from a stand: `Walker`), the
         final double support and the reach's transfer. A walk that late is a miss standing at
@@ -217,10 +235,10 @@ class Approach:
         (docs/reliability.md class 38)."""
         predictor = self.sensing.predictor
         arrival = None if predictor is None else predictor.arrival()
-        if arrival is None or plan.steps == 0:
+        if arrival is None or steps == 0:
             return ""
         walker = Walker.of(self.loop.simulator.robot, 0.0, self.settings)
-        up = due + walker.before + plan.steps * walker.period + walker.after
+        up = due + walker.before + steps * walker.period + walker.after
         if up <= arrival:
             return ""
         return f"too late: the palms up at {up:.2f} s, the target there at {arrival:.2f} s"
@@ -243,6 +261,13 @@ class Approach:
         feet = sole_poses(self.loop.simulator.robot, self.loop.q_ref).values()
         sole = self.planner.sole
         return [o for o in obstacles if all(o.clearance(pose, sole)[0] >= 0 for pose in feet)]
+
+    def _reach(self, plan: Plan, start: WalkSample, footprints: Sequence[Footstep]) -> ReachPhase:
+        """The reach of ``plan`` from the walk's sample ``start`` on ``footprints``; in a
+        scenario whose hands follow the goal, planning its posture again from the stance."""
+        follows = not self.sensing.scenario.stands_up_in_reach
+        restep = self.repose if follows else None
+        return ReachPhase(self.loop, self.sensing, plan, start, footprints, restep)
 
     def _look(self, stand: StandPhase) -> LookPhase:
         """A look and search from the stance ``stand`` stood up on (`LookPhase`), the momentum

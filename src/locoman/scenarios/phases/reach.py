@@ -23,13 +23,20 @@ row (one is not enough: noise), the phase ends with ``left`` set: the object has
 stance's reach, the run stands up and plans again from the stance (`Approach`; not for a
 scenario without `Scenario.stands_up_in_reach`: the hands follow, within ``reach_bound``).
 Before, the hand chased a ball rolling away from a stance that takes no step, and the robot
-fell over it. A target lost once the CoM has arrived (`Sensing.lost`) ends the phase with
+fell over it. In such a scenario a goal that moves beyond ``reach_follow`` of the posture's
+grasp point before the transfer has arrived (the reach not yet committed) is planned again
+from the stance (``restep``, `Approach`): a plan without a step, once its compute time has
+passed, turns the transfer (from where it is, to arrive as planned or `RETARGET` later) and
+the posture to its final posture; a plan with steps is refused, the hands follow
+(docs/reliability.md class 39: a balloon's landing point moving on after a short walk).
+A target lost once the CoM has arrived (`Sensing.lost`) ends the phase with
 ``left`` set too: the run searches for it from the stance.
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
+from dataclasses import replace
 
 import numpy as np
 import pinocchio as pin
@@ -41,11 +48,17 @@ from locoman.planning import Plan
 from locoman.robots import Robot
 from locoman.scenarios.loop import ControlLoop, Reference
 from locoman.scenarios.phases.base import out_of_time
+from locoman.scenarios.result import Replan, ReplanEvent
 from locoman.scenarios.sensing import Sensing
 from locoman.scenarios.verdict import Verdict
 from locoman.walking import WalkSample
 
 _NONE = np.zeros(3)
+RETARGET = 1.0
+"""[s] the shortest transfer to a posture planned again in the reach (`ReachPhase.restep`)."""
+Restep = Callable[[Plan], tuple[Plan | None, float, str]]
+"""A plan from the stance for the latest goal, warm-started at a plan's final posture: the new
+plan (None: failed), its compute time [ms] and why it failed."""
 
 
 class ReachPhase:
@@ -57,6 +70,8 @@ class ReachPhase:
         final: the plan walked, whose final posture and CoM the reach goes to.
         start: the walk's last reference (the transfer starts from it, at the loop's time).
         footprints: the footprints the walk ended on (for the observers).
+        restep: plans again from the stance while the transfer is under way (see the
+            module); None: never.
     """
 
     def __init__(
@@ -66,19 +81,13 @@ class ReachPhase:
         final: Plan,
         start: WalkSample,
         footprints: Sequence[Footstep],
+        restep: Restep | None = None,
     ):
         self.loop = loop
         self.sensing = sensing
         self.footprints = footprints
         settings, ctl = loop.settings, loop.controller
-        R_final = np.asarray(pin.Quaternion(final.final_q[3:7]).toRotationMatrix())
-        self.transfer = ReachTransfer(
-            start,
-            waist_start=walking_waist(start)[0],
-            com=final.com,
-            waist=R_final,
-            duration=settings.reach_duration,
-        )
+        self.transfer = _transfer(start, walking_waist(start)[0], final, settings.reach_duration)
         robot = loop.simulator.robot
         ctl.set_posture(inside_limits(robot, final.final_q, settings.limit_margin))
         ctl.set_gaze_target(None)  # the final posture holds the gaze the planner gave
@@ -91,6 +100,10 @@ class ReachPhase:
         self.moved_on = False  # the goal went beyond it in a scenario whose hands follow
         self.balanced = False  # the momentum balanced again for hands that follow
         self.planned = final.target
+        self.restep = restep
+        self.asked_for = self.planned_for  # the goal of the latest plan from the stance
+        self.final = final  # the plan whose posture the reach goes to
+        self.pending: tuple[Plan | None, float, str, float] | None = None  # its plan, ms, why, t
 
     def _aim(self, goal: np.ndarray, correction: np.ndarray = _NONE) -> None:
         """Aim the hand at the goal point ``goal`` [m], moved within ``reach_bound`` of the
@@ -122,6 +135,8 @@ class ReachPhase:
             # and the hands never entered (docs/reliability.md class 22)
             ctl.regulate_momentum(True)
             self.balanced = True
+        if self.restep is not None and not arrived:
+            self._replan(t, goal.grasp_point)
         lost = self.sensing.lost  # not where it was estimated: search for it (`Approach`)
         if arrived and (self.away >= 2 or lost) and scenario.stands_up_in_reach:
             self.left = True
@@ -133,6 +148,7 @@ class ReachPhase:
         if arrived and not self.armed:
             self._aim(goal.grasp_point)
             self.armed = True
+        sample = self.transfer.sample(t)  # turned by a plan from the stance, maybe
         reference = Reference(sample, self.transfer.waist(sample.t), self.footprints)
         tick = loop.tick(reference)
         if tick.verdict is not None:
@@ -148,6 +164,47 @@ class ReachPhase:
         ):
             return Verdict("")
         return out_of_time(loop)
+
+    def _replan(self, t: float, goal: np.ndarray) -> None:
+        """Plan from the stance when the goal (3,) [m] has moved beyond ``reach_follow`` of the
+        posture's and of the latest plan's, and turn to a plan without a step once due."""
+        assert self.restep is not None
+        follow = self.loop.settings.reach_follow
+        if self.pending is None:
+            off = min(np.linalg.norm(goal - p) for p in (self.planned_for, self.asked_for))
+            if off > follow:
+                plan, ms, why = self.restep(self.final)
+                self.pending, self.asked_for = (plan, ms, why, t), np.array(goal, dtype=float)
+            return
+        plan, ms, why, asked = self.pending
+        if t < asked + ms / 1000.0 - 1e-9:
+            return
+        self.pending = None
+        turned = plan is not None and plan.steps == 0
+        steps = None if plan is None else plan.steps
+        detail = "" if turned else why or f"{steps} steps: the hands follow"
+        record = Replan(asked, ms, "goal moved in the reach", turned, steps, t, detail)
+        event = (
+            ReplanEvent(record, plan) if turned else ReplanEvent(replace(record, applied_at=None))
+        )
+        self.loop.record(event)
+        if plan is None or not turned:
+            return
+        settings, robot = self.loop.settings, self.loop.simulator.robot
+        end = max(self.transfer.end_time, t + RETARGET)
+        waist = self.transfer.waist(t)[0]
+        self.transfer = _transfer(self.transfer.sample(t), waist, plan, end - t)
+        self.loop.controller.set_posture(inside_limits(robot, plan.final_q, settings.limit_margin))
+        self.planned_for = self.planned = np.array(plan.target, dtype=float)
+        self.final = plan
+        self.away, self.moved_on = 0, False
+
+
+def _transfer(start: WalkSample, waist: np.ndarray, plan: Plan, duration: float) -> ReachTransfer:
+    """The transfer from ``start`` (the waist at ``waist`` (3, 3)) to ``plan``'s final CoM and
+    waist over ``duration`` [s]."""
+    R_final = np.asarray(pin.Quaternion(plan.final_q[3:7]).toRotationMatrix())
+    return ReachTransfer(start, waist_start=waist, com=plan.com, waist=R_final, duration=duration)
 
 
 def inside_limits(robot: Robot, q: np.ndarray, margin: float) -> np.ndarray:
