@@ -26,9 +26,10 @@ Before, the hand chased a ball rolling away from a stance that takes no step, an
 fell over it. In such a scenario a goal that moves beyond ``reach_follow`` of the posture's
 grasp point before the transfer has arrived (the reach not yet committed) is planned again
 from the stance (``restep``, `Approach`): a plan without a step, once its compute time has
-passed, turns the transfer (from where it is, to arrive as planned or `RETARGET` later) and
-the posture to its final posture; a plan with steps is refused, the hands follow
-(docs/reliability.md class 39: a balloon's landing point moving on after a short walk).
+passed, turns the CoM's transfer (from where it is, to arrive as planned or `RETARGET`
+later) and the posture to its final posture (the waist keeps its path); a plan with steps
+is refused, the hands follow (docs/reliability.md class 39: a balloon's landing point moving
+on after a short walk).
 A target lost once the CoM has arrived (`Sensing.lost`) ends the phase with
 ``left`` set too: the run searches for it from the stance.
 """
@@ -88,6 +89,7 @@ class ReachPhase:
         self.footprints = footprints
         settings, ctl = loop.settings, loop.controller
         self.transfer = _transfer(start, walking_waist(start)[0], final, settings.reach_duration)
+        self.waist_path = self.transfer  # the waist's: a plan from the stance keeps it
         robot = loop.simulator.robot
         ctl.set_posture(inside_limits(robot, final.final_q, settings.limit_margin))
         ctl.set_gaze_target(None)  # the final posture holds the gaze the planner gave
@@ -114,7 +116,7 @@ class ReachPhase:
     def held(self) -> Reference:
         """The reference the reach holds at its end (feet, CoM, waist)."""
         end = self.transfer.end_time
-        return Reference(self.transfer.sample(end), waist=self.transfer.waist(end))
+        return Reference(self.transfer.sample(end), waist=self.waist_path.waist(end))
 
     def tick(self, t: float) -> Verdict | None:
         """Perceive, re-aim the armed hand and track the transfer one period at ``t`` [s]."""
@@ -149,7 +151,7 @@ class ReachPhase:
             self._aim(goal.grasp_point)
             self.armed = True
         sample = self.transfer.sample(t)  # turned by a plan from the stance, maybe
-        reference = Reference(sample, self.transfer.waist(sample.t), self.footprints)
+        reference = Reference(sample, self.waist_path.waist(sample.t), self.footprints)
         tick = loop.tick(reference)
         if tick.verdict is not None:
             return tick.verdict
@@ -192,7 +194,9 @@ class ReachPhase:
             return
         settings, robot = self.loop.settings, self.loop.simulator.robot
         end = max(self.transfer.end_time, t + RETARGET)
-        waist = self.transfer.waist(t)[0]
+        # the CoM from where it is, as it moves; the waist on its way (restarted at rest, its
+        # rate stopped within a tick, the ZMP left the sole at once)
+        waist = self.waist_path.waist(t)[0]
         self.transfer = _transfer(self.transfer.sample(t), waist, plan, end - t)
         self.loop.controller.set_posture(inside_limits(robot, plan.final_q, settings.limit_margin))
         self.planned_for = self.planned = np.array(plan.target, dtype=float)
