@@ -12,6 +12,7 @@ import pytest
 from locoman import cli
 from locoman.errors import InvalidInput
 from locoman.robots import Robot
+from locoman.scenarios import RunSettings
 from locoman.scenarios.balloon import (
     BALLOON,
     MAX_SCENARIO_WIND,
@@ -26,6 +27,7 @@ from locoman.scenarios.catchable import (
     max_wind,
     out_of_reach,
     reach_of,
+    steps_to,
 )
 from locoman.sim.balloon_flight import WindSchedule
 from locoman.sweep.envelope import draw
@@ -54,11 +56,22 @@ def test_the_walker_is_the_profiles_steps_and_timing(robot, walker):
     assert steps <= 12  # the planner's 12 steps (docs/scenarios/balloon.md)
 
 
-def test_the_envelope_is_the_derived_bound(walker):
+def test_the_envelope_is_the_derived_bound(robot, walker):
     bound = max_wind(walker, BALLOON, 1.0, FARTHEST)
     assert MAX_SCENARIO_WIND <= bound < MAX_SCENARIO_WIND + 0.01
-    latest = latest_change(walker, BALLOON, 1.0, MAX_SCENARIO_WIND)
+    nearest = np.array([RANDOM["x"][0], 0.0, 1.0])  # the shortest walk: 4 steps, ends at 5.5 s
+    latest = latest_change(walker, BALLOON, 1.0, MAX_SCENARIO_WIND, steps_to(robot, nearest))
     assert WIND_LATEST <= latest < WIND_LATEST + 0.1
+    assert WIND_LATEST >= 3.0  # never narrower than session 8's
+
+
+def test_a_walk_ends_after_its_steps_and_the_final_double_support(robot, walker):
+    timing = RunSettings().for_robot(robot).control.timing
+    start = timing.start_delay + timing.initial_double_support
+    period = timing.single_support + timing.double_support
+    ends = timing.single_support + timing.final_double_support
+    assert walker.walk_end(4) == pytest.approx(start + 3 * period + ends)
+    assert walker.walk_end(4) == pytest.approx(5.5)  # JVRC-1: the last step lands at 4.5 s
 
 
 def test_at_the_bound_the_balloon_comes_down_at_the_edge_of_the_reach(walker):

@@ -113,3 +113,24 @@ def test_a_wind_is_held_only_as_long_as_it_is_known_to_have_blown():
         assert predictor.confirmed() <= max(k / RATE - first - blind, 0.0) + 1e-9
     error = float(np.linalg.norm(predictor.landing(flight.position)[:2] - truth[:2]))
     assert error < 0.2
+
+
+@pytest.mark.parametrize("wind", [[], [(0.0, 0.1, -0.05)]])
+def test_its_arrival_is_when_the_flight_comes_down_to_the_catch_height(wind):
+    # `Approach.too_late` compares a walk from the stance with it (docs/reliability.md
+    # class 38): still air and a steady wind, exact measurements from 2 s on
+    flight = BalloonFlight(BALLOON, WindSchedule(wind))
+    predictor = LandingPredictor(BALLOON, HEIGHT)
+    assert predictor.arrival() is None
+    k = 0
+    while flight.position[2] > HEIGHT:
+        k += 1
+        flight.advance(k / RATE)
+        if k >= 2 * RATE:
+            predictor.observe(k / RATE, flight.position, None)
+        if k == 4 * RATE:
+            early = predictor.arrival()
+    # within a quarter of a step period early on (the walk's timing is whole steps), and at
+    # the end within the predicted flight's integration step
+    assert early is not None and abs(early - flight.time) < 0.2
+    assert abs(predictor.arrival() - flight.time) < 0.05

@@ -15,12 +15,17 @@ and the palms' midpoint ``reach`` beyond it. So in a fall of ``T`` seconds the p
 from the start. A steady wind w from the release on carries the balloon a drift D(w) (the
 flight model, `BalloonFlight`); blowing straight away from the robot, from the farthest release
 point of the envelope (distance c), the catch needs c + D(w) <= L(T(w)): `max_wind` is the
-largest such w. A change of the wind must be seen before the walk's last step is planned:
-the walk ends by T - (final double support + reach_duration), and the predictor
-(`LandingPredictor`) must by then have the new landing point within what the hands follow
-from a stance (``reach_bound``, 0.1 m): for the strongest change, the wind reversed, that
-takes it about 2 s (`follow_time`; session 7 assumed 1 s, and a reversal at 3.5 s after a
-short walk was missed, docs/reliability.md class 22): `latest_change`. `out_of_reach` flies
+largest such w. A change of the wind must be seen by the last plan that can follow it: once
+the walk has ended, a plan from the stance (its posture, `ReachPhase.restep`) follows the
+landing point while perception still sees the balloon, which the cameras, the robot under it,
+do until about the walk's end. So for the shortest walk of the envelope (to the nearest
+release point, `steps_to`) the predictor (`LandingPredictor`) must by the walk's end
+(`Walker.walk_end`) have the new landing point within what the hands follow from a stance
+(``reach_bound``, 0.1 m): for the strongest change, the wind reversed, that takes it about 2 s
+(`follow_time`): `latest_change` (until session 8 it was the walk's last step, planned by
+T - (final double support + reach_duration) - a step period, as a plan from the stance
+after the walk's end was a long walk too late; session 7 assumed 1 s to follow: classes 22
+and 37 to 39 of docs/reliability.md). `out_of_reach` flies
 a given schedule and says whether its landing point is beyond L(T) (`locoman run balloon`
 refuses such a wind, exit 2).
 """
@@ -29,6 +34,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -37,6 +43,9 @@ from locoman.scenarios.landing import LandingPredictor
 from locoman.scenarios.settings import RunSettings
 from locoman.sim.balloon_flight import BalloonFlight, WindSchedule
 from locoman.sim.objects import Balloon
+
+if TYPE_CHECKING:
+    from locoman.planning import Plan
 
 FLIGHT_STEP = 0.01  # [s] the flights' integration step here
 CHANGE_STEP = 0.1  # [s] the resolution of `latest_change`
@@ -52,6 +61,8 @@ class Walker:
         before: time before the first step leaves the ground [s].
         after: time from the last step's landing to the palms being up [s].
         reach: the palms' midpoint ahead of the final stance's centre [m].
+        last: time from the last step's lift-off to the walk's end (its single support and
+            the final double support) [s].
     """
 
     step: float
@@ -59,6 +70,7 @@ class Walker:
     before: float
     after: float
     reach: float
+    last: float
 
     @classmethod
     def of(cls, robot: Robot, reach: float, settings: RunSettings | None = None) -> Walker:
@@ -74,12 +86,17 @@ class Walker:
             before=timing.start_delay + timing.initial_double_support,
             after=timing.final_double_support + settings.control.reach_duration,
             reach=reach,
+            last=timing.single_support + timing.final_double_support,
         )
 
     @property
     def speed(self) -> float:
         """[m/s] the stance's top speed."""
         return self.step / self.period
+
+    def walk_end(self, steps: int) -> float:
+        """[s] when a walk of ``steps`` (at least one) from the start ends."""
+        return self.before + (steps - 1) * self.period + self.last
 
     def distance(self, duration: float) -> float:
         """[m] the farthest the palms' midpoint gets from the start within ``duration`` [s]."""
@@ -139,19 +156,20 @@ def latest_change(
     balloon: Balloon,
     height: float,
     speed: float,
+    steps: int,
     *,
     rate: float = 10.0,
     bound: float = 0.1,
 ) -> float:
-    """[s] the latest change of a wind of up to ``speed`` [m/s] the walk can still follow: the
+    """[s] the latest change of a wind of up to ``speed`` [m/s] the robot can still follow: the
     strongest (the wind reversed) predicted within ``bound`` [m] of its landing point
-    (`follow_time`, perception at ``rate`` [Hz]) before the last step of a walk that ends in
-    time for the palms (still air's fall) is planned; to a multiple of `CHANGE_STEP`."""
-    time, _ = fall(balloon, WindSchedule(), height)
-    plan_by = time - walker.after - walker.period
+    (`follow_time`, perception at ``rate`` [Hz]) by the end of the shortest walk, of ``steps``
+    (`steps_to`); to a multiple of `CHANGE_STEP`."""
+    plan_by = walker.walk_end(steps)
     change = floor_to(plan_by, CHANGE_STEP)
     while change > 0.0:
-        if change + follow_time(balloon, height, speed, change, rate=rate, bound=bound) <= plan_by:
+        followed = follow_time(balloon, height, speed, change, rate=rate, bound=bound)
+        if change + followed <= plan_by + 1e-9:
             return change
         change = floor_to(change - CHANGE_STEP, CHANGE_STEP)
     return 0.0
@@ -160,7 +178,20 @@ def latest_change(
 def reach_of(robot: Robot, settings: RunSettings | None = None) -> float:
     """[m] how far ahead of its final stance's centre ``robot`` holds the palms' midpoint: a
     plan of the default catch (1.2 m ahead, 1 m high)."""
-    from locoman.planning import FootstepPlanner  # one plan, only when asked
+    target = np.array([1.2, 0.0, 1.0])
+    plan = _catch_plan(robot, target, settings)
+    stance = np.mean([(f.x, f.y) for f in plan.footsteps[-2:]], axis=0)
+    return float(np.linalg.norm(target[:2] - stance))
+
+
+def steps_to(robot: Robot, target: np.ndarray, settings: RunSettings | None = None) -> int:
+    """How many steps ``robot``'s plan takes from the start to catch at ``target`` (3,) [m]."""
+    return _catch_plan(robot, target, settings).steps
+
+
+def _catch_plan(robot: Robot, target: np.ndarray, settings: RunSettings | None) -> Plan:
+    """The plan from half-sitting of a catch with both palms at ``target`` (3,) [m]."""
+    from locoman.planning import FootstepPlanner  # plans only when asked
 
     settings = (settings or RunSettings()).for_robot(robot)
     planner = FootstepPlanner(
@@ -169,10 +200,7 @@ def reach_of(robot: Robot, settings: RunSettings | None = None) -> float:
         step_margin=settings.planner.step_margin,
         joint_margin=settings.control.limit_margin,
     )
-    target = np.array([1.2, 0.0, 1.0])
-    plan = planner.plan(target, hand="both")
-    stance = np.mean([(f.x, f.y) for f in plan.footsteps[-2:]], axis=0)
-    return float(np.linalg.norm(target[:2] - stance))
+    return planner.plan(target, hand="both")
 
 
 def out_of_reach(walker: Walker, balloon: Balloon, wind: WindSchedule, height: float) -> str | None:
