@@ -61,8 +61,10 @@ def test_the_envelope_is_the_derived_bound(robot, walker):
     assert MAX_SCENARIO_WIND <= bound < MAX_SCENARIO_WIND + 0.01
     nearest = np.array([RANDOM["x"][0], 0.0, 1.0])  # the shortest walk: 4 steps, ends at 5.5 s
     latest = latest_change(walker, BALLOON, 1.0, MAX_SCENARIO_WIND, steps_to(robot, nearest))
-    assert WIND_LATEST <= latest < WIND_LATEST + 0.1
-    assert WIND_LATEST >= 3.0  # never narrower than session 8's
+    assert latest == pytest.approx(3.2)  # by the shortest walk's end, exact measurements
+    # the camera's view is later and noisier (a reversal at 3.2 s missed in MuJoCo by 6.2 cm,
+    # docs/scenarios/balloon.md): the envelope keeps session 8's 3.0 s, never narrower
+    assert WIND_LATEST == 3.0
 
 
 def test_a_walk_ends_after_its_steps_and_the_final_double_support(robot, walker):

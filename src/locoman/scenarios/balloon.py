@@ -77,13 +77,16 @@ robot) catches a balloon let go at the farthest `RANDOM` point in a steady wind 
 blowing straight away from it (`catchable.max_wind`; docs/scenarios/balloon.md, "Envelope:
 what the robot can catch"). Stronger winds are run when the balloon comes down within the
 walk's reach (`check_for`)."""
-WIND_LATEST = 3.2
-"""[s] the latest wind change of the envelope: a later reversal of the strongest wind is
-predicted within the hands' reach of its landing point only after the shortest walk has
-ended, when the cameras no longer see the balloon overhead (`catchable.latest_change`: 3.2 s
-for JVRC-1; 3.0 s in session 8, by the walk's last step, before the plans from the stance
-after it were short and in time, classes 37 to 39; session 7's 4.1 s assumed the prediction
-moved within 1 s, docs/reliability.md class 22)."""
+WIND_LATEST = 3.0
+"""[s] the latest wind change of the envelope. `catchable.latest_change` bounds it: a later
+reversal of the strongest wind is predicted within the hands' reach of its landing point
+(exact measurements from the release) only after the shortest walk has ended, when the
+cameras no longer see the balloon overhead: 3.2 s for JVRC-1 (3.0 s in session 8, by the
+walk's last step, before the plans from the stance after it were short and in time, classes
+37 to 39). The cameras see it later and noisier than that bound assumes (first from 2.8 s):
+in MuJoCo a reversal at 3.2 s was missed by 6.2 cm, so the envelope stays at session 8's
+3.0 s (docs/scenarios/balloon.md "The latest change"; session 7's 4.1 s assumed the
+prediction moved within 1 s, docs/reliability.md class 22)."""
 
 
 class BalloonScenario(Scenario):
