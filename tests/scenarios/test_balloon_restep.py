@@ -58,7 +58,7 @@ def test_a_reversal_seen_after_the_walks_end_is_followed_from_the_stance(robot, 
     # The derivation's case (`catchable.latest_change`): the envelope's strongest wind reversed,
     # the balloon let go 1 m ahead (4 steps, the walk ended at 5.5 s), the landing point seen
     # moving on after it. Before: 3.6 s missed by 6.0 cm (the hands follow 10 cm), 3.9 s by
-    # 36.8 cm (a plan of 12 steps from the stance, class 37), 4.3 s by 17 cm.
+    # 36.8 cm (a plan of 12 steps from the stance, class 37); 4.3 s was not run before.
     result = run_scenario(
         "balloon",
         robot=robot,
