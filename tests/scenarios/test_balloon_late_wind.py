@@ -9,6 +9,7 @@ import pytest
 from locoman.robots import Robot
 from locoman.scenarios import run_scenario
 from locoman.scenarios.balloon import MAX_SCENARIO_WIND, WIND_LATEST
+from locoman.scenarios.result import RunResult
 
 LATE_CHANGES = {  # sweep seed 21 (session 7): missed 9 to 13 cm, the hands never entered
     "change at 3.88 s": dict(
@@ -74,12 +75,32 @@ def test_the_strongest_wind_reversed_late_in_the_envelope_is_caught_after_a_shor
     # ended by 5.5 s). In session 7's envelope (4.1 s) a reversal at 3.6 s was in it: the
     # landing point moved ~15 cm after the walk's last plan, the hands followed 10 cm
     # (`reach_bound`), a miss.
-    change = WIND_LATEST - before
-    result = run_scenario(
+    result = reversal(robot, WIND_LATEST - before)
+    assert result.success, result.reason
+
+
+def reversal(robot: Robot, change: float) -> RunResult:
+    """The derivation's case: the balloon let go 1 m ahead, the envelope's strongest wind (to
+    the left) reversed at ``change`` [s] (kinematic)."""
+    return run_scenario(
         "balloon",
         robot=robot,
         sim="kinematic",
         target=(1.0, 0.0, 2.5),
         wind=[(0.0, 0.0, MAX_SCENARIO_WIND), (change, 0.0, -MAX_SCENARIO_WIND)],
     )
+
+
+@pytest.mark.parametrize(
+    "change",
+    [3.6, pytest.param(3.9, marks=pytest.mark.slow), pytest.param(4.3, marks=pytest.mark.slow)],
+)
+def test_a_reversal_seen_after_the_walks_end_is_followed_from_the_stance(robot, change):
+    # Classes 37 to 39: the landing point seen moving on after the walk (4 steps) ended at
+    # 5.5 s. Before: 3.6 s missed by 6.0 cm (the hands follow 10 cm), 3.9 s by 36.8 cm (a plan
+    # of 12 steps from the stance, class 37); 4.3 s was not run before.
+    result = reversal(robot, change)
     assert result.success, result.reason
+    moved = [r for r in result.replans if r.reason == "goal moved in the reach"]
+    assert moved and all(r.accepted and r.steps == 0 for r in moved)
+    assert len(result.footsteps_executed) == 2 + 4  # no step after the walk's end

@@ -1,7 +1,7 @@
 """The balloon's landing point moving on once the walk has ended (docs/reliability.md classes 37
 to 39): the plan from the stance is short (37), a walk from it that cannot be in time is not
 walked (38), and before the reach's transfer has arrived its posture is planned again from the
-stance (39)."""
+stance (39). The MuJoCo misses here; the kinematic reversals in test_balloon_late_wind.py."""
 
 from __future__ import annotations
 
@@ -11,7 +11,6 @@ import pytest
 
 from locoman.robots import Robot
 from locoman.scenarios import ReplanSettings, RunSettings, run_scenario
-from locoman.scenarios.balloon import MAX_SCENARIO_WIND
 
 MISSES = {  # the MuJoCo sweep seed 81 (session 8, camera): missed by 30 and 39 cm
     "run 6": dict(
@@ -48,28 +47,6 @@ TIMING = {  # the slowdown and the replans' compute times [ms] the sweep recorde
 @pytest.fixture(scope="module")
 def robot() -> Robot:
     return Robot()
-
-
-@pytest.mark.parametrize(
-    "change",
-    [3.6, pytest.param(3.9, marks=pytest.mark.slow), pytest.param(4.3, marks=pytest.mark.slow)],
-)
-def test_a_reversal_seen_after_the_walks_end_is_followed_from_the_stance(robot, change):
-    # The derivation's case (`catchable.latest_change`): the envelope's strongest wind reversed,
-    # the balloon let go 1 m ahead (4 steps, the walk ended at 5.5 s), the landing point seen
-    # moving on after it. Before: 3.6 s missed by 6.0 cm (the hands follow 10 cm), 3.9 s by
-    # 36.8 cm (a plan of 12 steps from the stance, class 37); 4.3 s was not run before.
-    result = run_scenario(
-        "balloon",
-        robot=robot,
-        sim="kinematic",
-        target=(1.0, 0.0, 2.5),
-        wind=[(0.0, 0.0, MAX_SCENARIO_WIND), (change, 0.0, -MAX_SCENARIO_WIND)],
-    )
-    assert result.success, result.reason
-    moved = [r for r in result.replans if r.reason == "goal moved in the reach"]
-    assert moved and all(r.accepted and r.steps == 0 for r in moved)
-    assert len(result.footsteps_executed) == 2 + 4  # no step after the walk's end
 
 
 @pytest.mark.slow
