@@ -56,6 +56,10 @@ images then show the floor from about 0.4 to 2.5 m; the start's 1.8 m points sho
 about 0.8 m on): a ball lost near the stance rolled within a metre or so of it. With the
 start's points, the kinematic replay of the MuJoCo ball sweep seed 81 run 16 stood 0.5 m from
 its ball, seen only cut by the images' lower edge, and did not find it."""
+MOVED_OFF = "goal moved off the plan"
+"""Why a walk's end plans from the stance when the goal moved on (`Approach.replan_at_walk_end`):
+the one case whose plan is walked only in time (`Approach.too_late`); a stance off the final
+posture is planned again whatever the time (the reach would bend the legs toward other feet)."""
 
 
 class Approach:
@@ -112,7 +116,7 @@ class Approach:
             generator = phase.generator
             why = self.replan_at_walk_end(phase.plan)
             if why:
-                self.ended = phase.plan
+                self.ended = phase.plan if why == MOVED_OFF else None  # its stance holds
                 held = Reference(phase.sample(), footprints=generator.footprints)
                 settle = generator.timing.double_support  # the walk ends standing
                 self.phase = StandPhase(  # the upper body stays as it walked
@@ -196,7 +200,7 @@ class Approach:
         moved = float(np.linalg.norm(self.sensing.goal.grasp_point - plan.target))
         if not scenario.stands_up_in_reach and moved > settings.reach_follow:
             # no step in time: the reach plans its posture again from the stance (`restep`)
-            return "" if self.too_late(1, self.loop.t) else "goal moved off the plan"
+            return "" if self.too_late(1, self.loop.t) else MOVED_OFF
         return ""
 
     def from_stance(self, t: float) -> tuple[Plan, float]:
