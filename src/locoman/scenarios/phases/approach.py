@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from dataclasses import replace
 
 import numpy as np
 
@@ -35,6 +36,7 @@ from locoman.geometry import Footstep
 from locoman.planning import FootstepPlanner, Plan, Replanner
 from locoman.planning.entry import sole_poses
 from locoman.robots import SIDES
+from locoman.scenarios.catchable import Walker
 from locoman.scenarios.disturbances import StepDrift
 from locoman.scenarios.loop import ControlLoop, Reference
 from locoman.scenarios.online import ComputeTimes
@@ -48,7 +50,7 @@ from locoman.scenarios.settings import RunSettings
 from locoman.scenarios.verdict import Verdict
 from locoman.tasks import Obstacle
 from locoman.tasks.stance_obstacles import clear_of_stance
-from locoman.walking import PatternGenerator
+from locoman.walking import PatternGenerator, WalkSample
 
 SEARCH_AGAIN = SearchPattern(distance=1.1)
 """The search for a lost target (`Approach._look`): the gaze on floor points 1.1 m away (the
@@ -56,6 +58,10 @@ images then show the floor from about 0.4 to 2.5 m; the start's 1.8 m points sho
 about 0.8 m on): a ball lost near the stance rolled within a metre or so of it. With the
 start's points, the kinematic replay of the MuJoCo ball sweep seed 81 run 16 stood 0.5 m from
 its ball, seen only cut by the images' lower edge, and did not find it."""
+MOVED_OFF = "goal moved off the plan"
+"""Why a walk's end plans from the stance when the goal moved on (`Approach.replan_at_walk_end`):
+the one case whose plan is walked only in time (`Approach.too_late`); a stance off the final
+posture is planned again whatever the time (the reach would bend the legs toward other feet)."""
 
 
 class Approach:
@@ -98,6 +104,8 @@ class Approach:
         self.phase: WalkPhase | ReachPhase | StandPhase | LookPhase = self._walk(plan, generator)
         self.reach: ReachPhase | None = None  # the reach under way, if any
         self.planned: Plan | None = None  # a plan from the stance, while its time passes
+        self.ended: Plan | None = None  # the plan of a walk that ended off its goal
+        self.reach_on = False  # its plan from the stance came too late: reach on ``ended``
 
     def tick(self, t: float) -> Verdict | None:
         """One period of the current phase at ``t`` [s], or the move to the next one."""
@@ -110,13 +118,14 @@ class Approach:
             generator = phase.generator
             why = self.replan_at_walk_end(phase.plan)
             if why:
+                self.ended = phase.plan if why == MOVED_OFF else None  # its stance holds
                 held = Reference(phase.sample(), footprints=generator.footprints)
                 settle = generator.timing.double_support  # the walk ends standing
                 self.phase = StandPhase(  # the upper body stays as it walked
                     loop, sensing, held, None, reason=why, restart=False, duration=settle
                 )
                 return None
-            self.reach = ReachPhase(loop, sensing, phase.plan, phase.sample(), generator.footprints)
+            self.reach = self._reach(phase.plan, phase.sample(), generator.footprints)
             self.phase = self.reach
         elif isinstance(phase, ReachPhase):
             if not phase.left:
@@ -145,34 +154,32 @@ class Approach:
                 duration=settle,
             )
         elif sensing.lost:  # stood up with the target lost: search for it from the stance
-            self.phase, self.planned = self._look(phase), None
+            self.phase, self.planned, self.reach_on = self._look(phase), None, False
+        elif self.reach_on:  # the walk's plan, reached from the stance it stood on
+            assert self.ended is not None
+            end = phase.transfer.sample(phase.transfer.end_time)
+            self.reach = self._reach(self.ended, replace(end, t=t), phase.footprints)
+            self.phase, self.reach_on, self.ended = self.reach, False, None
         elif self.planned is None:  # stood up: plan from the stance, then hold for its time
-            goal = sensing.goal
-            scenario = sensing.scenario
-            plan = self.planner.plan(
-                goal.grasp_point,
-                hand=scenario.hand,
-                orientation=scenario.orientation,
-                obstacles=self.off_stance(goal.ground),
-                q_start=loop.q_ref,
-                grasp_stance=scenario.grasp_stance,
-            )
-            ms = self.times.count(plan.timing_ms)
+            plan, ms = self.from_stance(t)
             due = t + ms / 1000.0
-            reason, detail = phase.reason, "" if plan.reached else plan.reason
+            late = self.too_late(plan.steps, due) if plan.reached and self.ended else ""
+            walked = plan.reached and not late
+            reason, detail = phase.reason, late or ("" if plan.reached else plan.reason)
             record = Replan(
                 t,
                 ms,
                 reason,
-                accepted=plan.reached,
+                accepted=walked,
                 steps=plan.steps if plan.reached else None,
-                applied_at=due if plan.reached else None,
+                applied_at=due if walked else None,
                 detail=detail,
             )
-            loop.record(ReplanEvent(record, plan if plan.reached else None))
+            loop.record(ReplanEvent(record, plan if walked else None))
             if not plan.reached:
                 return Verdict(f"no plan from the stance at t = {t:.2f} s: {plan.reason}")
-            self.planned = plan
+            self.planned = plan if walked else None
+            self.reach_on = late != ""
             phase.hold_until = due
         else:
             sensing.trigger.reset(t, self.planned.target)
@@ -194,8 +201,53 @@ class Approach:
             return "stance off the final posture"
         moved = float(np.linalg.norm(self.sensing.goal.grasp_point - plan.target))
         if not scenario.stands_up_in_reach and moved > settings.reach_follow:
-            return "goal moved off the plan"
+            # no step in time: the reach plans its posture again from the stance (`restep`)
+            return "" if self.too_late(1, self.loop.t) else MOVED_OFF
         return ""
+
+    def from_stance(self, t: float) -> tuple[Plan, float]:
+        """A plan from the controller's configuration for the latest goal at ``t`` [s], and
+        the compute time [ms] it counts (`ComputeTimes`)."""
+        del t  # planned now; the caller holds for its time
+        goal, scenario = self.sensing.goal, self.sensing.scenario
+        plan = self.planner.plan(
+            goal.grasp_point,
+            hand=scenario.hand,
+            orientation=scenario.orientation,
+            obstacles=self.off_stance(goal.ground),
+            q_start=self.loop.q_ref,
+            grasp_stance=scenario.grasp_stance,
+        )
+        return plan, self.times.count(plan.timing_ms)
+
+    def repose(self, plan: Plan) -> tuple[Plan | None, float, str]:
+        """A plan from the stance for the latest goal warm-started at ``plan``'s (`Replanner`,
+        ``plan`` rooted at the feet): the new plan (None: failed), the compute time [ms] it
+        counts and why it failed. (A plan from the stance from scratch turned the arms 2.2 rad
+        off the reach's posture, and the robot fell.)"""
+        goal = self.sensing.goal
+        replanner = Replanner(self.planner, plan)
+        replanner.set_target(goal.grasp_point, obstacles=self.off_stance(goal.ground))
+        result = replanner.replan()
+        ms = self.times.count(result.ms)
+        return (result.plan if result.accepted else None), ms, result.reason
+
+    def too_late(self, steps: int, due: float) -> str:
+        """Why a walk of ``steps`` from the stance, from ``due`` [s] on, gets the palms up only
+        after the target is predicted where they meet it (`Predictor.arrival`: the balloon
+        down to them), or ``""``: its steps (the profile's timing from a stand: `Walker`), the
+        final double support and the reach's transfer. A walk that late is a miss standing at
+        best; the reach on the walk's plan follows the goal within ``reach_bound``
+        (docs/reliability.md class 38)."""
+        predictor = self.sensing.predictor
+        arrival = None if predictor is None else predictor.arrival()
+        if arrival is None or steps == 0:
+            return ""
+        walker = Walker.of(self.loop.simulator.robot, 0.0, self.settings)
+        up = due + walker.before + steps * walker.period + walker.after
+        if up <= arrival:
+            return ""
+        return f"too late: the palms up at {up:.2f} s, the target there at {arrival:.2f} s"
 
     def stance_error(self, plan: Plan) -> float:
         """How far [m, rad] the soles of ``plan``'s final posture are from the feet of the
@@ -216,6 +268,13 @@ class Approach:
         feet = sole_poses(self.loop.simulator.robot, self.loop.q_ref).values()
         planner = self.planner
         return clear_of_stance(obstacles, feet, planner.sole, planner.obstacle_margin)
+
+    def _reach(self, plan: Plan, start: WalkSample, footprints: Sequence[Footstep]) -> ReachPhase:
+        """The reach of ``plan`` from the walk's sample ``start`` on ``footprints``; in a
+        scenario whose hands follow the goal, planning its posture again from the stance."""
+        follows = not self.sensing.scenario.stands_up_in_reach
+        restep = self.repose if follows else None
+        return ReachPhase(self.loop, self.sensing, plan, start, footprints, restep)
 
     def _look(self, stand: StandPhase) -> LookPhase:
         """A look and search from the stance ``stand`` stood up on (`LookPhase`), the momentum
