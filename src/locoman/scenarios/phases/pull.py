@@ -8,11 +8,13 @@ the handle's arc about the hinge until the leaf is open.
    angle measured in the simulated world). The stance keeps the offset from the handle it had
    at the grasp, at the same heading (`stance_steps`: short regular steps to it, the feet's
    spacing brought inside the step limits and each step within them from the foot it is
-   taken from, whatever stance a landing drift left); a footprint on the leaf at an angle the
-   segment sweeps moves that segment's stance back along the heading (at most `BACK_OFF_MAX`),
-   and fails the phase beyond. The pattern generator walks the steps,
+   taken from, whatever stance a landing drift left). The pattern generator walks the steps,
    the hand target slides along the arc with the walk's progress (the CoM reference's share of
-   the way to the new stance) and the palm turns about z with the leaf. The robot then stands
+   the way to the new stance), held back while a foot on the ground would be on the leaf
+   further on (`walk_opening`: a staggered grasp stance's front foot first steps away), and
+   the palm turns about z with the leaf. Feet that hold the leaf short of the segment's end
+   move its stance back along the heading (at most `BACK_OFF_MAX`); the phase fails when they
+   hold it at its start. The robot then stands
    until the CoM reference is at rest and the hand on its target, so the next segment starts
    from standing. (`FootstepPlanner` reaches every arc point from the grasp stance without a
    step, twisting the torso: its footsteps cannot follow the door; ``docs/scenarios/door.md``.)
@@ -40,6 +42,7 @@ from locoman.geometry import other_side, rot2, stance_midpoint, yaw_rotation
 from locoman.planning import Footstep
 from locoman.robots import SIDES, StepLimits
 from locoman.scenarios.loop import AfterGrasp, Reference
+from locoman.scenarios.phases.leaf_clearance import SWEEP_STEP, Opening, walk_opening
 from locoman.scenarios.result import Replan, ReplanEvent
 from locoman.scenarios.verdict import Verdict
 from locoman.tasks import Obstacle
@@ -51,8 +54,6 @@ MAX_STEP = (0.10, 0.05)
 handle while the body moves)."""
 SPACING_MARGIN = 0.01
 """[m] the pull's feet spacing is kept this far inside the step limits' ``dy`` range."""
-SWEEP_STEP = math.radians(1.0)
-"""[rad] the footprints of a segment keep off the leaf at every angle it sweeps, this apart."""
 BACK_OFF = 0.01
 """[m] a segment's stance on the leaf moves back along the heading by this much at a time ..."""
 BACK_OFF_MAX = 0.05
@@ -148,25 +149,41 @@ class PullPhase:
         """The soles' poses in the controller's configuration."""
         return {side: self.loop.recorder.sole_pose(self.loop.q_ref, side) for side in SIDES}
 
-    def _steps_off_leaf(
+    def _generator(
+        self, feet: dict[str, Footstep], steps: tuple[Footstep, ...]
+    ) -> PatternGenerator:
+        """The pattern generator of a segment's ``steps`` from ``feet``."""
+        settings = self.loop.settings
+        return PatternGenerator(
+            feet["left"],
+            feet["right"],
+            zc=settings.zc,
+            steps=steps,
+            timing=settings.timing,
+            dt=self.loop.dt,
+        )
+
+    def _segment(
         self, feet: dict[str, Footstep], goal: np.ndarray, start: float, aim: float
-    ) -> tuple[tuple[Footstep, ...], list[Obstacle]]:
-        """The segment's steps from ``feet`` to the stance at ``goal`` (2,) [m] (`stance_steps`),
-        or to one moved back along the heading, `BACK_OFF` at a time up to `BACK_OFF_MAX`, while
-        a footprint overlaps the leaf at an angle from ``start`` to ``aim`` [rad]; and the
-        obstacles still overlapped (none: clear)."""
-        sole = self.loop.simulator.robot.description.sole
+    ) -> tuple[tuple[Footstep, ...], Opening]:
+        """The segment's steps from ``feet`` to the stance at ``goal`` (2,) [m] (`stance_steps`)
+        and the leaf's angle along their walk (`walk_opening`); while the feet would hold the leaf
+        short of ``aim`` [rad], the stance moves back along the heading, `BACK_OFF` at a time
+        up to `BACK_OFF_MAX` (the one that opens farthest is kept)."""
         yaw = stance_midpoint(feet["left"].pose, feet["right"].pose)[2]
         back = -np.array([math.cos(yaw), math.sin(yaw)])
-        swept = np.linspace(start, aim, 1 + math.ceil((aim - start) / SWEEP_STEP))
-        leaves = [o for angle in swept for o in self.obstacles(float(angle))]
+        best: tuple[tuple[Footstep, ...], Opening] | None = None
         for k in range(round(BACK_OFF_MAX / BACK_OFF) + 1):
             steps = stance_steps(feet, goal + k * BACK_OFF * back, self.max_step, self.step_limits)
-            poses = np.array([[f.x, f.y, f.yaw] for f in steps]).reshape(-1, 3)
-            hit = [o for o in leaves if poses.size and np.min(o.clearances(poses, sole)[0]) < 0.0]
-            if not hit:
+            sole = self.loop.simulator.robot.description.sole
+            generator = self._generator(feet, steps)
+            opening = walk_opening(generator, steps, (start, aim), self.obstacles, sole)
+            if best is None or (opening.clear, opening.reached) > (best[1].clear, best[1].reached):
+                best = steps, opening
+            if opening.clear and opening.reached >= aim:
                 break
-        return steps, hit
+        assert best is not None
+        return best
 
     def _pull(self, held: Reference) -> Generator[None, None, Verdict]:
         """The pull, one yield per control period; returns its verdict."""
@@ -206,7 +223,8 @@ class PullPhase:
             t0 = loop.t
             feet_now = self._feet()
             goal = handle(aim)[:2] + offset
-            steps, hit = self._steps_off_leaf(feet_now, goal, start, aim)
+            steps, opening = self._segment(feet_now, goal, start, aim)
+            hit = not opening.clear or opening.reached < start + SWEEP_STEP
             record = Replan(
                 t0,
                 0.0,
@@ -222,28 +240,18 @@ class PullPhase:
                     f"the steps to pull the door from {math.degrees(start):.1f} to "
                     f"{math.degrees(aim):.1f} deg put a foot on the leaf"
                 )
-            generator = PatternGenerator(
-                feet_now["left"],
-                feet_now["right"],
-                zc=settings.zc,
-                steps=steps,
-                timing=settings.timing,
-                dt=dt,
-            )
-            c0 = generator.sample().com[:2]
-            way = (steps[-1].x + steps[-2].x, steps[-1].y + steps[-2].y) if len(steps) > 1 else c0
-            way = np.asarray(way) / (2.0 if len(steps) > 1 else 1.0) - c0
+            generator = self._generator(feet_now, steps)
+            angles = opening.angles
+            i = 0
             while not generator.finished:
-                sample = generator.sample()
-                share = float(
-                    np.clip(np.dot(sample.com[:2] - c0, way) / max(way @ way, 1e-12), 0, 1)
-                )
-                now = start + share * (aim - start)
+                now = float(angles[min(i, angles.size - 1)])
                 self.hold(handle(now), now - grasped_at)
-                reference = Reference(sample, None, generator.footprints, generator)
+                reference = Reference(generator.sample(), None, generator.footprints, generator)
                 if (verdict := self._track(reference)) is not None:
                     return verdict
+                i += 1
                 yield
+            aim = opening.reached
             self.hold(handle(aim), aim - grasped_at)
             for k in range(round(SETTLE_MAX / dt)):  # the CoM comes to rest
                 sample = generator.sample()
