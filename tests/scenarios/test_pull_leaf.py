@@ -81,3 +81,31 @@ def test_a_leaf_that_followed_the_walk_alone_would_hit_the_front_foot():
     share = np.clip((stretch.com[:, :2] - c0) @ way / (way @ way), 0.0, 1.0)
     assert _worst_overlap(steps, START + share * (AIM - START)) > 0.005
     assert np.any(opening.angles < START + share * (AIM - START) - math.radians(1.0))
+
+
+RUN_12 = dict(
+    placement=172392528,
+    seed=101402510,
+    drift=0.0458,
+    start_yaw=-1.0335,
+    light=(0.9465, 50.9226, 86.3917),
+)
+RUN_12_MS = (26.4559, 32.5329, 34.8839, 15.3449, 19.8301, 20.0282)
+"""The replans' compute times [ms] the sweep recorded (`runs.jsonl` of seed 91, index 12)."""
+
+
+@pytest.mark.slow
+def test_run_12_replayed_in_the_kinematic_simulator_opens_the_door():
+    """The kinematic replay of run 12 (its replan times): before class 42 the steps of the
+    30.5-45.5 deg segment were refused ("a foot on the leaf": the first step of a walk to the
+    right, 4.5 cm into the grown leaf at 45.5 deg, which it only sees until 37 deg)."""
+    from dataclasses import replace
+
+    from locoman.scenarios import ReplanSettings, run_scenario
+
+    replanning = ReplanSettings(slowdown=6.6278, compute_ms=RUN_12_MS)
+    settings = replace(RunSettings(), replanning=replanning)
+    result = run_scenario("door", sim="kinematic", perception="camera", settings=settings, **RUN_12)
+    assert not result.fell, result.reason
+    assert result.success, result.reason
+    assert result.measured["door_angle_deg"] >= 45.0
