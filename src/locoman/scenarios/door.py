@@ -71,6 +71,13 @@ GRASP_HEADING = 0.35
 0.5 to 0.66 rad, the pull's steps back along the arc were sideways ones)."""
 
 
+SEARCH_HEIGHT = sum(RANGES["z"]) / 2.0
+"""[m] the look's gaze points are at the handle heights' middle (`Scenario.search_height`): on
+the floor 1.8 m away they put a handle at 1.1 m above the images' top edge from a start yaw
+of 1.5 rad, and run 11 of the MuJoCo sweep seed 91 never saw it (docs/reliability.md, class
+43)."""
+
+
 HANDLE_SIZE = (0.5 * Door.HANDLE_RADIUS, 2.5 * Door.HANDLE_RADIUS)
 """Sizes [m] (`BarShape.size`: the radius of the disc of the blob's area) the handle images at:
 end-on a disc of the bar's radius r, from the side a 2r by (reach + 2r) rectangle (1.9 r);
@@ -88,6 +95,7 @@ class DoorScenario(Scenario):
     name = "door"
     target_object = "door"
     hand = "right"
+    search_height = SEARCH_HEIGHT
     max_start_yaw = 1.5  # measured (docs/reliability.md): +-2 rad ends at 53 s of the 60 s limit
 
     def __init__(

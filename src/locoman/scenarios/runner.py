@@ -47,7 +47,7 @@ from locoman.scenarios.loop import AfterGrasp, ControlLoop, Observer
 from locoman.scenarios.perceive import Perception
 from locoman.scenarios.phases.approach import Approach
 from locoman.scenarios.phases.look import LookPhase
-from locoman.scenarios.phases.search import floor_search
+from locoman.scenarios.phases.search import SearchPattern, floor_search
 from locoman.scenarios.phases.watch import Watch
 from locoman.scenarios.recorder import Recorder
 from locoman.scenarios.report import RunReport
@@ -142,6 +142,8 @@ def run(
         near, far = scenario.search_floor
         radius = float(getattr(scenario, "radius", 0.1))
         search = floor_search(robot, q0, radius=radius, near=near, far=far)
+    elif scenario.search_height > 0.0:  # a target at a height: the gaze points there
+        search = SearchPattern(height=scenario.search_height)
     look = LookPhase(loop, sensing, standing, search)
     looked = loop.run(look)
     first = look.goal

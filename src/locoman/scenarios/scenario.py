@@ -67,7 +67,8 @@ class Scenario(ABC):
             of the run keeps to it, `GraspStance`); None: any stance the hand reaches from.
         search_floor: (near, far) [m]: the target lies on the floor that far from the
             stance, and the look searches that floor (`floor_search`, at the start and for a
-            lost target); None: the default `SearchPattern`.
+            lost target); None: the default `SearchPattern`, its gaze points at
+            ``search_height`` [m] (the door's handle).
     """
 
     name: str
@@ -85,6 +86,7 @@ class Scenario(ABC):
     max_start_yaw: float = math.pi
     grasp_stance: GraspStance | None = None
     search_floor: tuple[float, float] | None = None
+    search_height: float = 0.0
 
     @classmethod
     @abstractmethod

@@ -5,13 +5,13 @@ target, searching for it by its gaze and then by turning in place (`SearchPatter
    that sees the target ends the phase; a target in view at the start is found by the update
    at t = 0, before any control period).
 2. **Gaze search**: the gaze (neck and waist, within their limits: the controller's gaze task)
-   turns to the pattern's floor ``points`` (bearing from the feet's heading, distance from the
-   stance midpoint) in turn; each is held until the gaze is on it (error below ``settled``)
-   and ``dwell`` more, at most ``hold`` (the gaze turns at the controller's ``gaze_speed``,
-   0.3 rad/s by default). Consecutive bearings (from 0) are less than pi/2 apart: the gaze
-   task's error (the sines of the angles off the optical axis) also vanishes for a point
-   behind the cameras, and a jump of 2.4 rad turned the head up and back to look away from
-   its point.
+   turns to the pattern's ``points`` (bearing from the feet's heading, distance from the
+   stance midpoint, on the floor or at the pattern's ``height``) in turn; each is held until
+   the gaze is on it (error below ``settled``) and ``dwell`` more, at most ``hold`` (the gaze
+   turns at the controller's ``gaze_speed``, 0.3 rad/s by default). Consecutive bearings
+   (from 0) are less than pi/2 apart: the gaze task's error (the sines of the angles off the
+   optical axis) also vanishes for a point behind the cameras, and a jump of 2.4 rad turned
+   the head up and back to look away from its point.
 3. **Turn in place**: steps turning the stance by ``turn`` [rad] (left), ``turn_step`` per pair
    of steps (`walk_footsteps`), walked by the pattern generator, the gaze held on the last
    point (ahead of the turn). A sighting during the turn ends it at the end of the pair
@@ -23,13 +23,13 @@ Once seen, a target farther than ``face`` (pi/2) from the stance's heading is fa
 steps turning the stance toward it, the gaze ahead of the turn as in 3 (docs/reliability.md,
 class 16: planned from a stance facing away, the walk stepped backward while turning and fell).
 
-With the default pattern (the door, the wall, the balloon) the gaze sees bearings within
-about 1.6 rad of the start heading (the cameras' half field of view, 0.5 rad, beyond the 1.2
-rad bearings), and the turn, led by the gaze, the rest: the whole circle at the distances the
-floor points show (about 1 to 3.5 m). Worst case (not found): 0.5 s of looking, about 11 s of
-gaze search and 16 steps of turning (about 13 s): 24 s. A target on the floor (the ball) is
-searched for by the pattern derived from the cameras for the floor it may lie on
-(`floor_search`: docs/scenarios/ball.md, "The search").
+With the default pattern (the wall, the balloon; the door's at its handle's height) the gaze
+sees bearings within about 1.6 rad of the start heading (the cameras' half field of view, 0.5
+rad, beyond the 1.2 rad bearings), and the turn, led by the gaze, the rest: the whole circle
+at the distances the floor points show (about 1 to 3.5 m). Worst case (not found): 0.5 s of
+looking, about 11 s of gaze search and 16 steps of turning (about 13 s): 24 s. A target on
+the floor (the ball) is searched for by the pattern derived from the cameras for the floor it
+may lie on (`floor_search`: docs/scenarios/ball.md, "The search").
 
 The phase ticks the run's `ControlLoop` with one `PatternGenerator` (standing, then turning),
 which the walk goes on with (`WalkPhase`): its clock is the loop's. A look later in the run
@@ -109,7 +109,7 @@ class LookPhase:
         if self.goal is None and not self._search(t):
             return Verdict(self._not_found())
         if self.stage == "face":  # the gaze ahead of the turn, as in the search's turn
-            self.loop.controller.set_gaze_target(self._floor_point(self._facing))
+            self.loop.controller.set_gaze_target(self._gaze_point(self._facing))
         tick = self.loop.tick(self.reference())
         self._gaze_error = tick.output.errors.get("gaze", math.inf)
         return tick.verdict
@@ -135,7 +135,7 @@ class LookPhase:
             points = p.points if self.stage == "gaze" else p.after
             self._point += 1
             if self._point < len(points):
-                ctl.set_gaze_target(self._floor_point(points[self._point]))
+                ctl.set_gaze_target(self._gaze_point(points[self._point]))
                 self._since, self._on = t, math.inf
             elif self.stage == "gaze" and p.turn != 0.0:
                 self.stage = "turn"
@@ -147,7 +147,7 @@ class LookPhase:
             if self.generator.finished:
                 self.stage, self._point = ("after", -1) if p.after else ("done", self._point)
             else:  # the gaze ahead of the turn, on the last point from the feet's heading
-                ctl.set_gaze_target(self._floor_point(p.points[-1]))
+                ctl.set_gaze_target(self._gaze_point(p.points[-1]))
         return self.stage != "done"
 
     def _start_facing(self, goal: Goal) -> bool:
@@ -177,14 +177,14 @@ class LookPhase:
             self._on = t
         return t >= self._on + p.dwell or t >= self._since + p.hold
 
-    def _floor_point(self, point: Point) -> np.ndarray:
-        """(3,) the floor point ``point`` (bearing [rad], distance [m]) from the current
-        stance [m]."""
+    def _gaze_point(self, point: Point) -> np.ndarray:
+        """(3,) the gaze point ``point`` (bearing [rad], distance [m]) from the current
+        stance, at the pattern's ``height`` [m]."""
         left, right = self.generator.footprints[:2]
         x, y, heading = stance_midpoint(left.pose, right.pose)
         bearing, d = point
         a = heading + bearing
-        return np.array([x + d * math.cos(a), y + d * math.sin(a), 0.0])
+        return np.array([x + d * math.cos(a), y + d * math.sin(a), self.pattern.height])
 
     def _stop_turning(self) -> None:
         """End the turn at the end of the pair of steps after the next ``TURN_AHEAD`` steps."""

@@ -62,6 +62,8 @@ class SearchPattern:
             first: the robot turns in place toward it before it plans (a plan toward a target
             behind the feet walks backward while turning, and fell; docs/reliability.md,
             class 16).
+        height: the gaze points' height above the floor [m] (a target at a height, the door's
+            handle: on floor points its images were at their top edge; class 43).
     """
 
     updates: int = 5
@@ -73,6 +75,7 @@ class SearchPattern:
     turn: float = math.pi
     turn_step: float = 0.4
     face: float = math.pi / 2
+    height: float = 0.0
 
     def __post_init__(self) -> None:
         if self.updates < 1 or not self.points:
@@ -88,6 +91,8 @@ class SearchPattern:
                 raise InvalidInput(f"search distances must be positive, got {list(points)}")
         if not (0.0 < self.turn_step <= abs(self.turn) or self.turn == 0.0):
             raise InvalidInput(f"search turn_step must be in (0, |turn|], got {self.turn_step} rad")
+        if not (math.isfinite(self.height) and self.height >= 0.0):
+            raise InvalidInput(f"search height must be >= 0 m, got {self.height} m")
         if not 0.0 < self.face <= math.pi:
             raise InvalidInput(f"search face must be in (0, pi] rad, got {self.face} rad")
 
