@@ -106,7 +106,7 @@ def open_along(
         angles[k] = min(angles[k], angles[k - 1] + rate)
     clear = bool(np.all(np.isfinite(caps)))
     reached = float(min(aim, cap[phases[-1]])) if clear else start
-    return Opening(np.maximum(angles, start) if clear else angles, reached, clear)
+    return Opening(angles, reached, clear)
 
 
 def walk_opening(
