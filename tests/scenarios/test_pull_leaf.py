@@ -109,3 +109,26 @@ def test_run_12_replayed_in_the_kinematic_simulator_opens_the_door():
     assert not result.fell, result.reason
     assert result.success, result.reason
     assert result.measured["door_angle_deg"] >= 45.0
+
+
+def test_a_stance_clear_of_the_leaf_opens_it_with_the_walk_as_before():
+    """Side by side, 0.5 m before the default door's plane: no foot holds the leaf back, the hand follows the walk's progress alone (the pull before
+    class 42)."""
+    door = DoorScenario()
+    feet = {"left": Footstep("left", 1.0, 0.09, 0.0), "right": Footstep("right", 1.0, -0.09, 0.0)}
+    start, aim = 0.0, math.radians(OPEN_STEP)
+    offset = np.array([1.0, 0.0]) - door.door.handle(start)[:2]
+    steps = stance_steps(feet, door.door.handle(aim)[:2] + offset, MAX_STEP, LIMITS)
+
+    def generator() -> PatternGenerator:
+        return PatternGenerator(
+            feet["left"], feet["right"], zc=SETTINGS.zc, steps=steps, timing=SETTINGS.timing
+        )
+
+    opening = walk_opening(generator(), steps, (start, aim), door.obstacles, SOLE)
+    stretch = generator().advance(generator().phases[-1].end)
+    c0 = stretch.com[0, :2]
+    way = (steps[-1].position + steps[-2].position) / 2.0 - c0
+    share = np.clip((stretch.com[:, :2] - c0) @ way / (way @ way), 0.0, 1.0)
+    assert opening.clear and opening.reached == aim
+    np.testing.assert_allclose(opening.angles, start + share * (aim - start), atol=1e-12)
