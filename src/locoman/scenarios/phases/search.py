@@ -33,7 +33,7 @@ import numpy as np
 from locoman.errors import InvalidInput
 from locoman.geometry import Footstep, stance_midpoint
 from locoman.perception.camera import CameraModel
-from locoman.perception.gaze import camera_poses, gaze_posture
+from locoman.perception.gaze import GAZE_JOINTS, camera_poses, gaze_posture
 from locoman.planning.entry import sole_poses
 from locoman.robots import SIDES, Robot
 from locoman.walking import PatternGenerator, walk_footsteps
@@ -124,11 +124,11 @@ class SearchPattern:
 
 class FloorView:
     """What the standing robot's cameras show of balls on the floor with its neck turned to a
-    floor point (the stance midpoint at the origin, heading along x).
+    floor point (bearing and distance from the stance of ``q``).
 
     Args:
         robot: the robot.
-        q: (nq,) the standing configuration (feet at the origin, heading 0).
+        q: (nq,) the standing configuration.
         camera: the cameras' model.
         radius: the ball's radius [m] (its centre that high).
     """
@@ -138,6 +138,9 @@ class FloorView:
         feet = sole_poses(robot, q)
         self.middle = stance_midpoint(feet[SIDES[0]], feet[SIDES[1]])
         self.data = robot.model.createData()
+        groups, names = robot.description.groups, set(robot.model.names)
+        turning = (GAZE_JOINTS, tuple(groups.get("head", ())), tuple(groups.get("torso", ())))
+        self.joints = next((j for j in turning if j and names.issuperset(j)), ())
 
     def floor(self, bearing: float, distance: float) -> np.ndarray:
         """(3,) the world point at ``bearing`` [rad], ``distance`` [m] from the stance, at
@@ -146,21 +149,27 @@ class FloorView:
         a = heading + bearing
         return np.array([x + distance * math.cos(a), y + distance * math.sin(a), 0.0])
 
-    def poses(self, gaze: Point) -> tuple:
-        """The (left, right) camera poses with the neck turned to the floor point ``gaze``."""
-        q = gaze_posture(self.robot, self.floor(*gaze), self.q)
+    def poses(self, gaze: Point) -> tuple | None:
+        """The (left, right) camera poses with the neck turned to the floor point ``gaze``
+        (its yaw and pitch, `GAZE_JOINTS`; else the head's joints, else the torso's); None
+        if they cannot turn the cameras toward it."""
+        try:
+            q = gaze_posture(self.robot, self.floor(*gaze), self.q, joints=self.joints)
+        except InvalidInput:  # the point behind the cameras
+            return None
         return camera_poses(self.robot, q, self.data)
 
-    def shows(self, poses: tuple, centres: np.ndarray) -> np.ndarray:
+    def shows(self, poses: tuple | None, centres: np.ndarray) -> np.ndarray:
         """(m,) whether both images show the balls at ``centres`` (m, 3) whole, `MARGIN_PX`
         from their edges."""
-        seen = np.ones(len(centres), dtype=bool)
+        seen = np.full(len(centres), poses is not None)
+        if poses is None:
+            return seen
         for pose in poses:
             uv = self.camera.project(centres, pose)
             distance = np.linalg.norm(centres - pose.translation, axis=1)
             reach = self.camera.fx * self.radius / np.maximum(distance, 1e-6) + MARGIN_PX
-            lo, w, h = reach - 0.5, self.camera.width - 0.5 - reach, self.camera.height - 0.5
-            seen &= (uv[:, 0] >= lo) & (uv[:, 0] <= w) & (uv[:, 1] >= lo) & (uv[:, 1] <= h - reach)
+            seen &= self.camera.in_image(uv, margin=reach)
         return seen
 
     def arc(self, bearing: float, half: float, distance: float) -> np.ndarray:
@@ -240,8 +249,8 @@ def floor_search(
     robot: Robot, q: np.ndarray, *, radius: float, near: float, far: float
 ) -> SearchPattern:
     """The search that shows a ball of ``radius`` [m] anywhere on the floor from ``near`` to
-    ``far`` [m] of the stance (see the module), for the robot standing at ``q`` (nq,) (feet at
-    the origin, heading 0); derived once per robot and configuration."""
+    ``far`` [m] of the stance (see the module), for the robot standing at ``q`` (nq,); derived
+    once per robot and configuration. Raises InvalidInput if no pattern of the cameras does."""
     if not 0.0 < near < far:
         raise InvalidInput(f"a floor search needs 0 < near < far, got {near} and {far} m")
     key = np.ascontiguousarray(q, dtype=float).tobytes()
