@@ -1,7 +1,8 @@
-"""The door's search looks at its handle's height (`DoorScenario.search_height`, class 43): on
-the default floor points, 1.8 m away, a handle at 1.1 m from a start yaw of 1.5 rad is above
-the images' top edge at every gaze point (run 11 of the door's MuJoCo sweep seed 91 never saw
-its handle)."""
+"""The door's search (`DoorScenario.search_pattern`, class 43) looks at its handle's height, 0.6
+rad apart: on the default floor points, 1.8 m away, a handle at 1.1 m from a start yaw of 1.5
+rad is above the images' top edge at every gaze point, and bearings 1.2 rad apart leave a
+handle 0.53 rad off the start heading outside every image (runs 11 and 38 of the door's
+MuJoCo sweep seed 91 never saw their handles)."""
 
 import itertools
 import math
@@ -53,20 +54,30 @@ def _best_margin(pattern: SearchPattern, center: tuple[float, float, float], yaw
     return max(_edge_margin(local, g) for g in gazes)
 
 
-CORNERS = list(itertools.product(RANDOM["x"], RANDOM["y"], RANGES["z"], (-1.5, 1.5)))
+YAWS = np.linspace(-DoorScenario.max_start_yaw, DoorScenario.max_start_yaw, 31)
+CORNERS = list(itertools.product(RANDOM["x"], RANDOM["y"], RANGES["z"], YAWS))
 
 
-@pytest.mark.parametrize("x, y, z, yaw", CORNERS)
-def test_the_door_search_shows_the_handle_well_inside_the_images(x, y, z, yaw):
-    pattern = SearchPattern(height=DoorScenario.search_height)
-    """The handle at a corner of the envelope stays in both images with the gaze anywhere
-    within its settle tolerance of one of the search's points."""
-    assert _best_margin(pattern, (x, y, z), yaw) > SETTLED_PX + SHOWN_PX
+def test_the_door_search_shows_the_handle_well_inside_the_images():
+    """The handle at the door envelope's corners, from start yaws 0.1 rad apart, stays in both
+    images with the gaze anywhere within its settle tolerance of one of the search's points."""
+    pattern = DoorScenario.search_pattern
+    assert pattern is not None
+    margins = [_best_margin(pattern, (x, y, z), yaw) for x, y, z, yaw in CORNERS]
+    assert min(margins) > SETTLED_PX + SHOWN_PX
 
 
-def test_floor_points_leave_a_high_handle_outside_the_images():
-    """The negative control: the same search on the floor (before class 43)."""
-    margins = [_best_margin(SearchPattern(), (x, y, z), yaw) for x, y, z, yaw in CORNERS]
+@pytest.mark.parametrize(
+    "pattern",
+    [
+        pytest.param(SearchPattern(), id="floor-points-1.2-rad-apart"),
+        pytest.param(SearchPattern(height=1.0), id="at-the-height-1.2-rad-apart"),
+    ],
+)
+def test_sparser_or_floor_searches_leave_the_handle_outside_the_images(pattern):
+    """The negative controls: the default search (before class 43), and at the handle's height
+    with its bearings 1.2 rad apart."""
+    margins = [_best_margin(pattern, (x, y, z), yaw) for x, y, z, yaw in CORNERS]
     assert min(margins) < 0.0
 
 

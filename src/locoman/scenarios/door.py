@@ -35,6 +35,7 @@ from locoman.perception.synthetic import SyntheticScene, handle_on_leaf
 from locoman.planning import GraspStance
 from locoman.scenarios.phases import AfterGrasp, Done, Judged, Phase
 from locoman.scenarios.phases.pull import PullPhase
+from locoman.scenarios.phases.search import SearchPattern
 from locoman.scenarios.scenario import Scenario
 from locoman.scenarios.verdict import Verdict
 from locoman.sim.objects import Door, ObjectState, SceneObject
@@ -71,11 +72,15 @@ GRASP_HEADING = 0.35
 0.5 to 0.66 rad, the pull's steps back along the arc were sideways ones)."""
 
 
-SEARCH_HEIGHT = sum(RANGES["z"]) / 2.0
-"""[m] the look's gaze points are at the handle heights' middle (`Scenario.search_height`): on
-the floor 1.8 m away they put a handle at 1.1 m above the images' top edge from a start yaw
-of 1.5 rad, and run 11 of the MuJoCo sweep seed 91 never saw it (docs/reliability.md, class
-43)."""
+SEARCH = SearchPattern(
+    points=tuple((bearing, 1.8) for bearing in (-1.2, -0.6, 0.0, 0.6, 1.2)),
+    height=sum(RANGES["z"]) / 2.0,
+)
+"""The look's search for a handle out of view (`Scenario.search_pattern`): gaze points at the
+handle heights' middle (on the floor they put a handle at 1.1 m above the images' top edge
+from a start yaw of 1.5 rad: run 11 of the MuJoCo sweep seed 91), 0.6 rad apart (the
+cameras' half field of view is 0.5 rad: bearings 1.2 rad apart left a handle 0.53 rad off
+the start heading outside every image, run 38); docs/reliability.md, class 43."""
 
 
 HANDLE_SIZE = (0.5 * Door.HANDLE_RADIUS, 2.5 * Door.HANDLE_RADIUS)
@@ -95,7 +100,7 @@ class DoorScenario(Scenario):
     name = "door"
     target_object = "door"
     hand = "right"
-    search_height = SEARCH_HEIGHT
+    search_pattern = SEARCH
     max_start_yaw = 1.5  # measured (docs/reliability.md): +-2 rad ends at 53 s of the 60 s limit
 
     def __init__(

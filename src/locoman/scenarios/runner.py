@@ -48,7 +48,7 @@ from locoman.scenarios.loop import AfterGrasp, ControlLoop, Observer
 from locoman.scenarios.perceive import Perception
 from locoman.scenarios.phases.approach import Approach
 from locoman.scenarios.phases.look import LookPhase
-from locoman.scenarios.phases.search import SearchPattern, floor_search
+from locoman.scenarios.phases.search import floor_search
 from locoman.scenarios.phases.watch import Watch
 from locoman.scenarios.recorder import Recorder
 from locoman.scenarios.report import RunReport
@@ -146,8 +146,8 @@ def run(
             search = floor_search(robot, q0, radius=radius, near=near, far=far)
         except InvalidInput:  # cameras that cannot show it (no neck): the default pattern
             search = None
-    elif scenario.search_height > 0.0:  # a target at a height: the gaze points there
-        search = SearchPattern(height=scenario.search_height)
+    else:
+        search = scenario.search_pattern
     look = LookPhase(loop, sensing, standing, search)
     looked = loop.run(look)
     first = look.goal

@@ -18,6 +18,7 @@ from locoman.tasks.hand import Orientation
 if TYPE_CHECKING:
     from locoman.robots import Robot
     from locoman.scenarios.loop import AfterGrasp, Phase
+    from locoman.scenarios.phases.search import SearchPattern
     from locoman.scenarios.settings import RunSettings
     from locoman.sim.protocol import Simulator
 
@@ -67,8 +68,8 @@ class Scenario(ABC):
             of the run keeps to it, `GraspStance`); None: any stance the hand reaches from.
         search_floor: (near, far) [m]: the target lies on the floor that far from the
             stance, and the look searches that floor (`floor_search`, at the start and for a
-            lost target); None: the default `SearchPattern`, its gaze points at
-            ``search_height`` [m] (the door's handle).
+            lost target); None: ``search_pattern``.
+        search_pattern: the look's search otherwise (None: the default `SearchPattern`).
     """
 
     name: str
@@ -86,7 +87,7 @@ class Scenario(ABC):
     max_start_yaw: float = math.pi
     grasp_stance: GraspStance | None = None
     search_floor: tuple[float, float] | None = None
-    search_height: float = 0.0
+    search_pattern: SearchPattern | None = None
 
     @classmethod
     @abstractmethod
