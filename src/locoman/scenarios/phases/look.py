@@ -23,7 +23,7 @@ Once seen, a target farther than ``face`` (pi/2) from the stance's heading is fa
 steps turning the stance toward it, the gaze ahead of the turn as in 3 (docs/reliability.md,
 class 16: planned from a stance facing away, the walk stepped backward while turning and fell).
 
-With the default pattern (the wall, the balloon; the door's at its handle's height) the gaze
+With the default pattern (the wall, the balloon; the door's is its own, at the handle) the gaze
 sees bearings within about 1.6 rad of the start heading (the cameras' half field of view, 0.5
 rad, beyond the 1.2 rad bearings), and the turn, led by the gaze, the rest: the whole circle
 at the distances the floor points show (about 1 to 3.5 m). Worst case (not found): 0.5 s of
