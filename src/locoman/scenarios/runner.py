@@ -146,6 +146,8 @@ def run(
             search = floor_search(robot, q0, radius=radius, near=near, far=far)
         except InvalidInput:  # cameras that cannot show it (no neck): the default pattern
             search = None
+    else:
+        search = scenario.search_pattern
     look = LookPhase(loop, sensing, standing, search)
     looked = loop.run(look)
     first = look.goal
