@@ -106,8 +106,11 @@ class WholeBodyController:
         ramp: duration of the smooth insertion of a task [s] (the posture and the gaze when
             they get a target, the hand at its activation, the momentum when switched on).
         backend: HQP backend of the ``hqp`` law (see `HqpLaw`).
-        reachable_damping: damping of the ``hqp`` law's reachable rates (`HqpLaw` ``damping``;
-            0, the default: the rates as the tasks ask them).
+        reachable_damping: the least damping of the ``hqp`` law's reachable rates (`HqpLaw`
+            ``damping``) [row units per rad].
+        loop_gain: the bound of the ``hqp`` law's discrete loop gain (`HqpLaw` ``loop_gain``,
+            `hqp_law.LOOP_GAIN`; 0 with ``reachable_damping`` 0: the rates as the tasks ask
+            them).
         momentum_inertia: in the posture level, an angular momentum of this many kg m^2/s
             weighs as much as 1 rad/s of posture rate [kg m^2] (the momentum row is
             ``L / momentum_inertia``). 0.3: the momentum's rate shifts the ZMP by 1.4 mm (p95)
@@ -132,6 +135,7 @@ class WholeBodyController:
         ramp: float = 1.0,
         backend: str = "cascade",
         reachable_damping: float = 0.0,
+        loop_gain: float = 0.5,
         momentum_inertia: float = 0.3,
         compiled: bool = True,
     ):
@@ -149,7 +153,7 @@ class WholeBodyController:
         self.gains = Gains() if gains is None else gains
         self.gains.check(self.dt)
         self.law = self._make_law(
-            law, damping=damping, backend=backend, reachable=reachable_damping
+            law, damping=damping, backend=backend, reachable=reachable_damping, loop=loop_gain
         )
         self.activation = HandActivation(threshold=posture_threshold, ramp=ramp)
         g = self.gains
@@ -188,14 +192,16 @@ class WholeBodyController:
         self.compiled = CompiledRows(robot, self.levels) if compiled and supports(robot) else None
 
     def _make_law(
-        self, law: str, *, damping: float, backend: str, reachable: float
+        self, law: str, *, damping: float, backend: str, reachable: float, loop: float
     ) -> ResolutionLaw:
         if law == "projected":
             return ProjectedLaw(damping=damping)
         if law == "hqp":
             from locoman.control.hqp_law import HqpLaw
 
-            return HqpLaw(self.robot, dt=self.dt, backend=backend, damping=reachable)
+            return HqpLaw(
+                self.robot, dt=self.dt, backend=backend, damping=reachable, loop_gain=loop
+            )
         raise UnknownChoice("control law", law, LAWS)
 
     # -- targets ---------------------------------------------------------------------------------

@@ -10,11 +10,11 @@ velocity damper: an exponential approach that never crosses the limit while
 
 The free flyer is unbounded.
 
-With ``damping`` > 0 (off by default; `DAMPING` settles the held target of docs/control.md)
-each level is asked its reachable rate (`locoman.control.reachable`): the part of its rate a
-damped least-squares step in the freedom left above it delivers inside the bounds, with
-``damping`` [row units per rad/s]. Without it a level that cannot close its error chatters at
-period 2 (docs/control.md).
+Each level below the balance is asked its reachable rate (`locoman.control.reachable`): the
+part of its rate a damped least-squares step in the freedom left above it delivers inside the
+bounds, damped and scaled so that the discrete loop ``q <- q + dt v(q)`` has a gain of at most
+``loop_gain`` along every direction (docs/control.md, "the loop-gain bound"). Without it a
+level that cannot close its error chatters at period 2.
 """
 
 from __future__ import annotations
@@ -28,13 +28,29 @@ from locoman.control.stack import LevelRows
 from locoman.errors import InvalidInput
 from locoman.hqp import HqpSolution, solve_equalities
 from locoman.hqp.bounded import WorkingSet, solve_bounded
-from locoman.robots import Robot
+from locoman.robots import SIDES, Robot
 from locoman.tasks.limits import JointLimitsTask
 
 DAMPING = 0.2
-"""Damping of the reachable rates that settles a held target out of reach (docs/control.md) [m/rad
-for the palm rows, rad/rad for the posture]; off (0) by default until the MuJoCo acceptance runs
-are measured with it."""
+"""A constant damping of the reachable rates (session 6) [m/rad for the palm rows, rad/rad for
+the posture]; the loop-gain bound (`LOOP_GAIN`) replaces it by default (0)."""
+
+LOOP_GAIN = 0.5
+"""``kappa``: the bound on each level's discrete loop gain ``dt |dv/dq|`` (dimensionless, below
+1: no sign alternation; docs/control.md, "the loop-gain bound")."""
+
+
+def curvature(robot: Robot) -> float:
+    """``H`` [m/rad^2]: the largest distance from a torso or arm joint to a palm at half-sitting,
+    the bound of the palm's second derivative ``|d2p/dq2 [a, b]| <= H |a| |b|`` that the
+    loop-gain bound uses (exact for one joint: the lever arm's centripetal term)."""
+    q = robot.half_sitting()
+    robot.forward(q)
+    groups = robot.description.groups
+    names = [name for group in ("torso", "arms") for name in groups.get(group, ())]
+    origins = [robot.data.oMi[robot.joint_id(name)].translation for name in names]
+    palms = [robot.frame_placement(robot.palm_frame(side), q).translation for side in SIDES]
+    return max(float(np.linalg.norm(p - o)) for p in palms for o in origins)
 
 
 class HqpLaw:
@@ -53,8 +69,10 @@ class HqpLaw:
             other `locoman.hqp` backend by name, e.g. ``"daqp"`` (DAQP's hierarchical mode:
             faster, but its answers are not always the lexicographic optimum, see
             docs/control.md).
-        damping: damping of the levels' reachable rates (`reachable_rates`) [row units per
-            rad/s], >= 0 (0: the rates as the tasks ask them).
+        damping: the least damping of the levels' reachable rates (`reachable_rates`) [row
+            units per rad], >= 0.
+        loop_gain: ``kappa`` of the loop-gain bound, in [0, 1) (`LOOP_GAIN`); 0 with
+            ``damping`` 0: the rates as the tasks ask them.
         keep: the first ``keep`` levels (the controller's feet and CoM, and waist: the
             balance) are asked their rates as they are.
     """
@@ -70,6 +88,7 @@ class HqpLaw:
         velocity_scale: float = 1.0,
         backend: str = "cascade",
         damping: float = 0.0,
+        loop_gain: float = LOOP_GAIN,
         keep: int = 2,
     ):
         if not (np.isfinite(dt) and dt > 0):
@@ -82,7 +101,11 @@ class HqpLaw:
             raise InvalidInput(f"velocity_scale must be a positive number, got {velocity_scale}")
         if not (np.isfinite(damping) and damping >= 0):
             raise InvalidInput(f"damping must be a non-negative number, got {damping}")
+        if not (np.isfinite(loop_gain) and 0 <= loop_gain < 1):
+            raise InvalidInput(f"loop_gain must be in [0, 1), got {loop_gain}")
         self.damping = float(damping)
+        self.loop_gain = float(loop_gain)
+        self.loop = dt * curvature(robot) / loop_gain if loop_gain > 0 else 0.0  # [s m/rad^2]
         self.keep = int(keep)
         self.robot = robot
         self.dt = float(dt)
@@ -115,9 +138,16 @@ class HqpLaw:
         J = np.concatenate([lv.J for lv in active]) if len(active) > 1 else active[0].J
         lb, ub = self.bounds(q)
         rates = [lv.rate for lv in active]
-        if self.damping > 0:
+        if self.damping > 0 or self.loop > 0:
             rates = reachable_rates(
-                [lv.J for lv in active], rates, lb, ub, self._speed, self.damping, keep=self.keep
+                [lv.J for lv in active],
+                rates,
+                lb,
+                ub,
+                self._speed,
+                self.damping,
+                keep=self.keep,
+                loop=self.loop,
             )
         rate = np.concatenate(rates)
         sizes, names = [lv.size for lv in active], [lv.name for lv in active]

@@ -31,6 +31,8 @@ import numpy as np
 
 RANK_TOL = 1e-9  # singular values below this times the largest (at least 1) count as zero
 MAX_HOLDS = 6  # variables a level's step may hold before it is scaled down
+DLS_DERIVATIVE = 1.25  # |d(J^#)| <= 1.25 |dJ| / damping^2 for the damped pseudo-inverse J^#
+HELD_TOL = 1e-18  # a variable whose row of the freedom's basis has a smaller squared norm is out
 
 
 def reachable_rates(
@@ -41,6 +43,8 @@ def reachable_rates(
     speed: np.ndarray,
     damping: float,
     keep: int = 1,
+    *,
+    loop: float = 0.0,
 ) -> list[np.ndarray]:
     """The rates (one (m_i,) array per level, highest first) each level is asked.
 
@@ -49,13 +53,16 @@ def reachable_rates(
         rates: (m_i,) desired ``J_i v`` of each level.
         lb, ub: (nv,) bounds on v.
         speed: (nv,) the speed limits within them (inf: none) [rad/s].
-        damping: of the damped least squares [units of the rows per unit of v].
+        damping: the least damping of the damped least squares [row units per rad].
         keep: the first ``keep`` levels (the contacts) are asked their rates as they are.
+        loop: ``dt H / kappa`` of the loop-gain bound (`loop_coefficient`) [s m/rad^2]; 0:
+            no bound (the damping alone).
     """
     Z = np.eye(lb.size)  # orthonormal basis of the freedom left
     v = np.zeros(lb.size)
     out = []
-    d2 = damping * damping
+    s_above = np.inf  # the smallest singular value of the levels below ``keep`` so far
+    last = len(jacobians) - 1
     for i, (J, r) in enumerate(zip(jacobians, rates, strict=True)):
         if i < keep:  # its exact step; the freedom it leaves
             U, s, Vt = np.linalg.svd(J @ Z, full_matrices=True)
@@ -68,12 +75,22 @@ def reachable_rates(
         if Z.shape[1] == 0 or J.shape[0] == 0:
             out.append(r)
             continue
+        demand = r - J @ v
+        size = float(np.linalg.norm(demand))
+        if loop > 0 and size * loop > s_above:  # the loop-gain bound (module docstring)
+            r = J @ v + s_above / (loop * size) * demand
+            size = s_above / loop
+        if i == last and loop > 0:  # no level below uses its freedom: its rates, bounded
+            out.append(r)
+            continue
+        d2 = damping * damping + DLS_DERIVATIVE * loop * size
         for holds in range(MAX_HOLDS + 1):
             U, s, Vt = np.linalg.svd(J @ Z, full_matrices=True)
             k = s.size
             c = U[:, :k].T @ (r - J @ v)
             step = Z @ (Vt[:k].T @ (s / (s * s + d2) * c))
-            alpha, blocking, bound = _inside(v, step, lb, ub)
+            held = np.einsum("ij,ij->i", Z, Z) < HELD_TOL  # out of the freedom
+            alpha, blocking, bound = _inside(v, step, lb, ub, held)
             if alpha >= 1.0 or holds == MAX_HOLDS or Z.shape[1] <= 1:
                 break
             if abs(bound) < speed[blocking]:  # a joint limit's damper: go up to it
@@ -82,19 +99,22 @@ def reachable_rates(
         out.append(r - U[:, :k] @ ((1.0 - alpha * s * s / (s * s + d2)) * c))
         v = v + alpha * step
         rank = int(np.count_nonzero(s > RANK_TOL * max(float(s[0]), 1.0)))
+        if rank:
+            s_above = min(s_above, float(s[rank - 1]))
         Z = Z @ Vt[rank:].T
     return out
 
 
 def _inside(
-    v: np.ndarray, step: np.ndarray, lb: np.ndarray, ub: np.ndarray
+    v: np.ndarray, step: np.ndarray, lb: np.ndarray, ub: np.ndarray, held: np.ndarray
 ) -> tuple[float, int, float]:
     """The largest ``alpha`` in [0, 1] with ``v + alpha step`` inside the bounds (a bound that
     ``v`` already violates only forbids going further), the variable that limits it and that
-    bound [rad/s]."""
+    bound [rad/s]. Variables already ``held`` (out of the freedom: their step is round-off)
+    limit nothing."""
     with np.errstate(divide="ignore", invalid="ignore"):
         room = np.where(step > 0, ub - v, np.where(step < 0, lb - v, np.inf)) / step
-    room = np.where(np.isnan(room), np.inf, room)
+    room = np.where(np.isnan(room) | held, np.inf, room)
     j = int(np.argmin(room))
     bound = float(ub[j] if step[j] > 0 else lb[j])
     return float(np.clip(min(room[j], 1.0), 0.0, 1.0)), j, bound

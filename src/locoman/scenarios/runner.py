@@ -123,6 +123,7 @@ def run(
         dt=simulator.params.control_period,
         posture_threshold=control.posture_threshold,
         reachable_damping=control.reachable_damping,
+        loop_gain=control.loop_gain,
     )
     loop = ControlLoop(
         simulator, controller, settings=control, recorder=recorder, observers=observers

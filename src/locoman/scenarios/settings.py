@@ -61,11 +61,11 @@ class ControlSettings:
             again from the stance) is missed standing, not chased by the arms until the robot
             falls.
         posture_threshold: posture error below which the hand task enters [rad].
-        reachable_damping: damping of the ``hqp`` law's reachable rates (`HqpLaw`
-            ``damping``, docs/control.md "period-2 cycle"; e.g. `hqp_law.DAMPING`, 0.2): a
-            held target out of reach settles instead of flipping the arm between its speed
-            limits. 0, the default: off (with it, a kinematic ball run fell that succeeds
-            without, docs/reliability.md class 13).
+        reachable_damping: the least damping of the ``hqp`` law's reachable rates (`HqpLaw`
+            ``damping``, docs/control.md "period-2 cycle") [row units per rad]; 0 by default.
+        loop_gain: the bound of the ``hqp`` law's discrete loop gain (`HqpLaw` ``loop_gain``,
+            docs/control.md "the loop-gain bound"): a held target out of reach settles
+            instead of flipping the arm between its speed limits (0: off).
         reach_follow: the hand follows a goal up to this far from the grasp point the
             reach's final posture was planned for [m]; once the goal is farther (on two
             updates in a row), the robot stands up and plans again from its stance.
@@ -90,6 +90,7 @@ class ControlSettings:
     reach_bound: float = 0.1
     posture_threshold: float = 0.05
     reachable_damping: float = 0.0
+    loop_gain: float = 0.5
     reach_follow: float = 0.05
     stance_tolerance: float = 0.01
     limit_margin: float = 0.05
