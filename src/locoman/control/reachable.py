@@ -28,6 +28,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
+from scipy.linalg import lapack
 
 RANK_TOL = 1e-9  # singular values below this times the largest (at least 1) count as zero
 MAX_HOLDS = 6  # variables a level's step may hold before it is scaled down
@@ -58,6 +59,12 @@ def reachable_rates(
         loop: ``dt H / kappa`` of the loop-gain bound (`loop_coefficient`) [s m/rad^2]; 0:
             no bound (the damping alone).
     """
+    if loop > 0 and len(jacobians) <= keep + 1:  # the last level has nothing above it
+        return list(rates)
+    if loop > 0 and len(jacobians) == keep + 2 and keep > 0:
+        fast = _balance_hand_posture(jacobians, rates, lb, ub, damping, keep, loop)
+        if fast is not None:
+            return fast
     Z = np.eye(lb.size)  # orthonormal basis of the freedom left
     v = np.zeros(lb.size)
     out = []
@@ -102,6 +109,63 @@ def reachable_rates(
         if rank:
             s_above = min(s_above, float(s[rank - 1]))
         Z = Z @ Vt[rank:].T
+    return out
+
+
+def _balance_hand_posture(
+    jacobians: Sequence[np.ndarray],
+    rates: Sequence[np.ndarray],
+    lb: np.ndarray,
+    ub: np.ndarray,
+    damping: float,
+    keep: int,
+    loop: float,
+) -> list[np.ndarray] | None:
+    """`reachable_rates` of the kept levels, one level and a last one, by the Gram matrix of the
+    middle level in the kept levels' freedom (one Cholesky factorization, no SVD); None where
+    that does not apply: the kept rows rank-deficient, the middle level's step leaving the
+    bounds or its rows dependent (then the general path).
+
+    With ``K`` the kept rows, ``N = I - K' (K K')^-1 K`` their freedom's projector and ``J`` the
+    middle level's rows: the kept levels' exact step is the least-norm ``v = K' (K K')^-1 r_K``
+    (the same as level by level where they are consistent), ``G = J N J'`` has the squares of
+    the singular values of ``J`` in that freedom, the damped step is ``N J' (G + d^2 I)^-1 c``
+    and the rate it delivers ``J v + G (G + d^2 I)^-1 c``.
+    """
+    K = np.concatenate(jacobians[:keep])
+    chol, info = lapack.dpotrf(K @ K.T, lower=1)
+    if info != 0:
+        return None
+    J, r = jacobians[keep], rates[keep]
+    rhs = np.hstack([np.concatenate(rates[:keep])[:, None], K, K @ J.T])
+    solved, info = lapack.dpotrs(chol, rhs, lower=1)
+    if info != 0:
+        return None
+    n = lb.size
+    v = K.T @ solved[:, 0]
+    free = 1.0 - np.einsum("ij,ij->j", K, solved[:, 1 : n + 1])  # the diagonal of N
+    NJt = J.T - K.T @ solved[:, n + 1 :]
+    G = J @ NJt
+    G = 0.5 * (G + G.T)
+    s2 = np.linalg.eigvalsh(G)
+    if s2[0] <= (RANK_TOL * max(float(np.sqrt(max(s2[-1], 0.0))), 1.0)) ** 2:
+        return None
+    demand = r - J @ v
+    d2 = damping * damping + DLS_DERIVATIVE * loop * float(np.linalg.norm(demand))
+    y = np.linalg.solve(G + d2 * np.eye(G.shape[0]), demand)
+    step = NJt @ y
+    alpha = _inside(v, step, lb, ub, free < HELD_TOL)[0]
+    if alpha < 1.0:
+        return None
+    out = [*rates[:keep], J @ v + G @ y]
+    v = v + step
+    J_last, r_last = jacobians[-1], rates[-1]
+    demand = r_last - J_last @ v
+    size = float(np.linalg.norm(demand))
+    s_above = float(np.sqrt(s2[0]))
+    if size * loop > s_above:
+        r_last = J_last @ v + s_above / (loop * size) * demand
+    out.append(r_last)
     return out
 
 
