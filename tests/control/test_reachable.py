@@ -6,6 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from locoman.bench.control import control_tick_benchmark
 from locoman.control import reachable
 from locoman.control.controller import WholeBodyController, upper_body_rows
 from locoman.control.hqp_law import LOOP_GAIN, curvature
@@ -44,26 +45,49 @@ def captured_rates(robot, seed: int, target: np.ndarray, monkeypatch) -> list[tu
     return calls
 
 
+def _same_rates(args, kwargs, monkeypatch) -> bool:
+    """Whether the Gram path applies to a call of `reachable_rates`, after checking that it
+    gives the general path's rates there."""
+    jacobians, rates, lb, ub, speed, damping = args
+    fast = reachable._balance_hand_posture(
+        jacobians, rates, lb, ub, speed, damping, kwargs["keep"], kwargs["loop"]
+    )
+    if fast is None:
+        return False
+    with monkeypatch.context() as m:
+        m.setattr(reachable, "_balance_hand_posture", lambda *_: None)
+        slow = reachable.reachable_rates(*args, **kwargs)
+    for a, b in zip(fast, slow, strict=True):
+        assert np.allclose(a, b, rtol=1e-9, atol=1e-9 * (1 + np.abs(b).max()))
+    return True
+
+
 @pytest.mark.parametrize("seed", range(4))
-@pytest.mark.parametrize("target", [(0.3, -0.3, 0.8), (0.5, -0.2, 0.5)], ids=["near", "far"])
+@pytest.mark.parametrize(
+    "target", [(0.3, -0.3, 0.8), (0.5, -0.2, 0.5), (2.0, -0.3, 0.7)], ids=["near", "far", "out"]
+)
 def test_the_path_without_svd_gives_the_general_paths_rates(robot, seed, target, monkeypatch):
-    """(A target out of reach asks more than the bounds allow: the general path only.)"""
+    """Out of reach the step leaves the bounds: variables are held."""
     target = np.array(target)
-    fast_used = 0
-    for args, kwargs in captured_rates(robot, seed, target, monkeypatch):
-        jacobians, rates, lb, ub, _, damping = args
-        fast = reachable._balance_hand_posture(
-            jacobians, rates, lb, ub, damping, kwargs["keep"], kwargs["loop"]
-        )
-        if fast is None:
-            continue
-        fast_used += 1
-        with monkeypatch.context() as m:
-            m.setattr(reachable, "_balance_hand_posture", lambda *_: None)
-            slow = reachable.reachable_rates(*args, **kwargs)
-        for a, b in zip(fast, slow, strict=True):
-            assert np.allclose(a, b, rtol=1e-9, atol=1e-9 * (1 + np.abs(b).max()))
-    assert fast_used > 0
+    calls = captured_rates(robot, seed, target, monkeypatch)
+    assert sum(_same_rates(args, kwargs, monkeypatch) for args, kwargs in calls) > 0
+
+
+@pytest.mark.parametrize("motion", ["normal", "conflicting"])
+def test_the_path_without_svd_on_the_control_benchmarks_walks(robot, motion, monkeypatch):
+    """Every tick of `locoman bench control`'s walks (one step): the same rates both ways
+    (a variable held at its damper was once held again by round-off on the Gram path)."""
+    calls: list[tuple] = []
+    general = reachable.reachable_rates
+
+    def record(*args, **kwargs):
+        calls.append((args, kwargs))
+        return general(*args, **kwargs)
+
+    monkeypatch.setattr("locoman.control.hqp_law.reachable_rates", record)
+    control_tick_benchmark(robot, law="hqp", motion=motion, steps=1, check=False)
+    used = sum(_same_rates(args, kwargs, monkeypatch) for args, kwargs in calls)
+    assert used > 0.9 * len(calls)
 
 
 @pytest.mark.parametrize("path", ["gram", "svd"])

@@ -34,6 +34,7 @@ RANK_TOL = 1e-9  # singular values below this times the largest (at least 1) cou
 MAX_HOLDS = 6  # variables a level's step may hold before it is scaled down
 DLS_DERIVATIVE = 1.25  # |d(J^#)| <= 1.25 |dJ| / damping^2 for the damped pseudo-inverse J^#
 HELD_TOL = 1e-18  # a variable whose row of the freedom's basis has a smaller squared norm is out
+GRAM_HELD_TOL = 1e-12  # the same on the projector's diagonal, computed as 1 - (its complement's)
 
 
 def reachable_rates(
@@ -62,7 +63,7 @@ def reachable_rates(
     if loop > 0 and len(jacobians) <= keep + 1:  # the last level has nothing above it
         return list(rates)
     if loop > 0 and len(jacobians) == keep + 2 and keep > 0:
-        fast = _balance_hand_posture(jacobians, rates, lb, ub, damping, keep, loop)
+        fast = _balance_hand_posture(jacobians, rates, lb, ub, speed, damping, keep, loop)
         if fast is not None:
             return fast
     Z = np.eye(lb.size)  # orthonormal basis of the freedom left
@@ -117,48 +118,57 @@ def _balance_hand_posture(
     rates: Sequence[np.ndarray],
     lb: np.ndarray,
     ub: np.ndarray,
+    speed: np.ndarray,
     damping: float,
     keep: int,
     loop: float,
 ) -> list[np.ndarray] | None:
     """`reachable_rates` of the kept levels, one level and a last one, by the Gram matrix of the
-    middle level in the kept levels' freedom (one Cholesky factorization, no SVD); None where
-    that does not apply: the kept rows rank-deficient, the middle level's step leaving the
-    bounds or its rows dependent (then the general path).
+    middle level in the freedom the kept levels and the held variables leave (a Cholesky
+    factorization per hold, no SVD); None where that does not apply (the kept rows or the
+    middle level's rows in that freedom rank-deficient: then the general path).
 
-    With ``K`` the kept rows, ``N = I - K' (K K')^-1 K`` their freedom's projector and ``J`` the
-    middle level's rows: the kept levels' exact step is the least-norm ``v = K' (K K')^-1 r_K``
-    (the same as level by level where they are consistent), ``G = J N J'`` has the squares of
-    the singular values of ``J`` in that freedom, the damped step is ``N J' (G + d^2 I)^-1 c``
-    and the rate it delivers ``J v + G (G + d^2 I)^-1 c``.
+    With ``K`` the kept rows and the held variables' unit rows, ``N = I - K' (K K')^-1 K``
+    their freedom's projector and ``J`` the middle level's rows: the kept levels' exact step
+    is the least-norm ``v = K' (K K')^-1 r_K`` (the same as level by level where they are
+    consistent), ``G = J N J'`` has the squares of the singular values of ``J`` in the freedom,
+    the damped step is ``N J' (G + d^2 I)^-1 c`` and the rate it delivers ``J v + alpha G (G +
+    d^2 I)^-1 c``: the general path's, held variable by held variable.
     """
+    n = lb.size
     K = np.concatenate(jacobians[:keep])
+    J, r = jacobians[keep], rates[keep]
     chol, info = lapack.dpotrf(K @ K.T, lower=1)
     if info != 0:
         return None
-    J, r = jacobians[keep], rates[keep]
-    rhs = np.hstack([np.concatenate(rates[:keep])[:, None], K, K @ J.T])
-    solved, info = lapack.dpotrs(chol, rhs, lower=1)
-    if info != 0:
-        return None
-    n = lb.size
-    v = K.T @ solved[:, 0]
-    free = 1.0 - np.einsum("ij,ij->j", K, solved[:, 1 : n + 1])  # the diagonal of N
-    NJt = J.T - K.T @ solved[:, n + 1 :]
-    G = J @ NJt
-    G = 0.5 * (G + G.T)
-    s2 = np.linalg.eigvalsh(G)
-    if s2[0] <= (RANK_TOL * max(float(np.sqrt(max(s2[-1], 0.0))), 1.0)) ** 2:
-        return None
-    demand = r - J @ v
-    d2 = damping * damping + DLS_DERIVATIVE * loop * float(np.linalg.norm(demand))
-    y = np.linalg.solve(G + d2 * np.eye(G.shape[0]), demand)
-    step = NJt @ y
-    alpha = _inside(v, step, lb, ub, free < HELD_TOL)[0]
-    if alpha < 1.0:
-        return None
-    out = [*rates[:keep], J @ v + G @ y]
-    v = v + step
+    v = K.T @ lapack.dpotrs(chol, np.concatenate(rates[:keep]), lower=1)[0]
+    d2 = damping * damping + DLS_DERIVATIVE * loop * float(np.linalg.norm(r - J @ v))
+    held: list[int] = []
+    for holds in range(MAX_HOLDS + 1):
+        if holds:
+            K = np.vstack([K, np.eye(n)[held[-1]]])
+            chol, info = lapack.dpotrf(K @ K.T, lower=1)
+            if info != 0:
+                return None
+        solved = lapack.dpotrs(chol, np.hstack([K, K @ J.T]), lower=1)[0]
+        fixed = 1.0 - np.einsum("ij,ij->j", K, solved[:, :n]) < GRAM_HELD_TOL  # diag(N)
+        fixed[held] = True
+        NJt = J.T - K.T @ solved[:, n:]
+        G = J @ NJt
+        G = 0.5 * (G + G.T)
+        s2 = np.linalg.eigvalsh(G)
+        if s2[0] <= (RANK_TOL * max(float(np.sqrt(max(s2[-1], 0.0))), 1.0)) ** 2:
+            return None
+        y = np.linalg.solve(G + d2 * np.eye(G.shape[0]), r - J @ v)
+        step = NJt @ y
+        alpha, blocking, bound = _inside(v, step, lb, ub, fixed)
+        if alpha >= 1.0 or holds == MAX_HOLDS or n - K.shape[0] <= 1:
+            break
+        if abs(bound) < speed[blocking]:  # a joint limit's damper: go up to it
+            v = v + alpha * step
+        held.append(blocking)
+    out = [*rates[:keep], J @ v + alpha * (G @ y)]
+    v = v + alpha * step
     J_last, r_last = jacobians[-1], rates[-1]
     demand = r_last - J_last @ v
     size = float(np.linalg.norm(demand))
