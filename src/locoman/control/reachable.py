@@ -21,6 +21,13 @@ asked ``r' = r - U diag(1 - alpha s^2 / (s^2 + damping^2)) c`` (``alpha`` the sc
 the step delivers, plus the part of ``r`` outside its reach, unchanged; where the demand is
 reachable (``s >> damping``, inside the bounds) ``r'`` is ``r``. The strict-priority law then
 solves the levels with these rates exactly (and certifies it).
+
+The loop-gain bound (``loop`` = ``dt H / kappa`` > 0, docs/control.md 6f) sets the damping from
+the level's demand ``d = r - J v``, ``damping^2 + 1.25 loop |d|``, so that the step's own
+contribution to the loop's gain ``dt |dv/dq|`` stays below ``kappa``; and scales a level's
+demand to at most ``s / loop``, ``s`` the smallest singular value of the levels between the
+kept ones and it, so that their freedom, which turns with ``q`` at ``H / s``, gives it no more
+than ``kappa`` either. The last level takes only the scaling (no level below uses its freedom).
 """
 
 from __future__ import annotations
