@@ -14,9 +14,8 @@ from locoman.control.standing import standing_configuration
 from locoman.walking import PatternGenerator
 
 
-def captured_rates(robot, seed: int, target: np.ndarray, monkeypatch) -> list[tuple]:
-    """The arguments of `reachable_rates` on 20 ticks of the controller standing, its upper body
-    perturbed at random (seeded), its palm and gaze on ``target`` [m]."""
+def recorded_calls(monkeypatch) -> list[tuple]:
+    """The (args, kwargs) of every `reachable_rates` call the HQP law makes from now on."""
     calls: list[tuple] = []
     general = reachable.reachable_rates
 
@@ -25,6 +24,13 @@ def captured_rates(robot, seed: int, target: np.ndarray, monkeypatch) -> list[tu
         return general(*args, **kwargs)
 
     monkeypatch.setattr("locoman.control.hqp_law.reachable_rates", record)
+    return calls
+
+
+def captured_rates(robot, seed: int, target: np.ndarray, monkeypatch) -> list[tuple]:
+    """The arguments of `reachable_rates` on 20 ticks of the controller standing, its upper body
+    perturbed at random (seeded), its palm and gaze on ``target`` [m]."""
+    calls = recorded_calls(monkeypatch)
     zc = robot.description.walking.com_height
     q = standing_configuration(robot, robot.half_sitting(), com=np.array([0.0, 0.0, zc]))
     upper = upper_body_rows(robot)
@@ -77,14 +83,7 @@ def test_the_path_without_svd_gives_the_general_paths_rates(robot, seed, target,
 def test_the_path_without_svd_on_the_control_benchmarks_walks(robot, motion, monkeypatch):
     """Every tick of `locoman bench control`'s walks (one step): the same rates both ways
     (a variable held at its damper was once held again by round-off on the Gram path)."""
-    calls: list[tuple] = []
-    general = reachable.reachable_rates
-
-    def record(*args, **kwargs):
-        calls.append((args, kwargs))
-        return general(*args, **kwargs)
-
-    monkeypatch.setattr("locoman.control.hqp_law.reachable_rates", record)
+    calls = recorded_calls(monkeypatch)
     control_tick_benchmark(robot, law="hqp", motion=motion, steps=1, check=False)
     used = sum(_same_rates(args, kwargs, monkeypatch) for args, kwargs in calls)
     assert used > 0.9 * len(calls)
