@@ -83,7 +83,7 @@ def test_a_lower_task_does_not_disturb_a_higher_one(robot):
 def test_the_two_laws_agree_when_no_limit_is_active(robot, damping):
     q = robot.half_sitting()
     full = rows(stack(robot, q), robot, q)
-    hqp = HqpLaw(robot, dt=DT, damping=0.0)  # the rates as asked, like the projected law's
+    hqp = HqpLaw(robot, dt=DT, damping=0.0, loop_gain=0.0)  # the rates as asked, as projected
     lb, ub = hqp.bounds(q)
     v_hqp = hqp.solve(full, q)
     assert np.all(v_hqp[6:] > lb[6:] + 1e-3) and np.all(v_hqp[6:] < ub[6:] - 1e-3)
@@ -122,7 +122,7 @@ def test_the_hqp_law_solves_its_levels_as_the_hqp_does(robot, backend):
     levels = stack(robot, q)
     levels[-1].tasks[0].task.set_target(q + np.r_[np.zeros(7), np.ones(robot.nq - 7)])
     full = rows(levels, robot, q)
-    law = HqpLaw(robot, dt=DT, backend=backend, damping=0.0)  # the rates as the tasks ask
+    law = HqpLaw(robot, dt=DT, backend=backend, damping=0.0, loop_gain=0.0)  # rates as asked
     lb, ub = law.bounds(q)
     reference = solve(
         [Level.equality(lv.J, lv.rate, name=lv.name) for lv in full], lb, ub, backend=backend

@@ -9,8 +9,9 @@ import pytest
 from locoman.bench.control import control_tick_benchmark
 from locoman.control import reachable
 from locoman.control.controller import WholeBodyController, upper_body_rows
-from locoman.control.hqp_law import LOOP_GAIN, curvature
+from locoman.control.hqp_law import LOOP_GAIN, HqpLaw, curvature
 from locoman.control.standing import standing_configuration
+from locoman.errors import InvalidInput
 from locoman.walking import PatternGenerator
 
 
@@ -108,3 +109,9 @@ def test_the_last_level_is_scaled_to_the_freedom_above_it(robot, path, monkeypat
         jacobians = [np.eye(n)[:2], middle, np.eye(n)]  # the balance on variables 0 and 1
         out = reachable.reachable_rates(jacobians, rates, lb, ub, speed, 0.0, keep=1, loop=loop)
         assert np.linalg.norm(out[-1]) == pytest.approx(min(2.0, s / loop), rel=1e-9)
+
+
+@pytest.mark.parametrize("value", [-0.1, 1.0, float("nan")])
+def test_a_loop_gain_outside_0_1_is_refused(robot, value):
+    with pytest.raises(InvalidInput, match=r"loop_gain must be in \[0, 1\)"):
+        HqpLaw(robot, dt=0.005, loop_gain=value)
