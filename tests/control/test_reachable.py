@@ -57,7 +57,7 @@ def _same_rates(args, kwargs, monkeypatch) -> bool:
     gives the general path's rates there."""
     jacobians, rates, lb, ub, speed, damping = args
     fast = reachable._balance_hand_posture(
-        jacobians, rates, lb, ub, speed, damping, kwargs["keep"], kwargs["loop"]
+        (jacobians, rates), (lb, ub, speed), damping, kwargs["keep"], kwargs["loop"]
     )
     if fast is None:
         return False

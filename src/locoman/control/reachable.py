@@ -70,7 +70,7 @@ def reachable_rates(
     if loop > 0 and len(jacobians) <= keep + 1:  # the last level has nothing above it
         return list(rates)
     if loop > 0 and len(jacobians) == keep + 2 and keep > 0:
-        fast = _balance_hand_posture(jacobians, rates, lb, ub, speed, damping, keep, loop)
+        fast = _balance_hand_posture((jacobians, rates), (lb, ub, speed), damping, keep, loop)
         if fast is not None:
             return fast
     Z = np.eye(lb.size)  # orthonormal basis of the freedom left
@@ -121,11 +121,8 @@ def reachable_rates(
 
 
 def _balance_hand_posture(
-    jacobians: Sequence[np.ndarray],
-    rates: Sequence[np.ndarray],
-    lb: np.ndarray,
-    ub: np.ndarray,
-    speed: np.ndarray,
+    levels: tuple[Sequence[np.ndarray], Sequence[np.ndarray]],
+    bounds: tuple[np.ndarray, np.ndarray, np.ndarray],
     damping: float,
     keep: int,
     loop: float,
@@ -142,6 +139,7 @@ def _balance_hand_posture(
     the damped step is ``N J' (G + d^2 I)^-1 c`` and the rate it delivers ``J v + alpha G (G +
     d^2 I)^-1 c``: the general path's, held variable by held variable.
     """
+    (jacobians, rates), (lb, ub, speed) = levels, bounds
     n = lb.size
     K = np.concatenate(jacobians[:keep])
     J, r = jacobians[keep], rates[keep]
