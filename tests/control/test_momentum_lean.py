@@ -9,6 +9,7 @@ import pinocchio as pin
 import pytest
 
 from locoman.control import WholeBodyController
+from locoman.control.hqp_law import LOOP_GAIN
 from locoman.control.stack import StackLevel
 from locoman.control.standing import standing_configuration
 from locoman.robots import Robot
@@ -47,6 +48,7 @@ def _walk(
     gaze: np.ndarray | None = None,
     momentum: bool = True,
     level: bool = False,
+    loop_gain: float = LOOP_GAIN,
 ) -> dict:
     """Walk ``steps`` steps of ``dx`` [m] with the full stack (HQP law), the gaze on ``gaze``.
 
@@ -60,7 +62,7 @@ def _walk(
     generator = PatternGenerator(
         left, right, zc=zc, steps=walk_footsteps(left, right, steps, dx=dx)
     )
-    controller = WholeBodyController(robot, hand="both", law="hqp")
+    controller = WholeBodyController(robot, hand="both", law="hqp", loop_gain=loop_gain)
     if level:
         _as_a_level(controller)
     controller.set_posture(q)
@@ -103,7 +105,9 @@ def test_a_torso_leaning_back_to_look_up_keeps_the_arms_off_their_limits(robot):
     weighted = _walk(robot, gaze=HIGH)
     assert weighted["lean"] < -0.3  # the torso leans back to look up ...
     assert weighted["margin"] > margin  # ... and the arms keep off their limits
-    held = _walk(robot, gaze=HIGH, level=True)
+    # the old stack under the law of its time (the loop-gain bound, session 9, slows its arms
+    # to 2 rad/s: the bound scales the posture below the near-singular momentum level)
+    held = _walk(robot, gaze=HIGH, level=True, loop_gain=0.0)
     assert held["lean"] < -0.3 and held["margin"] < margin  # the old stack: onto the limits
     assert weighted["rate"] < 0.5 * held["rate"]
 
