@@ -122,7 +122,7 @@ REACHABLE = np.array([0.65, -0.35, 0.75])
 @pytest.mark.parametrize("target", [FAR, REACHABLE], ids=["out", "reachable"])
 def test_the_tick_map_has_no_period_2_mode_at_a_held_target(robot, target):
     """No eigenvalue of the tick map near -1 (the loop-gain bound keeps them above ``1 -
-    LOOP_GAIN``); out of reach the slowest modes sit at 1 (docs/control.md 6f)."""
+    LOOP_GAIN``); out of reach the slowest modes sit at 1 (docs/control.md 6g)."""
     held = Held(robot, target)
     held.run(1740)
     eigenvalues = np.linalg.eigvals(held.tick_map_jacobian())

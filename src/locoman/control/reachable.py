@@ -22,7 +22,7 @@ the step delivers, plus the part of ``r`` outside its reach, unchanged; where th
 reachable (``s >> damping``, inside the bounds) ``r'`` is ``r``. The strict-priority law then
 solves the levels with these rates exactly (and certifies it).
 
-The loop-gain bound (``loop`` = ``dt H / kappa`` > 0, docs/control.md 6f) sets the damping from
+The loop-gain bound (``loop`` = ``dt H / kappa`` > 0, docs/control.md 6g) sets the damping from
 the level's demand ``d = r - J v``, ``damping^2 + 1.25 loop |d|``, so that the step's own
 contribution to the loop's gain ``dt |dv/dq|`` stays below ``kappa``; and scales a level's
 demand to at most ``s / loop``, ``s`` the smallest singular value of the levels between the
