@@ -21,6 +21,13 @@ asked ``r' = r - U diag(1 - alpha s^2 / (s^2 + damping^2)) c`` (``alpha`` the sc
 the step delivers, plus the part of ``r`` outside its reach, unchanged; where the demand is
 reachable (``s >> damping``, inside the bounds) ``r'`` is ``r``. The strict-priority law then
 solves the levels with these rates exactly (and certifies it).
+
+The loop-gain bound (``loop`` = ``dt H / kappa`` > 0, docs/control.md 6g) sets the damping from
+the level's demand ``d = r - J v``, ``damping^2 + 1.25 loop |d|``, so that the step's own
+contribution to the loop's gain ``dt |dv/dq|`` stays below ``kappa``; and scales a level's
+demand to at most ``s / loop``, ``s`` the smallest singular value of the levels between the
+kept ones and it, so that their freedom, which turns with ``q`` at ``H / s``, gives it no more
+than ``kappa`` either. The last level takes only the scaling (no level below uses its freedom).
 """
 
 from __future__ import annotations
@@ -28,9 +35,13 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
+from scipy.linalg import lapack
 
 RANK_TOL = 1e-9  # singular values below this times the largest (at least 1) count as zero
 MAX_HOLDS = 6  # variables a level's step may hold before it is scaled down
+DLS_DERIVATIVE = 1.25  # |d(J^#)| <= 1.25 |dJ| / damping^2 for the damped pseudo-inverse J^#
+HELD_TOL = 1e-18  # a variable whose row of the freedom's basis has a smaller squared norm is out
+GRAM_HELD_TOL = 1e-12  # the same on the projector's diagonal, computed as 1 - (its complement's)
 
 
 def reachable_rates(
@@ -41,6 +52,8 @@ def reachable_rates(
     speed: np.ndarray,
     damping: float,
     keep: int = 1,
+    *,
+    loop: float = 0.0,
 ) -> list[np.ndarray]:
     """The rates (one (m_i,) array per level, highest first) each level is asked.
 
@@ -49,13 +62,22 @@ def reachable_rates(
         rates: (m_i,) desired ``J_i v`` of each level.
         lb, ub: (nv,) bounds on v.
         speed: (nv,) the speed limits within them (inf: none) [rad/s].
-        damping: of the damped least squares [units of the rows per unit of v].
+        damping: the least damping of the damped least squares [row units per rad].
         keep: the first ``keep`` levels (the contacts) are asked their rates as they are.
+        loop: ``dt H / kappa`` of the loop-gain bound (`loop_coefficient`) [s m/rad^2]; 0:
+            no bound (the damping alone).
     """
+    if loop > 0 and len(jacobians) <= keep + 1:  # the last level has nothing above it
+        return list(rates)
+    if loop > 0 and len(jacobians) == keep + 2 and keep > 0:
+        fast = _balance_hand_posture((jacobians, rates), (lb, ub, speed), damping, keep, loop)
+        if fast is not None:
+            return fast
     Z = np.eye(lb.size)  # orthonormal basis of the freedom left
     v = np.zeros(lb.size)
     out = []
-    d2 = damping * damping
+    s_above = np.inf  # the smallest singular value of the levels below ``keep`` so far
+    last = len(jacobians) - 1
     for i, (J, r) in enumerate(zip(jacobians, rates, strict=True)):
         if i < keep:  # its exact step; the freedom it leaves
             U, s, Vt = np.linalg.svd(J @ Z, full_matrices=True)
@@ -68,12 +90,22 @@ def reachable_rates(
         if Z.shape[1] == 0 or J.shape[0] == 0:
             out.append(r)
             continue
+        demand = r - J @ v
+        size = float(np.linalg.norm(demand))
+        if loop > 0 and size * loop > s_above:  # the loop-gain bound (module docstring)
+            r = J @ v + s_above / (loop * size) * demand
+            size = s_above / loop
+        if i == last and loop > 0:  # no level below uses its freedom: its rates, bounded
+            out.append(r)
+            continue
+        d2 = damping * damping + DLS_DERIVATIVE * loop * size
         for holds in range(MAX_HOLDS + 1):
             U, s, Vt = np.linalg.svd(J @ Z, full_matrices=True)
             k = s.size
             c = U[:, :k].T @ (r - J @ v)
             step = Z @ (Vt[:k].T @ (s / (s * s + d2) * c))
-            alpha, blocking, bound = _inside(v, step, lb, ub)
+            held = np.einsum("ij,ij->i", Z, Z) < HELD_TOL  # out of the freedom
+            alpha, blocking, bound = _inside(v, step, lb, ub, held)
             if alpha >= 1.0 or holds == MAX_HOLDS or Z.shape[1] <= 1:
                 break
             if abs(bound) < speed[blocking]:  # a joint limit's damper: go up to it
@@ -82,19 +114,86 @@ def reachable_rates(
         out.append(r - U[:, :k] @ ((1.0 - alpha * s * s / (s * s + d2)) * c))
         v = v + alpha * step
         rank = int(np.count_nonzero(s > RANK_TOL * max(float(s[0]), 1.0)))
+        if rank:
+            s_above = min(s_above, float(s[rank - 1]))
         Z = Z @ Vt[rank:].T
     return out
 
 
+def _balance_hand_posture(
+    levels: tuple[Sequence[np.ndarray], Sequence[np.ndarray]],
+    bounds: tuple[np.ndarray, np.ndarray, np.ndarray],
+    damping: float,
+    keep: int,
+    loop: float,
+) -> list[np.ndarray] | None:
+    """`reachable_rates` of the kept levels, one level and a last one, by the Gram matrix of the
+    middle level in the freedom the kept levels and the held variables leave (a Cholesky
+    factorization per hold, no SVD); None where that does not apply (the kept rows or the
+    middle level's rows in that freedom rank-deficient: then the general path).
+
+    With ``K`` the kept rows and the held variables' unit rows, ``N = I - K' (K K')^-1 K``
+    their freedom's projector and ``J`` the middle level's rows: the kept levels' exact step
+    is the least-norm ``v = K' (K K')^-1 r_K`` (the same as level by level where they are
+    consistent), ``G = J N J'`` has the squares of the singular values of ``J`` in the freedom,
+    the damped step is ``N J' (G + d^2 I)^-1 c`` and the rate it delivers ``J v + alpha G (G +
+    d^2 I)^-1 c``: the general path's, held variable by held variable.
+    """
+    (jacobians, rates), (lb, ub, speed) = levels, bounds
+    n = lb.size
+    K = np.concatenate(jacobians[:keep])
+    J, r = jacobians[keep], rates[keep]
+    chol, info = lapack.dpotrf(K @ K.T, lower=1)
+    if info != 0:
+        return None
+    v = K.T @ lapack.dpotrs(chol, np.concatenate(rates[:keep]), lower=1)[0]
+    d2 = damping * damping + DLS_DERIVATIVE * loop * float(np.linalg.norm(r - J @ v))
+    held: list[int] = []
+    for holds in range(MAX_HOLDS + 1):
+        if holds:
+            K = np.vstack([K, np.eye(n)[held[-1]]])
+            chol, info = lapack.dpotrf(K @ K.T, lower=1)
+            if info != 0:
+                return None
+        solved = lapack.dpotrs(chol, np.hstack([K, K @ J.T]), lower=1)[0]
+        fixed = 1.0 - np.einsum("ij,ij->j", K, solved[:, :n]) < GRAM_HELD_TOL  # diag(N)
+        fixed[held] = True
+        NJt = J.T - K.T @ solved[:, n:]
+        G = J @ NJt
+        G = 0.5 * (G + G.T)
+        s2 = np.linalg.eigvalsh(G)
+        if s2[0] <= (RANK_TOL * max(float(np.sqrt(max(s2[-1], 0.0))), 1.0)) ** 2:
+            return None
+        y = np.linalg.solve(G + d2 * np.eye(G.shape[0]), r - J @ v)
+        step = NJt @ y
+        alpha, blocking, bound = _inside(v, step, lb, ub, fixed)
+        if alpha >= 1.0 or holds == MAX_HOLDS or n - K.shape[0] <= 1:
+            break
+        if abs(bound) < speed[blocking]:  # a joint limit's damper: go up to it
+            v = v + alpha * step
+        held.append(blocking)
+    out = [*rates[:keep], J @ v + alpha * (G @ y)]
+    v = v + alpha * step
+    J_last, r_last = jacobians[-1], rates[-1]
+    demand = r_last - J_last @ v
+    size = float(np.linalg.norm(demand))
+    s_above = float(np.sqrt(s2[0]))
+    if size * loop > s_above:
+        r_last = J_last @ v + s_above / (loop * size) * demand
+    out.append(r_last)
+    return out
+
+
 def _inside(
-    v: np.ndarray, step: np.ndarray, lb: np.ndarray, ub: np.ndarray
+    v: np.ndarray, step: np.ndarray, lb: np.ndarray, ub: np.ndarray, held: np.ndarray
 ) -> tuple[float, int, float]:
     """The largest ``alpha`` in [0, 1] with ``v + alpha step`` inside the bounds (a bound that
     ``v`` already violates only forbids going further), the variable that limits it and that
-    bound [rad/s]."""
+    bound [rad/s]. Variables already ``held`` (out of the freedom: their step is round-off)
+    limit nothing."""
     with np.errstate(divide="ignore", invalid="ignore"):
         room = np.where(step > 0, ub - v, np.where(step < 0, lb - v, np.inf)) / step
-    room = np.where(np.isnan(room), np.inf, room)
+    room = np.where(np.isnan(room) | held, np.inf, room)
     j = int(np.argmin(room))
     bound = float(ub[j] if step[j] > 0 else lb[j])
     return float(np.clip(min(room[j], 1.0), 0.0, 1.0)), j, bound
