@@ -15,7 +15,8 @@ from locoman.perception.camera import CameraModel
 from locoman.perception.gaze import camera_poses, gaze_posture
 from locoman.robots import Robot
 from locoman.scenarios.door import HANDLE_SIZE, RANDOM, RANGES, DoorScenario
-from locoman.scenarios.phases.search import MARGIN_PX, SearchPattern
+from locoman.scenarios.phases.search import MARGIN_PX
+from locoman.scenarios.search_pattern import SearchPattern
 from locoman.scenarios.settings import RunSettings
 from locoman.scenarios.start import ready
 

@@ -18,8 +18,8 @@ from locoman.scenarios import BallScenario, RunSettings, make_simulator, run, ru
 from locoman.scenarios.loop import ControlLoop
 from locoman.scenarios.perceive import Perception
 from locoman.scenarios.phases.look import LookPhase
-from locoman.scenarios.phases.search import SearchPattern
 from locoman.scenarios.recorder import Recorder
+from locoman.scenarios.search_pattern import SearchPattern
 from locoman.scenarios.sensing import Sensing
 from locoman.scenarios.start import ready
 from locoman.sim.kinematic import KinematicSim

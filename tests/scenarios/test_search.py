@@ -20,7 +20,8 @@ from locoman.robots import Robot
 from locoman.robots.robot import load_robot
 from locoman.scenarios import RunSettings, run_scenario
 from locoman.scenarios.ball import DEFAULT_RADIUS, SEARCH_FLOOR
-from locoman.scenarios.phases.search import SearchPattern, floor_search
+from locoman.scenarios.phases.search import floor_search
+from locoman.scenarios.search_pattern import SearchPattern
 from locoman.scenarios.start import ready, turned
 
 RADIUS = DEFAULT_RADIUS

@@ -35,8 +35,8 @@ from locoman.perception.synthetic import SyntheticScene, handle_on_leaf
 from locoman.planning import GraspStance
 from locoman.scenarios.phases import AfterGrasp, Done, Judged, Phase
 from locoman.scenarios.phases.pull import PullPhase
-from locoman.scenarios.phases.search import SearchPattern
 from locoman.scenarios.scenario import Scenario
+from locoman.scenarios.search_pattern import SearchPattern
 from locoman.scenarios.verdict import Verdict
 from locoman.sim.objects import Door, ObjectState, SceneObject
 from locoman.tasks import Obstacle, PolygonObstacle

@@ -18,7 +18,7 @@ from locoman.tasks.hand import Orientation
 if TYPE_CHECKING:
     from locoman.robots import Robot
     from locoman.scenarios.loop import AfterGrasp, Phase
-    from locoman.scenarios.phases.search import SearchPattern
+    from locoman.scenarios.search_pattern import SearchPattern
     from locoman.scenarios.settings import RunSettings
     from locoman.sim.protocol import Simulator
 

@@ -42,10 +42,10 @@ from locoman.scenarios.loop import ControlLoop, Reference
 from locoman.scenarios.online import ComputeTimes
 from locoman.scenarios.phases.look import LookPhase
 from locoman.scenarios.phases.reach import ReachPhase
-from locoman.scenarios.phases.search import SearchPattern
 from locoman.scenarios.phases.stand import StandPhase
 from locoman.scenarios.phases.walk import WalkPhase
 from locoman.scenarios.result import Replan, ReplanEvent
+from locoman.scenarios.search_pattern import SearchPattern
 from locoman.scenarios.sensing import Sensing
 from locoman.scenarios.settings import RunSettings
 from locoman.scenarios.verdict import Verdict

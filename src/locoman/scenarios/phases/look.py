@@ -47,7 +47,7 @@ import numpy as np
 from locoman.geometry import stance_midpoint, wrap_angle
 from locoman.scenarios.goal import Goal
 from locoman.scenarios.loop import ControlLoop, Reference
-from locoman.scenarios.phases.search import Point, SearchPattern
+from locoman.scenarios.search_pattern import Point, SearchPattern
 from locoman.scenarios.sensing import Sensing
 from locoman.scenarios.verdict import Verdict
 from locoman.walking import PatternGenerator

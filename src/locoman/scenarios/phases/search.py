@@ -1,10 +1,5 @@
-"""How the look searches for a target it does not see (`SearchPattern`), and the pattern that
-covers the floor a target may lie on, derived from the cameras (`floor_search`).
-
-A pattern's gaze points are floor points (bearing from the stance's heading [rad], distance
-from the stance midpoint [m]) looked at in turn; then the robot turns in place by ``turn``, the
-gaze held on the last point ahead of the turn, and looks at the ``after`` points from the turned
-stance.
+"""The search pattern that covers the floor a target may lie on, derived from the cameras
+(`floor_search`; the pattern itself: `locoman.scenarios.search_pattern`).
 
 `floor_search` derives the points from the camera model, the robot's kinematics (the cameras'
 poses with the neck turned to each point, within the neck's joint limits: `gaze_posture`) and
@@ -26,100 +21,19 @@ from __future__ import annotations
 
 import functools
 import math
-from dataclasses import dataclass
 
 import numpy as np
 
 from locoman.errors import InvalidInput
-from locoman.geometry import Footstep, stance_midpoint
+from locoman.geometry import stance_midpoint
 from locoman.perception.camera import CameraModel
 from locoman.perception.gaze import GAZE_JOINTS, camera_poses, gaze_posture
 from locoman.planning.entry import sole_poses
 from locoman.robots import SIDES, Robot
-from locoman.walking import PatternGenerator, walk_footsteps
-
-Point = tuple[float, float]
-"""A gaze point: (bearing from the stance's heading [rad], distance from its midpoint [m])."""
+from locoman.scenarios.search_pattern import Point, SearchPattern
 
 MARGIN_PX = 2.0
 """[px] the margin of a shown object from the image edges (`Perception.shows`)."""
-
-
-@dataclass(frozen=True)
-class SearchPattern:
-    """How the look searches for a target it does not see (see the module).
-
-    Attributes:
-        updates: perception updates with the head as it stands, before the gaze search.
-        points: the gaze points, in turn (`Point`).
-        after: the gaze points looked at after the turn (from the turned stance).
-        settled: the gaze is on its point below this gaze error (sine of the angle off axis).
-        dwell: a gaze point is held this long once the gaze is on it [s] ...
-        hold: ... and at most this long in all [s].
-        turn: the turn in place after the gaze search [rad] (positive: to the left).
-        turn_step: the turn of each pair of steps [rad] (within the step limits' dyaw).
-        face: a target seen at a bearing beyond this from the stance's heading [rad] is faced
-            first: the robot turns in place toward it before it plans (a plan toward a target
-            behind the feet walks backward while turning, and fell; docs/reliability.md,
-            class 16).
-        height: the gaze points' height above the floor [m] (a target at a height, the door's
-            handle: on floor points its images were at their top edge; class 43).
-    """
-
-    updates: int = 5
-    points: tuple[Point, ...] = ((-1.2, 1.8), (0.0, 1.8), (1.2, 1.8))
-    after: tuple[Point, ...] = ()
-    settled: float = 0.05
-    dwell: float = 0.3
-    hold: float = 9.0
-    turn: float = math.pi
-    turn_step: float = 0.4
-    face: float = math.pi / 2
-    height: float = 0.0
-
-    def __post_init__(self) -> None:
-        if self.updates < 1 or not self.points:
-            raise InvalidInput("a search pattern needs at least one update and one gaze point")
-        for points in (self.points, self.after):
-            jumps = np.abs(np.diff([0.0, *(b for b, _ in points)]))
-            if np.any(jumps >= math.pi / 2):
-                raise InvalidInput(
-                    f"search bearings must be less than pi/2 apart in turn (from 0), got "
-                    f"{[b for b, _ in points]} rad"
-                )
-            if any(not d > 0.0 for _, d in points):
-                raise InvalidInput(f"search distances must be positive, got {list(points)}")
-        if not (0.0 < self.turn_step <= abs(self.turn) or self.turn == 0.0):
-            raise InvalidInput(f"search turn_step must be in (0, |turn|], got {self.turn_step} rad")
-        if not (math.isfinite(self.height) and self.height >= 0.0):
-            raise InvalidInput(f"search height must be >= 0 m, got {self.height} m")
-        if not 0.0 < self.face <= math.pi:
-            raise InvalidInput(f"search face must be in (0, pi] rad, got {self.face} rad")
-
-    @property
-    def bearings(self) -> tuple[float, ...]:
-        """The gaze points' bearings [rad], in turn."""
-        return tuple(b for b, _ in self.points)
-
-    def turning_steps(
-        self, generator: PatternGenerator, turn: float | None = None
-    ) -> tuple[Footstep, ...]:
-        """The steps that turn the generator's current stance by ``turn`` [rad] (the
-        pattern's ``turn`` when None), in pairs of at most ``turn_step``."""
-        turn = self.turn if turn is None else turn
-        left, right = generator.footprints[:2]
-        pairs = math.ceil(abs(turn) / self.turn_step - 1e-9)
-        dyaw = math.copysign(abs(turn) / pairs / 2.0, turn)
-        return walk_footsteps(left, right, 2 * pairs, dyaw=dyaw)
-
-    def describe(self) -> str:
-        """The gaze points and the turn, for a "not found" verdict."""
-
-        def listed(points: tuple[Point, ...]) -> str:
-            return ", ".join(f"({b:+.1f} rad, {d:.1f} m)" for b, d in points)
-
-        text = f"the gaze at {listed(self.points)}, then turning {self.turn:.2f} rad in place"
-        return text + (f", then the gaze at {listed(self.after)}" if self.after else "")
 
 
 class FloorView:
