@@ -90,11 +90,7 @@ def reachable_rates(
         if Z.shape[1] == 0 or J.shape[0] == 0:
             out.append(r)
             continue
-        demand = r - J @ v
-        size = float(np.linalg.norm(demand))
-        if loop > 0 and size * loop > s_above:  # the loop-gain bound (module docstring)
-            r = J @ v + s_above / (loop * size) * demand
-            size = s_above / loop
+        r, size = _bounded_demand(J, r, v, s_above, loop)
         if i == last and loop > 0:  # no level below uses its freedom: its rates, bounded
             out.append(r)
             continue
@@ -174,14 +170,20 @@ def _balance_hand_posture(
         held.append(blocking)
     out = [*rates[:keep], J @ v + alpha * (G @ y)]
     v = v + alpha * step
-    J_last, r_last = jacobians[-1], rates[-1]
-    demand = r_last - J_last @ v
-    size = float(np.linalg.norm(demand))
-    s_above = float(np.sqrt(s2[0]))
-    if size * loop > s_above:
-        r_last = J_last @ v + s_above / (loop * size) * demand
-    out.append(r_last)
+    out.append(_bounded_demand(jacobians[-1], rates[-1], v, float(np.sqrt(s2[0])), loop)[0])
     return out
+
+
+def _bounded_demand(
+    J: np.ndarray, r: np.ndarray, v: np.ndarray, s_above: float, loop: float
+) -> tuple[np.ndarray, float]:
+    """A level's rate ``r`` with its demand ``d = r - J v`` scaled to at most ``s_above / loop``
+    (the loop-gain bound, module docstring; ``loop`` 0: unchanged), and that demand's norm."""
+    demand = r - J @ v
+    size = float(np.linalg.norm(demand))
+    if loop > 0 and size * loop > s_above:
+        return J @ v + s_above / (loop * size) * demand, s_above / loop
+    return r, size
 
 
 def _inside(
