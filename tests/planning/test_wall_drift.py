@@ -2,11 +2,15 @@
 of the landed foot and the locked footprint breaks the body rows, which no step can mend; the
 replan must still be accepted and keep every stance it can move clear of the wall."""
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
+from locoman.geometry import Footstep
 from locoman.planning import FootstepPlanner, Replanner
 from locoman.robots import Robot
+from locoman.scenarios import run_scenario
 from locoman.scenarios.settings import RunSettings
 from locoman.scenarios.start import ready, turned
 from locoman.scenarios.wall import WallScenario
@@ -87,3 +91,107 @@ def test_a_replan_from_a_landing_drifted_toward_the_wall_is_accepted_and_clear(
     assert np.min(body_clearance(new, wall, 2)) >= margin - 1e-4
     gaps = [wall.clearance(pose, planner.sole)[0] for pose in poses(new[3:])]
     assert min(gaps) >= margin - 1e-4
+
+
+def drifted(planner, plan, wall, landed, drift):
+    """A replanner on ``plan`` walked as planned to ``landed`` landings, then a landing
+    ``drift`` [m] toward the wall."""
+    replanner = Replanner(planner, plan, strategy="full")
+    for _ in range(landed):
+        fs = replanner.plan.footsteps
+        replanner.on_step_landed(fs[2].side, poses(fs[2:3])[0])
+    fs = replanner.plan.footsteps
+    pose = poses(fs[2:3])[0]
+    pose[:2] += drift * toward(wall, poses(fs[2:4])[:, :2].mean(axis=0))
+    replanner.on_step_landed(fs[2].side, pose)
+    return replanner
+
+
+def test_a_replan_stuck_on_the_first_free_stance_is_accepted_when_no_worse(planner, scene):
+    """Class 62: two footprints locked (their steps lift off before the replan is due) and
+    the landing 16 cm toward the wall: the stance of the last locked footprint and the
+    first free one is 6 cm inside the body rows and no step within the limits clears it.
+    The replan stops at a fixed point 1 cm inside; refused before, though nearer every
+    row than the plan moved with the drift that the walk then kept."""
+    scenario, plan = scene
+    (wall,) = scenario.obstacles()
+    replanner = drifted(planner, plan, wall, 6, 0.16)
+    replanner.locked = 2
+    margin = planner.obstacle_margin
+    held = poses(replanner.plan.footsteps[:4])
+    before = body_clearance(replanner.plan.footsteps, wall, 3)
+    assert before[0] < margin - 0.05  # the first stance with a free footprint
+    result = replanner.replan()
+    assert result.status == "stuck" and result.accepted, result.reason
+    new = result.plan.footsteps
+    np.testing.assert_allclose(poses(new[:4]), held)
+    after = body_clearance(new, wall, 3)
+    assert after[0] > before[0] + 0.04
+    assert np.all(after >= np.minimum(before, margin) - 1e-4)
+
+
+def test_a_stuck_replan_worse_on_a_row_is_not_handed_over(planner, scene):
+    """`Replanner._no_worse` refuses a candidate that breaks a row the current plan met: the
+    stuck replan above, handed over as it is, with its last footprint moved into the wall."""
+    scenario, plan = scene
+    (wall,) = scenario.obstacles()
+    replanner = drifted(planner, plan, wall, 6, 0.16)
+    replanner.locked = 2
+    stuck = replanner.planner.resume(
+        replanner.q,
+        replanner.links,
+        replanner.chain,
+        replanner.target,
+        hand=plan.hand,
+        obstacles=scenario.obstacles(),
+        locked=2,
+        grasp_stance=plan.grasp_stance,
+    )
+    assert stuck.status == "stuck" and replanner._no_worse(stuck)
+    last = poses(stuck.footsteps[-1:])[0]
+    d = wall.signed_distance(last[None, :2])[0]
+    last[:2] += (d + 0.05) * toward(wall, last[:2])  # its centre 5 cm inside the wall
+    side = stuck.footsteps[-1].side
+    into = replace(stuck, footsteps=[*stuck.footsteps[:-1], Footstep.at(side, last)])
+    assert not replanner._no_worse(into)
+
+
+SEARCH_MS, SOLVE_MS = 1700.0, 110.0
+"""[ms] run 9's recorded compute times: a replan that tried fewer steps took 1390 to 1893 ms,
+one re-convergence 58 to 164 ms (`runs.jsonl` of the MuJoCo wall sweep seed 98, index 9)."""
+
+
+def test_run_9_kinematic_commands_no_stance_inside_the_body_clearance(monkeypatch):
+    """Classes 61 and 62: run 9 of the MuJoCo wall sweep seed 98 replayed kinematically on a
+    machine as slow as its own (each replan counts run 9's time for what it did: a search
+    for fewer steps, or one re-convergence). Before: a late search's retry locked the whole
+    plan, the replans stuck on a locked stance were refused, and the walk was commanded
+    stances 15 cm inside the body clearance; now none is inside by more than the margin."""
+    calls: list[int] = []
+    solve, replan = Replanner._solve, Replanner.replan
+
+    def counted(self, *args, **kwargs):
+        calls.append(1)
+        return solve(self, *args, **kwargs)
+
+    def timed(self, **kwargs):
+        calls.clear()
+        result = replan(self, **kwargs)
+        return replace(result, ms=SEARCH_MS if len(calls) > 1 else SOLVE_MS)
+
+    monkeypatch.setattr(Replanner, "_solve", counted)
+    monkeypatch.setattr(Replanner, "replan", timed)
+    result = run_scenario(
+        "wall",
+        sim="kinematic",
+        perception="noisy",
+        placement=PLACEMENT,
+        seed=20383413,
+        drift=0.0421,
+        planner_slowdown=4.7632,
+        start_yaw=START_YAW,
+    )
+    assert result.success, result.reason
+    (wall,) = WallScenario.randomized(PLACEMENT).obstacles()
+    margin = FootstepPlanner(Robot()).obstacle_margin
+    assert np.min(body_clearance(result.footsteps_commanded, wall, 0)) >= -margin

@@ -52,7 +52,7 @@ def links(poses: np.ndarray) -> np.ndarray:
 
 
 def test_failed_replans_leave_the_initial_plan_walking(monkeypatch, initial_plan):
-    def failing(self, *, budget_ms=None, grow=True):
+    def failing(self, *, budget_ms=None, grow=True, fewer=True):
         return ReplanResult("failed", self.plan, "forced failure", False, 5.0, 0, self.strategy)
 
     monkeypatch.setattr(Replanner, "replan", failing)

@@ -221,8 +221,9 @@ class Hierarchy:
         plan = self.plan(self.aug.state(q0, np.zeros(0)), iterations, t0)
         return replace(plan, status="unreachable", reason=reason)
 
-    def unmet(self, state: AugmentedState, values: Values) -> list[str]:
-        """What keeps the state from being a reached plan (empty when it is one)."""
+    def unmet(self, state: AugmentedState, values: Values, *, besides: bool = False) -> list[str]:
+        """What keeps the state from being a reached plan (empty when it is one); ``besides``:
+        what else than the obstacle clearance."""
         unmet = []
         e = self.hand.position_error(state)
         if e > self.tolerances.hand:
@@ -231,11 +232,14 @@ class Hierarchy:
             e_rot = float(np.linalg.norm(values[self.hand][0][3:]))
             if e_rot > self.tolerances.orientation:
                 unmet.append(f"hand orientation error {e_rot:.3f} rad")
-        return unmet + self.violations(values)
+        return unmet + self.violations(values, besides=besides)
 
-    def violations(self, values: Values, *, sole_slack: float = 1.0) -> list[str]:
+    def violations(
+        self, values: Values, *, sole_slack: float = 1.0, besides: bool = False
+    ) -> list[str]:
         """The constraints (soles on their footprints within ``sole_slack`` times their
-        tolerances, inequalities) that the state violates."""
+        tolerances, inequalities; ``besides``: other than the obstacle clearance) that the
+        state violates."""
         tol = self.tolerances
         unmet = []
         for sole in self.soles:
@@ -245,7 +249,7 @@ class Hierarchy:
             if off > sole_slack * tol.sole_position or turn > sole_slack * tol.sole_rotation:
                 unmet.append(f"{sole.side} sole off its footprint by {off * 1000:.2f} mm")
         for task in self.row_tasks:
-            if isinstance(task, MinimumTask):
+            if isinstance(task, MinimumTask) and not (besides and task is self.obstacles):
                 f = values[task][0]
                 if f.size and f.min() < task.minimum - tol.constraint:
                     unmet.append(f"{task.what} {f.min():.4f} m < {task.minimum:.3f} m")

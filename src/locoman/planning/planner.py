@@ -23,7 +23,7 @@ import numpy as np
 
 from locoman.checks import validate_point
 from locoman.errors import HqpError, InvalidInput, UnknownChoice
-from locoman.geometry import other_side, relative, stance_midpoint
+from locoman.geometry import other_side, stance_midpoint
 from locoman.hqp import solve
 from locoman.planning.approach import Approach, GraspStance, grasp_stance_task
 from locoman.planning.augmented import AugmentedRobot
@@ -33,9 +33,9 @@ from locoman.planning.hierarchy import Hierarchy, Tolerances, TrustRegion, Value
 from locoman.planning.initial_guess import WalkGuess
 from locoman.planning.lock import LockedLinksTask
 from locoman.planning.plan import Plan, RobotFrames
+from locoman.planning.prune import removable
 from locoman.planning.reach import reach_height
 from locoman.planning.starts import Starts
-from locoman.planning.step_bound import fewest_steps
 from locoman.robots import SIDES, Robot
 from locoman.tasks import (
     AugmentedState,
@@ -299,6 +299,10 @@ class FootstepPlanner:
                 reached point if any, else the last iterate (past the start) where every
                 constraint held, with ``status == "timeout"`` (the palm not yet on the
                 target), else unreachable.
+
+        Without a deadline, a fixed point short of a plan only by the obstacle clearance
+        (rows no step within the limits can mend) is returned with ``status == "stuck"``:
+        the replanner judges it against the current plan (docs/reliability.md, class 62).
         """
         t0 = time.perf_counter()
         p_target = validate_point(target, "target")
@@ -310,7 +314,8 @@ class FootstepPlanner:
         reason = self._out_of_range(p_target, hand, stance, run.obstacles.obstacles, feet)
         if reason:
             return run.unreachable(reason, q, 0, t0)
-        return self._iterate(run, q, np.asarray(links, dtype=float), q, t0, 0, deadline)
+        links = np.asarray(links, dtype=float)
+        return self._iterate(run, q, links, q, t0, 0, deadline, keep_stuck=True)
 
     def _run(
         self,
@@ -387,9 +392,11 @@ class FootstepPlanner:
         t0: float,
         done: int,
         deadline: float = np.inf,
+        keep_stuck: bool = False,
     ) -> Plan:
         """Algorithm 1 from ``(q, links)``; ``done`` iterations were spent before this run;
-        stops at ``deadline`` (`resume`)."""
+        stops at ``deadline`` (`resume`); ``keep_stuck``: a fixed point that misses only the
+        obstacle clearance is returned, ``status == "stuck"`` (`resume`)."""
         aug = run.aug
         p = _Progress(removed_at=done)
         stuck = False
@@ -405,7 +412,7 @@ class FootstepPlanner:
                 p.safe = (q, links)
             if not run.unmet(state, values):
                 p.best = (q, links)
-                if p.removals < MAX_REMOVALS and self._removable(state, run.locked):
+                if p.removals < MAX_REMOVALS and removable(state, self.step_limits, run.locked):
                     p.removals, p.removed_at = p.removals + 1, iteration
                     links, p.e_previous = links[:-3], np.inf
                     continue
@@ -445,26 +452,16 @@ class FootstepPlanner:
         if p.best is not None:
             return run.plan(aug.state(*p.best), iteration, t0)
         state = aug.state(q, links)
-        unmet = run.unmet(state, run.values(state))
+        values = run.values(state)
         why = (
             f"stuck at a fixed point after {iteration - done} iterations"
             if stuck
             else f"no convergence within {self.max_iterations} iterations"
         )
-        return run.unreachable(f"{why} ({'; '.join(unmet)})", q0, iteration, t0)
-
-    def _removable(self, state: AugmentedState, locked: int) -> bool:
-        """True when a reached plan should try one step less: its last step is a step in
-        place, or it has more than one step above the fewest its final stance allows (never
-        one of the first ``locked`` links)."""
-        if state.n_links <= locked:
-            return False
-        step = relative(state.footsteps[-3], state.footsteps[-1])
-        if np.linalg.norm(step[:2]) < 0.01 and abs(step[2]) < 0.02:
-            return True
-        start = stance_midpoint(state.footsteps[0], state.footsteps[1])
-        final = stance_midpoint(state.footsteps[-1], state.footsteps[-2])
-        return state.n_links > fewest_steps(start, final, self.step_limits.limits_left) + 1
+        why = f"{why} ({'; '.join(run.unmet(state, values))})"
+        if stuck and keep_stuck and not run.unmet(state, values, besides=True):
+            return replace(run.plan(state, iteration, t0, values), status="stuck", reason=why)
+        return run.unreachable(why, q0, iteration, t0)
 
     def _step(self, run: Hierarchy, state: AugmentedState, values: Values) -> np.ndarray:
         """Augmented step: the HQP of the hierarchy at ``state`` (`Hierarchy.qp`)."""

@@ -21,6 +21,7 @@ import numpy as np
 from locoman.checks import validate_point
 from locoman.errors import InvalidInput, UnknownChoice
 from locoman.geometry import Footstep, Side
+from locoman.planning.augmented import AugmentedRobot
 from locoman.planning.chain import FootstepChain
 from locoman.planning.frozen import FrozenPosture, FrozenSolver
 from locoman.planning.plan import Plan
@@ -40,6 +41,8 @@ class ReplanResult:
     Attributes:
         status: ``"reached"`` (the new plan reaches the target), ``"intermediate"`` (`timeout`:
             the budget ran out in a state where every constraint holds; it was handed over),
+            ``"stuck"`` (a fixed point on the target short of obstacle rows no step can mend,
+            no worse than the current plan on any row: handed over; `Replanner._no_worse`),
             or ``"failed"`` (the current plan was kept; ``reason`` says why).
         plan: the current plan after the replan (the previous one when ``status == "failed"``).
         reason: one line when failed or intermediate, else ``""``.
@@ -48,6 +51,8 @@ class ReplanResult:
         ms: wall time of the replan [ms].
         iterations: iterations done.
         strategy: the strategy used.
+        searched: whether it tried plans with fewer steps (`Replanner.removable`), which
+            takes several times a re-convergence's time.
     """
 
     status: str
@@ -57,6 +62,7 @@ class ReplanResult:
     ms: float
     iterations: int
     strategy: str
+    searched: bool = False
 
     @property
     def accepted(self) -> bool:
@@ -164,7 +170,9 @@ class Replanner:
         return self.strategy != "frozen" or self.links.size // 3 - self.locked > 1
 
     # -- replanning --------------------------------------------------------------------------
-    def replan(self, *, budget_ms: float | None = None, grow: bool = True) -> ReplanResult:
+    def replan(
+        self, *, budget_ms: float | None = None, grow: bool = True, fewer: bool = True
+    ) -> ReplanResult:
         """Re-converge from the current plan toward the current target.
 
         Args:
@@ -173,6 +181,7 @@ class Replanner:
                 hands over an intermediate state when every constraint holds there.
             grow: False: a ``frozen`` replan fails rather than add steps (the other
                 strategies ignore it).
+            fewer: False: a reached plan does not then try fewer steps (`_fewer_steps`).
         """
         t0 = time.perf_counter()
         if budget_ms is None:
@@ -180,13 +189,15 @@ class Replanner:
         deadline = t0 + budget_ms / 1000
         candidate = self._solve(self.links, deadline, grow=grow)
         handed = self.strategy == "timeout" and candidate.status == "timeout"
-        accepted = candidate.reached or (handed and candidate.iterations > 0)
+        stuck = candidate.status == "stuck" and self._no_worse(candidate)
+        accepted = candidate.reached or stuck or (handed and candidate.iterations > 0)
         # a frozen solve that added steps stalled with fewer: fewer are not tried again
         grown = self.strategy == "frozen" and candidate.steps > self.plan.steps
+        searched = False
         if accepted:
             self._adopt(candidate, full=self.strategy != "frozen")
-            if candidate.reached and not grown:
-                self._fewer_steps(deadline)
+            if candidate.reached and not grown and fewer:
+                searched = self._fewer_steps(deadline)
         ms = (time.perf_counter() - t0) * 1000
         late = self.strategy == "stop-and-go" and ms > STEP_PERIOD * 1000
         if not accepted:
@@ -195,9 +206,10 @@ class Replanner:
                 "failed", self.plan, reason, late, ms, candidate.iterations, self.strategy
             )
         self.plan = replace(self.plan, timing_ms=ms)
-        status = "reached" if candidate.reached else "intermediate"
+        status = "reached" if candidate.reached else "stuck" if stuck else "intermediate"
+        iterations = candidate.iterations
         return ReplanResult(
-            status, self.plan, candidate.reason, late, ms, candidate.iterations, self.strategy
+            status, self.plan, candidate.reason, late, ms, iterations, self.strategy, searched
         )
 
     def _solve(self, links: np.ndarray, deadline: float, *, grow: bool = True) -> Plan:
@@ -253,22 +265,46 @@ class Replanner:
             history=[],
         )
 
-    def _fewer_steps(self, deadline: float) -> None:
+    def _no_worse(self, candidate: Plan) -> bool:
+        """Whether ``candidate``, stuck short of the obstacle clearance (rows no step within
+        the limits can mend: a locked stance inside the body clearance), meets every row the
+        current plan meets and is no further below the margin on any other (same steps):
+        handed over, it is nearer the rows than the plan the walk would keep (refused, the
+        walk stayed on a plan moved rigidly with the drift; docs/reliability.md, class 62)."""
+        task = self.clearance.locking(self.locked)
+        aug = AugmentedRobot(self.planner.robot, self.chain)
+        now = task.evaluate(aug.chain_state(self.links))[0]
+        links = self.chain.links_from_footsteps(_poses(candidate.footsteps)[2:])
+        new = task.evaluate(aug.chain_state(links))[0]
+        slack = self.planner.tolerances.constraint
+        return new.shape == now.shape and bool(np.all(new >= np.minimum(now, task.minimum) - slack))
+
+    def removable(self, locked: int) -> bool:
+        """Whether the plan would try fewer steps with its first ``locked`` footprints fixed:
+        it has more than two steps above the fewest its final stance needs, and a pair of
+        them is free (`without_pair`)."""
+        limits = self.planner.step_limits
+        return bool(without_pair(self.chain, self.links, limits, locked=locked))
+
+    def _fewer_steps(self, deadline: float) -> bool:
         """While the plan has more than two steps above the fewest its final stance needs,
         try it without a pair of footprints (`without_pair`), re-converged; keep the first
         that reaches. ``frozen``, the real-time strategy, re-converges without adding steps
-        back and stops at its first failed removal (the next replan tries again)."""
+        back and stops at its first failed removal (the next replan tries again). Returns
+        whether it tried any."""
         limits = self.planner.step_limits
+        tried = False
         while True:
             for links in without_pair(self.chain, self.links, limits, locked=self.locked):
+                tried = True
                 candidate = self._solve(links, deadline, grow=False)
                 if candidate.reached and candidate.steps < self.plan.steps:
                     self._adopt(candidate, full=self.strategy != "frozen")
                     break
                 if self.strategy == "frozen":
-                    return
+                    return tried
             else:
-                return
+                return tried
 
     def _adopt(self, plan: Plan, *, full: bool = True) -> None:
         """Make ``plan`` the current plan: its chain, links and (unless the posture stayed

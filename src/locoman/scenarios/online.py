@@ -7,8 +7,10 @@ by the factor, so that it holds on the slower machine): the result waits
 in a queue with its due time, the generator walking the previous plan meanwhile (the planner is
 busy: requests made then wait for the next replan). The footprint the next (or the current)
 swing heads to is locked in every replan, and so is every later footprint whose step lifts off
-before the plan is expected (the last replan's delay, times `AHEAD`; not with ``stop-and-go``,
-whose walk waits): a plan planned from where the walk will be when it arrives. A plan stays
+before the plan is expected (`AHEAD` times the last delay of a replan of its kind, one that
+tries fewer steps or one that does not; it tries them only if a pair stays free of that
+longer lock; not with ``stop-and-go``, whose walk waits): a plan planned from where the walk
+will be when it arrives. A plan stays
 valid as long as no step it was free to move has lifted off before it is due; a plan that is
 late in that sense, or due after the walk has ended, is dropped, and so is a failed one: the
 previous plan goes on. (Locking the next footprint alone, a planner slower than a stepping
@@ -58,8 +60,8 @@ from locoman.tasks.step_guard import guarded_step
 from locoman.walking import PatternGenerator
 
 AHEAD = 1.5
-"""A replan locks the footprints whose steps lift off within this times the last replan's delay
-(simulated time): a margin for a compute time that varies."""
+"""A replan locks the footprints whose steps lift off within this times the last delay of a replan
+of its kind (simulated time): a margin for a compute time that varies."""
 
 
 class ComputeTimes:
@@ -140,7 +142,9 @@ class OnlinePlan:
             budget_ms = STEP_PERIOD * 1000  # the strategy's default, on the slower machine
         self.budget_ms = None if budget_ms is None else budget_ms / slowdown
         self.slowdown = slowdown
-        self.delay = 0.0  # the last replan's delay: slowdown times its compute time [s]
+        # the last delay [s] (slowdown times compute time) of a replan that tried fewer
+        # steps (True) and of one that did not (False): what the next of each kind expects
+        self.delays = {True: 0.0, False: 0.0}
         self.target = replanner.target.copy()
         self._targets = 0  # target changes (`set_target` calls) ...
         self._walked_targets = 0  # ... and those the generator has a plan for
@@ -247,24 +251,35 @@ class OnlinePlan:
         reason = ", ".join(dict.fromkeys(self.requests))
         self.requests.clear()
         fallback = copy.copy(self.replanner)
-        locked = self.replanner.locked
+        locked, fewer = self.replanner.locked, True
         if self.replanner.strategy != "stop-and-go":
-            ahead = self._lifting_off(self.generator.time + AHEAD * self.delay)
-            self.replanner.locked = max(locked, ahead)
-            if not self.replanner.adjustable:  # `frozen` with every free link locked: it
-                self.replanner.locked = locked  # would only add steps; it may be in time
-            locked = self.replanner.locked
+            locked, fewer = self._lock(locked)
         grow = self._targets != self._walked_targets  # else the drift alone: no more steps
-        result = self.replanner.replan(budget_ms=self.budget_ms, grow=grow)
+        result = self.replanner.replan(budget_ms=self.budget_ms, grow=grow, fewer=fewer)
         result = replace(result, ms=self.times.count(result.ms))
-        self.delay = self.slowdown * result.ms / 1000.0
+        delay = self.delays[result.searched] = self.slowdown * result.ms / 1000.0
         if not result.accepted:
             self._log(Replan(t, result.ms, reason, accepted=False, detail=result.reason))
             return
-        due = t + self.delay
+        due = t + delay
         self.queued = _Queued(
             t, reason, result, due, self.landed, locked, fallback, targets=self._targets
         )
+
+    def _lock(self, locked: int) -> tuple[int, bool]:
+        """Lock the footprints whose steps lift off before the replan is expected, from its own
+        expected delay (`AHEAD` times the last of its kind); return the lock and whether it
+        tries fewer steps: only if a pair stays free when locked for that search's longer
+        delay. (Locked for a late search's delay, a plain retry froze 13 to 17 of 14 to 18
+        links and changed nothing; docs/reliability.md, class 61.)"""
+        replanner, start = self.replanner, self.generator.time
+        fewer = replanner.removable(
+            max(locked, self._lifting_off(start + AHEAD * self.delays[True]))
+        )
+        replanner.locked = max(locked, self._lifting_off(start + AHEAD * self.delays[fewer]))
+        if not replanner.adjustable:  # `frozen` with every free link locked: it would
+            replanner.locked = locked  # only add steps; it may be in time
+        return replanner.locked, fewer
 
     def _lifting_off(self, t: float) -> int:
         """How many of the plan's footprints, from the generator's next step, are to keep: the
