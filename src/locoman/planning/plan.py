@@ -69,8 +69,9 @@ class Plan:
     """Footsteps and final posture that bring a palm point to a target.
 
     Attributes:
-        status: ``"reached"``, ``"unreachable"``, or ``"timeout"`` (a replan stopped at its
-            deadline in a state where every constraint holds, the palm not yet on the target).
+        status: ``"reached"``, ``"unreachable"``, ``"timeout"`` (a replan stopped at its
+            deadline in a state where every constraint holds, the palm not yet on the target)
+            or ``"stuck"`` (a replan at a fixed point that misses only obstacle rows).
         reason: one line saying why when unreachable, else ``""``.
         target: (3,) palm point target in the world [m].
         hand: ``left``, ``right`` or ``both``.
