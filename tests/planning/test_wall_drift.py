@@ -62,6 +62,20 @@ def toward(wall, point):
     return -np.asarray(g) / np.linalg.norm(g)
 
 
+def drifted(planner, plan, wall, landed, drift):
+    """A replanner on ``plan`` walked as planned to ``landed`` landings, then a landing
+    ``drift`` [m] toward the wall."""
+    replanner = Replanner(planner, plan, strategy="full")
+    for _ in range(landed):
+        fs = replanner.plan.footsteps
+        replanner.on_step_landed(fs[2].side, poses(fs[2:3])[0])
+    fs = replanner.plan.footsteps
+    pose = poses(fs[2:3])[0]
+    pose[:2] += drift * toward(wall, poses(fs[2:4])[:, :2].mean(axis=0))
+    replanner.on_step_landed(fs[2].side, pose)
+    return replanner
+
+
 @pytest.mark.parametrize("landed", [6, 10])
 def test_a_replan_from_a_landing_drifted_toward_the_wall_is_accepted_and_clear(
     planner, scene, landed
@@ -70,14 +84,7 @@ def test_a_replan_from_a_landing_drifted_toward_the_wall_is_accepted_and_clear(
     -0.055 m)", on the locked stance's row, and the walk kept the plan moved with the drift."""
     scenario, plan = scene
     (wall,) = scenario.obstacles()
-    replanner = Replanner(planner, plan, strategy="full")
-    for _ in range(landed):  # walked as planned, alongside the wall
-        fs = replanner.plan.footsteps
-        replanner.on_step_landed(fs[2].side, poses(fs[2:3])[0])
-    fs = replanner.plan.footsteps
-    pose = poses(fs[2:3])[0]
-    pose[:2] += DRIFT * toward(wall, poses(fs[2:4])[:, :2].mean(axis=0))
-    replanner.on_step_landed(fs[2].side, pose)
+    replanner = drifted(planner, plan, wall, landed, DRIFT)  # alongside the wall
     margin = planner.obstacle_margin
     # the stance of the landed foot and the locked footprint breaks the body rows: no step
     # of the replan can move it
@@ -91,20 +98,6 @@ def test_a_replan_from_a_landing_drifted_toward_the_wall_is_accepted_and_clear(
     assert np.min(body_clearance(new, wall, 2)) >= margin - 1e-4
     gaps = [wall.clearance(pose, planner.sole)[0] for pose in poses(new[3:])]
     assert min(gaps) >= margin - 1e-4
-
-
-def drifted(planner, plan, wall, landed, drift):
-    """A replanner on ``plan`` walked as planned to ``landed`` landings, then a landing
-    ``drift`` [m] toward the wall."""
-    replanner = Replanner(planner, plan, strategy="full")
-    for _ in range(landed):
-        fs = replanner.plan.footsteps
-        replanner.on_step_landed(fs[2].side, poses(fs[2:3])[0])
-    fs = replanner.plan.footsteps
-    pose = poses(fs[2:3])[0]
-    pose[:2] += drift * toward(wall, poses(fs[2:4])[:, :2].mean(axis=0))
-    replanner.on_step_landed(fs[2].side, pose)
-    return replanner
 
 
 def test_a_replan_stuck_on_the_first_free_stance_is_accepted_when_no_worse(planner, scene):
