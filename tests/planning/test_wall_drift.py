@@ -121,6 +121,7 @@ def test_a_replan_stuck_on_the_first_free_stance_is_accepted_when_no_worse(plann
     after = body_clearance(new, wall, 3)
     assert after[0] > before[0] + 0.04
     assert np.all(after >= np.minimum(before, margin) - 1e-4)
+    assert Replanner(planner, result.plan).plan.status == "stuck"  # a warm state, as handed
 
 
 def test_a_stuck_replan_worse_on_a_row_is_not_handed_over(planner, scene):

@@ -32,6 +32,7 @@ from locoman.tasks.both_hands import palm_point
 
 STRATEGIES = ("full", "frozen", "timeout", "stop-and-go")
 STEP_PERIOD = 0.8  # [s], one stepping period: the `timeout` budget and the `stop-and-go` limit
+HANDED = ("reached", "stuck")  # the plans a replanner starts from (a stuck one it handed over)
 
 
 @dataclass(frozen=True)
@@ -75,7 +76,7 @@ class Replanner:
 
     Args:
         planner: the planner that made ``plan`` (its tasks and tolerances are reused).
-        plan: a reached plan: the warm state.
+        plan: a reached plan (or a stuck one a replanner handed over): the warm state.
         strategy: one of `STRATEGIES`.
         obstacles: the ground obstacles (default: the plan's).
         locked: the first ``locked`` planned footprints do not move (the swing foot is on its
@@ -93,7 +94,7 @@ class Replanner:
     ):
         if strategy not in STRATEGIES:
             raise UnknownChoice("replanning strategy", strategy, STRATEGIES)
-        if not plan.reached:
+        if plan.status not in HANDED:
             raise InvalidInput(f"a replanner starts from a reached plan, got {plan.status!r}")
         if not (isinstance(locked, int) and 0 <= locked <= plan.steps):
             raise InvalidInput(f"locked must be an integer in [0, {plan.steps}], got {locked!r}")
