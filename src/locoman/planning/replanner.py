@@ -46,7 +46,7 @@ class ReplanResult:
             no worse than the current plan on any row: handed over; `Replanner._no_worse`),
             or ``"failed"`` (the current plan was kept; ``reason`` says why).
         plan: the current plan after the replan (the previous one when ``status == "failed"``).
-        reason: one line when failed or intermediate, else ``""``.
+        reason: one line when failed, intermediate or stuck, else ``""``.
         late: `stop-and-go` only: the replan took longer than a stepping period, so the
             pattern generator should step in place until the plan is ready.
         ms: wall time of the replan [ms].
