@@ -129,7 +129,7 @@ def test_a_walk_that_ends_off_its_final_posture_is_replanned_from_the_stance(mon
     ends on feet the final posture was not planned for, and the reach is planned again from
     the stance it stands on."""
 
-    def failing(self, *, budget_ms=None, grow=True, fewer=True):
+    def failing(self, **kwargs):
         return ReplanResult("failed", self.plan, "forced failure", False, 5.0, 0, self.strategy)
 
     monkeypatch.setattr(Replanner, "replan", failing)

@@ -52,7 +52,7 @@ def links(poses: np.ndarray) -> np.ndarray:
 
 
 def test_failed_replans_leave_the_initial_plan_walking(monkeypatch, initial_plan):
-    def failing(self, *, budget_ms=None, grow=True, fewer=True):
+    def failing(self, **kwargs):
         return ReplanResult("failed", self.plan, "forced failure", False, 5.0, 0, self.strategy)
 
     monkeypatch.setattr(Replanner, "replan", failing)
@@ -81,8 +81,8 @@ def test_a_late_replan_is_dropped_and_the_next_ones_plan_from_where_the_walk_wil
     where it rolled."""
     real = Replanner.replan
 
-    def slow(self, *, budget_ms=None, grow=True):
-        return dataclasses.replace(real(self, budget_ms=budget_ms, grow=grow), ms=2000.0)
+    def slow(self, **kwargs):
+        return dataclasses.replace(real(self, **kwargs), ms=2000.0)
 
     monkeypatch.setattr(Replanner, "replan", slow)
     result = run_scenario("ball", sim="kinematic", move=(0.0, 0.3), move_at=3.0)
@@ -100,8 +100,8 @@ def test_stop_and_go_steps_in_place_while_a_replan_is_late(monkeypatch):
     """Every replan takes 1.5 s: the feet step in place (pairs) until it is due, then walk it."""
     real = Replanner.replan
 
-    def slow(self, *, budget_ms=None, grow=True):
-        return dataclasses.replace(real(self, budget_ms=budget_ms, grow=grow), ms=1500.0)
+    def slow(self, **kwargs):
+        return dataclasses.replace(real(self, **kwargs), ms=1500.0)
 
     monkeypatch.setattr(Replanner, "replan", slow)
     result = run_scenario(

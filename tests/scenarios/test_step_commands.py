@@ -157,8 +157,8 @@ def test_a_plan_reaches_the_generator_after_the_slowdown_times_its_compute_time(
     dt = 0.005
     real = Replanner.replan
 
-    def timed(self, *, budget_ms=None, grow=True):  # 50 ms each, whatever the machine's load
-        return dataclasses.replace(real(self, budget_ms=budget_ms, grow=grow), ms=50.0)
+    def timed(self, **kwargs):  # 50 ms each, whatever the machine's load
+        return dataclasses.replace(real(self, **kwargs), ms=50.0)
 
     monkeypatch.setattr(Replanner, "replan", timed)
     _, online = walk(planner, plan, strategy, 5, slowdown=10.0)
@@ -182,8 +182,8 @@ def test_a_slow_planner_locks_the_steps_that_lift_off_before_its_plan_and_the_wa
     where the moved target is in reach."""
     real = Replanner.replan
 
-    def slow(self, *, budget_ms=None, grow=True):
-        return dataclasses.replace(real(self, budget_ms=budget_ms, grow=grow), ms=ms)
+    def slow(self, **kwargs):
+        return dataclasses.replace(real(self, **kwargs), ms=ms)
 
     monkeypatch.setattr(Replanner, "replan", slow)
     moved = BALL + np.array([0.3, -0.4, 0.0])
@@ -208,8 +208,8 @@ def test_a_slow_frozen_planner_with_drift_and_a_moved_target_ends_its_walk(
     replans keep the plan's steps or fail, and the walk ends near the moved target."""
     real = Replanner.replan
 
-    def slow(self, *, budget_ms=None, grow=True):
-        return dataclasses.replace(real(self, budget_ms=budget_ms, grow=grow), ms=100.0)
+    def slow(self, **kwargs):
+        return dataclasses.replace(real(self, **kwargs), ms=100.0)
 
     monkeypatch.setattr(Replanner, "replan", slow)
     moved = BALL + np.array([0.3, -0.4, 0.0])
@@ -224,9 +224,9 @@ def test_a_slow_frozen_planner_with_drift_and_a_moved_target_ends_its_walk(
 def test_a_plan_still_pending_when_the_walk_ends_is_recorded_as_dropped(planner, plan, monkeypatch):
     real, calls = Replanner.replan, []
 
-    def slowest(self, *, budget_ms=None, grow=True):  # 5 s each, 50 s at 10x: after the walk
+    def slowest(self, **kwargs):  # 5 s each, 50 s at 10x: after the walk
         calls.append(self.locked)
-        return dataclasses.replace(real(self, budget_ms=budget_ms, grow=grow), ms=5000.0)
+        return dataclasses.replace(real(self, **kwargs), ms=5000.0)
 
     monkeypatch.setattr(Replanner, "replan", slowest)
     _, online = walk(planner, plan, "full", 7, slowdown=10.0)
