@@ -23,7 +23,8 @@ import pinocchio as pin
 from locoman.robots import Robot
 from locoman.robots.collision import collision_geometry, object_points
 from locoman.tasks.base import MinimumTask
-from locoman.tasks.capsules import fit_capsule, segment_distances
+from locoman.tasks.capsules import fit_capsule
+from locoman.tasks.self_collision_core import near_pairs, witness_jacobian
 from locoman.tasks.state import AugmentedState
 
 SPHERE_SLACK = 1e-6  # [m], the bounding-sphere test keeps pairs this much beyond activation
@@ -136,19 +137,23 @@ class SelfCollisionTask(MinimumTask):
         placements ``bodies`` (default: the configuration of ``robot.data``)."""
         bodies = self._bodies() if bodies is None else bodies
         H = np.array([M.homogeneous[:3] for M in bodies])  # (b, 3, 4)
-        centres = np.einsum("nij,nj->ni", H, self._sphere_centre)
-        i, j = self.pairs[:, 0], self.pairs[:, 1]
-        apart = centres[i] - centres[j]
-        near = np.einsum("ij,ij->i", apart, apart) < (self._pair_reach + SPHERE_SLACK) ** 2
-        pairs = self.pairs[near]
-        ends = np.matmul(H, self._ends)  # (b, 3, 2): capsule ends in the world
-        i, j = pairs[:, 0], pairs[:, 1]
-        gap = segment_distances(ends[i, :, 0], ends[i, :, 1], ends[j, :, 0], ends[j, :, 1])
-        gap -= self.capsule_radius[i] + self.capsule_radius[j]
-        return pairs[gap < self.activation]
+        near = near_pairs(
+            H,
+            self._sphere_centre,
+            self._ends,
+            self.capsule_radius,
+            self.pairs,
+            self._pair_reach,
+            self.activation,
+            SPHERE_SLACK,
+        )
+        return self.pairs[near]
 
-    def _rows(self, state: AugmentedState) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Distances (m,), their (m, nv) Jacobian and the (m, 2) active pairs.
+    def _rows(
+        self, state: AugmentedState, n: int | None = None
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Distances (m,), their (m, n) Jacobian (the robot's nv columns, then zeros; n = nv
+        when None) and the (m, 2) active pairs.
 
         A witness point p on a body moves at ``v + omega x p`` from the body's spatial velocity
         ``(v, omega)`` in the world frame (its joint's columns of the world-frame Jacobian of
@@ -157,15 +162,11 @@ class SelfCollisionTask(MinimumTask):
         bodies = self._bodies()
         pairs = self.active_pairs(bodies)
         m = len(pairs)
+        n = state.nv if n is None else n
         values, points, normals = np.empty(m), np.empty((m, 2, 3)), np.empty((m, 3))
         for r, (a, b) in enumerate(pairs.tolist()):
             values[r], points[r, 0], points[r, 1], normals[r] = self._distance(a, b, bodies)
-        J = np.zeros((m, state.nv))
-        if m:
-            J_world = self.robot.data.J
-            for side, sign in ((0, -1.0), (1, 1.0)):
-                weights = np.concatenate([normals, _cross(points[:, side], normals)], axis=1)
-                J += sign * (weights @ J_world) * self._masks[pairs[:, side]]
+        J = witness_jacobian(points, normals, pairs, self._masks, self.robot.data.J, n)
         return values, J, pairs
 
     def distances(self, state: AugmentedState) -> dict[tuple[str, str], float]:
@@ -175,17 +176,11 @@ class SelfCollisionTask(MinimumTask):
         return {(names[a], names[b]): float(d) for (a, b), d in zip(pairs, values, strict=True)}
 
     def evaluate(self, state: AugmentedState) -> tuple[np.ndarray, np.ndarray]:
-        values, J, _ = self._rows(state)
-        return values, state.augment(J)
+        values, J, _ = self._rows(state, state.n)
+        return values, J
 
     def _describe(self) -> str:
         return f"{len(self.pairs)} pairs of {len(self.joints)} bodies, {super()._describe()}"
-
-
-def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Row-wise cross products of (m, 3) arrays (`np.cross` without its generic overhead)."""
-    i, j = [1, 2, 0], [2, 0, 1]
-    return a[:, i] * b[:, j] - a[:, j] * b[:, i]
 
 
 def _support_masks(model: pin.Model, joints: list[int]) -> np.ndarray:
