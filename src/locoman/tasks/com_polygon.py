@@ -18,20 +18,9 @@ except ImportError:  # pragma: no cover - a SciPy without it: ConvexHull
 
 from locoman.robots import SoleGeometry
 from locoman.tasks.base import MinimumTask
-from locoman.tasks.footprint import corner_pose_jacobians, sole_corners, world_corners
+from locoman.tasks.com_polygon_core import edge_rows, stance_corners
+from locoman.tasks.footprint import sole_corners
 from locoman.tasks.state import AugmentedState
-
-
-def support_corners(state: AugmentedState, sole: SoleGeometry) -> tuple[np.ndarray, np.ndarray]:
-    """(8, 2) corners of the two final soles in the world [m] and their (8, 2, 3k) Jacobians."""
-    local = sole_corners(sole)
-    points, jacobians = [], []
-    for row in (len(state.sides) - 2, len(state.sides) - 1):
-        pose = state.footsteps[row]
-        points.append(world_corners(pose, local))
-        J_pose = corner_pose_jacobians(pose, local)
-        jacobians.append(np.einsum("mij,jk->mik", J_pose, state.footstep_jacobians[row]))
-    return np.vstack(points), np.concatenate(jacobians)
 
 
 def edge_distances(points: np.ndarray, p: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -79,24 +68,21 @@ class ComPolygonTask(MinimumTask):
 
     def __init__(self, sole: SoleGeometry, *, margin: float = 0.02):
         self.sole = sole
+        self._local = np.ascontiguousarray(sole_corners(sole), dtype=float)
         self.set_target(margin)
 
     def com_margin(self, state: AugmentedState) -> float:
         """Signed distance of the CoM projection inside the final support polygon [m]."""
-        points, _ = support_corners(state, self.sole)
+        last = len(state.sides) - 2
+        points, _ = stance_corners(
+            state.footsteps[last:], self._local, state.footstep_jacobians[last:]
+        )
         return float(np.min(edge_distances(points, state.p_world_com[:2])[0]))
 
     def evaluate(self, state: AugmentedState) -> tuple[np.ndarray, np.ndarray]:
-        points, J_points = support_corners(state, self.sole)
-        c = state.p_world_com[:2]
-        f, ia, ib = edge_distances(points, c)
-        e = points[ib] - points[ia]
-        w = c - points[ia]
-        length = _lengths(e)[:, None]
-        df_dw = np.column_stack([-e[:, 1], e[:, 0]]) / length
-        df_de = np.column_stack([w[:, 1], -w[:, 0]]) / length - f[:, None] * e / length**2
-        J_robot = df_dw @ state.J_com[:2]
-        J_chain = np.einsum("mi,mik->mk", df_de, J_points[ib]) - np.einsum(
-            "mi,mik->mk", df_de + df_dw, J_points[ia]
+        last = len(state.sides) - 2
+        points, J_points = stance_corners(
+            state.footsteps[last:], self._local, state.footstep_jacobians[last:]
         )
-        return f, state.augment(J_robot, J_chain)
+        cycle = hull_cycle(points)
+        return edge_rows(points, J_points, cycle, state.p_world_com[:2], state.J_com[:2], state.nv)

@@ -22,16 +22,6 @@ def world_corners(pose: np.ndarray, corners: np.ndarray) -> np.ndarray:
     return pose[:2] + corners @ rot2(float(pose[2])).T
 
 
-def corner_pose_jacobians(pose: np.ndarray, corners: np.ndarray) -> np.ndarray:
-    """(m, 2, 3) derivative of each world corner w.r.t. the footprint pose (x, y, yaw)."""
-    m = corners.shape[0]
-    J = np.zeros((m, 2, 3))
-    J[:, 0, 0] = 1.0
-    J[:, 1, 1] = 1.0
-    J[:, :, 2] = corners @ (S2 @ rot2(float(pose[2]))).T
-    return J
-
-
 def local_point_jacobian(pose: np.ndarray, point: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """A fixed world ``point`` (2,) in the frame of the footprint at ``pose``, and its (2, 3)
     derivative w.r.t. the pose: ``p_local = R(yaw)^T (point - t)``."""
