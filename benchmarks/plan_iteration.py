@@ -15,7 +15,6 @@ from collections.abc import Callable
 
 import numpy as np
 
-from locoman.hqp import solve
 from locoman.planning import FootstepPlanner
 from locoman.planning.chain import FootstepChain
 from locoman.robots import Robot
@@ -45,8 +44,7 @@ def run(calls: int) -> dict[str, object]:
     values = run.values(state)
 
     def step() -> None:
-        levels, lb, ub = run.qp(state, values, planner.trust_region)
-        solve(levels, lb=lb, ub=ub, backend=planner.backend)
+        run.qp(state, values, planner.trust_region).solve(planner.backend)
 
     parts = {
         "kinematics (state)": lambda: run.aug.state(plan.final_q, links),

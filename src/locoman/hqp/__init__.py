@@ -9,7 +9,7 @@ Example::
     sol.x, sol.level_violations, sol.status
 """
 
-from locoman.hqp.backends import BACKENDS, DEFAULT_BACKEND, solve, solve_equalities
+from locoman.hqp.backends import BACKENDS, DEFAULT_BACKEND, solve, solve_equalities, solve_rows
 from locoman.hqp.level import Level
 from locoman.hqp.solution import HqpSolution, LevelInfo, Status
 
@@ -22,4 +22,5 @@ __all__ = [
     "Status",
     "solve",
     "solve_equalities",
+    "solve_rows",
 ]

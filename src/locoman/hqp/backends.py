@@ -10,8 +10,8 @@ from numpy.typing import ArrayLike
 
 from locoman.errors import UnknownChoice
 from locoman.hqp.cascade import solve_cascade
-from locoman.hqp.daqp_native import solve_daqp_equalities, solve_daqp_native
-from locoman.hqp.level import FloatArray, Level, equality_levels
+from locoman.hqp.daqp_native import solve_daqp_equalities, solve_daqp_native, solve_daqp_rows
+from locoman.hqp.level import FloatArray, Level, equality_levels, stacked_levels
 from locoman.hqp.solution import HqpSolution
 from locoman.hqp.validate import Problem, validate_problem, validate_start
 
@@ -96,6 +96,69 @@ def solve_equalities(
         solution = solve(equality_levels(A, b, sizes, names), lb, ub, backend=backend)
     solution.time_ms = (time.perf_counter() - t0) * 1e3
     return solution
+
+
+def solve_rows(
+    A: ArrayLike,
+    lower: ArrayLike,
+    upper: ArrayLike,
+    sizes: Sequence[int],
+    names: Sequence[str],
+    lb: ArrayLike,
+    ub: ArrayLike,
+    *,
+    backend: str = "auto",
+) -> HqpSolution:
+    """`solve` of consecutive levels given as one stacked system ``lower <= A x <= upper`` (a
+    planner's iteration): level i is the next ``sizes[i]`` rows of A (m, n) and the sides (m,),
+    named ``names[i]``; ``lb``, ``ub`` (n,) bounds.
+
+    Same answer and errors as ``solve(stacked_levels(A, lower, upper, sizes, names), lb, ub)``,
+    which it is unless the backend is DAQP and the input is well formed (A finite, every level
+    non-empty, the sides and the bounds consistent: one vectorized test each); then DAQP gets
+    the stacked rows at once, without building the levels and the `Problem`.
+    """
+    t0 = time.perf_counter()
+    name = DEFAULT_BACKEND if backend == "auto" else backend
+    rows = _rows_well_formed(A, lower, upper, sizes, names, lb, ub) if name == "daqp" else None
+    if rows is not None:
+        a, lo, hi, blo, bhi = rows
+        solution = solve_daqp_rows(a, lo, hi, sizes, names, blo, bhi)
+    else:
+        levels = stacked_levels(A, lower, upper, sizes, names)
+        solution = solve(levels, lb, ub, backend=backend)
+    solution.time_ms = (time.perf_counter() - t0) * 1e3
+    return solution
+
+
+def _rows_well_formed(
+    A: ArrayLike,
+    lower: ArrayLike,
+    upper: ArrayLike,
+    sizes: Sequence[int],
+    names: Sequence[str],
+    lb: ArrayLike,
+    ub: ArrayLike,
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray] | None:
+    """``(A, lower, upper, lb, ub)`` as float arrays when they form a well-posed stacked
+    system (else None: the checks of `solve` then say what is wrong)."""
+    a = np.ascontiguousarray(A, dtype=float)
+    lo, hi = np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
+    blo, bhi = np.asarray(lb, dtype=float), np.asarray(ub, dtype=float)
+    if a.ndim != 2 or a.shape[1] == 0 or lo.shape != (a.shape[0],) or hi.shape != lo.shape:
+        return None
+    if blo.shape != (a.shape[1],) or bhi.shape != blo.shape:
+        return None
+    if len(names) != len(sizes) or sum(sizes) != a.shape[0] or min(sizes, default=0) < 1:
+        return None
+    if not np.isfinite(a).all():
+        return None
+    for low, high in ((lo, hi), (blo, bhi)):  # NaN fails lower <= upper
+        if not ((low <= high).all() and low.max(initial=-np.inf) < np.inf):
+            return None
+        if not high.min(initial=np.inf) > -np.inf:
+            return None
+    return a, lo, hi, blo, bhi
 
 
 def _well_formed(

@@ -95,6 +95,40 @@ def solve_daqp_equalities(
     return _solution(x, certified, shapes, violations, iterations, t_start)
 
 
+def solve_daqp_rows(
+    A: FloatArray,
+    lower: FloatArray,
+    upper: FloatArray,
+    sizes: Sequence[int],
+    names: Sequence[str],
+    lb: FloatArray,
+    ub: FloatArray,
+) -> HqpSolution:
+    """`solve_daqp_native` of consecutive levels given as one stacked system
+    ``lower <= A x <= upper``, without building a `Problem`: level i is the next ``sizes[i]``
+    rows (DAQP gets the same arrays as from the levels, so the same answer).
+
+    Args:
+        A: (m, n) the stacked rows, finite.
+        lower, upper: (m,) their well-formed sides (``-inf`` / ``+inf`` where free).
+        sizes: rows of each level (each > 0, m in all).
+        names: name of each level.
+        lb, ub: (n,) well-formed variable bounds.
+    """
+    t_start = time.perf_counter()
+    n = A.shape[1]
+    pinned = lower == upper
+    sense = np.zeros(n + A.shape[0], dtype=np.intc)
+    sense[n:] = np.where(pinned, EQUALITY, 0)
+    x, certified, violations, iterations = _hierarchical(
+        A, np.concatenate([lb, lower]), np.concatenate([ub, upper]), sense, [n, *sizes], None
+    )
+    ends = list(accumulate(sizes))
+    kinds = ["equality" if pinned[i:j].all() else "inequality" for i, j in pairwise([0, *ends])]
+    shapes = [(str(nm), kind, m) for nm, kind, m in zip(names, kinds, sizes, strict=True)]
+    return _solution(x, certified, shapes, violations, iterations, t_start)
+
+
 def balanced(A: FloatArray, b: FloatArray, sizes: Sequence[int]) -> tuple[FloatArray, FloatArray]:
     """Copies of the stacked levels ``A x = b`` (level i the next ``sizes[i]`` rows) with each
     level's rows rotated to one norm (`linalg_core.equal_row_norms`: an orthogonal

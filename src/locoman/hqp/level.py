@@ -193,6 +193,32 @@ def equality_levels(
     return [Level.equality(a[i:j], r[i:j], name=name) for name, i, j in spans]
 
 
+def stacked_levels(
+    A: ArrayLike,
+    lower: ArrayLike,
+    upper: ArrayLike,
+    sizes: Sequence[int],
+    names: Sequence[str],
+) -> list[Level]:
+    """Consecutive levels of one stacked system ``lower <= A x <= upper`` (A (m, n), sides
+    (m,)): level i is the next ``sizes[i]`` rows, named ``names[i]``, each checked as a
+    `Level` (views of the arrays)."""
+    a = np.ascontiguousarray(A, dtype=float)
+    lo, hi = np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
+    ends = list(accumulate(sizes))
+    if len(names) != len(ends):
+        raise InvalidProblem(f"{len(ends)} level sizes but {len(names)} names")
+    if a.ndim != 2 or lo.shape != (a.shape[0],) or hi.shape != lo.shape:
+        raise InvalidProblem(
+            f"a stacked system needs A (m, n), lower (m,) and upper (m,), got shapes "
+            f"{a.shape}, {lo.shape} and {hi.shape}"
+        )
+    if (ends[-1] if ends else 0) != a.shape[0]:
+        raise InvalidProblem(f"level sizes add up to {sum(sizes)}, A has {a.shape[0]} rows")
+    spans = zip(names, [0, *ends[:-1]], ends, strict=True)
+    return [Level(a[i:j], lo[i:j], hi[i:j], name=name) for name, i, j in spans]
+
+
 def _row_defect(A: FloatArray, lower: FloatArray, upper: FloatArray) -> tuple[int, str] | None:
     """First defect of the rows (row index, message), or None. Checks, in order: non-finite
     entries of A, NaN sides, ``lower = +inf`` / ``upper = -inf``, ``lower > upper``. Well-formed

@@ -13,11 +13,13 @@ import math
 import time
 from dataclasses import dataclass, field, replace
 from functools import lru_cache
+from typing import NamedTuple
 
 import numpy as np
 
 from locoman.geometry import Footstep
-from locoman.hqp import Level
+from locoman.hqp import HqpSolution, Level, solve_rows
+from locoman.hqp.level import stacked_levels
 from locoman.planning.augmented import AugmentedRobot
 from locoman.planning.plan import Plan, RobotFrames
 from locoman.tasks import (
@@ -40,6 +42,28 @@ POLISH_BELOW = 10.0  # hand errors under this many tolerances drop gaze and post
 
 Values = dict[Task, tuple[np.ndarray, np.ndarray]]
 """Each row task's (value, Jacobian) at a state."""
+
+
+class StepQp(NamedTuple):
+    """The HQP of one iteration as one stacked system (`locoman.hqp.solve_rows`): rows
+    ``lower <= A dx <= upper`` (m, n), level i the next ``sizes[i]`` rows named ``names[i]``,
+    and the bounds ``lb <= dx <= ub`` (n,)."""
+
+    A: np.ndarray
+    lower: np.ndarray
+    upper: np.ndarray
+    sizes: list[int]
+    names: list[str]
+    lb: np.ndarray
+    ub: np.ndarray
+
+    def levels(self) -> list[Level]:
+        """The levels, each a checked `Level`."""
+        return stacked_levels(self.A, self.lower, self.upper, self.sizes, self.names)
+
+    def solve(self, backend: str) -> HqpSolution:
+        """The HQP's solution by ``backend`` (`locoman.hqp.solve_rows`)."""
+        return solve_rows(*self, backend=backend)
 
 
 @dataclass(frozen=True)
@@ -153,23 +177,25 @@ class Hierarchy:
         """Every row task's (value, Jacobian) at ``state``."""
         return {task: task.evaluate(state) for task in self.row_tasks}
 
-    def qp(
-        self, state: AugmentedState, values: Values, trust: TrustRegion
-    ) -> tuple[list[Level], np.ndarray, np.ndarray]:
+    def qp(self, state: AugmentedState, values: Values, trust: TrustRegion) -> StepQp:
         """The HQP of one step at ``state``: levels of the linearized rows (the stance's trust
         row level first; gaze and posture dropped once the hand is near) and the bounds."""
         e = self.error(state)
         bound = _trust_vector(trust, state.nv, state.n_links)
         lb, ub = -bound, bound.copy()
-        levels = []
+        blocks, lowers, uppers, sizes, names = [], [], [], [], []
         if state.n_links:  # the links add up: bound the final stance's motion as rows
             stance = trust.stance(e)
             J = state.augment(np.zeros((6, state.nv)), state.footstep_jacobians[-2:].reshape(6, -1))
-            levels.append(Level(J, -stance, stance, name="stance_trust"))
+            blocks.append(J)
+            lowers.append(-stance)
+            uppers.append(stance)
+            sizes.append(6)
+            names.append("stance_trust")
         polish = e < POLISH_BELOW * self.tolerances.hand
         last = self.levels.index([self.hand]) + 1 if polish else None
         for tasks in self.levels[:last]:
-            rows = []
+            rows = 0
             for task in tasks:
                 if isinstance(task, BoundTask):
                     idx, lo, hi = task.step_bounds(state)
@@ -181,10 +207,17 @@ class Hierarchy:
                 if lower.size and task.equality:
                     lower = upper = _scaled(lower, *GAINS.get(task.name, (1.0, np.inf)))
                 if lower.size:
-                    rows.append((J, lower, upper))
+                    blocks.append(J)
+                    lowers.append(lower)
+                    uppers.append(upper)
+                    rows += lower.size
             if rows:
-                levels.append(_stacked(rows, name="+".join(t.name for t in tasks)))
-        return levels, lb, np.maximum(ub, lb)
+                sizes.append(rows)
+                names.append("+".join(t.name for t in tasks))
+        A = np.concatenate(blocks) if blocks else np.zeros((0, state.n))
+        lower = np.concatenate(lowers) if lowers else np.zeros(0)
+        upper = np.concatenate(uppers) if uppers else np.zeros(0)
+        return StepQp(A, lower, upper, sizes, names, lb, np.maximum(ub, lb))
 
     def plan(
         self, state: AugmentedState, iterations: int, t0: float, values: Values | None = None
@@ -269,19 +302,3 @@ def _scaled(target: np.ndarray, gain: float, limit: float) -> np.ndarray:
     if norm > limit:
         target *= limit / norm
     return target
-
-
-Rows = tuple[np.ndarray, np.ndarray, np.ndarray]
-"""A task's step rows ``(A, lower, upper)``."""
-
-
-def _stacked(rows: list[Rows], *, name: str) -> Level:
-    """The ``rows`` of the tasks of one priority as one level (validated once)."""
-    if len(rows) == 1:
-        return Level(*rows[0], name=name)
-    return Level(
-        np.vstack([A for A, _, _ in rows]),
-        np.concatenate([lower for _, lower, _ in rows]),
-        np.concatenate([upper for _, _, upper in rows]),
-        name=name,
-    )

@@ -24,7 +24,6 @@ import numpy as np
 from locoman.checks import validate_point
 from locoman.errors import HqpError, InvalidInput, UnknownChoice
 from locoman.geometry import other_side, relative, stance_midpoint
-from locoman.hqp import solve
 from locoman.planning.approach import Approach, GraspStance, grasp_stance_task
 from locoman.planning.augmented import AugmentedRobot
 from locoman.planning.chain import FootstepChain
@@ -468,13 +467,13 @@ class FootstepPlanner:
 
     def _step(self, run: Hierarchy, state: AugmentedState, values: Values) -> np.ndarray:
         """Augmented step: the HQP of the hierarchy at ``state`` (`Hierarchy.qp`)."""
-        levels, lb, ub = run.qp(state, values, self.trust_region)
+        qp = run.qp(state, values, self.trust_region)
         try:
-            return np.asarray(solve(levels, lb=lb, ub=ub, backend=self.backend).x)
+            return np.asarray(qp.solve(self.backend).x)
         except HqpError:
             if self.fallback_backend is None:
                 raise
-            return np.asarray(solve(levels, lb=lb, ub=ub, backend=self.fallback_backend).x)
+            return np.asarray(qp.solve(self.fallback_backend).x)
 
     # -- results ---------------------------------------------------------------------------------
     def _late(
