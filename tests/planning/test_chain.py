@@ -42,6 +42,18 @@ def test_jacobians_match_finite_differences(chain, k):
         np.testing.assert_allclose(J[:, :, i], fd, atol=1e-8)
 
 
+@pytest.mark.parametrize("k", [1, 2, 5, 9])
+def test_jacobians_end_in_the_end_jacobian(chain, k):
+    """Two compiled loops: every row's Jacobian, and the last row's alone (frozen replans)."""
+    links = np.random.default_rng(10 + k).normal(scale=0.3, size=3 * k)
+    footsteps = chain.footsteps(links)
+    J = chain.jacobians(footsteps)
+    np.testing.assert_array_equal(J[-1], chain.end_jacobian(footsteps))
+    assert not J[:2].any()  # the current feet do not move
+    for i in range(k):  # link i + 1 moves footprints i + 1 .. k only
+        assert not J[: i + 2, :, 3 * i : 3 * i + 3].any()
+
+
 def test_step_in_place_moves_nothing(chain):
     links = np.array([0.3, -0.2, 0.1])
     longer = chain.step_in_place(links)

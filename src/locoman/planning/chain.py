@@ -13,7 +13,7 @@ import math
 import numpy as np
 
 from locoman.compiled import compiled
-from locoman.geometry import S2, other_side, relative
+from locoman.geometry import other_side, relative
 
 
 @compiled
@@ -46,6 +46,24 @@ def _end_jacobian(footsteps: np.ndarray) -> np.ndarray:
         J[0, 3 * i], J[0, 3 * i + 1], J[0, 3 * i + 2] = c, -s, -(y_end - y)
         J[1, 3 * i], J[1, 3 * i + 1], J[1, 3 * i + 2] = s, c, x_end - x
         J[2, 3 * i + 2] = 1.0
+    return J
+
+
+@compiled
+def _jacobians(footsteps: np.ndarray) -> np.ndarray:
+    """`FootstepChain.jacobians` (compiled): link i moves every footprint j >= i, footstep row
+    j + 1, by ``R(yaw_{i-1})`` and, through its dyaw, by ``S2 (p_j - p_i)``."""
+    k = footsteps.shape[0] - 2
+    J = np.zeros((k + 2, 3, 3 * k))
+    for i in range(k):
+        yaw, x, y = footsteps[i + 1, 2], footsteps[i + 2, 0], footsteps[i + 2, 1]
+        c, s = math.cos(yaw), math.sin(yaw)
+        for row in range(i + 2, k + 2):
+            J[row, 0, 3 * i], J[row, 0, 3 * i + 1] = c, -s
+            J[row, 1, 3 * i], J[row, 1, 3 * i + 1] = s, c
+            J[row, 0, 3 * i + 2] = -(footsteps[row, 1] - y)
+            J[row, 1, 3 * i + 2] = footsteps[row, 0] - x
+            J[row, 2, 3 * i + 2] = 1.0
     return J
 
 
@@ -94,25 +112,13 @@ class FootstepChain:
 
     @staticmethod
     def jacobians(footsteps: np.ndarray) -> np.ndarray:
-        """(k+2, 3, 3k) derivative of every footstep pose w.r.t. the links, from the poses.
+        """(k+2, 3, 3k) derivative of every footstep pose w.r.t. the links, from the poses
+        (compiled: k is small).
 
         Link i moves footprints j >= i: ``d p_j / d(dx_i, dy_i) = R(yaw_{i-1})``,
         ``d p_j / d dyaw_i = S2 (p_j - p_i)`` and ``d yaw_j / d dyaw_i = 1``.
         """
-        P = footsteps[1:, :2]  # footprints 0..k
-        yaw = footsteps[1:, 2]
-        k = P.shape[0] - 1
-        J = np.zeros((k + 2, 3, k, 3))
-        if k == 0:
-            return J.reshape(2, 3, 0)
-        mask = (np.arange(1, k + 1)[None, :] <= np.arange(k + 1)[:, None]).astype(float)  # (k+1, k)
-        c, s = np.cos(yaw[:-1]), np.sin(yaw[:-1])
-        R = np.stack([np.stack([c, -s], -1), np.stack([s, c], -1)], -2)  # (k, 2, 2), R(yaw_{i-1})
-        J[1:, :2, :, :2] = mask[:, None, :, None] * R.transpose(1, 0, 2)[None]
-        arm = P[:, None, :] - P[None, 1:, :]  # (k+1, k, 2): p_j - p_i
-        J[1:, :2, :, 2] = mask[:, None, :] * np.einsum("ab,jib->jai", S2, arm)
-        J[1:, 2, :, 2] = mask
-        return J.reshape(k + 2, 3, 3 * k)
+        return _jacobians(np.ascontiguousarray(footsteps, dtype=float))
 
     def step_in_place(self, chain: np.ndarray) -> np.ndarray:
         """``chain`` with one more link that puts the new footprint where the same foot was
