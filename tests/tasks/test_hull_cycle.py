@@ -1,10 +1,13 @@
 """`hull_cycle` is `scipy.spatial.ConvexHull(points).vertices`, cycle start included: the CoM
-polygon's rows come in that order, and the plans depend on it (docs/planning.md)."""
+polygon's rows come in that order, and the plans depend on it (docs/planning.md). Its compiled
+part, `qhull_cycle`, builds the hull in qhull's order: on soles in general position it answers
+itself (no near tie); aligned soles (collinear corners) are left to qhull."""
 
 import numpy as np
 from scipy.spatial import ConvexHull
 
 from locoman.tasks.com_polygon import hull_cycle
+from locoman.tasks.hull_order import qhull_cycle
 
 
 def _stance(rng, aligned):
@@ -29,3 +32,31 @@ def test_hull_cycle_is_convex_hull_vertices():
     for _ in range(300):
         points = rng.normal(size=(int(rng.integers(3, 12)), 2))
         np.testing.assert_array_equal(hull_cycle(points), ConvexHull(points).vertices)
+
+
+def test_stances_in_general_position_get_qhulls_cycle_without_qhull():
+    rng = np.random.default_rng(12)
+    for _ in range(4000):
+        points = _stance(rng, aligned=False)
+        cycle, ok = qhull_cycle(points)
+        assert ok
+        np.testing.assert_array_equal(cycle, ConvexHull(points).vertices)
+
+
+def test_random_point_sets_get_qhulls_cycle_when_answered():
+    rng = np.random.default_rng(13)
+    answered = 0
+    for _ in range(3000):
+        points = rng.normal(size=(int(rng.integers(3, 13)), 2)) * rng.uniform(0.05, 3.0)
+        cycle, ok = qhull_cycle(points)
+        if ok:
+            answered += 1
+            np.testing.assert_array_equal(cycle, ConvexHull(points).vertices)
+    assert answered > 2500  # near ties are rare: most sets are answered
+
+
+def test_aligned_soles_are_left_to_qhull():
+    rng = np.random.default_rng(14)
+    for _ in range(50):
+        cycle, ok = qhull_cycle(_stance(rng, aligned=True))
+        assert not ok and cycle.size == 0

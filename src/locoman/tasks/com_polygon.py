@@ -11,15 +11,11 @@ from __future__ import annotations
 import numpy as np
 from scipy.spatial import ConvexHull
 
-try:  # qhull itself: ConvexHull's vertices without its other attributes (half the time)
-    from scipy.spatial._qhull import _Qhull
-except ImportError:  # pragma: no cover - a SciPy without it: ConvexHull
-    _Qhull = None
-
 from locoman.robots import SoleGeometry
 from locoman.tasks.base import MinimumTask
 from locoman.tasks.com_polygon_core import edge_rows, stance_corners
 from locoman.tasks.footprint import sole_corners
+from locoman.tasks.hull_order import qhull_cycle
 from locoman.tasks.state import AugmentedState
 
 
@@ -38,16 +34,10 @@ def edge_distances(points: np.ndarray, p: np.ndarray) -> tuple[np.ndarray, np.nd
 
 def hull_cycle(points: np.ndarray) -> np.ndarray:
     """Indices of the convex hull's vertices of 2D ``points`` (n, 2), counter-clockwise:
-    ``ConvexHull(points).vertices``, from the same qhull run (options ``i Qt``, then the 2D
-    extremes) without ConvexHull's facets, equations, area and volume."""
-    if _Qhull is None:
-        return np.asarray(ConvexHull(points).vertices)
-    qhull = _Qhull(b"i", np.ascontiguousarray(points, dtype=float), b"", required_options=b"Qt")
-    try:
-        qhull.triangulate()
-        return np.asarray(qhull.get_extremes_2d())
-    finally:
-        qhull.close()
+    ``ConvexHull(points).vertices``, cycle start included (`hull_order.qhull_cycle`, compiled;
+    qhull itself when a near tie leaves the order to it, as for aligned soles)."""
+    cycle, ok = qhull_cycle(np.ascontiguousarray(points, dtype=float))
+    return cycle if ok else np.asarray(ConvexHull(points).vertices, dtype=np.int64)
 
 
 def _lengths(e: np.ndarray) -> np.ndarray:
