@@ -38,7 +38,7 @@ def run(calls: int) -> dict[str, object]:
     plan = planner.plan(BALL)
     poses = np.array([[f.x, f.y, f.yaw] for f in plan.footsteps])
     chain = FootstepChain(support=poses[1], other=poses[0], support_side=plan.footsteps[1].side)
-    run = planner._run(chain, BALL, "right", (), None)
+    run = planner._run(chain, BALL, "right", (), None, None)
     links = chain.links_from_footsteps(poses[2:])
     state = run.aug.state(plan.final_q, links)
     values = run.values(state)

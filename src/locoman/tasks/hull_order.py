@@ -61,7 +61,8 @@ def qhull_cycle(points: np.ndarray) -> tuple[np.ndarray, bool]:
         extremes[2 * k], extremes[2 * k + 1] = low, high
     a = b = -1
     least, most = np.inf, -np.inf
-    for i in extremes:
+    for j in range(4):
+        i = int(extremes[j])
         if most < x[i]:
             most, b = x[i], i
         if least > x[i]:
@@ -69,7 +70,8 @@ def qhull_cycle(points: np.ndarray) -> tuple[np.ndarray, bool]:
     if a == b:
         return fail
     third, area = -1, -1.0
-    for i in extremes:
+    for j in range(4):
+        i = int(extremes[j])
         if i != a and i != b:
             d = abs((x[b] - x[a]) * (y[i] - y[a]) - (y[b] - y[a]) * (x[i] - x[a]))
             if abs(d - area) < TIE and third != i:
