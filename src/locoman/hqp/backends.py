@@ -86,16 +86,15 @@ def solve_equalities(
     non-empty, the bounds consistent: one vectorized test each); then DAQP gets the stacked
     rows at once, without building the levels and the `Problem`.
     """
-    t0 = time.perf_counter()
-    name = DEFAULT_BACKEND if backend == "auto" else backend
-    stacked = _well_formed(A, b, sizes, names, lb, ub) if name == "daqp" else None
-    if stacked is not None:
+
+    def direct() -> HqpSolution | None:
+        stacked = _well_formed(A, b, sizes, names, lb, ub)
+        if stacked is None:
+            return None
         a, r, lower, upper = stacked
-        solution = solve_daqp_equalities(a, r, sizes, names, lower, upper)
-    else:
-        solution = solve(equality_levels(A, b, sizes, names), lb, ub, backend=backend)
-    solution.time_ms = (time.perf_counter() - t0) * 1e3
-    return solution
+        return solve_daqp_equalities(a, r, sizes, names, lower, upper)
+
+    return _stacked(backend, direct, lambda: equality_levels(A, b, sizes, names), lb, ub)
 
 
 def solve_rows(
@@ -118,47 +117,43 @@ def solve_rows(
     non-empty, the sides and the bounds consistent: one vectorized test each); then DAQP gets
     the stacked rows at once, without building the levels and the `Problem`.
     """
-    t0 = time.perf_counter()
-    name = DEFAULT_BACKEND if backend == "auto" else backend
-    rows = _rows_well_formed(A, lower, upper, sizes, names, lb, ub) if name == "daqp" else None
-    if rows is not None:
-        a, lo, hi, blo, bhi = rows
-        solution = solve_daqp_rows(a, lo, hi, sizes, names, blo, bhi)
-    else:
-        levels = stacked_levels(A, lower, upper, sizes, names)
-        solution = solve(levels, lb, ub, backend=backend)
-    solution.time_ms = (time.perf_counter() - t0) * 1e3
-    return solution
+
+    def direct() -> HqpSolution | None:
+        """DAQP on the rows when well formed: `_well_formed` for A, the sizes and the bounds,
+        then the sides (``lower <= upper`` fails on NaN; ``lower = +inf`` or ``upper =
+        -inf`` show in the extremes); else None."""
+        lo, hi = np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
+        if lo.ndim != 1 or hi.shape != lo.shape:
+            return None
+        stacked = _well_formed(A, np.zeros(lo.shape[0]), sizes, names, lb, ub)
+        if stacked is None or not ((lo <= hi).all() and lo.max() < np.inf and hi.min() > -np.inf):
+            return None
+        a, _, blo, bhi = stacked
+        return solve_daqp_rows(a, lo, hi, sizes, names, blo, bhi)
+
+    def levels() -> list[Level]:
+        return stacked_levels(A, lower, upper, sizes, names)
+
+    return _stacked(backend, direct, levels, lb, ub)
 
 
-def _rows_well_formed(
-    A: ArrayLike,
-    lower: ArrayLike,
-    upper: ArrayLike,
-    sizes: Sequence[int],
-    names: Sequence[str],
+def _stacked(
+    backend: str,
+    direct: Callable[[], HqpSolution | None],
+    levels: Callable[[], Sequence[Level]],
     lb: ArrayLike,
     ub: ArrayLike,
-) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray] | None:
-    """``(A, lower, upper, lb, ub)`` as float arrays when they form a well-posed stacked
-    system (else None: the checks of `solve` then say what is wrong)."""
-    a = np.ascontiguousarray(A, dtype=float)
-    lo, hi = np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
-    blo, bhi = np.asarray(lb, dtype=float), np.asarray(ub, dtype=float)
-    if a.ndim != 2 or a.shape[1] == 0 or lo.shape != (a.shape[0],) or hi.shape != lo.shape:
-        return None
-    if blo.shape != (a.shape[1],) or bhi.shape != blo.shape:
-        return None
-    if len(names) != len(sizes) or sum(sizes) != a.shape[0] or min(sizes, default=0) < 1:
-        return None
-    if not np.isfinite(a).all():
-        return None
-    for low, high in ((lo, hi), (blo, bhi)):  # NaN fails lower <= upper
-        if not ((low <= high).all() and low.max(initial=-np.inf) < np.inf):
-            return None
-        if not high.min(initial=np.inf) > -np.inf:
-            return None
-    return a, lo, hi, blo, bhi
+) -> HqpSolution:
+    """A stacked system's solution: ``direct()`` (DAQP on the stacked arrays; None when they
+    are not well formed) when the backend is DAQP, else `solve` of its ``levels()``, which
+    says what is wrong; ``time_ms`` from this call."""
+    t0 = time.perf_counter()
+    name = DEFAULT_BACKEND if backend == "auto" else backend
+    solution = direct() if name == "daqp" else None
+    if solution is None:
+        solution = solve(levels(), lb, ub, backend=backend)
+    solution.time_ms = (time.perf_counter() - t0) * 1e3
+    return solution
 
 
 def _well_formed(
