@@ -15,7 +15,6 @@ from collections.abc import Callable
 
 import numpy as np
 
-from locoman.hqp import solve
 from locoman.planning import FootstepPlanner
 from locoman.planning.chain import FootstepChain
 from locoman.robots import Robot
@@ -39,14 +38,13 @@ def run(calls: int) -> dict[str, object]:
     plan = planner.plan(BALL)
     poses = np.array([[f.x, f.y, f.yaw] for f in plan.footsteps])
     chain = FootstepChain(support=poses[1], other=poses[0], support_side=plan.footsteps[1].side)
-    run = planner._run(chain, BALL, "right", (), None)
+    run = planner._run(chain, BALL, "right", (), None, None)
     links = chain.links_from_footsteps(poses[2:])
     state = run.aug.state(plan.final_q, links)
     values = run.values(state)
 
     def step() -> None:
-        levels, lb, ub = run.qp(state, values, planner.trust_region)
-        solve(levels, lb=lb, ub=ub, backend=planner.backend)
+        run.qp(state, values, planner.trust_region).solve(planner.backend)
 
     parts = {
         "kinematics (state)": lambda: run.aug.state(plan.final_q, links),

@@ -10,8 +10,8 @@ from numpy.typing import ArrayLike
 
 from locoman.errors import UnknownChoice
 from locoman.hqp.cascade import solve_cascade
-from locoman.hqp.daqp_native import solve_daqp_equalities, solve_daqp_native
-from locoman.hqp.level import FloatArray, Level, equality_levels
+from locoman.hqp.daqp_native import solve_daqp_equalities, solve_daqp_native, solve_daqp_rows
+from locoman.hqp.level import FloatArray, Level, equality_levels, stacked_levels
 from locoman.hqp.solution import HqpSolution
 from locoman.hqp.validate import Problem, validate_problem, validate_start
 
@@ -86,14 +86,72 @@ def solve_equalities(
     non-empty, the bounds consistent: one vectorized test each); then DAQP gets the stacked
     rows at once, without building the levels and the `Problem`.
     """
+
+    def direct() -> HqpSolution | None:
+        stacked = _well_formed(A, b, sizes, names, lb, ub)
+        if stacked is None:
+            return None
+        a, r, lower, upper = stacked
+        return solve_daqp_equalities(a, r, sizes, names, lower, upper)
+
+    return _stacked(backend, direct, lambda: equality_levels(A, b, sizes, names), lb, ub)
+
+
+def solve_rows(
+    A: ArrayLike,
+    lower: ArrayLike,
+    upper: ArrayLike,
+    sizes: Sequence[int],
+    names: Sequence[str],
+    lb: ArrayLike,
+    ub: ArrayLike,
+    *,
+    backend: str = "auto",
+) -> HqpSolution:
+    """`solve` of consecutive levels given as one stacked system ``lower <= A x <= upper`` (a
+    planner's iteration): level i is the next ``sizes[i]`` rows of A (m, n) and the sides (m,),
+    named ``names[i]``; ``lb``, ``ub`` (n,) bounds.
+
+    Same answer and errors as ``solve(stacked_levels(A, lower, upper, sizes, names), lb, ub)``,
+    which it is unless the backend is DAQP and the input is well formed (A finite, every level
+    non-empty, the sides and the bounds consistent: one vectorized test each); then DAQP gets
+    the stacked rows at once, without building the levels and the `Problem`.
+    """
+
+    def direct() -> HqpSolution | None:
+        """DAQP on the rows when well formed: `_well_formed` for A, the sizes and the bounds,
+        then the sides (``lower <= upper`` fails on NaN; ``lower = +inf`` or ``upper =
+        -inf`` show in the extremes); else None."""
+        lo, hi = np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
+        if lo.ndim != 1 or hi.shape != lo.shape:
+            return None
+        stacked = _well_formed(A, np.zeros(lo.shape[0]), sizes, names, lb, ub)
+        if stacked is None or not ((lo <= hi).all() and lo.max() < np.inf and hi.min() > -np.inf):
+            return None
+        a, _, blo, bhi = stacked
+        return solve_daqp_rows(a, lo, hi, sizes, names, blo, bhi)
+
+    def levels() -> list[Level]:
+        return stacked_levels(A, lower, upper, sizes, names)
+
+    return _stacked(backend, direct, levels, lb, ub)
+
+
+def _stacked(
+    backend: str,
+    direct: Callable[[], HqpSolution | None],
+    levels: Callable[[], Sequence[Level]],
+    lb: ArrayLike,
+    ub: ArrayLike,
+) -> HqpSolution:
+    """A stacked system's solution: ``direct()`` (DAQP on the stacked arrays; None when they
+    are not well formed) when the backend is DAQP, else `solve` of its ``levels()``, which
+    says what is wrong; ``time_ms`` from this call."""
     t0 = time.perf_counter()
     name = DEFAULT_BACKEND if backend == "auto" else backend
-    stacked = _well_formed(A, b, sizes, names, lb, ub) if name == "daqp" else None
-    if stacked is not None:
-        a, r, lower, upper = stacked
-        solution = solve_daqp_equalities(a, r, sizes, names, lower, upper)
-    else:
-        solution = solve(equality_levels(A, b, sizes, names), lb, ub, backend=backend)
+    solution = direct() if name == "daqp" else None
+    if solution is None:
+        solution = solve(levels(), lb, ub, backend=backend)
     solution.time_ms = (time.perf_counter() - t0) * 1e3
     return solution
 

@@ -11,27 +11,12 @@ from __future__ import annotations
 import numpy as np
 from scipy.spatial import ConvexHull
 
-try:  # qhull itself: ConvexHull's vertices without its other attributes (half the time)
-    from scipy.spatial._qhull import _Qhull
-except ImportError:  # pragma: no cover - a SciPy without it: ConvexHull
-    _Qhull = None
-
 from locoman.robots import SoleGeometry
 from locoman.tasks.base import MinimumTask
-from locoman.tasks.footprint import corner_pose_jacobians, sole_corners, world_corners
+from locoman.tasks.com_polygon_core import edge_rows, stance_corners
+from locoman.tasks.footprint import sole_corners
+from locoman.tasks.hull_order import qhull_cycle
 from locoman.tasks.state import AugmentedState
-
-
-def support_corners(state: AugmentedState, sole: SoleGeometry) -> tuple[np.ndarray, np.ndarray]:
-    """(8, 2) corners of the two final soles in the world [m] and their (8, 2, 3k) Jacobians."""
-    local = sole_corners(sole)
-    points, jacobians = [], []
-    for row in (len(state.sides) - 2, len(state.sides) - 1):
-        pose = state.footsteps[row]
-        points.append(world_corners(pose, local))
-        J_pose = corner_pose_jacobians(pose, local)
-        jacobians.append(np.einsum("mij,jk->mik", J_pose, state.footstep_jacobians[row]))
-    return np.vstack(points), np.concatenate(jacobians)
 
 
 def edge_distances(points: np.ndarray, p: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -49,16 +34,10 @@ def edge_distances(points: np.ndarray, p: np.ndarray) -> tuple[np.ndarray, np.nd
 
 def hull_cycle(points: np.ndarray) -> np.ndarray:
     """Indices of the convex hull's vertices of 2D ``points`` (n, 2), counter-clockwise:
-    ``ConvexHull(points).vertices``, from the same qhull run (options ``i Qt``, then the 2D
-    extremes) without ConvexHull's facets, equations, area and volume."""
-    if _Qhull is None:
-        return np.asarray(ConvexHull(points).vertices)
-    qhull = _Qhull(b"i", np.ascontiguousarray(points, dtype=float), b"", required_options=b"Qt")
-    try:
-        qhull.triangulate()
-        return np.asarray(qhull.get_extremes_2d())
-    finally:
-        qhull.close()
+    ``ConvexHull(points).vertices``, cycle start included (`hull_order.qhull_cycle`, compiled;
+    qhull itself when a near tie leaves the order to it, as for aligned soles)."""
+    cycle, ok = qhull_cycle(np.ascontiguousarray(points, dtype=float))
+    return cycle if ok else np.asarray(ConvexHull(points).vertices, dtype=np.int64)
 
 
 def _lengths(e: np.ndarray) -> np.ndarray:
@@ -79,24 +58,21 @@ class ComPolygonTask(MinimumTask):
 
     def __init__(self, sole: SoleGeometry, *, margin: float = 0.02):
         self.sole = sole
+        self._local = np.ascontiguousarray(sole_corners(sole), dtype=float)
         self.set_target(margin)
 
     def com_margin(self, state: AugmentedState) -> float:
         """Signed distance of the CoM projection inside the final support polygon [m]."""
-        points, _ = support_corners(state, self.sole)
+        last = len(state.sides) - 2
+        points, _ = stance_corners(
+            state.footsteps[last:], self._local, state.footstep_jacobians[last:]
+        )
         return float(np.min(edge_distances(points, state.p_world_com[:2])[0]))
 
     def evaluate(self, state: AugmentedState) -> tuple[np.ndarray, np.ndarray]:
-        points, J_points = support_corners(state, self.sole)
-        c = state.p_world_com[:2]
-        f, ia, ib = edge_distances(points, c)
-        e = points[ib] - points[ia]
-        w = c - points[ia]
-        length = _lengths(e)[:, None]
-        df_dw = np.column_stack([-e[:, 1], e[:, 0]]) / length
-        df_de = np.column_stack([w[:, 1], -w[:, 0]]) / length - f[:, None] * e / length**2
-        J_robot = df_dw @ state.J_com[:2]
-        J_chain = np.einsum("mi,mik->mk", df_de, J_points[ib]) - np.einsum(
-            "mi,mik->mk", df_de + df_dw, J_points[ia]
+        last = len(state.sides) - 2
+        points, J_points = stance_corners(
+            state.footsteps[last:], self._local, state.footstep_jacobians[last:]
         )
-        return f, state.augment(J_robot, J_chain)
+        cycle = hull_cycle(points)
+        return edge_rows(points, J_points, cycle, state.p_world_com[:2], state.J_com[:2], state.nv)
