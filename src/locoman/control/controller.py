@@ -34,6 +34,7 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -48,6 +49,7 @@ from locoman.control.state import robot_state
 from locoman.errors import InvalidInput, UnknownChoice
 from locoman.geometry import yaw_rotation
 from locoman.robots import SIDES, Robot
+from locoman.robots.joint_margin import limits_with_margin
 from locoman.robots.knees import bent_knee_limits
 from locoman.tasks.angular_momentum import AngularMomentumTask
 from locoman.tasks.both_hands import HANDS, hand_task
@@ -277,12 +279,36 @@ class WholeBodyController:
         interpolated, the upper body still closing its error), up to the singular straight
         leg where the exact law jumps the knee's rate in one period (docs/reliability.md,
         class 56); braked at the bend, the upper body moves instead."""
-        if not isinstance(self.law, HqpLaw):
-            return
         robot = self.robot
         lower, upper = robot.lower_limits, robot.upper_limits
-        if bend is not None and keep:
-            bounds = [bent_knee_limits(robot, lower, upper, bend, q) for q in keep]
+        on = bend is not None and keep
+        self._set_limits(
+            [bent_knee_limits(robot, lower, upper, bend, q) for q in keep] if on else []
+        )
+
+    def keep_off_limits(
+        self, joints: Sequence[str], margin: float | None, *keep: np.ndarray
+    ) -> None:
+        """Keep ``joints`` at least ``margin`` [rad] inside their limits in the ``hqp`` law's
+        joint limits (`limits_with_margin`; a joint nearer its limit in one of the
+        configurations ``keep`` (nq,) no nearer than there); None: the robot's limits again.
+        An arm that holds a welded handle on its limit tethers the body to the handle: the
+        pull's steps then pulled the controller's palm off the handle and the soles slid in
+        MuJoCo (docs/reliability.md, class 75)."""
+        robot = self.robot
+        lower, upper = robot.lower_limits, robot.upper_limits
+        on = margin is not None and keep
+        self._set_limits(
+            [limits_with_margin(robot, lower, upper, joints, margin, q) for q in keep] if on else []
+        )
+
+    def _set_limits(self, bounds: list[tuple[np.ndarray, np.ndarray]]) -> None:
+        """The ``hqp`` law's joint limits: the widest of ``bounds`` (lower, upper), each
+        (nq - 7,) [rad]; the robot's with none (the ``projected`` law has none)."""
+        if not isinstance(self.law, HqpLaw):
+            return
+        lower, upper = self.robot.lower_limits, self.robot.upper_limits
+        if bounds:
             lower = np.min([low for low, _ in bounds], axis=0)
             upper = np.max([up for _, up in bounds], axis=0)
         self.law.limits.set_target((lower, upper))

@@ -68,6 +68,10 @@ REST_SPEED = 1e-4
 velocity step of the reference is a spike of the ZMP) ..."""
 SETTLE_MAX = 3.0
 """... or for this long at most [s]."""
+ARM_MARGIN = 0.1
+"""[rad] the holding arm's joints keep this far inside their limits through the pull (the
+controller's joint limits, `WholeBodyController.keep_off_limits`): on its limit the arm
+tethered the body to the welded handle, and the steps pulled the palm off it (class 75)."""
 
 
 class PullPhase:
@@ -121,14 +125,17 @@ class PullPhase:
         self.palm_point = loop.recorder.palm(loop.q_ref, hand)  # the controller's, at the grasp
         self.hinge = np.asarray(hinge, dtype=float)
         self.hand_error = math.inf
+        self.arm = robot.description.groups[f"{hand}_arm"]
         self._script = self._pull(start.held)
 
     def tick(self, t: float) -> Verdict | None:
-        """One period of the pull at the loop's time ``t`` [s]."""
+        """One period of the pull at the loop's time ``t`` [s]; at the verdict, the
+        controller's arm back to its limits."""
         del t
         try:
             next(self._script)
         except StopIteration as stop:
+            self.loop.controller.keep_off_limits((), None)
             return cast(Verdict, stop.value)
         return None
 
@@ -211,6 +218,7 @@ class PullPhase:
             duration=settings.reach_duration,
         )
         loop.controller.regulate_momentum(True)
+        loop.controller.keep_off_limits(self.arm, ARM_MARGIN, loop.q_ref)
         standing = list(self._feet().values())
         grasped_at = self.angle()
         self.hold(0.0)
