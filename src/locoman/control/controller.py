@@ -281,10 +281,10 @@ class WholeBodyController:
         class 56); braked at the bend, the upper body moves instead."""
         robot = self.robot
         lower, upper = robot.lower_limits, robot.upper_limits
-        on = bend is not None and keep
-        self._set_limits(
-            [bent_knee_limits(robot, lower, upper, bend, q) for q in keep] if on else []
+        bounds = (
+            [] if bend is None else [bent_knee_limits(robot, lower, upper, bend, q) for q in keep]
         )
+        self._set_limits(bounds)
 
     def keep_off_limits(
         self, joints: Sequence[str], margin: float | None, *keep: np.ndarray
@@ -297,10 +297,12 @@ class WholeBodyController:
         MuJoCo (docs/reliability.md, class 75)."""
         robot = self.robot
         lower, upper = robot.lower_limits, robot.upper_limits
-        on = margin is not None and keep
-        self._set_limits(
-            [limits_with_margin(robot, lower, upper, joints, margin, q) for q in keep] if on else []
+        bounds = (
+            []
+            if margin is None
+            else [limits_with_margin(robot, lower, upper, joints, margin, q) for q in keep]
         )
+        self._set_limits(bounds)
 
     def _set_limits(self, bounds: list[tuple[np.ndarray, np.ndarray]]) -> None:
         """The ``hqp`` law's joint limits: the widest of ``bounds`` (lower, upper), each
