@@ -3,7 +3,8 @@ the handle's arc about the hinge until the leaf is open.
 
 1. Stand up: from the reach's final posture, the CoM goes back over the midpoint of the feet at
    the walking height and the waist upright (`ReachTransfer`), the hand holding the handle
-   where it is; the angular momentum regulation of the walk blends back in.
+   where it is; the angular momentum regulation of the walk blends back in. From then on the
+   holding arm's joints keep `ARM_MARGIN` inside their limits (docs/reliability.md class 75).
 2. Segments: the next arc point is the handle with the leaf ``segment`` further open (the
    angle measured in the simulated world). The stance keeps the offset from the handle it had
    at the grasp, at the same heading (`stance_steps`: short regular steps to it, the feet's
