@@ -3,8 +3,8 @@
 
 Before: the pull's stand-up lowers the body to the walking height (the base 12 cm down from the
 reach's posture) with the palm on the handle, and `R_SHOULDER_R` went onto its limit and
-stayed there through the first segment's steps; in MuJoCo the welded arm then tethered the
-body to the handle, the weld's force rose to 200-300 N and the soles slid (class 50)."""
+stayed there through the first segment's steps, with no room left to move that way (an IK
+of the arm alone keeps 0.08 rad there). The soles' slide in MuJoCo is not this (class 76)."""
 
 from __future__ import annotations
 

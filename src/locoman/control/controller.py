@@ -292,9 +292,8 @@ class WholeBodyController:
         """Keep ``joints`` at least ``margin`` [rad] inside their limits in the ``hqp`` law's
         joint limits (`limits_with_margin`; a joint nearer its limit in one of the
         configurations ``keep`` (nq,) no nearer than there); None: the robot's limits again.
-        An arm that holds a welded handle on its limit tethers the body to the handle: the
-        pull's steps then pulled the controller's palm off the handle and the soles slid in
-        MuJoCo (docs/reliability.md, class 75)."""
+        The door's pull keeps its holding arm off its limits: the stand-up had put a shoulder
+        on its limit with the palm welded (docs/reliability.md, class 75)."""
         robot = self.robot
         lower, upper = robot.lower_limits, robot.upper_limits
         bounds = (

@@ -1,8 +1,7 @@
 """Joint limits that keep chosen joints a margin inside the robot's (an arm holding a door).
 
 A joint that sits on its limit cannot move toward it: an arm holding a welded handle on a limit
-leaves the body tethered to the handle in that direction, and the controller's palm then leaves
-the handle when the body moves (docs/reliability.md, class 75).
+has no room left to follow the body that way (docs/reliability.md, class 75).
 """
 
 from __future__ import annotations

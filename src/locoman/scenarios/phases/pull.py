@@ -71,8 +71,8 @@ SETTLE_MAX = 3.0
 """... or for this long at most [s]."""
 ARM_MARGIN = 0.1
 """[rad] the holding arm's joints keep this far inside their limits through the pull (the
-controller's joint limits, `WholeBodyController.keep_off_limits`): on its limit the arm
-tethered the body to the welded handle, and the steps pulled the palm off it (class 75)."""
+controller's joint limits, `WholeBodyController.keep_off_limits`): the stand-up had put
+`R_SHOULDER_R` on its limit with the palm welded (docs/reliability.md class 75)."""
 
 
 class PullPhase:
