@@ -3,7 +3,8 @@ the handle's arc about the hinge until the leaf is open.
 
 1. Stand up: from the reach's final posture, the CoM goes back over the midpoint of the feet at
    the walking height and the waist upright (`ReachTransfer`), the hand holding the handle
-   where it is; the angular momentum regulation of the walk blends back in.
+   where it is; the angular momentum regulation of the walk blends back in. From then on the
+   holding arm's joints keep `ARM_MARGIN` inside their limits (docs/reliability.md class 75).
 2. Segments: the next arc point is the handle with the leaf ``segment`` further open (the
    angle measured in the simulated world). The stance keeps the offset from the handle it had
    at the grasp, at the same heading (`stance_steps`: short regular steps to it, the feet's
@@ -68,6 +69,10 @@ REST_SPEED = 1e-4
 velocity step of the reference is a spike of the ZMP) ..."""
 SETTLE_MAX = 3.0
 """... or for this long at most [s]."""
+ARM_MARGIN = 0.1
+"""[rad] the holding arm's joints keep this far inside their limits through the pull (the
+controller's joint limits, `WholeBodyController.keep_off_limits`): the stand-up had put
+`R_SHOULDER_R` on its limit with the palm welded (docs/reliability.md class 75)."""
 
 
 class PullPhase:
@@ -121,14 +126,17 @@ class PullPhase:
         self.palm_point = loop.recorder.palm(loop.q_ref, hand)  # the controller's, at the grasp
         self.hinge = np.asarray(hinge, dtype=float)
         self.hand_error = math.inf
+        self.arm = robot.description.groups[f"{hand}_arm"]
         self._script = self._pull(start.held)
 
     def tick(self, t: float) -> Verdict | None:
-        """One period of the pull at the loop's time ``t`` [s]."""
+        """One period of the pull at the loop's time ``t`` [s]; at the verdict, the
+        controller's arm back to its limits."""
         del t
         try:
             next(self._script)
         except StopIteration as stop:
+            self.loop.controller.keep_off_limits((), None)
             return cast(Verdict, stop.value)
         return None
 
@@ -211,6 +219,7 @@ class PullPhase:
             duration=settings.reach_duration,
         )
         loop.controller.regulate_momentum(True)
+        loop.controller.keep_off_limits(self.arm, ARM_MARGIN, loop.q_ref)
         standing = list(self._feet().values())
         grasped_at = self.angle()
         self.hold(0.0)
