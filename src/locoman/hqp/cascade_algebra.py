@@ -41,6 +41,7 @@ VIOLATED_TOL = 1e-6
 POLISH_REG = 1e-8
 NORMAL_EQ_RATIO = 1e-3
 CLAMP_ROUNDS = 4
+COLD_WORK = 5000
 DAQP_INF = 1e30
 DAQP_CONVEX = {"primal_tol": 1e-8, "eps_prox": 0.0, "iter_limit": 20_000}
 DAQP_PROX = {"primal_tol": 1e-8, "eta_prox": 1e-10, "eps_prox": 1e-2, "iter_limit": 20_000}
@@ -158,17 +159,26 @@ def _exact_step(S: FloatArray, t: FloatArray) -> tuple[FloatArray, FloatArray, F
 class _Hard:
     """Stacked hard constraints ``lo <= C x <= up`` (C (p, n)) with their tolerance bands: a
     value is met above ``lo_tol``, and (``activity``) active at its lower side below
-    ``lo + margin``."""
+    ``lo + margin``. The first ``len(bounds)`` rows of C are the rows of the identity at
+    ``bounds`` (the variables' bounds): `times` picks them instead of multiplying."""
 
-    __slots__ = ("C", "lo", "lo_tol", "up", "up_tol")
+    __slots__ = ("C", "bounds", "kept", "lo", "lo_tol", "up", "up_tol")
 
-    def __init__(self, C: FloatArray, lo: FloatArray, up: FloatArray):
-        self.C, self.lo, self.up = C, lo, up
+    def __init__(self, C: FloatArray, lo: FloatArray, up: FloatArray, bounds: IntArray):
+        self.C, self.lo, self.up, self.bounds = C, lo, up, bounds
+        self.kept = C[bounds.shape[0] :]  # the rows kept from inequality levels
         self.lo_tol, self.up_tol = lo - _margin(lo), up + _margin(up)
+
+    def times(self, X: FloatArray) -> FloatArray:
+        """``C X`` for X (n,) or (n, k): the bounds' rows picked from X, the kept rows
+        multiplied."""
+        if not self.kept.shape[0]:
+            return X[self.bounds]
+        return np.concatenate((X[self.bounds], self.kept @ X))
 
     def met(self, x: FloatArray) -> bool:
         """True when x (n,) meets every constraint within its tolerance band."""
-        v = self.C @ x
+        v = self.times(x)
         return bool(np.maximum(self.lo_tol - v, v - self.up_tol).max() <= 0.0)
 
     def activity(self, cx: FloatArray) -> tuple[BoolArray, BoolArray]:

@@ -12,6 +12,7 @@ import numpy as np
 from locoman.errors import HqpError
 from locoman.hqp.cascade_algebra import (
     CLAMP_ROUNDS,
+    COLD_WORK,
     DAQP_CONVEX,
     DAQP_EXIT,
     DAQP_INF,
@@ -49,6 +50,7 @@ class _Cascade:
         self.x0 = x0
         self.blocks: list[tuple[FloatArray, FloatArray, FloatArray]] = []
         b = problem.bounded
+        self.bounds = b  # the first block's rows are these variables' bounds
         if b.shape[0] == n:
             self.blocks.append((np.eye(n), problem.lb, problem.ub))
         elif b.shape[0]:
@@ -75,12 +77,13 @@ class _Cascade:
         """All hard constraints (bounds first, then the kept rows), or None if there is none."""
         if self._hard is None and self.blocks:
             if len(self.blocks) == 1:
-                self._hard = _Hard(*self.blocks[0])
+                self._hard = _Hard(*self.blocks[0], self.bounds)
             else:
                 self._hard = _Hard(
                     np.vstack([blk[0] for blk in self.blocks]),
                     np.concatenate([blk[1] for blk in self.blocks]),
                     np.concatenate([blk[2] for blk in self.blocks]),
+                    self.bounds,
                 )
         return self._hard
 
@@ -99,17 +102,22 @@ class _Cascade:
     ) -> FloatArray:
         """``min ||E dz - f||^2`` (E (q, k), f (q,)) under the hard constraints; returns dz (k,).
 
-        E of full column rank: one strictly convex QP (DAQP). Otherwise one step of the
-        active-set method on the constraints active at x (the optimum when the working set of
-        the levels above still holds); else a DAQP QP regularized by ``POLISH_REG`` proposes a
-        working set that the active-set method polishes to the exact optimum; DAQP's proximal
-        mode, exact but slow, if that fails too."""
+        The compiled active-set method from x (dz = 0) on the constraints active there: to
+        the end (at most ``2 p + k + 10`` iterations, p hard constraints) when ``k p <=
+        COLD_WORK``, else one iteration (the optimum when the working set of the levels above
+        still holds). When it fails (its working set degenerates, or it runs out of
+        iterations): E of full column rank, one strictly convex DAQP QP; otherwise a DAQP QP
+        regularized by ``POLISH_REG`` proposes a working set that the active-set method
+        polishes to the exact optimum; DAQP's proximal mode, exact but slow, if that fails."""
+        p, k = hard.C.shape[0], self.k
+        cold = 2 * p + k + 10 if k * p <= COLD_WORK else 1
+        if cold > 1 or not full_rank:
+            dz = self._active_set(E, f, hard, None, max_iter=cold)
+            if dz is not None:
+                return dz
         H, g = E.T @ E, -(E.T @ f)
         if full_rank:
             return self._qp(H, g, None, where, convex=True)
-        dz = self._active_set(E, f, hard, None, max_iter=1)
-        if dz is not None:
-            return dz
         reg = POLISH_REG * max(1.0, float(H.diagonal().max()))
         start = self._qp(H + reg * np.eye(self.k), g, None, where, convex=True)
         dz = self._active_set(
@@ -145,7 +153,7 @@ class _Cascade:
         Z = self.Z
         k = self.k
         dz = np.zeros(k) if start is None else start
-        cx = C @ self._move(dz)  # C (x + Z dz)
+        cx = hard.times(self._move(dz))  # C (x + Z dz)
         if active is None:
             at_lo, at_up = hard.activity(cx)
             work = np.flatnonzero(at_lo | at_up)
@@ -156,7 +164,7 @@ class _Cascade:
         dz, status, iterations = core.active_set(
             np.ascontiguousarray(E),
             np.ascontiguousarray(f),
-            np.ascontiguousarray(C if Z is None else C @ Z),
+            np.ascontiguousarray(C if Z is None else hard.times(Z)),
             cx,
             lo,
             up,
@@ -219,8 +227,9 @@ class _Cascade:
         ups: list[FloatArray] = []
         hard = self.hard()
         if hard is not None:
-            cx = hard.C @ self.x
-            rows.append(np.hstack([hard.C @ self._basis(), np.zeros((hard.C.shape[0], ms))]))
+            cx = hard.times(self.x)
+            CZ = hard.C if self.Z is None else hard.times(self.Z)
+            rows.append(np.hstack([CZ, np.zeros((hard.C.shape[0], ms))]))
             los.append((hard.lo_tol if loosen else hard.lo) - cx)
             ups.append((hard.up_tol if loosen else hard.up) - cx)
         if slack is not None:
@@ -272,6 +281,7 @@ class _Cascade:
             if hard is None
             else (hard.C, (hard.lo, hard.up, hard.lo_tol, hard.up_tol))
         )
+        CZ = C if Z is None or hard is None else hard.times(Z)
         ends = np.fromiter(accumulate(lv.n_rows for lv in levels), dtype=np.int64)
         met, clamped, x, qr, tau = cascade_core().meet_run(
             np.ascontiguousarray(M),
@@ -280,7 +290,7 @@ class _Cascade:
             self.x,
             np.zeros((0, 0)) if Z is None else np.ascontiguousarray(Z),
             np.ascontiguousarray(C),
-            np.ascontiguousarray(C if Z is None else C @ Z),
+            np.ascontiguousarray(CZ),
             tuple(np.ascontiguousarray(v, dtype=float) for v in sides),
             CLAMP_ROUNDS,
             RANK_TOL,
