@@ -121,3 +121,23 @@ def test_a_run_whose_step_breaks_a_bound_is_clamped_onto_it():
     assert (met, clamped) == (1, True)
     np.testing.assert_allclose(A @ x, rhs, atol=1e-10)
     assert lo[j] - 1e-9 <= x[j] <= up[j] + 1e-9 and abs(abs(x[j]) - up[j]) < 1e-9
+
+
+def test_the_active_set_stops_after_its_work_limit():
+    """A problem needing several iterations: a limit of 0 multiply-adds stops it after its
+    first (FAIL); a limit above what it spends lets it reach the same optimum as no limit."""
+    rng = np.random.default_rng(0)
+    q, k, p = 12, 8, 10
+    E, f = rng.standard_normal((q, k)), 3.0 * rng.standard_normal(q)
+    C = rng.standard_normal((p, k))
+    lo, up = -rng.uniform(0.2, 1.0, p), rng.uniform(0.2, 1.0, p)
+    args = (E, f, C, np.zeros(p), lo, up, np.zeros(k), np.zeros(0, np.int64),
+            np.zeros(p, np.bool_), 100, 1e-9, 1e-10)  # fmt: skip
+    d, status, iterations = core.active_set(*args)
+    assert status == core.OPTIMAL and iterations > 1
+    spent = iterations * (k * p * p + q * k * p + p * k)  # at most p working rows
+    _, stopped, first = core.active_set(*args, 0.0)
+    assert (stopped, first) == (core.FAIL, 1)
+    d_limited, status_limited, _ = core.active_set(*args, float(spent))
+    assert status_limited == core.OPTIMAL
+    np.testing.assert_array_equal(d_limited, d)

@@ -1,6 +1,8 @@
-"""Both ways of a bounded least-squares level give the recorded answers: the compiled active
-set run to the end from x (``COLD_WORK`` infinite) and one iteration of it before DAQP's
-proposal (``COLD_WORK`` 0). `cascade_state` picks one by the level's size (a speed choice)."""
+"""Both ways of a constrained level give the recorded answers: the compiled active set run
+to the end from x (``COLD_WORK`` infinite) and DAQP after its first iteration (``COLD_WORK``
+0: a bounded least squares polished from DAQP's proposal, an inequality level's slack QP by
+DAQP). `cascade_state` stops the compiled one after ``COLD_WORK`` multiply-adds (a speed
+choice)."""
 
 import numpy as np
 import pytest

@@ -11,7 +11,13 @@ def _iteration_limit(*args, **kwargs):
     return np.zeros(1), 0.0, -4, {"iterations": 20_000}
 
 
+def _no_compiled_slack_qp(*args):
+    """The compiled active set failing on an inequality level's slack QP: DAQP takes it."""
+    return None
+
+
 def test_a_failing_level_qp_raises_with_the_level_and_the_flag(monkeypatch):
+    monkeypatch.setattr(cascade_state, "slack_active_set", _no_compiled_slack_qp)
     monkeypatch.setattr(cascade_state.daqp, "solve", _iteration_limit)
     levels = [Level.inequality(np.array([[1.0]]), lower=1.0, name="reach")]  # violated at x = 0
     with pytest.raises(HqpError) as info:
@@ -46,8 +52,22 @@ def test_an_infeasible_report_is_retried_loosened(monkeypatch):
             return np.zeros(H.shape[0]), 0.0, -1, {"iterations": 1}
         return real(H, f, A, bupper, blower, *args, **kwargs)
 
+    monkeypatch.setattr(cascade_state, "slack_active_set", _no_compiled_slack_qp)
     monkeypatch.setattr(cascade_state.daqp, "solve", infeasible_once)
     sol = solve([Level.inequality(np.array([[1.0]]), lower=1.0)], lb=[-2.0], ub=[2.0])
     np.testing.assert_allclose(sol.x, [1.0])
     first, retry = calls[0], calls[1]  # rows: the bound, then the level's slack row
     assert retry[0] == pytest.approx(first[0] - 3e-9) and retry[1] == first[1]
+
+
+def test_the_compiled_slack_qp_gives_the_daqp_answer(monkeypatch):
+    """The inequality level of the tests above, by the compiled active set (DAQP not called)
+    and by DAQP: the same point."""
+    levels = [Level.inequality(np.array([[1.0, 1.0]]), lower=1.0, name="reach")]
+    with monkeypatch.context() as patch:
+        patch.setattr(cascade_state.daqp, "solve", _iteration_limit)  # would raise if called
+        compiled = solve(levels, lb=[-2.0, 0.2], ub=[2.0, 0.3])
+    monkeypatch.setattr(cascade_state, "slack_active_set", _no_compiled_slack_qp)
+    with_daqp = solve(levels, lb=[-2.0, 0.2], ub=[2.0, 0.3])
+    np.testing.assert_allclose(compiled.x, [0.7, 0.3], atol=1e-12)
+    np.testing.assert_allclose(with_daqp.x, compiled.x, atol=1e-9)

@@ -16,6 +16,11 @@ Tolerances (in the unit of the rows, or of x):
 * ``NORMAL_EQ_RATIO`` 1e-3: a level that takes all the freedom left is solved by its normal
   equations when the pivots of their Cholesky factor are within this ratio (condition number
   of M at most about 1e3, relative error near 1e-10 at worst), else by a QR of M.
+* ``COLD_WORK`` 2e5 multiply-adds: the compiled active set (`locoman.hqp.cascade_core`) runs
+  from x on a bounded least squares or an inequality level's slack QP until it has spent this
+  much after its first iteration (about what a DAQP QP of 20 to 60 variables costs here: on
+  the bench hierarchies it wins below, and refactorizing per iteration loses to DAQP above),
+  then DAQP takes the level. A speed choice: both ways are exact.
 * DAQP: ``primal_tol`` 1e-8. Semi-definite QPs (free directions carry no cost) use DAQP's
   proximal iterations, which are exact (``eps_prox`` 1e-2, stationarity ``eta_prox`` 1e-10);
   a QP regularized by ``POLISH_REG`` 1e-8 (relative) only proposes a working set. A QP reported
@@ -41,7 +46,7 @@ VIOLATED_TOL = 1e-6
 POLISH_REG = 1e-8
 NORMAL_EQ_RATIO = 1e-3
 CLAMP_ROUNDS = 4
-COLD_WORK = 5000
+COLD_WORK = 2e5
 DAQP_INF = 1e30
 DAQP_CONVEX = {"primal_tol": 1e-8, "eps_prox": 0.0, "iter_limit": 20_000}
 DAQP_PROX = {"primal_tol": 1e-8, "eta_prox": 1e-10, "eps_prox": 1e-2, "iter_limit": 20_000}

@@ -172,12 +172,15 @@ def active_set(
     max_iter: int,
     dual_tol: float,
     rank_tol: float,
+    work_limit: float = np.inf,
 ) -> tuple[np.ndarray, int, int]:
     """Primal active set for ``min ||E dz - f||^2`` (E (q, k)) under ``lo <= cx + CZ d <= up``
     (CZ (p, k); ``cx`` (p,) at the start ``dz``), from the working set ``start_work`` (indices,
     each held at its upper side where ``start_up`` (p,) says so). Returns (dz (k,), status,
     iterations): `OPTIMAL`, or `FAIL` when the working set degenerates after the first
-    iteration (dependent rows) or after ``max_iter`` iterations."""
+    iteration (dependent rows), after ``max_iter`` iterations, or when an iteration after
+    the first would start beyond ``work_limit`` multiply-adds (counted ``k w^2 + q k w + p k``
+    an iteration on w working rows: its factorizations and products)."""
     q, k = E.shape
     p = CZ.shape[0]
     dz = dz.copy()
@@ -190,7 +193,11 @@ def active_set(
     for i in range(w):
         in_work[work[i]] = True
     first = True
+    spent = 0.0  # multiply-adds
     for it in range(max_iter):
+        spent += k * w * w + q * k * w + p * k
+        if it and spent > work_limit:
+            return dz, FAIL, it
         residual = f - E @ dz
         coef = np.zeros(k)
         B, tau, perm, rank = _factor(CZ[work[:w]] if w else E, rank_tol)

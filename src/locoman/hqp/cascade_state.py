@@ -22,12 +22,14 @@ from locoman.hqp.cascade_algebra import (
     POLISH_REG,
     RANK_TOL,
     VIOLATED_TOL,
+    BoolArray,
     IntArray,
     _dormqr,
     _Hard,
     _RowSpace,
     _tall_solve,
 )
+from locoman.hqp.cascade_slack import slack_active_set
 from locoman.hqp.level import FloatArray, Level
 from locoman.hqp.validate import Problem
 
@@ -102,19 +104,19 @@ class _Cascade:
     ) -> FloatArray:
         """``min ||E dz - f||^2`` (E (q, k), f (q,)) under the hard constraints; returns dz (k,).
 
-        The compiled active-set method from x (dz = 0) on the constraints active there: to
-        the end (at most ``2 p + k + 10`` iterations, p hard constraints) when ``k p <=
-        COLD_WORK``, else one iteration (the optimum when the working set of the levels above
-        still holds). When it fails (its working set degenerates, or it runs out of
-        iterations): E of full column rank, one strictly convex DAQP QP; otherwise a DAQP QP
-        regularized by ``POLISH_REG`` proposes a working set that the active-set method
-        polishes to the exact optimum; DAQP's proximal mode, exact but slow, if that fails."""
-        p, k = hard.C.shape[0], self.k
-        cold = 2 * p + k + 10 if k * p <= COLD_WORK else 1
-        if cold > 1 or not full_rank:
-            dz = self._active_set(E, f, hard, None, max_iter=cold)
-            if dz is not None:
-                return dz
+        The compiled active-set method from x (dz = 0) on the constraints active there, for at
+        most ``2 p + k + 10`` iterations (p hard constraints) and ``COLD_WORK`` multiply-adds
+        after its first iteration (which is the optimum when the working set of the levels
+        above still holds). When it fails (its working set degenerates, or it runs out of
+        iterations or work): E of full column rank, one strictly convex DAQP QP; otherwise a
+        DAQP QP regularized by ``POLISH_REG`` proposes a working set that the active-set
+        method polishes to the exact optimum; DAQP's proximal mode, exact but slow, if that
+        fails."""
+        dz = self._active_set(
+            E, f, hard, None, max_iter=2 * hard.C.shape[0] + self.k + 10, work_limit=COLD_WORK
+        )
+        if dz is not None:
+            return dz
         H, g = E.T @ E, -(E.T @ f)
         if full_rank:
             return self._qp(H, g, None, where, convex=True)
@@ -136,6 +138,7 @@ class _Cascade:
         *,
         max_iter: int,
         active: IntArray | None = None,
+        work_limit: float = np.inf,
     ) -> FloatArray | None:
         """Primal active-set method for ``min ||E dz - f||^2`` under ``lo <= C (x + Z dz) <= up``.
 
@@ -145,8 +148,8 @@ class _Cascade:
         side it is nearer. Each iteration takes the min-norm step to the
         least-squares optimum on the working set, stops at the first constraint that blocks it
         (which joins the set), or releases the constraint whose multiplier has the wrong sign.
-        Returns None when the working set degenerates (dependent constraints) or after
-        ``max_iter`` iterations.
+        Returns None when the working set degenerates (dependent constraints), after
+        ``max_iter`` iterations or beyond ``work_limit`` (`cascade_core.active_set`).
         """
         core = cascade_core()
         C, lo, up = hard.C, hard.lo, hard.up
@@ -174,6 +177,7 @@ class _Cascade:
             max_iter,
             DUAL_TOL,
             RANK_TOL,
+            work_limit,
         )
         self.iterations += iterations
         return dz if status == core.OPTIMAL else None
@@ -345,12 +349,7 @@ class _Cascade:
         M = A if self.Z is None else A @ self.Z
         equal = level.pinned
         if needs_qp:
-            Me = M[equal]
-            ineq = ~equal
-            slack = (M[ineq], lo[ineq] - ax[ineq], up[ineq] - ax[ineq]) if ineq.any() else None
-            self.x = self._move(
-                self._qp(Me.T @ Me, -(Me.T @ (lo[equal] - ax[equal])), slack, where)
-            )
+            self.x = self._move(self._slack_qp(M, ax, lo, up, equal, where))
             ax = A @ self.x
             violated = np.maximum(lo - ax, ax - up) > VIOLATED_TOL
             held = equal | violated
@@ -365,6 +364,32 @@ class _Cascade:
         space = _RowSpace(M[held])
         self.Z = space.rotate(self._basis())[:, space.rank :]
         return space.rank, needs_qp
+
+    def _slack_qp(
+        self,
+        M: FloatArray,
+        ax: FloatArray,
+        lo: FloatArray,
+        up: FloatArray,
+        equal: BoolArray,
+        where: str,
+    ) -> FloatArray:
+        """dz (k,) of an inequality level's slack QP (`locoman.hqp.cascade_slack`): the
+        compiled active set within ``COLD_WORK`` multiply-adds after its first iteration,
+        DAQP when it fails."""
+        hard = self.hard()
+        if hard is None:
+            cx, CZ = np.zeros(0), np.zeros((0, self.k))
+        else:
+            cx, CZ = hard.times(self.x), hard.C if self.Z is None else hard.times(self.Z)
+        found = slack_active_set(M, ax, lo, up, equal, hard, cx, CZ, COLD_WORK)
+        if found is not None:
+            self.iterations += found[1]
+            return found[0]
+        Me = M[equal]
+        ineq = ~equal
+        slack = (M[ineq], lo[ineq] - ax[ineq], up[ineq] - ax[ineq]) if ineq.any() else None
+        return self._qp(Me.T @ Me, -(Me.T @ (lo[equal] - ax[equal])), slack, where)
 
     def minimum_norm(self) -> None:
         """Move to the minimum-norm point of what is left: ``min ||x + Z dz||``."""
