@@ -167,19 +167,24 @@ class _Hard:
     ``lo + margin``. The first ``len(bounds)`` rows of C are the rows of the identity at
     ``bounds`` (the variables' bounds): `times` picks them instead of multiplying."""
 
-    __slots__ = ("C", "bounds", "kept", "lo", "lo_tol", "up", "up_tol")
+    __slots__ = ("C", "bounds", "every", "kept", "lo", "lo_act", "lo_tol", "up", "up_act", "up_tol")
 
     def __init__(self, C: FloatArray, lo: FloatArray, up: FloatArray, bounds: IntArray):
         self.C, self.lo, self.up, self.bounds = C, lo, up, bounds
+        self.every = bounds.shape[0] == C.shape[1]  # every variable bounded, in order
         self.kept = C[bounds.shape[0] :]  # the rows kept from inequality levels
-        self.lo_tol, self.up_tol = lo - _margin(lo), up + _margin(up)
+        lo_margin, up_margin = _margin(lo), _margin(up)
+        self.lo_tol, self.up_tol = lo - lo_margin, up + up_margin
+        with np.errstate(invalid="ignore"):  # -inf + inf on free sides: nan, never active
+            self.lo_act, self.up_act = lo + lo_margin, up - up_margin
 
     def times(self, X: FloatArray) -> FloatArray:
-        """``C X`` for X (n,) or (n, k): the bounds' rows picked from X, the kept rows
-        multiplied."""
+        """``C X`` for X (n,) or (n, k): the bounds' rows picked from X (X itself when every
+        variable is bounded and no row is kept: not a copy), the kept rows multiplied."""
+        picked = X if self.every else X[self.bounds]
         if not self.kept.shape[0]:
-            return X[self.bounds]
-        return np.concatenate((X[self.bounds], self.kept @ X))
+            return picked
+        return np.concatenate((picked, self.kept @ X))
 
     def met(self, x: FloatArray) -> bool:
         """True when x (n,) meets every constraint within its tolerance band."""
@@ -188,6 +193,4 @@ class _Hard:
 
     def activity(self, cx: FloatArray) -> tuple[BoolArray, BoolArray]:
         """Masks (p,) of the constraints active at their lower / upper side at ``C x = cx``."""
-        lo, up = self.lo, self.up
-        with np.errstate(invalid="ignore"):  # -inf + inf on free sides: nan, never active
-            return lo + _margin(lo) >= cx, up - _margin(up) <= cx
+        return self.lo_act >= cx, self.up_act <= cx

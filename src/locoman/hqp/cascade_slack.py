@@ -41,7 +41,8 @@ def slack_active_set(
         equal: (m,) the pinned rows (``lo == up``), which go to the cost.
         hard: the hard constraints, or None.
         cx, CZ: (p,) ``C x`` and (p, k) ``C Z`` of the hard constraints (p = 0 without them).
-        work_limit: the active set's multiply-adds after its first iteration.
+        work_limit: the active set's multiply-adds (`cascade_core.active_set`'s count),
+            its first iteration's included (None at once when that alone exceeds it).
     """
     from locoman.hqp import cascade_core as core
 
@@ -67,6 +68,10 @@ def slack_active_set(
     with np.errstate(invalid="ignore"):  # -inf + inf on free sides: nan, never active
         active = (c_lo + _margin(c_lo) >= c0) | (c_up - _margin(c_up) <= c0)
         at_up = np.abs(c_up - c0) < np.abs(c0 - c_lo)
+    work = np.flatnonzero(active)
+    w, nv = work.shape[0], k + mi
+    if nv * w * w + (me + mi) * nv * w + (p + mi) * nv > work_limit:
+        return None  # even its first iteration would cost more: DAQP's
     y0 = np.zeros(k + mi)
     y0[k:] = s0
     y, status, iterations = core.active_set(
@@ -77,7 +82,7 @@ def slack_active_set(
         c_lo,
         c_up,
         y0,
-        np.flatnonzero(active).astype(np.int64),
+        work.astype(np.int64),
         at_up,
         2 * (p + mi) + k + 10,
         DUAL_TOL,
