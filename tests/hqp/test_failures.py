@@ -61,13 +61,20 @@ def test_an_infeasible_report_is_retried_loosened(monkeypatch):
 
 
 def test_the_compiled_slack_qp_gives_the_daqp_answer(monkeypatch):
-    """The inequality level of the tests above, by the compiled active set (DAQP not called)
-    and by DAQP: the same point."""
+    """The inequality level of the tests above, by the compiled active set (no DAQP QP for
+    it) and by DAQP: the same point."""
     levels = [Level.inequality(np.array([[1.0, 1.0]]), lower=1.0, name="reach")]
-    with monkeypatch.context() as patch:
-        patch.setattr(cascade_state.daqp, "solve", _iteration_limit)  # would raise if called
-        compiled = solve(levels, lb=[-2.0, 0.2], ub=[2.0, 0.3])
+    qps, real_qp = [], cascade_state._Cascade._qp
+
+    def recorded(self, Hz, fz, slack, where, **kwargs):
+        qps.append(where)
+        return real_qp(self, Hz, fz, slack, where, **kwargs)
+
+    monkeypatch.setattr(cascade_state._Cascade, "_qp", recorded)
+    compiled = solve(levels, lb=[-2.0, 0.2], ub=[2.0, 0.3])
+    assert "level 0 ('reach')" not in qps
     monkeypatch.setattr(cascade_state, "slack_active_set", _no_compiled_slack_qp)
     with_daqp = solve(levels, lb=[-2.0, 0.2], ub=[2.0, 0.3])
+    assert "level 0 ('reach')" in qps
     np.testing.assert_allclose(compiled.x, [0.7, 0.3], atol=1e-12)
     np.testing.assert_allclose(with_daqp.x, compiled.x, atol=1e-9)

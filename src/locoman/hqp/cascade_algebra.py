@@ -17,10 +17,10 @@ Tolerances (in the unit of the rows, or of x):
   equations when the pivots of their Cholesky factor are within this ratio (condition number
   of M at most about 1e3, relative error near 1e-10 at worst), else by a QR of M.
 * ``COLD_WORK`` 2e5 multiply-adds: the compiled active set (`locoman.hqp.cascade_core`) runs
-  from x on a bounded least squares or an inequality level's slack QP until it has spent this
-  much after its first iteration (about what a DAQP QP of 20 to 60 variables costs here: on
-  the bench hierarchies it wins below, and refactorizing per iteration loses to DAQP above),
-  then DAQP takes the level. A speed choice: both ways are exact.
+  from x on a rank-deficient bounded least squares or an inequality level's slack QP until
+  it has spent this much after its first iteration (0.2 to 0.5 ms here, about a DAQP QP of
+  20 to 60 variables), then DAQP takes the level. A speed choice, set on `locoman bench
+  hqp`'s hierarchies: both ways are exact.
 * DAQP: ``primal_tol`` 1e-8. Semi-definite QPs (free directions carry no cost) use DAQP's
   proximal iterations, which are exact (``eps_prox`` 1e-2, stationarity ``eta_prox`` 1e-10);
   a QP regularized by ``POLISH_REG`` 1e-8 (relative) only proposes a working set. A QP reported

@@ -104,22 +104,22 @@ class _Cascade:
     ) -> FloatArray:
         """``min ||E dz - f||^2`` (E (q, k), f (q,)) under the hard constraints; returns dz (k,).
 
-        The compiled active-set method from x (dz = 0) on the constraints active there, for at
-        most ``2 p + k + 10`` iterations (p hard constraints) and ``COLD_WORK`` multiply-adds
-        after its first iteration (which is the optimum when the working set of the levels
-        above still holds). When it fails (its working set degenerates, or it runs out of
-        iterations or work): E of full column rank, one strictly convex DAQP QP; otherwise a
-        DAQP QP regularized by ``POLISH_REG`` proposes a working set that the active-set
-        method polishes to the exact optimum; DAQP's proximal mode, exact but slow, if that
-        fails."""
+        E of full column rank: one strictly convex QP (DAQP). Otherwise the compiled
+        active-set method from x (dz = 0) on the constraints active there, for at most ``2 p
+        + k + 10`` iterations (p hard constraints) and ``COLD_WORK`` multiply-adds after its
+        first iteration (which is the optimum when the working set of the levels above still
+        holds); when it fails (its working set degenerates, or it runs out of iterations or
+        work), a DAQP QP regularized by ``POLISH_REG`` proposes a working set that the
+        active-set method polishes to the exact optimum; DAQP's proximal mode, exact but
+        slow, if that fails too."""
+        H, g = E.T @ E, -(E.T @ f)
+        if full_rank:
+            return self._qp(H, g, None, where, convex=True)
         dz = self._active_set(
             E, f, hard, None, max_iter=2 * hard.C.shape[0] + self.k + 10, work_limit=COLD_WORK
         )
         if dz is not None:
             return dz
-        H, g = E.T @ E, -(E.T @ f)
-        if full_rank:
-            return self._qp(H, g, None, where, convex=True)
         reg = POLISH_REG * max(1.0, float(H.diagonal().max()))
         start = self._qp(H + reg * np.eye(self.k), g, None, where, convex=True)
         dz = self._active_set(
