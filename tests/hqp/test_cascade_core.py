@@ -141,3 +141,23 @@ def test_the_active_set_stops_after_its_work_limit():
     d_limited, status_limited, _ = core.active_set(*args, float(spent))
     assert status_limited == core.OPTIMAL
     np.testing.assert_array_equal(d_limited, d)
+
+
+def test_appending_a_row_updates_the_qr_and_the_rotated_cost():
+    """`_append`: the working rows' QR with one more row is a QR of the stacked rows, and
+    ``EQ`` becomes ``E Q`` for the new Q; a dependent row is refused."""
+    rng = np.random.default_rng(8)
+    k, w, q = 9, 4, 3
+    W, a, E = rng.standard_normal((w, k)), rng.standard_normal(k), rng.standard_normal((q, k))
+    B, tau, perm, _ = core._factor(W, 1e-10)
+    B_all, tau_all, perm_all = np.zeros((k, k)), np.zeros(k), np.zeros(k, np.int64)
+    B_all[:, :w], tau_all[:w], perm_all[:w] = B, tau, perm
+    EQ = E.copy()
+    core._rotate(EQ, B, tau)
+    assert core._append(B_all, tau_all, perm_all, w, a, EQ, 1e-10)
+    Q, R = _q(B_all[:, : w + 1], tau_all[: w + 1]), np.triu(B_all[:, : w + 1])
+    stacked = np.vstack([W[perm], a]).T  # the factored rows in their pivoted order, then a
+    np.testing.assert_allclose(Q @ R, stacked, atol=1e-12)
+    np.testing.assert_allclose(EQ, E @ Q, atol=1e-12)
+    dependent = W[0] - 2.0 * W[1]
+    assert not core._append(B_all, tau_all, perm_all, w + 1, dependent, EQ, 1e-10)

@@ -4,8 +4,9 @@ equality levels met at once (`meet_run`, one call per run, the clamp rounds insi
 
 `active_set`: ``min ||E dz - f||^2`` under ``lo <= cx + CZ dz <= up`` (``CZ = C Z``, ``cx =
 C x`` at the start point), from a working set of constraints held at a side. Each iteration
-takes the min-norm step to the least-squares optimum on the working set (a pivoted QR of the
-working rows, then one of the cost in their null space), stops at the first constraint that
+takes the min-norm step to the least-squares optimum on the working set (a QR of the working
+rows, pivoted when refactorized and updated by one reflector when a row joins, then a QR of
+the cost in their null space), stops at the first constraint that
 blocks it (which joins the set), or releases the constraint whose multiplier has the wrong
 sign; `locoman.hqp.cascade_state._Cascade._active_set` documents its use. LAPACK's
 Householder conventions (``dgeqp3``, ``dgeqrf``, ``dormqr``) are written out: at 20 to 100
@@ -159,6 +160,51 @@ def _factor(
 
 
 @numba.njit(cache=True)
+def _append(
+    B: np.ndarray,
+    tau: np.ndarray,
+    perm: np.ndarray,
+    w: int,
+    a: np.ndarray,
+    EQ: np.ndarray,
+    rank_tol: float,
+) -> bool:
+    """Append the row a (k,) to the working rows' QR (columns ``:w`` of B (k, k), LAPACK's
+    form): ``Q' a``, one more reflector for its part below row w, and ``EQ <- EQ H_w``.
+    False (nothing usable: refactorize) when there is no row left for it (w = k) or its pivot
+    is at or below ``rank_tol * max(1, max |R_jj|)`` (a row dependent on the working ones)."""
+    k = B.shape[0]
+    if w >= k:
+        return False
+    B[:, w] = a
+    for j in range(w):
+        if tau[j] != 0.0:
+            _reflect(B, j, tau[j], B[:, w])
+    alpha, below = B[w, w], 0.0
+    for r in range(w + 1, k):
+        below += B[r, w] * B[r, w]
+    tau[w] = 0.0
+    if below > 0.0:  # as `_householder_qr` (LAPACK's dlarfg)
+        norm = np.sqrt(alpha * alpha + below)
+        beta = -norm if alpha >= 0.0 else norm
+        tau[w] = (beta - alpha) / beta
+        scale = 1.0 / (alpha - beta)
+        for r in range(w + 1, k):
+            B[r, w] *= scale
+        B[w, w] = beta
+    big = 1.0
+    for j in range(w):
+        big = max(big, abs(B[j, j]))
+    if abs(B[w, w]) <= rank_tol * big:
+        return False
+    perm[w] = w
+    if tau[w] != 0.0:
+        for r in range(EQ.shape[0]):
+            _reflect(B, w, tau[w], EQ[r])
+    return True
+
+
+@numba.njit(cache=True)
 def active_set(
     E: np.ndarray,
     f: np.ndarray,
@@ -194,24 +240,42 @@ def active_set(
         in_work[work[i]] = True
     first = True
     spent = 0.0  # multiply-adds
+    # the working rows' QR, kept between iterations: appended to when a constraint joins,
+    # refactorized (``fresh``) after one leaves; EQ = E Q
+    B_all = np.zeros((k, k))
+    tau_all = np.zeros(k)
+    perm_all = np.zeros(k, dtype=np.int64)
+    EQ = np.empty((q, k))
+    fresh = True
     for it in range(max_iter):
-        spent += k * w * w + q * k * w + p * k
+        refactor = fresh or not w
+        spent += (k * w * w + q * k * w if refactor else k * w + q * k) + p * k
         if it and spent > work_limit:
             return dz, FAIL, it
         residual = f - E @ dz
         coef = np.zeros(k)
-        B, tau, perm, rank = _factor(CZ[work[:w]] if w else E, rank_tol)
-        if w and rank < w:
-            if not first:
-                return dz, FAIL, it + 1
-            kept = work[:w][perm[:rank]].copy()
-            for i in range(w):
-                in_work[work[i]] = False
-            w = rank
-            work[:w] = kept
-            for i in range(w):
-                in_work[work[i]] = True
+        if refactor:
             B, tau, perm, rank = _factor(CZ[work[:w]] if w else E, rank_tol)
+            if w and rank < w:
+                if not first:
+                    return dz, FAIL, it + 1
+                kept = work[:w][perm[:rank]].copy()
+                for i in range(w):
+                    in_work[work[i]] = False
+                w = rank
+                work[:w] = kept
+                for i in range(w):
+                    in_work[work[i]] = True
+                B, tau, perm, rank = _factor(CZ[work[:w]] if w else E, rank_tol)
+            if w:
+                B_all[:, :w] = B
+                tau_all[:w] = tau
+                perm_all[:w] = perm
+                EQ[:] = E
+                _rotate(EQ, B, tau)
+                fresh = False
+        else:
+            B, tau, perm, rank = B_all[:, :w], tau_all[:w], perm_all[:w], w
         first = False
         if w:
             sides = np.empty(w)
@@ -219,9 +283,8 @@ def active_set(
                 c = work[i]
                 sides[i] = (up[c] if upper[c] else lo[c]) - cx[c]
             coef[:w] = _coefficients(B, perm, rank, sides)
-            EQ = E.copy()
-            _rotate(EQ, B, tau)
-            inner_B, inner_tau, inner_perm, inner_rank = _factor(EQ[:, w:], rank_tol)
+            # a copy: `_factor` may factor a contiguous view in place, and EQ is kept
+            inner_B, inner_tau, inner_perm, inner_rank = _factor(EQ[:, w:].copy(), rank_tol)
             tail = np.zeros(k - w)
             if inner_rank:
                 rest = residual.copy()  # what the working rows' step leaves of the residual
@@ -256,9 +319,12 @@ def active_set(
         cx += alpha * Cp
         if block >= 0:
             work[w] = block
-            w += 1
             in_work[block] = True
             upper[block] = Cp[block] > 0.0
+            fresh = (
+                fresh or not w or not _append(B_all, tau_all, perm_all, w, CZ[block], EQ, rank_tol)
+            )
+            w += 1
             continue
         if not w:
             return dz, OPTIMAL, it + 1
@@ -288,6 +354,7 @@ def active_set(
         for i in range(worst, w - 1):
             work[i] = work[i + 1]
         w -= 1
+        fresh = True
     return dz, FAIL, max_iter
 
 
