@@ -41,6 +41,23 @@ def _reflect(B: np.ndarray, j: int, t: float, v: np.ndarray) -> None:
 
 
 @numba.njit(cache=True)
+def _reflector(B: np.ndarray, j: int, below: float) -> float:
+    """Reflector j from column j of B (k, m) in place, as LAPACK's ``dlarfg``: ``below`` is
+    the squared norm of ``B[j+1:, j]``; R_jj on the diagonal, the reflector scaled below it.
+    Returns tau (0 when nothing is below the diagonal: ``H_j = I``)."""
+    if below <= 0.0:
+        return 0.0
+    alpha = B[j, j]
+    norm = np.sqrt(alpha * alpha + below)
+    beta = -norm if alpha >= 0.0 else norm
+    scale = 1.0 / (alpha - beta)
+    for p in range(j + 1, B.shape[0]):
+        B[p, j] *= scale
+    B[j, j] = beta
+    return (beta - alpha) / beta
+
+
+@numba.njit(cache=True)
 def _householder_qr(
     B: np.ndarray, tau: np.ndarray, perm: np.ndarray, rank_tol: float, pivot: bool
 ) -> int:
@@ -63,18 +80,9 @@ def _householder_qr(
             for p in range(k):
                 B[p, j], B[p, best] = B[p, best], B[p, j]
             perm[j], perm[best] = perm[best], perm[j]
-        alpha = B[j, j]
-        below = norm2 - alpha * alpha
-        if below <= 0.0:  # nothing below the diagonal: H_j = I (LAPACK's dlarfg)
-            tau[j] = 0.0
+        tau[j] = _reflector(B, j, norm2 - B[j, j] * B[j, j])
+        if tau[j] == 0.0:
             continue
-        norm = np.sqrt(alpha * alpha + below)
-        beta = -norm if alpha >= 0.0 else norm
-        tau[j] = (beta - alpha) / beta
-        scale = 1.0 / (alpha - beta)
-        for p in range(j + 1, k):
-            B[p, j] *= scale
-        B[j, j] = beta
         for c in range(j + 1, m):
             _reflect(B, j, tau[j], B[:, c])
     tol = rank_tol * max(1.0, abs(B[0, 0])) if steps else 0.0
@@ -180,18 +188,10 @@ def _append(
     for j in range(w):
         if tau[j] != 0.0:
             _reflect(B, j, tau[j], B[:, w])
-    alpha, below = B[w, w], 0.0
+    below = 0.0
     for r in range(w + 1, k):
         below += B[r, w] * B[r, w]
-    tau[w] = 0.0
-    if below > 0.0:  # as `_householder_qr` (LAPACK's dlarfg)
-        norm = np.sqrt(alpha * alpha + below)
-        beta = -norm if alpha >= 0.0 else norm
-        tau[w] = (beta - alpha) / beta
-        scale = 1.0 / (alpha - beta)
-        for r in range(w + 1, k):
-            B[r, w] *= scale
-        B[w, w] = beta
+    tau[w] = _reflector(B, w, below)
     big = 1.0
     for j in range(w):
         big = max(big, abs(B[j, j]))
