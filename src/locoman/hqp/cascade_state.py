@@ -112,14 +112,14 @@ class _Cascade:
         work), a DAQP QP regularized by ``POLISH_REG`` proposes a working set that the
         active-set method polishes to the exact optimum; DAQP's proximal mode, exact but
         slow, if that fails too."""
-        H, g = E.T @ E, -(E.T @ f)
         if full_rank:
-            return self._qp(H, g, None, where, convex=True)
+            return self._qp(E.T @ E, -(E.T @ f), None, where, convex=True)
         dz = self._active_set(
             E, f, hard, None, max_iter=2 * hard.C.shape[0] + self.k + 10, work_limit=COLD_WORK
         )
         if dz is not None:
             return dz
+        H, g = E.T @ E, -(E.T @ f)
         reg = POLISH_REG * max(1.0, float(H.diagonal().max()))
         start = self._qp(H + reg * np.eye(self.k), g, None, where, convex=True)
         dz = self._active_set(
