@@ -16,6 +16,11 @@ Tolerances (in the unit of the rows, or of x):
 * ``NORMAL_EQ_RATIO`` 1e-3: a level that takes all the freedom left is solved by its normal
   equations when the pivots of their Cholesky factor are within this ratio (condition number
   of M at most about 1e3, relative error near 1e-10 at worst), else by a QR of M.
+* ``COLD_WORK`` 2e5 multiply-adds: the compiled active set (`locoman.hqp.cascade_core`) runs
+  from x on a rank-deficient bounded least squares or an inequality level's slack QP until
+  it has spent this much after its first iteration (0.2 to 0.5 ms here, about a DAQP QP of
+  20 to 60 variables), then DAQP takes the level. A speed choice, set on `locoman bench
+  hqp`'s hierarchies: both ways are exact.
 * DAQP: ``primal_tol`` 1e-8. Semi-definite QPs (free directions carry no cost) use DAQP's
   proximal iterations, which are exact (``eps_prox`` 1e-2, stationarity ``eta_prox`` 1e-10);
   a QP regularized by ``POLISH_REG`` 1e-8 (relative) only proposes a working set. A QP reported
@@ -41,6 +46,7 @@ VIOLATED_TOL = 1e-6
 POLISH_REG = 1e-8
 NORMAL_EQ_RATIO = 1e-3
 CLAMP_ROUNDS = 4
+COLD_WORK = 2e5
 DAQP_INF = 1e30
 DAQP_CONVEX = {"primal_tol": 1e-8, "eps_prox": 0.0, "iter_limit": 20_000}
 DAQP_PROX = {"primal_tol": 1e-8, "eta_prox": 1e-10, "eps_prox": 1e-2, "iter_limit": 20_000}
@@ -158,21 +164,33 @@ def _exact_step(S: FloatArray, t: FloatArray) -> tuple[FloatArray, FloatArray, F
 class _Hard:
     """Stacked hard constraints ``lo <= C x <= up`` (C (p, n)) with their tolerance bands: a
     value is met above ``lo_tol``, and (``activity``) active at its lower side below
-    ``lo + margin``."""
+    ``lo + margin``. The first ``len(bounds)`` rows of C are the rows of the identity at
+    ``bounds`` (the variables' bounds): `times` picks them instead of multiplying."""
 
-    __slots__ = ("C", "lo", "lo_tol", "up", "up_tol")
+    __slots__ = ("C", "bounds", "every", "kept", "lo", "lo_act", "lo_tol", "up", "up_act", "up_tol")
 
-    def __init__(self, C: FloatArray, lo: FloatArray, up: FloatArray):
-        self.C, self.lo, self.up = C, lo, up
-        self.lo_tol, self.up_tol = lo - _margin(lo), up + _margin(up)
+    def __init__(self, C: FloatArray, lo: FloatArray, up: FloatArray, bounds: IntArray):
+        self.C, self.lo, self.up, self.bounds = C, lo, up, bounds
+        self.every = bounds.shape[0] == C.shape[1]  # every variable bounded, in order
+        self.kept = C[bounds.shape[0] :]  # the rows kept from inequality levels
+        lo_margin, up_margin = _margin(lo), _margin(up)
+        self.lo_tol, self.up_tol = lo - lo_margin, up + up_margin
+        with np.errstate(invalid="ignore"):  # -inf + inf on free sides: nan, never active
+            self.lo_act, self.up_act = lo + lo_margin, up - up_margin
+
+    def times(self, X: FloatArray) -> FloatArray:
+        """``C X`` for X (n,) or (n, k): the bounds' rows picked from X (X itself when every
+        variable is bounded and no row is kept: not a copy), the kept rows multiplied."""
+        picked = X if self.every else X[self.bounds]
+        if not self.kept.shape[0]:
+            return picked
+        return np.concatenate((picked, self.kept @ X))
 
     def met(self, x: FloatArray) -> bool:
         """True when x (n,) meets every constraint within its tolerance band."""
-        v = self.C @ x
+        v = self.times(x)
         return bool(np.maximum(self.lo_tol - v, v - self.up_tol).max() <= 0.0)
 
     def activity(self, cx: FloatArray) -> tuple[BoolArray, BoolArray]:
         """Masks (p,) of the constraints active at their lower / upper side at ``C x = cx``."""
-        lo, up = self.lo, self.up
-        with np.errstate(invalid="ignore"):  # -inf + inf on free sides: nan, never active
-            return lo + _margin(lo) >= cx, up - _margin(up) <= cx
+        return self.lo_act >= cx, self.up_act <= cx

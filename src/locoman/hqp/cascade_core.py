@@ -4,8 +4,9 @@ equality levels met at once (`meet_run`, one call per run, the clamp rounds insi
 
 `active_set`: ``min ||E dz - f||^2`` under ``lo <= cx + CZ dz <= up`` (``CZ = C Z``, ``cx =
 C x`` at the start point), from a working set of constraints held at a side. Each iteration
-takes the min-norm step to the least-squares optimum on the working set (a pivoted QR of the
-working rows, then one of the cost in their null space), stops at the first constraint that
+takes the min-norm step to the least-squares optimum on the working set (a QR of the working
+rows, pivoted when refactorized and updated by one reflector when a row joins, then a QR of
+the cost in their null space), stops at the first constraint that
 blocks it (which joins the set), or releases the constraint whose multiplier has the wrong
 sign; `locoman.hqp.cascade_state._Cascade._active_set` documents its use. LAPACK's
 Householder conventions (``dgeqp3``, ``dgeqrf``, ``dormqr``) are written out: at 20 to 100
@@ -40,6 +41,23 @@ def _reflect(B: np.ndarray, j: int, t: float, v: np.ndarray) -> None:
 
 
 @numba.njit(cache=True)
+def _reflector(B: np.ndarray, j: int, below: float) -> float:
+    """Reflector j from column j of B (k, m) in place, as LAPACK's ``dlarfg``: ``below`` is
+    the squared norm of ``B[j+1:, j]``; R_jj on the diagonal, the reflector scaled below it.
+    Returns tau (0 when nothing is below the diagonal: ``H_j = I``)."""
+    if below <= 0.0:
+        return 0.0
+    alpha = B[j, j]
+    norm = np.sqrt(alpha * alpha + below)
+    beta = -norm if alpha >= 0.0 else norm
+    scale = 1.0 / (alpha - beta)
+    for p in range(j + 1, B.shape[0]):
+        B[p, j] *= scale
+    B[j, j] = beta
+    return (beta - alpha) / beta
+
+
+@numba.njit(cache=True)
 def _householder_qr(
     B: np.ndarray, tau: np.ndarray, perm: np.ndarray, rank_tol: float, pivot: bool
 ) -> int:
@@ -62,18 +80,9 @@ def _householder_qr(
             for p in range(k):
                 B[p, j], B[p, best] = B[p, best], B[p, j]
             perm[j], perm[best] = perm[best], perm[j]
-        alpha = B[j, j]
-        below = norm2 - alpha * alpha
-        if below <= 0.0:  # nothing below the diagonal: H_j = I (LAPACK's dlarfg)
-            tau[j] = 0.0
+        tau[j] = _reflector(B, j, norm2 - B[j, j] * B[j, j])
+        if tau[j] == 0.0:
             continue
-        norm = np.sqrt(alpha * alpha + below)
-        beta = -norm if alpha >= 0.0 else norm
-        tau[j] = (beta - alpha) / beta
-        scale = 1.0 / (alpha - beta)
-        for p in range(j + 1, k):
-            B[p, j] *= scale
-        B[j, j] = beta
         for c in range(j + 1, m):
             _reflect(B, j, tau[j], B[:, c])
     tol = rank_tol * max(1.0, abs(B[0, 0])) if steps else 0.0
@@ -159,6 +168,43 @@ def _factor(
 
 
 @numba.njit(cache=True)
+def _append(
+    B: np.ndarray,
+    tau: np.ndarray,
+    perm: np.ndarray,
+    w: int,
+    a: np.ndarray,
+    EQ: np.ndarray,
+    rank_tol: float,
+) -> bool:
+    """Append the row a (k,) to the working rows' QR (columns ``:w`` of B (k, k), LAPACK's
+    form): ``Q' a``, one more reflector for its part below row w, and ``EQ <- EQ H_w``.
+    False (nothing usable: refactorize) when there is no row left for it (w = k) or its pivot
+    is at or below ``rank_tol * max(1, max |R_jj|)`` (a row dependent on the working ones)."""
+    k = B.shape[0]
+    if w >= k:
+        return False
+    B[:, w] = a
+    for j in range(w):
+        if tau[j] != 0.0:
+            _reflect(B, j, tau[j], B[:, w])
+    below = 0.0
+    for r in range(w + 1, k):
+        below += B[r, w] * B[r, w]
+    tau[w] = _reflector(B, w, below)
+    big = 1.0
+    for j in range(w):
+        big = max(big, abs(B[j, j]))
+    if abs(B[w, w]) <= rank_tol * big:
+        return False
+    perm[w] = w
+    if tau[w] != 0.0:
+        for r in range(EQ.shape[0]):
+            _reflect(B, w, tau[w], EQ[r])
+    return True
+
+
+@numba.njit(cache=True)
 def active_set(
     E: np.ndarray,
     f: np.ndarray,
@@ -172,12 +218,15 @@ def active_set(
     max_iter: int,
     dual_tol: float,
     rank_tol: float,
+    work_limit: float = np.inf,
 ) -> tuple[np.ndarray, int, int]:
     """Primal active set for ``min ||E dz - f||^2`` (E (q, k)) under ``lo <= cx + CZ d <= up``
     (CZ (p, k); ``cx`` (p,) at the start ``dz``), from the working set ``start_work`` (indices,
     each held at its upper side where ``start_up`` (p,) says so). Returns (dz (k,), status,
     iterations): `OPTIMAL`, or `FAIL` when the working set degenerates after the first
-    iteration (dependent rows) or after ``max_iter`` iterations."""
+    iteration (dependent rows), after ``max_iter`` iterations, or when an iteration after
+    the first would start beyond ``work_limit`` multiply-adds (counted ``k w^2 + q k w + p k``
+    an iteration on w working rows: its factorizations and products)."""
     q, k = E.shape
     p = CZ.shape[0]
     dz = dz.copy()
@@ -190,21 +239,43 @@ def active_set(
     for i in range(w):
         in_work[work[i]] = True
     first = True
+    spent = 0.0  # multiply-adds
+    # the working rows' QR, kept between iterations: appended to when a constraint joins,
+    # refactorized (``fresh``) after one leaves; EQ = E Q
+    B_all = np.zeros((k, k))
+    tau_all = np.zeros(k)
+    perm_all = np.zeros(k, dtype=np.int64)
+    EQ = np.empty((q, k))
+    fresh = True
     for it in range(max_iter):
+        refactor = fresh or not w
+        spent += (k * w * w + q * k * w if refactor else k * w + q * k) + p * k
+        if it and spent > work_limit:
+            return dz, FAIL, it
         residual = f - E @ dz
         coef = np.zeros(k)
-        B, tau, perm, rank = _factor(CZ[work[:w]] if w else E, rank_tol)
-        if w and rank < w:
-            if not first:
-                return dz, FAIL, it + 1
-            kept = work[:w][perm[:rank]].copy()
-            for i in range(w):
-                in_work[work[i]] = False
-            w = rank
-            work[:w] = kept
-            for i in range(w):
-                in_work[work[i]] = True
+        if refactor:
             B, tau, perm, rank = _factor(CZ[work[:w]] if w else E, rank_tol)
+            if w and rank < w:
+                if not first:
+                    return dz, FAIL, it + 1
+                kept = work[:w][perm[:rank]].copy()
+                for i in range(w):
+                    in_work[work[i]] = False
+                w = rank
+                work[:w] = kept
+                for i in range(w):
+                    in_work[work[i]] = True
+                B, tau, perm, rank = _factor(CZ[work[:w]] if w else E, rank_tol)
+            if w:
+                B_all[:, :w] = B
+                tau_all[:w] = tau
+                perm_all[:w] = perm
+                EQ[:] = E
+                _rotate(EQ, B, tau)
+                fresh = False
+        else:
+            B, tau, perm, rank = B_all[:, :w], tau_all[:w], perm_all[:w], w
         first = False
         if w:
             sides = np.empty(w)
@@ -212,9 +283,8 @@ def active_set(
                 c = work[i]
                 sides[i] = (up[c] if upper[c] else lo[c]) - cx[c]
             coef[:w] = _coefficients(B, perm, rank, sides)
-            EQ = E.copy()
-            _rotate(EQ, B, tau)
-            inner_B, inner_tau, inner_perm, inner_rank = _factor(EQ[:, w:], rank_tol)
+            # a copy: `_factor` may factor a contiguous view in place, and EQ is kept
+            inner_B, inner_tau, inner_perm, inner_rank = _factor(EQ[:, w:].copy(), rank_tol)
             tail = np.zeros(k - w)
             if inner_rank:
                 rest = residual.copy()  # what the working rows' step leaves of the residual
@@ -249,9 +319,12 @@ def active_set(
         cx += alpha * Cp
         if block >= 0:
             work[w] = block
-            w += 1
             in_work[block] = True
             upper[block] = Cp[block] > 0.0
+            fresh = (
+                fresh or not w or not _append(B_all, tau_all, perm_all, w, CZ[block], EQ, rank_tol)
+            )
+            w += 1
             continue
         if not w:
             return dz, OPTIMAL, it + 1
@@ -281,6 +354,7 @@ def active_set(
         for i in range(worst, w - 1):
             work[i] = work[i + 1]
         w -= 1
+        fresh = True
     return dz, FAIL, max_iter
 
 

@@ -12,6 +12,7 @@ import numpy as np
 from locoman.errors import HqpError
 from locoman.hqp.cascade_algebra import (
     CLAMP_ROUNDS,
+    COLD_WORK,
     DAQP_CONVEX,
     DAQP_EXIT,
     DAQP_INF,
@@ -21,12 +22,14 @@ from locoman.hqp.cascade_algebra import (
     POLISH_REG,
     RANK_TOL,
     VIOLATED_TOL,
+    BoolArray,
     IntArray,
     _dormqr,
     _Hard,
     _RowSpace,
     _tall_solve,
 )
+from locoman.hqp.cascade_slack import slack_active_set
 from locoman.hqp.level import FloatArray, Level
 from locoman.hqp.validate import Problem
 
@@ -49,6 +52,7 @@ class _Cascade:
         self.x0 = x0
         self.blocks: list[tuple[FloatArray, FloatArray, FloatArray]] = []
         b = problem.bounded
+        self.bounds = b  # the first block's rows are these variables' bounds
         if b.shape[0] == n:
             self.blocks.append((np.eye(n), problem.lb, problem.ub))
         elif b.shape[0]:
@@ -75,12 +79,13 @@ class _Cascade:
         """All hard constraints (bounds first, then the kept rows), or None if there is none."""
         if self._hard is None and self.blocks:
             if len(self.blocks) == 1:
-                self._hard = _Hard(*self.blocks[0])
+                self._hard = _Hard(*self.blocks[0], self.bounds)
             else:
                 self._hard = _Hard(
                     np.vstack([blk[0] for blk in self.blocks]),
                     np.concatenate([blk[1] for blk in self.blocks]),
                     np.concatenate([blk[2] for blk in self.blocks]),
+                    self.bounds,
                 )
         return self._hard
 
@@ -99,17 +104,22 @@ class _Cascade:
     ) -> FloatArray:
         """``min ||E dz - f||^2`` (E (q, k), f (q,)) under the hard constraints; returns dz (k,).
 
-        E of full column rank: one strictly convex QP (DAQP). Otherwise one step of the
-        active-set method on the constraints active at x (the optimum when the working set of
-        the levels above still holds); else a DAQP QP regularized by ``POLISH_REG`` proposes a
-        working set that the active-set method polishes to the exact optimum; DAQP's proximal
-        mode, exact but slow, if that fails too."""
-        H, g = E.T @ E, -(E.T @ f)
+        E of full column rank: one strictly convex QP (DAQP). Otherwise the compiled
+        active-set method from x (dz = 0) on the constraints active there, for at most ``2 p
+        + k + 10`` iterations (p hard constraints) and ``COLD_WORK`` multiply-adds after its
+        first iteration (which is the optimum when the working set of the levels above still
+        holds); when it fails (its working set degenerates, or it runs out of iterations or
+        work), a DAQP QP regularized by ``POLISH_REG`` proposes a working set that the
+        active-set method polishes to the exact optimum; DAQP's proximal mode, exact but
+        slow, if that fails too."""
         if full_rank:
-            return self._qp(H, g, None, where, convex=True)
-        dz = self._active_set(E, f, hard, None, max_iter=1)
+            return self._qp(E.T @ E, -(E.T @ f), None, where, convex=True)
+        dz = self._active_set(
+            E, f, hard, None, max_iter=2 * hard.C.shape[0] + self.k + 10, work_limit=COLD_WORK
+        )
         if dz is not None:
             return dz
+        H, g = E.T @ E, -(E.T @ f)
         reg = POLISH_REG * max(1.0, float(H.diagonal().max()))
         start = self._qp(H + reg * np.eye(self.k), g, None, where, convex=True)
         dz = self._active_set(
@@ -128,6 +138,7 @@ class _Cascade:
         *,
         max_iter: int,
         active: IntArray | None = None,
+        work_limit: float = np.inf,
     ) -> FloatArray | None:
         """Primal active-set method for ``min ||E dz - f||^2`` under ``lo <= C (x + Z dz) <= up``.
 
@@ -137,15 +148,15 @@ class _Cascade:
         side it is nearer. Each iteration takes the min-norm step to the
         least-squares optimum on the working set, stops at the first constraint that blocks it
         (which joins the set), or releases the constraint whose multiplier has the wrong sign.
-        Returns None when the working set degenerates (dependent constraints) or after
-        ``max_iter`` iterations.
+        Returns None when the working set degenerates (dependent constraints), after
+        ``max_iter`` iterations or beyond ``work_limit`` (`cascade_core.active_set`).
         """
         core = cascade_core()
         C, lo, up = hard.C, hard.lo, hard.up
         Z = self.Z
         k = self.k
         dz = np.zeros(k) if start is None else start
-        cx = C @ self._move(dz)  # C (x + Z dz)
+        cx = hard.times(self._move(dz))  # C (x + Z dz)
         if active is None:
             at_lo, at_up = hard.activity(cx)
             work = np.flatnonzero(at_lo | at_up)
@@ -156,7 +167,7 @@ class _Cascade:
         dz, status, iterations = core.active_set(
             np.ascontiguousarray(E),
             np.ascontiguousarray(f),
-            np.ascontiguousarray(C if Z is None else C @ Z),
+            np.ascontiguousarray(C if Z is None else hard.times(Z)),
             cx,
             lo,
             up,
@@ -166,6 +177,7 @@ class _Cascade:
             max_iter,
             DUAL_TOL,
             RANK_TOL,
+            work_limit,
         )
         self.iterations += iterations
         return dz if status == core.OPTIMAL else None
@@ -219,8 +231,9 @@ class _Cascade:
         ups: list[FloatArray] = []
         hard = self.hard()
         if hard is not None:
-            cx = hard.C @ self.x
-            rows.append(np.hstack([hard.C @ self._basis(), np.zeros((hard.C.shape[0], ms))]))
+            cx = hard.times(self.x)
+            CZ = hard.C if self.Z is None else hard.times(self.Z)
+            rows.append(np.hstack([CZ, np.zeros((hard.C.shape[0], ms))]))
             los.append((hard.lo_tol if loosen else hard.lo) - cx)
             ups.append((hard.up_tol if loosen else hard.up) - cx)
         if slack is not None:
@@ -272,6 +285,7 @@ class _Cascade:
             if hard is None
             else (hard.C, (hard.lo, hard.up, hard.lo_tol, hard.up_tol))
         )
+        CZ = C if Z is None or hard is None else hard.times(Z)
         ends = np.fromiter(accumulate(lv.n_rows for lv in levels), dtype=np.int64)
         met, clamped, x, qr, tau = cascade_core().meet_run(
             np.ascontiguousarray(M),
@@ -280,7 +294,7 @@ class _Cascade:
             self.x,
             np.zeros((0, 0)) if Z is None else np.ascontiguousarray(Z),
             np.ascontiguousarray(C),
-            np.ascontiguousarray(C if Z is None else C @ Z),
+            np.ascontiguousarray(CZ),
             tuple(np.ascontiguousarray(v, dtype=float) for v in sides),
             CLAMP_ROUNDS,
             RANK_TOL,
@@ -335,12 +349,7 @@ class _Cascade:
         M = A if self.Z is None else A @ self.Z
         equal = level.pinned
         if needs_qp:
-            Me = M[equal]
-            ineq = ~equal
-            slack = (M[ineq], lo[ineq] - ax[ineq], up[ineq] - ax[ineq]) if ineq.any() else None
-            self.x = self._move(
-                self._qp(Me.T @ Me, -(Me.T @ (lo[equal] - ax[equal])), slack, where)
-            )
+            self.x = self._move(self._slack_qp(M, ax, lo, up, equal, where))
             ax = A @ self.x
             violated = np.maximum(lo - ax, ax - up) > VIOLATED_TOL
             held = equal | violated
@@ -355,6 +364,32 @@ class _Cascade:
         space = _RowSpace(M[held])
         self.Z = space.rotate(self._basis())[:, space.rank :]
         return space.rank, needs_qp
+
+    def _slack_qp(
+        self,
+        M: FloatArray,
+        ax: FloatArray,
+        lo: FloatArray,
+        up: FloatArray,
+        equal: BoolArray,
+        where: str,
+    ) -> FloatArray:
+        """dz (k,) of an inequality level's slack QP (`locoman.hqp.cascade_slack`): the
+        compiled active set within ``COLD_WORK`` multiply-adds after its first iteration,
+        DAQP when it fails."""
+        hard = self.hard()
+        if hard is None:
+            cx, CZ = np.zeros(0), np.zeros((0, self.k))
+        else:
+            cx, CZ = hard.times(self.x), hard.C if self.Z is None else hard.times(self.Z)
+        found = slack_active_set(M, ax, lo, up, equal, hard, cx, CZ, COLD_WORK)
+        if found is not None:
+            self.iterations += found[1]
+            return found[0]
+        Me = M[equal]
+        ineq = ~equal
+        slack = (M[ineq], lo[ineq] - ax[ineq], up[ineq] - ax[ineq]) if ineq.any() else None
+        return self._qp(Me.T @ Me, -(Me.T @ (lo[equal] - ax[equal])), slack, where)
 
     def minimum_norm(self) -> None:
         """Move to the minimum-norm point of what is left: ``min ||x + Z dz||``."""
