@@ -23,14 +23,14 @@ from __future__ import annotations
 
 import os
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass
 from typing import Any
 
 import numpy as np
 
 from locoman.bench.walking_tick import tick_time_benchmark
-from locoman.control.controller import WholeBodyController
+from locoman.control.controller import ControlStep, WholeBodyController
 from locoman.control.hqp_law import HqpLaw
 from locoman.control.stack import LevelRows, ResolutionLaw
 from locoman.control.standing import standing_configuration
@@ -97,10 +97,12 @@ def control_tick_benchmark(
     stride: float = 0.2,
     zc: float | None = None,
     check: bool = True,
+    on_tick: Callable[[WholeBodyController, ControlStep], None] | None = None,
 ) -> ControlTimes:
     """Time every tick of the full stack with ``law`` (a `LAWS` name) on ``motion`` during a
     walk of ``steps`` of ``stride`` [m] at CoM height ``zc`` [m]; ``check``: compare each HQP
-    tick with the general cascade (untimed)."""
+    tick with the general cascade (untimed); ``on_tick``: called (untimed) with the controller
+    and each tick's step (the reference test of the walks' ticks records them)."""
     zc = robot.description.walking.com_height if zc is None else zc
     left, right = robot.half_sitting_feet()
     q = standing_configuration(robot, robot.half_sitting(), com=np.array([0.0, 0.0, zc]))
@@ -126,15 +128,18 @@ def control_tick_benchmark(
         controller.set_gaze_target(target)
         controller.set_hand_target(target)
         controller.track(sample)
-        q = controller.step(q).q_des
+        step = controller.step(q)
         ticks.append(time.perf_counter() - start)
         cpu.append(time.thread_time() - start_cpu)
+        q = step.q_des
         outside.append(ticks[-1] - law_time.seconds)
         outside_cpu.append(cpu[-1] - law_time.cpu_seconds)
         if isinstance(law_time.law, HqpLaw) and law_time.law.solution is not None:
             certified += law_time.law.solution.optimal
             if check:
                 gaps.append(_gap(law_time.law))
+        if on_tick is not None:
+            on_tick(controller, step)
         generator.tick()
     ms = np.array(ticks) * 1e3
     hqp = isinstance(law_time.law, HqpLaw)

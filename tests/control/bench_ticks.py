@@ -1,0 +1,47 @@
+"""Every tick of `locoman bench control`'s two walks under the exact law, recorded, to check
+that a faster tick gives the same answers.
+
+``data/bench_ticks.npz`` holds, for each motion of `locoman.bench.control` (a walk of
+`STEPS` steps, the exact ``hqp`` law), the velocity ``v`` (nv,) of every `EVERY`-th tick (a
+closed loop: a tick that differs moves the ticks after it), as computed by the
+tree of 3ffe2b1 (session 10's final code, before session 11 made the tick cheaper).
+``python -m tests.control.bench_ticks`` rewrites it (only to record a deliberate change of
+the law's answers).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from locoman.bench.control import MOTIONS, control_tick_benchmark
+from locoman.control.controller import ControlStep, WholeBodyController
+from locoman.robots import Robot
+
+DATA = Path(__file__).parent / "data" / "bench_ticks.npz"
+STEPS = 2  # steps of each walk
+EVERY = 10  # ticks recorded: one in EVERY
+
+
+def walk(robot: Robot, motion: str) -> tuple[np.ndarray, int]:
+    """Every tick's ``v`` (ticks, nv) of the bench walk ``motion`` with the exact law, and
+    the number of ticks whose answer the law certified optimal."""
+    velocities: list[np.ndarray] = []
+    certified = [0]
+
+    def record(controller: WholeBodyController, step: ControlStep) -> None:
+        velocities.append(step.v.copy())
+        solution = controller.law.law.solution  # type: ignore[attr-defined]  # the timer's law
+        certified[0] += bool(solution is not None and solution.optimal)
+
+    control_tick_benchmark(
+        robot, law="hqp", motion=motion, steps=STEPS, check=False, on_tick=record
+    )
+    return np.array(velocities), certified[0]
+
+
+if __name__ == "__main__":
+    robot = Robot()
+    np.savez_compressed(DATA, **{motion: walk(robot, motion)[0][::EVERY] for motion in MOTIONS})
+    print(f"wrote {DATA}")

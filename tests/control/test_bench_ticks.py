@@ -1,0 +1,20 @@
+"""The exact law's closed loops of `locoman bench control` tick by tick against the recorded
+ones (`tests/control/bench_ticks.py`): a faster tick must give the same answers."""
+
+import numpy as np
+import pytest
+
+from locoman.bench.control import MOTIONS
+from tests.control.bench_ticks import DATA, EVERY, walk
+
+TOL = 1e-12  # [m/s, rad/s], per entry of v
+
+
+@pytest.mark.parametrize("motion", MOTIONS)
+def test_every_tick_of_the_bench_walks_is_the_recorded_one(robot, motion):
+    recorded = np.load(DATA)[motion]
+    v, certified = walk(robot, motion)
+    assert certified == len(v)
+    v = v[::EVERY]
+    assert v.shape == recorded.shape
+    assert np.abs(v - recorded).max() <= TOL
