@@ -112,7 +112,8 @@ class CompiledRows:
         self.norms = np.zeros(len(self.tasks))
         self._compiled_hand = True
         self._names = [entry.name for entry in self.tasks]
-        self._plans: dict[tuple[int, ...], tuple[list, list]] = {}
+        self._plans: dict[tuple[int, ...], tuple[list, list, list]] = {}
+        self._python_norms: list[StackTask] = list(self.tasks)  # before the first `rows`
 
     def covers(self, levels: list[StackLevel]) -> bool:
         """Whether ``levels`` are still the stack this was built for (the same level objects
@@ -172,7 +173,7 @@ class CompiledRows:
         plan = self._plans.get(key)
         if plan is None:
             plan = self._plans[key] = self._plan()
-        levels_plan, fresh = plan
+        levels_plan, fresh, self._python_norms = plan
         for entry, a, b in fresh:
             entry.error = e_out[a:b]
         levels = []
@@ -183,9 +184,12 @@ class CompiledRows:
                 levels.append(LevelRows(level.name, J_out[rows], rate_out[rows]))
         return levels
 
-    def _plan(self) -> tuple[list[slice | np.ndarray | None], list[tuple[StackTask, int, int]]]:
+    def _plan(
+        self,
+    ) -> tuple[list[slice | np.ndarray | None], list[tuple[StackTask, int, int]], list[StackTask]]:
         """For the tasks' current flags: each level's rows (a slice when consecutive, indices
-        otherwise, None for the hand's level in Python) and the tasks whose errors are set."""
+        otherwise, None for the hand's level in Python), the tasks whose errors are set, and
+        the tasks whose error norms are not the kernel's (`errors`)."""
         levels: list[slice | np.ndarray | None] = []
         fresh = []
         for first, last in self._level_rows:
@@ -201,13 +205,17 @@ class CompiledRows:
                     fresh.append((entry, a, b))
             consecutive = not on or on == list(range(on[0], on[-1] + 1))
             levels.append(slice(on[0], on[-1] + 1) if on and consecutive else np.array(on, int))
-        return levels, fresh
+        python_norms = [
+            entry
+            for entry in self.tasks
+            if not (entry.enabled or entry.watched)
+            or not (self._compiled_hand or entry.task not in (self._hand, self._gaze))
+        ]
+        return levels, fresh, python_norms
 
     def errors(self) -> dict[str, float]:
         """The norm of each task's error by name, as of the last `rows` [m or rad]."""
         out = dict(zip(self._names, self.norms.tolist(), strict=True))
-        for entry in self.tasks:
-            fresh = entry.enabled or entry.watched
-            if not fresh or not (self._compiled_hand or entry.task not in (self._hand, self._gaze)):
-                out[entry.name] = small_norm(entry.error)  # not the kernel's error
+        for entry in self._python_norms:  # not the kernel's error
+            out[entry.name] = small_norm(entry.error)
         return out

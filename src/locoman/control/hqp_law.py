@@ -131,7 +131,7 @@ class HqpLaw:
 
     def bounds(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(nv,) bounds on ``v`` at ``q`` [m/s, rad/s]; the free flyer's are infinite."""
-        lb, ub = np.empty(self.robot.nv), np.empty(self.robot.nv)
+        lb, ub = np.empty(self._free.size), np.empty(self._free.size)  # (nv,)
         limits = self.limits
         _bounds(q, limits.lower, limits.upper, self.velocity_limit, self.limit_rate, lb, ub)
         return lb, ub
@@ -148,7 +148,7 @@ class HqpLaw:
         if self.damping > 0 or self.loop > 0:
             rate = self.reachable(J, rate, sizes, lb, ub, self._speed)
         self.problem = (J, rate, sizes, names, lb, ub)
-        finite = np.isfinite(J).all() and np.isfinite(rate).all()
+        finite = _finite(J, rate)
         if self.backend != "cascade" or not finite:
             A, b = balanced(J, rate, sizes) if finite and self.backend == "daqp" else (J, rate)
             self._other = solve_equalities(A, b, sizes, names, lb, ub, backend=self.backend)
@@ -173,3 +173,15 @@ def _bounds(q, lower, upper, vmax, k, lb, ub):
         up = max(min(k * (upper[j] - q[7 + j]), vmax[j]), -vmax[j])
         low = max(min(k * (lower[j] - q[7 + j]), vmax[j]), -vmax[j])
         lb[6 + j], ub[6 + j] = min(low, up), up
+
+
+@compiled
+def _finite(J, rate):
+    """True when every entry of J (M, nv) and rate (M,) is finite (one pass, no temporary)."""
+    for row in range(J.shape[0]):
+        if not np.isfinite(rate[row]):
+            return False
+        for col in range(J.shape[1]):
+            if not np.isfinite(J[row, col]):
+                return False
+    return True

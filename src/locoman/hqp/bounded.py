@@ -41,7 +41,7 @@ from locoman.errors import HqpError
 from locoman.hqp.cascade import solve_cascade
 from locoman.hqp.cascade_algebra import _dormqr, _exact_step, _margin, _RowSpace, _tall_solve
 from locoman.hqp.certificate import NullSpaces, WorkingSet, certify
-from locoman.hqp.daqp_native import balanced, solve_daqp_equalities
+from locoman.hqp.daqp_native import balanced, daqp_point
 from locoman.hqp.level import FloatArray, equality_levels
 from locoman.hqp.solution import HqpSolution, LevelInfo, Status
 from locoman.hqp.validate import validate_problem
@@ -318,9 +318,9 @@ def daqp_x(
     ub: FloatArray,
 ) -> FloatArray:
     """DAQP's hierarchical answer (n,) to the levels, their rows balanced first (`balanced`:
-    unbalanced, DAQP reweights them)."""
+    unbalanced, DAQP reweights them); unchecked (`daqp_point`): its callers certify."""
     A, b = balanced(A, b, sizes)
-    return solve_daqp_equalities(A, b, sizes, names, lb, ub).x
+    return daqp_point(A, b, sizes, lb, ub)
 
 
 def _solution(

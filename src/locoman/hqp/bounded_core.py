@@ -249,7 +249,7 @@ def active_set_core(A, b, starts, lb, ub, x0, held, upper, alt_held, alt_upper, 
     optimal, violations), the levels' squared residuals (levels,)."""
     n = A.shape[1]
     levels = starts.size - 1
-    bases = np.zeros((levels + 1, n, n))
+    bases = np.empty((levels + 1, n, n))  # `_keep` writes the columns `_certify` reads
     dims = np.full(levels + 1, -1, dtype=np.int64)  # not known yet
     alt = False
     for p in range(n):  # no bound held at an infinite side

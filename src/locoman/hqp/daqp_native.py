@@ -85,14 +85,29 @@ def solve_daqp_equalities(
         lb, ub: (n,) well-formed variable bounds (``-inf`` / ``+inf`` where free).
     """
     t_start = time.perf_counter()
+    x, certified, violations, iterations = _hierarchical(*_equalities(A, b, sizes, lb, ub), None)
+    shapes = [(str(name), "equality", m) for name, m in zip(names, sizes, strict=True)]
+    return _solution(x, certified, shapes, violations, iterations, t_start)
+
+
+def daqp_point(
+    A: FloatArray, b: FloatArray, sizes: Sequence[int], lb: FloatArray, ub: FloatArray
+) -> FloatArray:
+    """x (n,) of `solve_daqp_equalities` (the same arguments but the names), neither checked
+    nor wrapped in a solution: for a caller that certifies it itself (the exact law's
+    proposal). Raises `HqpError` when DAQP fails."""
+    A, lower, upper, sense, sizes_ = _equalities(A, b, sizes, lb, ub)
+    return _point(A, lower, upper, sense, sizes_, None)[0]
+
+
+def _equalities(
+    A: FloatArray, b: FloatArray, sizes: Sequence[int], lb: FloatArray, ub: FloatArray
+) -> tuple[FloatArray, FloatArray, FloatArray, NDArray[np.intc], list[int]]:
+    """`_hierarchical`'s arguments (A, lower, upper, sense, sizes) for equality levels."""
     n = A.shape[1]
     sense = np.full(n + A.shape[0], EQUALITY, dtype=np.intc)
     sense[:n] = 0
-    x, certified, violations, iterations = _hierarchical(
-        A, np.concatenate([lb, b]), np.concatenate([ub, b]), sense, [n, *sizes], None
-    )
-    shapes = [(str(name), "equality", m) for name, m in zip(names, sizes, strict=True)]
-    return _solution(x, certified, shapes, violations, iterations, t_start)
+    return A, np.concatenate([lb, b]), np.concatenate([ub, b]), sense, [n, *sizes]
 
 
 def balanced(A: FloatArray, b: FloatArray, sizes: Sequence[int]) -> tuple[FloatArray, FloatArray]:
@@ -127,6 +142,27 @@ def _hierarchical(
     the levels' violations, iterations)``. ``lower`` and ``upper`` are modified (clipped to
     DAQP's infinity, which changes neither the answer nor the checks)."""
     n = sizes[0]
+    x, A, ends, iterations = _point(A, lower, upper, sense, sizes, x0)
+    # the bounds' and every level's rows at once: their distance to [lower, upper]
+    value = np.concatenate([x, A @ x])
+    side = np.minimum(np.maximum(value, lower), upper)
+    gap = value - side
+    certified = bool((np.abs(gap) <= CERT_TOL * (1.0 + np.abs(side))).all())
+    rows = gap[n:]
+    violations = np.add.reduceat(rows * rows, ends[:-1] - n).tolist() if len(sizes) > 1 else []
+    return x, certified, violations, iterations
+
+
+def _point(
+    A: FloatArray,
+    lower: FloatArray,
+    upper: FloatArray,
+    sense: NDArray[np.intc],
+    sizes: list[int],
+    x0: FloatArray | None,
+) -> tuple[FloatArray, FloatArray, NDArray[np.intc], int]:
+    """DAQP's hierarchical point of `_hierarchical`'s arguments: (x, A as DAQP read it, the
+    break points, iterations); raises `HqpError` when DAQP fails."""
     if not A.flags.writeable:  # DAQP's wrapper takes writable buffers only
         A = A.copy()
     np.maximum(lower, -DAQP_INF, out=lower)
@@ -147,15 +183,7 @@ def _hierarchical(
                 "break_points": ends,
             },
         )
-    x = np.asarray(x, dtype=float)
-    # the bounds' and every level's rows at once: their distance to [lower, upper]
-    value = np.concatenate([x, A @ x])
-    side = np.minimum(np.maximum(value, lower), upper)
-    gap = value - side
-    certified = bool((np.abs(gap) <= CERT_TOL * (1.0 + np.abs(side))).all())
-    rows = gap[n:]
-    violations = np.add.reduceat(rows * rows, ends[:-1] - n).tolist() if len(sizes) > 1 else []
-    return x, certified, violations, int(info["iterations"])
+    return np.asarray(x, dtype=float), A, ends, int(info["iterations"])
 
 
 def _solution(

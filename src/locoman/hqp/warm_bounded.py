@@ -51,6 +51,7 @@ class WarmBounded:
         self.ticks = 0
         self._answer: tuple[list[float], list[int], list[str], HqpSolution | None] | None = None
         self.time_ms = 0.0
+        self._starts: dict[tuple[int, ...], np.ndarray] = {}  # each level's first row, by sizes
 
     def solve(
         self,
@@ -72,7 +73,9 @@ class WarmBounded:
                 active_masks(daqp_x(A, b, sizes, names, lb, ub), lb, ub),
                 self._last,
             )
-        starts = np.array([0, *accumulate(sizes)], dtype=np.int64)
+        starts = self._starts.get(tuple(sizes))
+        if starts is None:
+            starts = self._starts[tuple(sizes)] = np.array([0, *accumulate(sizes)], np.int64)
         fast = compiled_active_set(
             A, b, starts, lb, ub, self.x, first, second, MAX_ROUNDS if moving else 1
         )
