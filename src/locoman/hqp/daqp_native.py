@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Sequence
-from itertools import accumulate, pairwise
+from itertools import accumulate
 
 import daqp
 import numpy as np
@@ -112,7 +112,7 @@ def _equalities(
 
 def balanced(A: FloatArray, b: FloatArray, sizes: Sequence[int]) -> tuple[FloatArray, FloatArray]:
     """Copies of the stacked levels ``A x = b`` (level i the next ``sizes[i]`` rows) with each
-    level's rows rotated to one norm (`linalg_core.equal_row_norms`: an orthogonal
+    level's rows rotated to one norm (`linalg_core.equal_level_norms`: an orthogonal
     transformation, the same least squares).
 
     DAQP's hierarchical mode scales every row of a level to unit norm, which reweights the
@@ -121,11 +121,10 @@ def balanced(A: FloatArray, b: FloatArray, sizes: Sequence[int]) -> tuple[FloatA
     momentum rows are 35 times longer than the posture's, ended 8 times (up to 25 times)
     above its optimum. On balanced rows the scaling is one factor a level, which changes no
     optimum. Imports numba (on the first call)."""
-    from locoman.hqp.linalg_core import equal_row_norms
+    from locoman.hqp.linalg_core import equal_level_norms
 
     A, b = np.array(A, dtype=float), np.array(b, dtype=float)
-    for start, end in pairwise([0, *accumulate(sizes)]):
-        equal_row_norms(A, b, start, end)
+    equal_level_norms(A, b, np.array([0, *accumulate(sizes)], dtype=np.int64))
     return A, b
 
 

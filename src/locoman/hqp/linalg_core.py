@@ -324,3 +324,11 @@ def equal_row_norms(A: np.ndarray, b: np.ndarray, r0: int, r1: int):
         for p in range(n):
             s += A[r0 + i, p] * A[r0 + i, p]
         d[i], d[j] = s, mean
+
+
+@numba.njit(cache=True)
+def equal_level_norms(A: np.ndarray, b: np.ndarray, starts: np.ndarray):
+    """`equal_row_norms` of each level in place, level i the rows ``starts[i]:starts[i+1]``
+    (one call for the stack)."""
+    for i in range(starts.size - 1):
+        equal_row_norms(A, b, starts[i], starts[i + 1])
