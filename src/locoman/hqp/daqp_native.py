@@ -96,13 +96,16 @@ def daqp_point(
     """x (n,) of `solve_daqp_equalities` (the same arguments but the names), neither checked
     nor wrapped in a solution: for a caller that certifies it itself (the exact law's
     proposal). Raises `HqpError` when DAQP fails."""
-    A, lower, upper, sense, sizes_ = _equalities(A, b, sizes, lb, ub)
-    return _point(A, lower, upper, sense, sizes_, None)[0]
+    return _point(_equalities(A, b, sizes, lb, ub), None)[0]
+
+
+Stacked = tuple[FloatArray, FloatArray, FloatArray, NDArray[np.intc], list[int]]
+"""A, lower, upper, sense, sizes of `_hierarchical`."""
 
 
 def _equalities(
     A: FloatArray, b: FloatArray, sizes: Sequence[int], lb: FloatArray, ub: FloatArray
-) -> tuple[FloatArray, FloatArray, FloatArray, NDArray[np.intc], list[int]]:
+) -> Stacked:
     """`_hierarchical`'s arguments (A, lower, upper, sense, sizes) for equality levels."""
     n = A.shape[1]
     sense = np.full(n + A.shape[0], EQUALITY, dtype=np.intc)
@@ -141,7 +144,7 @@ def _hierarchical(
     the levels' violations, iterations)``. ``lower`` and ``upper`` are modified (clipped to
     DAQP's infinity, which changes neither the answer nor the checks)."""
     n = sizes[0]
-    x, A, ends, iterations = _point(A, lower, upper, sense, sizes, x0)
+    x, A, ends, iterations = _point((A, lower, upper, sense, sizes), x0)
     # the bounds' and every level's rows at once: their distance to [lower, upper]
     value = np.concatenate([x, A @ x])
     side = np.minimum(np.maximum(value, lower), upper)
@@ -153,15 +156,11 @@ def _hierarchical(
 
 
 def _point(
-    A: FloatArray,
-    lower: FloatArray,
-    upper: FloatArray,
-    sense: NDArray[np.intc],
-    sizes: list[int],
-    x0: FloatArray | None,
+    stack: Stacked, x0: FloatArray | None
 ) -> tuple[FloatArray, FloatArray, NDArray[np.intc], int]:
-    """DAQP's hierarchical point of `_hierarchical`'s arguments: (x, A as DAQP read it, the
-    break points, iterations); raises `HqpError` when DAQP fails."""
+    """DAQP's hierarchical point of ``stack`` (`_hierarchical`'s arguments but x0): (x, A as
+    DAQP read it, the break points, iterations); raises `HqpError` when DAQP fails."""
+    A, lower, upper, sense, sizes = stack
     if not A.flags.writeable:  # DAQP's wrapper takes writable buffers only
         A = A.copy()
     np.maximum(lower, -DAQP_INF, out=lower)
