@@ -6,7 +6,9 @@ that a faster tick gives the same answers.
 closed loop: a tick that differs moves the ticks after it), as computed by the
 tree of 3ffe2b1 (session 10's final code, before session 11 made the tick cheaper).
 ``python -m tests.control.bench_ticks`` rewrites it (only to record a deliberate change of
-the law's answers).
+the law's answers). Recorded on the project's 2-core machine: numba's kernels (fastmath) may
+round differently on another CPU, and the conflicting walk amplifies one ulp to 1e-7
+(docs/control.md 6i); re-record it there from the reference tree before comparing a change.
 """
 
 from __future__ import annotations
