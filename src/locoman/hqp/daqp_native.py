@@ -85,12 +85,7 @@ def solve_daqp_equalities(
         lb, ub: (n,) well-formed variable bounds (``-inf`` / ``+inf`` where free).
     """
     t_start = time.perf_counter()
-    n = A.shape[1]
-    sense = np.full(n + A.shape[0], EQUALITY, dtype=np.intc)
-    sense[:n] = 0
-    x, certified, violations, iterations = _hierarchical(
-        A, np.concatenate([lb, b]), np.concatenate([ub, b]), sense, [n, *sizes], None
-    )
+    x, certified, violations, iterations = _hierarchical(*_equalities(A, b, sizes, lb, ub), None)
     shapes = [(str(name), "equality", m) for name, m in zip(names, sizes, strict=True)]
     return _solution(x, certified, shapes, violations, iterations, t_start)
 
@@ -129,9 +124,32 @@ def solve_daqp_rows(
     return _solution(x, certified, shapes, violations, iterations, t_start)
 
 
+def daqp_point(
+    A: FloatArray, b: FloatArray, sizes: Sequence[int], lb: FloatArray, ub: FloatArray
+) -> FloatArray:
+    """x (n,) of `solve_daqp_equalities` (the same arguments but the names), neither checked
+    nor wrapped in a solution: for a caller that certifies it itself (the exact law's
+    proposal). Raises `HqpError` when DAQP fails."""
+    return _point(_equalities(A, b, sizes, lb, ub), None)[0]
+
+
+Stacked = tuple[FloatArray, FloatArray, FloatArray, NDArray[np.intc], list[int]]
+"""A, lower, upper, sense, sizes of `_hierarchical`."""
+
+
+def _equalities(
+    A: FloatArray, b: FloatArray, sizes: Sequence[int], lb: FloatArray, ub: FloatArray
+) -> Stacked:
+    """`_hierarchical`'s arguments (A, lower, upper, sense, sizes) for equality levels."""
+    n = A.shape[1]
+    sense = np.full(n + A.shape[0], EQUALITY, dtype=np.intc)
+    sense[:n] = 0
+    return A, np.concatenate([lb, b]), np.concatenate([ub, b]), sense, [n, *sizes]
+
+
 def balanced(A: FloatArray, b: FloatArray, sizes: Sequence[int]) -> tuple[FloatArray, FloatArray]:
     """Copies of the stacked levels ``A x = b`` (level i the next ``sizes[i]`` rows) with each
-    level's rows rotated to one norm (`linalg_core.equal_row_norms`: an orthogonal
+    level's rows rotated to one norm (`linalg_core.equal_level_norms`: an orthogonal
     transformation, the same least squares).
 
     DAQP's hierarchical mode scales every row of a level to unit norm, which reweights the
@@ -140,11 +158,10 @@ def balanced(A: FloatArray, b: FloatArray, sizes: Sequence[int]) -> tuple[FloatA
     momentum rows are 35 times longer than the posture's, ended 8 times (up to 25 times)
     above its optimum. On balanced rows the scaling is one factor a level, which changes no
     optimum. Imports numba (on the first call)."""
-    from locoman.hqp.linalg_core import equal_row_norms
+    from locoman.hqp.linalg_core import equal_level_norms
 
     A, b = np.array(A, dtype=float), np.array(b, dtype=float)
-    for start, end in pairwise([0, *accumulate(sizes)]):
-        equal_row_norms(A, b, start, end)
+    equal_level_norms(A, b, np.array([0, *accumulate(sizes)], dtype=np.int64))
     return A, b
 
 
@@ -161,6 +178,23 @@ def _hierarchical(
     the levels' violations, iterations)``. ``lower`` and ``upper`` are modified (clipped to
     DAQP's infinity, which changes neither the answer nor the checks)."""
     n = sizes[0]
+    x, A, ends, iterations = _point((A, lower, upper, sense, sizes), x0)
+    # the bounds' and every level's rows at once: their distance to [lower, upper]
+    value = np.concatenate([x, A @ x])
+    side = np.minimum(np.maximum(value, lower), upper)
+    gap = value - side
+    certified = bool((np.abs(gap) <= CERT_TOL * (1.0 + np.abs(side))).all())
+    rows = gap[n:]
+    violations = np.add.reduceat(rows * rows, ends[:-1] - n).tolist() if len(sizes) > 1 else []
+    return x, certified, violations, iterations
+
+
+def _point(
+    stack: Stacked, x0: FloatArray | None
+) -> tuple[FloatArray, FloatArray, NDArray[np.intc], int]:
+    """DAQP's hierarchical point of ``stack`` (`_hierarchical`'s arguments but x0): (x, A as
+    DAQP read it, the break points, iterations); raises `HqpError` when DAQP fails."""
+    A, lower, upper, sense, sizes = stack
     if not A.flags.writeable:  # DAQP's wrapper takes writable buffers only
         A = A.copy()
     np.maximum(lower, -DAQP_INF, out=lower)
@@ -181,15 +215,7 @@ def _hierarchical(
                 "break_points": ends,
             },
         )
-    x = np.asarray(x, dtype=float)
-    # the bounds' and every level's rows at once: their distance to [lower, upper]
-    value = np.concatenate([x, A @ x])
-    side = np.minimum(np.maximum(value, lower), upper)
-    gap = value - side
-    certified = bool((np.abs(gap) <= CERT_TOL * (1.0 + np.abs(side))).all())
-    rows = gap[n:]
-    violations = np.add.reduceat(rows * rows, ends[:-1] - n).tolist() if len(sizes) > 1 else []
-    return x, certified, violations, int(info["iterations"])
+    return np.asarray(x, dtype=float), A, ends, int(info["iterations"])
 
 
 def _solution(
