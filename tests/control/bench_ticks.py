@@ -22,6 +22,8 @@ from locoman.control.controller import ControlStep, WholeBodyController
 from locoman.robots import Robot
 
 DATA = Path(__file__).parent / "data" / "bench_ticks.npz"
+CPU = DATA.with_suffix(".cpu")  # the recording CPU's `cpu_signature`
+VECTOR_FLAGS = ("avx512f", "avx2", "fma", "neon", "asimd")  # what changes numba's rounding
 STEPS = 2  # steps of each walk
 EVERY = 10  # ticks recorded: one in EVERY
 
@@ -43,7 +45,21 @@ def walk(robot: Robot, motion: str) -> tuple[np.ndarray, int]:
     return np.array(velocities), certified[0]
 
 
+def cpu_signature() -> str:
+    """The CPU's model name and vector flags (`VECTOR_FLAGS`) from ``/proc/cpuinfo``: two
+    machines with the same signature compile numba's kernels to the same arithmetic."""
+    try:
+        text = Path("/proc/cpuinfo").read_text()
+    except OSError:
+        return "unknown"
+    fields = dict(line.split(":", 1) for line in text.splitlines() if ":" in line and line.strip())
+    fields = {key.strip(): value.strip() for key, value in fields.items()}
+    flags = set(fields.get("flags", fields.get("Features", "")).split())
+    return " ".join([fields.get("model name", "unknown"), *sorted(flags & set(VECTOR_FLAGS))])
+
+
 if __name__ == "__main__":
     robot = Robot()
     np.savez_compressed(DATA, **{motion: walk(robot, motion)[0][::EVERY] for motion in MOTIONS})
-    print(f"wrote {DATA}")
+    CPU.write_text(cpu_signature() + "\n")
+    print(f"wrote {DATA} and {CPU}")
