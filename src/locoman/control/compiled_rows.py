@@ -2,8 +2,9 @@
 
 The tasks' Python classes (`locoman.tasks`, `StackLevel.rows`) stay the reference: these rows
 are theirs to round-off (`tests/control/test_compiled_rows.py`, on the recorded rows of
-`tests/control/reference_rows.py`). A hand with an orientation or both hands are not in the
-kernel: that level (the hand and the gaze) is then `StackLevel.rows`.
+`tests/control/reference_rows.py`). A hand with an orientation, both hands or a moving gaze
+target (its feedforward) are not in the kernel: that level (the hand and the gaze) is then
+`StackLevel.rows`.
 """
 
 from __future__ import annotations
@@ -167,7 +168,11 @@ class CompiledRows:
             out,
         )
         e_out, rate_out, self.norms = out[:n], out[n : 2 * n], out[2 * n :]
-        self._compiled_hand = isinstance(self._hand, HandTask) and self._hand.orientation is None
+        self._compiled_hand = (  # the kernel's gaze has no feedforward: a moving one in Python
+            isinstance(self._hand, HandTask)
+            and self._hand.orientation is None
+            and not self._gaze.velocity.any()
+        )
         key = (self._compiled_hand, *(2 * e.enabled + e.watched for e in self.tasks))
         plan = self._plans.get(key)
         if plan is None:

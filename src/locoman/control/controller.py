@@ -245,18 +245,20 @@ class WholeBodyController:
         self.activation.release(self.time)
         self.activation.ramp.finish()
 
-    def set_gaze_target(self, point: np.ndarray | None) -> None:
-        """Point to keep near the image centre, in the world [m]: ramps the gaze task in; None
-        takes it out at once (do it while the tasks below it move slowly: the freedom it leaves
-        them makes their velocities jump). A robot without neck joints (no ``head`` group)
-        keeps it out, as the planner does: only the trunk that carries its cameras would aim
-        them (G1 walking to a ground ball: the waist pitched to its limit, the ZMP 4 cm off)."""
+    def set_gaze_target(self, point: np.ndarray | None, velocity: np.ndarray | None = None) -> None:
+        """Point to keep near the image centre, in the world [m], moving at ``velocity`` [m/s]
+        (None: still; its feedforward, `GazeTask.target_rate`, is not capped by
+        ``gaze_speed``): ramps the gaze task in; None takes it out at once (do it while the
+        tasks below it move slowly: the freedom it leaves them makes their velocities jump). A
+        robot without neck joints (no ``head`` group) keeps it out, as the planner does: only
+        the trunk that carries its cameras would aim them (G1 walking to a ground ball: the
+        waist pitched to its limit, the ZMP 4 cm off)."""
         ramp = self._ramps[self._gaze]
         if point is None or not self.robot.description.groups.get("head"):
             ramp.set(0.0, self.time)
             ramp.finish()
             return
-        self.gaze.set_target(point)
+        self.gaze.set_target(point, velocity)
         ramp.set(1.0, self.time)
 
     def regulate_momentum(self, on: bool) -> None:

@@ -121,6 +121,19 @@ class TargetFilter:
             self._t_seen = self._t - self.params.coast  # nothing to coast on
         return self._propagate(t)
 
+    def extrapolate(self, t: float) -> tuple[np.ndarray, np.ndarray] | None:
+        """(position [m], velocity [m/s]) that `predict` gives at ``t`` [s] (not before the
+        filter's time), without advancing the filter: the velocity moves the position until
+        ``coast`` after the last accepted measurement, if significant (`moving`), and is zero
+        after; None before the first measurement."""
+        if self._t is None:
+            return None
+        still = self._t == self._t_seen and not self.moving  # nothing to coast on
+        end = self._t if still else self._t_seen + self.params.coast
+        moving = min(max(end - self._t, 0.0), max(t - self._t, 0.0))
+        v = self._x[3:]
+        return self._x[:3] + moving * v, (v.copy() if t < end else np.zeros(3))
+
     def _propagate(self, t: float) -> np.ndarray | None:
         """The constant-velocity prediction to ``t`` [s], the velocity held to zero from
         ``coast`` after the last accepted measurement."""

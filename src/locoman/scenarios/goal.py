@@ -26,6 +26,7 @@ class Goal:
             midpoint at the update (`Scenario.gaze_point`) [m].
         obstacles: the scene's ground obstacles (`Scenario.obstacles`).
         footprint: the ground the object covers at ``position`` (`Scenario.footprint`).
+        eye: (3,) the cameras' midpoint at the update [m].
     """
 
     position: np.ndarray
@@ -33,6 +34,7 @@ class Goal:
     gaze_point: np.ndarray
     obstacles: tuple[Obstacle, ...]
     footprint: tuple[Obstacle, ...]
+    eye: np.ndarray
 
     @classmethod
     def of(
@@ -56,6 +58,7 @@ class Goal:
             gaze_point=scenario.gaze_point(eye, target.seen_point(position)),
             obstacles=tuple(scenario.obstacles()),
             footprint=tuple(scenario.footprint(position)),
+            eye=np.asarray(eye, dtype=float),
         )
 
     @property

@@ -143,6 +143,25 @@ class Sensing:
         moved = self.trigger.update(t, goal.grasp_point, estimate.covariance)
         return Sighting(True, moved, palm)
 
+    def gaze(self, t: float) -> tuple[np.ndarray, np.ndarray]:
+        """(point [m], velocity [m/s]) for the gaze at ``t`` [s]: the latest goal's gaze
+        point, carried to ``t`` as the estimator's filter predicts the target
+        (`TargetFilter.extrapolate`: between two updates, and coasting after the last
+        sighting), seen from the goal's eye (`Scenario.gaze_point`); its velocity by a finite
+        difference over ``_CARRY``. Still at the goal's gaze point without a filter
+        (``ideal``)."""
+        goal = self.goal
+        target_filter = self.perception.estimator.filter
+        now = None if target_filter is None else target_filter.extrapolate(t)
+        if target_filter is None or now is None:
+            return goal.gaze_point, np.zeros(3)
+        then = target_filter.extrapolate(t + _CARRY)
+        assert then is not None
+        seen, scenario = self.perception.target.seen_point, self.scenario
+        point = scenario.gaze_point(goal.eye, seen(now[0]))
+        ahead = scenario.gaze_point(goal.eye, seen(then[0]))
+        return point, (ahead - point) / _CARRY
+
     @property
     def moving(self) -> bool:
         """Whether the estimator's filter holds the target moving (`TargetFilter.moving`: a
@@ -218,3 +237,7 @@ class Sensing:
             position = at_height(position, covariance, height)
         aim = None if self.predictor is None else self.predictor.landing(position)
         return Goal.of(self.scenario, position, eye=eye, target=self.perception.target, aim=aim)
+
+
+_CARRY = 1e-3
+"""[s] the finite-difference step of the gaze point's velocity (`Sensing.gaze`)."""

@@ -9,18 +9,23 @@ import pinocchio as pin
 
 from locoman.checks import validate_point
 from locoman.robots import Robot
-from locoman.tasks.base import Task
 from locoman.tasks.state import AugmentedState
+from locoman.tasks.tracking import TrackingTask
 
 _I3 = np.eye(3)
+_STILL = np.zeros(3)
+_STILL.setflags(write=False)
 
 
-class GazeTask(Task):
+class GazeTask(TrackingTask):
     """Equality task: the target's unit direction ``u`` in the gaze frame has ``u_x = u_y = 0``.
 
     ``u = d / |d|`` with ``d = R_world_gaze^T (p_world_target - p_world_gaze)``; the two rows
     ``(u_x, u_y)`` are the sines of the target's angles off the optical axis (x right, y down),
-    zero when the target is at the image centre.
+    zero when the target is at the image centre. A target moving at ``velocity`` [m/s] turns
+    them at ``(I - u u^T) R^T velocity / |d|`` (`target_rate`, the feedforward that a gaze on
+    a moving target needs: without it the error lags by the target's angular rate over the
+    gain).
 
     Args:
         robot: the robot.
@@ -34,12 +39,23 @@ class GazeTask(Task):
         self.robot = robot
         self.frame_id = robot.frame_id(frame)
         self.target = np.zeros(3)
+        self.velocity = _STILL
         if target is not None:
             self.set_target(target)
 
-    def set_target(self, target: np.ndarray) -> None:
-        """Look at ``target`` (3,) in the world [m]."""
+    def set_target(self, target: np.ndarray, velocity: np.ndarray | None = None) -> None:
+        """Look at ``target`` (3,) in the world [m], moving at ``velocity`` (3,) [m/s] (None:
+        still)."""
         self.target = validate_point(target, "gaze target")
+        self.velocity = _STILL if velocity is None else validate_point(velocity, "gaze velocity")
+
+    def target_rate(self, state: AugmentedState) -> np.ndarray:
+        """(2,) the rows' change due to the target's motion alone [1/s] (zeros when still)."""
+        if self.velocity is _STILL:
+            return np.zeros(2)
+        R, _, d, dist = self._direction(state)
+        u = d / dist
+        return (R.T.dot(self.velocity) - u * u.dot(R.T.dot(self.velocity)))[:2] / dist
 
     def _direction(self, state: AugmentedState) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
         """``R_world_gaze`` (3, 3), ``r = p_world_target - p_world_gaze`` (3,) [m],

@@ -3,8 +3,11 @@ waist move to the final posture of the walk's latest plan (`ReachTransfer`), the
 turns to that posture (kept ``limit_margin`` inside the joint limits) and the gaze leaves (the
 final posture looks where the planner made it look), or, in a scenario that watches its
 target (`Scenario.watched_in_reach`: a balloon changes its landing point until it is down),
-stays on the goal's gaze point at every sighting, the posture's neck turned to it
-(docs/reliability.md class 53); the stabilizer is released, its
+stays on the goal's gaze point, the posture's neck turned to it at every sighting
+(docs/reliability.md class 53), the gaze carried at every period where the estimator's filter
+predicts it, with its velocity as feedforward (`Sensing.gaze`; held between the 10 Hz updates
+and closing at ``gain * error`` alone, it lagged the falling balloon until the balloon's disc
+left the images: class 78); the stabilizer is released, its
 corrections fading out over the transfer (with the CoM over one foot it unloaded the other and
 the robot crept about its stance foot). While the reach lasts, the controller's law keeps the
 knees as bent as the planner keeps the final posture's (`keep_knees_bent`): the transfer's path
@@ -104,7 +107,10 @@ class ReachPhase:
         self.waist_path = self.transfer  # the waist's: a plan from the stance keeps it
         self.watch = sensing.scenario.watched_in_reach  # else the final posture holds the gaze
         self._still = np.zeros(loop.simulator.robot.nv - 6)
-        ctl.set_posture(self._posture(final))
+        self.final = final  # the plan whose posture the reach goes to
+        posture = self._posture(final)
+        ctl.set_posture(posture)
+        self.neck = (loop.t, posture, self._still)  # the posture's path (`_neck_path`)
         self.knee_bend = knee_bend
         ctl.keep_knees_bent(knee_bend, loop.q_ref, final.final_q)  # class 56
         ctl.set_gaze_target(sensing.goal.gaze_point if self.watch else None)
@@ -119,15 +125,14 @@ class ReachPhase:
         self.planned = final.target
         self.restep = restep
         self.asked_for = self.planned_for  # the goal of the latest plan from the stance
-        self.final = final  # the plan whose posture the reach goes to
         self.pending: tuple[Plan | None, float, str, float] | None = None  # its plan, ms, why, t
 
-    def _posture(self, plan: Plan) -> np.ndarray:
+    def _posture(self, plan: Plan, point: np.ndarray | None = None) -> np.ndarray:
         """The posture reference (nq,): ``plan``'s final posture inside the joint limits, its
-        neck turned to the gaze point when the reach watches the target (`gaze_posture`, from
-        the neck as it stands): the planner's neck looks down at the catch point, and the
-        posture level, sharing that error with the torso under the gaze, held the torso
-        leaned back (0.5 rad: the hands never entered)."""
+        neck turned to the gaze point ``point`` (None: the goal's) when the reach watches the
+        target (`gaze_posture`, from the neck as it stands): the planner's neck looks down at
+        the catch point, and the posture level, sharing that error with the torso under the
+        gaze, held the torso leaned back (0.5 rad: the hands never entered)."""
         robot = self.loop.simulator.robot
         q = inside_limits(robot, plan.final_q, self.loop.settings.limit_margin)
         joints = neck_joints(robot) if self.watch else ()
@@ -136,8 +141,28 @@ class ReachPhase:
         neck = [robot.q_index(name) for name in joints]
         q[neck] = self.loop.q_ref[neck]
         with suppress(InvalidInput):  # behind the cameras: the neck as it stands
-            q = gaze_posture(robot, self.sensing.goal.gaze_point, q, joints=joints)
+            point = self.sensing.goal.gaze_point if point is None else point
+            q = gaze_posture(robot, point, q, joints=joints)
         return inside_limits(robot, q, self.loop.settings.limit_margin)
+
+    def _neck_path(self, t: float) -> tuple[float, np.ndarray, np.ndarray]:
+        """(``t``, the posture reference (nq,), its joints' rate (nv - 6,) [rad/s]): the neck
+        turned to the gaze at ``t`` [s] (`Sensing.gaze`), moving to where the gaze is one
+        perception period later; a posture whose neck waits at each update for the next
+        pulled the torso off its posture under the leading gaze (the hands never entered)."""
+        point, velocity = self.sensing.gaze(t)
+        period = self.sensing.perception.estimator.period
+        q = self._posture(self.final, point)
+        ahead = self._posture(self.final, point + period * velocity)
+        return t, q, (ahead[7:] - q[7:]) / period
+
+    def _follow_neck(self, t: float) -> None:
+        """Move the posture reference along `neck` to ``t`` [s]."""
+        start, q, rate = self.neck
+        q = q.copy()
+        q[7:] += rate * (t - start)
+        robot, margin = self.loop.simulator.robot, self.loop.settings.limit_margin
+        self.loop.controller.move_posture(inside_limits(robot, q, margin), rate)
 
     def _aim(self, goal: np.ndarray, correction: np.ndarray = _NONE) -> None:
         """Aim the hand at the goal point ``goal`` [m], moved within ``reach_bound`` of the
@@ -164,10 +189,12 @@ class ReachPhase:
         goal = self.sensing.goal
         sample = self.transfer.sample(t)
         arrived = sample.t >= self.transfer.end_time
+        if self.watch:  # led where the filter carries it, with its velocity (class 78)
+            ctl.set_gaze_target(*self.sensing.gaze(t))
+            if sighting is not None and sighting.new_goal:
+                self.neck = self._neck_path(t)
+            self._follow_neck(t)
         if sighting is not None and sighting.new_goal:
-            if self.watch:
-                ctl.set_gaze_target(goal.gaze_point)
-                ctl.move_posture(self._posture(self.final), self._still)
             far = float(np.linalg.norm(goal.grasp_point - self.planned_for))
             self.away = self.away + 1 if far > loop.settings.reach_follow else 0
             self.moved_on = self.moved_on or (self.away > 0 and not scenario.stands_up_in_reach)
@@ -242,6 +269,7 @@ class ReachPhase:
         self.loop.controller.keep_knees_bent(self.knee_bend, self.loop.q_ref, plan.final_q)
         self.final = plan
         self.loop.controller.set_posture(self._posture(plan))
+        self.neck = self._neck_path(t) if self.watch else self.neck
         self.planned_for = self.planned = np.array(plan.target, dtype=float)
         self.away, self.moved_on = 0, False
 
