@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import copy
+
 import numpy as np
 import pytest
 
@@ -210,3 +212,26 @@ def test_a_kicked_target_lost_at_once_coasts_at_the_speed_of_its_run():
     assert kf.moving
     coasted = kf.predict(1.2 + 0.2)
     np.testing.assert_allclose(coasted, p + v * (3 * DT + 0.2), atol=1e-3)
+
+
+def test_extrapolate_is_the_prediction_without_advancing_the_filter():
+    """`TargetFilter.extrapolate` gives `predict`'s position (and the velocity it still moves
+    with) at any later time, coasting or held, and leaves the filter as it was."""
+    params = FilterParams(coast=0.3)
+    R = 1e-6 * np.eye(3)
+    v = np.array([0.2, -0.1, 0.05])
+    for moving in (v, np.zeros(3)):
+        kf = TargetFilter(params=params)
+        for k in range(30):
+            kf.update(k * DT, moving * k * DT, R)
+        t_last = 29 * DT
+        for dt in (0.0, 0.05, 0.2, 0.29, 0.31, 1.0):
+            before = repr(kf), kf.velocity
+            position, velocity = kf.extrapolate(t_last + dt)
+            assert repr(kf) == before[0]
+            np.testing.assert_array_equal(kf.velocity, before[1])
+            twin = copy.deepcopy(kf)
+            np.testing.assert_allclose(position, twin.predict(t_last + dt), atol=1e-12)
+            still = not kf.moving or dt >= params.coast
+            np.testing.assert_allclose(velocity, 0.0 if still else kf.velocity, atol=1e-12)
+    assert TargetFilter().extrapolate(1.0) is None
