@@ -51,6 +51,7 @@ from dataclasses import replace
 import numpy as np
 import pinocchio as pin
 
+from locoman.control.activation import Ramp
 from locoman.control.controller import walking_waist
 from locoman.control.reach_transfer import ReachTransfer
 from locoman.errors import InvalidInput
@@ -114,6 +115,8 @@ class ReachPhase:
         self.knee_bend = knee_bend
         ctl.keep_knees_bent(knee_bend, loop.q_ref, final.final_q)  # class 56
         ctl.set_gaze_target(sensing.goal.gaze_point if self.watch else None)
+        self.lead = Ramp(0.0, duration=ctl.activation.ramp.duration)  # the gaze's feedforward
+        self.lead.set(1.0, loop.t)  # blends in: a step of it jolted the ZMP out at once
         ctl.regulate_momentum(False)  # the reach is slow (but see `tick`: a goal moved on)
         loop.stabilizer.release(loop.t, settings.reach_duration)  # it stabilizes the walk
         self.armed = False
@@ -190,7 +193,8 @@ class ReachPhase:
         sample = self.transfer.sample(t)
         arrived = sample.t >= self.transfer.end_time
         if self.watch:  # led where the filter carries it, with its velocity (class 78)
-            ctl.set_gaze_target(*self.sensing.gaze(t))
+            point, velocity = self.sensing.gaze(t)
+            ctl.set_gaze_target(point, self.lead.value(t) * velocity)
             if sighting is not None and sighting.new_goal:
                 self.neck = self._neck_path(t)
             self._follow_neck(t)
