@@ -77,5 +77,6 @@ def test_the_gaze_follows_the_falling_balloon_until_the_catch_with_the_cameras(r
     catch = result.measured["catch_time"]
     seen = [u.estimate.t for u in result.perception_updates if u.estimate.found]
     assert max(seen) >= catch - 0.15  # found at the last update or the one before
-    errors = gaze_errors(robot, result, WALK_END + 0.5, catch)
-    assert len(errors) >= 30 and max(errors) < math.radians(1.0), math.degrees(max(errors))
+    led = WALK_END + 1.5  # the feedforward blended in (the controller's 1 s ramp), 1 / gain
+    errors = gaze_errors(robot, result, led, catch)
+    assert len(errors) >= 25 and max(errors) < math.radians(1.0), math.degrees(max(errors))
