@@ -119,14 +119,13 @@ def solve_rows(
     """
 
     def direct() -> HqpSolution | None:
-        """DAQP on the rows when well formed: `_well_formed` for A, the sizes and the bounds,
-        then the sides (``lower <= upper`` fails on NaN; ``lower = +inf`` or ``upper =
-        -inf`` show in the extremes); else None."""
+        """DAQP on the rows when well formed (`_well_formed` for A, the sizes and the
+        bounds, `_consistent` for the sides); else None."""
         lo, hi = np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
         if lo.ndim != 1 or hi.shape != lo.shape:
             return None
         stacked = _well_formed(A, np.zeros(lo.shape[0]), sizes, names, lb, ub)
-        if stacked is None or not ((lo <= hi).all() and lo.max() < np.inf and hi.min() > -np.inf):
+        if stacked is None or not _consistent(lo, hi):
             return None
         a, _, blo, bhi = stacked
         return solve_daqp_rows(a, lo, hi, sizes, names, blo, bhi)
@@ -176,7 +175,12 @@ def _well_formed(
         return None
     if not (np.isfinite(a).all() and np.isfinite(r).all()):
         return None
-    # lb <= ub fails on NaN; then lb = +inf or ub = -inf show in the extremes
-    if not ((lower <= upper).all() and lower.max() < np.inf and upper.min() > -np.inf):
+    if not _consistent(lower, upper):
         return None
     return a, r, lower, upper
+
+
+def _consistent(lower: FloatArray, upper: FloatArray) -> bool:
+    """Whether ``lower <= upper`` everywhere with no side unreachable: the comparison fails
+    on NaN, then ``lower = +inf`` or ``upper = -inf`` show in the extremes."""
+    return bool((lower <= upper).all() and lower.max() < np.inf and upper.min() > -np.inf)
