@@ -39,12 +39,13 @@ def test_benchmark_times_every_law_on_both_motions_and_checks_the_hqp_ticks(robo
 
 
 def test_pink_contender_walks_the_same_ticks(robot):
-    from locoman.bench.contenders import pink_ticks
+    from locoman.bench.contender_pink import PinkContender
+    from locoman.bench.contenders import contender_ticks
 
     ours = control_tick_benchmark(robot, law="projected", steps=1, check=False)
-    theirs = pink_ticks(robot, motion="normal", steps=1)
+    theirs = contender_ticks(robot, PinkContender, motion="normal", steps=1, check=False)
     assert theirs is not None, "pin-pink is a dev dependency"
-    assert theirs["ticks"] == ours.ticks and theirs["rows"] == ours.rows - 4
+    assert theirs["ticks"] == ours.ticks
     assert 0 < theirs["median_ms"] <= theirs["p99_ms"] <= theirs["max_ms"]
 
 

@@ -116,10 +116,12 @@ def test_bench_control_prints_the_table(monkeypatch, capsys, tmp_path):
         "budget": {"control_ms": 0.2, "walking_ms": 0.02, "walking_ok": True},
     }  # fmt: skip
     monkeypatch.setattr("locoman.bench.control.run_benchmark", lambda: canned)
-    monkeypatch.setattr("locoman.bench.contenders.pink_ticks", lambda robot, motion: None)
+    monkeypatch.setattr(
+        "locoman.bench.contenders.contender_ticks", lambda robot, kind, motion: None
+    )
     out = tmp_path / "bench.json"
     assert cli.main(["bench", "control", "--json", str(out)]) == cli.EXIT_OK
     table = capsys.readouterr().out
     assert "normal       projected" in table and "pattern generator" in table
-    assert "pink not installed: skipped" in table
+    assert "pink not installed: pink+daqp skipped" in table
     assert json.loads(out.read_text())["budget"]["walking_ok"] is True

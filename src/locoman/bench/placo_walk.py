@@ -6,22 +6,19 @@ CoM and the feet. It is given locoman's footsteps (the two starting feet, then t
 same single (0.7 s), double (0.1 s) and final double (1.0 s) supports, which PlaCo rounds to
 its grid (0.07 and 0.98 s; its first double support is as long as its last), the same CoM
 height and sole size, and its default horizon (100 timesteps). Its `HumanoidRobot` needs
-frames ``left_foot``, ``right_foot`` and ``trunk``: they are added to the robot's URDF (at the
-sole centres and on the free flyer's body, meshes left out).
+frames ``left_foot``, ``right_foot`` and ``trunk`` (`placo_model.placo_humanoid`).
 """
 
 from __future__ import annotations
 
-import re
-import tempfile
 from collections.abc import Sequence
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from locoman.bench.placo_model import placo_humanoid
 from locoman.geometry import Footstep
-from locoman.robots import SIDES, Robot
+from locoman.robots import Robot
 from locoman.walking import StepTiming
 
 
@@ -46,10 +43,7 @@ class PlacoWalk:
         import placo
 
         self._placo = placo
-        with tempfile.TemporaryDirectory() as folder:
-            urdf = Path(folder) / "robot.urdf"
-            urdf.write_text(_placo_urdf(robot))
-            model = placo.HumanoidRobot(str(urdf), 0)
+        model = placo_humanoid(robot)
         p = placo.HumanoidParameters()
         single = timing.single_support
         p.single_support_duration = single
@@ -84,32 +78,3 @@ class PlacoWalk:
         frame[:2, 3] = step.x, step.y
         footstep.frame = frame
         return footstep
-
-
-def _placo_urdf(robot: Robot) -> str:
-    """The robot's URDF without meshes, with the frames PlaCo's humanoid needs: ``left_foot``
-    and ``right_foot`` at the sole centres, ``trunk`` on the free flyer's body."""
-    text = Path(robot.description.resolve_urdf()).read_text()
-    text = re.sub(r"<visual>.*?</visual>|<collision>.*?</collision>", "", text, flags=re.S)
-    import pinocchio as pin
-
-    body = pin.FrameType.BODY
-    root = next(f.name for f in robot.model.frames if f.parentJoint == 1 and f.type == body)
-    soles = {f"{side}_foot": robot.description.frames[robot.sole_frame(side)] for side in SIDES}
-    extra = [
-        f'<link name="{name}"/><joint name="{name}_fixed" type="fixed">'
-        f'<parent link="{spec.parent}"/><child link="{name}"/>'
-        f'<origin xyz="{_words(spec.translation)}" rpy="{_words(spec.rpy)}"/>'
-        "</joint>"
-        for name, spec in soles.items()
-    ]
-    extra.append(
-        f'<link name="trunk"/><joint name="trunk_fixed" type="fixed"><parent link="{root}"/>'
-        '<child link="trunk"/></joint>'
-    )
-    return text.replace("</robot>", "\n".join(extra) + "\n</robot>")
-
-
-def _words(values: Sequence[float]) -> str:
-    """``values`` as URDF writes a vector: numbers separated by spaces."""
-    return " ".join(str(float(v)) for v in values)
