@@ -98,10 +98,12 @@ def test_contender_ticks_reports_times_and_each_levels_gap(robot):
             "control": [row],
             "walking": {"median_ms": 0.01, "p99_ms": 0.1, "max_ms": 0.2, "ticks": 10},
             "budget": {"control_ms": 0.2, "walking_ms": 0.02, "walking_ok": True},
+            "alone": [{"law": "hqp", "motion": "normal", "median_ms": 0.1, "cpu_median_ms": 0.1}],
             "notes": ["mink not installed: mink+daqp skipped"],
         }
     )
     assert "normal pink+daqp: largest gap per level: feet_com" in table
+    assert table.splitlines()[-2].split() == ["normal", "hqp", "0.100", "0.100"]
     assert table.endswith("mink not installed: mink+daqp skipped")
 
 

@@ -119,6 +119,7 @@ def test_bench_control_prints_the_table(monkeypatch, capsys, tmp_path):
     monkeypatch.setattr(
         "locoman.bench.contenders.contender_ticks", lambda robot, kind, motion: None
     )
+    monkeypatch.setattr("locoman.bench.contenders._alone", lambda robot: [])
     out = tmp_path / "bench.json"
     assert cli.main(["bench", "control", "--json", str(out)]) == cli.EXIT_OK
     table = capsys.readouterr().out

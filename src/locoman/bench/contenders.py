@@ -103,7 +103,10 @@ def _nan_or(statistic: Any, values: list[float]) -> float:
 
 
 def run_benchmark() -> dict[str, Any]:
-    """`control.run_benchmark` and the installed contenders on both motions."""
+    """`control.run_benchmark` and the installed contenders on both motions, each tick timed
+    between the untimed reference solves as the laws are; then every law and contender timed
+    alone (``alone``: the same walks without the reference solves between the ticks, which
+    leave the caches cold for the next tick)."""
     result = control.run_benchmark()
     robot = Robot()
     notes = []
@@ -114,13 +117,33 @@ def run_benchmark() -> dict[str, Any]:
                 notes.append(f"{kind.package} not installed: {kind.law} skipped")
                 break
             result["control"].append(row)
+    result["alone"] = _alone(robot)
     result["notes"] = notes
     return result
 
 
+def _alone(robot: Robot) -> list[dict[str, Any]]:
+    """The median wall and CPU tick [ms] of every law and installed contender on both motions,
+    timed without the reference solves."""
+    rows = []
+    for motion in control.MOTIONS:
+        for law in control.LAWS:
+            t = control.control_tick_benchmark(robot, law=law, motion=motion, check=False)
+            rows.append(_times(law, motion, t.median_ms, t.cpu_median_ms))
+        for kind in CONTENDERS:
+            row = contender_ticks(robot, kind, motion=motion, check=False)
+            if row is not None:
+                rows.append(_times(kind.law, motion, row["median_ms"], row["cpu_median_ms"]))
+    return rows
+
+
+def _times(law: str, motion: str, median: float, cpu: float) -> dict[str, Any]:
+    return {"law": law, "motion": motion, "median_ms": median, "cpu_median_ms": cpu}
+
+
 def format_table(result: dict[str, Any]) -> str:
     """`control.format_table`, then each contender's largest gap per level and its largest
-    excess beyond the bounds, then the notes."""
+    excess beyond the bounds, the ticks timed alone, then the notes."""
     lines = [control.format_table(result)]
     for t in result["control"]:
         if "level_gaps" in t:
@@ -129,4 +152,11 @@ def format_table(result: dict[str, Any]) -> str:
                 f"{t['motion']} {t['law']}: largest gap per level: {levels}; "
                 f"beyond the bounds by {t['bound_excess']:.2g} at most"
             )
+    alone = result.get("alone", [])
+    if alone:
+        lines.append("timed alone (no reference solve between the ticks): median, CPU median [ms]")
+        lines += [
+            f"{t['motion']:<12} {t['law']:<10} {t['median_ms']:8.3f} {t['cpu_median_ms']:8.3f}"
+            for t in alone
+        ]
     return "\n".join([*lines, *result.get("notes", [])])
