@@ -106,7 +106,7 @@ def run_benchmark() -> dict[str, Any]:
     """`control.run_benchmark` and the installed contenders on both motions, each tick timed
     between the untimed reference solves as the laws are; then every law and contender timed
     alone (``alone``: the same walks without the reference solves between the ticks, which
-    leave the caches cold for the next tick)."""
+    made the ticks 1.6 to 7 times slower: docs/control.md, 6k)."""
     result = control.run_benchmark()
     robot = Robot()
     notes = []
