@@ -2,8 +2,9 @@
 
 A weighted law (pink, mink, PlaCo's soft tasks) trades its tasks off against each other; its
 velocity ``v`` at a configuration ``q`` is measured in locoman's problem at that ``q``: the
-full stack's levels (the exact law's rows and rates, `WholeBodyController` with the ``hqp``
-law, the same targets), solved by the general cascade (`locoman.hqp.solve_equalities`). Each
+full stack's levels as the exact law solves them (`WholeBodyController` with the ``hqp`` law
+and the same targets: its rows, and its rates, bounded by its loop gain below the first two
+levels), solved by the general cascade (`locoman.hqp.solve_equalities`). Each
 level's gap is ``(v_i - r_i) / max(r_i, 1e-6)`` with ``v_i = |J_i v - rate_i|^2`` and ``r_i``
 the reference's, as `locoman.bench.control` measures the laws; the bounds (joint position and
 velocity limits as the exact law has them) are the excess of ``v`` beyond them.
