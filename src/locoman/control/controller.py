@@ -43,6 +43,7 @@ from locoman.control.activation import Activation, HandActivation, Ramp
 from locoman.control.compiled_rows import CompiledRows, supports
 from locoman.control.gains import Gains
 from locoman.control.hqp_law import HqpLaw
+from locoman.control.limit_holders import LimitHolders
 from locoman.control.projected import ProjectedLaw
 from locoman.control.stack import ResolutionLaw, StackLevel, StackTask, small_norm
 from locoman.control.state import robot_state
@@ -62,6 +63,10 @@ from locoman.threads import limit_blas_threads_once
 from locoman.walking import WalkSample
 
 LAWS = ("projected", "hqp")
+KNEES_BENT = "knees bent"
+"""The holder of `WholeBodyController.keep_knees_bent`'s joint limits."""
+OFF_LIMITS = "off limits"
+"""The holder of `WholeBodyController.keep_off_limits`'s joint limits."""
 UPPER_BODY = ("torso", "arms", "head")
 _ORIGIN = np.zeros(3)
 
@@ -160,6 +165,9 @@ class WholeBodyController:
             law, damping=damping, backend=backend, reachable=reachable_damping, loop=loop_gain
         )
         self.activation = HandActivation(threshold=posture_threshold, ramp=ramp)
+        self.limit_holders = LimitHolders(
+            robot.lower_limits, robot.upper_limits, robot.actuated_joint_names
+        )
         g = self.gains
         self.feet = {side: FramePoseTask(robot, robot.sole_frame(side)) for side in SIDES}
         self.com = ComTask()
@@ -275,8 +283,9 @@ class WholeBodyController:
     def keep_knees_bent(self, bend: float | None, *keep: np.ndarray) -> None:
         """Keep each knee at least ``bend`` [rad] bent in the ``hqp`` law's joint limits
         (`bent_knee_limits`; a knee bent less in one of the configurations ``keep`` (nq,)
-        keeping its bend), as the run's planner keeps its final postures; None: the robot's
-        limits again (the ``projected`` law has none). A transfer to a final posture with a
+        keeping its bend), as the run's planner keeps its final postures; None: release this
+        hold (`KNEES_BENT` of `limit_holders`; the others stay; the ``projected`` law has no
+        limits). A transfer to a final posture with a
         knee on its bend can straighten that knee past it on the way (the CoM and the waist
         interpolated, the upper body still closing its error), up to the singular straight
         leg where the exact law jumps the knee's rate in one period (docs/reliability.md,
@@ -286,14 +295,15 @@ class WholeBodyController:
         bounds = (
             [] if bend is None else [bent_knee_limits(robot, lower, upper, bend, q) for q in keep]
         )
-        self._set_limits(bounds)
+        self._hold_limits(KNEES_BENT, bounds)
 
     def keep_off_limits(
         self, joints: Sequence[str], margin: float | None, *keep: np.ndarray
     ) -> None:
         """Keep ``joints`` at least ``margin`` [rad] inside their limits in the ``hqp`` law's
         joint limits (`limits_with_margin`; a joint nearer its limit in one of the
-        configurations ``keep`` (nq,) no nearer than there); None: the robot's limits again.
+        configurations ``keep`` (nq,) no nearer than there); None: release this hold
+        (`OFF_LIMITS` of `limit_holders`; the others stay).
         The door's pull keeps its holding arm off its limits: the stand-up had put a shoulder
         on its limit with the palm welded (docs/reliability.md, class 75)."""
         robot = self.robot
@@ -303,18 +313,15 @@ class WholeBodyController:
             if margin is None
             else [limits_with_margin(robot, lower, upper, joints, margin, q) for q in keep]
         )
-        self._set_limits(bounds)
+        self._hold_limits(OFF_LIMITS, bounds)
 
-    def _set_limits(self, bounds: list[tuple[np.ndarray, np.ndarray]]) -> None:
-        """The ``hqp`` law's joint limits: the widest of ``bounds`` (lower, upper), each
-        (nq - 7,) [rad]; the robot's with none (the ``projected`` law has none)."""
-        if not isinstance(self.law, HqpLaw):
-            return
-        lower, upper = self.robot.lower_limits, self.robot.upper_limits
-        if bounds:
-            lower = np.min([low for low, _ in bounds], axis=0)
-            upper = np.max([up for _, up in bounds], axis=0)
-        self.law.limits.set_target((lower, upper))
+    def _hold_limits(self, holder: str, bounds: list[tuple[np.ndarray, np.ndarray]]) -> None:
+        """``holder``'s joint limits: the widest of ``bounds`` (lower, upper), each (nq - 7,)
+        [rad], none to release it (`LimitHolders.hold`); the ``hqp`` law's limits are then
+        the tightest of every holder's and the robot's (the ``projected`` law has none)."""
+        self.limit_holders.hold(holder, bounds)
+        if isinstance(self.law, HqpLaw):
+            self.law.limits.set_target(self.limit_holders.limits())
 
     def set_posture(self, q_ref: np.ndarray) -> None:
         """Reference configuration (nq,) of the upper body (the planner's final posture).
