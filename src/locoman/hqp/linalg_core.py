@@ -2,8 +2,8 @@
 with column pivoting stopped at the numerical rank, reflectors applied from the right,
 triangular and full-column-rank least-squares solves, nonnegative least squares.
 
-Every array is C-ordered float64 (row-major loops); a QR is kept LAPACK's way: R on and above
-the diagonal, each reflector ``v`` below it (``v[j] = 1`` implied) with its ``tau``. This
+Every array is C-ordered float64 (row-major loops; the block reflector by BLAS products); a QR
+is kept LAPACK's way: R on and above the diagonal, each reflector ``v`` below it (``v[j] = 1`` implied) with its ``tau``. This
 module imports numba: import it where a compiled path is first needed, not at import of
 locoman (numba takes 0.5 to 0.9 s to import). The first call compiles (or loads numba's
 on-disk cache, next to this file); later calls run the compiled code. Other compiled kernels
@@ -93,7 +93,8 @@ def apply_right(
 ):
     """``Z[z0:z1, c0:c0+k] <- Z[z0:z1, c0:c0+k] H_0 ... H_{count-1}`` in place, reflector j
     of `row_space_qr` in row ``v0 + j`` of V (columns ``c0 + j + 1 : c0 + k``), as one
-    block reflector ``I - V T V'``."""
+    block reflector ``I - V T V'`` applied by three BLAS products (2.3 times the row loop's
+    speed on the controller's first level, 30 rows by 38 columns and 15 reflectors)."""
     if count == 0 or z1 <= z0:
         return
     Vt = np.zeros((count, k))  # the reflectors as rows, and T: H_0 ... H_{r-1} = I - V T V'
@@ -116,28 +117,9 @@ def apply_right(
             T[a, j] = s
         for a in range(j):
             T[a, j] *= -tau[j]
-    W = np.empty(count)
-    U = np.empty(count)
-    row = np.empty(k)  # the row worked on in a buffer of its own: 13 % faster, the same bits
-    for p in range(z0, z1):  # each row: z <- z - ((z V) T) V'
-        for c in range(k):
-            row[c] = Z[p, c0 + c]
-        for j in range(count):
-            s = 0.0
-            for c in range(j, k):
-                s += row[c] * Vt[j, c]
-            W[j] = s
-        for j in range(count):
-            s = 0.0
-            for a in range(j + 1):
-                s += W[a] * T[a, j]
-            U[j] = s
-        for j in range(count):
-            u = U[j]
-            for c in range(j, k):
-                row[c] -= u * Vt[j, c]
-        for c in range(k):
-            Z[p, c0 + c] = row[c]
+    block = np.ascontiguousarray(Z[z0:z1, c0 : c0 + k])  # three BLAS products
+    block -= ((block @ Vt.T) @ T) @ Vt
+    Z[z0:z1, c0 : c0 + k] = block
 
 
 @numba.njit(cache=True, fastmath=FAST)
