@@ -3,8 +3,10 @@ that a faster tick gives the same answers.
 
 ``data/bench_ticks.npz`` holds, for each motion of `locoman.bench.control` (a walk of
 `STEPS` steps, the exact ``hqp`` law), the velocity ``v`` (nv,) of every `EVERY`-th tick (a
-closed loop: a tick that differs moves the ticks after it), as computed by the
-tree of 3ffe2b1 (session 10's final code, before session 11 made the tick cheaper).
+closed loop: a tick that differs moves the ticks after it), as computed by session 12's tree
+with the block reflector by BLAS (`linalg_core.apply_right`), re-recorded after every tick of
+both walks was shown certified, within 4.6e-7 of the general cascade level by level and
+within 4.6e-12 of the Python active set (docs/control.md 6k); before, session 10's 3ffe2b1.
 ``python -m tests.control.bench_ticks`` rewrites it (only to record a deliberate change of
 the law's answers). Recorded on the project's 2-core machine: numba's kernels (fastmath) may
 round differently on another CPU, and the conflicting walk amplifies one ulp to 1e-7
