@@ -3,11 +3,11 @@ with column pivoting stopped at the numerical rank, reflectors applied from the 
 triangular and full-column-rank least-squares solves, nonnegative least squares.
 
 Every array is C-ordered float64 (row-major loops; the block reflector by BLAS products); a QR
-is kept LAPACK's way: R on and above the diagonal, each reflector ``v`` below it (``v[j] = 1`` implied) with its ``tau``. This
-module imports numba: import it where a compiled path is first needed, not at import of
-locoman (numba takes 0.5 to 0.9 s to import). The first call compiles (or loads numba's
-on-disk cache, next to this file); later calls run the compiled code. Other compiled kernels
-call these functions from their own ``numba.njit`` code.
+is kept LAPACK's way: R on and above the diagonal, each reflector ``v`` below it (``v[j] = 1``
+implied) with its ``tau``. This module imports numba: import it where a compiled path is first
+needed, not at import of locoman (numba takes 0.5 to 0.9 s to import). The first call compiles
+(or loads numba's on-disk cache, next to this file); later calls run the compiled code. Other
+compiled kernels call these functions from their own ``numba.njit`` code.
 """
 
 from __future__ import annotations
@@ -93,7 +93,7 @@ def apply_right(
 ):
     """``Z[z0:z1, c0:c0+k] <- Z[z0:z1, c0:c0+k] H_0 ... H_{count-1}`` in place, reflector j
     of `row_space_qr` in row ``v0 + j`` of V (columns ``c0 + j + 1 : c0 + k``), as one
-    block reflector ``I - V T V'`` applied by three BLAS products (2.3 times the row loop's
+    block reflector ``I - V T V'`` applied by three BLAS products (2.4 times the row loop's
     speed on the controller's first level, 30 rows by 38 columns and 15 reflectors)."""
     if count == 0 or z1 <= z0:
         return
