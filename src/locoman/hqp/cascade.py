@@ -29,7 +29,8 @@ Per level (rows ``lower <= A x <= upper``, ``M = A Z`` (m, k)):
 
 The tolerances are documented in `locoman.hqp.cascade_algebra`, the state in
 `locoman.hqp.cascade_state`, the compiled active set and runs of equality levels in
-`locoman.hqp.cascade_core`.
+`locoman.hqp.cascade_core`, an equality level or run in one compiled call in
+`locoman.hqp.cascade_level`.
 """
 
 from __future__ import annotations
@@ -42,11 +43,13 @@ from locoman.hqp.solution import HqpSolution, LevelInfo, Status
 from locoman.hqp.validate import Problem
 
 
-def _met_block(state: _Cascade, levels: tuple[Level, ...], i: int) -> tuple[int, bool]:
+def _met_block(state: _Cascade, levels: tuple[Level, ...], i: int) -> tuple[int, int, bool]:
     """Meet exactly the longest run of equality levels from ``i`` that `equality_run` can (the
-    run stops at an inequality level and at the freedom left). Returns the index after the
-    run (``i`` when even level i alone fails: it goes through the level-by-level path) and
-    whether constraints were clamped."""
+    run stops at an inequality level and at the freedom left), or level i alone by least
+    squares when none can. Returns (the index after what was solved: ``i`` when level i does
+    not fit in the freedom left, and goes through `_Cascade.equality`; the rank fixed by
+    level i alone, or -1 for a run met at once; whether more than least squares was
+    needed)."""
     members: list[int] = []
     rows, j = 0, i
     while j < len(levels) and levels[j].kind != "inequality":
@@ -57,9 +60,9 @@ def _met_block(state: _Cascade, levels: tuple[Level, ...], i: int) -> tuple[int,
             rows += levels[j].n_rows
         j += 1
     if not members:
-        return i, False
-    met, clamped = state.equality_run([levels[m] for m in members])
-    return (members[met - 1] + 1, clamped) if met else (i, False)
+        return i, 0, False
+    met, rank, constrained = state.equality_run([levels[m] for m in members], levels[i].label(i))
+    return (members[met - 1] + 1, -1, constrained) if met else (i + 1, rank, constrained)
 
 
 def solve_cascade(problem: Problem, x0: FloatArray | None = None) -> HqpSolution:
@@ -77,10 +80,14 @@ def solve_cascade(problem: Problem, x0: FloatArray | None = None) -> HqpSolution
     while i < len(levels):
         t0 = time.perf_counter()
         if levels[i].kind == "equality" and state.k > 0:
-            j, clamped = _met_block(state, levels, i)
+            it0 = state.iterations
+            j, rank, constrained = _met_block(state, levels, i)
             if j > i:
-                ms = (time.perf_counter() - t0) * 1e3 / (j - i)
-                steps += [(lv.n_rows, clamped, 0, ms) for lv in levels[i:j]]
+                ms = (time.perf_counter() - t0) * 1e3
+                if rank < 0:
+                    steps += [(lv.n_rows, constrained, 0, ms / (j - i)) for lv in levels[i:j]]
+                else:
+                    steps.append((rank, constrained, state.iterations - it0, ms))
                 i = j
                 continue
         level = levels[i]

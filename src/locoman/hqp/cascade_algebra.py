@@ -163,11 +163,25 @@ def _exact_step(S: FloatArray, t: FloatArray) -> tuple[FloatArray, FloatArray, F
 
 class _Hard:
     """Stacked hard constraints ``lo <= C x <= up`` (C (p, n)) with their tolerance bands: a
-    value is met above ``lo_tol``, and (``activity``) active at its lower side below
-    ``lo + margin``. The first ``len(bounds)`` rows of C are the rows of the identity at
-    ``bounds`` (the variables' bounds): `times` picks them instead of multiplying."""
+    value is met above ``lo_tol``, and active at its lower side below ``lo_act = lo + margin``
+    (at its upper side above ``up_act``). The first ``len(bounds)`` rows of C are the rows of
+    the identity at ``bounds`` (the variables' bounds): `times` picks them instead of
+    multiplying. ``sides`` holds (lo, up, lo_tol, up_tol, lo_act, up_act) as contiguous float
+    arrays, the form the compiled levels (`locoman.hqp.cascade_level`) take."""
 
-    __slots__ = ("C", "bounds", "every", "kept", "lo", "lo_act", "lo_tol", "up", "up_act", "up_tol")
+    __slots__ = (
+        "C",
+        "bounds",
+        "every",
+        "kept",
+        "lo",
+        "lo_act",
+        "lo_tol",
+        "sides",
+        "up",
+        "up_act",
+        "up_tol",
+    )
 
     def __init__(self, C: FloatArray, lo: FloatArray, up: FloatArray, bounds: IntArray):
         self.C, self.lo, self.up, self.bounds = C, lo, up, bounds
@@ -177,6 +191,10 @@ class _Hard:
         self.lo_tol, self.up_tol = lo - lo_margin, up + up_margin
         with np.errstate(invalid="ignore"):  # -inf + inf on free sides: nan, never active
             self.lo_act, self.up_act = lo + lo_margin, up - up_margin
+        self.sides = tuple(
+            np.ascontiguousarray(v, dtype=float)
+            for v in (lo, up, self.lo_tol, self.up_tol, self.lo_act, self.up_act)
+        )
 
     def times(self, X: FloatArray) -> FloatArray:
         """``C X`` for X (n,) or (n, k): the bounds' rows picked from X (X itself when every
@@ -190,7 +208,3 @@ class _Hard:
         """True when x (n,) meets every constraint within its tolerance band."""
         v = self.times(x)
         return bool(np.maximum(self.lo_tol - v, v - self.up_tol).max() <= 0.0)
-
-    def activity(self, cx: FloatArray) -> tuple[BoolArray, BoolArray]:
-        """Masks (p,) of the constraints active at their lower / upper side at ``C x = cx``."""
-        return self.lo_act >= cx, self.up_act <= cx

@@ -41,6 +41,13 @@ def cascade_core() -> ModuleType:
     return core
 
 
+def cascade_level() -> ModuleType:
+    """`locoman.hqp.cascade_level`, imported on its first use (it imports numba)."""
+    from locoman.hqp import cascade_level as level
+
+    return level
+
+
 class _Cascade:
     """The cascade's state between levels (see the module docstring)."""
 
@@ -99,26 +106,12 @@ class _Cascade:
         return None if hard is None or hard.met(x) else hard
 
     # -- constrained least squares ----------------------------------------------------------
-    def _least_squares(
-        self, E: FloatArray, f: FloatArray, hard: _Hard, where: str, *, full_rank: bool
-    ) -> FloatArray:
-        """``min ||E dz - f||^2`` (E (q, k), f (q,)) under the hard constraints; returns dz (k,).
-
-        E of full column rank: one strictly convex QP (DAQP). Otherwise the compiled
-        active-set method from x (dz = 0) on the constraints active there, for at most ``2 p
-        + k + 10`` iterations (p hard constraints) and ``COLD_WORK`` multiply-adds after its
-        first iteration (which is the optimum when the working set of the levels above still
-        holds); when it fails (its working set degenerates, or it runs out of iterations or
-        work), a DAQP QP regularized by ``POLISH_REG`` proposes a working set that the
-        active-set method polishes to the exact optimum; DAQP's proximal mode, exact but
-        slow, if that fails too."""
-        if full_rank:
-            return self._qp(E.T @ E, -(E.T @ f), None, where, convex=True)
-        dz = self._active_set(
-            E, f, hard, None, max_iter=2 * hard.C.shape[0] + self.k + 10, work_limit=COLD_WORK
-        )
-        if dz is not None:
-            return dz
+    def _least_squares(self, E: FloatArray, f: FloatArray, hard: _Hard, where: str) -> FloatArray:
+        """``min ||E dz - f||^2`` (E (q, k), f (q,)) under the hard constraints by DAQP, where
+        the compiled active set from x (`locoman.hqp.cascade_level`) did not finish; returns
+        dz (k,). A DAQP QP regularized by ``POLISH_REG`` proposes a working set that the
+        active-set method polishes to the exact optimum; DAQP's proximal mode, exact but slow,
+        if that fails."""
         H, g = E.T @ E, -(E.T @ f)
         reg = POLISH_REG * max(1.0, float(H.diagonal().max()))
         start = self._qp(H + reg * np.eye(self.k), g, None, where, convex=True)
@@ -129,41 +122,37 @@ class _Cascade:
             return dz
         return self._qp(H, g, None, where, convex=False)
 
+    def _convex(self, E: FloatArray, f: FloatArray, where: str) -> FloatArray:
+        """``min ||E dz - f||^2`` for E (q, k) of full column rank under the hard constraints:
+        one strictly convex QP (DAQP); returns dz (k,)."""
+        return self._qp(E.T @ E, -(E.T @ f), None, where, convex=True)
+
     def _active_set(
         self,
         E: FloatArray,
         f: FloatArray,
         hard: _Hard,
-        start: FloatArray | None,
+        start: FloatArray,
         *,
         max_iter: int,
-        active: IntArray | None = None,
-        work_limit: float = np.inf,
+        active: IntArray,
     ) -> FloatArray | None:
-        """Primal active-set method for ``min ||E dz - f||^2`` under ``lo <= C (x + Z dz) <= up``.
+        """Primal active-set method for ``min ||E dz - f||^2`` under ``lo <= C (x + Z dz) <= up``
+        (`cascade_core.active_set`), polishing a proposed ``start`` dz (k,).
 
-        Starts at ``start`` (dz = 0 if None; feasible within the tolerances) with the
-        constraints active there as working set, or with ``active`` (indices of hard
-        constraints, e.g. those with a multiplier in the QP that gave ``start``), each at the
-        side it is nearer. Each iteration takes the min-norm step to the
-        least-squares optimum on the working set, stops at the first constraint that blocks it
-        (which joins the set), or releases the constraint whose multiplier has the wrong sign.
-        Returns None when the working set degenerates (dependent constraints), after
-        ``max_iter`` iterations or beyond ``work_limit`` (`cascade_core.active_set`).
+        The working set is ``active`` (indices of hard constraints, e.g. those with a
+        multiplier in the QP that gave ``start``), each at the side it is nearer. Each
+        iteration takes the min-norm step to the least-squares optimum on the working set,
+        stops at the first constraint that blocks it (which joins the set), or releases the
+        constraint whose multiplier has the wrong sign. Returns None when the working set
+        degenerates (dependent constraints) or after ``max_iter`` iterations.
         """
         core = cascade_core()
         C, lo, up = hard.C, hard.lo, hard.up
         Z = self.Z
-        k = self.k
-        dz = np.zeros(k) if start is None else start
-        cx = hard.times(self._move(dz))  # C (x + Z dz)
-        if active is None:
-            at_lo, at_up = hard.activity(cx)
-            work = np.flatnonzero(at_lo | at_up)
-        else:
-            with np.errstate(invalid="ignore"):  # inf - inf on free sides
-                at_up = np.abs(up - cx) < np.abs(cx - lo)
-            work = active
+        cx = hard.times(self._move(start))  # C (x + Z dz)
+        with np.errstate(invalid="ignore"):  # inf - inf on free sides
+            at_up = np.abs(up - cx) < np.abs(cx - lo)
         dz, status, iterations = core.active_set(
             np.ascontiguousarray(E),
             np.ascontiguousarray(f),
@@ -171,13 +160,12 @@ class _Cascade:
             cx,
             lo,
             up,
-            np.ascontiguousarray(dz, dtype=float),
-            work.astype(np.int64),
+            np.ascontiguousarray(start, dtype=float),
+            active.astype(np.int64),
             at_up,
             max_iter,
             DUAL_TOL,
             RANK_TOL,
-            work_limit,
         )
         self.iterations += iterations
         return dz if status == core.OPTIMAL else None
@@ -265,7 +253,50 @@ class _Cascade:
         return np.asarray(y[:k])
 
     # -- levels -----------------------------------------------------------------------------
-    def equality_run(self, levels: list[Level]) -> tuple[int, bool]:
+    def _compiled_inputs(
+        self,
+    ) -> tuple[_Hard | None, FloatArray, FloatArray, tuple[FloatArray, ...], FloatArray]:
+        """What `locoman.hqp.cascade_level` takes of the state: the hard constraints (or None),
+        C (p, n), ``C Z`` (p, k), their sides (lo, up, lo_tol, up_tol, lo_act, up_act) and Z
+        (n, k), all C order (p = 0 without hard constraints)."""
+        hard = self.hard()
+        Z = np.ascontiguousarray(self._basis())
+        if hard is None:
+            empty = np.zeros(0)
+            return None, np.zeros((0, self.n)), np.zeros((0, self.k)), (empty,) * 6, Z
+        return (
+            hard,
+            np.ascontiguousarray(hard.C),
+            np.ascontiguousarray(hard.C if self.Z is None else hard.times(self.Z)),
+            hard.sides,
+            Z,
+        )
+
+    def _settle(
+        self,
+        found: tuple[FloatArray, FloatArray, int, int],
+        M: FloatArray,
+        r: FloatArray,
+        hard: _Hard | None,
+        where: str,
+    ) -> tuple[int, bool]:
+        """Take a level's result from `locoman.hqp.cascade_level` (x, the new basis, rank,
+        how): where it needs a QP (``NEEDS_QP``), the bounded least squares ``min ||M dz -
+        r||^2`` by DAQP from the present x (strictly convex when rank = k). Returns (rank,
+        needed more than least squares)."""
+        kernel = cascade_level()
+        x, Z_next, rank, how = found
+        if rank == 0:
+            return 0, False
+        if how == kernel.NEEDS_QP and hard is not None:
+            full = rank == self.k
+            dz = self._convex(M, r, where) if full else self._least_squares(M, r, hard, where)
+            x = self._move(dz)
+        self.x = x
+        self.Z = Z_next
+        return rank, how != kernel.LEAST_SQUARES
+
+    def equality_run(self, levels: list[Level], where: str) -> tuple[int, int, bool]:
         """Meet exactly, at once, the longest prefix of consecutive equality levels whose
         rows (m in all, m <= k) are independent in the freedom left and whose step keeps the
         hard constraints (clamped if needed). The step is the min-norm solution of the
@@ -273,72 +304,79 @@ class _Cascade:
         constraints, these are clamped (held at the side they break, then solved again, for
         at most ``CLAMP_ROUNDS`` rounds). Every level met is then met exactly, hence optimal.
         One QR of all the rows serves every prefix (a QR's leading columns are the QR of the
-        leading rows). Returns (levels met, whether constraints were clamped); (0, False)
-        when no prefix can be met (nothing changed)."""
+        leading rows). When no prefix can be met, the first level alone is optimized by
+        least squares in the same compiled call (`locoman.hqp.cascade_level`; ``where``
+        names it). Returns (levels met, rank fixed, needed more than least squares): 0
+        levels met for the first level alone."""
         A = np.concatenate([lv.A for lv in levels]) if len(levels) > 1 else levels[0].A
-        Z = self.Z
-        M = A if Z is None else A @ Z
+        M = A if self.Z is None else A @ self.Z
         rhs = np.concatenate([lv.lower for lv in levels]) - A @ self.x
-        hard = self.hard()
-        C, sides = (
-            (np.zeros((0, self.n)), (np.zeros(0),) * 4)
-            if hard is None
-            else (hard.C, (hard.lo, hard.up, hard.lo_tol, hard.up_tol))
-        )
-        CZ = C if Z is None or hard is None else hard.times(Z)
+        hard, C, CZ, sides, Z = self._compiled_inputs()
         ends = np.fromiter(accumulate(lv.n_rows for lv in levels), dtype=np.int64)
-        met, clamped, x, qr, tau = cascade_core().meet_run(
+        met, x, Z_next, rank, how, iterations, qr, tau = cascade_level().equality_run(
             np.ascontiguousarray(M),
             rhs,
             ends,
             self.x,
-            np.zeros((0, 0)) if Z is None else np.ascontiguousarray(Z),
-            np.ascontiguousarray(C),
-            np.ascontiguousarray(CZ),
-            tuple(np.ascontiguousarray(v, dtype=float) for v in sides),
+            Z,
+            C,
+            CZ,
+            sides,
             CLAMP_ROUNDS,
+            2 * C.shape[0] + self.k + 10,
+            DUAL_TOL,
             RANK_TOL,
+            COLD_WORK,
         )
-        if not met:
-            return 0, False
-        self.x = x
-        m, k = int(ends[met - 1]), M.shape[1]
-        reflectors, t = np.asfortranarray(qr[:, :m]), tau[:m]
-        if Z is None:  # the null space: Q's last k - m columns
-            null = np.eye(k, k - m, -m, order="F")
-            self.Z = _dormqr("L", "N", reflectors, t, null, 64 * k + 64)[0]
-        else:
-            self.Z = _dormqr("R", "N", reflectors, t, Z, 64 * self.n + 64)[0][:, m:]
-        return met, clamped
+        self.iterations += iterations
+        if met:
+            self.x = x
+            reflectors, t = np.asfortranarray(qr[:, :rank]), tau[:rank]
+            if self.Z is None:  # the null space: Q's last k - m columns
+                null = np.eye(self.k, self.k - rank, -rank, order="F")
+                self.Z = _dormqr("L", "N", reflectors, t, null, 64 * self.k + 64)[0]
+            else:
+                self.Z = _dormqr("R", "N", reflectors, t, self.Z, 64 * self.n + 64)[0][:, rank:]
+            return met, rank, how != cascade_level().LEAST_SQUARES
+        first = int(ends[0])
+        found = (x, Z_next, rank, how)
+        rank, constrained = self._settle(found, M[:first], rhs[:first], hard, where)
+        return 0, rank, constrained
 
     def equality(self, level: Level, where: str) -> tuple[int, bool]:
-        """Optimize an equality level; returns (rank fixed, needed more than least squares)."""
-        A, Z = level.A, self.Z
-        M = A if Z is None else A @ Z
+        """Optimize an equality level on its own (`equality_run` takes the levels that fit in
+        the freedom left): one of full column rank (a posture task, which takes all the
+        freedom left) by its normal equations, the others by `locoman.hqp.cascade_level`;
+        returns (rank fixed, needed more than least squares)."""
+        A = level.A
+        M = A if self.Z is None else A @ self.Z
         r = level.lower - A @ self.x
         m, k = M.shape
-        if m >= k:  # e.g. a posture task, which takes all the freedom left
-            dz = _tall_solve(M, r)
-            if dz is not None:
-                x_ls = self._move(dz)
-                hard = self._broken(x_ls)
-                if hard is not None:
-                    x_ls = self._move(self._least_squares(M, r, hard, where, full_rank=True))
-                self.x = x_ls
-                self.Z = np.zeros((self.n, 0), order="F")
-                return k, hard is not None
-        space = _RowSpace(M)
-        if space.rank == 0:
-            return 0, False
-        ZQ = space.rotate(self._basis())
-        x_ls = self.x + ZQ[:, : space.rank] @ space.coefficients(r)
-        hard = self._broken(x_ls)
-        if hard is not None:
-            dz = self._least_squares(M, r, hard, where, full_rank=space.rank == k)
+        dz = _tall_solve(M, r) if m >= k else None
+        if dz is not None:
             x_ls = self._move(dz)
-        self.x = x_ls
-        self.Z = ZQ[:, space.rank :]
-        return space.rank, hard is not None
+            hard = self._broken(x_ls)
+            if hard is not None:
+                x_ls = self._move(self._convex(M, r, where))
+            self.x = x_ls
+            self.Z = np.zeros((self.n, 0), order="F")
+            return k, hard is not None
+        hard, C, CZ, sides, Z = self._compiled_inputs()
+        *found, iterations = cascade_level().equality_level(
+            np.ascontiguousarray(M),
+            r,
+            self.x,
+            Z,
+            C,
+            CZ,
+            sides,
+            2 * C.shape[0] + k + 10,
+            DUAL_TOL,
+            RANK_TOL,
+            COLD_WORK,
+        )
+        self.iterations += iterations
+        return self._settle(tuple(found), M, r, hard, where)
 
     def inequality(self, level: Level, where: str) -> tuple[int, bool]:
         """Optimize an inequality level; returns (rank fixed, needed a QP)."""
@@ -400,8 +438,5 @@ class _Cascade:
         x_mn = self._move(target)
         hard = self._broken(x_mn)
         if hard is not None:
-            identity = np.eye(self.k)
-            x_mn = self._move(
-                self._least_squares(identity, target, hard, "the minimum norm", full_rank=True)
-            )
+            x_mn = self._move(self._convex(np.eye(self.k), target, "the minimum norm"))
         self.x = x_mn
