@@ -223,9 +223,11 @@ class Replanner:
         )
 
     def _full(self, links: np.ndarray, deadline: float) -> Plan:
-        """Algorithm 1 on every DoF, warm-started from the current posture and ``links``."""
+        """Algorithm 1 on every DoF, warm-started from the current plan moved rigidly toward
+        the target from ``links`` (`_rigid_start`)."""
+        q, links = self._rigid_start(links, deadline)
         return self.planner.resume(
-            self.q,
+            q,
             links,
             self.chain,
             self.target,
@@ -236,6 +238,31 @@ class Replanner:
             deadline=deadline,
             grasp_stance=self.plan.grasp_stance,
         )
+
+    def _rigid_start(self, links: np.ndarray, deadline: float) -> tuple[np.ndarray, np.ndarray]:
+        """Where a full solve from ``links`` starts: the current plan moved rigidly to the
+        target when it can be. The frozen solve (`FrozenSolver`, no step added) moves the
+        footprints under the current posture, within the step limits, separation and
+        clearance; when its palm point reaches the target horizontally, that chain and the
+        posture on its anchor are the start, else the current plan is (a stall at the step
+        limits, the palm height too far off, no free link; its last iterate, nearer the
+        target, left the full solve's posture farther from its reference). A full iteration
+        moves the hand at most 0.15 m (`GAINS`) and the final stance 0.15 m (`TrustRegion`),
+        about 1.2 ms each, a frozen one 0.1 ms: a goal moved 0.5 m took 6.7 full iterations
+        from the plan itself; one the moved plan reaches takes one (docs/planning.md)."""
+        moved = self.frozen.solve(
+            self.posture,
+            self.chain,
+            links,
+            self.target,
+            self.clearance,
+            locked=self.locked,
+            deadline=deadline,
+            grow=False,
+        )
+        if not moved.converged:
+            return self.q, links
+        return self.posture.configuration(moved.footsteps[-1]), moved.links
 
     def _frozen(self, links: np.ndarray, deadline: float, *, grow: bool = True) -> Plan:
         """The chain alone under the frozen posture (no Pinocchio call), from ``links``."""
