@@ -23,7 +23,7 @@ from locoman.errors import InvalidInput, UnknownChoice
 from locoman.geometry import Footstep, Side
 from locoman.planning.augmented import AugmentedRobot
 from locoman.planning.chain import FootstepChain
-from locoman.planning.frozen import FrozenPosture, FrozenSolver
+from locoman.planning.frozen import FrozenPosture, FrozenResult, FrozenSolver
 from locoman.planning.plan import Plan
 from locoman.planning.planner import FootstepPlanner
 from locoman.planning.prune import without_pair
@@ -250,23 +250,17 @@ class Replanner:
         moves the hand at most 0.15 m (`GAINS`) and the final stance 0.15 m (`TrustRegion`),
         about 1.2 ms each, a frozen one 0.1 ms: a goal moved 0.5 m took 6.7 full iterations
         from the plan itself; one the moved plan reaches takes one (docs/planning.md)."""
-        moved = self.frozen.solve(
-            self.posture,
-            self.chain,
-            links,
-            self.target,
-            self.clearance,
-            locked=self.locked,
-            deadline=deadline,
-            grow=False,
-        )
+        moved = self._chain_under_posture(links, deadline, grow=False)
         if not moved.converged:
             return self.q, links
         return self.posture.configuration(moved.footsteps[-1]), moved.links
 
-    def _frozen(self, links: np.ndarray, deadline: float, *, grow: bool = True) -> Plan:
-        """The chain alone under the frozen posture (no Pinocchio call), from ``links``."""
-        result = self.frozen.solve(
+    def _chain_under_posture(
+        self, links: np.ndarray, deadline: float, *, grow: bool
+    ) -> FrozenResult:
+        """The frozen solve of the chain from ``links`` under the current posture, toward the
+        current target (`FrozenSolver.solve`)."""
+        return self.frozen.solve(
             self.posture,
             self.chain,
             links,
@@ -276,6 +270,10 @@ class Replanner:
             deadline=deadline,
             grow=grow,
         )
+
+    def _frozen(self, links: np.ndarray, deadline: float, *, grow: bool = True) -> Plan:
+        """The chain alone under the frozen posture (no Pinocchio call), from ``links``."""
+        result = self._chain_under_posture(links, deadline, grow=grow)
         footsteps = result.footsteps
         anchor = footsteps[-1]
         hand = self.posture.point(self.posture.hand, anchor)
