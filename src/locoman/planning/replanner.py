@@ -50,7 +50,8 @@ class ReplanResult:
         late: `stop-and-go` only: the replan took longer than a stepping period, so the
             pattern generator should step in place until the plan is ready.
         ms: wall time of the replan [ms].
-        iterations: iterations done.
+        iterations: iterations done (a full solve's; the frozen iterations of its rigid
+            start, `Replanner._rigid_start`, 0.1 ms each, are not counted).
         strategy: the strategy used.
         searched: whether it tried plans with fewer steps (`Replanner.removable`), which
             takes several times a re-convergence's time.
