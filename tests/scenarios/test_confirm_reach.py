@@ -16,11 +16,13 @@ def _confirmation(needed: bool = True) -> Confirmation:
     return Confirmation(needed=needed, gap=GAP, tolerance=0.01, lifts=2, wait=1.5, move=2.0)
 
 
-def test_the_lift_clears_the_hands_occlusion_by_the_radius():
-    centre, top = np.array([2.0, 0.0, 0.1]), np.array([2.0, 0.0, 0.2])
-    up = clear_of_sight(centre, top, 0.3)
-    np.testing.assert_allclose(up, [2.0, 0.0, 0.6])
-    assert np.linalg.norm(up - top) > 0.3  # `Sensing._hidden` drops no sighting there
+def test_the_lift_clears_the_hands_occlusion_and_the_line_of_sight_on_the_hands_side():
+    centre, top, eye = np.array([2.0, 0.0, 0.1]), np.array([2.0, 0.0, 0.2]), np.zeros(3)
+    right = clear_of_sight(centre, top, 0.3, eye + np.array([0.0, 0.0, 1.4]), "right")
+    np.testing.assert_allclose(right, [2.0, -0.3 * np.sqrt(0.5), 0.2 + 0.3 * np.sqrt(0.5) + 0.1])
+    assert np.linalg.norm(right - top) > 0.3  # `Sensing._hidden` drops no sighting there
+    left = clear_of_sight(centre, top, 0.3, eye, "left")
+    assert left[1] == pytest.approx(0.3 * np.sqrt(0.5))  # beside the line of sight, outward
 
 
 def test_a_target_seen_within_the_gap_or_a_perception_that_sees_it_needs_no_lift():

@@ -140,11 +140,25 @@ class Confirmation:
             self.step, self.path = Step.IDLE, None
 
 
-def clear_of_sight(position: np.ndarray, grasp_point: np.ndarray, occluded: float) -> np.ndarray:
+def clear_of_sight(
+    position: np.ndarray, grasp_point: np.ndarray, occluded: float, eye: np.ndarray, side: str
+) -> np.ndarray:
     """The palm point (3,) [m] lifted clear of an object at ``position`` (3,) [m] grasped at
-    ``grasp_point`` (3,): straight up from the grasp point by ``occluded`` (the distance within
-    which `Sensing` takes the palm as hiding the object) plus the object's radius (the grasp
-    point's distance from its centre), so that the palm hides it no more. (Sideways by as much
-    stretched the arm to its singular posture and threw the ZMP out, branch ``confirm10``.)"""
+    ``grasp_point`` (3,), seen from cameras at ``eye`` (3,), for the ``side`` hand: ``occluded``
+    (the distance within which `Sensing` takes the palm as hiding the object) from the grasp
+    point at 45 deg between straight up and the horizontal normal to the line of sight on the
+    hand's side, raised by the object's radius (the grasp point's distance from its centre).
+    Straight up, the arm between the shoulder and the lifted palm still covered the ball in
+    MuJoCo's images (docs/reliability.md class 46); sideways by as much stretched the arm to
+    its singular posture and threw the ZMP out (kinematic, branch ``confirm10``)."""
     radius = float(np.linalg.norm(np.asarray(grasp_point) - np.asarray(position)))
-    return np.asarray(grasp_point, dtype=float) + np.array([0.0, 0.0, occluded + radius])
+    sight = np.asarray(grasp_point, dtype=float)[:2] - np.asarray(eye, dtype=float)[:2]
+    ahead = sight / max(float(np.linalg.norm(sight)), 1e-9)
+    left = np.array([-ahead[1], ahead[0]])
+    outward = left if side == "left" else -left
+    offset = np.array([*(occluded * _HALF * outward), occluded * _HALF + radius])
+    return np.asarray(grasp_point, dtype=float) + offset
+
+
+_HALF = float(np.sqrt(0.5))
+"""cos(45 deg) = sin(45 deg)."""

@@ -137,6 +137,7 @@ class ReachPhase:
         self.pending: tuple[Plan | None, float, str, float] | None = None  # its plan, ms, why, t
         self.confirm = _confirmation(sensing, settings)
         self.aimed = np.array(final.target, dtype=float)  # the hand's latest target [m]
+        self.rested = self.aimed  # the hand's target where it settled before a lift [m]
 
     def _posture(self, plan: Plan, point: np.ndarray | None = None) -> np.ndarray:
         """The posture reference (nq,): ``plan``'s final posture inside the joint limits, its
@@ -266,10 +267,10 @@ class ReachPhase:
         """One period of the confirmation's lift at ``t`` [s], if one is under way: back to
         ``goal`` once seen, or once it waited in vain (`Confirmation`)."""
         confirm, ctl = self.confirm, self.loop.controller
-        if confirm.due_back(t):
-            palm = self.loop.recorder.palm(self.loop.q_ref, self.sensing.scenario.hand)
-            end = within(goal.grasp_point, self.planned, self.loop.settings.reach_bound)
-            confirm.back(t, end - self._offset(palm))
+        if confirm.due_back(t):  # where it had settled, moved as the goal moved
+            bound = self.loop.settings.reach_bound
+            moved = within(goal.grasp_point, self.planned, bound)
+            confirm.back(t, moved - within(confirm.settled_on, self.planned, bound) + self.rested)
         confirm.home(t)
         hand = confirm.hand(t)
         if hand is not None:
@@ -279,7 +280,15 @@ class ReachPhase:
     def _lift(self, t: float, goal: Goal) -> None:
         """Lift the hand from ``t`` [s] clear of ``goal``, the gaze on it, the run's time
         limit extended by the lift's bound (`Confirmation`)."""
-        up = clear_of_sight(goal.position, goal.grasp_point, self.sensing.occluded)
+        sensing = self.sensing
+        up = clear_of_sight(
+            goal.position,
+            goal.grasp_point,
+            sensing.occluded,
+            sensing.perception.eye(),
+            sensing.scenario.hand,
+        )
+        self.rested = self.aimed
         self.confirm.lift(t, self.aimed, goal.grasp_point, up)
         self.loop.extra_time += self.confirm.bound
         ctl = self.loop.controller
