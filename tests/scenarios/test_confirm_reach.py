@@ -77,8 +77,8 @@ def test_a_lift_that_sees_nothing_goes_back_after_its_wait_and_ends_the_reach():
 def test_a_ball_rolled_under_the_settling_hand_is_reached_where_it_went(draw):
     """The default ball (camera perception, kinematic) rolls while the palm, within
     `occluded` of it, hides it: a roll drawn at random (any heading, 2 to 40 cm, 0.1 to 1
-    m/s) from when the hand hides the ball (10.0 s) to when it settles (11.2 s). Before, the
-    reach settled on the ball's old place and ended there (4 to 40 cm off)."""
+    m/s) from 10.0 to 11.2 s, about the hand's settle (at 11.1 s before the fix).
+    Before, the reach settled on the ball's old place and ended there (draw 0: 4.9 cm off)."""
     rng = np.random.default_rng([46, draw])
     heading, length = rng.uniform(-np.pi, np.pi), rng.uniform(0.02, 0.4)
     move = (length * np.cos(heading), length * np.sin(heading))
