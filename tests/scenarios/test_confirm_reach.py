@@ -39,9 +39,11 @@ def test_a_sighting_where_the_hand_settled_confirms_it():
     np.testing.assert_allclose(c.hand(11.0), settled + np.array([0, 0, 0.2]))  # halfway (min-jerk)
     assert c.due_back(12.0) and c.confirmed
     c.back(12.0, settled)
-    c.home(13.9)
+    np.testing.assert_allclose(c.hand(14.0), settled + np.array([0, 0, 0.4]))  # above it
+    c.home(15.9)
     assert c.step is Step.BACK
-    c.home(14.0)
+    np.testing.assert_allclose(c.hand(16.0), settled)  # then down onto it
+    c.home(16.0)
     assert c.step is Step.IDLE and c.may_end(3.0)
 
 
@@ -51,13 +53,13 @@ def test_a_target_seen_moved_is_confirmed_again_at_most_lifts_times():
     c.sighted(np.array([0.03, 0.0, 0.0]))
     assert c.due_back(12.0) and not c.confirmed
     c.back(12.0, [0.03, 0.0, 0.0])
-    c.home(14.0)
+    c.home(16.0)
     assert not c.may_end(3.0)  # settled on the moved target: seen again
     c.lift(15.0, [0.03, 0, 0], [0.03, 0, 0], [0.03, 0, 0.4])
     c.sighted(np.array([0.06, 0.0, 0.0]))
     assert c.due_back(17.0) and not c.confirmed
     c.back(17.0, [0.06, 0.0, 0.0])
-    c.home(19.0)
+    c.home(21.0)
     assert c.may_end(3.0)  # bounded: two lifts, then what it saw
 
 
@@ -67,9 +69,9 @@ def test_a_lift_that_sees_nothing_goes_back_after_its_wait_and_ends_the_reach():
     assert not c.due_back(12.0) and not c.due_back(13.4)
     assert c.due_back(13.5) and c.blind and not c.confirmed
     c.back(13.5, np.zeros(3))
-    c.home(15.5)
+    c.home(17.5)
     assert c.may_end(5.0)
-    assert c.bound == pytest.approx(3 * 2.0 + 1.5)
+    assert c.bound == pytest.approx(4 * 2.0 + 1.5)
 
 
 @pytest.mark.slow  # kinematic runs with synthetic images, about 20 s simulated each

@@ -23,8 +23,8 @@ cameras look:
   back to the goal it has and the reach ends there, as before the confirmation (Open: a lift
   that clears the arm from the line of sight, docs/reliability.md class 46).
 
-Time bound of one lift (`Confirmation.bound`): ``3 * move + wait`` (up, the longest look, back,
-and as long again to settle); each lift extends the run's time limit by it
+Time bound of one lift (`Confirmation.bound`): ``4 * move + wait`` (up, the longest look, back
+across and down, and as long again to settle); each lift extends the run's time limit by it
 (`ControlLoop.extra_time`), at most ``lifts`` times in one reach.
 """
 
@@ -71,7 +71,7 @@ class Confirmation:
         self.blind = False  # a lift saw nothing: the reach ends on what it has
         self.settled_on = np.zeros(3)  # the grasp point the hand had settled on [m]
         self.seen: np.ndarray | None = None  # the grasp point of the lift's sighting [m]
-        self.path: tuple[np.ndarray, np.ndarray, float] | None = None  # from, to, start [s]
+        self.path: tuple[list[np.ndarray], float] | None = None  # its points, start [s]
         self._looked_at = 0.0  # when the move up under way ended [s]
 
     @property
@@ -81,9 +81,9 @@ class Confirmation:
 
     @property
     def bound(self) -> float:
-        """The longest time one lift takes [s]: up, the longest look, back, and as long as a
-        move again to settle (see the module)."""
-        return 3.0 * self.move + self.wait
+        """The longest time one lift takes [s]: up, the longest look, back (across, then
+        down), and as long as a move again to settle (see the module)."""
+        return 4.0 * self.move + self.wait
 
     def may_end(self, unseen_for: float) -> bool:
         """At a settle, the target unseen for ``unseen_for`` [s]: whether the reach may end
@@ -98,7 +98,7 @@ class Confirmation:
         self.count += 1
         self.step, self.confirmed, self.seen = Step.UP, False, None
         self.settled_on = np.array(grasp_point, dtype=float)
-        self.path = (np.array(aimed, dtype=float), np.array(up, dtype=float), t)
+        self.path = ([np.array(aimed, dtype=float), np.array(up, dtype=float)], t)
 
     def sighted(self, grasp_point: np.ndarray) -> None:
         """A sighting in the lift found the target's grasp point at ``grasp_point`` (3,) [m]."""
@@ -109,15 +109,16 @@ class Confirmation:
         """The hand target (3,) [m] at ``t`` [s] on the move under way (None: none)."""
         if self.path is None:
             return None
-        start, end, t0 = self.path
-        tau = min(max((t - t0) / self.move, 0.0), 1.0)
+        points, t0 = self.path
+        k = min(max(int((t - t0) // self.move), 0), len(points) - 2)  # the segment under way
+        tau = min(max((t - t0 - k * self.move) / self.move, 0.0), 1.0)
         s = tau**3 * (10.0 - 15.0 * tau + 6.0 * tau**2)
-        return start + s * (end - start)
+        return points[k] + s * (points[k + 1] - points[k])
 
     def due_back(self, t: float) -> bool:
         """Whether the hand goes back now, at ``t`` [s] (once): lifted, with a sighting, or
         having waited ``wait`` without one (`blind`)."""
-        if self.step is Step.UP and self.path is not None and t >= self.path[2] + self.move:
+        if self.step is Step.UP and self.path is not None and t >= self.path[1] + self.move:
             self.step = Step.LOOK
             self._looked_at = t
         if self.step is not Step.LOOK:
@@ -129,14 +130,17 @@ class Confirmation:
         return self.blind
 
     def back(self, t: float, end: np.ndarray) -> None:
-        """From ``t`` [s], the hand target from the lift back to ``end`` (3,) [m]."""
+        """From ``t`` [s], the hand target from the lift back to ``end`` (3,) [m]: across to
+        above it, then down onto it, ``move`` each (straight back, the hand's edge came down
+        on the ball's side and pushed it, and the robot fell: MuJoCo, seed 123 run 2)."""
         assert self.path is not None
-        self.path = (self.path[1], np.array(end, dtype=float), t)
+        up, end = self.path[0][-1], np.array(end, dtype=float)
+        self.path = ([up, np.array([end[0], end[1], up[2]]), end], t)
         self.step = Step.BACK
 
     def home(self, t: float) -> None:
         """At ``t`` [s]: once the move back is over, the lift ends (the reach settles again)."""
-        if self.step is Step.BACK and self.path is not None and t >= self.path[2] + self.move:
+        if self.step is Step.BACK and self.path is not None and t >= self.path[1] + 2 * self.move:
             self.step, self.path = Step.IDLE, None
 
 
