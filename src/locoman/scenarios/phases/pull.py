@@ -40,9 +40,8 @@ import numpy as np
 
 from locoman.control.controller import walking_waist
 from locoman.control.reach_transfer import ReachTransfer
-from locoman.geometry import Side, other_side, rot2, stance_midpoint, yaw_rotation
+from locoman.geometry import other_side, rot2, stance_midpoint, yaw_rotation
 from locoman.planning import Footstep
-from locoman.planning.planner import STAGGER
 from locoman.robots import SIDES, StepLimits
 from locoman.scenarios.loop import AfterGrasp, Reference
 from locoman.scenarios.phases.leaf_clearance import SWEEP_STEP, Opening, walk_opening
@@ -295,38 +294,18 @@ def stance_steps(
     as they stand but brought `SPACING_MARGIN` inside the ``limits``' ``dy`` range (a landing
     drift may have put it outside), about the same midpoints. Each step is then moved into the
     step ``limits`` from the foot it is taken from (`within_step_limits`: the first step from
-    a stance foot turned off the heading). From a staggered stance the foot that leads in the
-    walk's direction supports first (`first_step`)."""
+    a stance foot turned off the heading)."""
     left, right = feet["left"], feet["right"]
     x, y, yaw = stance_midpoint(left.pose, right.pose)
     dx, dy = rot2(yaw).T @ (np.asarray(goal, dtype=float) - [x, y])
     n = max(2, math.ceil(abs(dx) / max_step[0]), math.ceil(abs(dy) / max_step[1]))
-    along, spacing = rot2(yaw).T @ [right.x - left.x, right.y - left.y]
+    spacing = float((rot2(yaw).T @ [left.x - right.x, left.y - right.y])[1])
     lo, hi = limits.dy
-    half = float(np.clip(-spacing, lo + SPACING_MARGIN, hi - SPACING_MARGIN)) / 2.0
-    first = first_step(float(along), float(dx), STAGGER * limits.dx[1])
+    half = float(np.clip(spacing, lo + SPACING_MARGIN, hi - SPACING_MARGIN)) / 2.0
     latest = dict(feet)
     steps = []
-    walk = walk_footsteps(left, right, n, dx=dx / n, dy=dy / n, first=first, half_width=half)
-    for step in walk:
+    for step in walk_footsteps(left, right, n, dx=dx / n, dy=dy / n, half_width=half):
         step = within_step_limits(latest[other_side(step.side)], step, limits)
         latest[step.side] = step
         steps.append(step)
     return tuple(steps)
-
-
-def first_step(lead: float, advance: float, stagger: float) -> Side | None:
-    """The foot that steps first from a stance whose right foot leads the left by ``lead`` [m]
-    along its heading, for a walk that advances ``advance`` [m] along it: when one foot leads
-    by more than ``stagger`` [m], the other one, so that the foot ahead in the walk's direction
-    supports (walking backwards, the rear foot); None otherwise (`walk_footsteps`' default).
-
-    The pull walks backwards: from a grasp stance whose front foot stands under the handle,
-    the rear foot stepping first took the CoM over the front foot, the body onto the held
-    palm, and the waist's yaw and pitch onto their limits until the ZMP left the sole
-    (docs/reliability.md class 79). The planner's walks forward keep the same rule
-    (`default_support`, class 18)."""
-    if abs(lead) <= stagger or advance == 0.0:
-        return None
-    support: Side = "right" if (lead > 0.0) == (advance > 0.0) else "left"
-    return other_side(support)
