@@ -40,7 +40,7 @@ import numpy as np
 
 from locoman.control.controller import walking_waist
 from locoman.control.reach_transfer import ReachTransfer
-from locoman.geometry import other_side, rot2, stance_midpoint, yaw_rotation
+from locoman.geometry import Side, other_side, rot2, stance_midpoint, yaw_rotation
 from locoman.planning import Footstep
 from locoman.robots import SIDES, StepLimits
 from locoman.scenarios.loop import AfterGrasp, Reference
@@ -126,6 +126,7 @@ class PullPhase:
         self.palm_point = loop.recorder.palm(loop.q_ref, hand)  # the controller's, at the grasp
         self.hinge = np.asarray(hinge, dtype=float)
         self.hand_error = math.inf
+        self.hand = cast(Side, hand)
         self.arm = robot.description.groups[f"{hand}_arm"]
         self._script = self._pull(start.held)
 
@@ -190,7 +191,8 @@ class PullPhase:
         back = -np.array([math.cos(yaw), math.sin(yaw)])
         best: tuple[tuple[Footstep, ...], Opening] | None = None
         for k in range(round(BACK_OFF_MAX / BACK_OFF) + 1):
-            steps = stance_steps(feet, goal + k * BACK_OFF * back, self.max_step, self.step_limits)
+            aim_at = goal + k * BACK_OFF * back
+            steps = stance_steps(feet, aim_at, self.max_step, self.step_limits, first=self.hand)
             sole = self.loop.simulator.robot.description.sole
             generator = self._generator(feet, steps)
             opening = walk_opening(generator, steps, (start, aim), self.obstacles, sole)
@@ -287,6 +289,8 @@ def stance_steps(
     goal: np.ndarray,
     max_step: tuple[float, float],
     limits: StepLimits,
+    *,
+    first: Side | None = None,
 ) -> tuple[Footstep, ...]:
     """The steps that move the stance of ``feet`` (its midpoint) to ``goal`` (2,) [m] at the
     same heading, each at most ``max_step`` (along, across the heading) [m]: a regular walk
@@ -294,7 +298,10 @@ def stance_steps(
     as they stand but brought `SPACING_MARGIN` inside the ``limits``' ``dy`` range (a landing
     drift may have put it outside), about the same midpoints. Each step is then moved into the
     step ``limits`` from the foot it is taken from (`within_step_limits`: the first step from
-    a stance foot turned off the heading)."""
+    a stance foot turned off the heading). ``first``: the foot that steps first (None:
+    `walk_footsteps`' default); the pull's is the holding hand's: with the support under
+    that hand the weight shift carried the pelvis toward the held palm, folded the waist
+    onto its limits and the first single support fell (docs/reliability.md class 79)."""
     left, right = feet["left"], feet["right"]
     x, y, yaw = stance_midpoint(left.pose, right.pose)
     dx, dy = rot2(yaw).T @ (np.asarray(goal, dtype=float) - [x, y])
@@ -304,7 +311,8 @@ def stance_steps(
     half = float(np.clip(spacing, lo + SPACING_MARGIN, hi - SPACING_MARGIN)) / 2.0
     latest = dict(feet)
     steps = []
-    for step in walk_footsteps(left, right, n, dx=dx / n, dy=dy / n, half_width=half):
+    walk = walk_footsteps(left, right, n, dx=dx / n, dy=dy / n, first=first, half_width=half)
+    for step in walk:
         step = within_step_limits(latest[other_side(step.side)], step, limits)
         latest[step.side] = step
         steps.append(step)
