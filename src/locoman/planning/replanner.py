@@ -23,7 +23,7 @@ from locoman.errors import InvalidInput, UnknownChoice
 from locoman.geometry import Footstep, Side
 from locoman.planning.augmented import AugmentedRobot
 from locoman.planning.chain import FootstepChain
-from locoman.planning.frozen import FrozenPosture, FrozenResult, FrozenSolver
+from locoman.planning.frozen import FrozenPosture, FrozenSolver
 from locoman.planning.plan import Plan
 from locoman.planning.planner import FootstepPlanner
 from locoman.planning.prune import without_pair
@@ -50,8 +50,7 @@ class ReplanResult:
         late: `stop-and-go` only: the replan took longer than a stepping period, so the
             pattern generator should step in place until the plan is ready.
         ms: wall time of the replan [ms].
-        iterations: iterations done (a full solve's; the frozen iterations of its rigid
-            start, `Replanner._rigid_start`, 0.1 ms each, are not counted).
+        iterations: iterations done.
         strategy: the strategy used.
         searched: whether it tried plans with fewer steps (`Replanner.removable`), which
             takes several times a re-convergence's time.
@@ -224,11 +223,9 @@ class Replanner:
         )
 
     def _full(self, links: np.ndarray, deadline: float) -> Plan:
-        """Algorithm 1 on every DoF, warm-started from the current plan moved rigidly toward
-        the target from ``links`` (`_rigid_start`)."""
-        q, links = self._rigid_start(links, deadline)
+        """Algorithm 1 on every DoF, warm-started from the current posture and ``links``."""
         return self.planner.resume(
-            q,
+            self.q,
             links,
             self.chain,
             self.target,
@@ -240,28 +237,9 @@ class Replanner:
             grasp_stance=self.plan.grasp_stance,
         )
 
-    def _rigid_start(self, links: np.ndarray, deadline: float) -> tuple[np.ndarray, np.ndarray]:
-        """Where a full solve from ``links`` starts: the current plan moved rigidly to the
-        target when it can be. The frozen solve (`FrozenSolver`, no step added) moves the
-        footprints under the current posture, within the step limits, separation and
-        clearance; when its palm point reaches the target horizontally, that chain and the
-        posture on its anchor are the start, else the current plan is (a stall at the step
-        limits, the palm height too far off, no free link; its last iterate, nearer the
-        target, left the full solve's posture farther from its reference). A full iteration
-        moves the hand at most 0.15 m (`GAINS`) and the final stance 0.15 m (`TrustRegion`),
-        about 1.2 ms each, a frozen one 0.1 ms: a goal moved 0.5 m took 6.7 full iterations
-        from the plan itself; one the moved plan reaches takes one (docs/planning.md)."""
-        moved = self._chain_under_posture(links, deadline, grow=False)
-        if not moved.converged:
-            return self.q, links
-        return self.posture.configuration(moved.footsteps[-1]), moved.links
-
-    def _chain_under_posture(
-        self, links: np.ndarray, deadline: float, *, grow: bool
-    ) -> FrozenResult:
-        """The frozen solve of the chain from ``links`` under the current posture, toward the
-        current target (`FrozenSolver.solve`)."""
-        return self.frozen.solve(
+    def _frozen(self, links: np.ndarray, deadline: float, *, grow: bool = True) -> Plan:
+        """The chain alone under the frozen posture (no Pinocchio call), from ``links``."""
+        result = self.frozen.solve(
             self.posture,
             self.chain,
             links,
@@ -271,10 +249,6 @@ class Replanner:
             deadline=deadline,
             grow=grow,
         )
-
-    def _frozen(self, links: np.ndarray, deadline: float, *, grow: bool = True) -> Plan:
-        """The chain alone under the frozen posture (no Pinocchio call), from ``links``."""
-        result = self._chain_under_posture(links, deadline, grow=grow)
         footsteps = result.footsteps
         anchor = footsteps[-1]
         hand = self.posture.point(self.posture.hand, anchor)
