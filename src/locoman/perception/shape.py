@@ -5,7 +5,8 @@ shape's hull around it) and tells the estimator which pixel to triangulate and h
 target is at a distance (the stereo size check against occlusions):
 
 - `RoundShape`, a ball: the hull is the blob's enclosing circle; the pixel is the projection of
-  the sphere's centre (`CameraModel.sphere_centre`), the size its radius.
+  the sphere's centre (`CameraModel.sphere_centre`), the size its radius; a ball the robot's
+  own body cuts is measured by the disc fitted to its free limb (`fit_limb`).
 - `BarShape`, a handle bar: the hull is the blob's smallest rotated rectangle; the pixel is the
   centroid (the bar's visible middle, see `locoman.perception.target`), the size the radius of
   the disc of the same area.
@@ -22,6 +23,7 @@ import numpy as np
 
 from locoman.errors import InvalidInput
 from locoman.perception.camera import CameraModel
+from locoman.perception.limb import fit_limb
 
 
 @dataclass(frozen=True)
@@ -52,6 +54,24 @@ class TargetShape(ABC):
         """Size [m] of the target that a blob at ``uv`` of apparent radius ``radius`` [px]
         implies at ``distance`` [m] from the camera."""
 
+    def whole(
+        self,
+        px: np.ndarray,
+        py: np.ndarray,
+        coverage: np.ndarray,
+        edge: np.ndarray,
+        near: np.ndarray,
+        occluder: np.ndarray,
+    ) -> tuple[tuple[float, float], float] | None:
+        """The whole target's centroid (u, v) [px] and apparent radius [px] from a blob's
+        pixels (columns ``px``, rows ``py``, the share of each the target covers: ``coverage``,
+        ``edge`` where it is not interior)
+        when it borders an ``occluder`` (H, W) bool (``near``: its pixels and those within
+        2 px), or None when the blob cannot tell them (the default: an occluded target is not
+        measured)."""
+        del px, py, coverage, edge, near, occluder
+        return None
+
 
 @dataclass(frozen=True)
 class RoundShape(TargetShape):
@@ -68,6 +88,18 @@ class RoundShape(TargetShape):
 
     def size(self, camera: CameraModel, uv: np.ndarray, radius: float, distance: float) -> float:
         return distance * math.sin(camera.sphere_fit(uv, radius)[1])
+
+    def whole(
+        self,
+        px: np.ndarray,
+        py: np.ndarray,
+        coverage: np.ndarray,
+        edge: np.ndarray,
+        near: np.ndarray,
+        occluder: np.ndarray,
+    ) -> tuple[tuple[float, float], float] | None:
+        """The disc fitted to the limb the occluder leaves free (`fit_limb`)."""
+        return fit_limb(px, py, coverage, edge, near, occluder, self.min_fill)
 
 
 @dataclass(frozen=True)

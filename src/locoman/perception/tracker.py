@@ -12,7 +12,11 @@ plausible blob and re-acquires it.
 A frame may come with an occluder mask: the pixels of known occluders, the robot's own arms,
 hands and feet (`locoman.sim.StereoCameras.capture` renders them). Those pixels are never the
 target, and a blob that borders them is `TrackStatus.OCCLUDED`: an occluder in front of the
-target cuts its silhouette, which biases its centre and its size.
+target cuts its silhouette, which biases its centre and its size. Unless its shape recovers the
+whole target from the blob (`TargetShape.whole`: a ball from the limb the occluder leaves free,
+`locoman.perception.limb`): then it is tracked, at that disc's centre and radius. (Before, a
+ball that rolled against the robot's foot, 0.1 of its radius cut by the toe in the images, was
+never measured again, and the hand went 7.6 cm off: docs/reliability.md class 81.)
 """
 
 from __future__ import annotations
@@ -98,6 +102,12 @@ LOST = TrackResult(TrackStatus.LOST)
 
 
 @dataclass(frozen=True, eq=False)
+class _Occluders:
+    pixels: np.ndarray  # (H, W) bool: the occluders' pixels
+    near: np.ndarray  # (H, W) bool: those and the pixels within 2 px of them
+
+
+@dataclass(frozen=True, eq=False)
 class _Blob:
     xs: np.ndarray  # columns of its pixels in the image [px]
     ys: np.ndarray  # rows of its pixels in the image [px]
@@ -148,14 +158,14 @@ class CamShiftTracker:
     def update(self, image_rgb: np.ndarray, occluder: np.ndarray | None = None) -> TrackResult:
         """Track the target in the next RGB image (H, W, 3) uint8; ``occluder`` (H, W) bool
         marks the pixels of known occluders (None: there are none)."""
-        image, prob, near = self._likelihood(image_rgb, occluder)
+        image, prob, occluders = self._likelihood(image_rgb, occluder)
         result = LOST
         if self._window is not None:
-            result = self._track(image, prob, self._window, near)
+            result = self._track(image, prob, self._window, occluders)
         if result.status is TrackStatus.LOST:
             window = self._acquire(prob)
             if window is not None:
-                result = self._track(image, prob, window, near)
+                result = self._track(image, prob, window, occluders)
         self._window = result.window
         return result
 
@@ -164,9 +174,9 @@ class CamShiftTracker:
     ) -> list[TrackResult]:
         """Every plausible blob of the target's colour and shape in the image, largest first,
         as the track result it would give (the window is left as it is; `lock` takes one)."""
-        image, prob, near = self._likelihood(image_rgb, occluder)
+        image, prob, occluders = self._likelihood(image_rgb, occluder)
         blobs = sorted(self._blobs(prob, (0, 0)), key=lambda b: -b.area)
-        return [self._result(image, prob, blob, near) for blob in blobs]
+        return [self._result(image, prob, blob, occluders) for blob in blobs]
 
     def lock(self, result: TrackResult) -> None:
         """Follow the blob of ``result`` (one of `candidates`) from the next frame on."""
@@ -174,9 +184,9 @@ class CamShiftTracker:
 
     def _likelihood(
         self, image_rgb: np.ndarray, occluder: np.ndarray | None
-    ) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+    ) -> tuple[np.ndarray, np.ndarray, _Occluders | None]:
         """The checked image, its target likelihood with the occluders' pixels at 0, and the
-        pixels within 2 px of an occluder (None: no occluder mask)."""
+        occluders (None: no occluder mask)."""
         image = np.asarray(image_rgb)
         if image.ndim != 3 or image.shape[2] != 3:
             raise InvalidInput(f"tracker image must be RGB (H, W, 3), got shape {image.shape}")
@@ -189,10 +199,11 @@ class CamShiftTracker:
                 f"occluder mask must be {image.shape[:2]} like its image, got {mask.shape}"
             )
         prob[mask] = 0
-        return image, prob, cv2.dilate(mask.astype(np.uint8), _SQUARE, iterations=2) > 0
+        near = cv2.dilate(mask.astype(np.uint8), _SQUARE, iterations=2) > 0
+        return image, prob, _Occluders(mask, near)
 
     def _track(
-        self, image: np.ndarray, prob: np.ndarray, window: Window, near: np.ndarray | None
+        self, image: np.ndarray, prob: np.ndarray, window: Window, occluders: _Occluders | None
     ) -> TrackResult:
         """CAMShift from ``window``, then the sub-pixel centroid of the blob it converged on."""
         x, y, w, h = window
@@ -201,7 +212,7 @@ class CamShiftTracker:
         (cu, cv), (ew, eh), _ = cv2.CamShift(prob, window, self._criteria)[0]
         half = max(ew, eh, 2.0) + 4.0  # twice the ellipse's box, with a margin
         blob = self._blob_near(prob, (cu, cv), half)
-        return LOST if blob is None else self._result(image, prob, blob, near)
+        return LOST if blob is None else self._result(image, prob, blob, occluders)
 
     def _blob_near(
         self, prob: np.ndarray, centre: tuple[float, float], half: float
@@ -250,31 +261,40 @@ class CamShiftTracker:
         return blobs
 
     def _result(
-        self, image: np.ndarray, prob: np.ndarray, blob: _Blob, near: np.ndarray | None
+        self, image: np.ndarray, prob: np.ndarray, blob: _Blob, occluders: _Occluders | None
     ) -> TrackResult:
         """Track result of a blob: coverage-weighted centroid and radius, confidence, window;
-        occluded when a pixel of it is within 2 px of an occluder (``near``)."""
+        occluded when a pixel of it is within 2 px of an occluder, unless its shape recovers
+        the whole target (`TargetShape.whole`: then its centroid and radius)."""
         xs, ys = blob.xs, blob.ys
-        px, py, coverage = self._coverage(image, blob)
+        px, py, coverage, interior = self._coverage(image, blob)
         total = float(coverage.sum())
         height, width = prob.shape
         touches = xs.min() == 0 or ys.min() == 0 or xs.max() == width - 1 or ys.max() == height - 1
         status = TrackStatus.TRUNCATED if touches else TrackStatus.TRACKING
-        if near is not None and near[ys, xs].any():
-            status = TrackStatus.OCCLUDED
+        uv = (float(coverage @ px / total), float(coverage @ py / total))
+        radius = math.sqrt(total / math.pi)
+        if occluders is not None and occluders.near[ys, xs].any():
+            whole = None
+            if status is TrackStatus.TRACKING:
+                whole = self.shape.whole(
+                    px, py, coverage, ~interior, occluders.near, occluders.pixels
+                )
+            status = TrackStatus.OCCLUDED if whole is None else status
+            uv, radius = (uv, radius) if whole is None else whole
         return TrackResult(
             status=status,
-            uv=(float(coverage @ px / total), float(coverage @ py / total)),
-            radius=math.sqrt(total / math.pi),
+            uv=uv,
+            radius=radius,
             confidence=float(min(blob.fill, 1.0) * prob[ys, xs].mean() / 255.0),
             window=_bounding_window(xs, ys),
         )
 
     def _coverage(
         self, image: np.ndarray, blob: _Blob
-    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Pixels (columns, rows) [px] of the blob and of its one-pixel ring, with the share of
-        each that the target covers, in [0, 1].
+        each that the target covers, in [0, 1], and whether each is interior.
 
         Interior pixels (the blob eroded by one pixel) are covered. An edge pixel mixes the
         target with the background; against a background of low chroma (max - min of RGB) its
@@ -290,7 +310,7 @@ class CamShiftTracker:
         mask[blob.ys - y0, blob.xs - x0] = 1
         inner = cv2.erode(mask, _CROSS, borderType=cv2.BORDER_REPLICATE) > 0
         if not inner.any():
-            return blob.xs, blob.ys, np.ones(blob.xs.size)
+            return blob.xs, blob.ys, np.ones(blob.xs.size), np.zeros(blob.xs.size, bool)
         patch = image[y0:y1, x0:x1].astype(np.int16)
         chroma = (patch.max(axis=2) - patch.min(axis=2)).astype(np.float32)
         reference = cv2.dilate(np.where(inner, chroma, 0.0).astype(np.float32), np.ones((5, 5)))
@@ -299,7 +319,7 @@ class CamShiftTracker:
         share = np.divide(chroma, reference, out=np.zeros_like(chroma), where=reference > 0)
         coverage = np.where(inner, 1.0, np.where(edge, np.clip(share, 0.0, 1.0), 0.0))
         ys, xs = np.nonzero(coverage)
-        return xs + x0, ys + y0, coverage[ys, xs]
+        return xs + x0, ys + y0, coverage[ys, xs], inner[ys, xs]
 
 
 _CROSS = cv2.getStructuringElement(cv2.MORPH_CROSS, (3, 3))
