@@ -13,30 +13,36 @@ occluder's, within the round shape's own ``min_fill``): else something else bit 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
 
-def fit_limb(
-    px: np.ndarray,
-    py: np.ndarray,
-    coverage: np.ndarray,
-    edge: np.ndarray,
-    near: np.ndarray,
-    occluder: np.ndarray,
-    min_fill: float,
-) -> tuple[tuple[float, float], float] | None:
-    """The disc ((u, v) centre [px], radius [px]) of a blob, from its pixels (columns ``px``,
-    rows ``py``), the share of each that the target covers (``coverage``, in (0, 1]) and
-    whether each is on its edge (``edge``: not interior), fitted to its edge pixels outside
-    ``near`` (H, W) bool (the pixels within 2 px of an ``occluder`` (H, W) bool pixel), or None
-    when it is not trusted (see the module). The centre is the circle fitted to the edge
-    pixels (those more than 1 px off the median outline, the rims of holes in the blob, left
-    out of a second fit); the radius that of the disc of the blob's covered area plus the
-    occluder's pixels in the fitted circle (its outline at the mean of the edge pixels'
+@dataclass(frozen=True, eq=False)
+class CutBlob:
+    """A blob that borders an occluder: its pixels (columns ``px``, rows ``py``) [px], the share
+    of each that the target covers (``coverage``, in (0, 1]) and whether each is on its edge
+    (``edge``: not interior), with the occluder's pixels (``occluder``, (H, W) bool) and those
+    within 2 px of them (``near``)."""
+
+    px: np.ndarray
+    py: np.ndarray
+    coverage: np.ndarray
+    edge: np.ndarray
+    near: np.ndarray
+    occluder: np.ndarray
+
+
+def fit_limb(blob: CutBlob, min_fill: float) -> tuple[tuple[float, float], float] | None:
+    """The disc ((u, v) centre [px], radius [px]) of ``blob`` fitted to its edge pixels outside
+    ``near``, or None when it is not trusted (see the module). The centre is the circle fitted
+    to the edge pixels (those more than 1 px off the median outline, the rims of holes in the
+    blob, left out of a second fit); the radius that of the disc of the blob's covered area plus
+    the occluder's pixels in the fitted circle (its outline at the mean of the edge pixels'
     distances from the centre, each moved out by its coverage less a half), as an unoccluded
     blob's (``sqrt(area / pi)``)."""
-    free = edge & ~near[py, px]
+    px, py, coverage, occluder = blob.px, blob.py, blob.coverage, blob.occluder
+    free = blob.edge & ~blob.near[py, px]
     u, v, share = px[free].astype(float), py[free].astype(float), coverage[free]
     for _ in range(2):  # the second fit without the edges of holes (a highlight) inside
         if u.size < 8:

@@ -23,7 +23,7 @@ import numpy as np
 
 from locoman.errors import InvalidInput
 from locoman.perception.camera import CameraModel
-from locoman.perception.limb import fit_limb
+from locoman.perception.limb import CutBlob, fit_limb
 
 
 @dataclass(frozen=True)
@@ -54,22 +54,11 @@ class TargetShape(ABC):
         """Size [m] of the target that a blob at ``uv`` of apparent radius ``radius`` [px]
         implies at ``distance`` [m] from the camera."""
 
-    def whole(
-        self,
-        px: np.ndarray,
-        py: np.ndarray,
-        coverage: np.ndarray,
-        edge: np.ndarray,
-        near: np.ndarray,
-        occluder: np.ndarray,
-    ) -> tuple[tuple[float, float], float] | None:
-        """The whole target's centroid (u, v) [px] and apparent radius [px] from a blob's
-        pixels (columns ``px``, rows ``py``, the share of each the target covers: ``coverage``,
-        ``edge`` where it is not interior)
-        when it borders an ``occluder`` (H, W) bool (``near``: its pixels and those within
-        2 px), or None when the blob cannot tell them (the default: an occluded target is not
-        measured)."""
-        del px, py, coverage, edge, near, occluder
+    def whole(self, blob: CutBlob) -> tuple[tuple[float, float], float] | None:
+        """The whole target's centroid (u, v) [px] and apparent radius [px] from a ``blob``
+        that borders an occluder, or None when the blob cannot tell them (the default: an
+        occluded target is not measured)."""
+        del blob
         return None
 
 
@@ -89,17 +78,9 @@ class RoundShape(TargetShape):
     def size(self, camera: CameraModel, uv: np.ndarray, radius: float, distance: float) -> float:
         return distance * math.sin(camera.sphere_fit(uv, radius)[1])
 
-    def whole(
-        self,
-        px: np.ndarray,
-        py: np.ndarray,
-        coverage: np.ndarray,
-        edge: np.ndarray,
-        near: np.ndarray,
-        occluder: np.ndarray,
-    ) -> tuple[tuple[float, float], float] | None:
+    def whole(self, blob: CutBlob) -> tuple[tuple[float, float], float] | None:
         """The disc fitted to the limb the occluder leaves free (`fit_limb`)."""
-        return fit_limb(px, py, coverage, edge, near, occluder, self.min_fill)
+        return fit_limb(blob, self.min_fill)
 
 
 @dataclass(frozen=True)

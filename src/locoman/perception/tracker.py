@@ -30,6 +30,7 @@ import numpy as np
 
 from locoman.errors import InvalidInput
 from locoman.perception.color import ColorModel
+from locoman.perception.limb import CutBlob
 from locoman.perception.shape import RoundShape, TargetShape
 
 Window = tuple[int, int, int, int]
@@ -277,9 +278,8 @@ class CamShiftTracker:
         if occluders is not None and occluders.near[ys, xs].any():
             whole = None
             if status is TrackStatus.TRACKING:
-                whole = self.shape.whole(
-                    px, py, coverage, ~interior, occluders.near, occluders.pixels
-                )
+                cut = CutBlob(px, py, coverage, ~interior, occluders.near, occluders.pixels)
+                whole = self.shape.whole(cut)
             status = TrackStatus.OCCLUDED if whole is None else status
             uv, radius = (uv, radius) if whole is None else whole
         return TrackResult(
