@@ -15,8 +15,8 @@ target, and a blob that borders them is `TrackStatus.OCCLUDED`: an occluder in f
 target cuts its silhouette, which biases its centre and its size. Unless its shape recovers the
 whole target from the blob (`TargetShape.whole`: a ball from the limb the occluder leaves free,
 `locoman.perception.limb`): then it is tracked, at that disc's centre and radius. (Before, a
-ball that rolled against the robot's foot, 0.1 of its radius cut by the toe in the images, was
-never measured again, and the hand went 7.6 cm off: docs/reliability.md class 81.)
+ball that rolled against the robot's foot, 0.1 to 0.2 of its radius cut by the toe in the
+images, was never measured again, and the hand went 7.6 cm off: docs/reliability.md class 81.)
 """
 
 from __future__ import annotations
@@ -79,9 +79,11 @@ class TrackResult:
     """The tracker's output for one frame.
 
     Attributes:
-        status: tracking, truncated or lost.
-        uv: centroid of the target in the image (u right, v down) [px]; None when lost.
-        radius: apparent radius, ``sqrt(area / pi)`` [px]; 0 when lost.
+        status: tracking, truncated, occluded or lost.
+        uv: centroid of the target in the image (u right, v down) [px] (a cut ball's: the
+            whole disc's, `TargetShape.whole`); None when lost.
+        radius: apparent radius, ``sqrt(area / pi)`` [px] (a cut ball's: the whole disc's);
+            0 when lost.
         confidence: in [0, 1]: the blob's fill of its shape's hull (`TargetShape.fill`) times
             its mean back-projection / 255; 0 when lost.
         window: the CAMShift search window carried to the next frame; None when lost.
