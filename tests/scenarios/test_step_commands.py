@@ -1,5 +1,6 @@
 """Steps under landing drift: each step is commanded within the step limits from where the
-stance foot really landed (`OnlinePlan`), the drift added on top (docs/reliability.md, class 8).
+stance foot landed as the controller holds it (`OnlinePlan`), the drift added on top
+(docs/reliability.md, classes 8 and 85).
 
 The walk runs on the pattern generator alone (no controller, no simulator): each step lands
 where the generator puts it, its commanded target plus its landing error, as in the kinematic
@@ -40,11 +41,10 @@ def plan(planner):
     return plan
 
 
-def walk(planner, plan, strategy, seed, slowdown=1.0, moved=None, lag=None):
+def walk(planner, plan, strategy, seed, slowdown=1.0, moved=None):
     """Walk ``plan`` with drift ``DRIFT`` and the planner ``slowdown``, the target moved to
-    ``moved`` at the first landing if given, each sole measured ``lag`` (dx, dy, dyaw) in its
-    frame off where the generator holds it if given: the landed footprints (the two start feet
-    first; the measured ones with a ``lag``) and the `OnlinePlan`."""
+    ``moved`` at the first landing if given: the landed footprints (the two start feet first)
+    and the `OnlinePlan`."""
     replanner = Replanner(planner, plan, strategy=strategy, locked=1)
     feet = {f.side: f for f in plan.footsteps[:2]}
     g = PatternGenerator(
@@ -65,9 +65,8 @@ def walk(planner, plan, strategy, seed, slowdown=1.0, moved=None, lag=None):
         g.tick()
         if in_flight is not None and g.step_in_flight != in_flight:
             foot = g.plan[in_flight]  # where the generator put it: landing error included
-            real = foot if lag is None else foot.moved(*lag)
-            landed.append(real)
-            online.on_landed(g.time, in_flight, foot.side, foot.pose, real.pose)
+            landed.append(foot)
+            online.on_landed(g.time, in_flight, foot.side, foot.pose)
             if moved is not None and len(landed) == 3:
                 online.set_target(moved)
     online.tick(g.time)  # the walk phase's last tick, as it sees the walk has ended
@@ -90,48 +89,6 @@ def test_each_step_is_commanded_within_the_limits_from_the_landed_stance_foot(
         step = relative(landed[j - 1].pose, commanded)
         box = side_step_limits(robot.description.step_limits, landed[j].side)
         assert np.all(step >= box[:, 0] - tol) and np.all(step <= box[:, 1] + tol), (j, step)
-
-
-@pytest.mark.parametrize("lag", [(-0.012, 0.006, 0.02), (0.01, -0.008, -0.02)])
-def test_each_step_is_commanded_within_the_limits_from_where_the_stance_sole_really_is(
-    robot, planner, plan, lag
-):
-    """In MuJoCo a sole lands millimetres off the pose the controller holds (its swing lags:
-    1 to 5 mm short in the default ball run); a step commanded within the limits from the held
-    pose then left them by up to 9 mm from the real sole (`locoman sweep ball --sim mujoco`,
-    session 8). The command is clipped from where the stance sole is."""
-    landed, online = walk(planner, plan, "full", 1, lag=lag)
-    assert len(landed) - 2 >= plan.steps - 2
-    for j in range(2, len(landed)):
-        step = relative(landed[j - 1].pose, online.commanded[j - 2].pose)
-        box = side_step_limits(robot.description.step_limits, landed[j].side)
-        assert np.all(step >= box[:, 0] - 1e-9) and np.all(step <= box[:, 1] + 1e-9), (j, step)
-
-
-@pytest.mark.parametrize("behind", [0.01, 0.03])
-def test_the_first_step_of_a_walk_is_commanded_from_where_the_support_sole_really_is(
-    robot, planner, plan, behind
-):
-    """A walk planned from a stance (after a reach, `Approach`) starts from the feet the
-    controller holds; in MuJoCo the support sole really stands 1 to 7 cm off that pose (the
-    MuJoCo wall sweep seed 82, run 38: its first steps 1.2 and 2.4 cm beyond dx's limit from
-    the real sole, docs/reliability.md class 34). Here the support sole really is ``behind``
-    [m] farther back than the plan's first step allows: that step is commanded within the
-    limits from it."""
-    support, first = plan.footsteps[1], plan.footsteps[2]
-    box = side_step_limits(robot.description.step_limits, first.side)
-    dx = relative(support.pose, first.pose)[0]
-    real = support.moved(-(box[0, 1] - dx + behind), 0.0, 0.0)
-    assert relative(real.pose, first.pose)[0] > box[0, 1] + behind - 1e-9  # the plan's step
-    replanner = Replanner(planner, plan, strategy="full", locked=1)
-    feet = {f.side: f for f in plan.footsteps[:2]}
-    g = PatternGenerator(feet["left"], feet["right"], zc=0.78, steps=plan.footsteps[2:], dt=0.005)
-    online = OnlinePlan(replanner, g, stance=real)
-    step = relative(real.pose, online.commanded[0].pose)
-    assert np.all(step >= box[:, 0] - 1e-9) and np.all(step <= box[:, 1] + 1e-9), step
-    assert g.plan[0] == online.commanded[0]  # no drift: the generator walks the command
-    with pytest.raises(ValueError, match="stance is the"):
-        OnlinePlan(replanner, g, stance=first)  # the swing foot: not the support
 
 
 def test_the_commanded_targets_are_recorded_and_the_drift_is_on_top(planner, plan):

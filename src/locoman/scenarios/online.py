@@ -25,16 +25,21 @@ state of the queued plan and in that of the executing one alike, so that droppin
 returns to the executing one with every landing applied. Only steps not yet started change in
 the generator (`PatternGenerator.replace_steps` from `PatternGenerator.first_modifiable`).
 
-Each step is *commanded* when the step before it lands (the first one at the start, from where
-the support sole really is then: ``stance``): its target is the executing plan's next
-footprint, re-rooted at the landed sole (so planned from where the stance foot really is),
-moved into the step limits from that sole and off the ground obstacles
+Each step is *commanded* when the step before it lands (the first one at the start, from the
+plan's support footprint): its target is the executing plan's next footprint, re-rooted at the
+landed sole as the controller holds it, moved into the step limits from that sole and off the
+ground obstacles
 (`guarded_step`: a plan's own steps are inside and clear already; the guard covers steps in
 place, plans made before a landing, and a plan moved with the landings' errors while replans
 are refused, docs/reliability.md class 20), and the step's landing error (`StepDrift`) is
 added to it in the generator. A plan applied before its first step lifts off re-commands that
 step (with the same landing error).
-`commanded` keeps every step's commanded target: the run's ``footsteps_commanded``.
+`commanded` keeps every step's commanded target: the run's ``footsteps_commanded``. The held
+sole, not the measured one, is the step's frame: the swing foot is carried from the stance foot
+through the joints the controller commands, so in MuJoCo the step between two landed soles is
+the step between the held ones (2 mm apart at the median over the 634 steps of a 40-run MuJoCo
+wall sweep, where a sole measured off its held pose moved the step's target in the world by
+8 mm at the median), also after a stance sole slid or spun (docs/reliability.md, class 85).
 
 A ``frozen`` replan adds steps only while a target change has not reached the generator: the
 replans of the landings alone (the drift) keep the plan's steps or fail, and the reach takes up
@@ -115,10 +120,6 @@ class OnlinePlan:
             too.
         walked: steps of the generator before the plan's (the look's turn, all landed).
         times: the compute time each replan counts (`ComputeTimes`; None: the measured one).
-        stance: where the plan's support sole (its footprint 1) really is when the walk
-            starts, which the first step is commanded from (None: that footprint). In MuJoCo
-            a walk from a stance after a reach starts 1 to 3 cm off the pose the controller
-            holds (docs/reliability.md, class 34).
     """
 
     def __init__(
@@ -132,7 +133,6 @@ class OnlinePlan:
         record: Callable[[ReplanEvent], None] | None = None,
         walked: int = 0,
         times: ComputeTimes | None = None,
-        stance: Footstep | None = None,
     ):
         self.replanner = replanner
         self.times = ComputeTimes() if times is None else times
@@ -158,12 +158,7 @@ class OnlinePlan:
         self.commanded: dict[int, Footstep] = {}  # by the generator's index of the step
         self._errors: dict[int, np.ndarray] = {}  # the landing errors, by the same index
         self._in_place: set[int] = set()
-        support = replanner.plan.footsteps[1]
-        if stance is not None and stance.side != support.side:
-            raise ValueError(
-                f"the stance is the {stance.side} sole, the plan's support the {support.side}"
-            )
-        self._stance = support if stance is None else stance  # the sole the next step is from
+        self._stance = replanner.plan.footsteps[1]  # the sole the next step is from
         self._command(self.next, replanner.plan.footsteps[2] if replanner.plan.steps else None)
 
     @property
@@ -190,23 +185,14 @@ class OnlinePlan:
         """Ask for a replan (made at the next `tick` when the planner is free)."""
         self.requests.append(reason)
 
-    def on_landed(
-        self,
-        t: float,
-        index: int,
-        side: str,
-        pose: tuple[float, float, float],
-        measured: tuple[float, float, float] | None = None,
-    ) -> None:
+    def on_landed(self, t: float, index: int, side: str, pose: tuple[float, float, float]) -> None:
         """The generator's step ``index`` landed at ``t`` [s], the ``side`` sole held at
-        ``pose`` (x, y, yaw) [m, m, rad] and really at ``measured`` (default: ``pose``). A step
-        of the plans re-roots the replanner at ``pose`` and asks for a replan if one can
-        correct the drift without adding steps (`Replanner.adjustable`): the hand task of the
-        final reach takes up what is left, where a frozen posture would add steps in place at
-        every landing. The next step is commanded within the step limits from ``measured``:
-        where the stance sole is, which in MuJoCo lags the held pose by millimetres."""
-        real = pose if measured is None else measured
-        self._stance = Footstep.at(side, np.asarray(real, dtype=float))
+        ``pose`` (x, y, yaw) [m, m, rad] by the controller. A step of the plans re-roots the
+        replanner at ``pose`` and asks for a replan if one can correct the drift without adding
+        steps (`Replanner.adjustable`): the hand task of the final reach takes up what is left,
+        where a frozen posture would add steps in place at every landing. The next step is
+        commanded within the step limits from ``pose`` (the module: the step's frame)."""
+        self._stance = Footstep.at(side, np.asarray(pose, dtype=float))
         if index not in self._in_place:
             if self.queued is not None and len(self.replanner.plan.footsteps) < 3:
                 self._drop("late: the walk passed the plan's last step")

@@ -9,8 +9,9 @@ the pattern generator once its compute time has passed in simulated time. The ph
 when the generator has walked every step (before that period: the reach takes it), or at a
 fall, a watch's verdict or the time limit. A walk may start later than the run (after a reach
 whose goal left, `StandPhase`): its generator's clock starts at 0, its samples are shifted to
-the loop's time. Its first step is commanded within the step limits from the support sole
-measured in the simulated world, as every later one from the landed sole.
+the loop's time. Its first step is commanded within the step limits from the plan's support
+footprint, every later one from the landed sole, both as the controller holds them (the step's
+frame: `locoman.scenarios.online`).
 """
 
 from __future__ import annotations
@@ -71,8 +72,6 @@ class WalkPhase:
         else:
             generator.append_steps(plan.footsteps[2:])
         self.generator = generator
-        support = plan.footsteps[1].side  # where its sole really is: the first step's stance
-        stance = loop.recorder.sole_pose(loop.simulator.q_measured(), support)
         self.online = OnlinePlan(
             replanner,
             self.generator,
@@ -82,7 +81,6 @@ class WalkPhase:
             record=loop.record,
             walked=walked,
             times=times,
-            stance=stance,
         )
         self.done = False  # every step walked: the reach follows
         self.t0 = loop.t - generator.time  # the loop's time at the generator's 0 [s]
@@ -122,7 +120,6 @@ class WalkPhase:
         tick = loop.tick(reference)
         landing = tick.landing
         if landing is not None:
-            held, real = landing.held, landing.measured  # the controller's and the world's
-            pose, measured = (held.x, held.y, held.yaw), (real.x, real.y, real.yaw)
-            online.on_landed(loop.t, landing.index, landing.side, pose, measured)
+            held = landing.held  # the controller's sole: the next step's frame
+            online.on_landed(loop.t, landing.index, landing.side, (held.x, held.y, held.yaw))
         return tick.verdict or out_of_time(loop)
