@@ -323,6 +323,17 @@ class WholeBodyController:
         if isinstance(self.law, HqpLaw):
             self.law.limits.set_target(self.limit_holders.limits())
 
+    def limit_posture_speed(self, speed: float | None) -> None:
+        """Close the posture's error no faster than ``speed`` [rad/s], the norm of its rows'
+        feedback (`StackTask` ``max_rate``); None: at its gain. A posture reference far from
+        the configuration (a reach whose final posture is 2.8 rad away) asks for ``gain *
+        error``, 5.6 rad/s, and its insertion ramp (a blend with the previous rates) gives it
+        within 0.3 s: with the momentum out of the stack the upper body's momentum rate moved
+        the ZMP out of a staggered stance in MuJoCo (docs/reliability.md, class 81)."""
+        if speed is not None and not (np.isfinite(speed) and speed > 0):
+            raise InvalidInput(f"posture speed must be a positive number [rad/s], got {speed}")
+        self._posture.max_rate = None if speed is None else float(speed)
+
     def set_posture(self, q_ref: np.ndarray) -> None:
         """Reference configuration (nq,) of the upper body (the planner's final posture).
 

@@ -67,6 +67,11 @@ class Scenario(ABC):
             every sighting (a falling balloon changes its landing point until it is down);
             False: the reach takes the gaze out, the final posture looks where the planner
             made it look.
+        reach_posture_speed: the reach's posture closes its error no faster than this [rad/s]
+            (the norm of its rows' feedback, `WholeBodyController.limit_posture_speed`): with
+            the momentum out of the reach's stack, a posture 2.8 rad off its final one moved
+            the ZMP out of the stance at ``gain * error`` (docs/reliability.md, class 81);
+            None: at the posture's gain.
         searched_when_lost: the object may move away unseen (a ball that rolls): one not
             where it is estimated is lost and searched for again (`Sensing.lost`); False: the
             estimate stays.
@@ -92,6 +97,7 @@ class Scenario(ABC):
     plans_from_stance: bool = True
     stands_up_in_reach: bool = True
     watched_in_reach: bool = False
+    reach_posture_speed: float | None = None
     searched_when_lost: bool = False
     max_start_yaw: float = math.pi
     grasp_stance: GraspStance | None = None

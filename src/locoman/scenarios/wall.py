@@ -55,6 +55,15 @@ BODY_CLEARANCE = 0.15
 """[m] the planner's obstacle is the wall's base grown by this much on every side."""
 
 
+REACH_POSTURE_SPEED = 1.0
+"""[rad/s] the wall's reach closes its posture error no faster (`Scenario.reach_posture_speed`).
+The walk round the wall's end turns the torso and neck to the gaze, and its reaches start up
+to 2.8 rad off their final posture (the door's and the balloon's defaults 1.5 and 1.6): at
+1 rad/s the largest closes within the transfer's 3 s, and in random draws of postures 3 to
+5.6 rad away the upper body's momentum rate moves the ZMP 0.2 to 0.8 cm, 1.8 to 6.7 cm at
+the posture's gain (docs/reliability.md, class 81)."""
+
+
 class WallScenario(BallScenario):
     """A ball on the ground behind a wall across the robot's path.
 
@@ -70,6 +79,7 @@ class WallScenario(BallScenario):
     name = "wall"
     searched_when_lost = False  # its ball stays put behind the wall
     distance_range = None  # the wall's own ranges (``RANGES``) place its ball
+    reach_posture_speed = REACH_POSTURE_SPEED
 
     def __init__(
         self,

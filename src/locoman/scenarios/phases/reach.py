@@ -11,7 +11,9 @@ left the images: class 78); the stabilizer is released, its
 corrections fading out over the transfer (with the CoM over one foot it unloaded the other and
 the robot crept about its stance foot). While the reach lasts, the controller's law keeps the
 knees as bent as the planner keeps the final posture's (`keep_knees_bent`): the transfer's path
-straightened a rear knee on its bend to the singular leg (docs/reliability.md, class 56).
+straightened a rear knee on its bend to the singular leg (docs/reliability.md, class 56), and
+the posture closes its error no faster than the scenario's `Scenario.reach_posture_speed`
+(with the momentum out, a wall reach's posture 2.8 rad away moved the ZMP out: class 81).
 
 Once the CoM and the waist have arrived the hand is armed on the goal's grasp point; it enters
 once the posture error is below its threshold. At each perception update the hand target is
@@ -114,6 +116,7 @@ class ReachPhase:
         self.neck = (loop.t, posture, self._still)  # the posture's path (`_neck_path`)
         self.knee_bend = knee_bend
         ctl.keep_knees_bent(knee_bend, loop.q_ref, final.final_q)  # class 56
+        ctl.limit_posture_speed(sensing.scenario.reach_posture_speed)  # class 81
         ctl.set_gaze_target(sensing.goal.gaze_point if self.watch else None)
         self.lead = Ramp(0.0, duration=ctl.activation.ramp.duration)  # the gaze's feedforward
         self.lead.set(1.0, loop.t)  # blends in: a step of it jolted the ZMP out at once
@@ -180,10 +183,11 @@ class ReachPhase:
 
     def tick(self, t: float) -> Verdict | None:
         """Perceive, re-aim the armed hand and track the transfer one period at ``t`` [s]; at
-        the verdict, the controller's knees back to their limits."""
+        the verdict, the controller's knees back to their limits and its posture to its gain."""
         verdict = self._tick(t)
         if verdict is not None:
             self.loop.controller.keep_knees_bent(None)
+            self.loop.controller.limit_posture_speed(None)
         return verdict
 
     def _tick(self, t: float) -> Verdict | None:
