@@ -12,7 +12,7 @@ import pytest
 from locoman.planning import FootstepPlanner
 from locoman.robots import Robot
 from locoman.scenarios import RunResult, make_simulator, run
-from locoman.scenarios.wall import BODY_CLEARANCE, WallScenario
+from locoman.scenarios.wall import BODY_CLEARANCE, REACH_POSTURE_SPEED, WallScenario
 from locoman.tasks.obstacle_clearance import STANCE_CLEARANCE
 
 
@@ -51,6 +51,16 @@ def test_the_hidden_ball_is_reached_around_the_wall(wall_run: WallRun) -> None:
     wall = wall_run.scenario.wall
     ys = [abs(f.y - wall.position[1]) for f in result.footsteps_executed]
     assert max(ys) > wall.length / 2
+
+
+def test_the_reach_closes_its_posture_at_the_wall_s_speed(wall_run: WallRun) -> None:
+    # class 81: on main this reach, 1.46 rad off its posture, closed at 2.37 rad/s
+    trace = wall_run.result.trace
+    error, t = np.asarray(trace.posture_error), np.asarray(trace.t)
+    start = int(np.argmax(np.diff(error))) + 1  # the reach's posture: its error jumps
+    assert error[start] > 1.0
+    closing = -np.diff(error[start:]) / np.diff(t[start:])
+    assert closing.max() <= REACH_POSTURE_SPEED * 1.01
 
 
 def test_every_footprint_keeps_off_the_grown_wall(wall_run: WallRun) -> None:
