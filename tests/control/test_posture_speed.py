@@ -76,7 +76,7 @@ def test_a_far_posture_turned_to_at_the_limited_speed_keeps_the_zmp(robot):
     for target in _far_postures(robot, 3, seed=81):
         limited_shift, limited_rate = _turn_to(robot, target, REACH_POSTURE_SPEED)
         free_shift, free_rate = _turn_to(robot, target, None)
-        assert limited_rate <= REACH_POSTURE_SPEED * 1.05  # the legs take no upper-body rows
+        assert limited_rate <= REACH_POSTURE_SPEED * 1.05  # standing, the levels above ask little
         assert limited_shift < 0.01  # [m]: a quarter of the run's 4 cm CoM margin
         assert free_rate > 2.0 * REACH_POSTURE_SPEED  # the class: at the gain, fast ...
         assert free_shift > 2.0 * limited_shift  # ... and the momentum's rate moves the ZMP
