@@ -1,5 +1,5 @@
 """The posture's speed limit (`WholeBodyController.limit_posture_speed`, docs/reliability.md
-class 81): a reach turns the momentum out and the posture to a final posture that can be
+class 83): a reach turns the momentum out and the posture to a final posture that can be
 radians away; at ``gain * error`` the upper body's momentum rate moved the ZMP out of a
 staggered stance in MuJoCo (the wall, seed 132 runs 15 and 31). Random far postures, standing,
 the momentum out as in the reach: limited, the ZMP shift stays small."""

@@ -54,7 +54,7 @@ def test_the_hidden_ball_is_reached_around_the_wall(wall_run: WallRun) -> None:
 
 
 def test_the_reach_closes_its_posture_at_the_wall_s_speed(wall_run: WallRun) -> None:
-    # class 81: on main this reach, 1.46 rad off its posture, closed at 2.37 rad/s
+    # class 83: on main this reach, 1.46 rad off its posture, closed at 2.37 rad/s
     trace = wall_run.result.trace
     error, t = np.asarray(trace.posture_error), np.asarray(trace.t)
     start = int(np.argmax(np.diff(error))) + 1  # the reach's posture: its error jumps

@@ -329,7 +329,7 @@ class WholeBodyController:
         the configuration (a reach whose final posture is 2.8 rad away) asks for ``gain *
         error``, 5.6 rad/s, and its insertion ramp (a blend with the previous rates) gives it
         within 0.3 s: with the momentum out of the stack the upper body's momentum rate moved
-        the ZMP out of a staggered stance in MuJoCo (docs/reliability.md, class 81)."""
+        the ZMP out of a staggered stance in MuJoCo (docs/reliability.md, class 83)."""
         if speed is not None and not (np.isfinite(speed) and speed > 0):
             raise InvalidInput(f"posture speed must be a positive number [rad/s], got {speed}")
         self._posture.max_rate = None if speed is None else float(speed)

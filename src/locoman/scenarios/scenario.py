@@ -70,7 +70,7 @@ class Scenario(ABC):
         reach_posture_speed: the reach's posture closes its error no faster than this [rad/s]
             (the norm of its rows' feedback, `WholeBodyController.limit_posture_speed`): with
             the momentum out of the reach's stack, a posture 2.8 rad off its final one moved
-            the ZMP out of the stance at ``gain * error`` (docs/reliability.md, class 81);
+            the ZMP out of the stance at ``gain * error`` (docs/reliability.md, class 83);
             None: at the posture's gain.
         searched_when_lost: the object may move away unseen (a ball that rolls): one not
             where it is estimated is lost and searched for again (`Sensing.lost`); False: the

@@ -61,7 +61,7 @@ The walk round the wall's end turns the torso and neck to the gaze, and its reac
 to 2.8 rad off their final posture (the door's and the balloon's defaults 1.5 and 1.6): at
 1 rad/s the largest closes within the transfer's 3 s, and in random draws of postures 3 to
 5.6 rad away the upper body's momentum rate moves the ZMP 0.2 to 0.8 cm, 1.8 to 6.7 cm at
-the posture's gain (docs/reliability.md, class 81)."""
+the posture's gain (docs/reliability.md, class 83)."""
 
 
 class WallScenario(BallScenario):

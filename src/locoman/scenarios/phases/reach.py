@@ -13,7 +13,7 @@ the robot crept about its stance foot). While the reach lasts, the controller's 
 knees as bent as the planner keeps the final posture's (`keep_knees_bent`): the transfer's path
 straightened a rear knee on its bend to the singular leg (docs/reliability.md, class 56), and
 the posture closes its error no faster than the scenario's `Scenario.reach_posture_speed`
-(with the momentum out, a wall reach's posture 2.8 rad away moved the ZMP out: class 81).
+(with the momentum out, a wall reach's posture 2.8 rad away moved the ZMP out: class 83).
 
 Once the CoM and the waist have arrived the hand is armed on the goal's grasp point; it enters
 once the posture error is below its threshold. At each perception update the hand target is
@@ -116,7 +116,7 @@ class ReachPhase:
         self.neck = (loop.t, posture, self._still)  # the posture's path (`_neck_path`)
         self.knee_bend = knee_bend
         ctl.keep_knees_bent(knee_bend, loop.q_ref, final.final_q)  # class 56
-        ctl.limit_posture_speed(sensing.scenario.reach_posture_speed)  # class 81
+        ctl.limit_posture_speed(sensing.scenario.reach_posture_speed)  # class 83
         ctl.set_gaze_target(sensing.goal.gaze_point if self.watch else None)
         self.lead = Ramp(0.0, duration=ctl.activation.ramp.duration)  # the gaze's feedforward
         self.lead.set(1.0, loop.t)  # blends in: a step of it jolted the ZMP out at once
