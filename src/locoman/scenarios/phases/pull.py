@@ -13,9 +13,12 @@ the handle's arc about the hinge until the leaf is open.
    the hand target slides along the arc with the walk's progress (the CoM reference's share of
    the way to the new stance), held back while a foot on the ground would be on the leaf
    further on (`walk_opening`: a staggered grasp stance's front foot first steps away), and
-   the palm turns about z with the leaf. Feet that hold the leaf short of the segment's end
-   move its stance back along the heading (at most `BACK_OFF_MAX`); the phase fails when they
-   hold it at its start. The robot then stands
+   the palm turns about z with the leaf. Each walk keeps the upper body's posture as it
+   stands at its start, as `WalkPhase` does (the reach's final posture, 1.3 rad from the
+   body standing up with the handle held, kept the posture level at the loop-gain bound,
+   whose steps jumped the rates: docs/reliability.md class 82). Feet that hold the leaf
+   short of the segment's end move its stance back along the heading (at most
+   `BACK_OFF_MAX`); the phase fails when they hold it at its start. The robot then stands
    until the CoM reference is at rest and the hand on its target, so the next segment starts
    from standing. (`FootstepPlanner` reaches every arc point from the grasp stance without a
    step, twisting the torso: its footsteps cannot follow the door; ``docs/scenarios/door.md``.)
@@ -260,6 +263,7 @@ class PullPhase:
                     f"{math.degrees(aim):.1f} deg put a foot on the leaf"
                 )
             generator = self._generator(feet_now, steps)
+            loop.controller.set_posture(loop.q_ref)  # walk with the upper body as it stands
             angles = opening.angles
             i = 0
             while not generator.finished:
