@@ -13,21 +13,27 @@ import pytest
 from locoman.scenarios import ReplanSettings, RunSettings, run_scenario
 from locoman.scenarios.door import SUCCESS_ANGLE
 
-RUN = (  # the kinematic door sweep seed 131's run 15 (main 396065b fell at 15.05 s)
-    dict(placement=1222688103, seed=1560335134, drift=0.0271, start_yaw=-0.2628),
-    3.0452,
-    (5.5586, 3.7580, 2.5318, 120.1923, 0.0),
-)
+SLOWDOWN = 3.0452
+"""The run's planner slowdown; `TIMES` [ms]: its replans' recorded compute times."""
+TIMES = (5.5586, 3.7580, 2.5318, 120.1923, 0.0)
 
 
 @pytest.mark.slow
 def test_the_kinematic_pull_from_a_wide_staggered_stance_opens_the_door():
-    """The run replayed with its recorded replan compute times stays up and opens the door."""
-    options, slowdown, times = RUN
+    """The kinematic door sweep seed 131's run 15 (main 396065b fell at 15.05 s), replayed
+    with its recorded replan compute times, stays up and opens the door."""
     settings = replace(
-        RunSettings(), replanning=ReplanSettings(slowdown=slowdown, compute_ms=times)
+        RunSettings(), replanning=ReplanSettings(slowdown=SLOWDOWN, compute_ms=TIMES)
     )
-    result = run_scenario("door", sim="kinematic", settings=settings, **options)
+    result = run_scenario(
+        "door",
+        sim="kinematic",
+        settings=settings,
+        placement=1222688103,
+        seed=1560335134,
+        drift=0.0271,
+        start_yaw=-0.2628,
+    )
     assert not result.fell, result.reason
     assert result.success, result.reason
     assert result.measured["door_angle_deg"] >= SUCCESS_ANGLE
