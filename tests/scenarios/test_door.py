@@ -169,6 +169,19 @@ def test_the_pull_records_each_sole_where_the_controller_held_it(kinematic_pull)
     assert checks == {"step_violations": [], "obstacle_overlaps": [], "foot_slips": []}
 
 
+def test_each_pull_walk_starts_from_the_posture_it_stands_in(kinematic_pull):
+    """Class 82: each segment's walk aims the posture at the upper body as it stands (the
+    reach's final posture stood 1.3 rad away and kept the posture level at the loop-gain
+    bound), so the posture error one period into each walk is that period's motion."""
+    _, _, result = kinematic_pull
+    trace = result.trace
+    pulls = [r for r in result.replans if r.reason == "door turned"]
+    assert pulls
+    for pull in pulls:
+        k = int(np.searchsorted(trace.t, pull.t + 1e-6))  # the walk's first period
+        assert trace.posture_error[k] < 0.01, (pull.t, trace.posture_error[k])
+
+
 @pytest.mark.slow
 def test_the_mujoco_robot_pulls_the_door_open():
     scenario = DoorScenario()
