@@ -5,11 +5,8 @@ pixels: occluded), and the hand settled 7.6 cm from it, where it had been estima
 
 from __future__ import annotations
 
-from dataclasses import replace
-
 import pytest
-
-from locoman.scenarios import ReplanSettings, RunSettings, run_scenario
+from sweep_replay import replay_sweep_run
 
 RUN_35 = dict(
     seed=64578415,
@@ -29,14 +26,8 @@ TIMES = (66.29, 4.87, 16.26, 11.13, 4.32)  # [ms] the sweep's replans after the 
 def test_a_ball_rolled_against_the_walking_robots_toe_is_reached_where_it_stopped():
     """The ball stops against the right foot's toe at 5.1 s, 1.9 to 4.4 px of its 22 px disc
     cut in the images; measured by its free limb it is reached there (7.6 cm off before)."""
-    settings = replace(RunSettings(), replanning=ReplanSettings(compute_ms=TIMES))
-    result = run_scenario(
-        "ball",
-        sim="mujoco",
-        perception="camera",
-        settings=settings,
-        planner_slowdown=SLOWDOWN,
-        **RUN_35,
+    result = replay_sweep_run(
+        "ball", "mujoco", "camera", TIMES, planner_slowdown=SLOWDOWN, **RUN_35
     )
     assert not result.fell, result.reason
     assert result.success, result.reason

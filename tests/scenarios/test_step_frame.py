@@ -6,12 +6,11 @@ the ground in step 16, and step 17, commanded within the limits from the *measur
 
 from __future__ import annotations
 
-from dataclasses import replace
-
 import pytest
+from sweep_replay import replay_sweep_run
 
 from locoman.robots import Robot
-from locoman.scenarios import ReplanSettings, RunSettings, make_scenario, run_scenario
+from locoman.scenarios import make_scenario
 from locoman.sweep.footsteps import check_footsteps
 
 PLACEMENT = 816525031
@@ -25,15 +24,7 @@ TIMES = (  # [ms] the sweep's replans after the initial plan
 
 @pytest.mark.slow  # a 20 s MuJoCo run
 def test_a_step_after_a_spun_stance_sole_is_commanded_within_the_limits_of_the_held_sole():
-    settings = replace(RunSettings(), replanning=ReplanSettings(compute_ms=TIMES))
-    result = run_scenario(
-        "wall",
-        sim="mujoco",
-        perception="noisy",
-        settings=settings,
-        planner_slowdown=SLOWDOWN,
-        **RUN_7,
-    )
+    result = replay_sweep_run("wall", "mujoco", "noisy", TIMES, planner_slowdown=SLOWDOWN, **RUN_7)
     assert result.success, result.reason
     out = result.to_dict()
     checks = check_footsteps(
