@@ -3,11 +3,15 @@ hand whose target has been unseen for longer than the tracker's gap lifts and lo
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
-from locoman.scenarios import run_scenario
+from locoman.scenarios import RunSettings, run_scenario
 from locoman.scenarios.phases.confirm import Confirmation, Step, clear_of_sight
+from locoman.scenarios.result import RunResult
+from locoman.scenarios.settings import ControlSettings
 
 GAP = 0.5  # [s]
 
@@ -74,24 +78,34 @@ def test_a_lift_that_sees_nothing_goes_back_after_its_wait_and_ends_the_reach():
     assert c.bound == pytest.approx(4 * 2.0 + 1.5)
 
 
-@pytest.mark.slow  # kinematic runs with synthetic images, about 20 s simulated each
+@pytest.mark.slow  # kinematic runs with synthetic images, about 12 and 20 s simulated
 @pytest.mark.parametrize("draw", range(3))
-def test_a_ball_rolled_under_the_settling_hand_is_reached_where_it_went(draw):
+def test_a_ball_rolled_under_the_settling_hand_is_reached_where_it_went_within_the_lifts_bound(
+    draw,
+):
     """The default ball (camera perception, kinematic) rolls while the palm, within
     `occluded` of it, hides it: a roll drawn at random (any heading, 2 to 40 cm, 0.1 to 1
     m/s) from 10.0 to 11.2 s, about the hand's settle (at 11.1 s before the fix).
-    Before, the reach settled on the ball's old place and ended there (draw 0: 4.9 cm off)."""
+    Before, the reach settled on the ball's old place and ended there (draw 0: 4.9 cm off).
+    The run's limit set to the first settle (the run without lifts ends there), the lifts
+    must end within the bound each adds (`Confirmation.bound`): with the momentum balanced
+    from the lift on, draw 0's second return took 5.2 s to settle, and the run 30.73 s, past
+    its 30.2 s."""
     rng = np.random.default_rng([46, draw])
     heading, length = rng.uniform(-np.pi, np.pi), rng.uniform(0.02, 0.4)
-    move = (length * np.cos(heading), length * np.sin(heading))
-    result = run_scenario(
-        "ball",
-        sim="kinematic",
-        perception="camera",
-        move=move,
-        move_at=float(rng.uniform(10.0, 11.2)),
-        move_speed=float(rng.uniform(0.1, 1.0)),
-    )
+    roll = {
+        "move": (length * np.cos(heading), length * np.sin(heading)),
+        "move_at": float(rng.uniform(10.0, 11.2)),
+        "move_speed": float(rng.uniform(0.1, 1.0)),
+    }
+    unconfirmed = _run(roll, confirm_lifts=0)  # ends at the first settle
+    result = _run(roll, max_time=unconfirmed.sim_time + 0.01)
     truth = result.perception_updates[-1].estimate.truth
-    np.testing.assert_allclose(truth[:2], np.array([2.0, 0.0]) + move, atol=2e-3)  # it rolled
+    np.testing.assert_allclose(truth[:2], np.array([2.0, 0.0]) + roll["move"], atol=2e-3)
     assert result.success, result.reason
+
+
+def _run(roll: dict, **control) -> RunResult:
+    """The default camera ball run, kinematic, with ``roll`` and these `ControlSettings`."""
+    settings = RunSettings(control=replace(ControlSettings(), **control))
+    return run_scenario("ball", sim="kinematic", perception="camera", settings=settings, **roll)

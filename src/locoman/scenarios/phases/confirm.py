@@ -24,8 +24,9 @@ cameras look:
   that clears the arm from the line of sight, docs/reliability.md class 46).
 
 Time bound of one lift (`Confirmation.bound`): ``4 * move + wait`` (up, the longest look, back
-across and down, and as long again to settle); each lift extends the run's time limit by it
-(`ControlLoop.extra_time`), at most ``lifts`` times in one reach.
+across and down, and as long again to settle, the reach's settings restored once the hand is
+back, `home`); each lift extends the run's time limit by it (`ControlLoop.extra_time`), at
+most ``lifts`` times in one reach (docs/scenarios/ball.md).
 """
 
 from __future__ import annotations
@@ -138,10 +139,13 @@ class Confirmation:
         self.path = ([up, np.array([end[0], end[1], up[2]]), end], t)
         self.step = Step.BACK
 
-    def home(self, t: float) -> None:
-        """At ``t`` [s]: once the move back is over, the lift ends (the reach settles again)."""
+    def home(self, t: float) -> bool:
+        """At ``t`` [s]: once the move back is over, the lift ends (the reach settles again);
+        whether it ended now."""
         if self.step is Step.BACK and self.path is not None and t >= self.path[1] + 2 * self.move:
             self.step, self.path = Step.IDLE, None
+            return True
+        return False
 
 
 def clear_of_sight(

@@ -271,7 +271,8 @@ class ReachPhase:
             bound = self.loop.settings.reach_bound
             moved = within(goal.grasp_point, self.planned, bound)
             confirm.back(t, moved - within(confirm.settled_on, self.planned, bound) + self.rested)
-        confirm.home(t)
+        if confirm.home(t):  # the reach's momentum setting again, for its settle
+            ctl.regulate_momentum(self.balanced)
         hand = confirm.hand(t)
         if hand is not None:
             self.aimed = hand
@@ -279,7 +280,12 @@ class ReachPhase:
 
     def _lift(self, t: float, goal: Goal) -> None:
         """Lift the hand from ``t`` [s] clear of ``goal``, the gaze on it, the run's time
-        limit extended by the lift's bound (`Confirmation`)."""
+        limit extended by the lift's bound (`Confirmation`), the momentum balanced while the
+        arm moves (kept off, the default ball rolled 9 cm under the hand fell in the lift, at
+        12.7 s, ZMP 7.2 cm out) and set back as the reach has it once the hand is back
+        (`_confirming`: balanced on, it held the upper body off its posture, as in class 22,
+        and the settle after the return took 5.2 s, past the lift's bound; docs/reliability.md
+        class 46, session 13)."""
         sensing = self.sensing
         up = clear_of_sight(
             goal.position,
@@ -293,7 +299,7 @@ class ReachPhase:
         self.loop.extra_time += self.confirm.bound
         ctl = self.loop.controller
         ctl.set_gaze_target(goal.gaze_point)
-        ctl.regulate_momentum(True)  # the arm moves fast: balanced, as in class 22
+        ctl.regulate_momentum(True)
 
     def _replan(self, t: float, goal: np.ndarray) -> None:
         """Plan from the stance when the goal (3,) [m] has moved beyond ``reach_follow`` of the
