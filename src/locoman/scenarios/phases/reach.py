@@ -271,8 +271,8 @@ class ReachPhase:
             bound = self.loop.settings.reach_bound
             moved = within(goal.grasp_point, self.planned, bound)
             confirm.back(t, moved - within(confirm.settled_on, self.planned, bound) + self.rested)
-        if confirm.home(t):  # the reach's momentum setting again, for its settle
-            ctl.regulate_momentum(self.balanced)
+        if confirm.home(t):  # the reach's momentum setting again, for its settle, ramped
+            ctl.regulate_momentum(self.balanced, ramp=ctl.activation.ramp.duration)  # class 46
         hand = confirm.hand(t)
         if hand is not None:
             self.aimed = hand
@@ -284,8 +284,9 @@ class ReachPhase:
         arm moves (kept off, the default ball rolled 9 cm under the hand fell in the lift, at
         12.7 s, ZMP 7.2 cm out) and set back as the reach has it once the hand is back
         (`_confirming`: balanced on, it held the upper body off its posture, as in class 22,
-        and the settle after the return took 5.2 s, past the lift's bound; docs/reliability.md
-        class 46, session 13)."""
+        and the settle after the return took 5.2 s, past the lift's bound; switched off at
+        once, the posture still moving, the ZMP jumped and two `test_look` runs fell: it ramps
+        out over the controller's ``ramp``; docs/reliability.md class 46, session 13)."""
         sensing = self.sensing
         up = clear_of_sight(
             goal.position,
