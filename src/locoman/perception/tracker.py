@@ -278,12 +278,14 @@ class CamShiftTracker:
         uv = (float(coverage @ px / total), float(coverage @ py / total))
         radius = math.sqrt(total / math.pi)
         if occluders is not None and occluders.near[ys, xs].any():
-            whole = None
+            whole = None  # a blob at the image's border is cut by it as well: not recovered
             if status is TrackStatus.TRACKING:
                 cut = CutBlob(px, py, coverage, ~interior, occluders.near, occluders.pixels)
                 whole = self.shape.whole(cut)
-            status = TrackStatus.OCCLUDED if whole is None else status
-            uv, radius = (uv, radius) if whole is None else whole
+            if whole is None:
+                status = TrackStatus.OCCLUDED
+            else:
+                uv, radius = whole
         return TrackResult(
             status=status,
             uv=uv,
