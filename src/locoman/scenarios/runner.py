@@ -154,7 +154,7 @@ def run(
             search = None
     else:
         search = scenario.search_pattern
-    look = LookPhase(loop, sensing, standing, search)
+    look = LookPhase(loop, sensing, standing, search, settings.planner.step_margin)
     looked = loop.run(look)
     first = look.goal
     if first is None or looked.reason:

@@ -16,7 +16,9 @@ import numpy as np
 
 from locoman.errors import InvalidInput
 from locoman.geometry import Footstep
-from locoman.walking import PatternGenerator, walk_footsteps
+from locoman.robots import StepLimits
+from locoman.tasks.limited_steps import spacing_within_step_limits, steps_within_step_limits
+from locoman.walking import PatternGenerator, stance_half_width, walk_footsteps
 
 Point = tuple[float, float]
 """A gaze point: (bearing from the stance's heading [rad], distance from its midpoint [m])."""
@@ -79,15 +81,20 @@ class SearchPattern:
         return tuple(b for b, _ in self.points)
 
     def turning_steps(
-        self, generator: PatternGenerator, turn: float | None = None
+        self, generator: PatternGenerator, limits: StepLimits, turn: float | None = None
     ) -> tuple[Footstep, ...]:
         """The steps that turn the generator's current stance by ``turn`` [rad] (the
-        pattern's ``turn`` when None), in pairs of at most ``turn_step``."""
+        pattern's ``turn`` when None), in pairs of at most ``turn_step``, inside the step
+        ``limits``: the feet's spacing as they stand, brought into the range whose turning
+        steps are inside (a landing drift may have put it outside: docs/reliability.md class
+        87), each step then moved into the limits from the foot it is taken from."""
         turn = self.turn if turn is None else turn
         left, right = generator.footprints[:2]
         pairs = math.ceil(abs(turn) / self.turn_step - 1e-9)
         dyaw = math.copysign(abs(turn) / pairs / 2.0, turn)
-        return walk_footsteps(left, right, 2 * pairs, dyaw=dyaw)
+        spacing = spacing_within_step_limits(2.0 * stance_half_width(left, right), limits, 2 * dyaw)
+        steps = walk_footsteps(left, right, 2 * pairs, dyaw=dyaw, half_width=spacing / 2.0)
+        return steps_within_step_limits({"left": left, "right": right}, steps, limits)
 
     def describe(self) -> str:
         """The gaze points and the turn, for a "not found" verdict."""

@@ -8,7 +8,7 @@ whose plan may change at any tick except for steps already started. docs/walking
 from locoman.geometry import Footstep, Side
 from locoman.walking.cart_table import CartTable, cart_table
 from locoman.walking.foot_trajectory import FootState, swing_state
-from locoman.walking.footsteps import walk_footsteps
+from locoman.walking.footsteps import stance_half_width, walk_footsteps
 from locoman.walking.gains import PreviewGains, preview_gains
 from locoman.walking.generator import PatternGenerator, WalkSample
 from locoman.walking.schedule import Support
@@ -31,6 +31,7 @@ __all__ = [
     "cart_table",
     "generate_walk",
     "preview_gains",
+    "stance_half_width",
     "swing_state",
     "walk_footsteps",
     "zmp_reference",

@@ -16,6 +16,13 @@ def midpoint(left: Footstep, right: Footstep) -> NDArray[np.float64]:
     return np.array([(left.x + right.x) / 2.0, (left.y + right.y) / 2.0])
 
 
+def stance_half_width(left: Footstep, right: Footstep) -> float:
+    """Half the lateral spacing of two feet [m]: the left sole's offset from the right one
+    across their mean heading, halved (the width `walk_footsteps` keeps by default)."""
+    heading = stance_midpoint(left.pose, right.pose)[2]
+    return ((left.y - right.y) * math.cos(heading) - (left.x - right.x) * math.sin(heading)) / 2.0
+
+
 def walk_footsteps(
     left: Footstep,
     right: Footstep,
@@ -42,11 +49,8 @@ def walk_footsteps(
     if first is not None and first not in SIDES:
         raise UnknownChoice("side", str(first), SIDES)
     body = Footstep.at("left", stance_midpoint(left.pose, right.pose))  # the body frame
-    heading = body.yaw
     if half_width is None:
-        half_width = (
-            (left.y - right.y) * math.cos(heading) - (left.x - right.x) * math.sin(heading)
-        ) / 2.0
+        half_width = stance_half_width(left, right)
     lateral_side: Side = "left" if dy >= 0.0 else "right"
     turning_side: Side = "left" if dyaw >= 0.0 else "right"
     side: Side = first if first is not None else (lateral_side if dy != 0.0 else turning_side)

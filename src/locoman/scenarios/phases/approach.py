@@ -285,7 +285,9 @@ class Approach:
         control, loop = self.settings.control, self.loop
         generator = PatternGenerator(left, right, zc=control.zc, timing=control.timing, dt=loop.dt)
         loop.controller.regulate_momentum(True)
-        return LookPhase(loop, self.sensing, generator, self.search)
+        return LookPhase(
+            loop, self.sensing, generator, self.search, self.settings.planner.step_margin
+        )
 
     def _walk(self, plan: Plan, generator: PatternGenerator | None = None) -> WalkPhase:
         replanner = Replanner(self.planner, plan, strategy=self.strategy, locked=min(1, plan.steps))

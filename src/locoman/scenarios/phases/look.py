@@ -13,10 +13,11 @@ target, searching for it by its gaze and then by turning in place (`SearchPatter
    optical axis) also vanishes for a point behind the cameras, and a jump of 2.4 rad turned
    the head up and back to look away from its point.
 3. **Turn in place**: steps turning the stance by ``turn`` [rad] (left), ``turn_step`` per pair
-   of steps (`walk_footsteps`), walked by the pattern generator, the gaze held on the last
-   point (ahead of the turn). A sighting during the turn ends it at the end of the pair
-   after the next two steps (`TURN_AHEAD`; the feet side by side). Then the gaze on the
-   pattern's ``after`` points from the turned stance, as in 2.
+   of steps (`SearchPattern.turning_steps`: inside the step limits, the run's step margin
+   in, from whatever stance the robot stands in), walked by the pattern generator, the gaze
+   held on the last point (ahead of the turn). A sighting during the turn ends it at the end
+   of the pair after the next two steps (`TURN_AHEAD`; the feet side by side). Then the gaze
+   on the pattern's ``after`` points from the turned stance, as in 2.
 4. Then "not found": the phase's verdict names the search.
 
 Once seen, a target farther than ``face`` (pi/2) from the stance's heading is faced first:
@@ -68,6 +69,8 @@ class LookPhase:
         sensing: the target's perception (no goal yet).
         generator: the pattern generator standing at the loop's feet, its clock the loop's.
         pattern: the search (`SearchPattern()` when None).
+        step_margin: (distance [m], angle [rad]) the turning steps keep inside the robot's
+            step limits (the run's planner's, `PlannerSettings.step_margin`).
 
     Its verdict: "" with ``goal`` set once seen (at the end of a pair of turning steps), else
     why not (not found after the search, a fall).
@@ -79,8 +82,10 @@ class LookPhase:
         sensing: Sensing,
         generator: PatternGenerator,
         pattern: SearchPattern | None = None,
+        step_margin: tuple[float, float] = (0.0, 0.0),
     ):
         self.loop = loop
+        self.step_limits = loop.simulator.robot.description.step_limits.shrunk(*step_margin)
         self.sensing = sensing
         self.generator = generator
         self.pattern = SearchPattern() if pattern is None else pattern
@@ -140,7 +145,7 @@ class LookPhase:
             elif self.stage == "gaze" and p.turn != 0.0:
                 self.stage = "turn"
                 self._turn_start = len(self.generator.plan)
-                self.generator.append_steps(p.turning_steps(self.generator))
+                self.generator.append_steps(p.turning_steps(self.generator, self.step_limits))
             else:
                 self.stage = "done"
         if self.stage == "turn":
@@ -165,7 +170,8 @@ class LookPhase:
         distances = [d for _, d in self.pattern.points]
         near = min(max(math.hypot(target[0] - x, target[1] - y), min(distances)), max(distances))
         self._facing = (math.copysign(max(abs(b) for b in self.pattern.bearings), bearing), near)
-        self.generator.append_steps(self.pattern.turning_steps(self.generator, bearing))
+        steps = self.pattern.turning_steps(self.generator, self.step_limits, bearing)
+        self.generator.append_steps(steps)
         return True
 
     def _next_gaze(self, t: float) -> bool:

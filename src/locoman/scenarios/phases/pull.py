@@ -43,7 +43,7 @@ import numpy as np
 
 from locoman.control.controller import walking_waist
 from locoman.control.reach_transfer import ReachTransfer
-from locoman.geometry import Side, other_side, rot2, stance_midpoint, yaw_rotation
+from locoman.geometry import Side, rot2, stance_midpoint, yaw_rotation
 from locoman.planning import Footstep
 from locoman.robots import SIDES, StepLimits
 from locoman.scenarios.loop import AfterGrasp, Reference
@@ -51,7 +51,7 @@ from locoman.scenarios.phases.leaf_clearance import SWEEP_STEP, Opening, walk_op
 from locoman.scenarios.result import Replan, ReplanEvent
 from locoman.scenarios.verdict import Verdict
 from locoman.tasks import Obstacle
-from locoman.tasks.limits import within_step_limits
+from locoman.tasks.limited_steps import spacing_within_step_limits, steps_within_step_limits
 from locoman.walking import PatternGenerator, walk_footsteps
 
 MAX_STEP = (0.10, 0.05)
@@ -301,7 +301,7 @@ def stance_steps(
     (`walk_footsteps`), the feet side by side at the end, their spacing across the heading
     as they stand but brought `SPACING_MARGIN` inside the ``limits``' ``dy`` range (a landing
     drift may have put it outside), about the same midpoints. Each step is then moved into the
-    step ``limits`` from the foot it is taken from (`within_step_limits`: the first step from
+    step ``limits`` from the foot it is taken from (`steps_within_step_limits`: the first step from
     a stance foot turned off the heading). ``first``: the foot that steps first (None:
     `walk_footsteps`' default); the pull's is the holding hand's: with the support under
     that hand the weight shift carried the pelvis toward the held palm, folded the waist
@@ -311,13 +311,6 @@ def stance_steps(
     dx, dy = rot2(yaw).T @ (np.asarray(goal, dtype=float) - [x, y])
     n = max(2, math.ceil(abs(dx) / max_step[0]), math.ceil(abs(dy) / max_step[1]))
     spacing = float((rot2(yaw).T @ [left.x - right.x, left.y - right.y])[1])
-    lo, hi = limits.dy
-    half = float(np.clip(spacing, lo + SPACING_MARGIN, hi - SPACING_MARGIN)) / 2.0
-    latest = dict(feet)
-    steps = []
+    half = spacing_within_step_limits(spacing, limits, margin=SPACING_MARGIN) / 2.0
     walk = walk_footsteps(left, right, n, dx=dx / n, dy=dy / n, first=first, half_width=half)
-    for step in walk:
-        step = within_step_limits(latest[other_side(step.side)], step, limits)
-        latest[step.side] = step
-        steps.append(step)
-    return tuple(steps)
+    return steps_within_step_limits(feet, walk, limits)
