@@ -96,3 +96,17 @@ def test_a_step_is_judged_from_the_held_stance_foot_and_a_slide_is_a_slip(descri
     assert check_footsteps(landed, description, BallScenario(), held=landed)["foot_slips"] == []
     with pytest.raises(ValueError, match="held"):
         check_footsteps(landed, description, BallScenario(), held=held[:3])
+
+
+def test_a_foot_that_steps_twice_in_turn_is_judged_from_the_other_foot(description):
+    # the first step of a turn in place after a walk's last step: the left foot lands, then
+    # steps again from the same right stance foot (docs/reliability.md class 87: the MuJoCo
+    # ball sweep seed 138, run 7, step 8, dy 0.3214 from the held right sole, went unchecked)
+    inside = _feet(("left", 0.2, 0.1, 0.0), ("left", 0.2, 0.15, 0.2))
+    assert check_footsteps(inside, description, BallScenario())["step_violations"] == []
+    wide = _feet(("left", 0.2, 0.1, 0.0), ("left", 0.2, 0.25, 0.2))  # dy 0.346 from the right
+    (bad,) = check_footsteps(wide, description, BallScenario())["step_violations"]
+    assert bad["index"] == 3 and bad["step"][1] == pytest.approx(0.346)
+    # the next step of the other foot is from the left foot's latest landing
+    back = _feet(("left", 0.2, 0.1, 0.0), ("left", 0.2, 0.15, 0.0), ("right", 0.2, -0.05, 0.0))
+    assert check_footsteps(back, description, BallScenario())["step_violations"] == []

@@ -3,8 +3,10 @@ no footprint overlapping a ground obstacle of the scene (as the planner sees it:
 base grown by its clearance), and no sole sliding on the ground.
 
 An executed step is the target the step was commanded to at its lift-off
-(``footsteps_commanded``), taken from the stance foot it was commanded from: where the
-controller held that sole when it landed (``footsteps_held``, its own configuration's sole,
+(``footsteps_commanded``), taken from the stance foot it was commanded from (the other foot's
+latest landing: a foot that steps twice in turn, the first step of a turn in place after a
+walk's last step, steps from the same stance foot twice; docs/reliability.md class 87): where
+the controller held that sole when it landed (``footsteps_held``, its own configuration's sole,
 the landing drift included; `StepDrift` is a disturbance the walk absorbs). A step commanded
 in the controller's frame is judged in it: compared with the measured sole of the stance foot
 instead (``footsteps_executed``, the soles in the simulated world), a sole that slid on the
@@ -55,15 +57,16 @@ def check_footsteps(
         if len(given) != len(landed):
             raise ValueError(f"{len(given)} {name} steps for {len(landed)} landed ones")
     violations = []
+    latest = {footsteps[0]["side"]: 0, footsteps[1]["side"]: 1}  # each foot's latest landing
     for j in range(2, len(footsteps)):  # the first two are the feet at the start
-        if footsteps[j]["side"] == footsteps[j - 1]["side"]:
-            continue  # not a step from the other foot
-        step = relative(stance[j - 1], poses[j])
-        box = side_step_limits(description.step_limits, footsteps[j]["side"])
+        side = footsteps[j]["side"]
+        step = relative(stance[latest[other_side(side)]], poses[j])
+        box = side_step_limits(description.step_limits, side)
         if np.any(step < box[:, 0] - TOLERANCE) or np.any(step > box[:, 1] + TOLERANCE):
             violations.append(
                 {"index": j, "step": step.round(4).tolist(), "limits": box.round(4).tolist()}
             )
+        latest[side] = j
     overlaps = []
     for obstacle in scenario.obstacles():
         for j, pose in enumerate(poses):
