@@ -5,11 +5,12 @@ every turn (docs/reliability.md class 87)."""
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
 
-from locoman.geometry import Footstep, relative, stance_midpoint
+from locoman.geometry import Footstep, stance_midpoint
 from locoman.robots import load_description
 from locoman.robots.robot import load_robot
 from locoman.scenarios.ball import BallScenario
@@ -19,7 +20,6 @@ from locoman.scenarios.search_pattern import SearchPattern
 from locoman.scenarios.settings import PlannerSettings
 from locoman.scenarios.start import ready
 from locoman.sweep.footsteps import check_footsteps
-from locoman.tasks.limits import side_step_limits
 from locoman.walking import walk_footsteps
 
 MARGIN = PlannerSettings().step_margin
@@ -33,19 +33,13 @@ class Standing:
         self.footprints = (left, right)
 
 
-def _off_limits(feet, steps, limits) -> list:
-    """Each of ``steps`` (from the stance ``feet``) outside ``limits`` from the other foot's
-    latest footprint: (dx, dy, dyaw) [m, m, rad]."""
-    latest = dict(feet)
-    off = []
-    for step in steps:
-        stance = latest["right" if step.side == "left" else "left"]
-        d = relative(stance.pose, step.pose)
-        box = side_step_limits(limits, step.side)
-        if np.any(d < box[:, 0] - 1e-9) or np.any(d > box[:, 1] + 1e-9):
-            off.append(d.round(4).tolist())
-        latest[step.side] = step
-    return off
+def _off_limits(feet, steps, description, limits) -> list:
+    """The steps (dx, dy, dyaw) [m, m, rad] of ``steps``, walked from the stance ``feet`` (two
+    footprints, the one landed last second), outside ``limits`` from the other foot's latest
+    footprint (the sweep's check)."""
+    record = [{"side": f.side, "x": f.x, "y": f.y, "yaw": f.yaw} for f in (*feet, *steps)]
+    shrunk = replace(description, step_limits=limits)
+    return [v["step"] for v in check_footsteps(record, shrunk, BallScenario())["step_violations"]]
 
 
 def test_the_search_turn_from_the_runs_drifted_stance_is_inside_the_limits():
@@ -60,10 +54,8 @@ def test_the_search_turn_from_the_runs_drifted_stance_is_inside_the_limits():
     limits = description.step_limits.shrunk(*MARGIN)
     pattern = SearchPattern()
     steps = pattern.turning_steps(Standing(left, right), limits)
-    assert _off_limits({"left": left, "right": right}, steps, limits) == []
-    # as the sweep judges them: the run's record, the stance foot before the left one
-    record = [{"side": f.side, "x": f.x, "y": f.y, "yaw": f.yaw} for f in (right, left, *steps)]
-    assert check_footsteps(record, description, BallScenario())["step_violations"] == []
+    # the left foot had landed last: the turn's first step, the left foot's, is from the right
+    assert _off_limits((right, left), steps, description, limits) == []
     end = {s.side: s for s in steps}
     heading = stance_midpoint(end["left"].pose, end["right"].pose)[2]
     start = stance_midpoint(left.pose, right.pose)[2]
@@ -96,7 +88,8 @@ def test_turning_steps_from_drifted_stances_are_inside_each_robots_limits(robot)
         pattern = SearchPattern(turn_step=rng.uniform(0.1, raw.dyaw[1] - MARGIN[1]))
         turn = rng.uniform(-math.pi, math.pi)
         steps = pattern.turning_steps(Standing(feet["left"], feet["right"]), limits, turn)
-        assert _off_limits(feet, steps, limits) == [], (yaw, spacing, stagger, turn)
+        stance = (feet["left"], feet["right"])
+        assert _off_limits(stance, steps, description, limits) == [], (yaw, spacing, turn)
         end = {**feet, **{step.side: step for step in steps}}
         heading = stance_midpoint(end["left"].pose, end["right"].pose)[2]
         start = stance_midpoint(feet["left"].pose, feet["right"].pose)[2]
