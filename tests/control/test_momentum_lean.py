@@ -4,6 +4,8 @@ mirror a torso that leans back to look up (the balloon)."""
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pinocchio as pin
 import pytest
@@ -120,3 +122,51 @@ def test_the_arms_balance_the_swing_leg_of_a_long_stride(robot):
     off = _walk(robot, steps=6, dx=0.3, momentum=False)
     assert on["shift"] < 0.003  # [m]: a tenth of the walk's smallest ZMP margins
     assert on["momentum"] < 0.05 * off["momentum"]
+
+
+def _switched_off(robot: Robot, at: int, ramp: float) -> tuple[np.ndarray, np.ndarray]:
+    """Walk 4 steps of 0.2 m with the momentum regulated, and stop it at tick ``at`` over
+    ``ramp`` [s]. Returns the momentum's weight in the stack each tick (0 once it is out) and
+    the ZMP shift its rate makes each period, |dL_xy/dt| / (m g) [m]."""
+    zc = robot.description.walking.com_height
+    left, right = robot.half_sitting_feet()
+    q = standing_configuration(robot, robot.half_sitting(), com=np.array([0.0, 0.0, zc]))
+    generator = PatternGenerator(left, right, zc=zc, steps=walk_footsteps(left, right, 4, dx=0.2))
+    controller = WholeBodyController(robot, hand="both", law="hqp")
+    controller.set_posture(q)
+    data = robot.model.createData()
+    weights, momenta = [], []
+    while not generator.finished:
+        if len(weights) == at:
+            controller.regulate_momentum(False, ramp=ramp)
+        controller.track(generator.sample())
+        step = controller.step(q)
+        q = step.q_des
+        momentum = controller._momentum
+        weights.append(momentum.weight if momentum.enabled else 0.0)
+        momenta.append(np.asarray(pin.computeCentroidalMap(robot.model, data, q)[3:5]) @ step.v)
+        generator.tick()
+    rate = np.linalg.norm(np.diff(np.array(momenta), axis=0), axis=1) / controller.dt
+    return np.array(weights), rate / (robot.mass * G)
+
+
+def test_the_momentum_fades_out_over_its_ramp_and_the_zmp_does_not_jump(robot):
+    # Out at once, the posture level lost its rows in one period and the solution's
+    # acceleration jumped: a ZMP shift of 1.07 m in one period mid-walk (a lift's return fell,
+    # docs/reliability.md class 46). Ramped through its activation blend instead, the rows
+    # asked for the last step's momentum until they left, with a jump of 0.45 to 0.90 m.
+    rng = np.random.default_rng(46)
+    dt = WholeBodyController(robot).dt
+    for at, ramp in zip(rng.integers(300, 700, 2), rng.uniform(0.3, 1.5, 2), strict=True):
+        at_once, jumped = _switched_off(robot, int(at), 0.0)
+        assert at_once[at] == 0.0 and jumped[at - 1] > 0.5  # [m]: the jump of a step change
+        weights, shift = _switched_off(robot, int(at), float(ramp))
+        full, end = weights[0], int(at) + math.ceil(ramp / dt) + 1
+        assert np.all(weights[:at] == full) and np.all(weights[end:] == 0.0)
+        assert np.all(np.diff(weights) <= 0.0)  # smoothly down: the smooth step's slope
+        assert np.max(-np.diff(weights)) <= full * 1.875 * dt / ramp * (1.0 + 1e-6)
+        assert weights[int(at) + round(0.5 * ramp / dt)] == pytest.approx(0.5 * full, rel=0.02)
+        window = slice(int(at) - 1, end + 100)  # the fade and 0.5 s after it
+        walk = jumped.copy()
+        walk[at - 2 : at + 3] = 0.0  # the walk unregulated, the jump left out
+        assert np.max(shift[window]) <= 2.0 * np.max(walk[window])

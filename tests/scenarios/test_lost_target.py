@@ -84,7 +84,7 @@ def test_an_estimate_outside_the_images_is_not_counted_as_missed(robot):
     assert not sensing.lost
 
 
-@pytest.mark.slow  # a 37 s run rendering both cameras at 10 Hz, with a search
+@pytest.mark.slow  # a 67 s run rendering both cameras at 10 Hz, with a search and a lift
 def test_a_ball_that_rolls_out_of_view_is_searched_for_again_and_reached():
     """MuJoCo ball sweep seed 81, run 16, on the kinematic simulator (the same failure before
     the fix: 89.1 cm from the grasp point): the ball, found by the look's search, rolls 0.9 m

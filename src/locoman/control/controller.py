@@ -188,6 +188,8 @@ class WholeBodyController:
             rows=np.arange(2),
             weight=robot.mass / momentum_inertia,
         )
+        self._momentum_weight = self._momentum.weight
+        self._momentum_fade = Ramp(1.0, duration=0.0)  # its weight's share (`regulate_momentum`)
         feet = [StackTask(task, gain=g.feet) for task in self.feet.values()]
         self.levels = [
             StackLevel("feet_com", [*feet, StackTask(self.com, gain=g.com)]),
@@ -271,14 +273,32 @@ class WholeBodyController:
         self.gaze.set_target(point, velocity)
         ramp.set(1.0, self.time)
 
-    def regulate_momentum(self, on: bool) -> None:
+    def regulate_momentum(self, on: bool, *, ramp: float = 0.0) -> None:
         """Draw the horizontal centroidal angular momentum toward zero in the posture level
         (walking: the arms balance the swing leg, and the ZMP stays near that of the CoM; on by
-        default, blends in), or stop at once (do it while the other tasks move slowly)."""
-        ramp = self._ramps[self._momentum]
-        ramp.set(1.0 if on else 0.0, self.time)
-        if not on:
-            ramp.finish()
+        default; switched on, it blends in over the controller's ``ramp``), or stop: its
+        weight fades to zero over ``ramp`` [s] (0: out at once), then it leaves the stack.
+
+        Out at once, the posture level's least squares loses rows in one period: the solution
+        turns at once to the posture's law, its acceleration jumps and with it the momentum's
+        rate ``dL/dt``, which moves the ZMP by ``dL/dt / (m g)`` (at once is for a robot whose
+        other tasks move slowly). Faded, the solution moves continuously to the one without
+        the rows (a lift's return in the reach's confirmation, docs/reliability.md class 46;
+        its activation blend cannot do it: at activation 0 the rows still ask for the last
+        step's momentum, and leave with the same jump)."""
+        entry, fade, t = self._ramps[self._momentum], self._momentum_fade, self.time
+        if on:
+            if fade.target == 0.0:  # faded or fading out: it blends in afresh
+                entry.set(0.0, t)
+                entry.finish()
+            self._momentum_fade = Ramp(1.0, duration=0.0)
+            entry.set(1.0, t)
+        elif ramp == 0.0:
+            entry.set(0.0, t)
+            entry.finish()
+        else:
+            self._momentum_fade = Ramp(fade.value(t), duration=ramp)
+            self._momentum_fade.set(0.0, t)
 
     def keep_knees_bent(self, bend: float | None, *keep: np.ndarray) -> None:
         """Keep each knee at least ``bend`` [rad] bent in the ``hqp`` law's joint limits
@@ -364,7 +384,7 @@ class WholeBodyController:
     def reset(self) -> None:
         """Time back to 0 and the hand task out of the stack; targets are kept and the other
         tasks' ramps end at once."""
-        for ramp in self._ramps.values():
+        for ramp in (*self._ramps.values(), self._momentum_fade):
             ramp.finish()
         self._k = 0
         self._v = np.zeros(self.robot.nv)
@@ -379,6 +399,9 @@ class WholeBodyController:
         for entry, ramp in self._ramps.items():
             entry.activation = ramp.value(t)
             entry.enabled = ramp.target > 0.0 or entry.activation > 0.0
+        share = self._momentum_fade.value(t)
+        self._momentum.weight = self._momentum_weight * share
+        self._momentum.enabled &= share > 0.0
         v_prev = self._v
         compiled = self.compiled
         if compiled is not None and not compiled.covers(self.levels):  # levels changed

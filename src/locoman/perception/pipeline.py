@@ -56,6 +56,8 @@ class Estimate:
         truth: true target position, world [m], when the caller knows it.
         error: distance between ``position`` and ``truth`` [m], when both exist.
         found: whether this update measured the target.
+        accepted: ... and the estimate took that measurement in (False: the filter's
+            innovation gate rejected it, the position is the filter's prediction).
         measurement: the raw (unfiltered) measurement of this update, world [m], if any.
         covariance: covariance (3, 3) of ``position`` [m^2] (zero for ``ideal``), if any; give
             it to `ReplanTrigger.update`.
@@ -70,6 +72,7 @@ class Estimate:
     measurement: np.ndarray | None = None
     covariance: np.ndarray | None = None
     measurement_covariance: np.ndarray | None = None
+    accepted: bool = False
 
     def to_dict(self) -> dict[str, Any]:
         """JSON form: vectors as lists, missing values as None."""
@@ -150,11 +153,12 @@ class Estimator(ABC):
         poses = None if camera_poses is None else _pair(camera_poses, "camera_poses")
         masks = None if occluders is None else _pair(occluders, "occluders")
         measurement = self._measure(truth, images, poses, masks)
+        accepted = measurement is not None
         if self.filter is None:
             position, covariance = measurement if measurement is not None else (None, None)
         else:
             if measurement is not None:
-                self.filter.update(t, *measurement)
+                accepted = self.filter.update(t, *measurement)
             position = self.filter.predict(t)
             covariance = self.filter.position_covariance
         self._t_last = t
@@ -170,6 +174,7 @@ class Estimator(ABC):
             measurement=None if measurement is None else measurement[0],
             covariance=covariance,
             measurement_covariance=None if measurement is None else measurement[1],
+            accepted=accepted,
         )
 
     @abstractmethod

@@ -149,6 +149,7 @@ class ControlLoop:
         self.replans: list[Replan] = []  # every (re)planning of the run, in order
         self._unseen: list[ReplanEvent] = []  # recorded since the last period
         self.periods = 0
+        self.extra_time = 0.0  # [s] the run may take beyond ``settings.max_time`` (`out_of_time`)
 
     @property
     def t(self) -> float:

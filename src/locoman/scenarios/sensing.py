@@ -48,11 +48,14 @@ class Sighting:
         new_goal: the estimate became the goal (in sight, not hidden by the hand).
         moved: ... and its grasp point moved enough to replan (`ReplanTrigger`).
         palm: (3,) the palm point at the controller's configuration [m].
+        measured: ... and this update's measurement made it (`Estimate.accepted`; else the
+            goal is the filter's prediction).
     """
 
     new_goal: bool
     moved: bool
     palm: np.ndarray
+    measured: bool = False
 
 
 class Sensing:
@@ -87,6 +90,7 @@ class Sensing:
         self.lost_after = lost_after
         self.missed = 0  # updates in a row that should have seen the target and did not
         self.lost = False  # the target is not where it was estimated: search for it
+        self.seen_at: float | None = None  # when an update last measured the goal [s]
 
     @property
     def goal(self) -> Goal:
@@ -117,6 +121,8 @@ class Sensing:
         if seen is None:
             return None
         self.missed, self.lost = 0, False
+        if estimate.accepted:
+            self.seen_at = t
         self._predict(estimate)
         self.latest = self._make(seen, eye, estimate.covariance)
         self.trigger.update(t, self.latest.grasp_point, estimate.covariance)
@@ -140,8 +146,10 @@ class Sensing:
         if self._hidden(palm, goal):
             return Sighting(False, False, palm)
         self.latest = goal
+        if estimate.accepted:
+            self.seen_at = t
         moved = self.trigger.update(t, goal.grasp_point, estimate.covariance)
-        return Sighting(True, moved, palm)
+        return Sighting(True, moved, palm, estimate.accepted)
 
     def gaze(self, t: float) -> tuple[np.ndarray, np.ndarray]:
         """(point [m], velocity [m/s]) for the gaze at ``t`` [s]: the latest goal's gaze
@@ -169,6 +177,11 @@ class Sensing:
         ended); False without a filter (``ideal``)."""
         target_filter = self.perception.estimator.filter
         return target_filter is not None and target_filter.moving
+
+    def unseen_for(self, t: float) -> float:
+        """[s] since an update last measured the goal, at ``t`` [s] (inf before any: a goal
+        assumed, `Scenario.assumed_position`)."""
+        return float("inf") if self.seen_at is None else t - self.seen_at
 
     def _check_lost(self, estimate: Estimate, palm: np.ndarray) -> None:
         """Count ``estimate`` (the palm at ``palm`` (3,) [m]) toward the target's loss: found

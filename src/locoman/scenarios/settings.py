@@ -81,7 +81,13 @@ class ControlSettings:
             corrections fade out over the transfer); False turns it off.
         stop_error: the run stops once the hand task's error is below this [m] ...
         stop_speed: ... and every joint and base speed below this [rad/s, m/s].
-        max_time: the walk and the reach stop at this simulated time at the latest [s].
+        confirm_lifts: the most times a settled hand lifts to confirm a target that may
+            have moved unseen (`Confirmation`, docs/reliability.md class 46).
+        confirm_wait: the longest a lifted hand waits for a sighting [s]; none: lost.
+        confirm_move: the time of the hand's move up, and of its move back [s] (a
+            minimum-jerk path: the hand target set at once threw the ZMP out).
+        max_time: the walk and the reach stop at this simulated time at the latest [s]
+            (later by each confirmation's bound, `Confirmation.bound`).
     """
 
     law: str = "hqp"
@@ -99,6 +105,9 @@ class ControlSettings:
     stabilize: bool = True
     stop_error: float = 0.001
     stop_speed: float = 0.01
+    confirm_lifts: int = 2
+    confirm_wait: float = 1.5
+    confirm_move: float = 2.0
     max_time: float = 60.0
 
     @property

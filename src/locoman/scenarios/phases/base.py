@@ -33,8 +33,9 @@ class Judged:
 
 
 def out_of_time(loop: ControlLoop) -> Verdict | None:
-    """The verdict once the simulated time reaches the settings' ``max_time``, else None."""
-    limit = loop.settings.max_time
+    """The verdict once the simulated time reaches the settings' ``max_time`` and the loop's
+    ``extra_time`` (the reach's confirmations, `Confirmation`), else None."""
+    limit = loop.settings.max_time + loop.extra_time
     if loop.simulator.time >= limit:
         return Verdict(f"the hand did not settle on its target within {limit:g} s")
     return None

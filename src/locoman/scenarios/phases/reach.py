@@ -25,7 +25,10 @@ arrived, the hand task is in and its error below ``stop_error`` and the robot ha
 (unless the scenario ends itself: `Scenario.ends_when_settled`) and the estimate is not moving
 (`Sensing.moving`: a ball that rolls from under the palm is hidden by the hand until 0.3 m away,
 `Sensing`; the run ended settled on its old place, 28 cm from it by the end; docs/reliability.md,
-class 26); or at a fall, a watch's verdict or the time limit.
+class 26) and, for a target that may move unseen, the cameras saw it within the tracker's gap
+(`Confirmation`: else the hand lifts clear of it, the gaze on it, and goes back to it once
+seen; its place shown empty, it is lost: docs/reliability.md class 46); or at a fall, a
+watch's verdict or the time limit.
 
 The final posture is the plan's for one grasp point: the hand follows a goal that moves up to
 ``reach_follow`` from it. Once the CoM has arrived and the goal is farther on two updates in a
@@ -60,11 +63,14 @@ from locoman.errors import InvalidInput
 from locoman.geometry import Footstep
 from locoman.perception.gaze import gaze_posture, neck_joints
 from locoman.planning import Plan
-from locoman.robots import Robot
+from locoman.robots import SIDES, Robot
+from locoman.scenarios.goal import Goal
 from locoman.scenarios.loop import ControlLoop, Reference
 from locoman.scenarios.phases.base import out_of_time
+from locoman.scenarios.phases.confirm import Confirmation, clear_of_sight
 from locoman.scenarios.result import Replan, ReplanEvent
 from locoman.scenarios.sensing import Sensing
+from locoman.scenarios.settings import ControlSettings
 from locoman.scenarios.verdict import Verdict
 from locoman.walking import WalkSample
 
@@ -132,6 +138,9 @@ class ReachPhase:
         self.restep = restep
         self.asked_for = self.planned_for  # the goal of the latest plan from the stance
         self.pending: tuple[Plan | None, float, str, float] | None = None  # its plan, ms, why, t
+        self.confirm = _confirmation(sensing, settings)
+        self.aimed = np.array(final.target, dtype=float)  # the hand's latest target [m]
+        self.rested = self.aimed  # the hand's target where it settled before a lift [m]
 
     def _posture(self, plan: Plan, point: np.ndarray | None = None) -> np.ndarray:
         """The posture reference (nq,): ``plan``'s final posture inside the joint limits, its
@@ -174,6 +183,7 @@ class ReachPhase:
         """Aim the hand at the goal point ``goal`` [m], moved within ``reach_bound`` of the
         plan's target, less ``correction`` (the measured palm's offset from the controller's)."""
         target = within(goal, self.planned, self.loop.settings.reach_bound) - correction
+        self.aimed = target
         self.loop.controller.set_hand_target(target, orientation=self.sensing.scenario.orientation)
 
     def held(self) -> Reference:
@@ -206,6 +216,9 @@ class ReachPhase:
             far = float(np.linalg.norm(goal.grasp_point - self.planned_for))
             self.away = self.away + 1 if far > loop.settings.reach_follow else 0
             self.moved_on = self.moved_on or (self.away > 0 and not scenario.stands_up_in_reach)
+            if sighting.measured:
+                self.confirm.sighted(goal.grasp_point)
+        self._confirming(t, goal)
         if self.moved_on and not self.balanced and ctl.activation.event is not None:
             # the hands follow it up to `reach_bound` from the posture's palms: not slow
             # (entering 0.1 m off, the arms ran at 1.7 rad/s and the momentum's rate put the
@@ -221,9 +234,10 @@ class ReachPhase:
             self.left = True
             return Verdict("")
         follows = self.away == 0 or not scenario.stands_up_in_reach  # a goal beyond: not chased
-        if sighting is not None and self.armed and follows:  # less what the servos leave off
-            palm = loop.recorder.palm(loop.simulator.q_measured(), scenario.hand)
-            self._aim(goal.grasp_point, palm - sighting.palm)
+        lifted = self.confirm.busy  # the hand is the confirmation's
+        if sighting is not None and self.armed and follows and not lifted:  # less what the
+            # servos leave off
+            self._aim(goal.grasp_point, self._offset(sighting.palm))
         if arrived and not self.armed:
             self._aim(goal.grasp_point)
             self.armed = True
@@ -240,9 +254,57 @@ class ReachPhase:
             and ctl.activation.ramp.value(sample.t) == 1.0
             and out.errors["hand"] < settings.stop_error
             and float(np.max(np.abs(out.v))) < settings.stop_speed
+            and not lifted
         ):
-            return Verdict("")
+            if self.confirm.may_end(self.sensing.unseen_for(t)):
+                return Verdict("")
+            self._lift(t, goal)
         return out_of_time(loop)
+
+    def _offset(self, palm: np.ndarray) -> np.ndarray:
+        """(3,) [m] the measured palm's offset from ``palm``, the controller's (what the
+        servos leave off)."""
+        loop = self.loop
+        return loop.recorder.palm(loop.simulator.q_measured(), self.sensing.scenario.hand) - palm
+
+    def _confirming(self, t: float, goal: Goal) -> None:
+        """One period of the confirmation's lift at ``t`` [s], if one is under way: back to
+        ``goal`` once seen, or once it waited in vain (`Confirmation`)."""
+        confirm, ctl = self.confirm, self.loop.controller
+        if confirm.due_back(t):  # where it had settled, moved as the goal moved
+            bound = self.loop.settings.reach_bound
+            moved = within(goal.grasp_point, self.planned, bound)
+            confirm.back(t, moved - within(confirm.settled_on, self.planned, bound) + self.rested)
+        if confirm.home(t):  # the reach's momentum setting again, for its settle, ramped
+            ctl.regulate_momentum(self.balanced, ramp=ctl.activation.ramp.duration)  # class 46
+        hand = confirm.hand(t)
+        if hand is not None:
+            self.aimed = hand
+            ctl.set_hand_target(hand, orientation=self.sensing.scenario.orientation)
+
+    def _lift(self, t: float, goal: Goal) -> None:
+        """Lift the hand from ``t`` [s] clear of ``goal``, the gaze on it, the run's time
+        limit extended by the lift's bound (`Confirmation`), the momentum balanced while the
+        arm moves (kept off, the default ball rolled 9 cm under the hand fell in the lift, at
+        12.7 s, ZMP 7.2 cm out) and set back as the reach has it once the hand is back
+        (`_confirming`: balanced on, it held the upper body off its posture, as in class 22,
+        and the settle after the return took 5.2 s, past the lift's bound; switched off at
+        once, the posture still moving, the ZMP jumped and two `test_look` runs fell: it ramps
+        out over the controller's ``ramp``; docs/reliability.md class 46, session 13)."""
+        sensing = self.sensing
+        up = clear_of_sight(
+            goal.position,
+            goal.grasp_point,
+            sensing.occluded,
+            sensing.perception.eye(),
+            sensing.scenario.hand,
+        )
+        self.rested = self.aimed
+        self.confirm.lift(t, self.aimed, goal.grasp_point, up)
+        self.loop.extra_time += self.confirm.bound
+        ctl = self.loop.controller
+        ctl.set_gaze_target(goal.gaze_point)
+        ctl.regulate_momentum(True)
 
     def _replan(self, t: float, goal: np.ndarray) -> None:
         """Plan from the stance when the goal (3,) [m] has moved beyond ``reach_follow`` of the
@@ -280,6 +342,24 @@ class ReachPhase:
         self.neck = self._neck_path(t) if self.watch else self.neck
         self.planned_for = self.planned = np.array(plan.target, dtype=float)
         self.away, self.moved_on = 0, False
+
+
+def _confirmation(sensing: Sensing, settings: ControlSettings) -> Confirmation:
+    """The reach's confirmation (`Confirmation`): needed for a target that may move unseen
+    (`Scenario.searched_when_lost`), reached by one hand that hides it from the perception, in
+    a scenario that ends once settled; the tracker's gap is ``lost_after`` updates."""
+    scenario = sensing.scenario
+    hides = scenario.hand_hides_target and sensing.perception.name != "ideal"
+    one_hand = scenario.hand in SIDES
+    needed = hides and one_hand and scenario.searched_when_lost and scenario.ends_when_settled
+    return Confirmation(
+        needed=needed,
+        gap=sensing.lost_after * sensing.perception.estimator.period,
+        tolerance=scenario.tolerance,
+        lifts=settings.confirm_lifts,
+        wait=settings.confirm_wait,
+        move=settings.confirm_move,
+    )
 
 
 def _transfer(start: WalkSample, waist: np.ndarray, plan: Plan, duration: float) -> ReachTransfer:

@@ -1,0 +1,172 @@
+"""The reach's confirmation: a settled hand ends the reach only on a target the cameras saw.
+
+A ball that rolls while the reaching hand and arm hide it from the cameras is not measured;
+its estimate stays where it was last seen, and the hand settled there (docs/reliability.md
+classes 26, 27, 32 and 46: the palm 6.8 to 103 cm off in MuJoCo). So, for a target that may
+move unseen (`Scenario.searched_when_lost`) seen through a perception the hand hides it from
+(not ``ideal``), a settle does not end the reach while the target has been unseen for longer
+than the tracker's expected gap (``gap``: the updates after which a target whose place the
+images show is lost, `Sensing.lost_after`). The hand then lifts straight up clear of the
+object (`clear_of_sight`) on a minimum-jerk path of ``move`` s, the gaze on the goal, and the
+cameras look:
+
+- a sighting (once the move up has ended) sends the hand back to the goal as it then is (a
+  goal moved beyond ``reach_follow`` is the reach's "goal left the reach": the robot stands up
+  and plans again from the stance); the next settle ends the reach if that sighting found the
+  target within ``tolerance`` of where the hand had settled, else the hand lifts again, at most
+  ``lifts`` times;
+- the estimate's place shown empty (its pixels clear of the robot's own, `Perception.shows`)
+  is the target lost (`Sensing.lost`): the robot stands up and searches for it from the
+  stance (`Approach`);
+- no sighting within ``wait`` of the move up's end with the place never shown (in MuJoCo the
+  lifted arm may still cover it in the images) leaves the cameras blind to it: the hand goes
+  back to the goal it has and the reach ends there, as before the confirmation (Open: a lift
+  that clears the arm from the line of sight, docs/reliability.md class 46).
+
+Time bound of one lift (`Confirmation.bound`): ``4 * move + wait`` (up, the longest look, back
+across and down, and as long again to settle, the reach's settings restored once the hand is
+back, `home`); each lift extends the run's time limit by it (`ControlLoop.extra_time`), at
+most ``lifts`` times in one reach (docs/scenarios/ball.md).
+"""
+
+from __future__ import annotations
+
+from enum import Enum
+
+import numpy as np
+
+
+class Step(Enum):
+    """Where a confirmation is."""
+
+    IDLE = "idle"  # no lift under way
+    UP = "up"  # the hand moving up
+    LOOK = "look"  # lifted, waiting for a sighting
+    BACK = "back"  # the hand moving back to the goal
+
+
+class Confirmation:
+    """Whether a settled reach may end, and the lifts that confirm its target (see the module).
+
+    Args:
+        needed: confirm at all (a target that may move, hidden from the perception by the hand).
+        gap: a target unseen for longer than this is not confirmed [s].
+        tolerance: a sighting this close to where the hand had settled confirms it [m].
+        lifts: the most lifts of one reach.
+        wait: the longest a lifted hand waits for a sighting [s].
+        move: the time of the hand's move up and of its move back [s].
+    """
+
+    def __init__(
+        self, *, needed: bool, gap: float, tolerance: float, lifts: int, wait: float, move: float
+    ):
+        self.needed = needed
+        self.gap = gap
+        self.tolerance = tolerance
+        self.lifts = lifts
+        self.wait = wait
+        self.move = move
+        self.step = Step.IDLE
+        self.count = 0  # lifts so far
+        self.confirmed = False  # the latest lift's sighting found the target where it was
+        self.blind = False  # a lift saw nothing: the reach ends on what it has
+        self.settled_on = np.zeros(3)  # the grasp point the hand had settled on [m]
+        self.seen: np.ndarray | None = None  # the grasp point of the lift's sighting [m]
+        self.path: tuple[list[np.ndarray], float] | None = None  # its points, start [s]
+        self._looked_at = 0.0  # when the move up under way ended [s]
+
+    @property
+    def busy(self) -> bool:
+        """Whether a lift is under way (the hand is the confirmation's, not the reach's)."""
+        return self.step is not Step.IDLE
+
+    @property
+    def bound(self) -> float:
+        """The longest time one lift takes [s]: up, the longest look, back (across, then
+        down), and as long as a move again to settle (see the module)."""
+        return 4.0 * self.move + self.wait
+
+    def may_end(self, unseen_for: float) -> bool:
+        """At a settle, the target unseen for ``unseen_for`` [s]: whether the reach may end
+        (else `lift`)."""
+        if not self.needed or unseen_for <= self.gap:
+            return True
+        return self.confirmed or self.blind or self.count >= self.lifts
+
+    def lift(self, t: float, aimed: np.ndarray, grasp_point: np.ndarray, up: np.ndarray) -> None:
+        """From ``t`` [s], the hand target from ``aimed`` (3,) up to ``up`` (3,) [m], the hand
+        having settled on ``grasp_point`` (3,) [m]."""
+        self.count += 1
+        self.step, self.confirmed, self.seen = Step.UP, False, None
+        self.settled_on = np.array(grasp_point, dtype=float)
+        self.path = ([np.array(aimed, dtype=float), np.array(up, dtype=float)], t)
+
+    def sighted(self, grasp_point: np.ndarray) -> None:
+        """A sighting in the lift found the target's grasp point at ``grasp_point`` (3,) [m]."""
+        if self.step in (Step.UP, Step.LOOK):
+            self.seen = np.array(grasp_point, dtype=float)
+
+    def hand(self, t: float) -> np.ndarray | None:
+        """The hand target (3,) [m] at ``t`` [s] on the move under way (None: none)."""
+        if self.path is None:
+            return None
+        points, t0 = self.path
+        k = min(max(int((t - t0) // self.move), 0), len(points) - 2)  # the segment under way
+        tau = min(max((t - t0 - k * self.move) / self.move, 0.0), 1.0)
+        s = tau**3 * (10.0 - 15.0 * tau + 6.0 * tau**2)
+        return points[k] + s * (points[k + 1] - points[k])
+
+    def due_back(self, t: float) -> bool:
+        """Whether the hand goes back now, at ``t`` [s] (once): lifted, with a sighting, or
+        having waited ``wait`` without one (`blind`)."""
+        if self.step is Step.UP and self.path is not None and t >= self.path[1] + self.move:
+            self.step = Step.LOOK
+            self._looked_at = t
+        if self.step is not Step.LOOK:
+            return False
+        if self.seen is not None:
+            self.confirmed = bool(np.linalg.norm(self.seen - self.settled_on) <= self.tolerance)
+            return True
+        self.blind = t - self._looked_at >= self.wait
+        return self.blind
+
+    def back(self, t: float, end: np.ndarray) -> None:
+        """From ``t`` [s], the hand target from the lift back to ``end`` (3,) [m]: across to
+        above it, then down onto it, ``move`` each (straight back, the hand's edge came down
+        on the ball's side and pushed it, and the robot fell: MuJoCo, seed 123 run 2)."""
+        assert self.path is not None
+        up, end = self.path[0][-1], np.array(end, dtype=float)
+        self.path = ([up, np.array([end[0], end[1], up[2]]), end], t)
+        self.step = Step.BACK
+
+    def home(self, t: float) -> bool:
+        """At ``t`` [s]: once the move back is over, the lift ends (the reach settles again);
+        whether it ended now."""
+        if self.step is Step.BACK and self.path is not None and t >= self.path[1] + 2 * self.move:
+            self.step, self.path = Step.IDLE, None
+            return True
+        return False
+
+
+def clear_of_sight(
+    position: np.ndarray, grasp_point: np.ndarray, occluded: float, eye: np.ndarray, side: str
+) -> np.ndarray:
+    """The palm point (3,) [m] lifted clear of an object at ``position`` (3,) [m] grasped at
+    ``grasp_point`` (3,), seen from cameras at ``eye`` (3,), for the ``side`` hand: ``occluded``
+    (the distance within which `Sensing` takes the palm as hiding the object) from the grasp
+    point at 45 deg between straight up and the horizontal normal to the line of sight on the
+    hand's side, raised by the object's radius (the grasp point's distance from its centre).
+    Straight up, the arm between the shoulder and the lifted palm still covered the ball in
+    MuJoCo's images (docs/reliability.md class 46); sideways by as much stretched the arm to
+    its singular posture and threw the ZMP out (kinematic, branch ``confirm10``)."""
+    radius = float(np.linalg.norm(np.asarray(grasp_point) - np.asarray(position)))
+    sight = np.asarray(grasp_point, dtype=float)[:2] - np.asarray(eye, dtype=float)[:2]
+    ahead = sight / max(float(np.linalg.norm(sight)), 1e-9)
+    left = np.array([-ahead[1], ahead[0]])
+    outward = left if side == "left" else -left
+    offset = np.array([*(occluded * _HALF * outward), occluded * _HALF + radius])
+    return np.asarray(grasp_point, dtype=float) + offset
+
+
+_HALF = float(np.sqrt(0.5))
+"""cos(45 deg) = sin(45 deg)."""
