@@ -8,25 +8,63 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from locoman.scenarios import RunSettings, run_scenario
-from locoman.scenarios.phases.confirm import Confirmation, Step, clear_of_sight
+from locoman.geometry import Footstep
+from locoman.scenarios import ReplanSettings, RunSettings, run_scenario
+from locoman.scenarios.phases.confirm import (
+    Confirmation,
+    Step,
+    clear_of_sight,
+    stance_heading,
+)
 from locoman.scenarios.result import RunResult
-from locoman.scenarios.settings import ControlSettings
+from locoman.scenarios.settings import MAX_PLANNER_SLOWDOWN, ControlSettings
 
 GAP = 0.5  # [s]
+LEFT_4, RIGHT_4 = (-0.1524, 0.2955, 1.1588), (0.0898, 0.4028, 1.1986)
+"""The held soles (x [m], y [m], yaw [rad]) of MuJoCo ball seed 138 run 4's final stance."""
+BALL_4 = np.array([0.2454, 0.6374, 0.1011])
+"""Its ball's estimate at the lift [m]."""
 
 
 def _confirmation(needed: bool = True) -> Confirmation:
     return Confirmation(needed=needed, gap=GAP, tolerance=0.01, lifts=2, wait=1.5, move=2.0)
 
 
-def test_the_lift_clears_the_hands_occlusion_and_the_line_of_sight_on_the_hands_side():
-    centre, top, eye = np.array([2.0, 0.0, 0.1]), np.array([2.0, 0.0, 0.2]), np.zeros(3)
-    right = clear_of_sight(centre, top, 0.3, eye + np.array([0.0, 0.0, 1.4]), "right")
+def test_the_lift_clears_the_hands_occlusion_on_the_hands_side_of_the_stance():
+    centre, top = np.array([2.0, 0.0, 0.1]), np.array([2.0, 0.0, 0.2])
+    right = clear_of_sight(centre, top, 0.3, 0.0, "right")
     np.testing.assert_allclose(right, [2.0, -0.3 * np.sqrt(0.5), 0.2 + 0.3 * np.sqrt(0.5) + 0.1])
     assert np.linalg.norm(right - top) > 0.3  # `Sensing._hidden` drops no sighting there
-    left = clear_of_sight(centre, top, 0.3, eye, "left")
-    assert left[1] == pytest.approx(0.3 * np.sqrt(0.5))  # beside the line of sight, outward
+    left = clear_of_sight(centre, top, 0.3, np.pi / 2, "left")  # facing +y: left is -x
+    np.testing.assert_allclose(left[:2], [2.0 - 0.3 * np.sqrt(0.5), 0.0], atol=1e-12)
+
+
+def test_the_lift_of_a_robot_leaning_over_the_ball_goes_away_from_its_body():
+    # Class 86 (docs/reliability.md), MuJoCo ball seed 138 run 4 at its lift (42.8 s): the
+    # stance's held soles, the ball's estimate and the cameras' midpoint as in its replay.
+    # Taken normal to the line of sight, the lift went 0.16 m to the robot's left, across
+    # the body (the cameras beyond the grasp point and to its right), the right elbow onto
+    # the thigh, and the robot fell at 48.91 s.
+    feet = [Footstep("left", *LEFT_4), Footstep("right", *RIGHT_4)]
+    heading = stance_heading(feet)
+    assert heading == pytest.approx(np.mean([LEFT_4[2], RIGHT_4[2]]), abs=1e-3)
+    lifted = clear_of_sight(BALL_4, BALL_4 + np.array([0.0, 0.0, 0.1]), 0.3, heading, "right")
+    centre = np.mean([LEFT_4[:2], RIGHT_4[:2]], axis=0)
+    left = np.array([-np.sin(heading), np.cos(heading)])  # the stance's lateral axis
+
+    def lateral(point):
+        return float((np.asarray(point)[:2] - centre) @ left)
+
+    assert lateral(lifted) == pytest.approx(lateral(BALL_4) - 0.3 * np.sqrt(0.5))  # outward
+    assert lateral(lifted) < lateral(BALL_4) < 0.0  # the right hand's side, away from the body
+
+
+def test_a_target_measured_under_the_palm_where_the_hand_settled_needs_no_lift():
+    # Class 86: the ball measured with the palm over it, 2 mm from where the hand settled
+    # 0.7 s later, beyond the gap; measured 3 cm off, or not under the palm: a lift
+    assert _confirmation().may_end(0.7 + GAP, covered_off=0.002)
+    assert not _confirmation().may_end(0.7 + GAP, covered_off=0.03)
+    assert not _confirmation().may_end(0.7 + GAP)
 
 
 def test_a_target_seen_within_the_gap_or_a_perception_that_sees_it_needs_no_lift():
@@ -85,27 +123,52 @@ def test_a_ball_rolled_under_the_settling_hand_is_reached_where_it_went_within_t
 ):
     """The default ball (camera perception, kinematic) rolls while the palm, within
     `occluded` of it, hides it: a roll drawn at random (any heading, 2 to 40 cm, 0.1 to 1
-    m/s) from 10.0 to 11.2 s, about the hand's settle (at 11.1 s before the fix).
+    m/s) from 10.0 to 11.2 s, about the hand's settle (at 11.1 s before the fix), and a
+    planner slowdown drawn in the envelope's [1, 10]; a hand that settles before the roll,
+    on the ball measured under the palm, ends the reach there (the patch of session 13 lifted
+    it and looked for 9 s at a ball that had not moved).
     Before, the reach settled on the ball's old place and ended there (draw 0: 4.9 cm off).
     The run's limit set to the first settle (the run without lifts ends there), the lifts
     must end within the bound each adds (`Confirmation.bound`): with the momentum balanced
     from the lift on, draw 0's second return took 5.2 s to settle, and the run 30.73 s, past
-    its 30.2 s."""
+    its 30.2 s. Both runs replay the draw's recorded replan times (`REPLAN_MS`): on measured
+    ones, the run with lifts made other replans than the run without, its first settle came
+    later than the other's and past the limit before any lift, under load only (draw 2:
+    "did not settle within 24.425 s", 10 ms being the margin)."""
     rng = np.random.default_rng([46, draw])
     heading, length = rng.uniform(-np.pi, np.pi), rng.uniform(0.02, 0.4)
     roll = {
         "move": (length * np.cos(heading), length * np.sin(heading)),
         "move_at": float(rng.uniform(10.0, 11.2)),
         "move_speed": float(rng.uniform(0.1, 1.0)),
+        "planner_slowdown": float(rng.uniform(1.0, MAX_PLANNER_SLOWDOWN)),
     }
-    unconfirmed = _run(roll, confirm_lifts=0)  # ends at the first settle
-    result = _run(roll, max_time=unconfirmed.sim_time + 0.01)
+    unconfirmed = _run(roll, REPLAN_MS[draw], confirm_lifts=0)  # ends at the first settle
+    result = _run(roll, REPLAN_MS[draw], max_time=unconfirmed.sim_time + 0.01)
+    assert len(result.replans) - 1 <= len(REPLAN_MS[draw])  # none on a measured time
+    if unconfirmed.sim_time < roll["move_at"]:  # settled on it before it rolled (draw 1):
+        # measured under the palm where the hand settled, it needs no lift (class 86)
+        assert result.sim_time == unconfirmed.sim_time and result.success, result.reason
+        return
     truth = result.perception_updates[-1].estimate.truth
     np.testing.assert_allclose(truth[:2], np.array([2.0, 0.0]) + roll["move"], atol=2e-3)
     assert result.success, result.reason
 
 
-def _run(roll: dict, **control) -> RunResult:
-    """The default camera ball run, kinematic, with ``roll`` and these `ControlSettings`."""
-    settings = RunSettings(control=replace(ControlSettings(), **control))
+REPLAN_MS = {
+    0: (11.1, 2.5, 11.2, 3.4, 2.2, 1.8),
+    1: (8.6, 8.3, 29.1, 20.8, 14.0, 7.8, 63.5),
+    2: (2.3, 17.6, 6.5, 2.6, 5.2, 6.5, 53.1, 35.7, 21.7, 22.7, 2.3, 4.5),
+}
+"""Each draw's replan compute times [ms] (`ReplanSettings.compute_ms`), recorded on a run of
+it with lifts (branch ``ball14``, `uptime` load 6 to 10)."""
+
+
+def _run(roll: dict, times: tuple[float, ...], **control) -> RunResult:
+    """The default camera ball run, kinematic, with ``roll``, its replans counting ``times``,
+    and these `ControlSettings`."""
+    settings = RunSettings(
+        control=replace(ControlSettings(), **control),
+        replanning=ReplanSettings(compute_ms=times),
+    )
     return run_scenario("ball", sim="kinematic", perception="camera", settings=settings, **roll)

@@ -91,6 +91,9 @@ class Sensing:
         self.missed = 0  # updates in a row that should have seen the target and did not
         self.lost = False  # the target is not where it was estimated: search for it
         self.seen_at: float | None = None  # when an update last measured the goal [s]
+        # the grasp point [m] of the latest measurement, if the palm was over the object
+        # then (`covered`); None: the latest was not
+        self.covered: np.ndarray | None = None
 
     @property
     def goal(self) -> Goal:
@@ -143,6 +146,8 @@ class Sensing:
             return Sighting(False, False, palm)
         self._predict(estimate)
         goal = self._make(seen, eye, estimate.covariance)
+        if estimate.accepted:
+            self.covered = goal.grasp_point if _over(palm, goal) else None
         if self._hidden(palm, goal):
             return Sighting(False, False, palm)
         self.latest = goal
@@ -182,6 +187,13 @@ class Sensing:
         """[s] since an update last measured the goal, at ``t`` [s] (inf before any: a goal
         assumed, `Scenario.assumed_position`)."""
         return float("inf") if self.seen_at is None else t - self.seen_at
+
+    def covered_off(self, grasp_point: np.ndarray) -> float:
+        """[m] from ``grasp_point`` (3,) [m] to the grasp point of the latest measurement if
+        the palm was over the object then (inf if it was not: `covered`)."""
+        if self.covered is None:
+            return float("inf")
+        return float(np.linalg.norm(self.covered - np.asarray(grasp_point, dtype=float)))
 
     def _check_lost(self, estimate: Estimate, palm: np.ndarray) -> None:
         """Count ``estimate`` (the palm at ``palm`` (3,) [m]) toward the target's loss: found
@@ -254,3 +266,10 @@ class Sensing:
 
 _CARRY = 1e-3
 """[s] the finite-difference step of the gaze point's velocity (`Sensing.gaze`)."""
+
+
+def _over(palm: np.ndarray, goal: Goal) -> bool:
+    """Whether the palm at ``palm`` (3,) [m] is over the object estimated as ``goal``: within
+    the object's radius (its grasp point's distance from its centre) of the grasp point."""
+    radius = float(np.linalg.norm(goal.grasp_point - goal.position))
+    return float(np.linalg.norm(palm - goal.grasp_point)) <= radius

@@ -6,8 +6,10 @@ classes 26, 27, 32 and 46: the palm 6.8 to 103 cm off in MuJoCo). So, for a targ
 move unseen (`Scenario.searched_when_lost`) seen through a perception the hand hides it from
 (not ``ideal``), a settle does not end the reach while the target has been unseen for longer
 than the tracker's expected gap (``gap``: the updates after which a target whose place the
-images show is lost, `Sensing.lost_after`). The hand then lifts straight up clear of the
-object (`clear_of_sight`) on a minimum-jerk path of ``move`` s, the gaze on the goal, and the
+images show is lost, `Sensing.lost_after`), unless its latest measurement was made with the
+palm over it, within ``tolerance`` of where the hand settled (`Sensing.covered_off`: the ball
+was under the palm, class 86). The hand then lifts clear of the object, up and away from the
+body (`clear_of_sight`), on a minimum-jerk path of ``move`` s, the gaze on the goal, and the
 cameras look:
 
 - a sighting (once the move up has ended) sends the hand back to the goal as it then is (a
@@ -20,20 +22,23 @@ cameras look:
   stance (`Approach`);
 - no sighting within ``wait`` of the move up's end with the place never shown (in MuJoCo the
   lifted arm may still cover it in the images) leaves the cameras blind to it: the hand goes
-  back to the goal it has and the reach ends there, as before the confirmation (Open: a lift
-  that clears the arm from the line of sight, docs/reliability.md class 46).
+  back to the goal it has and the reach ends there, as before the confirmation.
 
 Time bound of one lift (`Confirmation.bound`): ``4 * move + wait`` (up, the longest look, back
 across and down, and as long again to settle, the reach's settings restored once the hand is
 back, `home`); each lift extends the run's time limit by it (`ControlLoop.extra_time`), at
-most ``lifts`` times in one reach (docs/scenarios/ball.md).
+most ``lifts`` times in one reach (docs/scenarios/ball.md); a walk after a lift whose sighting
+took the goal out of the reach is a new approach, not in the bound.
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from enum import Enum
 
 import numpy as np
+
+from locoman.geometry import Footstep
 
 
 class Step(Enum):
@@ -86,10 +91,13 @@ class Confirmation:
         down), and as long as a move again to settle (see the module)."""
         return 4.0 * self.move + self.wait
 
-    def may_end(self, unseen_for: float) -> bool:
-        """At a settle, the target unseen for ``unseen_for`` [s]: whether the reach may end
-        (else `lift`)."""
-        if not self.needed or unseen_for <= self.gap:
+    def may_end(self, unseen_for: float, covered_off: float = float("inf")) -> bool:
+        """At a settle, the target unseen for ``unseen_for`` [s], its latest measurement with
+        the palm over it ``covered_off`` [m] from where the hand settled (inf: none,
+        `Sensing.covered_off`): whether the reach may end (else `lift`). A target measured
+        under the palm where the hand settled is confirmed (no lift: the lift of MuJoCo seed
+        138 run 4 was of a ball under the palm since its last measurement, class 86)."""
+        if not self.needed or unseen_for <= self.gap or covered_off <= self.tolerance:
             return True
         return self.confirmed or self.blind or self.count >= self.lifts
 
@@ -149,23 +157,33 @@ class Confirmation:
 
 
 def clear_of_sight(
-    position: np.ndarray, grasp_point: np.ndarray, occluded: float, eye: np.ndarray, side: str
+    position: np.ndarray, grasp_point: np.ndarray, occluded: float, heading: float, side: str
 ) -> np.ndarray:
     """The palm point (3,) [m] lifted clear of an object at ``position`` (3,) [m] grasped at
-    ``grasp_point`` (3,), seen from cameras at ``eye`` (3,), for the ``side`` hand: ``occluded``
-    (the distance within which `Sensing` takes the palm as hiding the object) from the grasp
-    point at 45 deg between straight up and the horizontal normal to the line of sight on the
-    hand's side, raised by the object's radius (the grasp point's distance from its centre).
+    ``grasp_point`` (3,), by the ``side`` hand of a robot whose stance faces ``heading`` [rad]
+    (world yaw): ``occluded`` (the distance within which `Sensing` takes the palm as hiding
+    the object) from the grasp point at 45 deg between straight up and the stance's lateral
+    axis on the hand's side (away from the body), raised by the object's radius (the grasp
+    point's distance from its centre).
+
     Straight up, the arm between the shoulder and the lifted palm still covered the ball in
     MuJoCo's images (docs/reliability.md class 46); sideways by as much stretched the arm to
-    its singular posture and threw the ZMP out (kinematic, branch ``confirm10``)."""
+    its singular posture and threw the ZMP out (kinematic, branch ``confirm10``). The side is
+    the robot's, not the line of sight's: taken normal to the line of sight from the cameras,
+    it assumed them behind the ball, and a robot leaning over the ball (the cameras beyond
+    and to the right of the grasp point) lifted its right hand across the body onto the
+    thigh and fell (class 86)."""
     radius = float(np.linalg.norm(np.asarray(grasp_point) - np.asarray(position)))
-    sight = np.asarray(grasp_point, dtype=float)[:2] - np.asarray(eye, dtype=float)[:2]
-    ahead = sight / max(float(np.linalg.norm(sight)), 1e-9)
-    left = np.array([-ahead[1], ahead[0]])
+    left = np.array([-np.sin(heading), np.cos(heading)])
     outward = left if side == "left" else -left
     offset = np.array([*(occluded * _HALF * outward), occluded * _HALF + radius])
     return np.asarray(grasp_point, dtype=float) + offset
+
+
+def stance_heading(feet: Sequence[Footstep]) -> float:
+    """The heading [rad] of a stance on ``feet``: the mean direction of their yaws."""
+    yaws = np.array([foot.yaw for foot in feet], dtype=float)
+    return float(np.arctan2(np.sin(yaws).sum(), np.cos(yaws).sum()))
 
 
 _HALF = float(np.sqrt(0.5))

@@ -67,7 +67,7 @@ from locoman.robots import SIDES, Robot
 from locoman.scenarios.goal import Goal
 from locoman.scenarios.loop import ControlLoop, Reference
 from locoman.scenarios.phases.base import out_of_time
-from locoman.scenarios.phases.confirm import Confirmation, clear_of_sight
+from locoman.scenarios.phases.confirm import Confirmation, clear_of_sight, stance_heading
 from locoman.scenarios.result import Replan, ReplanEvent
 from locoman.scenarios.sensing import Sensing
 from locoman.scenarios.settings import ControlSettings
@@ -256,7 +256,8 @@ class ReachPhase:
             and float(np.max(np.abs(out.v))) < settings.stop_speed
             and not lifted
         ):
-            if self.confirm.may_end(self.sensing.unseen_for(t)):
+            covered_off = self.sensing.covered_off(goal.grasp_point)
+            if self.confirm.may_end(self.sensing.unseen_for(t), covered_off):
                 return Verdict("")
             self._lift(t, goal)
         return out_of_time(loop)
@@ -296,7 +297,7 @@ class ReachPhase:
             goal.position,
             goal.grasp_point,
             sensing.occluded,
-            sensing.perception.eye(),
+            stance_heading(self.footprints),
             sensing.scenario.hand,
         )
         self.rested = self.aimed
