@@ -48,11 +48,14 @@ class Sighting:
         new_goal: the estimate became the goal (in sight, not hidden by the hand).
         moved: ... and its grasp point moved enough to replan (`ReplanTrigger`).
         palm: (3,) the palm point at the controller's configuration [m].
+        measured: ... and this update's measurement made it (`Estimate.accepted`; else the
+            goal is the filter's prediction).
     """
 
     new_goal: bool
     moved: bool
     palm: np.ndarray
+    measured: bool = False
 
 
 class Sensing:
@@ -87,6 +90,10 @@ class Sensing:
         self.lost_after = lost_after
         self.missed = 0  # updates in a row that should have seen the target and did not
         self.lost = False  # the target is not where it was estimated: search for it
+        self.seen_at: float | None = None  # when an update last measured the goal [s]
+        # the grasp point [m] of the latest measurement, if the palm was over the object
+        # then (`covered`); None: the latest was not
+        self.covered: np.ndarray | None = None
 
     @property
     def goal(self) -> Goal:
@@ -117,6 +124,8 @@ class Sensing:
         if seen is None:
             return None
         self.missed, self.lost = 0, False
+        if estimate.accepted:
+            self.seen_at = t
         self._predict(estimate)
         self.latest = self._make(seen, eye, estimate.covariance)
         self.trigger.update(t, self.latest.grasp_point, estimate.covariance)
@@ -137,11 +146,15 @@ class Sensing:
             return Sighting(False, False, palm)
         self._predict(estimate)
         goal = self._make(seen, eye, estimate.covariance)
+        if estimate.accepted:
+            self.covered = goal.grasp_point if _over(palm, goal) else None
         if self._hidden(palm, goal):
             return Sighting(False, False, palm)
         self.latest = goal
+        if estimate.accepted:
+            self.seen_at = t
         moved = self.trigger.update(t, goal.grasp_point, estimate.covariance)
-        return Sighting(True, moved, palm)
+        return Sighting(True, moved, palm, estimate.accepted)
 
     def gaze(self, t: float) -> tuple[np.ndarray, np.ndarray]:
         """(point [m], velocity [m/s]) for the gaze at ``t`` [s]: the latest goal's gaze
@@ -169,6 +182,18 @@ class Sensing:
         ended); False without a filter (``ideal``)."""
         target_filter = self.perception.estimator.filter
         return target_filter is not None and target_filter.moving
+
+    def unseen_for(self, t: float) -> float:
+        """[s] since an update last measured the goal, at ``t`` [s] (inf before any: a goal
+        assumed, `Scenario.assumed_position`)."""
+        return float("inf") if self.seen_at is None else t - self.seen_at
+
+    def covered_off(self, grasp_point: np.ndarray) -> float:
+        """[m] from ``grasp_point`` (3,) [m] to the grasp point of the latest measurement if
+        the palm was over the object then (inf if it was not: `covered`)."""
+        if self.covered is None:
+            return float("inf")
+        return float(np.linalg.norm(self.covered - np.asarray(grasp_point, dtype=float)))
 
     def _check_lost(self, estimate: Estimate, palm: np.ndarray) -> None:
         """Count ``estimate`` (the palm at ``palm`` (3,) [m]) toward the target's loss: found
@@ -241,3 +266,10 @@ class Sensing:
 
 _CARRY = 1e-3
 """[s] the finite-difference step of the gaze point's velocity (`Sensing.gaze`)."""
+
+
+def _over(palm: np.ndarray, goal: Goal) -> bool:
+    """Whether the palm at ``palm`` (3,) [m] is over the object estimated as ``goal``: within
+    the object's radius (its grasp point's distance from its centre) of the grasp point."""
+    radius = float(np.linalg.norm(goal.grasp_point - goal.position))
+    return float(np.linalg.norm(palm - goal.grasp_point)) <= radius
