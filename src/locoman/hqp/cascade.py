@@ -30,7 +30,8 @@ Per level (rows ``lower <= A x <= upper``, ``M = A Z`` (m, k)):
 The tolerances are documented in `locoman.hqp.cascade_algebra`, the state in
 `locoman.hqp.cascade_state`, the compiled active set and runs of equality levels in
 `locoman.hqp.cascade_core`, an equality level or run in one compiled call in
-`locoman.hqp.cascade_level`.
+`locoman.hqp.cascade_level`, an inequality level's slack QP in one compiled call in
+`locoman.hqp.cascade_slack`.
 """
 
 from __future__ import annotations

@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+from functools import cache
 from itertools import accumulate
 from types import ModuleType
 
@@ -29,11 +30,11 @@ from locoman.hqp.cascade_algebra import (
     _RowSpace,
     _tall_solve,
 )
-from locoman.hqp.cascade_slack import slack_active_set
 from locoman.hqp.level import FloatArray, Level
 from locoman.hqp.validate import Problem
 
 
+@cache
 def cascade_core() -> ModuleType:
     """`locoman.hqp.cascade_core`, imported on its first use (it imports numba)."""
     from locoman.hqp import cascade_core as core
@@ -41,11 +42,53 @@ def cascade_core() -> ModuleType:
     return core
 
 
+@cache
 def cascade_level() -> ModuleType:
     """`locoman.hqp.cascade_level`, imported on its first use (it imports numba)."""
     from locoman.hqp import cascade_level as level
 
     return level
+
+
+@cache
+def cascade_slack() -> ModuleType:
+    """`locoman.hqp.cascade_slack`, imported on its first use (it imports numba)."""
+    from locoman.hqp import cascade_slack as slack
+
+    return slack
+
+
+def slack_active_set(
+    M: FloatArray,
+    ax: FloatArray,
+    lo: FloatArray,
+    up: FloatArray,
+    equal: BoolArray,
+    hard: _Hard | None,
+    cx: FloatArray,
+    CZ: FloatArray,
+    work_limit: float,
+) -> tuple[FloatArray, int] | None:
+    """dz (k,) of an inequality level's slack QP and the active set's iterations, by one
+    compiled call (`locoman.hqp.cascade_slack.slack_qp`, whose arguments these are; ``hard``
+    the hard constraints or None), or None when the compiled active set fails."""
+    lo_h, up_h = (np.zeros(0), np.zeros(0)) if hard is None else hard.sides[:2]
+    dz, iterations, optimal = cascade_slack().slack_qp(
+        np.ascontiguousarray(M),
+        ax,
+        lo,
+        up,
+        equal,
+        lo_h,
+        up_h,
+        cx,
+        np.ascontiguousarray(CZ),
+        work_limit,
+        FEAS_TOL,
+        DUAL_TOL,
+        RANK_TOL,
+    )
+    return (dz, iterations) if optimal else None
 
 
 class _Cascade:
@@ -207,30 +250,30 @@ class _Cascade:
         loosen: bool,
     ) -> FloatArray:
         k = self.k
+        hard = self.hard()
+        p = 0 if hard is None else hard.C.shape[0]
         ms = 0 if slack is None else slack[0].shape[0]
         nv = k + ms
         H = np.zeros((nv, nv))
         H[:k, :k] = Hz
-        H[np.arange(k, nv), np.arange(k, nv)] = 1.0
         f = np.zeros(nv)
         f[:k] = fz
-        rows: list[FloatArray] = []
-        los: list[FloatArray] = []
-        ups: list[FloatArray] = []
-        hard = self.hard()
+        # rows: the hard constraints in the freedom left, then the slack rows [M, I]
+        A = np.zeros((p + ms, nv))
+        bl, bu = np.empty(p + ms), np.empty(p + ms)
         if hard is not None:
             cx = hard.times(self.x)
-            CZ = hard.C if self.Z is None else hard.times(self.Z)
-            rows.append(np.hstack([CZ, np.zeros((hard.C.shape[0], ms))]))
-            los.append((hard.lo_tol if loosen else hard.lo) - cx)
-            ups.append((hard.up_tol if loosen else hard.up) - cx)
+            A[:p, :k] = hard.C if self.Z is None else hard.times(self.Z)
+            np.subtract(hard.lo_tol if loosen else hard.lo, cx, out=bl[:p])
+            np.subtract(hard.up_tol if loosen else hard.up, cx, out=bu[:p])
         if slack is not None:
-            rows.append(np.hstack([slack[0], np.eye(ms)]))
-            los.append(slack[1])
-            ups.append(slack[2])
-        A = np.vstack(rows) if rows else np.zeros((0, nv))
-        bl = np.maximum(np.concatenate(los), -DAQP_INF) if los else np.zeros(0)
-        bu = np.minimum(np.concatenate(ups), DAQP_INF) if ups else np.zeros(0)
+            diagonal = np.arange(ms)
+            H[k + diagonal, k + diagonal] = 1.0
+            A[p:, :k] = slack[0]
+            A[p + diagonal, k + diagonal] = 1.0
+            bl[p:], bu[p:] = slack[1], slack[2]
+        np.maximum(bl, -DAQP_INF, out=bl)
+        np.minimum(bu, DAQP_INF, out=bu)
         start = np.zeros(nv)  # x itself: DAQP starts from the constraints active there
         if self.x0 is not None:
             shift = self.x0 - self.x
@@ -248,7 +291,6 @@ class _Cascade:
                 problem={"H": H, "f": f, "A": A, "bupper": bu, "blower": bl},
             )
         self.iterations += int(info["iterations"])
-        p = 0 if hard is None else hard.C.shape[0]
         self.qp_active = np.flatnonzero(np.asarray(info["lam"])[:p] != 0.0)
         return np.asarray(y[:k])
 
@@ -260,7 +302,7 @@ class _Cascade:
         C (p, n), ``C Z`` (p, k), their sides (lo, up, lo_tol, up_tol, lo_act, up_act) and Z
         (n, k), all C order (p = 0 without hard constraints)."""
         hard = self.hard()
-        Z = np.ascontiguousarray(self._basis())
+        Z = np.eye(self.n) if self.Z is None else np.ascontiguousarray(self.Z)
         if hard is None:
             empty = np.zeros(0)
             return None, np.zeros((0, self.n)), np.zeros((0, self.k)), (empty,) * 6, Z
@@ -308,13 +350,18 @@ class _Cascade:
         least squares in the same compiled call (`locoman.hqp.cascade_level`; ``where``
         names it). Returns (levels met, rank fixed, needed more than least squares): 0
         levels met for the first level alone."""
-        A = np.concatenate([lv.A for lv in levels]) if len(levels) > 1 else levels[0].A
-        M = A if self.Z is None else A @ self.Z
-        rhs = np.concatenate([lv.lower for lv in levels]) - A @ self.x
+        if len(levels) > 1:
+            A = np.concatenate([lv.A for lv in levels])
+            b = np.concatenate([lv.lower for lv in levels])
+        else:
+            A, b = levels[0].A, levels[0].lower
+        M = A if self.Z is None else A @ self.Z  # C order: A is
+        rhs = b - A @ self.x
         hard, C, CZ, sides, Z = self._compiled_inputs()
-        ends = np.fromiter(accumulate(lv.n_rows for lv in levels), dtype=np.int64)
-        met, x, Z_next, rank, how, iterations, qr, tau = cascade_level().equality_run(
-            np.ascontiguousarray(M),
+        ends = np.array(list(accumulate(lv.A.shape[0] for lv in levels)), dtype=np.int64)
+        kernel = cascade_level()
+        met, x, Z_next, rank, how, iterations, qr, tau = kernel.equality_run(
+            M,
             rhs,
             ends,
             self.x,
@@ -337,7 +384,7 @@ class _Cascade:
                 self.Z = _dormqr("L", "N", reflectors, t, null, 64 * self.k + 64)[0]
             else:
                 self.Z = _dormqr("R", "N", reflectors, t, self.Z, 64 * self.n + 64)[0][:, rank:]
-            return met, rank, how != cascade_level().LEAST_SQUARES
+            return met, rank, how != kernel.LEAST_SQUARES
         first = int(ends[0])
         found = (x, Z_next, rank, how)
         rank, constrained = self._settle(found, M[:first], rhs[:first], hard, where)
