@@ -1,5 +1,6 @@
 """The compiled pieces of the cascade's active set against LAPACK and against a brute-force
-optimum: pivoted QR, the application of Q, the min-norm least squares, the active set."""
+optimum: pivoted QR, the application of Q, the min-norm least squares, the active set; the
+hard constraints' tolerance bands against their numpy form."""
 
 import numpy as np
 import pytest
@@ -7,6 +8,7 @@ from scipy.linalg import lapack
 from scipy.optimize import minimize
 
 from locoman.hqp import cascade_core as core
+from locoman.hqp.cascade_algebra import FEAS_TOL, _margin
 
 
 def _deficient(rng, m, k, rank):
@@ -161,3 +163,22 @@ def test_appending_a_row_updates_the_qr_and_the_rotated_cost():
     np.testing.assert_allclose(EQ, E @ Q, atol=1e-12)
     dependent = W[0] - 2.0 * W[1]
     assert not core._append(B_all, tau_all, perm_all, w + 1, dependent, EQ, 1e-10)
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_the_tolerance_bands_are_the_numpy_ones_bit_for_bit(seed):
+    """`tolerance_bands` against ``lo -/+ _margin(lo)``, ``up +/- _margin(up)`` (the form
+    `_Hard` computed them in before session 14), infinite sides and their NaN included."""
+    rng = np.random.default_rng(seed)
+    p = 40
+    lo = rng.standard_normal(p) * 10.0 ** rng.uniform(-12, 6, p)
+    up = lo + rng.uniform(0.0, 3.0, p)
+    lo[rng.random(p) < 0.3] = -np.inf
+    up[rng.random(p) < 0.3] = np.inf
+    with np.errstate(invalid="ignore"):
+        expected = (lo - _margin(lo), up + _margin(up), lo + _margin(lo), up - _margin(up))
+    got = core.tolerance_bands(lo, up, FEAS_TOL)
+    for g, e in zip(got, expected, strict=True):
+        assert np.array_equal(np.isnan(g), np.isnan(e))
+        finite = ~np.isnan(e)
+        assert g[finite].tobytes() == e[finite].tobytes()

@@ -30,6 +30,9 @@ Tolerances (in the unit of the rows, or of x):
 
 from __future__ import annotations
 
+from functools import cache
+from types import ModuleType
+
 import numpy as np
 from numpy.typing import NDArray
 from scipy.linalg import lapack
@@ -62,6 +65,14 @@ DAQP_EXIT = {
 
 _dgeqp3, _dgeqrf, _dormqr = lapack.dgeqp3, lapack.dgeqrf, lapack.dormqr
 _dtrtrs, _dgels, _dpotrf, _dpotrs = lapack.dtrtrs, lapack.dgels, lapack.dpotrf, lapack.dpotrs
+
+
+@cache
+def cascade_core() -> ModuleType:
+    """`locoman.hqp.cascade_core`, imported on its first use (it imports numba)."""
+    from locoman.hqp import cascade_core as core
+
+    return core
 
 
 def _margin(v: FloatArray) -> FloatArray:
@@ -184,17 +195,13 @@ class _Hard:
     )
 
     def __init__(self, C: FloatArray, lo: FloatArray, up: FloatArray, bounds: IntArray):
+        lo, up = np.ascontiguousarray(lo, dtype=float), np.ascontiguousarray(up, dtype=float)
         self.C, self.lo, self.up, self.bounds = C, lo, up, bounds
         self.every = bounds.shape[0] == C.shape[1]  # every variable bounded, in order
         self.kept = C[bounds.shape[0] :]  # the rows kept from inequality levels
-        lo_margin, up_margin = _margin(lo), _margin(up)
-        self.lo_tol, self.up_tol = lo - lo_margin, up + up_margin
-        with np.errstate(invalid="ignore"):  # -inf + inf on free sides: nan, never active
-            self.lo_act, self.up_act = lo + lo_margin, up - up_margin
-        self.sides = tuple(
-            np.ascontiguousarray(v, dtype=float)
-            for v in (lo, up, self.lo_tol, self.up_tol, self.lo_act, self.up_act)
-        )
+        bands = cascade_core().tolerance_bands(lo, up, FEAS_TOL)  # `_margin` of each side
+        self.lo_tol, self.up_tol, self.lo_act, self.up_act = bands
+        self.sides = (lo, up, *bands)
 
     def times(self, X: FloatArray) -> FloatArray:
         """``C X`` for X (n,) or (n, k): the bounds' rows picked from X (X itself when every

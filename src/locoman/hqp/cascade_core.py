@@ -14,7 +14,8 @@ columns the arithmetic is microseconds and LAPACK's calls from Python cost more 
 
 A QR here is kept LAPACK's way in a (k, m) array ``B`` of the factored matrix ``M'``: R on and
 above the diagonal, reflector j below it (``v[j] = 1`` implied) with ``tau[j]``. This module
-imports numba (0.5 to 0.9 s): `locoman.hqp.cascade_state` imports it on first use. The first
+imports numba (0.5 to 0.9 s): `locoman.hqp.cascade_algebra.cascade_core` imports it on first
+use. The first
 call compiles (22 s of CPU, once per machine: numba's cache beside this file; about 1 s to
 load it in a new process).
 """
@@ -356,6 +357,24 @@ def active_set(
         w -= 1
         fresh = True
     return dz, FAIL, max_iter
+
+
+@numba.njit(cache=True)
+def tolerance_bands(
+    lo: np.ndarray, up: np.ndarray, feas_tol: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The tolerance bands (lo_tol, up_tol, lo_act, up_act) (p,) of the sides lo, up (p,) of
+    `locoman.hqp.cascade_algebra._Hard`: ``lo - margin``, ``up + margin``, ``lo + margin``,
+    ``up - margin`` with ``margin = feas_tol (1 + |side|)`` (NaN where an infinite side meets
+    its infinite margin: never active)."""
+    p = lo.shape[0]
+    lo_tol, up_tol, lo_act, up_act = np.empty(p), np.empty(p), np.empty(p), np.empty(p)
+    for i in range(p):
+        lo_margin = feas_tol * (1.0 + abs(lo[i]))
+        up_margin = feas_tol * (1.0 + abs(up[i]))
+        lo_tol[i], lo_act[i] = lo[i] - lo_margin, lo[i] + lo_margin
+        up_tol[i], up_act[i] = up[i] + up_margin, up[i] - up_margin
+    return lo_tol, up_tol, lo_act, up_act
 
 
 @numba.njit(cache=True)

@@ -29,17 +29,10 @@ from locoman.hqp.cascade_algebra import (
     _Hard,
     _RowSpace,
     _tall_solve,
+    cascade_core,
 )
 from locoman.hqp.level import FloatArray, Level
 from locoman.hqp.validate import Problem
-
-
-@cache
-def cascade_core() -> ModuleType:
-    """`locoman.hqp.cascade_core`, imported on its first use (it imports numba)."""
-    from locoman.hqp import cascade_core as core
-
-    return core
 
 
 @cache
