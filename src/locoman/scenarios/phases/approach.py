@@ -15,7 +15,9 @@ obstacle a sole already stands on is shrunk clear of it for that plan, or left o
 that no plan from the stance reaches ends the run. A scenario without
 `Scenario.stands_up_in_reach` (the balloon: down before a stand-up is over) plans from the
 stance at the walk's end also when the goal has moved beyond ``reach_follow`` of the plan's
-(the balloon drifting on), never from the reach.
+(the balloon drifting on), never from the reach; a scenario whose object may roll away
+(`Scenario.searched_when_lost`) does so when it rolled beyond ``reach_follow`` after the walk's
+last landing (the walk no longer replans for it: `WalkPhase.stance_kept`).
 
 A target lost (`Sensing.lost`: not where it is estimated) at the walk's end or once the reach's
 CoM has arrived is searched for again: the robot stands up as above, looks and searches for it
@@ -189,7 +191,8 @@ class Approach:
         the reach ("": it is not): its stance is off the final posture's, or, in a scenario
         that does not stand up in the reach, the goal moved beyond ``reach_follow`` of the
         plan's (the balloon drifting on: after the walk its hands could follow it only
-        within ``reach_bound``)."""
+        within ``reach_bound``) or the object rolled that far after the walk's last landing
+        (`WalkPhase.stance_kept`: a plan from the stance may add steps; class 89)."""
         scenario, settings = self.sensing.scenario, self.loop.settings
         if self.sensing.lost:
             return "target lost"
@@ -198,10 +201,13 @@ class Approach:
         if self.stance_error(plan) > settings.stance_tolerance:
             return "stance off the final posture"
         moved = float(np.linalg.norm(self.sensing.goal.grasp_point - plan.target))
-        if not scenario.stands_up_in_reach and moved > settings.reach_follow:
+        if moved <= settings.reach_follow:
+            return ""
+        if not scenario.stands_up_in_reach:
             # no step in time: the reach plans its posture again from the stance (`restep`)
             return "" if self.too_late(1, self.loop.t) else MOVED_OFF
-        return ""
+        # a roll after the walk's last landing, left to this plan (`WalkPhase.stance_kept`)
+        return MOVED_OFF if scenario.searched_when_lost else ""
 
     def from_stance(self, t: float) -> tuple[Plan, float]:
         """A plan from the controller's configuration for the latest goal at ``t`` [s], and

@@ -1,5 +1,6 @@
 """The walk: the pattern generator walks the plan while the replanner follows the feet and the
-target (`OnlinePlan`).
+target (`OnlinePlan`), except, for an object that may roll away, once the plan has no step left
+(`WalkPhase.stance_kept`: the walk's end plans from the stance for it, `Approach`).
 
 The pattern generator's feet and CoM drive the controller, the waist upright, the upper body
 held as it stands, the gaze on the latest goal's gaze point (`Goal`). Each landing re-roots the
@@ -93,6 +94,15 @@ class WalkPhase:
         """The plan walked (the latest one the generator got, re-rooted at every landing)."""
         return self.online.plan
 
+    @property
+    def stance_kept(self) -> bool:
+        """Whether a moved target is left to the walk's end (`Approach.replan_at_walk_end`):
+        the plan has no step left and the object may roll away (`Scenario.searched_when_lost`).
+        A replan then moves the final posture alone, warm-started on the stance: it leaned the
+        body after a ball rolling out of the stance's reach (0.6 m from the CoM) rather than
+        add a step, and the reach fell in its transfer (docs/reliability.md, class 89)."""
+        return self.online.plan.steps == 0 and self.sensing.scenario.searched_when_lost
+
     def sample(self) -> WalkSample:
         """The generator's current sample, at the loop's time."""
         sample = self.generator.sample()
@@ -105,7 +115,7 @@ class WalkPhase:
         if sighting is not None and sighting.new_goal:
             goal = self.sensing.goal
             loop.controller.set_gaze_target(goal.gaze_point)
-            if sighting.moved:
+            if sighting.moved and not self.stance_kept:
                 online.set_target(goal.grasp_point, obstacles=goal.ground)
         online.tick(t)
         if generator.finished:
