@@ -50,6 +50,11 @@ def segment_clearance(o: Obstacle, a: np.ndarray, b: np.ndarray) -> float:
     return float(np.min(o.signed_distance(a + t[:, None] * (b - a))))
 
 
+def _distance(o: Obstacle, p: np.ndarray) -> float:
+    """Signed distance of the obstacle to the point ``p`` (2,) [m]."""
+    return float(o.signed_distance(p[None])[0])
+
+
 class Approach:
     """Goal stance and footsteps toward a palm target, around ground obstacles.
 
@@ -76,8 +81,14 @@ class Approach:
         ).reshape(-1, 3)
 
     def blocked(self, start: np.ndarray, goal: np.ndarray, obstacles: Sequence[Obstacle]) -> bool:
-        """True when an obstacle lies within the clearance of the straight walk to ``goal``."""
-        return any(segment_clearance(o, start[:2], goal[:2]) < self.clearance for o in obstacles)
+        """True when an obstacle lies within the clearance of the straight walk to ``goal``;
+        one the ``start`` already stands nearer, only when the walk comes nearer still (a ball
+        that rolled to the feet blocked every walk away from it: docs/reliability.md class 90)."""
+        a = start[:2]
+        return any(
+            segment_clearance(o, a, goal[:2]) < min(self.clearance, _distance(o, a))
+            for o in obstacles
+        )
 
     def walks(
         self,

@@ -31,7 +31,8 @@ class Grid:
 
     Args:
         start: (2,) start of every path; its cell is free even when blocked (the robot stands
-            there) [m].
+            there), and an obstacle it stands nearer than ``clearance`` blocks only the cells
+            nearer to it still (the robot may walk away from it) [m].
         points: (m, 2) points the grid must cover, e.g. candidate goals [m].
         obstacles: ground obstacles.
         clearance: minimal distance of a free cell centre to every obstacle [m].
@@ -64,11 +65,12 @@ class Grid:
         self.shape = tuple(int(v) for v in np.ceil((top - self.origin) / resolution) + 1)
         ii, jj = np.meshgrid(np.arange(self.shape[0]), np.arange(self.shape[1]), indexing="ij")
         centres = np.column_stack([ii.ravel(), jj.ravel()]) * resolution + self.origin
-        distance = np.full(centres.shape[0], np.inf)
-        for o in obstacles:
-            distance = np.minimum(distance, o.signed_distance(centres))
-        self.blocked = (distance < clearance).reshape(self.shape)
         self.start = np.asarray(start, dtype=float)
+        blocked = np.zeros(centres.shape[0], dtype=bool)
+        for o in obstacles:  # one the start stands nearer: only the cells nearer still
+            own = min(clearance, float(o.signed_distance(self.start[None])[0]))
+            blocked |= o.signed_distance(centres) < own
+        self.blocked = blocked.reshape(self.shape)
         self.blocked[self.cell(self.start)] = False
         self._predecessors = self._shortest_tree()
 
