@@ -73,8 +73,9 @@ class Scenario(ABC):
             the ZMP out of the stance at ``gain * error`` (docs/reliability.md, class 83);
             None: at the posture's gain.
         searched_when_lost: the object may move away unseen (a ball that rolls): one not
-            where it is estimated is lost and searched for again (`Sensing.lost`); False: the
-            estimate stays.
+            where it is estimated is lost and searched for again (`Sensing.lost`), and one
+            that rolls after the walk's last landing is planned for from the stance at the
+            walk's end (`WalkPhase.stance_kept`); False: the estimate stays.
         max_start_yaw: the largest start yaw [rad], either way, the scenario is measured to
             work from (`locoman run --start-yaw` refuses beyond, docs/reliability.md).
         grasp_stance: what the walk's final stance must allow beyond the grasp (every plan
