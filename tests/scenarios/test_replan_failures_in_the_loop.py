@@ -13,6 +13,7 @@ from locoman.planning import FootstepPlanner, Replanner
 from locoman.planning.replanner import ReplanResult
 from locoman.robots import Robot
 from locoman.scenarios import RunSettings, run_scenario
+from locoman.scenarios.phases.approach import MOVED_OFF
 
 BALL_TOP = np.array([2.0, 0.0, 0.2])  # the default ball's grasp point [m]
 MEASURED = 1e-4  # [m, rad], how far a measured sole pose may sit from its footprint
@@ -41,9 +42,13 @@ def walked(result, initial_plan: np.ndarray) -> np.ndarray:
     return executed(result)[: len(initial_plan)]
 
 
+FROM_STANCE = ("goal left the reach", MOVED_OFF)  # the reasons of plans from the stance
+
+
 def from_the_walk(result) -> list:
-    """The replans of the walk (not those from the stance once the goal left the reach)."""
-    return [r for r in result.replans[1:] if r.reason != "goal left the reach"]
+    """The replans of the walk (not those from the stance once the goal left the reach or the
+    walk ended off it)."""
+    return [r for r in result.replans[1:] if r.reason not in FROM_STANCE]
 
 
 def links(poses: np.ndarray) -> np.ndarray:
@@ -66,9 +71,10 @@ def test_failed_replans_leave_the_initial_plan_walking(monkeypatch, initial_plan
     feet = walked(result, initial_plan)
     np.testing.assert_allclose(feet[:2], initial_plan[:2], atol=MEASURED)
     np.testing.assert_allclose(links(feet), links(initial_plan), atol=MEASURED)
-    # the ball's new place is out of the initial plan's reach: a plan from the stance
+    # the ball's new place is out of the initial plan's reach: a plan from the stance at the
+    # walk's end (class 89)
     np.testing.assert_allclose(result.grasp_point, [2.0, 0.3, 0.2], atol=1e-9)
-    assert any(r.reason == "goal left the reach" and r.accepted for r in result.replans)
+    assert any(r.reason == MOVED_OFF and r.accepted for r in result.replans)
 
 
 def test_a_late_replan_is_dropped_and_the_next_ones_plan_from_where_the_walk_will_be(
