@@ -59,6 +59,7 @@ class BallScenario(Scenario):
 
     name = "ball"
     target_object = "ball"
+    target_rolls = True
     searched_when_lost = True
     distance_range: tuple[float, float] | None = DISTANCE
     search_floor = SEARCH_FLOOR

@@ -72,6 +72,12 @@ class Scenario(ABC):
             the momentum out of the reach's stack, a posture 2.8 rad off its final one moved
             the ZMP out of the stance at ``gain * error`` (docs/reliability.md, class 83);
             None: at the posture's gain.
+        target_rolls: the object may roll during the reach (a ball): the armed hand's target
+            glides to each new goal over a perception period (`Glide`: stepped at each update,
+            the arm's momentum put the ZMP out, docs/reliability.md class 92) and the reach is
+            not done while the hand has yet to aim at the latest goal (class 91); False: the
+            target steps to each goal (a fixed handle; the balloon's hands, which follow its
+            landing point within ``reach_bound`` with the momentum balanced).
         searched_when_lost: the object may move away unseen (a ball that rolls): one not
             where it is estimated is lost and searched for again (`Sensing.lost`); False: the
             estimate stays.
@@ -98,6 +104,7 @@ class Scenario(ABC):
     stands_up_in_reach: bool = True
     watched_in_reach: bool = False
     reach_posture_speed: float | None = None
+    target_rolls: bool = False
     searched_when_lost: bool = False
     max_start_yaw: float = math.pi
     grasp_stance: GraspStance | None = None

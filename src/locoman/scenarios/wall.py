@@ -77,7 +77,8 @@ class WallScenario(BallScenario):
     """
 
     name = "wall"
-    searched_when_lost = False  # its ball stays put behind the wall
+    target_rolls = False  # its ball stays put behind the wall
+    searched_when_lost = False
     distance_range = None  # the wall's own ranges (``RANGES``) place its ball
     reach_posture_speed = REACH_POSTURE_SPEED
 

@@ -68,6 +68,7 @@ from locoman.scenarios.goal import Goal
 from locoman.scenarios.loop import ControlLoop, Reference
 from locoman.scenarios.phases.base import out_of_time
 from locoman.scenarios.phases.confirm import Confirmation, clear_of_sight, stance_heading
+from locoman.scenarios.phases.glide import Glide
 from locoman.scenarios.result import Replan, ReplanEvent
 from locoman.scenarios.sensing import Sensing
 from locoman.scenarios.settings import ControlSettings
@@ -141,6 +142,9 @@ class ReachPhase:
         self.confirm = _confirmation(sensing, settings)
         self.aimed = np.array(final.target, dtype=float)  # the hand's latest target [m]
         self.rested = self.aimed  # the hand's target where it settled before a lift [m]
+        self.rolls = sensing.scenario.target_rolls  # the armed hand glides to a new goal
+        self.still = False  # every joint and base speed of the latest tick below stop_speed
+        self.glide: Glide | None = None  # the hand target's glide under way
 
     def _posture(self, plan: Plan, point: np.ndarray | None = None) -> np.ndarray:
         """The posture reference (nq,): ``plan``'s final posture inside the joint limits, its
@@ -179,12 +183,29 @@ class ReachPhase:
         robot, margin = self.loop.simulator.robot, self.loop.settings.limit_margin
         self.loop.controller.move_posture(inside_limits(robot, q, margin), rate)
 
-    def _aim(self, goal: np.ndarray, correction: np.ndarray = _NONE) -> None:
-        """Aim the hand at the goal point ``goal`` [m], moved within ``reach_bound`` of the
-        plan's target, less ``correction`` (the measured palm's offset from the controller's)."""
+    def _aim(self, t: float, goal: np.ndarray, correction: np.ndarray = _NONE) -> None:
+        """Aim the hand at ``t`` [s] at the goal point ``goal`` [m], moved within
+        ``reach_bound`` of the plan's target, less ``correction`` (the measured palm's offset
+        from the controller's); an armed hand of a rolling target glides there from its
+        target over a perception period (`Glide`, `_glide`; docs/reliability.md class 92)."""
         target = within(goal, self.planned, self.loop.settings.reach_bound) - correction
+        if self.rolls and self.armed:
+            period = self.sensing.perception.estimator.period
+            self.glide = Glide(self.aimed, target, t, period)
+            return
         self.aimed = target
         self.loop.controller.set_hand_target(target, orientation=self.sensing.scenario.orientation)
+
+    def _glide(self, t: float) -> None:
+        """Move the hand target along its glide to ``t`` [s], if one is under way."""
+        if self.glide is None:
+            return
+        self.aimed = self.glide.at(t)
+        self.loop.controller.set_hand_target(
+            self.aimed, orientation=self.sensing.scenario.orientation
+        )
+        if self.glide.done(t):
+            self.glide = None
 
     def held(self) -> Reference:
         """The reference the reach holds at its end (feet, CoM, waist)."""
@@ -230,27 +251,36 @@ class ReachPhase:
         if self.restep is not None and not arrived:
             self._replan(t, goal.grasp_point)
         lost = self.sensing.lost  # not where it was estimated: search for it (`Approach`)
-        if arrived and (self.away >= 2 or lost) and scenario.stands_up_in_reach:
+        if (
+            arrived
+            and (self.away >= 2 or lost)
+            and scenario.stands_up_in_reach
+            and self._may_leave()
+        ):
             self.left = True
             return Verdict("")
         follows = self.away == 0 or not scenario.stands_up_in_reach  # a goal beyond: not chased
         lifted = self.confirm.busy  # the hand is the confirmation's
         if sighting is not None and self.armed and follows and not lifted:  # less what the
             # servos leave off
-            self._aim(goal.grasp_point, self._offset(sighting.palm))
+            self._aim(t, goal.grasp_point, self._offset(sighting.palm))
         if arrived and not self.armed:
-            self._aim(goal.grasp_point)
+            self._aim(t, goal.grasp_point)
             self.armed = True
+        if not lifted:
+            self._glide(t)
         sample = self.transfer.sample(t)  # turned by a plan from the stance, maybe
         reference = Reference(sample, self.waist_path.waist(sample.t), self.footprints)
         tick = loop.tick(reference)
         if tick.verdict is not None:
             return tick.verdict
         settings, out = loop.settings, tick.output
+        self.still = float(np.max(np.abs(out.v))) < settings.stop_speed
         if (
             scenario.ends_when_settled
             and arrived
             and not self.sensing.moving  # a ball rolling from under the palm: not done
+            and not self._chasing()  # nor one the hand has not caught up with (class 91)
             and ctl.activation.ramp.value(sample.t) == 1.0
             and out.errors["hand"] < settings.stop_error
             and float(np.max(np.abs(out.v))) < settings.stop_speed
@@ -261,6 +291,27 @@ class ReachPhase:
                 return Verdict("")
             self._lift(t, goal)
         return out_of_time(loop)
+
+    def _chasing(self) -> bool:
+        """Whether the hand has yet to aim at the latest goal, for a rolling target: its
+        target still ``stop_error`` or more from it on its glide, or the goal beyond
+        ``reach_follow`` of the posture's grasp point (`away`: not followed, and the next
+        update decides whether it has left the reach). A hand settled on its target ended
+        the reach while the ball rolled on, ideal perception having no filter to call it
+        moving (docs/reliability.md class 91)."""
+        if not self.rolls:
+            return False
+        glide, tolerance = self.glide, self.loop.settings.stop_error
+        gliding = glide is not None and float(np.linalg.norm(glide.end - self.aimed)) >= tolerance
+        return gliding or self.away > 0
+
+    def _may_leave(self) -> bool:
+        """Whether the reach may end with ``left`` now: at once, or, for a rolling target,
+        once the robot is still (`StandPhase` takes the hand out of the stack at once, which
+        is smooth only for a still arm: the hand still closing 3 cm on its last target at
+        9 cm/s, its rows' removal put the ZMP 8.8 cm out at that tick; docs/reliability.md
+        class 92). Meanwhile the hand settles on the last goal it followed."""
+        return self.still or not self.rolls
 
     def _offset(self, palm: np.ndarray) -> np.ndarray:
         """(3,) [m] the measured palm's offset from ``palm``, the controller's (what the
