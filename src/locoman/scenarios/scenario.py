@@ -75,7 +75,8 @@ class Scenario(ABC):
         target_rolls: the object may roll during the reach (a ball): the armed hand's target
             glides to each new goal over a perception period (`Glide`: stepped at each update,
             the arm's momentum put the ZMP out, docs/reliability.md class 92) and the reach is
-            not done while the hand has yet to aim at the latest goal (class 91); False: the
+            not done while the hand has yet to aim at the latest goal (class 91), nor left
+            for the stand-up before the robot is still (class 92); False: the
             target steps to each goal (a fixed handle; the balloon's hands, which follow its
             landing point within ``reach_bound`` with the momentum balanced).
         searched_when_lost: the object may move away unseen (a ball that rolls): one not

@@ -20,9 +20,13 @@ once the posture error is below its threshold. At each perception update the han
 the latest goal's grasp point, less the offset of the measured palm from the controller's (what
 the servos leave off: none in the kinematic simulator), the goal taken at most ``reach_bound``
 (x, y) from the plan's palm target: the stance was planned for that target, and arms chasing
-a goal that left it (a balloon drifting in the wind) toppled the robot. Done when the CoM has
-arrived, the hand task is in and its error below ``stop_error`` and the robot has stopped
-(unless the scenario ends itself: `Scenario.ends_when_settled`) and the estimate is not moving
+a goal that left it (a balloon drifting in the wind) toppled the robot; for a target that
+rolls (`Scenario.target_rolls`) the hand's target glides there over a perception period
+(`Glide`: stepped, the arm's momentum put the ZMP out, docs/reliability.md class 92). Done
+when the CoM has arrived, the hand task is in and its error below ``stop_error`` and the
+robot has stopped (unless the scenario ends itself: `Scenario.ends_when_settled`), for a
+rolling target the hand aims at the latest goal (`_chasing`, class 91), and the estimate is
+not moving
 (`Sensing.moving`: a ball that rolls from under the palm is hidden by the hand until 0.3 m away,
 `Sensing`; the run ended settled on its old place, 28 cm from it by the end; docs/reliability.md,
 class 26) and, for a target that may move unseen, the cameras saw it within the tracker's gap
@@ -32,9 +36,10 @@ watch's verdict or the time limit.
 
 The final posture is the plan's for one grasp point: the hand follows a goal that moves up to
 ``reach_follow`` from it. Once the CoM has arrived and the goal is farther on two updates in a
-row (one is not enough: noise), the phase ends with ``left`` set: the object has left the
-stance's reach, the run stands up and plans again from the stance (`Approach`; not for a
-scenario without `Scenario.stands_up_in_reach`: the hands follow, within ``reach_bound``).
+row (one is not enough: noise), and, for a rolling target, the robot is still (the
+stand-up takes the hand out at once, class 92), the phase ends with ``left`` set: the object
+has left the stance's reach, the run stands up and plans again from the stance (`Approach`;
+not for a scenario without `Scenario.stands_up_in_reach`: the hands follow, within ``reach_bound``).
 Before, the hand chased a ball rolling away from a stance that takes no step, and the robot
 fell over it. In such a scenario a goal that moves beyond ``reach_follow`` of the posture's
 grasp point before the transfer has arrived (the reach not yet committed) is planned again
