@@ -357,6 +357,7 @@ class ReachPhase:
             sensing.scenario.hand,
         )
         self.rested = self.aimed
+        self.glide = None  # the lift moves the hand from where its target is
         self.confirm.lift(t, self.aimed, goal.grasp_point, up)
         self.loop.extra_time += self.confirm.bound
         ctl = self.loop.controller
