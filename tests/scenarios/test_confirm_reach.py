@@ -14,6 +14,7 @@ from locoman.scenarios.phases.confirm import (
     Confirmation,
     Step,
     clear_of_sight,
+    off_line_of_sight,
     stance_heading,
 )
 from locoman.scenarios.result import RunResult
@@ -105,15 +106,68 @@ def test_a_target_seen_moved_is_confirmed_again_at_most_lifts_times():
     assert c.may_end(3.0)  # bounded: two lifts, then what it saw
 
 
-def test_a_lift_that_sees_nothing_goes_back_after_its_wait_and_ends_the_reach():
+def test_a_lift_that_sees_nothing_lifts_again_elsewhere_then_the_target_is_lost():
+    # Class 88 (docs/reliability.md): before, a lift that saw nothing went back and the reach
+    # ended on the old place (MuJoCo ball seed 143 run 0: 70.8 cm off, the ball rolled away
+    # unseen in the wait)
     c = _confirmation()
     c.lift(10.0, np.zeros(3), np.zeros(3), [0, 0, 0.4])
     assert not c.due_back(12.0) and not c.due_back(13.4)
     assert c.due_back(13.5) and c.blind and not c.confirmed
-    c.back(13.5, np.zeros(3))
-    c.home(17.5)
-    assert c.may_end(5.0)
+    assert not c.may_end(5.0) and c.again  # a lift left: not an end
+    c.lift(13.5, [0, 0, 0.4], c.settled_on, [0.2, 0, 0.4])  # elsewhere, from where it is
+    assert not c.blind and c.count == 2
+    np.testing.assert_allclose(c.hand(14.5), [0.1, 0, 0.4])  # on its way across
+    assert not c.due_back(15.5) and not c.due_back(16.9)
+    assert c.due_back(17.0) and c.blind and not c.again  # the last: the target is lost
     assert c.bound == pytest.approx(4 * 2.0 + 1.5)
+
+
+LEFT_0, RIGHT_0 = (0.7393, -0.5601, -0.4831), (0.5784, -0.7952, -0.5280)
+"""The held soles (x [m], y [m], yaw [rad]) of MuJoCo ball seed 143 run 0's final stance."""
+BALL_0, EYE_0 = np.array([0.7344, -1.0135, 0.1]), np.array([0.471, -1.293, 0.924])
+"""Its ball and the cameras' midpoint in its lift's look (13.2 s) [m]."""
+
+
+def _off_line(point, eye, grasp_point):
+    """[m] from ``point`` to the line of sight from ``eye`` through ``grasp_point``."""
+    sight = (grasp_point - eye) / np.linalg.norm(grasp_point - eye)
+    offset = np.asarray(point) - eye
+    return float(np.linalg.norm(offset - (offset @ sight) * sight))
+
+
+def test_the_lift_elsewhere_of_a_robot_leaning_sideways_over_the_ball_leaves_the_line_of_sight():
+    # Class 88: the cameras 0.63 m to the right of the stance's centre, beyond the ball on
+    # the right hand's side; the lift to that side put the palm 6 cm from the line of sight
+    # (the wrist 5 cm) and the arm hid the ball for the whole look
+    feet = [Footstep("left", *LEFT_0), Footstep("right", *RIGHT_0)]
+    top, body = BALL_0 + np.array([0.0, 0.0, 0.1]), np.mean([LEFT_0[:2], RIGHT_0[:2]], axis=0)
+    first = clear_of_sight(BALL_0, top, 0.3, stance_heading(feet), "right")
+    assert _off_line(first, EYE_0, top) < 0.07
+    elsewhere = off_line_of_sight(BALL_0, top, 0.3, EYE_0, body)
+    assert _off_line(elsewhere, EYE_0, top) > 0.25
+
+
+def test_the_lift_elsewhere_is_off_the_line_of_sight_away_from_the_body():
+    # 200 draws of any stance, ball and cameras: a ball within 0.8 m of the stance's centre,
+    # the cameras within 0.8 m of it horizontally, 0.6 to 1.6 m up
+    rng = np.random.default_rng(88)
+    for _ in range(200):
+        body = rng.uniform(-3.0, 3.0, 2)
+        ball = np.array([*(body + _within(rng, 0.8)), 0.1])
+        top = ball + np.array([0.0, 0.0, 0.1])
+        eye = np.array([*(body + _within(rng, 0.8)), rng.uniform(0.6, 1.6)])
+        lifted = off_line_of_sight(ball, top, 0.3, eye, body)
+        assert _off_line(lifted, eye, top) >= 0.3 * np.sqrt(0.5) - 1e-9
+        assert np.linalg.norm(lifted - top) > 0.3  # `Sensing._hidden` drops no sighting there
+        assert (lifted[:2] - top[:2]) @ (top[:2] - body) >= -1e-12  # not toward the body
+        assert lifted[2] == pytest.approx(top[2] + 0.3 * np.sqrt(0.5) + 0.1)
+
+
+def _within(rng, radius):
+    """A point (2,) drawn uniformly in the disc of ``radius`` [m] about the origin."""
+    angle, r = rng.uniform(-np.pi, np.pi), radius * np.sqrt(rng.uniform())
+    return r * np.array([np.cos(angle), np.sin(angle)])
 
 
 @pytest.mark.slow  # kinematic runs with synthetic images, about 12 and 20 s simulated

@@ -214,8 +214,13 @@ class Sensing:
             return
         self.missed += 1
         if self.missed >= self.lost_after:
-            self.missed, self.lost = 0, True
-            self.perception.estimator.reset()
+            self.forget()
+
+    def forget(self) -> None:
+        """Take the target as lost: the estimator forgets it (the next sighting starts afresh,
+        wherever it is) and the phases search for it (see the module)."""
+        self.missed, self.lost = 0, True
+        self.perception.estimator.reset()
 
     def _hidden(self, palm: np.ndarray, goal: Goal) -> bool:
         """Whether the palm at ``palm`` (3,) [m] hides the object estimated as ``goal`` from

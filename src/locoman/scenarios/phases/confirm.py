@@ -21,14 +21,19 @@ cameras look:
   is the target lost (`Sensing.lost`): the robot stands up and searches for it from the
   stance (`Approach`);
 - no sighting within ``wait`` of the move up's end with the place never shown (in MuJoCo the
-  lifted arm may still cover it in the images) leaves the cameras blind to it: the hand goes
-  back to the goal it has and the reach ends there, as before the confirmation.
+  lifted arm may still cover it in the images) leaves the cameras blind to it: with a lift
+  left, the hand moves from there to another point clear of it, off the cameras' line of sight
+  (`off_line_of_sight`), and looks again; blind there too, the target is lost (`Sensing.lost`)
+  and searched for from the stance. Before, a blind lift went back to the goal it had and the
+  reach ended there: a robot leaning sideways over the ball, its cameras beyond the ball on
+  the hand's side, lifted the hand into their line of sight, the wrist 5 cm from it, and the
+  ball rolled away unseen meanwhile (MuJoCo ball seed 143 run 0, docs/reliability.md class 88).
 
 Time bound of one lift (`Confirmation.bound`): ``4 * move + wait`` (up, the longest look, back
 across and down, and as long again to settle, the reach's settings restored once the hand is
 back, `home`); each lift extends the run's time limit by it (`ControlLoop.extra_time`), at
 most ``lifts`` times in one reach (docs/scenarios/ball.md); a walk after a lift whose sighting
-took the goal out of the reach is a new approach, not in the bound.
+took the goal out of the reach, or after a target lost, is a new approach, not in the bound.
 """
 
 from __future__ import annotations
@@ -74,7 +79,7 @@ class Confirmation:
         self.step = Step.IDLE
         self.count = 0  # lifts so far
         self.confirmed = False  # the latest lift's sighting found the target where it was
-        self.blind = False  # a lift saw nothing: the reach ends on what it has
+        self.blind = False  # the latest lift saw nothing: lift elsewhere, or the target is lost
         self.settled_on = np.zeros(3)  # the grasp point the hand had settled on [m]
         self.seen: np.ndarray | None = None  # the grasp point of the lift's sighting [m]
         self.path: tuple[list[np.ndarray], float] | None = None  # its points, start [s]
@@ -99,13 +104,19 @@ class Confirmation:
         138 run 4 was of a ball under the palm since its last measurement, class 86)."""
         if not self.needed or unseen_for <= self.gap or covered_off <= self.tolerance:
             return True
-        return self.confirmed or self.blind or self.count >= self.lifts
+        return self.confirmed or self.count >= self.lifts
+
+    @property
+    def again(self) -> bool:
+        """Whether the lift that saw nothing (`blind`) is followed by another, elsewhere (a
+        lift left; else the target is lost: see the module)."""
+        return self.blind and self.count < self.lifts
 
     def lift(self, t: float, aimed: np.ndarray, grasp_point: np.ndarray, up: np.ndarray) -> None:
         """From ``t`` [s], the hand target from ``aimed`` (3,) up to ``up`` (3,) [m], the hand
         having settled on ``grasp_point`` (3,) [m]."""
         self.count += 1
-        self.step, self.confirmed, self.seen = Step.UP, False, None
+        self.step, self.confirmed, self.seen, self.blind = Step.UP, False, None, False
         self.settled_on = np.array(grasp_point, dtype=float)
         self.path = ([np.array(aimed, dtype=float), np.array(up, dtype=float)], t)
 
@@ -173,10 +184,42 @@ def clear_of_sight(
     it assumed them behind the ball, and a robot leaning over the ball (the cameras beyond
     and to the right of the grasp point) lifted its right hand across the body onto the
     thigh and fell (class 86)."""
-    radius = float(np.linalg.norm(np.asarray(grasp_point) - np.asarray(position)))
     left = np.array([-np.sin(heading), np.cos(heading)])
-    outward = left if side == "left" else -left
-    offset = np.array([*(occluded * _HALF * outward), occluded * _HALF + radius])
+    return _lifted(position, grasp_point, occluded, left if side == "left" else -left)
+
+
+def off_line_of_sight(
+    position: np.ndarray,
+    grasp_point: np.ndarray,
+    occluded: float,
+    eye: np.ndarray,
+    body: np.ndarray,
+) -> np.ndarray:
+    """The palm point (3,) [m] lifted clear of an object at ``position`` (3,) [m] grasped at
+    ``grasp_point`` (3,), off the line of sight from the cameras at ``eye`` (3,) [m]: as
+    `clear_of_sight`, but its horizontal offset normal to the line of sight's, on the side away
+    from the robot's ``body`` (2,) (the stance's centre) [m]; so at least ``occluded`` *
+    cos(45 deg) from that line. The lift elsewhere after a lift that saw nothing: the stance's
+    side of the hand, with the cameras leaned over beyond the ball on that side, lifted the
+    wrist into the line of sight (docs/reliability.md class 88)."""
+    grasp_point = np.asarray(grasp_point, dtype=float)
+    sight = grasp_point[:2] - np.asarray(eye, dtype=float)[:2]
+    away = grasp_point[:2] - np.asarray(body, dtype=float)[:2]
+    norm = float(np.hypot(*sight))
+    normal = away if norm < 1e-9 else np.array([-sight[1], sight[0]]) / norm
+    if normal @ away < 0.0:
+        normal = -normal
+    return _lifted(position, grasp_point, occluded, normal / max(float(np.hypot(*normal)), 1e-12))
+
+
+def _lifted(
+    position: np.ndarray, grasp_point: np.ndarray, occluded: float, direction: np.ndarray
+) -> np.ndarray:
+    """The palm point (3,) [m] ``occluded`` [m] from ``grasp_point`` (3,) at 45 deg between
+    straight up and the horizontal unit ``direction`` (2,), raised by the object's radius (the
+    grasp point's distance from its centre ``position`` (3,))."""
+    radius = float(np.linalg.norm(np.asarray(grasp_point) - np.asarray(position)))
+    offset = np.array([*(occluded * _HALF * direction), occluded * _HALF + radius])
     return np.asarray(grasp_point, dtype=float) + offset
 
 

@@ -27,8 +27,8 @@ arrived, the hand task is in and its error below ``stop_error`` and the robot ha
 `Sensing`; the run ended settled on its old place, 28 cm from it by the end; docs/reliability.md,
 class 26) and, for a target that may move unseen, the cameras saw it within the tracker's gap
 (`Confirmation`: else the hand lifts clear of it, the gaze on it, and goes back to it once
-seen; its place shown empty, it is lost: docs/reliability.md class 46); or at a fall, a
-watch's verdict or the time limit.
+seen; its place shown empty, it is lost: docs/reliability.md class 46; seen from neither of
+two lifts, it is lost too: class 88); or at a fall, a watch's verdict or the time limit.
 
 The final posture is the plan's for one grasp point: the hand follows a goal that moves up to
 ``reach_follow`` from it. Once the CoM has arrived and the goal is farther on two updates in a
@@ -67,7 +67,12 @@ from locoman.robots import SIDES, Robot
 from locoman.scenarios.goal import Goal
 from locoman.scenarios.loop import ControlLoop, Reference
 from locoman.scenarios.phases.base import out_of_time
-from locoman.scenarios.phases.confirm import Confirmation, clear_of_sight, stance_heading
+from locoman.scenarios.phases.confirm import (
+    Confirmation,
+    clear_of_sight,
+    off_line_of_sight,
+    stance_heading,
+)
 from locoman.scenarios.result import Replan, ReplanEvent
 from locoman.scenarios.sensing import Sensing
 from locoman.scenarios.settings import ControlSettings
@@ -270,12 +275,19 @@ class ReachPhase:
 
     def _confirming(self, t: float, goal: Goal) -> None:
         """One period of the confirmation's lift at ``t`` [s], if one is under way: back to
-        ``goal`` once seen, or once it waited in vain (`Confirmation`)."""
+        ``goal`` once seen; having waited in vain, a lift elsewhere, or the target lost after
+        the last (`Confirmation`)."""
         confirm, ctl = self.confirm, self.loop.controller
-        if confirm.due_back(t):  # where it had settled, moved as the goal moved
-            bound = self.loop.settings.reach_bound
-            moved = within(goal.grasp_point, self.planned, bound)
-            confirm.back(t, moved - within(confirm.settled_on, self.planned, bound) + self.rested)
+        if confirm.due_back(t):
+            if confirm.again:  # seen nothing: from elsewhere (class 88)
+                self._lift_elsewhere(t, goal)
+            elif confirm.blind:  # nor from there: lost, searched for from the stance (`_tick`)
+                self.sensing.forget()
+            else:  # seen: back where it had settled, moved as the goal moved
+                bound = self.loop.settings.reach_bound
+                moved = within(goal.grasp_point, self.planned, bound)
+                settled = within(confirm.settled_on, self.planned, bound)
+                confirm.back(t, moved - settled + self.rested)
         if confirm.home(t):  # the reach's momentum setting again, for its settle, ramped
             ctl.regulate_momentum(self.balanced, ramp=ctl.activation.ramp.duration)  # class 46
         hand = confirm.hand(t)
@@ -306,6 +318,17 @@ class ReachPhase:
         ctl = self.loop.controller
         ctl.set_gaze_target(goal.gaze_point)
         ctl.regulate_momentum(True)
+
+    def _lift_elsewhere(self, t: float, goal: Goal) -> None:
+        """Move the lifted hand from ``t`` [s] to a point off the cameras' line of sight to
+        ``goal`` (`off_line_of_sight`), the run's time limit extended by another lift's bound."""
+        sensing = self.sensing
+        body = np.mean([[foot.x, foot.y] for foot in self.footprints], axis=0)
+        up = off_line_of_sight(
+            goal.position, goal.grasp_point, sensing.occluded, sensing.perception.eye(), body
+        )
+        self.confirm.lift(t, self.aimed, self.confirm.settled_on, up)
+        self.loop.extra_time += self.confirm.bound
 
     def _replan(self, t: float, goal: np.ndarray) -> None:
         """Plan from the stance when the goal (3,) [m] has moved beyond ``reach_follow`` of the
