@@ -4,12 +4,17 @@ hand whose target has been unseen for longer than the tracker's gap lifts and lo
 from __future__ import annotations
 
 from dataclasses import replace
+from functools import partial
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
 
 from locoman.geometry import Footstep
-from locoman.scenarios import ReplanSettings, RunSettings, run_scenario
+from locoman.perception.pipeline import Estimate
+from locoman.perception.target import BALL
+from locoman.scenarios import BallScenario, ReplanSettings, RunSettings, run_scenario
+from locoman.scenarios.phases import reach as reach_phase
 from locoman.scenarios.phases.confirm import (
     Confirmation,
     Step,
@@ -17,8 +22,11 @@ from locoman.scenarios.phases.confirm import (
     off_line_of_sight,
     stance_heading,
 )
+from locoman.scenarios.phases.reach import ReachPhase
 from locoman.scenarios.result import RunResult
+from locoman.scenarios.sensing import Sensing
 from locoman.scenarios.settings import MAX_PLANNER_SLOWDOWN, ControlSettings
+from locoman.sim.objects import ObjectState
 
 GAP = 0.5  # [s]
 LEFT_4, RIGHT_4 = (-0.1524, 0.2955, 1.1588), (0.0898, 0.4028, 1.1986)
@@ -121,6 +129,103 @@ def test_a_lift_that_sees_nothing_lifts_again_elsewhere_then_the_target_is_lost(
     assert not c.due_back(15.5) and not c.due_back(16.9)
     assert c.due_back(17.0) and c.blind and not c.again  # the last: the target is lost
     assert c.bound == pytest.approx(4 * 2.0 + 1.5)
+
+
+def test_after_a_search_for_a_target_the_lifts_could_not_see_a_blind_lift_ends_the_reach():
+    c = Confirmation(
+        needed=True, gap=GAP, tolerance=0.01, lifts=2, wait=1.5, move=2.0, searches=False
+    )
+    c.lift(10.0, np.zeros(3), np.zeros(3), [0, 0, 0.4])
+    assert not c.due_back(12.0)  # up at 12 s, it looks
+    assert c.due_back(13.5) and c.blind and not c.again and not c.loses
+    c.back(13.5, np.zeros(3))
+    assert c.home(17.5) and c.may_end(5.0)  # as before class 88's lift elsewhere
+
+
+class _Stub:
+    """Accepts any call and any attribute (the reach's controller in `_reaches`)."""
+
+    def __getattr__(self, name):
+        return self
+
+    def __call__(self, *args, **kwargs):
+        return self
+
+
+def _reaches(count: int, lifts: int, ball: np.ndarray) -> list[tuple[int, bool, bool]]:
+    """``count`` reaches of a ``ball`` (3,) [m] that the cameras never see while the hand is
+    lifted, each from the same stance, through the reach's own lift and confirmation steps
+    (`ReachPhase._lift`, `_confirming`) for ``lifts`` lifts: per reach (its lifts, the target
+    lost at its end, whether it may end then). A lost target is found again where it was (the
+    stand-up's sighting, as the search's `Sensing.look` clears `lost`)."""
+    perception = _BlindCameras(ball)
+    recorder = SimpleNamespace(palm=lambda q, hand: ball + np.array([0.0, 0.0, 0.1]))
+    sensing = Sensing(BallScenario(), perception, recorder, occluded=0.3)  # type: ignore[arg-type]
+    assert sensing.start() is not None
+    settings = replace(ControlSettings(), confirm_lifts=lifts)
+    loop = SimpleNamespace(controller=_Stub(), settings=settings, extra_time=0.0)
+    out, t = [], 10.0
+    for _ in range(count):
+        goal = sensing.goal
+        reach = SimpleNamespace(
+            loop=loop,
+            sensing=sensing,
+            confirm=reach_phase._confirmation(sensing, settings),
+            footprints=[Footstep("left", *LEFT_0), Footstep("right", *RIGHT_0)],
+            aimed=goal.grasp_point,
+            rested=goal.grasp_point,
+            planned=goal.grasp_point,
+            balanced=False,
+        )
+        reach._lift_elsewhere = partial(ReachPhase._lift_elsewhere, reach)
+        ReachPhase._lift(reach, t, goal)  # type: ignore[arg-type]
+        while reach.confirm.busy and not sensing.lost:
+            t += 0.005
+            ReachPhase._confirming(reach, t, goal)  # type: ignore[arg-type]
+        ended = not sensing.lost and reach.confirm.may_end(t - 9.0)
+        out.append((reach.confirm.count, sensing.lost, ended))
+        sensing.lost = False  # found again where it was
+        t += 10.0
+    assert loop.extra_time == pytest.approx(sum(n for n, _, _ in out) * reach.confirm.bound)
+    return out
+
+
+class _BlindCameras:
+    """A camera perception that shows the ``ball`` (3,) [m] at the start only: then neither
+    found nor its place shown (the lifted arm covers it, MuJoCo ball seed 143 runs 0, 3)."""
+
+    name = "camera"
+
+    def __init__(self, ball: np.ndarray):
+        self.target = BALL
+        self.ball = np.array(ball, dtype=float)
+        self.estimator = SimpleNamespace(period=0.1, reset=lambda: None)
+        state = ObjectState("ball", self.ball, np.eye(3), np.zeros(3))
+        self.simulator = SimpleNamespace(
+            object_state=lambda name: state, params=SimpleNamespace(control_period=0.005)
+        )
+
+    def update(self, t: float) -> Estimate:
+        return Estimate(t, self.ball.copy(), self.ball.copy(), 0.0, True, covariance=None)
+
+    def eye(self) -> np.ndarray:
+        return EYE_0
+
+
+def test_lifts_that_never_see_the_ball_lose_it_once_in_a_run_not_at_every_reach():
+    # Class 88's fix (session 14's patch) took the target as lost at every reach whose two
+    # lifts saw nothing: MuJoCo ball seed 143 run 3 (a ball hidden by the lifted arm where
+    # the hand had settled) stood up, saw it there again, reached it from the same stance and
+    # lifted blind again, every 14.25 s, each reach extending the time limit by its two
+    # lifts' 19 s: a run without end (replayed to 150 s simulated, the limit 240 s and
+    # receding). Drawn: 1 to 3 lifts a reach, 2 to 5 reaches, any ball near run 0's.
+    rng = np.random.default_rng(8803)
+    for _ in range(6):
+        lifts, count = int(rng.integers(1, 4)), int(rng.integers(2, 6))
+        ball = BALL_0 + np.array([*rng.uniform(-0.1, 0.1, 2), 0.0])
+        reaches = _reaches(count, lifts, ball)
+        assert reaches[0] == (lifts, True, False)  # lifted elsewhere, then lost: a search
+        assert reaches[1:] == [(1, False, True)] * (count - 1)  # blind: ends on what it has
 
 
 LEFT_0, RIGHT_0 = (0.7393, -0.5601, -0.4831), (0.5784, -0.7952, -0.5280)

@@ -94,6 +94,9 @@ class Sensing:
         # the grasp point [m] of the latest measurement, if the palm was over the object
         # then (`covered`); None: the latest was not
         self.covered: np.ndarray | None = None
+        # the reach's lifts took the target as lost once in the run, seen from neither of two
+        # places (`forget`, ``unseen``): the lifts of a later reach do not again (`Confirmation`)
+        self.lost_unseen = False
 
     @property
     def goal(self) -> Goal:
@@ -216,10 +219,12 @@ class Sensing:
         if self.missed >= self.lost_after:
             self.forget()
 
-    def forget(self) -> None:
+    def forget(self, unseen: bool = False) -> None:
         """Take the target as lost: the estimator forgets it (the next sighting starts afresh,
-        wherever it is) and the phases search for it (see the module)."""
+        wherever it is) and the phases search for it (see the module); ``unseen``: because the
+        reach's lifts saw nothing, its place never shown (`lost_unseen`)."""
         self.missed, self.lost = 0, True
+        self.lost_unseen = self.lost_unseen or unseen
         self.perception.estimator.reset()
 
     def _hidden(self, palm: np.ndarray, goal: Goal) -> bool:

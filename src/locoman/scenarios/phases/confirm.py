@@ -28,6 +28,11 @@ cameras look:
   reach ended there: a robot leaning sideways over the ball, its cameras beyond the ball on
   the hand's side, lifted the hand into their line of sight, the wrist 5 cm from it, and the
   ball rolled away unseen meanwhile (MuJoCo ball seed 143 run 0, docs/reliability.md class 88).
+  Once in a run only (``searches``, `Sensing.lost_unseen`): after that search, a lift that
+  sees nothing goes back to the goal it has and the reach ends there. A ball that stayed
+  where the hand had settled, hidden from both lifts, was found there again by the stand-up,
+  reached from the same stance, and lifted blind again: a cycle of 14.25 s that each reach's
+  two lifts extended the time limit by 19 s, a run without end (MuJoCo ball seed 143 run 3).
 
 Time bound of one lift (`Confirmation.bound`): ``4 * move + wait`` (up, the longest look, back
 across and down, and as long again to settle, the reach's settings restored once the hand is
@@ -65,12 +70,23 @@ class Confirmation:
         lifts: the most lifts of one reach.
         wait: the longest a lifted hand waits for a sighting [s].
         move: the time of the hand's move up and of its move back [s].
+        searches: lifts that see nothing take the target as lost (else, as after a first
+            such loss in the run, the reach ends on what it has: see the module).
     """
 
     def __init__(
-        self, *, needed: bool, gap: float, tolerance: float, lifts: int, wait: float, move: float
+        self,
+        *,
+        needed: bool,
+        gap: float,
+        tolerance: float,
+        lifts: int,
+        wait: float,
+        move: float,
+        searches: bool = True,
     ):
         self.needed = needed
+        self.searches = searches
         self.gap = gap
         self.tolerance = tolerance
         self.lifts = lifts
@@ -79,7 +95,7 @@ class Confirmation:
         self.step = Step.IDLE
         self.count = 0  # lifts so far
         self.confirmed = False  # the latest lift's sighting found the target where it was
-        self.blind = False  # the latest lift saw nothing: lift elsewhere, or the target is lost
+        self.blind = False  # the latest lift saw nothing: lift elsewhere, lost, or the end
         self.settled_on = np.zeros(3)  # the grasp point the hand had settled on [m]
         self.seen: np.ndarray | None = None  # the grasp point of the lift's sighting [m]
         self.path: tuple[list[np.ndarray], float] | None = None  # its points, start [s]
@@ -104,13 +120,19 @@ class Confirmation:
         138 run 4 was of a ball under the palm since its last measurement, class 86)."""
         if not self.needed or unseen_for <= self.gap or covered_off <= self.tolerance:
             return True
-        return self.confirmed or self.count >= self.lifts
+        return self.confirmed or (self.blind and not self.searches) or self.count >= self.lifts
 
     @property
     def again(self) -> bool:
         """Whether the lift that saw nothing (`blind`) is followed by another, elsewhere (a
-        lift left; else the target is lost: see the module)."""
-        return self.blind and self.count < self.lifts
+        lift left; else `loses`)."""
+        return self.blind and self.searches and self.count < self.lifts
+
+    @property
+    def loses(self) -> bool:
+        """Whether the lift that saw nothing (`blind`) takes the target as lost (the last
+        lift, ``searches``; else the hand goes back and the reach ends: see the module)."""
+        return self.blind and self.searches and self.count >= self.lifts
 
     def lift(self, t: float, aimed: np.ndarray, grasp_point: np.ndarray, up: np.ndarray) -> None:
         """From ``t`` [s], the hand target from ``aimed`` (3,) up to ``up`` (3,) [m], the hand

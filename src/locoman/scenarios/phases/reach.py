@@ -281,9 +281,9 @@ class ReachPhase:
         if confirm.due_back(t):
             if confirm.again:  # seen nothing: from elsewhere (class 88)
                 self._lift_elsewhere(t, goal)
-            elif confirm.blind:  # nor from there: lost, searched for from the stance (`_tick`)
-                self.sensing.forget()
-            else:  # seen: back where it had settled, moved as the goal moved
+            elif confirm.loses:  # nor from there: lost, searched for from the stance (`_tick`)
+                self.sensing.forget(unseen=True)
+            else:  # seen, or blind after a search: back where it had settled, as the goal moved
                 bound = self.loop.settings.reach_bound
                 moved = within(goal.grasp_point, self.planned, bound)
                 settled = within(confirm.settled_on, self.planned, bound)
@@ -371,7 +371,8 @@ class ReachPhase:
 def _confirmation(sensing: Sensing, settings: ControlSettings) -> Confirmation:
     """The reach's confirmation (`Confirmation`): needed for a target that may move unseen
     (`Scenario.searched_when_lost`), reached by one hand that hides it from the perception, in
-    a scenario that ends once settled; the tracker's gap is ``lost_after`` updates."""
+    a scenario that ends once settled; the tracker's gap is ``lost_after`` updates; its lifts
+    that see nothing take the target as lost once in a run (`Sensing.lost_unseen`)."""
     scenario = sensing.scenario
     hides = scenario.hand_hides_target and sensing.perception.name != "ideal"
     one_hand = scenario.hand in SIDES
@@ -383,6 +384,7 @@ def _confirmation(sensing: Sensing, settings: ControlSettings) -> Confirmation:
         lifts=settings.confirm_lifts,
         wait=settings.confirm_wait,
         move=settings.confirm_move,
+        searches=not sensing.lost_unseen,  # once in a run (class 88)
     )
 
 
