@@ -18,7 +18,8 @@ the posture closes its error no faster than the scenario's `Scenario.reach_postu
 Once the CoM and the waist have arrived the hand is armed on the goal's grasp point; it enters
 once the posture error is below its threshold. At each perception update the hand target is
 the latest goal's grasp point, less the offset of the measured palm from the controller's (what
-the servos leave off: none in the kinematic simulator), the goal taken at most ``reach_bound``
+the servos leave off: none in the kinematic simulator; cut to ``reach_bound``, as a palm that
+does not follow winds it up: docs/reliability.md class 99), the goal taken at most ``reach_bound``
 (x, y) from the plan's palm target: the stance was planned for that target, and arms chasing
 a goal that left it (a balloon drifting in the wind) toppled the robot; for a target that
 rolls (`Scenario.target_rolls`) the hand's target glides there over a perception period
@@ -196,9 +197,12 @@ class ReachPhase:
     def _aim(self, t: float, goal: np.ndarray, correction: np.ndarray = _NONE) -> None:
         """Aim the hand at ``t`` [s] at the goal point ``goal`` [m], moved within
         ``reach_bound`` of the plan's target, less ``correction`` (the measured palm's offset
-        from the controller's); an armed hand of a rolling target glides there from its
-        target over a perception period (`Glide`, `_glide`; docs/reliability.md class 92)."""
-        target = within(goal, self.planned, self.loop.settings.reach_bound) - correction
+        from the controller's) cut to ``reach_bound``: taken at every update, it integrates
+        the measured palm's error, and a real palm that did not follow the controller's wound
+        it up to 0.57 m (docs/reliability.md class 99); an armed hand of a rolling target
+        glides there from its target over a perception period (`Glide`, `_glide`; class 92)."""
+        bound = self.loop.settings.reach_bound
+        target = within(goal, self.planned, bound) - shorter(correction, bound)
         if self.rolls and self.armed:
             period = self.sensing.perception.estimator.period
             self.glide = Glide(self.aimed, target, t, period)
@@ -457,6 +461,12 @@ def inside_limits(robot: Robot, q: np.ndarray, margin: float) -> np.ndarray:
     out = np.array(q, dtype=float)
     out[7:] = np.clip(out[7:], robot.lower_limits + margin, robot.upper_limits - margin)
     return out
+
+
+def shorter(offset: np.ndarray, length: float) -> np.ndarray:
+    """``offset`` (3,) [m] cut to ``length`` [m] along its direction (itself if not longer)."""
+    norm = float(np.linalg.norm(offset))
+    return offset * (length / norm) if norm > length else offset
 
 
 def within(point: np.ndarray, centre: np.ndarray, radius: float) -> np.ndarray:
