@@ -121,14 +121,29 @@ def test_a_lift_that_sees_nothing_lifts_again_elsewhere_then_the_target_is_lost(
     c = _confirmation()
     c.lift(10.0, np.zeros(3), np.zeros(3), [0, 0, 0.4])
     assert not c.due_back(12.0) and not c.due_back(13.4)
+    c.frame(True)  # its place inside the images (the lifted arm covers it)
     assert c.due_back(13.5) and c.blind and not c.confirmed
     assert not c.may_end(5.0) and c.again  # a lift left: not an end
     c.lift(13.5, [0, 0, 0.4], c.settled_on, [0.2, 0, 0.4])  # elsewhere, from where it is
     assert not c.blind and c.count == 2
     np.testing.assert_allclose(c.hand(14.5), [0.1, 0, 0.4])  # on its way across
     assert not c.due_back(15.5) and not c.due_back(16.9)
-    assert c.due_back(17.0) and c.blind and not c.again  # the last: the target is lost
+    c.frame(True)
+    assert c.due_back(17.0) and c.blind and not c.again and c.loses  # the last: lost
     assert c.bound == pytest.approx(4 * 2.0 + 1.5)
+
+
+def test_a_blind_lift_whose_images_never_framed_the_targets_place_ends_the_reach():
+    # G1's cameras do not see the ball at its feet (MuJoCo, camera, placement 3): its two
+    # lifts saw nothing, the ball was taken as lost, and the search from the stance, looking
+    # 1.8 m away, never found it again ("camera perception did not find the target")
+    c = _confirmation()
+    c.lift(10.0, np.zeros(3), np.zeros(3), [0, 0, 0.4])
+    c.frame(False)
+    assert not c.due_back(12.0)  # up at 12 s, it looks
+    assert c.due_back(13.5) and c.blind and not c.again and not c.loses
+    c.back(13.5, np.zeros(3))
+    assert c.home(17.5) and c.may_end(5.0)  # what it has: the lift says nothing
 
 
 def test_after_a_search_for_a_target_the_lifts_could_not_see_a_blind_lift_ends_the_reach():
@@ -137,6 +152,7 @@ def test_after_a_search_for_a_target_the_lifts_could_not_see_a_blind_lift_ends_t
     )
     c.lift(10.0, np.zeros(3), np.zeros(3), [0, 0, 0.4])
     assert not c.due_back(12.0)  # up at 12 s, it looks
+    c.frame(True)
     assert c.due_back(13.5) and c.blind and not c.again and not c.loses
     c.back(13.5, np.zeros(3))
     assert c.home(17.5) and c.may_end(5.0)  # as before class 88's lift elsewhere
@@ -152,13 +168,16 @@ class _Stub:
         return self
 
 
-def _reaches(count: int, lifts: int, ball: np.ndarray) -> list[tuple[int, bool, bool]]:
+def _reaches(
+    count: int, lifts: int, ball: np.ndarray, framed: bool = True
+) -> list[tuple[int, bool, bool]]:
     """``count`` reaches of a ``ball`` (3,) [m] that the cameras never see while the hand is
-    lifted, each from the same stance, through the reach's own lift and confirmation steps
-    (`ReachPhase._lift`, `_confirming`) for ``lifts`` lifts: per reach (its lifts, the target
-    lost at its end, whether it may end then). A lost target is found again where it was (the
+    lifted (its place inside their images, ``framed``, or not), each from the same stance,
+    through the reach's own lift and confirmation steps (`ReachPhase._lift`, `_confirming`)
+    for ``lifts`` lifts: per reach (its lifts, the target lost at its end, whether it may end
+    then). A lost target is found again where it was (the
     stand-up's sighting, as the search's `Sensing.look` clears `lost`)."""
-    perception = _BlindCameras(ball)
+    perception = _BlindCameras(ball, framed)
     recorder = SimpleNamespace(palm=lambda q, hand: ball + np.array([0.0, 0.0, 0.1]))
     sensing = Sensing(BallScenario(), perception, recorder, occluded=0.3)  # type: ignore[arg-type]
     assert sensing.start() is not None
@@ -181,6 +200,7 @@ def _reaches(count: int, lifts: int, ball: np.ndarray) -> list[tuple[int, bool, 
         ReachPhase._lift(reach, t, goal)  # type: ignore[arg-type]
         while reach.confirm.busy and not sensing.lost:
             t += 0.005
+            reach.confirm.frame(perception.frames(goal.position))  # as `ReachPhase.tick`
             ReachPhase._confirming(reach, t, goal)  # type: ignore[arg-type]
         ended = not sensing.lost and reach.confirm.may_end(t - 9.0)
         out.append((reach.confirm.count, sensing.lost, ended))
@@ -192,13 +212,15 @@ def _reaches(count: int, lifts: int, ball: np.ndarray) -> list[tuple[int, bool, 
 
 class _BlindCameras:
     """A camera perception that shows the ``ball`` (3,) [m] at the start only: then neither
-    found nor its place shown (the lifted arm covers it, MuJoCo ball seed 143 runs 0, 3)."""
+    found nor its place shown (the lifted arm covers it, MuJoCo ball seed 143 runs 0, 3),
+    its place inside the images if ``framed`` (else out of them, G1's ball at its feet)."""
 
     name = "camera"
 
-    def __init__(self, ball: np.ndarray):
+    def __init__(self, ball: np.ndarray, framed: bool):
         self.target = BALL
         self.ball = np.array(ball, dtype=float)
+        self.framed = framed
         self.estimator = SimpleNamespace(period=0.1, reset=lambda: None)
         state = ObjectState("ball", self.ball, np.eye(3), np.zeros(3))
         self.simulator = SimpleNamespace(
@@ -210,6 +232,9 @@ class _BlindCameras:
 
     def eye(self) -> np.ndarray:
         return EYE_0
+
+    def frames(self, position: np.ndarray) -> bool:
+        return self.framed
 
 
 def test_lifts_that_never_see_the_ball_lose_it_once_in_a_run_not_at_every_reach():
@@ -226,6 +251,8 @@ def test_lifts_that_never_see_the_ball_lose_it_once_in_a_run_not_at_every_reach(
         reaches = _reaches(count, lifts, ball)
         assert reaches[0] == (lifts, True, False)  # lifted elsewhere, then lost: a search
         assert reaches[1:] == [(1, False, True)] * (count - 1)  # blind: ends on what it has
+        # the place out of the images: no lift says anything, each reach ends on what it has
+        assert _reaches(count, lifts, ball, framed=False) == [(1, False, True)] * count
 
 
 LEFT_0, RIGHT_0 = (0.7393, -0.5601, -0.4831), (0.5784, -0.7952, -0.5280)

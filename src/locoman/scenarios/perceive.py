@@ -120,9 +120,18 @@ class Perception:
 
     def shows(self, position: np.ndarray) -> bool:
         """Whether the last update's images show the object if it is at ``position`` (3,)
-        [m]: its seen point inside both images at least its apparent radius (plus 2 px) from
-        their edges, and none of the robot's own pixels (the occluder masks, MuJoCo) within
-        that radius of it (False before any update)."""
+        [m]: `frames` it, and none of the robot's own pixels (the occluder masks, MuJoCo)
+        within its apparent radius (plus 2 px) of it (False before any update)."""
+        return self._in_images(position, masked=True)
+
+    def frames(self, position: np.ndarray) -> bool:
+        """Whether the last update's images frame the object if it is at ``position`` (3,)
+        [m], the robot's own body aside: its seen point inside both images at least its
+        apparent radius (plus 2 px) from their edges (False before any update)."""
+        return self._in_images(position, masked=False)
+
+    def _in_images(self, position: np.ndarray, *, masked: bool) -> bool:
+        """`frames` (``masked``: and `shows`) the object at ``position`` (3,) [m]."""
         if self._view is None:
             return False
         poses, masks = self._view
@@ -133,7 +142,7 @@ class Perception:
             reach = self.camera.fx * self.radius / max(distance, 1e-6) + _MARGIN
             if not bool(self.camera.in_image(uv, margin=reach)):
                 return False
-            if masks is not None and _covered(masks[i], uv, reach):
+            if masked and masks is not None and _covered(masks[i], uv, reach):
                 return False
         return True
 

@@ -29,7 +29,11 @@ cameras look:
   the hand's side, lifted the hand into their line of sight, the wrist 5 cm from it, and the
   ball rolled away unseen meanwhile (MuJoCo ball seed 143 run 0, docs/reliability.md class 88).
   Once in a run only (``searches``, `Sensing.lost_unseen`): after that search, a lift that
-  sees nothing goes back to the goal it has and the reach ends there. A ball that stayed
+  sees nothing goes back to the goal it has and the reach ends there. The same for a lift
+  whose images never framed the target's place (`Perception.frames`, the robot's body aside):
+  its cameras could not look there, so it says nothing of the target (G1's cameras do not
+  see the ball at its feet; lost after two such lifts, its search from the stance looked 1.8 m
+  away and never found it again). A ball that stayed
   where the hand had settled, hidden from both lifts, was found there again by the stand-up,
   reached from the same stance, and lifted blind again: a cycle of 14.25 s that each reach's
   two lifts extended the time limit by 19 s, a run without end (MuJoCo ball seed 143 run 3).
@@ -96,6 +100,7 @@ class Confirmation:
         self.count = 0  # lifts so far
         self.confirmed = False  # the latest lift's sighting found the target where it was
         self.blind = False  # the latest lift saw nothing: lift elsewhere, lost, or the end
+        self.framed = False  # the latest lift's images framed the target's place (`frame`)
         self.settled_on = np.zeros(3)  # the grasp point the hand had settled on [m]
         self.seen: np.ndarray | None = None  # the grasp point of the lift's sighting [m]
         self.path: tuple[list[np.ndarray], float] | None = None  # its points, start [s]
@@ -120,25 +125,28 @@ class Confirmation:
         138 run 4 was of a ball under the palm since its last measurement, class 86)."""
         if not self.needed or unseen_for <= self.gap or covered_off <= self.tolerance:
             return True
-        return self.confirmed or (self.blind and not self.searches) or self.count >= self.lifts
+        telling = self.searches and self.framed  # a blind lift that says the target is gone
+        return self.confirmed or (self.blind and not telling) or self.count >= self.lifts
 
     @property
     def again(self) -> bool:
         """Whether the lift that saw nothing (`blind`) is followed by another, elsewhere (a
-        lift left; else `loses`)."""
-        return self.blind and self.searches and self.count < self.lifts
+        lift left; else `loses`), its images having framed the target's place."""
+        return self.blind and self.searches and self.framed and self.count < self.lifts
 
     @property
     def loses(self) -> bool:
         """Whether the lift that saw nothing (`blind`) takes the target as lost (the last
-        lift, ``searches``; else the hand goes back and the reach ends: see the module)."""
-        return self.blind and self.searches and self.count >= self.lifts
+        lift, ``searches``, its images having framed the target's place; else the hand goes
+        back and the reach ends: see the module)."""
+        return self.blind and self.searches and self.framed and self.count >= self.lifts
 
     def lift(self, t: float, aimed: np.ndarray, grasp_point: np.ndarray, up: np.ndarray) -> None:
         """From ``t`` [s], the hand target from ``aimed`` (3,) up to ``up`` (3,) [m], the hand
         having settled on ``grasp_point`` (3,) [m]."""
         self.count += 1
         self.step, self.confirmed, self.seen, self.blind = Step.UP, False, None, False
+        self.framed = False
         self.settled_on = np.array(grasp_point, dtype=float)
         self.path = ([np.array(aimed, dtype=float), np.array(up, dtype=float)], t)
 
@@ -146,6 +154,12 @@ class Confirmation:
         """A sighting in the lift found the target's grasp point at ``grasp_point`` (3,) [m]."""
         if self.step in (Step.UP, Step.LOOK):
             self.seen = np.array(grasp_point, dtype=float)
+
+    def frame(self, framed: bool) -> None:
+        """An update in the lift whose images ``framed`` the target's place or not
+        (`Perception.frames`: inside both images, the robot's body aside)."""
+        if self.step in (Step.UP, Step.LOOK):
+            self.framed = self.framed or framed
 
     def hand(self, t: float) -> np.ndarray | None:
         """The hand target (3,) [m] at ``t`` [s] on the move under way (None: none)."""

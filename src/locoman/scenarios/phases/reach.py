@@ -253,6 +253,8 @@ class ReachPhase:
             self.moved_on = self.moved_on or (self.away > 0 and not scenario.stands_up_in_reach)
             if sighting.measured:
                 self.confirm.sighted(goal.grasp_point)
+        if sighting is not None and self.confirm.busy:
+            self.confirm.frame(self.sensing.perception.frames(goal.position))
         self._confirming(t, goal)
         if self.moved_on and not self.balanced and ctl.activation.event is not None:
             # the hands follow it up to `reach_bound` from the posture's palms: not slow
