@@ -47,3 +47,32 @@ def test_the_wait_is_nan_where_the_kernel_does_not_count_it(monkeypatch):
     with Stopwatch() as lap:
         pass
     assert math.isnan(lap.waited_ms) and lap.wall_ms >= 0
+
+
+def test_a_preemption_as_the_lap_starts_or_ends_is_never_a_wait_outside_the_wall_time(
+    monkeypatch,
+):
+    """The kernel counts a wait once the thread runs again: a thread preempted for 5 ms between
+    the stopwatch's first and second read (at the start, then at the end) must not count that
+    wait in a lap whose wall time missed it (read the wait before the clocks at the start, a
+    30 ms lap at load 10 counted 34.5 ms of CPU time and wait)."""
+    clock = {"wall": 0.0, "cpu": 0.0, "wait": 0.0, "reads": 0}
+
+    def read(name):
+        def value():
+            clock["reads"] += 1
+            now = clock[name]
+            if clock["reads"] in (1, 4):  # preempted after the first read, at start and end
+                clock["wall"] += 0.005
+                clock["wait"] += 0.005
+            return now
+
+        return value
+
+    monkeypatch.setattr("locoman.bench.stopwatch.time.perf_counter", read("wall"))
+    monkeypatch.setattr("locoman.bench.stopwatch.time.thread_time", read("cpu"))
+    monkeypatch.setattr("locoman.bench.stopwatch.run_queue_wait", read("wait"))
+    with Stopwatch() as lap:
+        clock["wall"] += 0.030  # 30 ms of work
+        clock["cpu"] += 0.030
+    assert lap.cpu_ms + lap.waited_ms <= lap.wall_ms + 1e-9

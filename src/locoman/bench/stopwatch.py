@@ -33,8 +33,12 @@ class Stopwatch:
         self._start = (0.0, 0.0, 0.0)
 
     def __enter__(self) -> Stopwatch:
-        waited = run_queue_wait()
-        self._start = (time.perf_counter(), time.thread_time(), waited)
+        # the clocks first, the wait last (and the reverse at the end): the kernel counts a wait
+        # once the thread runs again, so a preemption between the two reads is then wall time
+        # that neither counter has, never a wait counted outside the wall time (read the other
+        # way round at load 10, a 30 ms lap's CPU time and wait added up to 34.5 ms)
+        wall, cpu = time.perf_counter(), time.thread_time()
+        self._start = (wall, cpu, run_queue_wait())
         return self
 
     def __exit__(
@@ -43,8 +47,8 @@ class Stopwatch:
         error: BaseException | None,
         trace: TracebackType | None,
     ) -> None:
-        wall, cpu = time.perf_counter(), time.thread_time()
         waited = run_queue_wait()
+        wall, cpu = time.perf_counter(), time.thread_time()
         self.wall_ms = (wall - self._start[0]) * 1e3
         self.cpu_ms = (cpu - self._start[1]) * 1e3
         self.waited_ms = (waited - self._start[2]) * 1e3
