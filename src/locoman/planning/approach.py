@@ -17,7 +17,7 @@ import numpy as np
 
 from locoman.errors import InvalidInput
 from locoman.planning.chain import FootstepChain
-from locoman.planning.grid_path import Grid
+from locoman.planning.grid_path import Grid, point_distance
 from locoman.planning.initial_guess import WalkGuess, goal_candidates
 from locoman.tasks import Obstacle
 from locoman.tasks.grasp_stance import GraspStance, GraspStanceTask
@@ -48,11 +48,6 @@ def segment_clearance(o: Obstacle, a: np.ndarray, b: np.ndarray) -> float:
     """Smallest signed distance of the obstacle to points along the segment [a, b] [m]."""
     t = np.linspace(0.0, 1.0, max(2, int(np.linalg.norm(b - a) / 0.05) + 1))
     return float(np.min(o.signed_distance(a + t[:, None] * (b - a))))
-
-
-def _distance(o: Obstacle, p: np.ndarray) -> float:
-    """Signed distance of the obstacle to the point ``p`` (2,) [m]."""
-    return float(o.signed_distance(p[None])[0])
 
 
 class Approach:
@@ -86,7 +81,7 @@ class Approach:
         that rolled to the feet blocked every walk away from it: docs/reliability.md class 90)."""
         a = start[:2]
         return any(
-            segment_clearance(o, a, goal[:2]) < min(self.clearance, _distance(o, a))
+            segment_clearance(o, a, goal[:2]) < min(self.clearance, point_distance(o, a))
             for o in obstacles
         )
 

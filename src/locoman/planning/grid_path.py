@@ -26,6 +26,11 @@ def extent(o: Obstacle) -> tuple[np.ndarray, np.ndarray]:
     return o.vertices.min(axis=0), o.vertices.max(axis=0)
 
 
+def point_distance(o: Obstacle, p: np.ndarray) -> float:
+    """Signed distance [m] of the obstacle ``o`` to the point ``p`` (2,) [m]."""
+    return float(o.signed_distance(np.asarray(p, dtype=float)[None])[0])
+
+
 class Grid:
     """Blocked cells around a set of points, and shortest paths from a start among them.
 
@@ -68,7 +73,7 @@ class Grid:
         self.start = np.asarray(start, dtype=float)
         blocked = np.zeros(centres.shape[0], dtype=bool)
         for o in obstacles:  # one the start stands nearer: only the cells nearer still
-            own = min(clearance, float(o.signed_distance(self.start[None])[0]))
+            own = min(clearance, point_distance(o, self.start))
             blocked |= o.signed_distance(centres) < own
         self.blocked = blocked.reshape(self.shape)
         self.blocked[self.cell(self.start)] = False

@@ -299,7 +299,7 @@ class ReachPhase:
             and not self._chasing()  # nor one the hand has not caught up with (class 91)
             and ctl.activation.ramp.value(sample.t) == 1.0
             and out.errors["hand"] < settings.stop_error
-            and float(np.max(np.abs(out.v))) < settings.stop_speed
+            and self.still
             and not lifted
         ):
             covered_off = self.sensing.covered_off(goal.grasp_point)
